@@ -1,0 +1,125 @@
+//! The catalogue of diagnostic codes. A code, once published, keeps its meaning.
+//!
+//! Ranges: E01xx syntax, E02xx names, E03xx values, E04xx control nets and knots,
+//! E05xx the precedence graph, W.. warnings in the same ranges, N.. notes,
+//! E06xx/W06xx geometry, W07xx fault interactions.
+
+/// Syntax error: the text does not follow the grammar.
+pub const SYNTAX: &str = "E0101";
+/// A string literal holds an escape other than `\"` and `\\`.
+pub const BAD_ESCAPE: &str = "E0102";
+/// A number literal is not a finite f64 (e.g. `1e999`).
+pub const NOT_FINITE: &str = "E0103";
+/// The same property is given twice in one block.
+pub const DUPLICATE_PROPERTY: &str = "E0104";
+/// More than one `model` item.
+pub const DUPLICATE_MODEL: &str = "E0105";
+/// A property that does not belong in this block (e.g. `knots` with `through`).
+pub const MISPLACED_PROPERTY: &str = "E0106";
+
+/// Two faults with the same name.
+pub const DUPLICATE_FAULT: &str = "E0201";
+/// Two profiles with the same name.
+pub const DUPLICATE_PROFILE: &str = "E0202";
+/// A relation names a fault that is not declared.
+pub const UNKNOWN_FAULT: &str = "E0203";
+/// A relation between a fault and itself.
+pub const SELF_RELATION: &str = "E0204";
+/// Two relations for the same pair of faults.
+pub const DUPLICATE_RELATION: &str = "E0205";
+
+/// Units other than `m` or `ft`.
+pub const UNKNOWN_UNITS: &str = "E0301";
+/// A colour that is not `#rgb` or `#rrggbb`.
+pub const INVALID_COLOR: &str = "E0302";
+/// A negative fault-zone thickness.
+pub const NEGATIVE_THICKNESS: &str = "E0303";
+/// A resolution outside 2..=4096 per direction, or not a whole number.
+pub const RESOLUTION_RANGE: &str = "E0304";
+/// The model would sample more points than [`crate::model::MAX_TOTAL_SAMPLES`].
+pub const SAMPLE_CAP: &str = "E0305";
+/// Bounds whose min corner is not below the max corner on every axis.
+pub const EMPTY_BOUNDS: &str = "E0306";
+/// A tolerance that is not > 0.
+pub const TOLERANCE_RANGE: &str = "E0307";
+/// A weight that is not > 0.
+pub const WEIGHT_RANGE: &str = "E0308";
+/// A degree outside 1..=7, or not a whole number.
+pub const DEGREE_RANGE: &str = "E0309";
+/// A section line whose two ends coincide.
+pub const ZERO_SECTION: &str = "E0310";
+/// A profile without `elevation` or `section`, or with both.
+pub const PROFILE_KIND: &str = "E0311";
+/// A number out of the range that any model can use (coordinates beyond 1e9).
+pub const NUMBER_RANGE: &str = "E0312";
+
+/// A fault with neither `control` nor `through`.
+pub const NO_NET: &str = "E0401";
+/// A fault with both `control` and `through`.
+pub const BOTH_NETS: &str = "E0402";
+/// Rows of a net with different lengths.
+pub const RAGGED_NET: &str = "E0403";
+/// Fewer points than the given degree needs.
+pub const TOO_FEW_POINTS: &str = "E0404";
+/// A knot vector of the wrong length.
+pub const KNOT_COUNT: &str = "E0405";
+/// A knot vector that decreases somewhere.
+pub const KNOT_ORDER: &str = "E0406";
+/// A knot vector that is not clamped, or with an interior knot repeated more
+/// than the degree.
+pub const KNOT_CLAMP: &str = "E0407";
+/// Two points of an interpolation grid coincide along a row or column.
+pub const COINCIDENT_POINTS: &str = "E0408";
+
+/// The precedence graph has a cycle.
+pub const CYCLE: &str = "E0501";
+
+/// A profile that lies (partly) outside the bounds.
+pub const PROFILE_OUTSIDE: &str = "W0301";
+/// The degree was lowered because the net is small (default degree only).
+pub const DEGREE_LOWERED: &str = "N0401";
+
+/// The offset of the fault zone folds over where t/2 exceeds the radius of curvature.
+pub const OFFSET_FOLDS: &str = "W0601";
+/// A fault lies entirely outside the bounds.
+pub const FAULT_OUTSIDE: &str = "W0602";
+
+/// Every code with a one-line summary, for `faultline explain` and the docs.
+pub const ALL: &[(&str, &str)] = &[
+    (SYNTAX, "syntax error"),
+    (BAD_ESCAPE, "unknown escape in a string"),
+    (NOT_FINITE, "number is not finite"),
+    (DUPLICATE_PROPERTY, "property given twice"),
+    (DUPLICATE_MODEL, "more than one model item"),
+    (MISPLACED_PROPERTY, "property not allowed here"),
+    (DUPLICATE_FAULT, "duplicate fault name"),
+    (DUPLICATE_PROFILE, "duplicate profile name"),
+    (UNKNOWN_FAULT, "unknown fault"),
+    (SELF_RELATION, "relation of a fault to itself"),
+    (DUPLICATE_RELATION, "two relations for the same pair"),
+    (UNKNOWN_UNITS, "unknown units"),
+    (INVALID_COLOR, "invalid colour"),
+    (NEGATIVE_THICKNESS, "negative thickness"),
+    (RESOLUTION_RANGE, "resolution out of range"),
+    (SAMPLE_CAP, "too many samples"),
+    (EMPTY_BOUNDS, "empty bounds"),
+    (TOLERANCE_RANGE, "tolerance not positive"),
+    (WEIGHT_RANGE, "weight not positive"),
+    (DEGREE_RANGE, "degree out of range"),
+    (ZERO_SECTION, "zero-length section line"),
+    (PROFILE_KIND, "profile needs exactly one of elevation and section"),
+    (NUMBER_RANGE, "number out of range"),
+    (NO_NET, "fault without control or through"),
+    (BOTH_NETS, "fault with both control and through"),
+    (RAGGED_NET, "rows of different lengths"),
+    (TOO_FEW_POINTS, "too few points for the degree"),
+    (KNOT_COUNT, "wrong number of knots"),
+    (KNOT_ORDER, "decreasing knot vector"),
+    (KNOT_CLAMP, "knot vector not clamped"),
+    (COINCIDENT_POINTS, "coincident interpolation points"),
+    (CYCLE, "precedence cycle"),
+    (PROFILE_OUTSIDE, "profile outside the bounds"),
+    (DEGREE_LOWERED, "degree lowered"),
+    (OFFSET_FOLDS, "fault-zone offset folds over"),
+    (FAULT_OUTSIDE, "fault outside the bounds"),
+];

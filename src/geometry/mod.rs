@@ -1,0 +1,4 @@
+//! The geometry core: NURBS, tessellation, fault bodies. It knows nothing about
+//! syntax or spans; the build stage feeds it plain numbers.
+
+pub mod mesh;

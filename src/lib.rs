@@ -1,0 +1,10 @@
+//! faultline: a compiler for geological fault networks.
+//!
+//! ```text
+//! .fault text --syntax--> AST --model--> Model --check--> Plan --build--> Network --emit--> files
+//! ```
+//! Each stage owns its types and hands the next one its result or diagnostics.
+
+pub mod diag;
+pub mod geometry;
+pub mod syntax;

@@ -1,0 +1,256 @@
+//! The abstract syntax tree: what the text says, with a byte span on every node.
+//!
+//! The AST is faithful to the source, not yet checked: properties are kept as a
+//! list in source order (duplicates included) so that the model stage can report
+//! them, numbers keep their literal text so that `fmt` never rewrites a value,
+//! and comments are kept beside the items so that `fmt` can put them back.
+
+use crate::diag::Span;
+
+/// A whole `.fault` file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct File {
+    pub items: Vec<Item>,
+    /// Every comment in source order, with its span (including `//` or `/* */`).
+    pub comments: Vec<Comment>,
+}
+
+/// A comment as written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Comment {
+    pub span: Span,
+    /// The full text, delimiters included.
+    pub text: String,
+    pub kind: CommentKind,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CommentKind {
+    Line,
+    Block,
+}
+
+/// A name: fault or profile identifier, or a keyword argument such as units.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+/// A number literal. `value` is what `str::parse::<f64>` gives, so a literal that
+/// overflows is `inf` here and reported by the model stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Number {
+    pub value: f64,
+    pub text: String,
+    pub span: Span,
+}
+
+/// A string literal; `value` is unescaped.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StrLit {
+    pub value: String,
+    pub span: Span,
+}
+
+/// `(x, y, z)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point3 {
+    pub x: Number,
+    pub y: Number,
+    pub z: Number,
+    pub span: Span,
+}
+
+/// `(x, y)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point2 {
+    pub x: Number,
+    pub y: Number,
+    pub span: Span,
+}
+
+/// `nu x nv`, as in `resolution 160 x 80` or `degree 3 x 3`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pair {
+    pub u: Number,
+    pub v: Number,
+    pub span: Span,
+}
+
+/// A top-level item.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    Model(ModelBlock),
+    Fault(FaultBlock),
+    Relation(Relation),
+    Profile(ProfileBlock),
+}
+
+impl Item {
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Model(m) => m.span,
+            Item::Fault(f) => f.span,
+            Item::Relation(r) => r.span,
+            Item::Profile(p) => p.span,
+        }
+    }
+}
+
+/// `model "name" { ... }`; the name is optional.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelBlock {
+    pub name: Option<StrLit>,
+    pub props: Vec<ModelProp>,
+    /// The `model` keyword.
+    pub keyword: Span,
+    pub span: Span,
+}
+
+/// One statement of a `model` block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelProp {
+    pub kind: ModelPropKind,
+    /// The whole statement, `;` included.
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelPropKind {
+    /// `units m;` (the identifier as written; checked later).
+    Units(Ident),
+    /// `crs "EPSG:4547";`
+    Crs(StrLit),
+    /// `bounds (x, y, z) to (x, y, z);`
+    Bounds(Point3, Point3),
+    /// `resolution 160 x 80;`
+    Resolution(Pair),
+    /// `tolerance 0.001;`
+    Tolerance(Number),
+    /// `origin (x, y, z);` (extension: where glTF positions are measured from)
+    Origin(Point3),
+}
+
+/// `fault name { ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaultBlock {
+    pub name: Ident,
+    pub props: Vec<FaultProp>,
+    pub keyword: Span,
+    pub span: Span,
+}
+
+/// One statement of a `fault` block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaultProp {
+    pub kind: FaultPropKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum FaultPropKind {
+    Label(StrLit),
+    Degree(Pair),
+    Thickness(Number),
+    Slip(Point3),
+    Color(StrLit),
+    Resolution(Pair),
+    /// `control { rows }`: the control net.
+    Control(Net),
+    /// `through { rows }`: points the surface interpolates.
+    Through(Net),
+    /// `knots u ...;` or `knots v ...;`
+    Knots(Knots),
+}
+
+/// A grid of points, one row per `;`-terminated statement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Net {
+    pub rows: Vec<NetRow>,
+    /// The `control` or `through` keyword.
+    pub keyword: Span,
+    pub span: Span,
+}
+
+/// One row of a net: the points along v at one u index.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NetRow {
+    pub points: Vec<NetPoint>,
+    pub span: Span,
+}
+
+/// A point of a net with its optional weight `w 2.0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NetPoint {
+    pub point: Point3,
+    pub weight: Option<Number>,
+    pub span: Span,
+}
+
+/// Which parameter direction a `knots` statement is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    U,
+    V,
+}
+
+/// `knots u 0 0 0 0 1 1 1 1;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Knots {
+    pub direction: Direction,
+    /// The `u` or `v`.
+    pub direction_span: Span,
+    pub values: Vec<Number>,
+}
+
+/// `Y cuts X small slip (..);`, `Y abuts X;`, `Y after X;`: younger first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Relation {
+    pub younger: Ident,
+    pub kind: RelationKind,
+    /// The verb (`cuts`, `abuts`, `after`).
+    pub verb: Span,
+    pub older: Ident,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum RelationKind {
+    Cuts {
+        mode: Option<(CutMode, Span)>,
+        slip: Option<Point3>,
+    },
+    Abuts,
+    After,
+}
+
+/// How the younger fault displaces the older one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CutMode {
+    Small,
+    Large,
+}
+
+/// `profile name { ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProfileBlock {
+    pub name: Ident,
+    pub props: Vec<ProfileProp>,
+    pub keyword: Span,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProfileProp {
+    pub kind: ProfilePropKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProfilePropKind {
+    /// `elevation 135;`
+    Elevation(Number),
+    /// `section (x0, y0) to (x1, y1);`
+    Section(Point2, Point2),
+}
