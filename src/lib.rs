@@ -5,6 +5,7 @@
 //! ```
 //! Each stage owns its types and hands the next one its result or diagnostics.
 
+pub mod build;
 pub mod diag;
 pub mod geometry;
 pub mod syntax;

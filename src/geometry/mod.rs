@@ -2,3 +2,4 @@
 //! syntax or spans; the build stage feeds it plain numbers.
 
 pub mod mesh;
+pub mod sampled;

@@ -1,0 +1,3 @@
+//! The build stage: the construction plan applied to the geometry core.
+
+pub mod network;

@@ -1,0 +1,39 @@
+//! The built network: what the back ends (glTF, SVG, manifest) read.
+//! It holds no spans and no syntax, only names, numbers and meshes.
+
+use crate::geometry::mesh::TriMesh;
+
+/// Model-wide facts the outputs carry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelInfo {
+    pub name: Option<String>,
+    /// `"m"` or `"ft"`.
+    pub units: String,
+    pub crs: Option<String>,
+    /// Positions in outputs are measured from here (the bounds' min corner unless
+    /// the model gives `origin`).
+    pub origin: [f64; 3],
+    pub bounds: ([f64; 3], [f64; 3]),
+    pub tolerance: f64,
+}
+
+/// One closed body (or open surface, for thickness 0) of a fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Part {
+    /// Stable, meaningful name: the fault, then the sides it lies on.
+    pub name: String,
+    pub fault: String,
+    /// sRGB colour, 0..=1 per channel.
+    pub color: [f64; 3],
+    pub thickness: f64,
+    pub mesh: TriMesh,
+}
+
+/// The result of a build, parts in construction order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Network {
+    pub info: ModelInfo,
+    /// Fault names in construction order.
+    pub order: Vec<String>,
+    pub parts: Vec<Part>,
+}

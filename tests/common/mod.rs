@@ -1,0 +1,15 @@
+//! Shared test helpers: snapshots live in the top-level `snapshots/` directory.
+#![allow(dead_code)]
+
+/// Runs `f` with insta writing to `snapshots/<group>/`, without module prefixes.
+pub fn snapshots<R>(group: &str, f: impl FnOnce() -> R) -> R {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(format!("{}/snapshots/{group}", env!("CARGO_MANIFEST_DIR")));
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(f)
+}
+
+/// The path of a file in `examples/`.
+pub fn example(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
+}
