@@ -7,5 +7,6 @@
 
 pub mod build;
 pub mod diag;
+pub mod fmt;
 pub mod geometry;
 pub mod syntax;
