@@ -2,4 +2,5 @@
 //! syntax or spans; the build stage feeds it plain numbers.
 
 pub mod mesh;
+pub mod nurbs;
 pub mod sampled;
