@@ -386,7 +386,10 @@ fn through_point_weight_pulls_surface_toward_control_point() {
     let after = dist(&it.surface.point(u, v), &ctrl);
     assert!(after < 0.75 * before, "before {before}, after {after}");
     let data = pts[2 * cols + 2];
-    assert!(dist(&it.surface.point(u, v), &data) > 1e-3, "no longer passes through it");
+    assert!(
+        dist(&it.surface.point(u, v), &data) > 1e-3,
+        "no longer passes through it"
+    );
     assert_eq!(it.surface.weight(2, 2), Some(5.0));
     assert!(it.apply_weights(&[1.0; 3]).is_err());
     w[0] = -1.0;
@@ -898,4 +901,90 @@ fn random_inputs_never_panic() {
             let _ = s.grid(3, 3, true);
         }
     }
+}
+
+#[derive(serde::Deserialize)]
+struct Reference {
+    tools: std::collections::BTreeMap<String, String>,
+    surfaces: Vec<RefSurface>,
+}
+
+#[derive(serde::Deserialize)]
+struct RefSurface {
+    name: String,
+    degree_u: usize,
+    degree_v: usize,
+    knots_u: Vec<f64>,
+    knots_v: Vec<f64>,
+    nu: usize,
+    nv: usize,
+    points: Vec<[f64; 3]>,
+    weights: Vec<f64>,
+    samples: Vec<RefSample>,
+}
+
+#[derive(serde::Deserialize)]
+struct RefSample {
+    u: f64,
+    v: f64,
+    point: [f64; 3],
+    normal: [f64; 3],
+    normal_defined: bool,
+}
+
+/// Points and normals computed by NURBS-Python (cross-checked against
+/// OpenCascade) by `scripts/nurbs_reference.py`; see the note in the file.
+#[test]
+fn points_and_normals_match_reference_kernel() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/nurbs_reference.json"
+    );
+    let text = std::fs::read_to_string(path).expect("reference data is committed");
+    let reference: Reference = serde_json::from_str(&text).expect("reference data parses");
+    assert!(reference.tools.contains_key("geomdl"));
+    assert!(reference.surfaces.len() >= 6);
+    let (mut worst_point, mut worst_normal) = (0.0f64, 0.0f64);
+    for r in &reference.surfaces {
+        let s = Surface::new(
+            r.degree_u,
+            r.degree_v,
+            r.knots_u.clone(),
+            r.knots_v.clone(),
+            r.nu,
+            r.nv,
+            r.points.clone(),
+            r.weights.clone(),
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", r.name));
+        let scale = r
+            .points
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, c| m.max(c.abs()));
+        for t in &r.samples {
+            let p = s.point(t.u, t.v);
+            let e = dist(&p, &t.point);
+            assert!(
+                e <= 1e-9 * scale,
+                "{} at ({}, {}): point off by {e}",
+                r.name,
+                t.u,
+                t.v
+            );
+            worst_point = worst_point.max(e / scale);
+            if t.normal_defined {
+                let e = dist(&s.normal(t.u, t.v), &t.normal);
+                worst_normal = worst_normal.max(e);
+                assert!(
+                    e <= 1e-9,
+                    "{} at ({}, {}): normal off by {e}",
+                    r.name,
+                    t.u,
+                    t.v
+                );
+            }
+        }
+    }
+    eprintln!("largest deviation: points {worst_point:e} of size, normals {worst_normal:e}");
 }
