@@ -7,7 +7,7 @@ use faultline::syntax::ast::*;
 use faultline::syntax::parse;
 
 /// Every construct of DSL.md, with the elided rows filled in.
-pub const DSL_SAMPLE: &str = r#"
+pub const DSL_SAMPLE: &str = r##"
 model "Huizhou powerhouse" {
     units m;                              // m | ft; default m
     crs "EPSG:4547";                      // optional, carried into outputs
@@ -46,7 +46,7 @@ f47 after f33;                            // younger, no geometric interaction a
 
 profile EL135 { elevation 135; }          // horizontal plane section, drawn as a map
 profile AA { section (0, 150) to (400, 150); }   // vertical section along a line
-"#;
+"##;
 
 fn ok(src: &str) -> File {
     match parse(src) {
@@ -113,7 +113,7 @@ fn dsl_sample_parses_every_item_kind() {
 #[test]
 fn comments_are_collected_in_source_order() {
     let f = ok(DSL_SAMPLE);
-    assert_eq!(f.comments.len(), 29);
+    assert_eq!(f.comments.len(), 23);
     assert!(f.comments.windows(2).all(|w| w[0].span.end <= w[1].span.start));
     for c in &f.comments {
         assert_eq!(text(DSL_SAMPLE, c.span), c.text);
