@@ -173,18 +173,19 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
 pub fn render_human(diags: &[Diagnostic], file: &str, source: &str, color: bool) -> String {
     let files = SimpleFile::new(file, source);
     let config = term::Config::default();
-    let mut out = Vec::new();
+    let mut out = String::new();
     for d in diags {
         let cs = to_codespan(d, source.len());
         if color {
-            let mut w = term::termcolor::Ansi::new(&mut out);
-            let _ = term::emit(&mut w, &config, &files, &cs);
+            let mut buf = Vec::new();
+            let mut w = term::termcolor::Ansi::new(&mut buf);
+            let _ = term::emit_to_write_style(&mut w, &config, &files, &cs);
+            out.push_str(&String::from_utf8_lossy(&buf));
         } else {
-            let mut w = term::termcolor::NoColor::new(&mut out);
-            let _ = term::emit(&mut w, &config, &files, &cs);
+            let _ = term::emit_to_string(&mut out, &config, &files, &cs);
         }
     }
-    String::from_utf8_lossy(&out).into_owned()
+    out
 }
 
 fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {

@@ -1,0 +1,352 @@
+//! Lowering one `fault` block: its net, degree, knots and zone properties.
+
+use std::collections::BTreeMap;
+
+use super::lower::Cx;
+use super::{Fault, Frame, Grid, Net, Rgb, DEFAULT_DEGREE, MAX_COORDINATE};
+use crate::diag::{codes, Diagnostic, Span};
+use crate::syntax::ast::{self, Direction, FaultPropKind as K};
+
+/// Highest degree the geometry core evaluates (The NURBS Book's algorithms
+/// work for any degree; beyond 7 surfaces only oscillate).
+pub const MAX_DEGREE: u64 = 7;
+
+/// The properties of a block, at most one of each, in a form easy to check.
+#[derive(Default)]
+struct Props<'a> {
+    label: Option<&'a ast::StrLit>,
+    degree: Option<&'a ast::Pair>,
+    thickness: Option<&'a ast::Number>,
+    slip: Option<&'a ast::Point3>,
+    color: Option<&'a ast::StrLit>,
+    resolution: Option<&'a ast::Pair>,
+    control: Option<&'a ast::Net>,
+    through: Option<&'a ast::Net>,
+    knots_u: Option<&'a ast::Knots>,
+    knots_v: Option<&'a ast::Knots>,
+}
+
+/// Lowers a fault block. Invalid values are reported and defaulted.
+pub(super) fn lower_fault(cx: &mut Cx, block: &ast::FaultBlock, frame: &Frame) -> Fault {
+    let props = collect(cx, block);
+    let thickness = props.thickness.map_or(0.0, |n| thickness(cx, n));
+    let color = props.color.and_then(|s| color(cx, s));
+    let resolution = props
+        .resolution
+        .and_then(|p| cx.resolution(p))
+        .unwrap_or(frame.resolution);
+    let (net, degree) = net(cx, block, &props);
+    Fault {
+        name: block.name.name.clone(),
+        label: props.label.map(|s| s.value.clone()),
+        degree,
+        thickness,
+        slip: props.slip.map(|p| cx.point(p)),
+        color,
+        resolution,
+        net,
+    }
+}
+
+/// Sorts the statements into [`Props`], reporting repeats.
+fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
+    let mut seen = BTreeMap::new();
+    let mut p = Props::default();
+    for prop in &block.props {
+        let key = match &prop.kind {
+            K::Label(_) => "label",
+            K::Degree(_) => "degree",
+            K::Thickness(_) => "thickness",
+            K::Slip(_) => "slip",
+            K::Color(_) => "color",
+            K::Resolution(_) => "resolution",
+            K::Control(_) => "control",
+            K::Through(_) => "through",
+            K::Knots(k) if k.direction == Direction::U => "knots u",
+            K::Knots(_) => "knots v",
+        };
+        if !cx.first_time(&mut seen, key, prop.span) {
+            continue;
+        }
+        match &prop.kind {
+            K::Label(s) => p.label = Some(s),
+            K::Degree(d) => p.degree = Some(d),
+            K::Thickness(n) => p.thickness = Some(n),
+            K::Slip(s) => p.slip = Some(s),
+            K::Color(c) => p.color = Some(c),
+            K::Resolution(r) => p.resolution = Some(r),
+            K::Control(n) => p.control = Some(n),
+            K::Through(n) => p.through = Some(n),
+            K::Knots(k) if k.direction == Direction::U => p.knots_u = Some(k),
+            K::Knots(k) => p.knots_v = Some(k),
+        }
+    }
+    p
+}
+
+fn thickness(cx: &mut Cx, n: &ast::Number) -> f64 {
+    let v = cx.number(n);
+    if v < 0.0 {
+        cx.push(
+            Diagnostic::error(codes::NEGATIVE_THICKNESS, "thickness is negative")
+                .primary(n.span, format!("`{}` is below 0", n.text))
+                .with_help("the fault-zone width is >= 0; use 0 for a bare surface"),
+        );
+        return 0.0;
+    }
+    if v > MAX_COORDINATE {
+        cx.push(
+            Diagnostic::error(codes::NUMBER_RANGE, "thickness out of range")
+                .primary(n.span, format!("`{}` is beyond {MAX_COORDINATE:e}", n.text)),
+        );
+        return 0.0;
+    }
+    v
+}
+
+fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
+    let c = Rgb::parse(&s.value);
+    if c.is_none() {
+        cx.push(
+            Diagnostic::error(codes::INVALID_COLOR, format!("invalid colour \"{}\"", s.value))
+                .primary(s.span, "expected `#rrggbb` or `#rgb`")
+                .with_help("write it in hex, e.g. \"#d62728\""),
+        );
+    }
+    c
+}
+
+/// The net (exactly one of control and through), its degree and knots.
+fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize)) {
+    let chosen = match (p.control, p.through) {
+        (Some(c), Some(t)) => {
+            let (first, second) = if c.span.start < t.span.start { (c, t) } else { (t, c) };
+            cx.push(
+                Diagnostic::error(codes::BOTH_NETS, format!("fault `{}` has both `control` and `through`", block.name.name))
+                    .primary(second.keyword, "second net here")
+                    .secondary(first.keyword, "first net here")
+                    .with_help("give the control net or the observed points, not both"),
+            );
+            Some((c, true))
+        }
+        (Some(c), None) => Some((c, true)),
+        (None, Some(t)) => Some((t, false)),
+        (None, None) => None,
+    };
+    let Some((net, is_control)) = chosen else {
+        cx.push(
+            Diagnostic::error(codes::NO_NET, format!("fault `{}` has no surface", block.name.name))
+                .primary(block.name.span, "neither `control` nor `through` is given")
+                .with_help("add `control { ... }` (a NURBS control net) or `through { ... }` (observed points)"),
+        );
+        return (Net::Through { grid: empty_grid() }, (1, 1));
+    };
+    let grid = grid(cx, net);
+    let degree = (
+        degree(cx, p.degree, Direction::U, grid.rows, net),
+        degree(cx, p.degree, Direction::V, grid.cols, net),
+    );
+    if is_control {
+        let knots_u = p.knots_u.and_then(|k| knots(cx, k, degree.0, grid.rows));
+        let knots_v = p.knots_v.and_then(|k| knots(cx, k, degree.1, grid.cols));
+        (Net::Control { grid, knots_u, knots_v }, degree)
+    } else {
+        for k in [p.knots_u, p.knots_v].into_iter().flatten() {
+            cx.push(
+                Diagnostic::error(codes::MISPLACED_PROPERTY, "`knots` with `through`")
+                    .primary(k.direction_span, "knots are computed from the observed points")
+                    .with_help("remove `knots`, or give a `control` net instead of `through`"),
+            );
+        }
+        coincident(cx, net, &grid);
+        (Net::Through { grid }, degree)
+    }
+}
+
+/// Observed points that repeat their neighbour along a row or column leave
+/// interpolation without a parameter: report the first such pair.
+fn coincident(cx: &mut Cx, net: &ast::Net, grid: &Grid) {
+    if grid.rows * grid.cols != grid.points.len() || net.rows.iter().any(|r| r.points.len() != grid.cols) {
+        return;
+    }
+    let at = |i: usize, j: usize| grid.points[i * grid.cols + j];
+    let span = |i: usize, j: usize| net.rows[i].points[j].span;
+    for i in 0..grid.rows {
+        for j in 0..grid.cols {
+            let next = [(i, j + 1), (i + 1, j)].into_iter();
+            for (k, l) in next.filter(|&(k, l)| k < grid.rows && l < grid.cols) {
+                if at(i, j) == at(k, l) {
+                    cx.push(
+                        Diagnostic::error(codes::COINCIDENT_POINTS, "two neighbouring observed points coincide")
+                            .primary(span(k, l), "this point")
+                            .secondary(span(i, j), "repeats this one")
+                            .with_help("remove the repeated pick or move it; the surface cannot pass through one place twice"),
+                    );
+                    return;
+                }
+            }
+        }
+    }
+}
+
+fn empty_grid() -> Grid {
+    Grid {
+        rows: 0,
+        cols: 0,
+        points: Vec::new(),
+        weights: Vec::new(),
+    }
+}
+
+/// The rectangular grid of a net: ragged rows and bad weights are errors.
+fn grid(cx: &mut Cx, net: &ast::Net) -> Grid {
+    let rows = net.rows.len();
+    let cols = net.rows.first().map_or(0, |r| r.points.len());
+    let mut g = Grid {
+        rows,
+        cols,
+        points: Vec::with_capacity(rows * cols),
+        weights: Vec::with_capacity(rows * cols),
+    };
+    for (i, row) in net.rows.iter().enumerate() {
+        if row.points.len() != cols {
+            cx.push(
+                Diagnostic::error(codes::RAGGED_NET, "rows of the net have different lengths")
+                    .primary(row.span, format!("row {} has {} points", i + 1, row.points.len()))
+                    .secondary(net.rows[0].span, format!("row 1 has {cols} points"))
+                    .with_help("every row of a net needs the same number of points"),
+            );
+        }
+        for j in 0..cols {
+            let (point, weight) = match row.points.get(j) {
+                Some(np) => (cx.point(&np.point), np.weight.as_ref().map(|w| weight(cx, w))),
+                None => ([0.0; 3], None),
+            };
+            g.points.push(point);
+            g.weights.push(weight);
+        }
+    }
+    g
+}
+
+fn weight(cx: &mut Cx, w: &ast::Number) -> f64 {
+    let v = cx.number(w);
+    if v > 0.0 && v <= MAX_COORDINATE {
+        return v;
+    }
+    if w.value.is_finite() {
+        cx.push(
+            Diagnostic::error(codes::WEIGHT_RANGE, "weight must be positive")
+                .primary(w.span, format!("`{}` is not > 0", w.text))
+                .with_note("weights pull the surface toward a point; 0.1 to 10 is the usual range"),
+        );
+    }
+    1.0
+}
+
+/// The degree in one direction: as given (an error if the net is too small), or
+/// the default lowered to fit the net (with a note).
+fn degree(cx: &mut Cx, given: Option<&ast::Pair>, dir: Direction, count: usize, net: &ast::Net) -> usize {
+    let (noun, dir_name) = match dir {
+        Direction::U => ("rows", "u"),
+        Direction::V => ("points per row", "v"),
+    };
+    if count < 2 {
+        if count == 1 {
+            cx.push(
+                Diagnostic::error(codes::TOO_FEW_POINTS, format!("a surface needs at least 2 {noun}"))
+                    .primary(net.span, format!("this net has 1 {}", noun.trim_end_matches('s')))
+                    .with_help("a net is a grid: at least 2 rows of at least 2 points"),
+            );
+        }
+        return 1;
+    }
+    let max = count - 1;
+    let Some(pair) = given else {
+        let d = DEFAULT_DEGREE.min(max);
+        if d < DEFAULT_DEGREE {
+            cx.push(
+                Diagnostic::note(codes::DEGREE_LOWERED, format!("degree in {dir_name} lowered to {d}"))
+                    .primary(net.keyword, format!("the net has {count} {noun}"))
+                    .with_note(format!("the default degree {DEFAULT_DEGREE} needs at least {} {noun}", DEFAULT_DEGREE + 1)),
+            );
+        }
+        return d;
+    };
+    let n = if dir == Direction::U { &pair.u } else { &pair.v };
+    let Some(d) = cx.whole(n, 1..=MAX_DEGREE, codes::DEGREE_RANGE, "degree") else {
+        return DEFAULT_DEGREE.min(max);
+    };
+    let d = d as usize;
+    if d > max {
+        cx.push(
+            Diagnostic::error(codes::TOO_FEW_POINTS, format!("too few {noun} for degree {d} in {dir_name}"))
+                .primary(n.span, format!("degree {d} needs at least {} {noun}", d + 1))
+                .secondary(net.keyword, format!("the net has {count} {noun}"))
+                .with_help(format!("lower the degree to {max} or add {noun}")),
+        );
+        return max;
+    }
+    d
+}
+
+/// An explicit knot vector: length n + p + 1, non-decreasing, clamped, no
+/// interior knot repeated more than p times.
+fn knots(cx: &mut Cx, k: &ast::Knots, degree: usize, count: usize) -> Option<Vec<f64>> {
+    let values: Vec<f64> = k.values.iter().map(|n| cx.number(n)).collect();
+    let span = k
+        .values
+        .first()
+        .zip(k.values.last())
+        .map_or(k.direction_span, |(a, b)| a.span.join(b.span));
+    let want = count + degree + 1;
+    if values.len() != want {
+        cx.push(
+            Diagnostic::error(codes::KNOT_COUNT, format!("wrong number of knots: {} instead of {want}", values.len()))
+                .primary(span, format!("{} knots", values.len()))
+                .with_note(format!("{count} control points of degree {degree} need {count} + {degree} + 1 = {want} knots")),
+        );
+        return None;
+    }
+    if let Some(i) = (1..values.len()).find(|&i| values[i] < values[i - 1]) {
+        cx.push(
+            Diagnostic::error(codes::KNOT_ORDER, "knot vector decreases")
+                .primary(k.values[i].span, format!("{} is smaller than the knot before it", k.values[i].text))
+                .secondary(k.values[i - 1].span, "previous knot"),
+        );
+        return None;
+    }
+    clamped(cx, k, &values, degree, span).then_some(values)
+}
+
+fn clamped(cx: &mut Cx, k: &ast::Knots, values: &[f64], p: usize, span: Span) -> bool {
+    let n = values.len();
+    let ends = values[..=p].iter().all(|&x| x == values[0])
+        && values[n - p - 1..].iter().all(|&x| x == values[n - 1])
+        && values[0] < values[n - 1]
+        && values[p + 1..n - p - 1]
+            .iter()
+            .all(|&x| x > values[0] && x < values[n - 1]);
+    if !ends {
+        cx.push(
+            Diagnostic::error(codes::KNOT_CLAMP, "knot vector is not clamped")
+                .primary(span, format!("exactly the first and the last {} knots must be equal, the first below the last", p + 1))
+                .with_note("a clamped knot vector makes the surface end on its boundary control points"),
+        );
+        return false;
+    }
+    let interior = &values[p + 1..n - p - 1];
+    let mut run = 1;
+    for i in 1..interior.len() {
+        run = if interior[i] == interior[i - 1] { run + 1 } else { 1 };
+        if run > p {
+            cx.push(
+                Diagnostic::error(codes::KNOT_CLAMP, "interior knot repeated too often")
+                    .primary(k.values[p + 1 + i].span, format!("knot {} appears more than {p} times", k.values[p + 1 + i].text))
+                    .with_note("a knot repeated more than the degree would break the surface apart"),
+            );
+            return false;
+        }
+    }
+    true
+}
