@@ -3,10 +3,56 @@
 //! ```text
 //! .fault text --syntax--> AST --model--> Model --check--> Plan --build--> Network --emit--> files
 //! ```
-//! Each stage owns its types and hands the next one its result or diagnostics.
+//! Each stage owns its types and hands the next one its result or diagnostics;
+//! [`check`] runs the front end, the CLI is a thin layer over these functions.
 
 pub mod build;
+pub mod check;
+pub mod cli;
 pub mod diag;
 pub mod fmt;
 pub mod geometry;
+pub mod model;
 pub mod syntax;
+
+use diag::Diagnostic;
+use model::lower::Lowered;
+
+/// A model that passed the front end: checked and ordered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checked {
+    pub lowered: Lowered,
+    pub plan: check::Plan,
+}
+
+impl Checked {
+    pub fn model(&self) -> &model::Model {
+        &self.lowered.model
+    }
+}
+
+/// Parses, lowers and checks a source text. All diagnostics (warnings and notes
+/// too) come back sorted by position; the model only when there is no error.
+pub fn check(source: &str) -> (Option<Checked>, Vec<Diagnostic>) {
+    let (lowered, mut diags) = match syntax::parse(source) {
+        Ok(file) => model::lower(&file),
+        Err(diags) => return (None, sorted(diags)),
+    };
+    let plan = match check::plan(&lowered.model, &lowered.spans) {
+        Ok(plan) => Some(plan),
+        Err(cycles) => {
+            diags.extend(cycles);
+            None
+        }
+    };
+    if diag::has_errors(&diags) {
+        return (None, sorted(diags));
+    }
+    let checked = plan.map(|plan| Checked { lowered, plan });
+    (checked, sorted(diags))
+}
+
+fn sorted(mut diags: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    diag::sort(&mut diags);
+    diags
+}
