@@ -17,10 +17,13 @@
 //! - **Literals.** Numbers are written exactly as their literal text (`2.50`
 //!   stays `2.50`, `+3` stays `+3`); strings are re-escaped (`\"`, `\\`).
 //! - **Blocks.** `name {` on the header line and `}` on its own line. A block with
-//!   nothing inside (no statements, no comments) is written `{}`.
+//!   nothing inside (no statements, no comments) is written `{}`. A profile with
+//!   one statement and no comment inside stays on one line, as DSL.md writes it:
+//!   `profile EL135 { elevation 135; }`.
 //! - **Blank lines.** Exactly one blank line between top-level items when either
-//!   of them is a block; between two consecutive relations, one blank line if the
-//!   source had at least one, else none (so relations stay grouped as written).
+//!   of them is a block; between two consecutive one-line items (relations,
+//!   one-line profiles), one blank line if the source had at least one, else
+//!   none (so they stay grouped as written).
 //!   Inside blocks, at most one blank line where the source had blank lines, and
 //!   never one just after `{` or just before `}`. The file ends with one newline.
 //! - **Comments** keep their text byte for byte and stay attached:
@@ -42,11 +45,8 @@ pub fn format(file: &File, source: &str) -> String {
     let mut w = Writer::new(source, &file.comments);
     let mut prev: Option<&Item> = None;
     for item in &file.items {
-        let both_relations = matches!(
-            (prev, item),
-            (Some(Item::Relation(_)), Item::Relation(_))
-        );
-        w.force_blank = prev.is_some() && !both_relations;
+        let both_compact = prev.is_some_and(|p| w.one_line(p)) && w.one_line(item);
+        w.force_blank = prev.is_some() && !both_compact;
         match item {
             Item::Model(m) => w.model(m),
             Item::Fault(f) => w.fault(f),
@@ -462,18 +462,63 @@ impl Writer<'_> {
         self.tok("profile", p.keyword);
         self.raw(" ");
         self.ident(&p.name);
+        if let [prop] = p.props.as_slice() {
+            let close = p.span.end.saturating_sub(1);
+            if !self.comment_within(p.keyword.end, close) {
+                let open = self.next_code(p.name.span.end);
+                self.raw(" ");
+                self.tok("{", Span::new(open, open + 1));
+                self.raw(" ");
+                self.profile_prop(prop, false);
+                self.raw(" ");
+                self.tok("}", Span::new(close, close + 1));
+                self.end(close + 1);
+                return;
+            }
+        }
         self.block(p.name.span.end, p.span, p.props.is_empty(), |w| {
             for prop in &p.props {
-                let s = prop.span;
-                match &prop.kind {
-                    ProfilePropKind::Elevation(e) => w.simple("elevation", s, |w| w.number(e)),
-                    ProfilePropKind::Section(a, b) => w.simple("section", s, |w| {
-                        w.point2(a);
-                        w.raw(" to ");
-                        w.point2(b);
-                    }),
-                }
+                w.profile_prop(prop, true);
             }
         });
+    }
+
+    /// One profile statement, on its own line or inside a one-line block.
+    fn profile_prop(&mut self, prop: &ProfileProp, own_line: bool) {
+        let s = prop.span;
+        let (kw, arg): (&str, &dyn Fn(&mut Self)) = match &prop.kind {
+            ProfilePropKind::Elevation(e) => ("elevation", &|w: &mut Self| w.number(e)),
+            ProfilePropKind::Section(a, b) => ("section", &|w: &mut Self| {
+                w.point2(a);
+                w.raw(" to ");
+                w.point2(b);
+            }),
+        };
+        if own_line {
+            self.simple(kw, s, arg);
+        } else {
+            self.tok(kw, Span::new(s.start, s.start + kw.len()));
+            self.raw(" ");
+            arg(self);
+            self.tok(";", Span::new(s.end.saturating_sub(1), s.end));
+        }
+    }
+
+    /// Items written on one line: relations, and profiles of one statement
+    /// with no comment inside.
+    fn one_line(&self, item: &Item) -> bool {
+        match item {
+            Item::Relation(_) => true,
+            Item::Profile(p) => {
+                p.props.len() == 1 && !self.comment_within(p.keyword.end, p.span.end.saturating_sub(1))
+            }
+            _ => false,
+        }
+    }
+
+    /// True when a comment starts strictly between `from` and `to`.
+    fn comment_within(&self, from: usize, to: usize) -> bool {
+        let i = self.comments.partition_point(|c| c.span.start <= from);
+        self.comments.get(i).is_some_and(|c| c.span.start < to)
     }
 }

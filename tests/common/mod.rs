@@ -1,6 +1,8 @@
 //! Shared test helpers: snapshots live in the top-level `snapshots/` directory.
 #![allow(dead_code)]
 
+pub mod mutate;
+
 /// Runs `f` with insta writing to `snapshots/<group>/`, without module prefixes.
 pub fn snapshots<R>(group: &str, f: impl FnOnce() -> R) -> R {
     let mut settings = insta::Settings::clone_current();

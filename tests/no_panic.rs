@@ -1,0 +1,72 @@
+//! Robustness: `check`, `order` and `fmt` never panic, whatever the input.
+//! Thousands of deterministic mutants of every example and test input go
+//! through the whole front end; formatted mutants must still be idempotent and
+//! mean the same. Crashes found by `fuzz/` are kept in `tests/inputs/crashes/`.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::mutate::mutants;
+
+fn corpus() -> Vec<(String, String)> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    for dir in ["examples", "tests/inputs/fmt", "tests/inputs/crashes"] {
+        let Ok(entries) = std::fs::read_dir(root.join(dir)) else { continue };
+        let mut paths: Vec<_> = entries
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "fault"))
+            .collect();
+        paths.sort();
+        for p in paths {
+            let bytes = std::fs::read(&p).unwrap();
+            out.push((p.display().to_string(), String::from_utf8_lossy(&bytes).into_owned()));
+        }
+    }
+    out
+}
+
+/// Everything a user can run on a text without geometry, with the properties
+/// that must hold for any input.
+fn front_end(src: &str) {
+    let (checked, diags) = faultline::check(src);
+    let errors = faultline::diag::has_errors(&diags);
+    assert_eq!(checked.is_some(), !errors, "a model is returned exactly when there is no error");
+    let _ = faultline::diag::render_human(&diags, "m.fault", src, false);
+    let _ = faultline::diag::render_json(&diags, "m.fault", src);
+    if let Some(c) = &checked {
+        assert_eq!(c.plan.order.len(), c.model().faults.len());
+    }
+    if let Ok(file) = faultline::syntax::parse(src) {
+        let once = faultline::fmt::format(&file, src);
+        let reparsed = faultline::syntax::parse(&once)
+            .unwrap_or_else(|d| panic!("fmt output does not parse: {d:?}\n--- input\n{src}\n--- output\n{once}"));
+        let twice = faultline::fmt::format(&reparsed, &once);
+        assert_eq!(once, twice, "fmt not idempotent\n--- input\n{src}");
+        let (again, _) = faultline::check(&once);
+        assert_eq!(
+            checked.as_ref().map(|c| c.model()),
+            again.as_ref().map(|c| c.model()),
+            "fmt changed the model\n--- input\n{src}"
+        );
+    }
+}
+
+#[test]
+fn mutants_of_every_input_never_panic() {
+    let corpus = corpus();
+    assert!(corpus.len() >= 4);
+    let mut total = 0;
+    for (i, (name, src)) in corpus.iter().enumerate() {
+        for m in mutants(src, 0xfa17 + i as u64, 1500) {
+            let text = String::from_utf8_lossy(&m);
+            let result = std::panic::catch_unwind(|| front_end(&text));
+            if result.is_err() {
+                panic!("front end panicked on a mutant of {name}:\n{text}");
+            }
+            total += 1;
+        }
+    }
+    assert!(total >= 6000, "only {total} mutants");
+}
