@@ -207,7 +207,11 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
             cs::Label::new(style, (), range).with_message(l.message.clone())
         })
         .collect();
-    let mut notes = d.notes.iter().map(|n| format!("note: {n}")).collect::<Vec<_>>();
+    let mut notes = d
+        .notes
+        .iter()
+        .map(|n| format!("note: {n}"))
+        .collect::<Vec<_>>();
     if let Some(h) = &d.help {
         notes.push(format!("help: {h}"));
     }

@@ -86,7 +86,10 @@ struct Writer<'a> {
 /// True when `gap` contains a line holding only whitespace.
 fn has_blank_line(gap: &str) -> bool {
     let pieces: Vec<&str> = gap.split('\n').collect();
-    pieces.len() > 2 && pieces[1..pieces.len() - 1].iter().any(|p| p.trim().is_empty())
+    pieces.len() > 2
+        && pieces[1..pieces.len() - 1]
+            .iter()
+            .any(|p| p.trim().is_empty())
 }
 
 fn escape(s: &str) -> String {
@@ -131,7 +134,9 @@ impl<'a> Writer<'a> {
     }
 
     fn pending(&self, before: usize) -> Option<&'a Comment> {
-        self.comments.get(self.next).filter(|c| c.span.start < before)
+        self.comments
+            .get(self.next)
+            .filter(|c| c.span.start < before)
     }
 
     /// Writes every comment that starts before `pos` on its own line.
@@ -510,7 +515,8 @@ impl Writer<'_> {
         match item {
             Item::Relation(_) => true,
             Item::Profile(p) => {
-                p.props.len() == 1 && !self.comment_within(p.keyword.end, p.span.end.saturating_sub(1))
+                p.props.len() == 1
+                    && !self.comment_within(p.keyword.end, p.span.end.saturating_sub(1))
             }
             _ => false,
         }

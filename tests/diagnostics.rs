@@ -27,7 +27,9 @@ fn stem(p: &Path) -> String {
 fn each_input_reports_the_code_it_is_named_after() {
     for path in inputs() {
         let name = stem(&path);
-        let Some(code) = name.split('-').next().filter(|c| c.len() == 5) else { continue };
+        let Some(code) = name.split('-').next().filter(|c| c.len() == 5) else {
+            continue;
+        };
         let source = std::fs::read_to_string(&path).expect("read");
         let (_, diags) = faultline::check(&source);
         assert!(
@@ -71,19 +73,24 @@ fn diagnostics_render_as_snapshots() {
 
 #[test]
 fn a_file_with_many_errors_reports_them_all() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs/diagnostics/multiple-errors.fault");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/inputs/diagnostics/multiple-errors.fault");
     let source = std::fs::read_to_string(path).expect("read");
     let (checked, diags) = faultline::check(&source);
     assert!(checked.is_none());
     let found: BTreeSet<&str> = diags.iter().map(|d| d.code).collect();
-    for code in ["E0301", "E0307", "E0303", "E0302", "E0404", "E0203", "E0204"] {
+    for code in [
+        "E0301", "E0307", "E0303", "E0302", "E0404", "E0203", "E0204",
+    ] {
         assert!(found.contains(code), "missing {code} in {found:?}");
     }
 }
 
 #[test]
 fn examples_check_without_errors() {
-    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples")).expect("examples") {
+    for entry in
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples")).expect("examples")
+    {
         let path = entry.expect("entry").path();
         if path.extension().is_none_or(|e| e != "fault") {
             continue;
@@ -92,7 +99,9 @@ fn examples_check_without_errors() {
         let (checked, diags) = faultline::check(&source);
         assert!(checked.is_some(), "{}: {diags:#?}", path.display());
         assert!(
-            diags.iter().all(|d| d.severity != faultline::diag::Severity::Error),
+            diags
+                .iter()
+                .all(|d| d.severity != faultline::diag::Severity::Error),
             "{}",
             path.display()
         );

@@ -25,7 +25,11 @@ fn sources() -> Vec<(String, String)> {
             }
         }
     }
-    assert!(out.len() > 20, "expected the examples and test inputs, got {}", out.len());
+    assert!(
+        out.len() > 20,
+        "expected the examples and test inputs, got {}",
+        out.len()
+    );
     out
 }
 
@@ -56,7 +60,11 @@ fn every_example_formats_as_its_snapshot() {
 fn shipped_examples_are_already_formatted() {
     for name in ["minimal.fault", "paper-network.fault"] {
         let src = std::fs::read_to_string(common::example(name)).unwrap();
-        assert_eq!(fmt(&src), src, "{name} is not in canonical layout; run `faultline fmt`");
+        assert_eq!(
+            fmt(&src),
+            src,
+            "{name} is not in canonical layout; run `faultline fmt`"
+        );
     }
 }
 
@@ -72,8 +80,18 @@ fn fmt_is_idempotent() {
 #[test]
 fn fmt_keeps_every_comment() {
     for (name, src) in sources() {
-        let before: Vec<String> = parse(&src).unwrap().comments.into_iter().map(|c| c.text).collect();
-        let after: Vec<String> = parse(&fmt(&src)).unwrap().comments.into_iter().map(|c| c.text).collect();
+        let before: Vec<String> = parse(&src)
+            .unwrap()
+            .comments
+            .into_iter()
+            .map(|c| c.text)
+            .collect();
+        let after: Vec<String> = parse(&fmt(&src))
+            .unwrap()
+            .comments
+            .into_iter()
+            .map(|c| c.text)
+            .collect();
         assert_eq!(before, after, "comments changed in {name}");
     }
 }
@@ -90,7 +108,9 @@ fn fmt_keeps_the_checked_model_and_the_diagnostics() {
             assert_eq!(a.plan, b.plan, "{name}: plan changed");
         }
         let codes = |d: &[faultline::diag::Diagnostic]| -> Vec<String> {
-            d.iter().map(|d| format!("{} {}", d.code, d.message)).collect()
+            d.iter()
+                .map(|d| format!("{} {}", d.code, d.message))
+                .collect()
         };
         assert_eq!(codes(&da), codes(&db), "{name}: diagnostics changed");
     }

@@ -13,7 +13,9 @@ fn corpus() -> Vec<(String, String)> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     for dir in ["examples", "tests/inputs/fmt", "tests/inputs/crashes"] {
-        let Ok(entries) = std::fs::read_dir(root.join(dir)) else { continue };
+        let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+            continue;
+        };
         let mut paths: Vec<_> = entries
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|e| e == "fault"))
@@ -21,7 +23,10 @@ fn corpus() -> Vec<(String, String)> {
         paths.sort();
         for p in paths {
             let bytes = std::fs::read(&p).unwrap();
-            out.push((p.display().to_string(), String::from_utf8_lossy(&bytes).into_owned()));
+            out.push((
+                p.display().to_string(),
+                String::from_utf8_lossy(&bytes).into_owned(),
+            ));
         }
     }
     out
@@ -32,7 +37,11 @@ fn corpus() -> Vec<(String, String)> {
 fn front_end(src: &str) {
     let (checked, diags) = faultline::check(src);
     let errors = faultline::diag::has_errors(&diags);
-    assert_eq!(checked.is_some(), !errors, "a model is returned exactly when there is no error");
+    assert_eq!(
+        checked.is_some(),
+        !errors,
+        "a model is returned exactly when there is no error"
+    );
     let _ = faultline::diag::render_human(&diags, "m.fault", src, false);
     let _ = faultline::diag::render_json(&diags, "m.fault", src);
     if let Some(c) = &checked {
@@ -40,8 +49,9 @@ fn front_end(src: &str) {
     }
     if let Ok(file) = faultline::syntax::parse(src) {
         let once = faultline::fmt::format(&file, src);
-        let reparsed = faultline::syntax::parse(&once)
-            .unwrap_or_else(|d| panic!("fmt output does not parse: {d:?}\n--- input\n{src}\n--- output\n{once}"));
+        let reparsed = faultline::syntax::parse(&once).unwrap_or_else(|d| {
+            panic!("fmt output does not parse: {d:?}\n--- input\n{src}\n--- output\n{once}")
+        });
         let twice = faultline::fmt::format(&reparsed, &once);
         assert_eq!(once, twice, "fmt not idempotent\n--- input\n{src}");
         let (again, _) = faultline::check(&once);

@@ -608,7 +608,8 @@ fn constructor_rejects_invalid_input() {
         Surface::new(p, q, ku, kv, 4, 3, pts, w)
     };
     assert!(build(3, 2, k4.clone(), k3.clone(), plane(4, 3), w.clone()).is_ok());
-    let cases: Vec<(Result<Surface, NurbsError>, fn(&NurbsError) -> bool)> = vec![
+    type Case = (Result<Surface, NurbsError>, fn(&NurbsError) -> bool);
+    let cases: Vec<Case> = vec![
         (
             build(0, 2, k4.clone(), k3.clone(), plane(4, 3), w.clone()),
             |e| {

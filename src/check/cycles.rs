@@ -23,7 +23,8 @@ const MAX_CYCLES_PER_COMPONENT: usize = 16;
 
 /// One diagnostic per reported cycle, sorted by the first fault on it.
 pub(super) fn report(model: &Model, spans: &SourceMap, g: &PrecedenceGraph) -> Vec<Diagnostic> {
-    let mut comps: Vec<Vec<NodeIndex>> = tarjan_scc(g).into_iter().filter(|c| c.len() > 1).collect();
+    let mut comps: Vec<Vec<NodeIndex>> =
+        tarjan_scc(g).into_iter().filter(|c| c.len() > 1).collect();
     for c in &mut comps {
         c.sort();
     }
@@ -66,7 +67,9 @@ fn component_cycles(g: &PrecedenceGraph, comp: &[NodeIndex]) -> Vec<Vec<EdgeInde
             continue;
         }
         let (from, to) = g.edge_endpoints(e).expect("edge exists");
-        let Some(back) = shortest_path(g, &members, to, from) else { continue };
+        let Some(back) = shortest_path(g, &members, to, from) else {
+            continue;
+        };
         let mut cycle = vec![e];
         cycle.extend(back);
         covered.extend(cycle.iter().copied());
@@ -121,7 +124,12 @@ fn canonical(g: &PrecedenceGraph, mut cycle: Vec<EdgeIndex>) -> Vec<EdgeIndex> {
     cycle
 }
 
-fn diagnostic(model: &Model, spans: &SourceMap, g: &PrecedenceGraph, cycle: &[EdgeIndex]) -> Diagnostic {
+fn diagnostic(
+    model: &Model,
+    spans: &SourceMap,
+    g: &PrecedenceGraph,
+    cycle: &[EdgeIndex],
+) -> Diagnostic {
     let name = |n: NodeIndex| model.faults[g[n].index()].name.as_str();
     let nodes: Vec<NodeIndex> = cycle
         .iter()
@@ -129,11 +137,20 @@ fn diagnostic(model: &Model, spans: &SourceMap, g: &PrecedenceGraph, cycle: &[Ed
         .collect();
     let mut path: Vec<&str> = nodes.iter().map(|&n| name(n)).collect();
     path.push(name(nodes[0]));
-    let mut d = Diagnostic::error(codes::CYCLE, format!("precedence cycle: {}", path.join(" -> ")));
+    let mut d = Diagnostic::error(
+        codes::CYCLE,
+        format!("precedence cycle: {}", path.join(" -> ")),
+    );
     for (k, &e) in cycle.iter().enumerate() {
         let r = &model.relations[g[e]];
-        let (older, younger) = (model.fault(r.older).name.as_str(), model.fault(r.younger).name.as_str());
-        let msg = format!("`{younger}` {} `{older}`, so `{older}` is older", r.kind.verb());
+        let (older, younger) = (
+            model.fault(r.older).name.as_str(),
+            model.fault(r.younger).name.as_str(),
+        );
+        let msg = format!(
+            "`{younger}` {} `{older}`, so `{older}` is older",
+            r.kind.verb()
+        );
         d = if k == 0 {
             d.primary(spans.relations[g[e]], msg)
         } else {
@@ -141,7 +158,10 @@ fn diagnostic(model: &Model, spans: &SourceMap, g: &PrecedenceGraph, cycle: &[Ed
         };
     }
     for &n in &nodes {
-        d = d.secondary(spans.faults[g[n].index()], format!("`{}` declared here", name(n)));
+        d = d.secondary(
+            spans.faults[g[n].index()],
+            format!("`{}` declared here", name(n)),
+        );
     }
     d.with_note("every relation names the younger fault first; a fault cannot be older than itself")
         .with_help("reverse or remove one of these relations")

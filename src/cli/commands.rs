@@ -53,7 +53,9 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
 }
 
 fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
-    let Some(source) = read(r, path) else { return USAGE };
+    let Some(source) = read(r, path) else {
+        return USAGE;
+    };
     let (checked, diags) = crate::check(&source);
     r.diagnostics(&path.display().to_string(), &source, &diags);
     let Some(checked) = checked else {

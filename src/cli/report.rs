@@ -16,7 +16,9 @@ impl Reporter {
         let color = match cli.color {
             Color::Always => true,
             Color::Never => false,
-            Color::Auto => std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
+            Color::Auto => {
+                std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+            }
         };
         Reporter {
             format: cli.message_format,
@@ -44,7 +46,8 @@ impl Reporter {
         match self.format {
             MessageFormat::Human => eprintln!("error: {message}"),
             MessageFormat::Json => {
-                let obj = serde_json::json!({ "severity": "error", "code": null, "message": message });
+                let obj =
+                    serde_json::json!({ "severity": "error", "code": null, "message": message });
                 println!("{obj}");
             }
         }
@@ -56,7 +59,10 @@ impl Reporter {
             return;
         }
         let errors = diags.iter().filter(|d| d.is_error()).count();
-        let warnings = diags.iter().filter(|d| d.severity == diag::Severity::Warning).count();
+        let warnings = diags
+            .iter()
+            .filter(|d| d.severity == diag::Severity::Warning)
+            .count();
         if errors > 0 {
             eprintln!("error: {}", counted(errors, "error", warnings));
         } else if warnings > 0 {
@@ -70,6 +76,10 @@ fn counted(errors: usize, _: &str, warnings: usize) -> String {
     match (errors, warnings) {
         (0, w) => format!("{} emitted", plural(w, "warning")),
         (e, 0) => format!("could not compile: {}", plural(e, "error")),
-        (e, w) => format!("could not compile: {} and {}", plural(e, "error"), plural(w, "warning")),
+        (e, w) => format!(
+            "could not compile: {} and {}",
+            plural(e, "error"),
+            plural(w, "warning")
+        ),
     }
 }

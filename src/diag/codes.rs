@@ -107,7 +107,10 @@ pub const ALL: &[(&str, &str)] = &[
     (WEIGHT_RANGE, "weight not positive"),
     (DEGREE_RANGE, "degree out of range"),
     (ZERO_SECTION, "zero-length section line"),
-    (PROFILE_KIND, "profile needs exactly one of elevation and section"),
+    (
+        PROFILE_KIND,
+        "profile needs exactly one of elevation and section",
+    ),
     (NUMBER_RANGE, "number out of range"),
     (NO_NET, "fault without control or through"),
     (BOTH_NETS, "fault with both control and through"),

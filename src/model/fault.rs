@@ -108,9 +108,12 @@ fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
     let c = Rgb::parse(&s.value);
     if c.is_none() {
         cx.push(
-            Diagnostic::error(codes::INVALID_COLOR, format!("invalid colour \"{}\"", s.value))
-                .primary(s.span, "expected `#rrggbb` or `#rgb`")
-                .with_help("write it in hex, e.g. \"#d62728\""),
+            Diagnostic::error(
+                codes::INVALID_COLOR,
+                format!("invalid colour \"{}\"", s.value),
+            )
+            .primary(s.span, "expected `#rrggbb` or `#rgb`")
+            .with_help("write it in hex, e.g. \"#d62728\""),
         );
     }
     c
@@ -120,12 +123,22 @@ fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
 fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize)) {
     let chosen = match (p.control, p.through) {
         (Some(c), Some(t)) => {
-            let (first, second) = if c.span.start < t.span.start { (c, t) } else { (t, c) };
+            let (first, second) = if c.span.start < t.span.start {
+                (c, t)
+            } else {
+                (t, c)
+            };
             cx.push(
-                Diagnostic::error(codes::BOTH_NETS, format!("fault `{}` has both `control` and `through`", block.name.name))
-                    .primary(second.keyword, "second net here")
-                    .secondary(first.keyword, "first net here")
-                    .with_help("give the control net or the observed points, not both"),
+                Diagnostic::error(
+                    codes::BOTH_NETS,
+                    format!(
+                        "fault `{}` has both `control` and `through`",
+                        block.name.name
+                    ),
+                )
+                .primary(second.keyword, "second net here")
+                .secondary(first.keyword, "first net here")
+                .with_help("give the control net or the observed points, not both"),
             );
             Some((c, true))
         }
@@ -149,12 +162,22 @@ fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize))
     if is_control {
         let knots_u = p.knots_u.and_then(|k| knots(cx, k, degree.0, grid.rows));
         let knots_v = p.knots_v.and_then(|k| knots(cx, k, degree.1, grid.cols));
-        (Net::Control { grid, knots_u, knots_v }, degree)
+        (
+            Net::Control {
+                grid,
+                knots_u,
+                knots_v,
+            },
+            degree,
+        )
     } else {
         for k in [p.knots_u, p.knots_v].into_iter().flatten() {
             cx.push(
                 Diagnostic::error(codes::MISPLACED_PROPERTY, "`knots` with `through`")
-                    .primary(k.direction_span, "knots are computed from the observed points")
+                    .primary(
+                        k.direction_span,
+                        "knots are computed from the observed points",
+                    )
                     .with_help("remove `knots`, or give a `control` net instead of `through`"),
             );
         }
@@ -166,7 +189,9 @@ fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize))
 /// Observed points that repeat their neighbour along a row or column leave
 /// interpolation without a parameter: report the first such pair.
 fn coincident(cx: &mut Cx, net: &ast::Net, grid: &Grid) {
-    if grid.rows * grid.cols != grid.points.len() || net.rows.iter().any(|r| r.points.len() != grid.cols) {
+    if grid.rows * grid.cols != grid.points.len()
+        || net.rows.iter().any(|r| r.points.len() != grid.cols)
+    {
         return;
     }
     let at = |i: usize, j: usize| grid.points[i * grid.cols + j];
@@ -212,14 +237,20 @@ fn grid(cx: &mut Cx, net: &ast::Net) -> Grid {
         if row.points.len() != cols {
             cx.push(
                 Diagnostic::error(codes::RAGGED_NET, "rows of the net have different lengths")
-                    .primary(row.span, format!("row {} has {} points", i + 1, row.points.len()))
+                    .primary(
+                        row.span,
+                        format!("row {} has {} points", i + 1, row.points.len()),
+                    )
                     .secondary(net.rows[0].span, format!("row 1 has {cols} points"))
                     .with_help("every row of a net needs the same number of points"),
             );
         }
         for j in 0..cols {
             let (point, weight) = match row.points.get(j) {
-                Some(np) => (cx.point(&np.point), np.weight.as_ref().map(|w| weight(cx, w))),
+                Some(np) => (
+                    cx.point(&np.point),
+                    np.weight.as_ref().map(|w| weight(cx, w)),
+                ),
                 None => ([0.0; 3], None),
             };
             g.points.push(point);
@@ -246,7 +277,13 @@ fn weight(cx: &mut Cx, w: &ast::Number) -> f64 {
 
 /// The degree in one direction: as given (an error if the net is too small), or
 /// the default lowered to fit the net (with a note).
-fn degree(cx: &mut Cx, given: Option<&ast::Pair>, dir: Direction, count: usize, net: &ast::Net) -> usize {
+fn degree(
+    cx: &mut Cx,
+    given: Option<&ast::Pair>,
+    dir: Direction,
+    count: usize,
+    net: &ast::Net,
+) -> usize {
     let (noun, dir_name) = match dir {
         Direction::U => ("rows", "u"),
         Direction::V => ("points per row", "v"),
@@ -254,9 +291,15 @@ fn degree(cx: &mut Cx, given: Option<&ast::Pair>, dir: Direction, count: usize, 
     if count < 2 {
         if count == 1 {
             cx.push(
-                Diagnostic::error(codes::TOO_FEW_POINTS, format!("a surface needs at least 2 {noun}"))
-                    .primary(net.span, format!("this net has 1 {}", noun.trim_end_matches('s')))
-                    .with_help("a net is a grid: at least 2 rows of at least 2 points"),
+                Diagnostic::error(
+                    codes::TOO_FEW_POINTS,
+                    format!("a surface needs at least 2 {noun}"),
+                )
+                .primary(
+                    net.span,
+                    format!("this net has 1 {}", noun.trim_end_matches('s')),
+                )
+                .with_help("a net is a grid: at least 2 rows of at least 2 points"),
             );
         }
         return 1;
@@ -266,24 +309,40 @@ fn degree(cx: &mut Cx, given: Option<&ast::Pair>, dir: Direction, count: usize, 
         let d = DEFAULT_DEGREE.min(max);
         if d < DEFAULT_DEGREE {
             cx.push(
-                Diagnostic::note(codes::DEGREE_LOWERED, format!("degree in {dir_name} lowered to {d}"))
-                    .primary(net.keyword, format!("the net has {count} {noun}"))
-                    .with_note(format!("the default degree {DEFAULT_DEGREE} needs at least {} {noun}", DEFAULT_DEGREE + 1)),
+                Diagnostic::note(
+                    codes::DEGREE_LOWERED,
+                    format!("degree in {dir_name} lowered to {d}"),
+                )
+                .primary(net.keyword, format!("the net has {count} {noun}"))
+                .with_note(format!(
+                    "the default degree {DEFAULT_DEGREE} needs at least {} {noun}",
+                    DEFAULT_DEGREE + 1
+                )),
             );
         }
         return d;
     };
-    let n = if dir == Direction::U { &pair.u } else { &pair.v };
+    let n = if dir == Direction::U {
+        &pair.u
+    } else {
+        &pair.v
+    };
     let Some(d) = cx.whole(n, 1..=MAX_DEGREE, codes::DEGREE_RANGE, "degree") else {
         return DEFAULT_DEGREE.min(max);
     };
     let d = d as usize;
     if d > max {
         cx.push(
-            Diagnostic::error(codes::TOO_FEW_POINTS, format!("too few {noun} for degree {d} in {dir_name}"))
-                .primary(n.span, format!("degree {d} needs at least {} {noun}", d + 1))
-                .secondary(net.keyword, format!("the net has {count} {noun}"))
-                .with_help(format!("lower the degree to {max} or add {noun}")),
+            Diagnostic::error(
+                codes::TOO_FEW_POINTS,
+                format!("too few {noun} for degree {d} in {dir_name}"),
+            )
+            .primary(
+                n.span,
+                format!("degree {d} needs at least {} {noun}", d + 1),
+            )
+            .secondary(net.keyword, format!("the net has {count} {noun}"))
+            .with_help(format!("lower the degree to {max} or add {noun}")),
         );
         return max;
     }
@@ -311,7 +370,10 @@ fn knots(cx: &mut Cx, k: &ast::Knots, degree: usize, count: usize) -> Option<Vec
     if let Some(i) = (1..values.len()).find(|&i| values[i] < values[i - 1]) {
         cx.push(
             Diagnostic::error(codes::KNOT_ORDER, "knot vector decreases")
-                .primary(k.values[i].span, format!("{} is smaller than the knot before it", k.values[i].text))
+                .primary(
+                    k.values[i].span,
+                    format!("{} is smaller than the knot before it", k.values[i].text),
+                )
                 .secondary(k.values[i - 1].span, "previous knot"),
         );
         return None;
@@ -338,12 +400,24 @@ fn clamped(cx: &mut Cx, k: &ast::Knots, values: &[f64], p: usize, span: Span) ->
     let interior = &values[p + 1..n - p - 1];
     let mut run = 1;
     for i in 1..interior.len() {
-        run = if interior[i] == interior[i - 1] { run + 1 } else { 1 };
+        run = if interior[i] == interior[i - 1] {
+            run + 1
+        } else {
+            1
+        };
         if run > p {
             cx.push(
                 Diagnostic::error(codes::KNOT_CLAMP, "interior knot repeated too often")
-                    .primary(k.values[p + 1 + i].span, format!("knot {} appears more than {p} times", k.values[p + 1 + i].text))
-                    .with_note("a knot repeated more than the degree would break the surface apart"),
+                    .primary(
+                        k.values[p + 1 + i].span,
+                        format!(
+                            "knot {} appears more than {p} times",
+                            k.values[p + 1 + i].text
+                        ),
+                    )
+                    .with_note(
+                        "a knot repeated more than the degree would break the surface apart",
+                    ),
             );
             return false;
         }

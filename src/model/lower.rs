@@ -79,7 +79,10 @@ impl Cx {
         } else {
             self.push(
                 Diagnostic::error(codes::NOT_FINITE, "number is not finite")
-                    .primary(n.span, format!("`{}` does not fit in a 64-bit float", n.text))
+                    .primary(
+                        n.span,
+                        format!("`{}` does not fit in a 64-bit float", n.text),
+                    )
                     .with_note(format!(
                         "numbers must lie within ±{MAX_COORDINATE:e} to be useful as coordinates"
                     )),
@@ -94,7 +97,10 @@ impl Cx {
         if v.abs() > MAX_COORDINATE {
             self.push(
                 Diagnostic::error(codes::NUMBER_RANGE, "coordinate out of range")
-                    .primary(n.span, format!("`{}` is beyond ±{MAX_COORDINATE:e}", n.text))
+                    .primary(
+                        n.span,
+                        format!("`{}` is beyond ±{MAX_COORDINATE:e}", n.text),
+                    )
                     .with_help("coordinates are model units; world coordinates up to 1e9 work"),
             );
             return 0.0;
@@ -140,8 +146,18 @@ impl Cx {
 
     /// `u x v` whole numbers in the resolution range.
     pub(super) fn resolution(&mut self, pair: &ast::Pair) -> Option<(u32, u32)> {
-        let u = self.whole(&pair.u, RESOLUTION_RANGE, codes::RESOLUTION_RANGE, "resolution");
-        let v = self.whole(&pair.v, RESOLUTION_RANGE, codes::RESOLUTION_RANGE, "resolution");
+        let u = self.whole(
+            &pair.u,
+            RESOLUTION_RANGE,
+            codes::RESOLUTION_RANGE,
+            "resolution",
+        );
+        let v = self.whole(
+            &pair.v,
+            RESOLUTION_RANGE,
+            codes::RESOLUTION_RANGE,
+            "resolution",
+        );
         Some((u? as u32, v? as u32))
     }
 
@@ -270,7 +286,9 @@ impl Cx {
             self.push(
                 Diagnostic::error(codes::TOLERANCE_RANGE, "tolerance must be positive")
                     .primary(n.span, format!("`{}` is not > 0", n.text))
-                    .with_note("the tolerance is the geometric precision in model units, e.g. 0.001"),
+                    .with_note(
+                        "the tolerance is the geometric precision in model units, e.g. 0.001",
+                    ),
             );
         }
         default
@@ -280,7 +298,9 @@ impl Cx {
     fn faults(&mut self, file: &ast::File, frame: &Frame) -> Vec<(super::Fault, Span)> {
         let mut by_name: BTreeMap<&str, (super::Fault, Span)> = BTreeMap::new();
         for item in &file.items {
-            let ast::Item::Fault(block) = item else { continue };
+            let ast::Item::Fault(block) = item else {
+                continue;
+            };
             if let Some((_, first)) = by_name.get(block.name.name.as_str()) {
                 self.push(
                     Diagnostic::error(
@@ -309,10 +329,14 @@ impl Cx {
         let mut pairs: BTreeMap<(FaultId, FaultId), Span> = BTreeMap::new();
         let mut out = Vec::new();
         for item in &file.items {
-            let ast::Item::Relation(rel) = item else { continue };
+            let ast::Item::Relation(rel) = item else {
+                continue;
+            };
             let younger = self.resolve(&rel.younger, names, faults);
             let older = self.resolve(&rel.older, names, faults);
-            let (Some(younger), Some(older)) = (younger, older) else { continue };
+            let (Some(younger), Some(older)) = (younger, older) else {
+                continue;
+            };
             if younger == older {
                 self.push(
                     Diagnostic::error(codes::SELF_RELATION, "a fault cannot relate to itself")
@@ -388,7 +412,9 @@ impl Cx {
     fn profiles(&mut self, file: &ast::File, bounds: Option<Aabb>) -> Vec<(Profile, Span)> {
         let mut by_name: BTreeMap<&str, (Profile, Span)> = BTreeMap::new();
         for item in &file.items {
-            let ast::Item::Profile(block) = item else { continue };
+            let ast::Item::Profile(block) = item else {
+                continue;
+            };
             if let Some((_, first)) = by_name.get(block.name.name.as_str()) {
                 self.push(
                     Diagnostic::error(
@@ -421,10 +447,13 @@ impl Cx {
             }
             if let Some(first) = first {
                 self.push(
-                    Diagnostic::error(codes::PROFILE_KIND, "a profile is either a plan or a section")
-                        .primary(prop.span, "second kind of section here")
-                        .secondary(first, "first given here")
-                        .with_help("declare a second profile for the other section"),
+                    Diagnostic::error(
+                        codes::PROFILE_KIND,
+                        "a profile is either a plan or a section",
+                    )
+                    .primary(prop.span, "second kind of section here")
+                    .secondary(first, "first given here")
+                    .with_help("declare a second profile for the other section"),
                 );
                 continue;
             }
@@ -453,7 +482,13 @@ impl Cx {
             if v < b.min[2] || v > b.max[2] {
                 self.push(
                     Diagnostic::warning(codes::PROFILE_OUTSIDE, "profile lies outside the bounds")
-                        .primary(z.span, format!("elevation {} is outside {} to {}", z.text, b.min[2], b.max[2]))
+                        .primary(
+                            z.span,
+                            format!(
+                                "elevation {} is outside {} to {}",
+                                z.text, b.min[2], b.max[2]
+                            ),
+                        )
                         .with_note("its section will be empty"),
                 );
             }
@@ -483,9 +518,12 @@ impl Cx {
                 let inside = (0..2).all(|k| p[k] >= bx.min[k] && p[k] <= bx.max[k]);
                 if !inside {
                     self.push(
-                        Diagnostic::warning(codes::PROFILE_OUTSIDE, "section line leaves the bounds")
-                            .primary(end.span, "this end is outside the bounds in plan")
-                            .with_note("the section is drawn only where it crosses the model"),
+                        Diagnostic::warning(
+                            codes::PROFILE_OUTSIDE,
+                            "section line leaves the bounds",
+                        )
+                        .primary(end.span, "this end is outside the bounds in plan")
+                        .with_note("the section is drawn only where it crosses the model"),
                     );
                 }
             }

@@ -7,8 +7,8 @@
 //! live beside the model in [`SourceMap`], which only diagnostics read.
 
 mod color;
-pub mod lower;
 mod fault;
+pub mod lower;
 
 pub use color::Rgb;
 pub use lower::lower;
@@ -83,9 +83,9 @@ impl Aabb {
             max: first,
         };
         for p in it {
-            for k in 0..3 {
-                b.min[k] = b.min[k].min(p[k]);
-                b.max[k] = b.max[k].max(p[k]);
+            for ((lo, hi), c) in b.min.iter_mut().zip(b.max.iter_mut()).zip(p) {
+                *lo = lo.min(c);
+                *hi = hi.max(c);
             }
         }
         Some(b)

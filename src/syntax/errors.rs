@@ -22,7 +22,14 @@ const FAULT_PROPS: &[&str] = &[
     "through",
     "knots",
 ];
-const MODEL_PROPS: &[&str] = &["units", "crs", "bounds", "resolution", "tolerance", "origin"];
+const MODEL_PROPS: &[&str] = &[
+    "units",
+    "crs",
+    "bounds",
+    "resolution",
+    "tolerance",
+    "origin",
+];
 const PROFILE_PROPS: &[&str] = &["elevation", "section"];
 const VERBS: &[&str] = &["cuts", "abuts", "after"];
 
@@ -84,7 +91,9 @@ pub(super) fn describe(
 
 fn first_token_at(toks: &[Tok], pos: usize) -> usize {
     let i = toks.partition_point(|t| t.span.start < pos);
-    (i..toks.len()).find(|&i| !toks[i].is_comment()).unwrap_or(toks.len())
+    (i..toks.len())
+        .find(|&i| !toks[i].is_comment())
+        .unwrap_or(toks.len())
 }
 
 fn unterminated_comment(a: &Around) -> Diagnostic {
@@ -129,8 +138,11 @@ fn expected(a: &Around, at: usize, positives: &[Rule]) -> Diagnostic {
     let ctx = context(a).map_or(String::new(), |c| format!(" in the {c}"));
     let found_desc = describe_found(a);
     let span = found.map_or(caret_after_prev, |t| t.span);
-    let mut d = Diagnostic::error(codes::SYNTAX, format!("expected {what}{ctx}, found {found_desc}"))
-        .primary(span, short(&words));
+    let mut d = Diagnostic::error(
+        codes::SYNTAX,
+        format!("expected {what}{ctx}, found {found_desc}"),
+    )
+    .primary(span, short(&words));
     if let Some(s) = suggestion(a, positives) {
         d = d.with_help(format!("did you mean `{s}`?"));
     }
@@ -143,14 +155,20 @@ fn coordinate_count(a: &Around, positives: &[Rule]) -> Option<Diagnostic> {
     let text = found.text(a.source);
     if positives == [Rule::comma_z] && text == ")" {
         return Some(
-            Diagnostic::error(codes::SYNTAX, "expected a third coordinate: a point here is `(x, y, z)`")
-                .primary(found.span, "expected `,` and a z coordinate"),
+            Diagnostic::error(
+                codes::SYNTAX,
+                "expected a third coordinate: a point here is `(x, y, z)`",
+            )
+            .primary(found.span, "expected `,` and a z coordinate"),
         );
     }
     if positives == [Rule::rparen2] && text == "," {
         return Some(
-            Diagnostic::error(codes::SYNTAX, "expected `)`: a section point is `(x, y)`, without z")
-                .primary(found.span, "expected `)`"),
+            Diagnostic::error(
+                codes::SYNTAX,
+                "expected `)`: a section point is `(x, y)`, without z",
+            )
+            .primary(found.span, "expected `)`"),
         );
     }
     None
@@ -207,7 +225,12 @@ fn context(a: &Around) -> Option<String> {
         "control" | "through" => format!("`{first}` net"),
         "model" | "fault" | "profile" => format!("{first} header"),
         _ if next.is_some_and(|n| VERBS.contains(&n)) => "relation".to_string(),
-        _ if [FAULT_PROPS, MODEL_PROPS, PROFILE_PROPS].concat().contains(&first) => first.to_string(),
+        _ if [FAULT_PROPS, MODEL_PROPS, PROFILE_PROPS]
+            .concat()
+            .contains(&first) =>
+        {
+            first.to_string()
+        }
         _ => return None,
     })
 }

@@ -36,7 +36,10 @@ pub struct Tok {
 
 impl Tok {
     pub fn is_comment(&self) -> bool {
-        matches!(self.kind, TokKind::LineComment | TokKind::BlockComment { .. })
+        matches!(
+            self.kind,
+            TokKind::LineComment | TokKind::BlockComment { .. }
+        )
     }
 
     pub fn text<'s>(&self, source: &'s str) -> &'s str {
@@ -162,7 +165,11 @@ mod tests {
     fn comments_inside_strings_are_not_comments() {
         assert_eq!(
             kinds(r#"label "a // b" // c"#),
-            vec![TokKind::Ident, TokKind::Str { closed: true }, TokKind::LineComment]
+            vec![
+                TokKind::Ident,
+                TokKind::Str { closed: true },
+                TokKind::LineComment
+            ]
         );
     }
 

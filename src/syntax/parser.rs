@@ -49,7 +49,8 @@ pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
             }
             Err(err) => {
                 let at = pos + error_offset(&err);
-                cx.diags.push(errors::describe(source, &toks, pos, at, &positives(&err)));
+                cx.diags
+                    .push(errors::describe(source, &toks, pos, at, &positives(&err)));
                 match errors::resync(source, &toks, pos, at) {
                     Some(next) => pos = next,
                     None => break,
@@ -108,9 +109,12 @@ pub(super) struct Bug {
 
 impl Bug {
     fn into_diagnostic(self) -> Diagnostic {
-        Diagnostic::error(codes::SYNTAX, format!("internal parser error: {}", self.what))
-            .primary(self.span, "while reading this")
-            .with_note("this is a bug in faultline, please report it")
+        Diagnostic::error(
+            codes::SYNTAX,
+            format!("internal parser error: {}", self.what),
+        )
+        .primary(self.span, "while reading this")
+        .with_note("this is a bug in faultline, please report it")
     }
 }
 
@@ -215,7 +219,12 @@ impl Cx {
             Rule::origin_stmt => {
                 ModelPropKind::Origin(self.point3(take(&mut it, Rule::point3, span)?)?)
             }
-            _ => return Err(Bug { span, what: "unknown model property" }),
+            _ => {
+                return Err(Bug {
+                    span,
+                    what: "unknown model property",
+                })
+            }
         };
         Ok(ModelProp { kind, span })
     }
@@ -248,27 +257,43 @@ impl Cx {
         let rule = stmt.as_rule();
         let mut it = stmt.into_inner();
         let kind = match rule {
-            Rule::label_stmt => FaultPropKind::Label(self.string(take(&mut it, Rule::string, span)?)),
-            Rule::color_stmt => FaultPropKind::Color(self.string(take(&mut it, Rule::string, span)?)),
-            Rule::degree_stmt => FaultPropKind::Degree(self.pair(take(&mut it, Rule::pair, span)?)?),
+            Rule::label_stmt => {
+                FaultPropKind::Label(self.string(take(&mut it, Rule::string, span)?))
+            }
+            Rule::color_stmt => {
+                FaultPropKind::Color(self.string(take(&mut it, Rule::string, span)?))
+            }
+            Rule::degree_stmt => {
+                FaultPropKind::Degree(self.pair(take(&mut it, Rule::pair, span)?)?)
+            }
             Rule::resolution_stmt => {
                 FaultPropKind::Resolution(self.pair(take(&mut it, Rule::pair, span)?)?)
             }
             Rule::thickness_stmt => {
                 FaultPropKind::Thickness(self.number(take(&mut it, Rule::number, span)?))
             }
-            Rule::slip_stmt => FaultPropKind::Slip(self.point3(take(&mut it, Rule::point3, span)?)?),
+            Rule::slip_stmt => {
+                FaultPropKind::Slip(self.point3(take(&mut it, Rule::point3, span)?)?)
+            }
             Rule::control_stmt => FaultPropKind::Control(self.net(span, it)?),
             Rule::through_stmt => FaultPropKind::Through(self.net(span, it)?),
             Rule::knots_stmt => FaultPropKind::Knots(self.knots(span, it)?),
-            _ => return Err(Bug { span, what: "unknown fault property" }),
+            _ => {
+                return Err(Bug {
+                    span,
+                    what: "unknown fault property",
+                })
+            }
         };
         Ok(FaultProp { kind, span })
     }
 
     /// `control { rows }` / `through { rows }`; `span` is the whole statement.
     fn net(&mut self, span: Span, mut it: Pairs<'_, Rule>) -> R<Net> {
-        let keyword = self.span(&it.next().ok_or(Bug { span, what: "net keyword" })?);
+        let keyword = self.span(&it.next().ok_or(Bug {
+            span,
+            what: "net keyword",
+        })?);
         let body = take(&mut it, Rule::net, span)?;
         let mut rows = Vec::new();
         for row in body.into_inner().filter(|c| c.as_rule() == Rule::net_row) {
@@ -327,16 +352,27 @@ impl Cx {
         let span = self.span(&p);
         let mut it = p.into_inner();
         let younger = self.ident(take(&mut it, Rule::ident, span)?);
-        let tail = it.next().ok_or(Bug { span, what: "relation verb" })?;
+        let tail = it.next().ok_or(Bug {
+            span,
+            what: "relation verb",
+        })?;
         let tail_rule = tail.as_rule();
         let mut parts = tail.into_inner();
-        let verb = self.span(&parts.next().ok_or(Bug { span, what: "relation verb" })?);
+        let verb = self.span(&parts.next().ok_or(Bug {
+            span,
+            what: "relation verb",
+        })?);
         let older = self.ident(take(&mut parts, Rule::ident, span)?);
         let kind = match tail_rule {
             Rule::cuts_rel => self.cuts(parts)?,
             Rule::abuts_rel => RelationKind::Abuts,
             Rule::after_rel => RelationKind::After,
-            _ => return Err(Bug { span, what: "unknown relation" }),
+            _ => {
+                return Err(Bug {
+                    span,
+                    what: "unknown relation",
+                })
+            }
         };
         Ok(Relation {
             younger,

@@ -13,5 +13,7 @@ pub fn snapshots<R>(group: &str, f: impl FnOnce() -> R) -> R {
 
 /// The path of a file in `examples/`.
 pub fn example(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
 }

@@ -91,8 +91,8 @@ pub fn ders_basis_funs(
         derivs_of_one(&ndu, p, n, r, ders);
     }
     let mut factor = p as f64;
-    for k in 1..=n {
-        for d in ders[k].iter_mut().take(p + 1) {
+    for (k, row) in ders.iter_mut().enumerate().take(n + 1).skip(1) {
+        for d in row.iter_mut().take(p + 1) {
             *d *= factor;
         }
         factor *= (p - k) as f64;

@@ -112,7 +112,7 @@ fn check_input(
             return Err(NurbsError::TooFewPoints { direction, count });
         }
     }
-    let expected = rows.checked_mul(cols).unwrap_or(usize::MAX);
+    let expected = rows.saturating_mul(cols);
     if points.len() != expected {
         return Err(NurbsError::CountMismatch {
             what: "data points",
@@ -141,8 +141,8 @@ fn chord_params(
     let mut used = 0usize;
     let mut chords = vec![0.0; n];
     for line in 0..lines {
-        for k in 1..n {
-            chords[k] = distance(&get(k, line), &get(k - 1, line));
+        for (k, chord) in chords.iter_mut().enumerate().skip(1) {
+            *chord = distance(&get(k, line), &get(k - 1, line));
         }
         let total: f64 = chords[1..].iter().sum();
         if !(total > 0.0 && total.is_finite()) {

@@ -218,12 +218,12 @@ impl Surface {
         ders_basis_funs(sv, v, self.degree_v, 1, &self.knots_v, &mut dv);
         let (r0, c0) = (su - self.degree_u, sv - self.degree_v);
         let (mut a, mut au, mut av) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-        for l in 0..=self.degree_v {
+        for (l, (&n0, &n1)) in dv[0].iter().zip(&dv[1]).enumerate().take(self.degree_v + 1) {
             let t = self.contract_u(r0, &du[0], c0 + l);
             let tu = self.contract_u(r0, &du[1], c0 + l);
-            axpy(&mut a, dv[0][l], &t);
-            axpy(&mut au, dv[0][l], &tu);
-            axpy(&mut av, dv[1][l], &t);
+            axpy(&mut a, n0, &t);
+            axpy(&mut au, n0, &tu);
+            axpy(&mut av, n1, &t);
         }
         rational_first(&a, &au, &av)
     }
@@ -313,7 +313,8 @@ impl Surface {
         }
         let n = cross(su, sv);
         let ln = norm(&n);
-        if !(ln > PARALLEL_TANGENTS * lu * lv) {
+        // Also refuses NaN: only a clearly non-zero cross product gives a normal.
+        if ln.partial_cmp(&(PARALLEL_TANGENTS * lu * lv)) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         Some([n[0] / ln, n[1] / ln, n[2] / ln])
