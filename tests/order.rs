@@ -13,12 +13,20 @@ fn order_names(source: &str) -> Vec<String> {
     let (checked, diags) = faultline::check(source);
     let checked = checked.unwrap_or_else(|| panic!("{diags:#?}"));
     let model = checked.model();
-    checked.plan.order.iter().map(|&f| model.fault(f).name.clone()).collect()
+    checked
+        .plan
+        .order
+        .iter()
+        .map(|&f| model.fault(f).name.clone())
+        .collect()
 }
 
 #[test]
 fn the_paper_network_orders_as_the_paper() {
-    assert_eq!(order_names(&paper()), ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]);
+    assert_eq!(
+        order_names(&paper()),
+        ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
+    );
 }
 
 #[test]
@@ -43,7 +51,9 @@ fn every_relation_goes_from_older_to_later_in_the_order() {
 fn order_dot_is_a_snapshot() {
     let (checked, _) = faultline::check(&paper());
     let dot = check::to_dot(checked.expect("checks").model());
-    common::snapshots("order", || insta::assert_snapshot!("paper-network.dot", dot));
+    common::snapshots("order", || {
+        insta::assert_snapshot!("paper-network.dot", dot)
+    });
 }
 
 /// The source text of each top-level item, in declaration order.

@@ -106,7 +106,10 @@ fn dsl_sample_parses_every_item_kind() {
         .collect();
     assert_eq!(
         kinds,
-        ["model", "fault", "fault", "relation", "relation", "relation", "relation", "profile", "profile"]
+        [
+            "model", "fault", "fault", "relation", "relation", "relation", "relation", "profile",
+            "profile"
+        ]
     );
 }
 
@@ -114,7 +117,10 @@ fn dsl_sample_parses_every_item_kind() {
 fn comments_are_collected_in_source_order() {
     let f = ok(DSL_SAMPLE);
     assert_eq!(f.comments.len(), 23);
-    assert!(f.comments.windows(2).all(|w| w[0].span.end <= w[1].span.start));
+    assert!(f
+        .comments
+        .windows(2)
+        .all(|w| w[0].span.end <= w[1].span.start));
     for c in &f.comments {
         assert_eq!(text(DSL_SAMPLE, c.span), c.text);
     }
@@ -176,8 +182,15 @@ fn relation_spans_and_modes() {
     let r = rels[1];
     assert_eq!(text(src, r.span), "f31 cuts f304 large slip (0, 0, -12);");
     assert_eq!(text(src, r.verb), "cuts");
-    assert_eq!((r.younger.name.as_str(), r.older.name.as_str()), ("f31", "f304"));
-    let RelationKind::Cuts { mode: Some((mode, span)), slip: Some(_) } = &r.kind else {
+    assert_eq!(
+        (r.younger.name.as_str(), r.older.name.as_str()),
+        ("f31", "f304")
+    );
+    let RelationKind::Cuts {
+        mode: Some((mode, span)),
+        slip: Some(_),
+    } = &r.kind
+    else {
         panic!("cuts with mode and slip expected")
     };
     assert_eq!((*mode, text(src, *span)), (CutMode::Large, "large"));
@@ -189,11 +202,20 @@ fn relation_spans_and_modes() {
 fn numbers_keep_their_text_and_overflow_to_infinity() {
     let src = "fault f { thickness 2.5E+2; slip (1e-3, +4, -12); resolution 3 x 1e999; }";
     let f = fault(&ok(src), "f").clone();
-    let FaultPropKind::Thickness(t) = &f.props[0].kind else { panic!() };
+    let FaultPropKind::Thickness(t) = &f.props[0].kind else {
+        panic!()
+    };
     assert_eq!((t.text.as_str(), t.value), ("2.5E+2", 250.0));
-    let FaultPropKind::Slip(p) = &f.props[1].kind else { panic!() };
-    assert_eq!((p.x.value, p.y.text.as_str(), p.z.value), (1e-3, "+4", -12.0));
-    let FaultPropKind::Resolution(r) = &f.props[2].kind else { panic!() };
+    let FaultPropKind::Slip(p) = &f.props[1].kind else {
+        panic!()
+    };
+    assert_eq!(
+        (p.x.value, p.y.text.as_str(), p.z.value),
+        (1e-3, "+4", -12.0)
+    );
+    let FaultPropKind::Resolution(r) = &f.props[2].kind else {
+        panic!()
+    };
     assert!(r.v.value.is_infinite());
 }
 
@@ -201,7 +223,9 @@ fn numbers_keep_their_text_and_overflow_to_infinity() {
 fn strings_are_unescaped() {
     let src = r#"fault f { label "a \"b\" \\ c"; }"#;
     let f = fault(&ok(src), "f").clone();
-    let FaultPropKind::Label(l) = &f.props[0].kind else { panic!() };
+    let FaultPropKind::Label(l) = &f.props[0].kind else {
+        panic!()
+    };
     assert_eq!(l.value, r#"a "b" \ c"#);
     assert_eq!(text(src, l.span), r#""a \"b\" \\ c""#);
 }
@@ -210,8 +234,12 @@ fn strings_are_unescaped() {
 fn pairs_accept_x_without_spaces_and_upper_case() {
     let src = "model { resolution 160x80; } fault f { degree 3 X 3; resolution 4 x5; }";
     let f = ok(src);
-    let Item::Model(m) = &f.items[0] else { panic!() };
-    let ModelPropKind::Resolution(r) = &m.props[0].kind else { panic!() };
+    let Item::Model(m) = &f.items[0] else {
+        panic!()
+    };
+    let ModelPropKind::Resolution(r) = &m.props[0].kind else {
+        panic!()
+    };
     assert_eq!((r.u.value, r.v.value), (160.0, 80.0));
     assert_eq!(text(src, r.span), "160x80");
     assert_eq!(fault(&f, "f").props.len(), 2);
@@ -223,8 +251,13 @@ fn keywords_are_contextual() {
                slip cuts small large slip (0, 0, 1);\nmodel abuts cuts;\nfault after model;";
     let f = ok(src);
     assert_eq!(f.items.len(), 7);
-    let Item::Relation(r) = &f.items[4] else { panic!() };
-    assert_eq!((r.younger.name.as_str(), r.older.name.as_str()), ("slip", "small"));
+    let Item::Relation(r) = &f.items[4] else {
+        panic!()
+    };
+    assert_eq!(
+        (r.younger.name.as_str(), r.older.name.as_str()),
+        ("slip", "small")
+    );
 }
 
 #[test]
@@ -238,7 +271,9 @@ fn properties_repeat_and_keep_source_order() {
 #[test]
 fn model_origin_and_unnamed_model() {
     let f = ok("model { origin (500000, 2500000, 0); units ft; }");
-    let Item::Model(m) = &f.items[0] else { panic!() };
+    let Item::Model(m) = &f.items[0] else {
+        panic!()
+    };
     assert!(m.name.is_none());
     assert!(matches!(&m.props[0].kind, ModelPropKind::Origin(p) if p.y.text == "2500000"));
 }
@@ -265,31 +300,50 @@ fn snapshot_errors(name: &str, src: &str) {
     let human = render_human(&diags, "input.fault", src, false);
     let json = render_json(&diags, "input.fault", src);
     for d in &diags {
-        assert!(!d.message.contains("_stmt") && !d.message.contains("kw_"), "{}", d.message);
+        assert!(
+            !d.message.contains("_stmt") && !d.message.contains("kw_"),
+            "{}",
+            d.message
+        );
     }
     common::snapshots("syntax", || {
-        insta::assert_snapshot!(name, format!("{src}\n---- human ----\n{human}---- json ----\n{json}"));
+        insta::assert_snapshot!(
+            name,
+            format!("{src}\n---- human ----\n{human}---- json ----\n{json}")
+        );
     });
 }
 
 #[test]
 fn error_missing_semicolon() {
-    snapshot_errors("missing_semicolon", "fault f1 {\n    thickness 3\n    label \"x\";\n}\n");
+    snapshot_errors(
+        "missing_semicolon",
+        "fault f1 {\n    thickness 3\n    label \"x\";\n}\n",
+    );
 }
 
 #[test]
 fn error_missing_closing_brace() {
-    snapshot_errors("missing_brace", "fault f1 {\n    thickness 3;\n\nfault f2 {\n    thickness 1;\n}\n");
+    snapshot_errors(
+        "missing_brace",
+        "fault f1 {\n    thickness 3;\n\nfault f2 {\n    thickness 1;\n}\n",
+    );
 }
 
 #[test]
 fn error_missing_closing_brace_at_end_of_file() {
-    snapshot_errors("missing_brace_eof", "fault f1 {\n    control {\n        (0, 0, 0) (1, 0, 0);\n");
+    snapshot_errors(
+        "missing_brace_eof",
+        "fault f1 {\n    control {\n        (0, 0, 0) (1, 0, 0);\n",
+    );
 }
 
 #[test]
 fn error_unterminated_string() {
-    snapshot_errors("unterminated_string", "fault f1 {\n    label \"F1, master;\n}\n");
+    snapshot_errors(
+        "unterminated_string",
+        "fault f1 {\n    label \"F1, master;\n}\n",
+    );
 }
 
 #[test]
@@ -299,7 +353,10 @@ fn error_bad_escape() {
 
 #[test]
 fn error_unterminated_block_comment() {
-    snapshot_errors("unterminated_block_comment", "fault f1 {}\n/* never closed\nfault f2 {}\n");
+    snapshot_errors(
+        "unterminated_block_comment",
+        "fault f1 {}\n/* never closed\nfault f2 {}\n",
+    );
 }
 
 #[test]
@@ -309,7 +366,10 @@ fn error_garbage_at_top_level() {
 
 #[test]
 fn error_point_with_two_coordinates() {
-    snapshot_errors("point_two_coordinates", "fault f1 {\n    slip (0, -1.5);\n}\n");
+    snapshot_errors(
+        "point_two_coordinates",
+        "fault f1 {\n    slip (0, -1.5);\n}\n",
+    );
 }
 
 #[test]
