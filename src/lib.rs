@@ -10,6 +10,7 @@ pub mod build;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod emit;
 pub mod fmt;
 pub mod geometry;
 pub mod model;
