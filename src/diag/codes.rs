@@ -83,6 +83,9 @@ pub const DEGREE_LOWERED: &str = "N0401";
 pub const OFFSET_FOLDS: &str = "W0601";
 /// A fault lies entirely outside the bounds.
 pub const FAULT_OUTSIDE: &str = "W0602";
+/// A fault's surface cannot be built from its net (e.g. the interpolation
+/// system through its observed points is singular).
+pub const SURFACE_FAILED: &str = "E0603";
 
 /// Every code with a one-line summary, for `faultline explain` and the docs.
 pub const ALL: &[(&str, &str)] = &[
@@ -125,4 +128,5 @@ pub const ALL: &[(&str, &str)] = &[
     (DEGREE_LOWERED, "degree lowered"),
     (OFFSET_FOLDS, "fault-zone offset folds over"),
     (FAULT_OUTSIDE, "fault outside the bounds"),
+    (SURFACE_FAILED, "surface cannot be built"),
 ];
