@@ -4,3 +4,4 @@
 pub mod mesh;
 pub mod nurbs;
 pub mod sampled;
+pub mod section;

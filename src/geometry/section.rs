@@ -1,0 +1,910 @@
+//! Plane sections of triangle meshes: what a profile drawing shows.
+//!
+//! A mesh is cut by a horizontal plane `z = c` or by the vertical plane through
+//! a 2-D line, and the plane ∩ triangle segments are chained into closed
+//! polygons (a closed body) or polylines (an open surface).
+//!
+//! **The 2-D frame.** A plan section ([`SectionPlane::Elevation`]) is drawn in
+//! (x, y), seen from above. A vertical section ([`SectionPlane::Vertical`]) is
+//! drawn in (distance along the line from `from`, z), seen from the right-hand
+//! side of the line (walking from `from` to `to`), so that `from` is on the left;
+//! it is clipped to the segment between the two ends.
+//!
+//! **Robustness.** Vertices are welded by exact position first (a body's rim
+//! vertices are duplicated with bit-identical positions), so a closed body is
+//! a closed 2-manifold to the chaining. Which side of the plane a vertex is on
+//! is decided exactly (a comparison for the horizontal plane, an exact
+//! orientation predicate for the vertical one), and the plane is offset
+//! symbolically by an infinitesimal towards negative distance ("simulation of
+//! simplicity"): a vertex exactly on the plane counts as above it (plan) or to
+//! the right of the line (vertical). No vertex is then ever on the plane, every
+//! cut triangle has exactly two cut edges, and the segments chain into closed
+//! rings even when the plane passes through vertices, along edges or through
+//! whole faces. The result is the limit of the sections by planes just below
+//! `z = c` (or just to the left of the line): a plane through a body's top
+//! face gives the face, through its bottom face nothing. Each crossing point is
+//! computed once per edge, from the edge's endpoints in a canonical
+//! (lexicographic) order, so it is bit-identical for the triangles sharing the
+//! edge. Zero-length steps and back-and-forth spikes that the limit leaves where
+//! the plane runs along mesh edges are removed, and rings that collapse to
+//! nothing are dropped.
+//!
+//! **Rings.** Closed rings are nested geometrically, whatever the mesh's
+//! orientation: a ring inside an even number of others is an outer ring and is
+//! reported counter-clockwise in the 2-D frame, one inside an odd number is a
+//! hole of the smallest ring around it and is reported clockwise. An island in
+//! a hole is a polygon of its own. Rings do not repeat their first point.
+
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+use crate::geometry::mesh::TriMesh;
+
+/// The plane a profile cuts, as plain numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SectionPlane {
+    /// The horizontal plane `z = elevation`; 2-D frame (x, y).
+    Elevation(f64),
+    /// The vertical plane through the line `from` -> `to` (x, y); 2-D frame
+    /// (distance from `from` along the line, z), clipped to `0..=length`.
+    Vertical { from: [f64; 2], to: [f64; 2] },
+}
+
+impl SectionPlane {
+    /// The length of a vertical section's line; `None` for a plan section.
+    pub fn length(&self) -> Option<f64> {
+        match *self {
+            SectionPlane::Elevation(_) => None,
+            SectionPlane::Vertical { from, to } => Some((to[0] - from[0]).hypot(to[1] - from[1])),
+        }
+    }
+
+    /// A model point in the section's 2-D frame (for a vertical section, its
+    /// orthogonal projection onto the plane).
+    pub fn to_frame(&self, p: [f64; 3]) -> [f64; 2] {
+        match *self {
+            SectionPlane::Elevation(_) => [p[0], p[1]],
+            SectionPlane::Vertical { from, to } => {
+                let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+                let len = dx.hypot(dy);
+                let u = if len > 0.0 {
+                    ((p[0] - from[0]) * dx + (p[1] - from[1]) * dy) / len
+                } else {
+                    0.0
+                };
+                [u, p[2]]
+            }
+        }
+    }
+}
+
+/// A profile to draw: its name and its plane. The build stage converts the
+/// model's profiles to these, so that geometry and back ends know no syntax.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProfileSpec {
+    pub name: String,
+    pub kind: SectionPlane,
+}
+
+/// What a mesh is: a closed body, cut into polygons, or an open surface, cut
+/// into polylines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    Body,
+    Surface,
+}
+
+/// A polygon of a section: a counter-clockwise outer ring and its clockwise
+/// holes, each without a repeated closing point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polygon {
+    pub outer: Vec<[f64; 2]>,
+    pub holes: Vec<Vec<[f64; 2]>>,
+}
+
+impl Polygon {
+    /// The area: the outer ring's less its holes'.
+    pub fn area(&self) -> f64 {
+        ring_area(&self.outer) + self.holes.iter().map(|h| ring_area(h)).sum::<f64>()
+    }
+}
+
+/// A trace of an open surface. A `closed` one does not repeat its first point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polyline {
+    pub points: Vec<[f64; 2]>,
+    pub closed: bool,
+}
+
+impl Polyline {
+    /// Length along the points (and back to the first when closed).
+    pub fn length(&self) -> f64 {
+        let mut l: f64 = self.points.windows(2).map(|w| dist(w[0], w[1])).sum();
+        if self.closed && self.points.len() > 2 {
+            l += dist(self.points[self.points.len() - 1], self.points[0]);
+        }
+        l
+    }
+}
+
+/// The section of one mesh.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Section {
+    /// The cut of a closed body.
+    pub polygons: Vec<Polygon>,
+    /// The traces of an open surface, and any chain of a body that does not
+    /// close (a mesh with a gap), so that nothing cut is lost.
+    pub polylines: Vec<Polyline>,
+}
+
+impl Section {
+    pub fn is_empty(&self) -> bool {
+        self.polygons.is_empty() && self.polylines.is_empty()
+    }
+
+    /// The polygons' total area.
+    pub fn area(&self) -> f64 {
+        self.polygons.iter().map(Polygon::area).sum()
+    }
+}
+
+/// Signed area of a ring (shoelace), positive when counter-clockwise.
+pub fn ring_area(ring: &[[f64; 2]]) -> f64 {
+    let Some(&o) = ring.first() else {
+        return 0.0;
+    };
+    let mut twice = 0.0;
+    for i in 1..ring.len().saturating_sub(1) {
+        let (a, b) = (ring[i], ring[i + 1]);
+        twice += (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    }
+    twice / 2.0
+}
+
+/// Cuts `mesh` with `plane`. Triangles with an index out of range, a repeated
+/// (welded) vertex or a non-finite vertex are ignored.
+pub fn section_mesh(mesh: &TriMesh, plane: &SectionPlane, shape: Shape) -> Section {
+    let Some(eval) = Eval::new(plane) else {
+        return Section::default();
+    };
+    let (weld, ids) = weld(&mesh.positions);
+    let side: Vec<bool> = weld.iter().map(|p| eval.positive(*p)).collect();
+
+    // One segment per cut triangle, from the edge where the boundary goes from
+    // + to - (in the triangle's counter-clockwise order) to the edge where it
+    // goes from - to +: with the distance growing towards the viewer, the ring
+    // of a body with outward triangles comes out counter-clockwise.
+    let mut segments: Vec<(Edge, Edge)> = Vec::new();
+    for t in &mesh.triangles {
+        let (Some(&a), Some(&b), Some(&c)) = (
+            ids.get(t[0] as usize),
+            ids.get(t[1] as usize),
+            ids.get(t[2] as usize),
+        ) else {
+            continue;
+        };
+        let v = [a, b, c];
+        if v[0] == v[1] || v[1] == v[2] || v[2] == v[0] {
+            continue;
+        }
+        if v.iter()
+            .any(|&i| !weld[i as usize].iter().all(|c| c.is_finite()))
+        {
+            continue;
+        }
+        let s = v.map(|i| side[i as usize]);
+        if s[0] == s[1] && s[1] == s[2] {
+            continue;
+        }
+        let mut start = None;
+        let mut end = None;
+        for k in 0..3 {
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            let (sa, sb) = (s[k], s[(k + 1) % 3]);
+            if sa && !sb {
+                start = Some(edge(a, b));
+            } else if !sa && sb {
+                end = Some(edge(a, b));
+            }
+        }
+        if let (Some(a), Some(b)) = (start, end) {
+            segments.push((a, b));
+        }
+    }
+
+    let mut points: HashMap<Edge, [f64; 2]> = HashMap::new();
+    let mut point = |e: Edge| -> [f64; 2] {
+        *points
+            .entry(e)
+            .or_insert_with(|| eval.crossing(weld[e.0 as usize], weld[e.1 as usize]))
+    };
+
+    let chains = chain(&segments);
+    let mut rings = Vec::new();
+    let mut lines = Vec::new();
+    for c in chains {
+        let mut pts: Vec<[f64; 2]> = c.edges.iter().map(|&e| point(e)).collect();
+        if c.closed {
+            rings.extend(tidy_ring(pts));
+        } else {
+            pts.dedup();
+            if pts.len() >= 2 {
+                lines.push(Polyline {
+                    points: pts,
+                    closed: false,
+                });
+            }
+        }
+    }
+
+    let mut section = Section::default();
+    match shape {
+        Shape::Body => {
+            let mut polygons = nest(rings);
+            if let Some(len) = plane.length() {
+                polygons = clip_polygons(polygons, len);
+            }
+            section.polygons = polygons;
+        }
+        Shape::Surface => {
+            for r in rings {
+                // A loop of an open surface: a closed trace.
+                lines.push(Polyline {
+                    points: r,
+                    closed: true,
+                });
+            }
+        }
+    }
+    if let Some(len) = plane.length() {
+        lines = lines
+            .into_iter()
+            .flat_map(|l| clip_polyline(l, len))
+            .collect();
+    }
+    section.polylines = lines;
+    section
+}
+
+// ---- the plane ------------------------------------------------------------------
+
+enum Eval {
+    Horizontal(f64),
+    Vertical { from: [f64; 2], to: [f64; 2] },
+}
+
+impl Eval {
+    fn new(plane: &SectionPlane) -> Option<Eval> {
+        match *plane {
+            SectionPlane::Elevation(z) if z.is_finite() => Some(Eval::Horizontal(z)),
+            SectionPlane::Vertical { from, to }
+                if from.iter().chain(&to).all(|c| c.is_finite()) && from != to =>
+            {
+                Some(Eval::Vertical { from, to })
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether `p` is on the positive side of the symbolically lowered plane:
+    /// exactly, and "on the plane" counts as positive.
+    fn positive(&self, p: [f64; 3]) -> bool {
+        match *self {
+            Eval::Horizontal(c) => p[2] >= c,
+            // Positive is to the right of the line, where the viewer stands.
+            Eval::Vertical { from, to } => orient2d(from, to, [p[0], p[1]]) <= 0.0,
+        }
+    }
+
+    /// Distance (unnormalised for the vertical plane), growing to the positive side.
+    fn distance(&self, p: [f64; 3]) -> f64 {
+        match *self {
+            Eval::Horizontal(c) => p[2] - c,
+            Eval::Vertical { from, to } => {
+                (to[1] - from[1]) * (p[0] - from[0]) - (to[0] - from[0]) * (p[1] - from[1])
+            }
+        }
+    }
+
+    fn frame(&self, p: [f64; 3]) -> [f64; 2] {
+        match *self {
+            Eval::Horizontal(_) => [p[0], p[1]],
+            Eval::Vertical { from, to } => SectionPlane::Vertical { from, to }.to_frame(p),
+        }
+    }
+
+    /// Where the edge p-q crosses the plane, in the 2-D frame, computed from the
+    /// endpoints in lexicographic order.
+    fn crossing(&self, p: [f64; 3], q: [f64; 3]) -> [f64; 2] {
+        let (p, q) = if lex(p, q) == Ordering::Greater {
+            (q, p)
+        } else {
+            (p, q)
+        };
+        let (dp, dq) = (self.distance(p), self.distance(q));
+        let denom = dp - dq;
+        let t = if denom != 0.0 && denom.is_finite() {
+            (dp / denom).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let (a, b) = (self.frame(p), self.frame(q));
+        [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+    }
+}
+
+fn lex(a: [f64; 3], b: [f64; 3]) -> Ordering {
+    a[0].total_cmp(&b[0])
+        .then(a[1].total_cmp(&b[1]))
+        .then(a[2].total_cmp(&b[2]))
+}
+
+// ---- exact orientation -------------------------------------------------------------
+
+/// Positive when `c` is to the left of the line a -> b, negative to the right,
+/// zero on it; the sign is exact (a floating-point filter, then exact
+/// expansion arithmetic when the filter cannot decide).
+pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let left = (a[0] - c[0]) * (b[1] - c[1]);
+    let right = (a[1] - c[1]) * (b[0] - c[0]);
+    let det = left - right;
+    // Shewchuk's ccwerrboundA = (3 + 16 eps) eps.
+    const BOUND: f64 = 3.330_669_073_875_472e-16;
+    if det.abs() > BOUND * (left.abs() + right.abs()) {
+        return det;
+    }
+    orient2d_exact(a, b, c)
+}
+
+/// The sign of the orientation determinant, computed exactly: its six
+/// products as exact two-term products, summed as a non-overlapping expansion.
+fn orient2d_exact(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    // (ax-cx)(by-cy) - (ay-cy)(bx-cx)
+    //   = ax by - ax cy - cx by - ay bx + ay cx + cy bx
+    let terms = [
+        (a[0], b[1], 1.0),
+        (a[0], c[1], -1.0),
+        (c[0], b[1], -1.0),
+        (a[1], b[0], -1.0),
+        (a[1], c[0], 1.0),
+        (c[1], b[0], 1.0),
+    ];
+    let mut e: Vec<f64> = Vec::with_capacity(12);
+    for (x, y, s) in terms {
+        let (hi, lo) = two_product(x, y);
+        grow(&mut e, s * lo);
+        grow(&mut e, s * hi);
+    }
+    e.iter().rev().copied().find(|&v| v != 0.0).unwrap_or(0.0)
+}
+
+fn two_product(a: f64, b: f64) -> (f64, f64) {
+    let x = a * b;
+    (x, a.mul_add(b, -x))
+}
+
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let x = a + b;
+    let bv = x - a;
+    let av = x - bv;
+    (x, (a - av) + (b - bv))
+}
+
+/// Shewchuk's Grow-Expansion: adds `b` to the non-overlapping expansion `e`
+/// (increasing magnitude) exactly.
+fn grow(e: &mut Vec<f64>, b: f64) {
+    let mut q = b;
+    for v in e.iter_mut() {
+        let (x, y) = two_sum(q, *v);
+        *v = y;
+        q = x;
+    }
+    e.push(q);
+}
+
+// ---- welding and chaining -------------------------------------------------------------
+
+/// An edge between two welded vertices, smaller id first.
+type Edge = (u32, u32);
+
+fn edge(a: u32, b: u32) -> Edge {
+    (a.min(b), a.max(b))
+}
+
+/// Welds positions by exact value (+0 and -0 alike): the distinct positions in
+/// order of first appearance, and each input vertex's welded id.
+fn weld(positions: &[[f64; 3]]) -> (Vec<[f64; 3]>, Vec<u32>) {
+    let mut map: HashMap<[u64; 3], u32> = HashMap::with_capacity(positions.len());
+    let mut unique = Vec::new();
+    let mut ids = Vec::with_capacity(positions.len());
+    for p in positions {
+        let p = p.map(|c| if c == 0.0 { 0.0 } else { c });
+        let key = p.map(f64::to_bits);
+        let id = *map.entry(key).or_insert_with(|| {
+            unique.push(p);
+            (unique.len() - 1) as u32
+        });
+        ids.push(id);
+    }
+    (unique, ids)
+}
+
+struct Chain {
+    /// The cut edges in order: for a closed chain each is a ring vertex; for an
+    /// open one the last is the end.
+    edges: Vec<Edge>,
+    closed: bool,
+}
+
+/// Chains segments (start edge -> end edge) into maximal chains: first the open
+/// ones from the edges no segment ends at, then the loops, each in the order of
+/// its first segment, so the result depends only on the triangle order.
+fn chain(segments: &[(Edge, Edge)]) -> Vec<Chain> {
+    let mut by_start: HashMap<Edge, Vec<usize>> = HashMap::new();
+    let mut ends: HashMap<Edge, usize> = HashMap::new();
+    for (i, &(a, b)) in segments.iter().enumerate() {
+        by_start.entry(a).or_default().push(i);
+        *ends.entry(b).or_default() += 1;
+    }
+    let mut used = vec![false; segments.len()];
+    let mut next_free = |e: Edge, used: &[bool]| -> Option<usize> {
+        let list = by_start.get_mut(&e)?;
+        while let Some(&i) = list.first() {
+            if used[i] {
+                list.remove(0);
+            } else {
+                return Some(i);
+            }
+        }
+        None
+    };
+    let mut chains = Vec::new();
+    let heads: Vec<usize> = (0..segments.len())
+        .filter(|&i| !ends.contains_key(&segments[i].0))
+        .collect();
+    let starts = heads.into_iter().chain(0..segments.len());
+    for first in starts {
+        if used[first] {
+            continue;
+        }
+        used[first] = true;
+        let mut edges = vec![segments[first].0];
+        let mut cur = first;
+        let closed = loop {
+            let e = segments[cur].1;
+            if e == segments[first].0 {
+                break true;
+            }
+            edges.push(e);
+            match next_free(e, &used) {
+                Some(n) => {
+                    used[n] = true;
+                    cur = n;
+                }
+                None => break false,
+            }
+        };
+        chains.push(Chain { edges, closed });
+    }
+    chains
+}
+
+// ---- rings -----------------------------------------------------------------------------
+
+/// Removes repeated points and back-and-forth spikes (x, y, x) from a cyclic
+/// ring, which collapses a ring without area to (almost) nothing.
+fn clean_ring(ring: &mut Vec<[f64; 2]>) {
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
+    for &p in ring.iter() {
+        if out.last() == Some(&p) {
+            continue;
+        }
+        if out.len() >= 2 && out[out.len() - 2] == p {
+            out.pop();
+            continue;
+        }
+        out.push(p);
+    }
+    loop {
+        let n = out.len();
+        // A repeated point across the seam, or a spike at the last point.
+        if (n >= 2 && out[n - 1] == out[0]) || (n >= 3 && out[n - 2] == out[0]) {
+            out.pop();
+        } else if n >= 3 && out[n - 1] == out[1] {
+            out.remove(0);
+        } else {
+            break;
+        }
+    }
+    if out.len() < 3 {
+        out.clear();
+    }
+    *ring = out;
+}
+
+/// A ring as simple rings: repeated points and spikes removed, then split at
+/// the points it still visits twice (where it pinches, as the limit section
+/// does at a saddle or along a face edge-on to the plane), each piece cleaned
+/// again. Pieces without three points are dropped.
+fn tidy_ring(mut ring: Vec<[f64; 2]>) -> Vec<Vec<[f64; 2]>> {
+    clean_ring(&mut ring);
+    let mut out = Vec::new();
+    let mut stack: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
+    let mut at: HashMap<[u64; 2], usize> = HashMap::new();
+    for p in ring {
+        let key = p.map(f64::to_bits);
+        if let Some(&j) = at.get(&key) {
+            // The loop from the first visit to here is a ring of its own.
+            let mut piece: Vec<[f64; 2]> = stack.drain(j..).collect();
+            for q in &piece {
+                at.remove(&q.map(f64::to_bits));
+            }
+            clean_ring(&mut piece);
+            if piece.len() >= 3 {
+                out.push(piece);
+            }
+        }
+        at.insert(key, stack.len());
+        stack.push(p);
+    }
+    clean_ring(&mut stack);
+    if stack.len() >= 3 {
+        out.push(stack);
+    }
+    out
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (b[0] - a[0]).hypot(b[1] - a[1])
+}
+
+/// Even-odd point in ring.
+fn inside(p: [f64; 2], ring: &[[f64; 2]]) -> bool {
+    let mut c = false;
+    let n = ring.len();
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if p[0] < x {
+                c = !c;
+            }
+        }
+    }
+    c
+}
+
+/// Whether ring `inner` lies inside ring `outer` (rings do not cross): a vote
+/// of points along `inner`, edge midpoints, which rarely lie on `outer`.
+fn ring_in_ring(inner: &[[f64; 2]], outer: &[[f64; 2]]) -> bool {
+    let n = inner.len();
+    let samples = n.min(9);
+    let mut yes = 0;
+    for k in 0..samples {
+        let i = k * n / samples;
+        let (a, b) = (inner[i], inner[(i + 1) % n]);
+        let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+        if inside(m, outer) {
+            yes += 1;
+        }
+    }
+    2 * yes > samples
+}
+
+/// Nests rings by containment: outers counter-clockwise, holes clockwise,
+/// polygons in the order of their outer rings, holes in ring order. Rings
+/// without area are dropped.
+fn nest(rings: Vec<Vec<[f64; 2]>>) -> Vec<Polygon> {
+    let rings: Vec<(Vec<[f64; 2]>, f64)> = rings
+        .into_iter()
+        .map(|r| {
+            let a = ring_area(&r);
+            (r, a)
+        })
+        .filter(|(_, a)| *a != 0.0 && a.is_finite())
+        .collect();
+    let n = rings.len();
+    // Largest first, so that a ring's containers are placed before it.
+    let mut by_size: Vec<usize> = (0..n).collect();
+    by_size.sort_by(|&i, &j| {
+        rings[j]
+            .1
+            .abs()
+            .total_cmp(&rings[i].1.abs())
+            .then(i.cmp(&j))
+    });
+    let mut parent: Vec<Option<usize>> = vec![None; n];
+    let mut depth = vec![0usize; n];
+    for (k, &i) in by_size.iter().enumerate() {
+        // The smallest ring around i: the last container in size order.
+        for &j in by_size[..k].iter().rev() {
+            if rings[j].1.abs() > rings[i].1.abs() && ring_in_ring(&rings[i].0, &rings[j].0) {
+                parent[i] = Some(j);
+                depth[i] = depth[j] + 1;
+                break;
+            }
+        }
+    }
+    let mut polygon_of: Vec<Option<usize>> = vec![None; n];
+    let mut polygons: Vec<Polygon> = Vec::new();
+    for i in 0..n {
+        if depth[i] % 2 == 0 {
+            let mut r = rings[i].0.clone();
+            if rings[i].1 < 0.0 {
+                r.reverse();
+            }
+            polygon_of[i] = Some(polygons.len());
+            polygons.push(Polygon {
+                outer: r,
+                holes: Vec::new(),
+            });
+        }
+    }
+    for i in 0..n {
+        if depth[i] % 2 == 1 {
+            let mut r = rings[i].0.clone();
+            if rings[i].1 > 0.0 {
+                r.reverse();
+            }
+            if let Some(p) = parent[i].and_then(|j| polygon_of[j]) {
+                polygons[p].holes.push(r);
+            }
+        }
+    }
+    polygons
+}
+
+// ---- clipping to the section's line ------------------------------------------------------
+
+/// The half-plane kept by a clip: `u >= at` (`keep_above`) or `u <= at`.
+#[derive(Clone, Copy)]
+struct HalfPlane {
+    at: f64,
+    keep_above: bool,
+}
+
+impl HalfPlane {
+    /// Signed distance, >= 0 inside; a point exactly on the line is inside
+    /// (the line is moved out by an infinitesimal).
+    fn s(&self, p: [f64; 2]) -> f64 {
+        if self.keep_above {
+            p[0] - self.at
+        } else {
+            self.at - p[0]
+        }
+    }
+
+    /// Position along the line in the direction that has the inside on its
+    /// left: down for `u >= at`, up for `u <= at`.
+    fn tau(&self, p: [f64; 2]) -> f64 {
+        if self.keep_above {
+            -p[1]
+        } else {
+            p[1]
+        }
+    }
+
+    /// The crossing of segment a (inside) - b (outside), on the line exactly.
+    fn crossing(&self, a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+        let (sa, sb) = (self.s(a), self.s(b));
+        let denom = sa - sb;
+        let t = if denom > 0.0 {
+            (sa / denom).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        [self.at, a[1] + t * (b[1] - a[1])]
+    }
+
+    /// How the crossing on segment a-b moves along the line as the line moves
+    /// out: the tie-break between crossings at the same point.
+    fn slope(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+        let ds = self.s(b) - self.s(a);
+        if ds == 0.0 {
+            0.0
+        } else {
+            -(self.tau(b) - self.tau(a)) / ds
+        }
+    }
+}
+
+fn clip_polygons(polygons: Vec<Polygon>, len: f64) -> Vec<Polygon> {
+    let mut rings: Vec<Vec<[f64; 2]>> = Vec::new();
+    for p in polygons {
+        rings.push(p.outer);
+        rings.extend(p.holes);
+    }
+    for h in [
+        HalfPlane {
+            at: 0.0,
+            keep_above: true,
+        },
+        HalfPlane {
+            at: len,
+            keep_above: false,
+        },
+    ] {
+        rings = clip_rings(rings, h);
+    }
+    nest(rings)
+}
+
+/// Clips oriented rings (outers counter-clockwise, holes clockwise) to a
+/// half-plane: the pieces inside, joined along the line from each exit to the
+/// next entry in the line's direction.
+fn clip_rings(rings: Vec<Vec<[f64; 2]>>, h: HalfPlane) -> Vec<Vec<[f64; 2]>> {
+    struct Piece {
+        points: Vec<[f64; 2]>,
+    }
+    struct Crossing {
+        tau: f64,
+        slope: f64,
+        exit: bool,
+        piece: usize,
+    }
+    let mut out = Vec::new();
+    let mut pieces: Vec<Piece> = Vec::new();
+    let mut crossings: Vec<Crossing> = Vec::new();
+    for ring in rings {
+        let n = ring.len();
+        let ins: Vec<bool> = ring.iter().map(|&p| h.s(p) >= 0.0).collect();
+        let Some(first_out) = ins.iter().position(|&i| !i) else {
+            out.push(ring);
+            continue;
+        };
+        if ins.iter().all(|&i| !i) {
+            continue;
+        }
+        // Walk from an outside vertex; each run of inside vertices is a piece.
+        let mut current: Option<Vec<[f64; 2]>> = None;
+        for k in 1..=n {
+            let i = (first_out + k) % n;
+            let prev = (first_out + k - 1) % n;
+            let (a, b) = (ring[prev], ring[i]);
+            match (ins[prev], ins[i]) {
+                (false, true) => {
+                    let c = h.crossing(b, a);
+                    crossings.push(Crossing {
+                        tau: h.tau(c),
+                        slope: h.slope(a, b),
+                        exit: false,
+                        piece: pieces.len(),
+                    });
+                    current = Some(vec![c, b]);
+                }
+                (true, true) => {
+                    if let Some(c) = current.as_mut() {
+                        c.push(b);
+                    }
+                }
+                (true, false) => {
+                    let c = h.crossing(a, b);
+                    crossings.push(Crossing {
+                        tau: h.tau(c),
+                        slope: h.slope(a, b),
+                        exit: true,
+                        piece: pieces.len(),
+                    });
+                    let mut pts = current.take().unwrap_or_default();
+                    pts.push(c);
+                    pieces.push(Piece { points: pts });
+                }
+                (false, false) => {}
+            }
+        }
+    }
+    if pieces.is_empty() {
+        return out;
+    }
+    // Pair each exit with the next entry along the line.
+    let mut order: Vec<usize> = (0..crossings.len()).collect();
+    order.sort_by(|&i, &j| {
+        let (a, b) = (&crossings[i], &crossings[j]);
+        a.tau
+            .total_cmp(&b.tau)
+            .then(a.slope.total_cmp(&b.slope))
+            .then(b.exit.cmp(&a.exit))
+            .then(i.cmp(&j))
+    });
+    let mut next_piece: Vec<Option<usize>> = vec![None; pieces.len()];
+    let mut open_exits: Vec<usize> = Vec::new();
+    let mut lone_entries: Vec<usize> = Vec::new();
+    for &c in &order {
+        let c = &crossings[c];
+        if c.exit {
+            open_exits.push(c.piece);
+        } else if let Some(e) = open_exits.pop() {
+            next_piece[e] = Some(c.piece);
+        } else {
+            lone_entries.push(c.piece);
+        }
+    }
+    // Only inconsistent input leaves any: pair them in order, so rings still close.
+    for (e, s) in open_exits.into_iter().zip(lone_entries) {
+        next_piece[e] = Some(s);
+    }
+    let mut used = vec![false; pieces.len()];
+    for start in 0..pieces.len() {
+        if used[start] {
+            continue;
+        }
+        let mut ring = Vec::new();
+        let mut p = start;
+        while !used[p] {
+            used[p] = true;
+            ring.extend_from_slice(&pieces[p].points);
+            match next_piece[p] {
+                Some(n) => p = n,
+                None => break,
+            }
+        }
+        out.extend(tidy_ring(ring));
+    }
+    out
+}
+
+/// Clips a trace to `0 <= u <= len`: the pieces inside.
+fn clip_polyline(line: Polyline, len: f64) -> Vec<Polyline> {
+    let mut lines = vec![line];
+    for h in [
+        HalfPlane {
+            at: 0.0,
+            keep_above: true,
+        },
+        HalfPlane {
+            at: len,
+            keep_above: false,
+        },
+    ] {
+        lines = lines
+            .into_iter()
+            .flat_map(|l| clip_polyline_half(l, h))
+            .collect();
+    }
+    lines
+}
+
+fn clip_polyline_half(line: Polyline, h: HalfPlane) -> Vec<Polyline> {
+    let ins: Vec<bool> = line.points.iter().map(|&p| h.s(p) >= 0.0).collect();
+    if ins.iter().all(|&i| i) {
+        return vec![line];
+    }
+    let mut pts = line.points;
+    let mut ins = ins;
+    if line.closed {
+        // Open the loop at an outside vertex, walking back to it at the end.
+        let k = ins.iter().position(|&i| !i).unwrap_or(0);
+        pts.rotate_left(k);
+        ins.rotate_left(k);
+        pts.push(pts[0]);
+        ins.push(ins[0]);
+    }
+    let mut out = Vec::new();
+    let mut current: Vec<[f64; 2]> = Vec::new();
+    for i in 0..pts.len() {
+        if i > 0 {
+            let (a, b) = (pts[i - 1], pts[i]);
+            match (ins[i - 1], ins[i]) {
+                (false, true) => current.push(h.crossing(b, a)),
+                (true, false) => {
+                    current.push(h.crossing(a, b));
+                    out.push(std::mem::take(&mut current));
+                }
+                _ => {}
+            }
+        }
+        if ins[i] {
+            current.push(pts[i]);
+        }
+    }
+    out.push(current);
+    out.into_iter()
+        .filter_map(|mut p| {
+            p.dedup();
+            (p.len() >= 2).then_some(Polyline {
+                points: p,
+                closed: false,
+            })
+        })
+        .collect()
+}
