@@ -2,3 +2,4 @@
 //! out as files. Each back end only reads the network; none knows the syntax.
 
 pub mod gltf;
+pub mod svg;
