@@ -14,8 +14,6 @@ pub struct TriMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
-use std::collections::HashMap;
-
 /// How a mesh's edges and vertices are connected: the facts behind "closed,
 /// consistently oriented 2-manifold". Counts, not booleans, so a failing test
 /// or a diagnostic can say how bad it is.
@@ -65,27 +63,35 @@ const DEGENERATE_REL: f64 = 1e-24;
 impl TriMesh {
     /// Total surface area.
     pub fn area(&self) -> f64 {
-        self.triangle_cross_products().map(|c| norm(c) / 2.0).sum()
+        self.area_and_volume().0
     }
 
     /// Signed enclosed volume by the divergence theorem: positive for a closed
     /// mesh whose triangles wind counter-clockwise seen from outside. Measured
     /// from the bounding box centre, so that world coordinates (x ~ 4e5,
-    /// y ~ 2.5e6) do not cancel the digits that matter.
+    /// y ~ 2.5e6) do not cancel the digits that matter. Meaningless (it
+    /// depends on the reference point) unless the mesh is closed.
     pub fn volume(&self) -> f64 {
+        self.area_and_volume().1
+    }
+
+    /// [`area`](Self::area) and [`volume`](Self::volume) in one pass. Each
+    /// triangle contributes |g| / 2 and (a - centre) . g / 6, where
+    /// g = (b - a) x (c - a); differences of nearby world coordinates are
+    /// exact, so both stay precise far from the origin.
+    pub fn area_and_volume(&self) -> (f64, f64) {
         let Some((lo, hi)) = self.bounding_box() else {
-            return 0.0;
+            return (0.0, 0.0);
         };
-        let c = [0, 1, 2].map(|k| (lo[k] + hi[k]) / 2.0);
-        let rel = |v: u32| {
-            let p = self.positions[v as usize];
-            [p[0] - c[0], p[1] - c[1], p[2] - c[2]]
-        };
-        let six_v: f64 = self
-            .valid_triangles()
-            .map(|t| dot(rel(t[0]), cross(rel(t[1]), rel(t[2]))))
-            .sum();
-        six_v / 6.0
+        let centre = [0, 1, 2].map(|k| (lo[k] + hi[k]) / 2.0);
+        let (mut twice_area, mut six_volume) = (0.0, 0.0);
+        for t in self.valid_triangles() {
+            let [a, b, c] = t.map(|v| self.positions[v as usize]);
+            let g = cross(sub(b, a), sub(c, a));
+            twice_area += norm(g);
+            six_volume += dot(sub(a, centre), g);
+        }
+        (twice_area / 2.0, six_volume / 6.0)
     }
 
     /// Axis-aligned bounding box `(min, max)` of the positions; `None` if empty.
@@ -109,15 +115,17 @@ impl TriMesh {
     /// Connectivity after welding vertices whose positions are bit-identical
     /// (with -0.0 == 0.0). This is not welding by distance: it only joins
     /// copies, such as the rim vertices a body duplicates so that its rim
-    /// strips get their own normals.
+    /// strips get their own normals. Sorting, O(n log n).
     pub fn topology_welded(&self) -> Topology {
-        let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(self.positions.len());
-        let ids: Vec<u32> = (0..self.positions.len() as u32)
-            .map(|v| {
-                let key = self.positions[v as usize].map(|x| (x + 0.0).to_bits());
-                *first.entry(key).or_insert(v)
-            })
-            .collect();
+        let key = |v: u32| self.positions[v as usize].map(|x| (x + 0.0).to_bits());
+        let mut order: Vec<u32> = (0..self.positions.len() as u32).collect();
+        order.sort_unstable_by_key(|&v| (key(v), v));
+        let mut ids = vec![0; self.positions.len()];
+        for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
+            for &v in run {
+                ids[v as usize] = run[0];
+            }
+        }
         self.topology_with(&ids)
     }
 
@@ -180,58 +188,61 @@ impl TriMesh {
     }
 }
 
-/// Fills the edge counts of `topo` from the triangles' directed edges.
+/// Fills the edge counts of `topo` from the triangles' directed edges
+/// (sorted, so O(n log n) and independent of any hashing).
 fn count_edges(tris: &[[u32; 3]], topo: &mut Topology) {
-    // (forward uses, backward uses) per undirected edge (lo, hi).
-    let mut uses: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(tris.len() * 2);
-    for t in tris {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a == b {
-                continue;
-            }
-            let e = uses.entry((a.min(b), a.max(b))).or_default();
-            if a < b {
-                e.0 += 1;
-            } else {
-                e.1 += 1;
-            }
-        }
-    }
-    topo.edges = uses.len();
-    for &(f, b) in uses.values() {
-        match f + b {
+    // (lo, hi, traversed lo -> hi) per directed edge.
+    let mut edges: Vec<(u32, u32, bool)> = tris
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .filter(|(a, b)| a != b)
+        .map(|(a, b)| (a.min(b), a.max(b), a < b))
+        .collect();
+    edges.sort_unstable();
+    for uses in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        topo.edges += 1;
+        let forward = uses.iter().filter(|e| e.2).count();
+        match uses.len() {
             1 => topo.boundary_edges += 1,
-            2 if f != 1 => topo.inconsistent_edges += 1,
+            2 if forward != 1 => topo.inconsistent_edges += 1,
             2 => {}
             _ => topo.non_manifold_edges += 1,
         }
     }
 }
 
-/// (vertices used, pinched vertices). A vertex's fan is a single disk when its
-/// triangles are connected through the edges they share at that vertex; here,
-/// when the neighbours joined by each triangle's opposite edge form one group.
+/// (vertices used, pinched vertices). A vertex's fan is a single disk (or
+/// half-disk) when its triangles are connected through the edges they share
+/// at that vertex; here, when the neighbours joined by each triangle's
+/// opposite edge form one group. Sorted by vertex, O(n log n).
 fn fan_report(tris: &[[u32; 3]]) -> (usize, usize) {
-    let mut fans: HashMap<u32, Vec<(u32, u32)>> = HashMap::new();
-    for t in tris.iter().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) {
-        for k in 0..3 {
-            fans.entry(t[k])
-                .or_default()
-                .push((t[(k + 1) % 3], t[(k + 2) % 3]));
+    // (vertex, the opposite edge of one of its triangles).
+    let mut corners: Vec<(u32, u32, u32)> = tris
+        .iter()
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        .flat_map(|t| [(t[0], t[1], t[2]), (t[1], t[2], t[0]), (t[2], t[0], t[1])])
+        .collect();
+    corners.sort_unstable();
+    let (mut used, mut pinched) = (0, 0);
+    let (mut nodes, mut parent) = (Vec::new(), Vec::new());
+    for fan in corners.chunk_by(|x, y| x.0 == y.0) {
+        used += 1;
+        if fan_components(fan, &mut nodes, &mut parent) > 1 {
+            pinched += 1;
         }
     }
-    let pinched = fans.values().filter(|fan| fan_components(fan) > 1).count();
-    (fans.len(), pinched)
+    (used, pinched)
 }
 
 /// Number of connected groups among a fan's neighbour vertices, joined by the
-/// opposite edges `(a, b)` of the fan's triangles (a tiny union-find).
-fn fan_components(fan: &[(u32, u32)]) -> usize {
-    let mut nodes: Vec<u32> = fan.iter().flat_map(|&(a, b)| [a, b]).collect();
+/// opposite edges of the fan's triangles (a tiny union-find in reused buffers).
+fn fan_components(fan: &[(u32, u32, u32)], nodes: &mut Vec<u32>, parent: &mut Vec<usize>) -> usize {
+    nodes.clear();
+    nodes.extend(fan.iter().flat_map(|&(_, a, b)| [a, b]));
     nodes.sort_unstable();
     nodes.dedup();
-    let mut parent: Vec<usize> = (0..nodes.len()).collect();
+    parent.clear();
+    parent.extend(0..nodes.len());
     fn root(parent: &mut [usize], mut x: usize) -> usize {
         while parent[x] != x {
             parent[x] = parent[parent[x]];
@@ -241,8 +252,8 @@ fn fan_components(fan: &[(u32, u32)]) -> usize {
     }
     let slot = |v: u32| nodes.binary_search(&v).unwrap_or(0);
     let mut groups = nodes.len();
-    for &(a, b) in fan {
-        let (ra, rb) = (root(&mut parent, slot(a)), root(&mut parent, slot(b)));
+    for &(_, a, b) in fan {
+        let (ra, rb) = (root(parent, slot(a)), root(parent, slot(b)));
         if ra != rb {
             parent[ra] = rb;
             groups -= 1;
