@@ -2,39 +2,85 @@
 //!
 //! A fault of thickness t is the zone between two offsets of its mid-surface
 //! S: the upper sheet S_u = p + (t/2) n and the lower sheet S_d = p - (t/2) n,
-//! both taken at the same samples p of the same parameter grid, closed by S_c,
-//! four strips along the grid's boundary that join the rims of S_u and S_d.
+//! both taken at the same samples p (unit normals n) of the same parameter
+//! grid, closed by S_c, four strips along the grid's boundary that join the
+//! rims of S_u and S_d. Thickness 0 gives the mid-surface itself, an open
+//! sheet. [`body`] is the one entry point.
 //!
 //! # Triangulation
 //! Grid cell (i, j) has corners a = (i, j), b = (i+1, j), c = (i+1, j+1),
 //! d = (i, j+1). It is split along its shorter diagonal, measured on the
 //! mid-surface so that both sheets use the same split (which is what lets the
-//! fold test compare an offset triangle with its mid-surface triangle); on a
-//! tie, the diagonal through the quad's lowest vertex index (a-c). Strip quads
-//! follow the same rule on their own positions. The result depends only on
-//! the numbers in the grid.
+//! fold test compare an offset triangle with its mid-surface triangle). Strip
+//! quads follow the same rule on their own positions. On a tie, the diagonal
+//! through the corner with the (lexicographically) smallest position: the
+//! split depends on positions only, never on labels, so flipping the grid's
+//! normals gives the same solid.
+//!
+//! # Poles
+//! Where a control row collapses to a point (a fault tip), a row of samples
+//! coincides, to a few ulps of evaluator rounding. Grid neighbours within
+//! [`POLE_TOLERANCE`] are made one exact point with one normal, and triangles
+//! with two corners at one position are left out (they have no area, and
+//! would break the manifold once copies are joined).
 //!
 //! # Rim vertices
 //! The strips' vertices are copies of the sheets' rim vertices (bit-identical
-//! positions) with the strip's own normals, so the rim renders sharp. The body
-//! is therefore a closed 2-manifold once copies are joined:
+//! positions) with the strip's own normals, so the rim renders sharp; each of
+//! the four strips has its own copies, so corners are sharp too. The body is
+//! therefore a closed 2-manifold once copies are joined:
 //! [`TriMesh::topology_welded`] checks exactly that (by exact position
 //! equality, never by distance), while [`TriMesh::topology`] by index sees the
-//! three pieces (two sheets, one strip ring) each with a boundary.
+//! six pieces (two sheets, four strips) each with a boundary.
 //!
 //! # Orientation
 //! Triangles wind counter-clockwise seen from outside: the upper sheet faces
 //! +n, the lower -n, whichever way the grid's normals point relative to its
-//! parameter directions. That is decided from the mid-surface (do the grid
-//! normals agree with the cells' winding?), and only if that is undecidable
-//! (e.g. a fully collapsed grid) by the sign of the volume. Where the offset
-//! folds over (t/2 above the local radius of curvature) some offset triangles
-//! face inward; they are kept, but reported as [`Fold`]s, never hidden.
+//! parameter directions. That is decided on the mid-surface (do the grid
+//! normals agree with the cells' winding? each cell votes with its area), and
+//! only if that is undecidable by the sign of the volume.
+//!
+//! # Folds
+//! Where t/2 exceeds the local radius of curvature on the concave side, that
+//! side's offset folds over: its triangles face the opposite way to their
+//! mid-surface triangles. They are kept (the mesh stays closed, but is no
+//! longer an embedded solid there), and every such patch is reported as a
+//! [`Fold`], never hidden. Only this local folding is detected: two distant
+//! parts of a surface closer than t (a tight overturned fold of the fault
+//! itself) overlap without a report.
+//!
+//! # Statistics and cost
+//! Area and volume are summed from the body's own triangles as they are made
+//! (equal to [`TriMesh::area_and_volume`] of the result up to summation
+//! order), the volume measured from the bounding box centre. One pass over
+//! the samples, one over the cells, and the rim; nothing is allocated per
+//! triangle, and nothing depends on hashing or threads: the same grid gives
+//! the same bytes.
 
 use std::fmt;
 
 use super::mesh::{cross, dot, norm, norm2, sub, TriMesh};
 use super::sampled::SurfaceGrid;
+
+/// A positive thickness below this fraction of the grid's scale (its bounding
+/// box diagonal or its largest coordinate magnitude, whichever is larger) is
+/// refused: the rim strips would be numerically degenerate slivers, and at
+/// world coordinates (one ulp of 2.5e6 is 5e-10) the two sheets would round
+/// onto each other. Ask for thickness 0 instead.
+pub const MIN_RELATIVE_THICKNESS: f64 = 1e-10;
+
+/// A grid normal shorter than this is no direction (grid normals are meant to
+/// be unit; anything longer is rescaled).
+pub const MIN_NORMAL_LENGTH: f64 = 1e-12;
+
+/// Largest accepted coordinate magnitude (and thickness): areas and volumes,
+/// up to the cube of a length, stay finite below it.
+pub const MAX_COORDINATE: f64 = 1e100;
+
+/// Grid neighbours closer than this fraction of the grid's scale (see
+/// [`MIN_RELATIVE_THICKNESS`]) are the same point, a pole: 64 ulps, well above
+/// the evaluator's rounding scatter and far below any real sample spacing.
+pub const POLE_TOLERANCE: f64 = 64.0 * f64::EPSILON;
 
 /// Which offset sheet of a body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -52,33 +98,45 @@ pub enum Sheet {
 pub struct Fold {
     pub sheet: Sheet,
     /// First and last grid sample index along u (inclusive) touched by the
-    /// folded cells: cells `i0..i1` span samples `i0..=i1`.
+    /// folded cells: cells `i0..=i1` span samples `i0..=i1 + 1`.
     pub u_range: [usize; 2],
     /// The same along v.
     pub v_range: [usize; 2],
-    /// Number of inverted triangles in the patch.
+    /// Number of inverted (or collapsed to zero area) triangles in the patch.
     pub count: usize,
 }
 
-/// What the manifest reports per body.
+/// What the manifest reports per body, computed from its mesh.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyStats {
+    /// Triangles of the mesh.
     pub triangles: usize,
+    /// Vertices of the mesh, rim copies included (what a renderer receives).
     pub vertices: usize,
     /// Total area of the mesh (both sheets and strips for a body).
     pub area: f64,
-    /// Enclosed volume; 0 for an open surface (thickness 0).
-    pub volume: f64,
-    /// `(min, max)` corners.
+    /// Enclosed volume (divergence theorem, measured from the bounding box
+    /// centre); `None` for an open surface (thickness 0), which encloses
+    /// nothing.
+    pub volume: Option<f64>,
+    /// `(min, max)` corners of the mesh's positions.
     pub bbox: ([f64; 3], [f64; 3]),
 }
 
 /// A fault body (or, for thickness 0, its open surface) with its statistics and
 /// the folds found while offsetting.
+///
+/// Mesh layout, for a body: vertices `0..n` are the upper sheet and `n..2n` the
+/// lower (`n = nu * nv`, grid order), then the four strips' rim copies in the
+/// order of the boundary sides (j = 0, i = nu-1, j = nv-1, i = 0; each side's
+/// upper rim, then its lower rim). Triangles: upper sheet, lower sheet, strips.
+/// For thickness 0 the vertices are the grid's samples themselves (poles made
+/// exact) with their unit normals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
     pub mesh: TriMesh,
     pub stats: BodyStats,
+    /// Upper sheet's folds first, then the lower's, each in grid scan order.
     pub folds: Vec<Fold>,
 }
 
@@ -97,8 +155,16 @@ pub enum BodyError {
     NonFinite { index: usize },
     /// The normal at this sample has (almost) zero length.
     ZeroNormal { index: usize },
-    /// Thickness negative, NaN or infinite.
+    /// A position component at this sample exceeds [`MAX_COORDINATE`].
+    OutOfRange { index: usize },
+    /// Every cell of the grid has collapsed (all its triangles have two
+    /// corners at one position): there is no surface to thicken.
+    ZeroArea,
+    /// Thickness negative, NaN, infinite, or above [`MAX_COORDINATE`].
     BadThickness(f64),
+    /// Thickness positive but below `min` ([`MIN_RELATIVE_THICKNESS`] of the
+    /// grid's scale): the sheets would not be told apart.
+    TooThin { thickness: f64, min: f64 },
     /// More vertices than 32-bit indices can address.
     TooLarge { vertices: usize },
 }
@@ -119,7 +185,18 @@ impl fmt::Display for BodyError {
             ),
             Self::NonFinite { index } => write!(f, "sample {index} is not finite"),
             Self::ZeroNormal { index } => write!(f, "sample {index} has a zero normal"),
-            Self::BadThickness(t) => write!(f, "thickness {t} is not a finite number >= 0"),
+            Self::OutOfRange { index } => {
+                write!(f, "sample {index} is beyond {MAX_COORDINATE:e} from the origin")
+            }
+            Self::ZeroArea => write!(f, "the surface has collapsed to zero area"),
+            Self::BadThickness(t) => {
+                write!(f, "thickness {t} is not a number in [0, {MAX_COORDINATE:e}]")
+            }
+            Self::TooThin { thickness, min } => write!(
+                f,
+                "thickness {thickness} is too thin to resolve at this surface's size \
+                 and coordinates (minimum {min:e}); use 0 for a surface"
+            ),
             Self::TooLarge { vertices } => {
                 write!(f, "{vertices} vertices exceed 32-bit indices")
             }
@@ -130,44 +207,74 @@ impl fmt::Display for BodyError {
 impl std::error::Error for BodyError {}
 
 /// Builds the body of thickness `thickness` around the sampled mid-surface
-/// `grid`; thickness 0 gives the open surface itself (one sheet).
+/// `grid`; thickness 0 gives the open surface itself (one sheet, facing the
+/// grid's normals). Never panics: every input it cannot use is a
+/// [`BodyError`]. The result depends only on the grid's numbers.
+///
+/// ```
+/// use faultline::geometry::body::body;
+/// use faultline::geometry::sampled::SurfaceGrid;
+///
+/// // A 100 x 60 horizontal rectangle, normals up, sampled 3 x 2.
+/// let grid = SurfaceGrid {
+///     nu: 3,
+///     nv: 2,
+///     positions: vec![
+///         [0.0, 0.0, 0.0], [0.0, 60.0, 0.0],
+///         [50.0, 0.0, 0.0], [50.0, 60.0, 0.0],
+///         [100.0, 0.0, 0.0], [100.0, 60.0, 0.0],
+///     ],
+///     normals: vec![[0.0, 0.0, 1.0]; 6],
+/// };
+/// let zone = body(&grid, 2.0).unwrap();
+/// assert!(zone.mesh.topology_welded().is_closed_manifold());
+/// assert!((zone.stats.volume.unwrap() - 100.0 * 60.0 * 2.0).abs() < 1e-9);
+/// assert_eq!(zone.stats.bbox, ([0.0, 0.0, -1.0], [100.0, 60.0, 1.0]));
+/// assert!(zone.folds.is_empty());
+///
+/// let sheet = body(&grid, 0.0).unwrap();
+/// assert_eq!(sheet.stats.volume, None);
+/// ```
 pub fn body(grid: &SurfaceGrid, thickness: f64) -> Result<Body, BodyError> {
-    let normals = validate(grid, thickness)?;
-    let base = sheet_triangles(grid);
-    let mut orient = winding_sign(grid, &normals, &base);
-    let (mut mesh, folds) = if thickness == 0.0 {
-        let mesh = TriMesh {
-            positions: grid.positions.clone(),
-            normals: normals.clone(),
-            triangles: base,
-        };
-        (mesh, Vec::new())
-    } else {
-        closed_body(grid, &normals, base, thickness / 2.0)
+    let Valid { bbox, mut normals } = validate(grid, thickness)?;
+    let welded = weld_poles(grid, &mut normals, &bbox);
+    let mid = Mid {
+        nu: grid.nu,
+        nv: grid.nv,
+        positions: welded.as_deref().unwrap_or(&grid.positions),
     };
-    if orient == 0.0 && thickness > 0.0 {
-        orient = mesh.volume();
-    }
-    if orient < 0.0 {
-        mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
-    }
     if thickness > 0.0 {
-        strip_normals(&mut mesh, 2 * grid.positions.len(), grid, &normals);
+        closed_body(&mid, normals, thickness / 2.0)
+    } else {
+        open_surface(&mid, normals)
     }
-    let stats = stats_of(&mesh, thickness > 0.0);
-    Ok(Body { mesh, stats, folds })
 }
 
-/// Checks the grid and returns its normals scaled to unit length.
-fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Vec<[f64; 3]>, BodyError> {
-    if !thickness.is_finite() || thickness < 0.0 {
+/// The mid-surface samples a body is built on: the grid's, with poles made
+/// exact.
+struct Mid<'a> {
+    nu: usize,
+    nv: usize,
+    positions: &'a [[f64; 3]],
+}
+
+/// A checked grid's bounding box and unit normals (with room for a body's).
+struct Valid {
+    bbox: Bbox,
+    normals: Vec<[f64; 3]>,
+}
+
+/// Checks the grid and thickness, so that nothing after it can fail but
+/// [`BodyError::ZeroArea`].
+fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Valid, BodyError> {
+    if !(0.0..=MAX_COORDINATE).contains(&thickness) {
         return Err(BodyError::BadThickness(thickness));
     }
     let (nu, nv) = (grid.nu, grid.nv);
     if nu < 2 || nv < 2 {
         return Err(BodyError::TooFewSamples { nu, nv });
     }
-    let expected = nu.checked_mul(nv).unwrap_or(usize::MAX);
+    let expected = nu.saturating_mul(nv);
     if grid.positions.len() != expected || grid.normals.len() != expected {
         return Err(BodyError::LengthMismatch {
             expected,
@@ -179,228 +286,518 @@ fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Vec<[f64; 3]>, BodyErr
     if vertices > u32::MAX as usize {
         return Err(BodyError::TooLarge { vertices });
     }
-    let finite = |p: &[f64; 3]| p.iter().all(|x| x.is_finite());
-    let unit = |(index, (p, n)): (usize, (&[f64; 3], &[f64; 3]))| {
-        if !finite(p) || !finite(n) {
+    let mut bbox = Bbox::EMPTY;
+    let capacity = if thickness > 0.0 { vertices } else { expected };
+    let mut normals = Vec::with_capacity(capacity);
+    let finite = |v: [f64; 3]| v[0].is_finite() & v[1].is_finite() & v[2].is_finite();
+    let small = |x: f64| x.abs() <= MAX_COORDINATE;
+    let in_range = |v: [f64; 3]| small(v[0]) & small(v[1]) & small(v[2]);
+    for (index, (&p, &n)) in grid.positions.iter().zip(&grid.normals).enumerate() {
+        if !(finite(p) & finite(n)) {
             return Err(BodyError::NonFinite { index });
         }
-        let len = norm(*n);
-        if len < 1e-12 {
-            return Err(BodyError::ZeroNormal { index });
+        if !in_range(p) {
+            return Err(BodyError::OutOfRange { index });
         }
-        Ok(n.map(|x| x / len))
-    };
-    grid.positions
-        .iter()
-        .zip(&grid.normals)
-        .enumerate()
-        .map(unit)
-        .collect()
+        normals.push(unit(n).ok_or(BodyError::ZeroNormal { index })?);
+        bbox.add(p);
+    }
+    if thickness > 0.0 {
+        let min = MIN_RELATIVE_THICKNESS * bbox.scale();
+        if thickness < min {
+            return Err(BodyError::TooThin { thickness, min });
+        }
+    }
+    Ok(Valid { bbox, normals })
 }
 
-/// Splits quad `q` (a closed loop of vertex indices) along its shorter
-/// diagonal, on a tie along the one through its lowest index; both triangles
-/// keep the loop's winding.
-fn split_quad(q: [u32; 4], pos: impl Fn(u32) -> [f64; 3]) -> [[u32; 3]; 2] {
-    let d02 = norm2(sub(pos(q[0]), pos(q[2])));
-    let d13 = norm2(sub(pos(q[1]), pos(q[3])));
-    let lowest = (0..4).min_by_key(|&k| q[k]).unwrap_or(0);
-    let use02 = d02 < d13 || (d02 == d13 && lowest % 2 == 0);
-    if use02 {
-        [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]
+/// Makes poles exact. Grid neighbours (along u or v) within
+/// [`POLE_TOLERANCE`] of the grid's scale are one point: where a control row
+/// collapses, the evaluator leaves a few ulps of scatter (more with weights
+/// and at world coordinates), which would leave sliver triangles and offsets
+/// that almost, but not exactly, coincide. Each group of such samples takes
+/// the position of its first sample and, in `normals`, the mean of its
+/// normals, so that its offsets coincide exactly and the cells it collapses
+/// are left out. Returns the new positions, or `None` if there is no pole.
+fn weld_poles(grid: &SurfaceGrid, normals: &mut [[f64; 3]], bbox: &Bbox) -> Option<Vec<[f64; 3]>> {
+    let (nu, nv, p) = (grid.nu, grid.nv, &grid.positions);
+    let tol = POLE_TOLERANCE * bbox.scale();
+    let close = |a: usize, b: usize| (0..3).all(|k| (p[a][k] - p[b][k]).abs() <= tol);
+    let pairs = (0..nu)
+        .flat_map(|i| (1..nv).map(move |j| (i * nv + j - 1, i * nv + j)))
+        .chain((nv..nu * nv).map(|b| (b - nv, b)));
+    // Union-find whose roots are each group's smallest index.
+    let mut root: Vec<u32> = Vec::new();
+    fn find(root: &mut [u32], mut x: u32) -> u32 {
+        while root[x as usize] != x {
+            root[x as usize] = root[root[x as usize] as usize];
+            x = root[x as usize];
+        }
+        x
+    }
+    for (a, b) in pairs.filter(|&(a, b)| close(a, b)) {
+        if root.is_empty() {
+            root = (0..nu as u32 * nv as u32).collect();
+        }
+        let (ra, rb) = (find(&mut root, a as u32), find(&mut root, b as u32));
+        let (lo, hi) = (ra.min(rb), ra.max(rb));
+        root[hi as usize] = lo;
+    }
+    if root.is_empty() {
+        return None;
+    }
+    let mut sums = vec![[0.0; 3]; p.len()];
+    let mut positions = p.clone();
+    for k in 0..p.len() {
+        let r = find(&mut root, k as u32);
+        root[k] = r;
+        let r = r as usize;
+        sums[r] = add(sums[r], normals[k]);
+        positions[k] = p[r];
+    }
+    for k in 0..p.len() {
+        let r = root[k] as usize;
+        normals[k] = unit(sums[r]).unwrap_or(normals[r]);
+    }
+    Some(positions)
+}
+
+/// `d` scaled to unit length; `None` if shorter than [`MIN_NORMAL_LENGTH`].
+/// Normals already unit to rounding (the usual case) pass through unchanged.
+#[inline]
+fn unit(d: [f64; 3]) -> Option<[f64; 3]> {
+    let len2 = norm2(d);
+    if (len2 - 1.0).abs() <= 8.0 * f64::EPSILON {
+        return Some(d);
+    }
+    if (1e-200..1e200).contains(&len2) {
+        let len = len2.sqrt();
+        return (len >= MIN_NORMAL_LENGTH).then(|| [d[0] / len, d[1] / len, d[2] / len]);
+    }
+    // Squares would under- or overflow: scale first.
+    let m = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let e = d.map(|x| x / m);
+    let len = norm(e);
+    (m > 0.0 && m * len >= MIN_NORMAL_LENGTH).then(|| e.map(|x| x / len))
+}
+
+/// A running axis-aligned bounding box (of finite points).
+#[derive(Clone, Copy)]
+struct Bbox {
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl Bbox {
+    const EMPTY: Bbox = Bbox {
+        lo: [f64::INFINITY; 3],
+        hi: [f64::NEG_INFINITY; 3],
+    };
+
+    #[inline]
+    fn add(&mut self, p: [f64; 3]) {
+        // Plain comparisons (the points are finite): faster than f64::min
+        // and than iterator chains here, where it runs twice per sample.
+        let lesser = |a: f64, b: f64| if b < a { b } else { a };
+        let greater = |a: f64, b: f64| if b > a { b } else { a };
+        let (lo, hi) = (self.lo, self.hi);
+        self.lo = [
+            lesser(lo[0], p[0]),
+            lesser(lo[1], p[1]),
+            lesser(lo[2], p[2]),
+        ];
+        self.hi = [
+            greater(hi[0], p[0]),
+            greater(hi[1], p[1]),
+            greater(hi[2], p[2]),
+        ];
+    }
+
+    /// The larger of the diagonal and the largest coordinate magnitude: the
+    /// scale of relative tolerances.
+    fn scale(&self) -> f64 {
+        let (lo, hi) = (self.lo, self.hi);
+        let magnitude = (0..3).fold(0.0f64, |m, k| m.max(lo[k].abs()).max(hi[k].abs()));
+        norm(sub(hi, lo)).max(magnitude)
+    }
+
+    fn centre(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| (self.lo[k] + self.hi[k]) / 2.0)
+    }
+}
+
+/// Twice the area and six times the signed volume (about `centre`) of the
+/// triangles added so far, as in [`TriMesh::area_and_volume`].
+struct Measure {
+    centre: [f64; 3],
+    twice_area: f64,
+    six_volume: f64,
+}
+
+impl Measure {
+    /// Adds the triangles of a fan from `p` whose `(b - a) x (c - a)` are
+    /// `g1` and `g2` (one triangle when `g2` is zero).
+    #[inline]
+    fn add(&mut self, p: [f64; 3], g1: [f64; 3], g2: [f64; 3]) {
+        self.twice_area += norm(g1) + norm(g2);
+        self.six_volume += dot(sub(p, self.centre), add(g1, g2));
+    }
+}
+
+#[inline]
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[inline]
+fn neg(a: [f64; 3]) -> [f64; 3] {
+    [-a[0], -a[1], -a[2]]
+}
+
+/// Does triangle `t` have two corners at the same position?
+#[inline]
+fn collapsed(positions: &[[f64; 3]], t: &[u32; 3]) -> bool {
+    let [a, b, c] = t.map(|v| positions[v as usize]);
+    a == b || b == c || a == c
+}
+
+/// Quad `q` (a closed loop of vertex indices) rotated so that its shorter
+/// diagonal runs from its first corner: r0-r2, giving triangles [r0, r1, r2]
+/// and [r0, r2, r3], both in the loop's winding. On a tie, the diagonal
+/// through the corner with the smallest position (lexicographically), so
+/// that the split depends on the geometry only, not on the labels.
+#[inline]
+fn split_quad(q: [u32; 4], positions: &[[f64; 3]]) -> [u32; 4] {
+    let pos = |k: usize| positions[q[k] as usize];
+    let (d02, d13) = (norm2(sub(pos(0), pos(2))), norm2(sub(pos(1), pos(3))));
+    if d02 < d13 || (d02 == d13 && smallest_corner(q.map(|v| positions[v as usize])) % 2 == 0) {
+        q
     } else {
-        [[q[0], q[1], q[3]], [q[1], q[2], q[3]]]
+        [q[1], q[2], q[3], q[0]]
     }
 }
 
-/// Two triangles per cell, cell-major (cell (i, j) owns triangles
-/// `2 * (i * (nv-1) + j)` and the next), in grid indices, wound a -> b -> c -> d
-/// (counter-clockwise in the (u, v) plane, i.e. facing S_u x S_v).
-fn sheet_triangles(grid: &SurfaceGrid) -> Vec<[u32; 3]> {
+/// Which of four (finite) positions is lexicographically smallest (the first
+/// of equals).
+fn smallest_corner(p: [[f64; 3]; 4]) -> usize {
+    let less = |a: &[f64; 3], b: &[f64; 3]| a.partial_cmp(b) == Some(std::cmp::Ordering::Less);
+    (1..4).fold(0, |best, k| if less(&p[k], &p[best]) { k } else { best })
+}
+
+/// The two triangles of a split quad (see [`split_quad`]).
+#[inline]
+fn fan(r: [u32; 4]) -> [[u32; 3]; 2] {
+    [[r[0], r[1], r[2]], [r[0], r[2], r[3]]]
+}
+
+/// `(b - a) x (c - a)` of both triangles of split quad `r` in `positions`.
+#[inline]
+fn fan_crosses(positions: &[[f64; 3]], r: [u32; 4]) -> ([f64; 3], [f64; 3]) {
+    let p = |k: usize| positions[r[k] as usize];
+    let a = p(0);
+    let (e1, e2, e3) = (sub(p(1), a), sub(p(2), a), sub(p(3), a));
+    (cross(e1, e2), cross(e2, e3))
+}
+
+/// Calls `f(cell, r)` for every grid cell, cell-major (cell (i, j) is number
+/// `i * (nv-1) + j`), with `r` its loop a = (i, j) -> b = (i+1, j) ->
+/// c = (i+1, j+1) -> d = (i, j+1) of grid indices (counter-clockwise in the
+/// (u, v) plane, i.e. facing S_u x S_v), split on the mid-surface as by
+/// [`split_quad`].
+#[inline]
+fn for_each_cell(grid: &Mid, mut f: impl FnMut(usize, [u32; 4])) {
     let (nu, nv) = (grid.nu, grid.nv);
-    let mut tris = Vec::with_capacity(2 * (nu - 1) * (nv - 1));
-    let pos = |v: u32| grid.positions[v as usize];
+    let mid = &grid.positions[..nu * nv];
+    let mut cell = 0;
     for i in 0..nu - 1 {
-        for j in 0..nv - 1 {
-            let id = |i: usize, j: usize| grid.index(i, j) as u32;
-            let q = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
-            tris.extend(split_quad(q, pos));
+        for a in i * nv..i * nv + nv - 1 {
+            // split_quad, unrolled on the slice (it is the hot loop).
+            let (b, c, d) = (a + nv, a + nv + 1, a + 1);
+            let (d02, d13) = (norm2(sub(mid[a], mid[c])), norm2(sub(mid[b], mid[d])));
+            let tie02 = || smallest_corner([mid[a], mid[b], mid[c], mid[d]]) % 2 == 0;
+            let [a, b, c, d] = [a, b, c, d].map(|v| v as u32);
+            let r = if d02 < d13 || (d02 == d13 && tie02()) {
+                [a, b, c, d]
+            } else {
+                [b, c, d, a]
+            };
+            f(cell, r);
+            cell += 1;
         }
     }
-    tris
 }
 
-/// > 0 when the grid normals agree with the cells' winding, < 0 when they
-/// oppose it, 0 when undecidable. Each triangle votes with its area.
-fn winding_sign(grid: &SurfaceGrid, normals: &[[f64; 3]], tris: &[[u32; 3]]) -> f64 {
-    tris.iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| grid.positions[v as usize]);
-            let n = t.iter().fold([0.0; 3], |s, &v| {
-                let n = normals[v as usize];
-                [s[0] + n[0], s[1] + n[1], s[2] + n[2]]
-            });
-            dot(cross(sub(b, a), sub(c, a)), n)
-        })
-        .sum()
+/// A cell's mid-surface winding normal against the sum of its corners' grid
+/// normals: > 0 when they agree. Summed over the mid-surface (each cell
+/// voting with its area), it decides the orientation.
+#[inline]
+fn vote(normals: &[[f64; 3]], r: [u32; 4], g: [f64; 3]) -> f64 {
+    let n = |k: usize| normals[r[k] as usize];
+    dot(g, add(add(n(0), n(1)), add(n(2), n(3))))
 }
 
-/// Both offset sheets and the rim strips, in the base winding (upper sheet
-/// facing the cells' winding normal), plus the folds of either sheet.
-fn closed_body(
-    grid: &SurfaceGrid,
-    normals: &[[f64; 3]],
-    base: Vec<[u32; 3]>,
-    half: f64,
-) -> (TriMesh, Vec<Fold>) {
-    let n = grid.positions.len();
-    let offset = |s: f64| {
-        grid.positions
-            .iter()
-            .zip(normals)
-            .map(move |(p, d)| [0, 1, 2].map(|k| p[k] + s * half * d[k]))
-    };
-    let mut positions: Vec<[f64; 3]> = offset(1.0).chain(offset(-1.0)).collect();
-    let mut vnormals: Vec<[f64; 3]> = normals.to_vec();
-    vnormals.extend(normals.iter().map(|d| d.map(|x| -x)));
-    let mut folds = find_folds(grid, &positions[..n], &base, Sheet::Upper);
-    folds.extend(find_folds(grid, &positions[n..], &base, Sheet::Lower));
-    let lower = base.iter().map(|t| [t[0], t[2], t[1]].map(|v| v + n as u32));
-    let mut triangles: Vec<[u32; 3]> = base.iter().copied().chain(lower).collect();
-    for side in boundary_sides(grid) {
-        add_strip(&side, n as u32, &mut positions, &mut triangles);
+/// Thickness 0: the mid-surface itself, wound to face its normals.
+fn open_surface(grid: &Mid, normals: Vec<[f64; 3]>) -> Result<Body, BodyError> {
+    let mid = grid.positions;
+    let mut bbox = Bbox::EMPTY;
+    mid.iter().for_each(|&p| bbox.add(p));
+    let mut triangles = Vec::with_capacity(2 * (grid.nu - 1) * (grid.nv - 1));
+    let (mut twice_area, mut orientation) = (0.0, 0.0);
+    for_each_cell(grid, |_, r| {
+        let (g1, g2) = fan_crosses(mid, r);
+        twice_area += norm(g1) + norm(g2);
+        orientation += vote(&normals, r, add(g1, g2));
+        triangles.extend(fan(r));
+    });
+    if twice_area == 0.0 {
+        return Err(BodyError::ZeroArea);
     }
-    vnormals.resize(positions.len(), [0.0; 3]);
+    triangles.retain(|t| !collapsed(mid, t));
+    if orientation < 0.0 {
+        triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    }
+    let stats = BodyStats {
+        triangles: triangles.len(),
+        vertices: mid.len(),
+        area: twice_area / 2.0,
+        volume: None,
+        bbox: (bbox.lo, bbox.hi),
+    };
     let mesh = TriMesh {
-        positions,
-        normals: vnormals,
+        positions: mid.to_vec(),
+        normals,
         triangles,
     };
-    (mesh, folds)
+    Ok(Body {
+        mesh,
+        stats,
+        folds: Vec::new(),
+    })
+}
+
+/// Thickness > 0: both offset sheets (`half` = t/2 along the grid's unit
+/// `normals`, which have room for the whole body's) and the rim strips,
+/// wound outward, and the folds of either sheet.
+fn closed_body(grid: &Mid, mut normals: Vec<[f64; 3]>, half: f64) -> Result<Body, BodyError> {
+    let (nu, nv) = (grid.nu, grid.nv);
+    let n = nu * nv;
+    let n32 = n as u32;
+    // Exact sizes: four strips with 2 copies of each rim sample (corners in
+    // two sides), 2 triangles per rim edge.
+    let rim = 2 * (nu + nv);
+    let cell_count = (nu - 1) * (nv - 1);
+    let mid = grid.positions;
+    let mut positions = Vec::with_capacity(2 * n + 2 * rim);
+    positions.resize(2 * n, [0.0; 3]);
+    normals.resize(2 * n, [0.0; 3]);
+    let mut bbox = Bbox::EMPTY;
+    let (upper, lower) = positions.split_at_mut(n);
+    let (unit, opposite) = normals.split_at_mut(n);
+    for k in 0..n {
+        let (p, d) = (mid[k], unit[k]);
+        upper[k] = [p[0] + half * d[0], p[1] + half * d[1], p[2] + half * d[2]];
+        lower[k] = [p[0] - half * d[0], p[1] - half * d[1], p[2] - half * d[2]];
+        opposite[k] = neg(d);
+        bbox.add(upper[k]);
+        bbox.add(lower[k]);
+    }
+    let mut measure = Measure {
+        centre: bbox.centre(),
+        twice_area: 0.0,
+        six_volume: 0.0,
+    };
+
+    // The sheets, in the base winding: upper as the cells, lower reversed.
+    let (upper, lower) = positions.split_at(n);
+    let mut triangles = Vec::with_capacity(4 * cell_count + 2 * (rim - 4));
+    triangles.resize(4 * cell_count, [0; 3]);
+    let (up_tris, lo_tris) = triangles.split_at_mut(2 * cell_count);
+    let (mut up_folds, mut lo_folds) = (vec![0u8; cell_count], vec![0u8; cell_count]);
+    let (mut orientation, mut any_fold, mut any_zero, mut any_area) = (0.0, false, false, false);
+    let zero = [0.0; 3];
+    for_each_cell(grid, |cell, r| {
+        let (m1, m2) = fan_crosses(mid, r);
+        let (u1, u2) = fan_crosses(upper, r);
+        let (l1, l2) = fan_crosses(lower, r);
+        orientation += vote(&normals, r, add(m1, m2));
+        measure.add(upper[r[0] as usize], u1, u2);
+        measure.add(lower[r[0] as usize], neg(l1), neg(l2));
+        any_zero |= u1 == zero || u2 == zero || l1 == zero || l2 == zero;
+        any_area |= m1 != zero || m2 != zero;
+        // Inverted (or vanished) against a mid-surface triangle with area.
+        let inverted = |m: [f64; 3], g: [f64; 3]| (m != zero && dot(m, g) <= 0.0) as u8;
+        up_folds[cell] = inverted(m1, u1) + inverted(m2, u2);
+        lo_folds[cell] = inverted(m1, l1) + inverted(m2, l2);
+        any_fold |= up_folds[cell] + lo_folds[cell] > 0;
+        for (k, [a, b, c]) in fan(r).into_iter().enumerate() {
+            up_tris[2 * cell + k] = [a, b, c];
+            lo_tris[2 * cell + k] = [a + n32, c + n32, b + n32];
+        }
+    });
+    if !any_area {
+        return Err(BodyError::ZeroArea);
+    }
+    if any_zero {
+        triangles.retain(|t| !collapsed(&positions, t));
+    }
+    for side in boundary_sides(nu, nv) {
+        add_strip(
+            side,
+            n32,
+            &mut positions,
+            &mut normals,
+            &mut triangles,
+            &mut measure,
+        );
+    }
+
+    // Outward: flip everything if the grid normals oppose the cells' winding
+    // (or, if that is undecidable, if the volume came out negative).
+    let flip = orientation < 0.0 || (orientation == 0.0 && measure.six_volume < 0.0);
+    if flip {
+        triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        measure.six_volume = -measure.six_volume;
+    }
+    finish_strip_normals(&mut normals, n, nu, nv, flip);
+
+    let folds = if any_fold {
+        let mut folds = fold_patches(&up_folds, nu - 1, nv - 1, Sheet::Upper);
+        folds.extend(fold_patches(&lo_folds, nu - 1, nv - 1, Sheet::Lower));
+        folds
+    } else {
+        Vec::new()
+    };
+    let stats = BodyStats {
+        triangles: triangles.len(),
+        vertices: positions.len(),
+        area: measure.twice_area / 2.0,
+        volume: Some(measure.six_volume / 6.0),
+        bbox: (bbox.lo, bbox.hi),
+    };
+    let mesh = TriMesh {
+        positions,
+        normals,
+        triangles,
+    };
+    Ok(Body { mesh, stats, folds })
 }
 
 /// The grid's boundary as four sides of sample indices, in the direction the
 /// base winding traverses them: j = 0 with i rising, i = nu-1 with j rising,
 /// j = nv-1 with i falling, i = 0 with j falling. Corners appear in two sides.
-fn boundary_sides(grid: &SurfaceGrid) -> [Vec<u32>; 4] {
-    let (nu, nv) = (grid.nu, grid.nv);
-    let id = |i: usize, j: usize| grid.index(i, j) as u32;
+fn boundary_sides(nu: usize, nv: usize) -> [impl Iterator<Item = u32> + Clone; 4] {
+    // Sample k of a side of `len` samples is (i0 + k di, j0 + k dj).
+    let side = move |len: usize, (i0, j0): (usize, usize), (di, dj): (isize, isize)| {
+        (0..len as isize).map(move |k| {
+            let (i, j) = (i0 as isize + k * di, j0 as isize + k * dj);
+            (i as usize * nv + j as usize) as u32
+        })
+    };
     [
-        (0..nu).map(|i| id(i, 0)).collect(),
-        (0..nv).map(|j| id(nu - 1, j)).collect(),
-        (0..nu).rev().map(|i| id(i, nv - 1)).collect(),
-        (0..nv).rev().map(|j| id(0, j)).collect(),
+        side(nu, (0, 0), (1, 0)),
+        side(nv, (nu - 1, 0), (0, 1)),
+        side(nu, (nu - 1, nv - 1), (-1, 0)),
+        side(nv, (0, nv - 1), (0, -1)),
     ]
 }
 
 /// Appends the strip joining the upper rim `side` (sample indices; the lower
-/// copy is at `+ n`) to the lower one, with its own copies of the rim vertices.
+/// copy is at `+ n`) to the lower one, in the base winding, with its own
+/// copies of the rim vertices (the side's upper rim, then its lower rim).
 /// Quad k is the loop U_{k+1} -> U_k -> L_k -> L_{k+1}: it runs each rim edge
-/// against the sheet that owns it, so the welded body is consistently oriented.
-fn add_strip(side: &[u32], n: u32, positions: &mut Vec<[f64; 3]>, tris: &mut Vec<[u32; 3]>) {
-    let m = side.len() as u32;
+/// against the sheet that owns it, so the welded body is consistently
+/// oriented. Each copy's normal accumulates its triangles' area-weighted
+/// normals, for [`finish_strip_normals`].
+fn add_strip(
+    side: impl Iterator<Item = u32> + Clone,
+    n: u32,
+    positions: &mut Vec<[f64; 3]>,
+    normals: &mut Vec<[f64; 3]>,
+    triangles: &mut Vec<[u32; 3]>,
+    measure: &mut Measure,
+) {
     let first = positions.len() as u32;
-    let rim: Vec<[f64; 3]> = (side.iter().map(|&g| positions[g as usize]))
-        .chain(side.iter().map(|&g| positions[(g + n) as usize]))
-        .collect();
-    positions.extend(rim);
+    for g in side.clone() {
+        positions.push(positions[g as usize]);
+    }
+    for g in side {
+        positions.push(positions[(g + n) as usize]);
+    }
+    normals.resize(positions.len(), [0.0; 3]);
+    let m = (positions.len() as u32 - first) / 2;
     let (up, lo) = (|k: u32| first + k, |k: u32| first + m + k);
     for k in 0..m - 1 {
-        let q = [up(k + 1), up(k), lo(k), lo(k + 1)];
-        tris.extend(split_quad(q, |v| positions[v as usize]));
+        let r = split_quad([up(k + 1), up(k), lo(k), lo(k + 1)], positions);
+        let (g1, g2) = fan_crosses(positions, r);
+        measure.add(positions[r[0] as usize], g1, g2);
+        for (t, g) in fan(r).into_iter().zip([g1, g2]) {
+            if g == [0.0; 3] && collapsed(positions, &t) {
+                continue;
+            }
+            for v in t {
+                normals[v as usize] = add(normals[v as usize], g);
+            }
+            triangles.push(t);
+        }
     }
 }
 
-/// Sets each strip vertex's normal (vertices from `first` on) to the
-/// area-weighted mean of its strip triangles' normals; where that vanishes (a
-/// collapsed rim edge), to the nearest sheet's normal.
-fn strip_normals(mesh: &mut TriMesh, first: usize, grid: &SurfaceGrid, normals: &[[f64; 3]]) {
-    let mut acc = vec![[0.0; 3]; mesh.positions.len() - first];
-    for t in mesh.triangles.iter().filter(|t| t[0] as usize >= first) {
-        let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
-        let g = cross(sub(b, a), sub(c, a));
-        for &v in t {
-            let s = &mut acc[v as usize - first];
-            *s = [s[0] + g[0], s[1] + g[1], s[2] + g[2]];
-        }
-    }
-    let sides = boundary_sides(grid);
-    let owners = sides.iter().flat_map(|s| s.iter().chain(s.iter()));
-    for ((k, s), &g) in acc.iter().enumerate().zip(owners) {
-        let len = norm(*s);
-        mesh.normals[first + k] = if len > 0.0 {
-            s.map(|x| x / len)
+/// Turns the strip copies' accumulated normals (vertices from `2 n` on) into
+/// unit normals in the final winding (`flip`ped like the triangles). Where
+/// the sum vanishes (a rim edge collapsed to a point, or running along the
+/// normal), a copy takes the normal of the sheet vertex it copies.
+fn finish_strip_normals(normals: &mut [[f64; 3]], n: usize, nu: usize, nv: usize, flip: bool) {
+    let sign = if flip { -1.0 } else { 1.0 };
+    // The sheet vertex each strip copy copies, in add_strip's order.
+    let sources = boundary_sides(nu, nv)
+        .into_iter()
+        .flat_map(|side| side.clone().chain(side.map(|g| g + n as u32)));
+    for (v, g) in (2 * n..normals.len()).zip(sources) {
+        let len = norm(normals[v]);
+        normals[v] = if len > 0.0 {
+            normals[v].map(|x| sign * x / len)
         } else {
             normals[g as usize]
         };
     }
 }
 
-/// Folded patches of one offset sheet: cells with a triangle whose normal
-/// opposes (or vanishes against) its mid-surface triangle's, grouped into
-/// 4-connected patches in a deterministic scan order.
-fn find_folds(grid: &SurfaceGrid, sheet: &[[f64; 3]], base: &[[u32; 3]], which: Sheet) -> Vec<Fold> {
-    let tri_normal = |pts: &[[f64; 3]], t: &[u32; 3]| {
-        let [a, b, c] = t.map(|v| pts[v as usize]);
-        cross(sub(b, a), sub(c, a))
-    };
-    let inverted: Vec<usize> = base
-        .chunks(2)
-        .map(|cell| {
-            cell.iter()
-                .filter(|t| {
-                    let mid = tri_normal(&grid.positions, t);
-                    norm2(mid) > 0.0 && dot(mid, tri_normal(sheet, t)) <= 0.0
-                })
-                .count()
-        })
-        .collect();
-    patches(&inverted, grid.nu - 1, grid.nv - 1)
-        .into_iter()
-        .map(|(u, v, count)| Fold {
-            sheet: which,
-            u_range: [u[0], u[1] + 1],
-            v_range: [v[0], v[1] + 1],
-            count,
-        })
-        .collect()
-}
-
-/// 4-connected groups of cells with a non-zero count in a `cu x cv` cell grid:
-/// (cell range along u, along v, summed count), in order of first cell.
-fn patches(counts: &[usize], cu: usize, cv: usize) -> Vec<([usize; 2], [usize; 2], usize)> {
+/// The folds of one sheet from its per-cell counts of inverted triangles in a
+/// `cu x cv` cell grid (cell-major): 8-connected patches of cells with a
+/// non-zero count, in order of each patch's first cell.
+fn fold_patches(counts: &[u8], cu: usize, cv: usize, sheet: Sheet) -> Vec<Fold> {
     let mut seen = vec![false; counts.len()];
-    let mut out = Vec::new();
+    let mut folds = Vec::new();
+    let mut stack = Vec::new();
     for start in 0..counts.len() {
         if counts[start] == 0 || seen[start] {
             continue;
         }
         seen[start] = true;
-        let (mut u, mut v, mut total) = ([cu, 0], [cv, 0], 0);
-        let mut stack = vec![start];
+        stack.push(start);
+        let (mut u, mut v, mut count) = ([cu, 0], [cv, 0], 0);
         while let Some(c) = stack.pop() {
             let (i, j) = (c / cv, c % cv);
-            (u, v, total) = ([u[0].min(i), u[1].max(i)], [v[0].min(j), v[1].max(j)], total + counts[c]);
-            let next = [(i > 0, c.wrapping_sub(cv)), (i + 1 < cu, c + cv), (j > 0, c.wrapping_sub(1)), (j + 1 < cv, c + 1)];
-            for (ok, d) in next {
-                if ok && counts[d] > 0 && !seen[d] {
-                    seen[d] = true;
-                    stack.push(d);
+            u = [u[0].min(i), u[1].max(i)];
+            v = [v[0].min(j), v[1].max(j)];
+            count += counts[c] as usize;
+            for ni in i.saturating_sub(1)..(i + 2).min(cu) {
+                for nj in j.saturating_sub(1)..(j + 2).min(cv) {
+                    let d = ni * cv + nj;
+                    if counts[d] > 0 && !seen[d] {
+                        seen[d] = true;
+                        stack.push(d);
+                    }
                 }
             }
         }
-        out.push((u, v, total));
+        // Cells i0..=i1 span samples i0..=i1 + 1.
+        folds.push(Fold {
+            sheet,
+            u_range: [u[0], u[1] + 1],
+            v_range: [v[0], v[1] + 1],
+            count,
+        });
     }
-    out
-}
-
-/// Statistics of a finished mesh; `closed` says whether its volume means anything.
-fn stats_of(mesh: &TriMesh, closed: bool) -> BodyStats {
-    BodyStats {
-        triangles: mesh.triangles.len(),
-        vertices: mesh.positions.len(),
-        area: mesh.area(),
-        volume: if closed { mesh.volume() } else { 0.0 },
-        bbox: mesh.bounding_box().unwrap_or(([0.0; 3], [0.0; 3])),
-    }
+    folds
 }
