@@ -1,7 +1,9 @@
 //! Fault-body construction from an already sampled mid-surface: one body of
 //! a 160 x 80 grid (the default fault resolution), and a network-sized batch
 //! of 1,000 bodies at 40 x 30. The grids are sampled once, outside the timed
-//! loop, so this measures offsetting, strips, fold detection and statistics.
+//! loop, so this measures offsetting, strips, fold detection and statistics,
+//! and the allocation (and, for the batch, the first touch) of the meshes:
+//! all 1,000 bodies are kept, as a build keeps them for its outputs.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use faultline::geometry::body::body;
