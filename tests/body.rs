@@ -970,7 +970,7 @@ proptest! {
             prop_assert!(m.positions.iter().all(finite) && m.normals.iter().all(finite));
             prop_assert!(m.triangles.iter().flatten().all(|&v| (v as usize) < m.positions.len()));
             prop_assert!(b.stats.area.is_finite());
-            prop_assert!(b.stats.volume.map_or(true, f64::is_finite));
+            prop_assert!(b.stats.volume.is_none_or(f64::is_finite));
         }
     }
 }
