@@ -37,3 +37,19 @@ pub struct Network {
     pub order: Vec<String>,
     pub parts: Vec<Part>,
 }
+
+/// A relation as the build applies it: the mode and slip after the defaults of
+/// DSL.md (the cut stage's measurements join it when it exists).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RelationRecord {
+    pub younger: String,
+    pub older: String,
+    /// `cuts`, `abuts` or `after`.
+    pub kind: &'static str,
+    /// `small` or `large` for a cut: as given, else small when |slip| <= the
+    /// younger fault's thickness.
+    pub mode: Option<&'static str>,
+    /// For a cut, the slip as given: the relation's, else the younger
+    /// fault's, else zero.
+    pub slip: Option<[f64; 3]>,
+}
