@@ -5,6 +5,7 @@ use std::path::Path;
 use super::report::Reporter;
 use super::{Cli, Command};
 use crate::diag::{self, Diagnostic};
+use crate::emit::SceneFormat;
 
 /// Exit code: success.
 const OK: u8 = 0;
@@ -19,6 +20,26 @@ pub fn run(cli: &Cli) -> u8 {
         Command::Check { files } => check(&r, files),
         Command::Order { file, dot } => order(&r, file, *dot),
         Command::Fmt { files, check } => fmt(&r, files, *check),
+        Command::Build {
+            file,
+            out_dir,
+            gltf,
+            check,
+            timings,
+        } => build(
+            &r,
+            file,
+            &BuildOptions {
+                out_dir,
+                format: if *gltf {
+                    SceneFormat::GltfSeparate
+                } else {
+                    SceneFormat::Glb
+                },
+                check: *check,
+                timings: *timings,
+            },
+        ),
     }
 }
 
@@ -98,6 +119,106 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
         } else if let Err(e) = crate::build::output::write_atomic(path, formatted.as_bytes()) {
             r.failure(&format!("cannot write {}: {e}", path.display()));
             code = USAGE;
+        }
+    }
+    code
+}
+
+struct BuildOptions<'a> {
+    out_dir: &'a Path,
+    format: SceneFormat,
+    check: bool,
+    timings: bool,
+}
+
+/// `build`: check, build, then write every output atomically or, with
+/// `--check`, compare them with the files on disk. Nothing is written unless
+/// the whole build succeeded.
+fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
+    let started = std::time::Instant::now();
+    let Some(source) = read(r, path) else {
+        return USAGE;
+    };
+    let name = path.display().to_string();
+    let mut timings = crate::build::Timings::default();
+    let (checked, diags) = timings.record("check", || crate::check(&source));
+    r.diagnostics(&name, &source, &diags);
+    let Some(checked) = checked else {
+        r.summary(&diags);
+        return FAILED;
+    };
+    let built = match crate::build::build(&checked, &mut timings) {
+        Ok(b) => b,
+        Err(errors) => {
+            r.diagnostics(&name, &source, &errors);
+            r.summary(&errors);
+            return FAILED;
+        }
+    };
+    r.diagnostics(&name, &source, &built.warnings);
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "model".into());
+    let files = match timings.record("emit", || crate::emit::outputs(&built, &stem, opts.format)) {
+        Ok(f) => f,
+        Err(e) => {
+            r.failure(&format!("cannot write the outputs of {name}: {e}"));
+            return FAILED;
+        }
+    };
+    let code = if opts.check {
+        compare(r, opts.out_dir, &files)
+    } else {
+        let staged: Vec<_> = files
+            .iter()
+            .map(|f| (opts.out_dir.join(&f.name), f.bytes.clone()))
+            .collect();
+        match timings.record("write", || crate::build::output::write_all_atomic(&staged)) {
+            Ok(()) => {
+                for (p, bytes) in &staged {
+                    eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
+                }
+                OK
+            }
+            Err(e) => {
+                r.failure(&format!("cannot write to {}: {e}", opts.out_dir.display()));
+                USAGE
+            }
+        }
+    };
+    if opts.timings {
+        for (stage, d) in &timings.stages {
+            eprintln!("{stage:>10} {:>9.3} ms", d.as_secs_f64() * 1e3);
+        }
+        eprintln!(
+            "{:>10} {:>9.3} ms",
+            "total",
+            started.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    code
+}
+
+/// `build --check`: which outputs are missing or differ from what is on disk.
+fn compare(r: &Reporter, dir: &Path, files: &[crate::emit::OutputFile]) -> u8 {
+    let mut code = OK;
+    for f in files {
+        let path = dir.join(&f.name);
+        match std::fs::read(&path) {
+            Ok(bytes) if bytes == f.bytes => {}
+            Ok(_) => {
+                println!("differs: {}", path.display());
+                code = FAILED;
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                println!("missing: {}", path.display());
+                code = FAILED;
+            }
+            Err(e) => {
+                r.failure(&format!("cannot read {}: {e}", path.display()));
+                return USAGE;
+            }
         }
     }
     code

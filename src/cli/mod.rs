@@ -54,6 +54,23 @@ pub enum Command {
         #[arg(long)]
         dot: bool,
     },
+    /// Build every fault body and write the outputs (a .glb by default).
+    Build {
+        file: PathBuf,
+        /// Output directory.
+        #[arg(short = 'o', long = "out-dir", default_value = "out")]
+        out_dir: PathBuf,
+        /// Write .gltf + .bin instead of .glb.
+        #[arg(long)]
+        gltf: bool,
+        /// Build in memory and compare with the files in the output directory:
+        /// list those missing or different, exit 1 if any; write nothing.
+        #[arg(long)]
+        check: bool,
+        /// Print the time each stage took (to stderr).
+        #[arg(long)]
+        timings: bool,
+    },
     /// Rewrite files in the canonical layout.
     Fmt {
         #[arg(required = true)]

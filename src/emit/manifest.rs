@@ -1,0 +1,194 @@
+//! `<stem>.manifest.ron`: the review document of a build. What a reviewer
+//! reads next to a diff of the source: the order, each part's size, each
+//! relation as given, what each profile shows, and the hash of every other
+//! output. Numbers are rounded to the model tolerance so that changes below
+//! it do not show up in a diff.
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+use super::OutputFile;
+use crate::build::network::{Network, RelationRecord};
+use crate::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};
+
+#[derive(Serialize)]
+struct Manifest<'a> {
+    model: Option<&'a str>,
+    units: &'a str,
+    crs: Option<&'a str>,
+    origin: [f64; 3],
+    tool: &'static str,
+    order: &'a [String],
+    parts: Vec<PartEntry<'a>>,
+    relations: Vec<RelationRecord>,
+    profiles: Vec<ProfileEntry>,
+    files: Vec<FileEntry<'a>>,
+}
+
+#[derive(Serialize)]
+struct PartEntry<'a> {
+    name: &'a str,
+    fault: &'a str,
+    triangles: usize,
+    vertices: usize,
+    area: f64,
+    /// `None` for an open surface (thickness 0).
+    volume: Option<f64>,
+    bbox: ([f64; 3], [f64; 3]),
+}
+
+#[derive(Serialize)]
+struct ProfileEntry {
+    name: String,
+    /// `elevation 135` or `section (x0, y0) to (x1, y1)`.
+    plane: String,
+    faults: Vec<ProfileFault>,
+}
+
+#[derive(Serialize)]
+struct ProfileFault {
+    fault: String,
+    polygons: usize,
+    polylines: usize,
+}
+
+#[derive(Serialize)]
+struct FileEntry<'a> {
+    name: &'a str,
+    sha256: String,
+}
+
+/// The manifest of a build whose other outputs are `files`.
+pub fn manifest(
+    network: &Network,
+    relations: &[RelationRecord],
+    profiles: &[ProfileSpec],
+    files: &[OutputFile],
+) -> String {
+    let r = Rounder::new(network.info.tolerance);
+    let parts = network
+        .parts
+        .iter()
+        .map(|p| {
+            let (lo, hi) = p.mesh.bounding_box().unwrap_or(([0.0; 3], [0.0; 3]));
+            PartEntry {
+                name: &p.name,
+                fault: &p.fault,
+                triangles: p.mesh.triangles.len(),
+                vertices: p.mesh.positions.len(),
+                area: r.round(p.mesh.area()),
+                volume: (p.thickness > 0.0).then(|| r.round(p.mesh.volume())),
+                bbox: (r.point(lo), r.point(hi)),
+            }
+        })
+        .collect();
+    let relations = relations
+        .iter()
+        .map(|rel| RelationRecord {
+            slip: rel.slip.map(|s| r.point(s)),
+            ..rel.clone()
+        })
+        .collect();
+    let profiles = profiles
+        .iter()
+        .map(|p| profile_entry(network, p, &r))
+        .collect();
+    let files = files
+        .iter()
+        .map(|f| FileEntry {
+            name: &f.name,
+            sha256: hex(&Sha256::digest(&f.bytes)),
+        })
+        .collect();
+    let m = Manifest {
+        model: network.info.name.as_deref(),
+        units: &network.info.units,
+        crs: network.info.crs.as_deref(),
+        origin: r.point(network.info.origin),
+        tool: concat!("faultline ", env!("CARGO_PKG_VERSION")),
+        order: &network.order,
+        parts,
+        relations,
+        profiles,
+        files,
+    };
+    let config = ron::ser::PrettyConfig::new().indentor("    ".to_string());
+    let mut text = ron::ser::to_string_pretty(&m, config).expect("a manifest always serialises");
+    text.push('\n');
+    text
+}
+
+fn profile_entry(network: &Network, p: &ProfileSpec, r: &Rounder) -> ProfileEntry {
+    let plane = match &p.kind {
+        SectionPlane::Elevation(z) => format!("elevation {}", r.round(*z)),
+        SectionPlane::Vertical { from, to } => format!(
+            "section ({}, {}) to ({}, {})",
+            r.round(from[0]),
+            r.round(from[1]),
+            r.round(to[0]),
+            r.round(to[1])
+        ),
+    };
+    let mut faults: Vec<ProfileFault> = Vec::new();
+    for fault in &network.order {
+        let (mut polygons, mut polylines) = (0, 0);
+        for part in network.parts.iter().filter(|q| &q.fault == fault) {
+            let shape = if part.thickness > 0.0 {
+                Shape::Body
+            } else {
+                Shape::Surface
+            };
+            let s = section_mesh(&part.mesh, &p.kind, shape);
+            polygons += s.polygons.len();
+            polylines += s.polylines.len();
+        }
+        if polygons + polylines > 0 {
+            faults.push(ProfileFault {
+                fault: fault.clone(),
+                polygons,
+                polylines,
+            });
+        }
+    }
+    ProfileEntry {
+        name: p.name.clone(),
+        plane,
+        faults,
+    }
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Rounds to the decimals the tolerance resolves (0.001 -> 3 decimals), via
+/// decimal text so that the printed value is exactly the rounded one.
+struct Rounder {
+    decimals: usize,
+}
+
+impl Rounder {
+    fn new(tolerance: f64) -> Self {
+        let d = (-tolerance.log10()).ceil();
+        Rounder {
+            decimals: if d.is_finite() {
+                d.clamp(0.0, 12.0) as usize
+            } else {
+                3
+            },
+        }
+    }
+
+    fn round(&self, x: f64) -> f64 {
+        let v: f64 = format!("{x:.*}", self.decimals).parse().unwrap_or(x);
+        if v == 0.0 {
+            0.0
+        } else {
+            v
+        }
+    }
+
+    fn point(&self, p: [f64; 3]) -> [f64; 3] {
+        p.map(|c| self.round(c))
+    }
+}
