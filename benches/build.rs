@@ -1,0 +1,50 @@
+//! Whole builds, source text to .glb bytes in memory: the examples, and
+//! generated networks of 100 and 1,000 faults at 40 x 30 without relations
+//! (interactions are measured separately once they exist).
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+
+#[path = "support/generate.rs"]
+mod generate;
+
+fn build_glb(src: &str) -> usize {
+    let (checked, _) = faultline::check(src);
+    let checked = checked.expect("model checks");
+    let built = faultline::build::build(&checked, &mut faultline::build::Timings::default())
+        .expect("model builds");
+    faultline::emit::gltf::glb(&built.network)
+        .expect("glb")
+        .len()
+}
+
+fn bench_examples(c: &mut Criterion) {
+    let mut g = c.benchmark_group("build_example");
+    for name in ["minimal", "paper-network"] {
+        let path = format!("{}/examples/{name}.fault", env!("CARGO_MANIFEST_DIR"));
+        let src = std::fs::read_to_string(path).expect("example");
+        g.bench_with_input(BenchmarkId::from_parameter(name), &src, |b, s| {
+            b.iter(|| black_box(build_glb(s)))
+        });
+    }
+    g.finish();
+}
+
+fn bench_generated(c: &mut Criterion) {
+    let mut g = c.benchmark_group("build_generated_40x30");
+    g.sample_size(10);
+    for faults in [100, 1_000] {
+        let src = generate::network(&generate::NetworkSpec {
+            faults,
+            resolution: (40, 30),
+            seed: 11,
+            relations: false,
+        });
+        g.bench_with_input(BenchmarkId::from_parameter(faults), &src, |b, s| {
+            b.iter(|| black_box(build_glb(s)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_examples, bench_generated);
+criterion_main!(benches);

@@ -1,0 +1,383 @@
+//! `build`: every fault becomes its surface and its closed body; the result is
+//! deterministic and a failed build writes nothing.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use faultline::build::{build, network::Network, Built, Timings};
+
+#[path = "../benches/support/generate.rs"]
+mod generate;
+
+fn built(src: &str) -> Built {
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
+    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(common::example(name)).unwrap()
+}
+
+fn assert_closed_bodies(net: &Network) {
+    for part in &net.parts {
+        let topo = part.mesh.topology_welded();
+        if part.thickness > 0.0 {
+            assert!(
+                topo.is_closed_manifold(),
+                "{} is not closed: {topo:?}",
+                part.name
+            );
+            assert_eq!(
+                topo.euler_characteristic(),
+                2,
+                "{} is not a sphere",
+                part.name
+            );
+            let v = part.mesh.volume();
+            assert!(v > 0.0, "{} has volume {v}", part.name);
+        } else {
+            assert!(topo.is_oriented_manifold(), "{}: {topo:?}", part.name);
+            assert!(topo.boundary_edges > 0, "an open surface has a rim");
+        }
+    }
+}
+
+#[test]
+fn paper_network_builds_seven_closed_bodies_in_order() {
+    let b = built(&example("paper-network.fault"));
+    assert_eq!(
+        b.network.order,
+        ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
+    );
+    let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, b.network.order);
+    assert_closed_bodies(&b.network);
+    for w in &b.warnings {
+        assert_ne!(w.code, "W0601", "the paper network should not fold: {w:?}");
+    }
+}
+
+#[test]
+fn body_volume_is_area_times_thickness_for_a_planar_fault() {
+    // minimal.fault: a plane through (30,0,100)-(70,100,0), thickness 2.
+    let b = built(&example("minimal.fault"));
+    let part = &b.network.parts[0];
+    let (dx, dz) = (40.0f64, 100.0f64);
+    let area = (dx * dx + dz * dz).sqrt() * 100.0;
+    let v = part.mesh.volume();
+    assert!(
+        (v - area * 2.0).abs() < 1e-6 * v,
+        "volume {v}, expected {}",
+        area * 2.0
+    );
+}
+
+#[test]
+fn generated_networks_give_closed_bodies() {
+    for seed in 1..4 {
+        let src = generate::network(&generate::NetworkSpec {
+            faults: 40,
+            resolution: (20, 12),
+            seed,
+            relations: true,
+        });
+        let b = built(&src);
+        assert_eq!(b.network.parts.len(), 40);
+        assert_closed_bodies(&b.network);
+    }
+}
+
+fn glb(src: &str) -> Vec<u8> {
+    faultline::emit::gltf::glb(&built(src).network).unwrap()
+}
+
+/// Every output file of a build, as `build` writes them.
+fn outputs(src: &str) -> Vec<faultline::emit::OutputFile> {
+    let b = built(src);
+    faultline::emit::outputs(&b, "m", faultline::emit::SceneFormat::Glb).unwrap()
+}
+
+#[test]
+fn same_bytes_for_any_thread_count() {
+    let src = example("paper-network.fault");
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let three = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap();
+    let a = one.install(|| outputs(&src));
+    let b = three.install(|| outputs(&src));
+    assert_eq!(a.len(), 4, "a glb, two profiles and the manifest");
+    assert_eq!(a, b);
+}
+
+/// The items of a file, split at top-level boundaries (the examples keep one
+/// item per block of lines starting at column 0).
+fn shuffled_items(src: &str, seed: u64) -> String {
+    let mut items: Vec<String> = Vec::new();
+    for line in src.lines() {
+        let starts = !line.starts_with(' ') && !line.starts_with('}') && !line.trim().is_empty();
+        if starts || items.is_empty() {
+            items.push(String::new());
+        }
+        let last = items.last_mut().unwrap();
+        last.push_str(line);
+        last.push('\n');
+    }
+    let mut rng = generate::Rng::new(seed);
+    for i in (1..items.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        items.swap(i, j);
+    }
+    items.concat()
+}
+
+#[test]
+fn same_bytes_for_any_declaration_order() {
+    let src = example("paper-network.fault");
+    let reference = glb(&src);
+    for seed in 0..5 {
+        let shuffled = shuffled_items(&src, seed);
+        assert_ne!(shuffled, src);
+        assert_eq!(
+            glb(&shuffled),
+            reference,
+            "declaration order changed the output (seed {seed})"
+        );
+    }
+}
+
+#[test]
+fn world_coordinates_keep_millimetres() {
+    // The minimal model moved to UTM-like coordinates: the glb's positions,
+    // relative to the origin, must be those of the local model to 1 mm.
+    let local = example("minimal.fault");
+    let shift = |s: &str| {
+        s.replace(
+            "(0, 0, 0) to (100, 100, 100)",
+            "(400000, 2500000, 0) to (400100, 2500100, 100)",
+        )
+        .replace(
+            "(30, 0, 100) (30, 100, 100)",
+            "(400030, 2500000, 100) (400030, 2500100, 100)",
+        )
+        .replace(
+            "(70, 0, 0) (70, 100, 0)",
+            "(400070, 2500000, 0) (400070, 2500100, 0)",
+        )
+    };
+    let world = shift(&local);
+    assert_ne!(world, local);
+    let read = |bytes: Vec<u8>| -> Vec<[f32; 3]> {
+        let (doc, buffers, _) = gltf::import_slice(&bytes).unwrap();
+        let mesh = doc.meshes().next().unwrap();
+        let prim = mesh.primitives().next().unwrap();
+        let reader = prim.reader(|b| Some(&buffers[b.index()]));
+        reader.read_positions().unwrap().collect()
+    };
+    let a = read(glb(&local));
+    let b = read(glb(&world));
+    assert_eq!(a.len(), b.len());
+    for (p, q) in a.iter().zip(&b) {
+        for k in 0..3 {
+            assert!((p[k] - q[k]).abs() < 1e-3, "{p:?} vs {q:?}");
+        }
+    }
+}
+
+fn faultline(args: &[&str], dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_faultline"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn build_writes_a_glb_and_check_compares_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.fault");
+    std::fs::copy(common::example("minimal.fault"), &model).unwrap();
+    let o = faultline(&["build", "m.fault"], dir.path());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let glb_path = dir.path().join("out/m.glb");
+    let bytes = std::fs::read(&glb_path).unwrap();
+    gltf::Gltf::from_slice(&bytes).expect("a valid glb");
+
+    let o = faultline(&["build", "m.fault", "--check"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "fresh outputs pass --check");
+
+    let edited = std::fs::read_to_string(&model)
+        .unwrap()
+        .replace("thickness 2;", "thickness 3;");
+    std::fs::write(&model, edited).unwrap();
+    let o = faultline(&["build", "m.fault", "--check"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("differs: out/m.glb"));
+    assert_eq!(
+        std::fs::read(&glb_path).unwrap(),
+        bytes,
+        "--check writes nothing"
+    );
+
+    std::fs::remove_file(&glb_path).unwrap();
+    let o = faultline(&["build", "m.fault", "--check"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("missing: out/m.glb"));
+    assert!(!glb_path.exists());
+}
+
+#[test]
+fn a_failed_build_writes_nothing_and_keeps_old_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.fault");
+    std::fs::copy(common::example("minimal.fault"), &model).unwrap();
+    assert_eq!(
+        faultline(&["build", "m.fault"], dir.path()).status.code(),
+        Some(0)
+    );
+    let glb_path = dir.path().join("out/m.glb");
+    let before = std::fs::read(&glb_path).unwrap();
+
+    let broken = std::fs::read_to_string(&model)
+        .unwrap()
+        .replace("thickness 2;", "thickness -2;");
+    std::fs::write(&model, broken).unwrap();
+    assert_eq!(
+        faultline(&["build", "m.fault"], dir.path()).status.code(),
+        Some(1)
+    );
+    assert_eq!(std::fs::read(&glb_path).unwrap(), before);
+    let names: Vec<String> = std::fs::read_dir(dir.path().join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        !names.iter().any(|n| n.starts_with('.')),
+        "temporary files left behind: {names:?}"
+    );
+    assert_eq!(
+        names.len(),
+        3,
+        "the glb, the profile and the manifest: {names:?}"
+    );
+
+    let fresh = tempfile::tempdir().unwrap();
+    std::fs::copy(&model, fresh.path().join("m.fault")).unwrap();
+    assert_eq!(
+        faultline(&["build", "m.fault"], fresh.path()).status.code(),
+        Some(1)
+    );
+    assert!(
+        !fresh.path().join("out").exists(),
+        "a failed build creates nothing"
+    );
+}
+
+#[test]
+fn gltf_flag_writes_json_and_bin() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(common::example("minimal.fault"), dir.path().join("m.fault")).unwrap();
+    let o = faultline(&["build", "m.fault", "--gltf", "-o", "models"], dir.path());
+    assert_eq!(o.status.code(), Some(0));
+    let (doc, _, _) = gltf::import(dir.path().join("models/m.gltf")).expect("gltf + bin import");
+    assert_eq!(doc.meshes().count(), 1);
+}
+
+#[test]
+fn gltf_json_of_every_example_is_reviewed() {
+    for name in ["minimal", "paper-network"] {
+        let b = built(&example(&format!("{name}.fault")));
+        let json = faultline::emit::gltf::json_chunk(&b.network).unwrap();
+        let json = json.replace(faultline::emit::gltf::GENERATOR, "faultline <version>");
+        common::snapshots("gltf", || {
+            insta::assert_snapshot!(format!("{name}.json"), json)
+        });
+    }
+}
+
+/// Build-stage diagnostics: each input in `tests/inputs/build/` reports the
+/// code it is named after, and its rendering is a snapshot.
+#[test]
+fn build_diagnostics_render_as_snapshots() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs/build");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 3);
+    for path in paths {
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let code = name.split('-').next().unwrap().to_owned();
+        let src = std::fs::read_to_string(&path).unwrap();
+        let (checked, front) = faultline::check(&src);
+        assert!(checked.is_some(), "{name}: front end failed: {front:?}");
+        let diags = match build(&checked.unwrap(), &mut Timings::default()) {
+            Ok(b) => b.warnings,
+            Err(errors) => errors,
+        };
+        assert!(
+            diags.iter().any(|d| d.code == code),
+            "{name}: expected {code}, got {:?}",
+            diags.iter().map(|d| d.code).collect::<Vec<_>>()
+        );
+        let file = format!("{name}.fault");
+        let human = faultline::diag::render_human(&diags, &file, &src, false);
+        common::snapshots("diagnostics", || {
+            insta::assert_snapshot!(format!("{name}.human"), human)
+        });
+    }
+}
+
+#[test]
+fn profile_svgs_of_every_example_are_reviewed() {
+    for name in ["minimal", "paper-network"] {
+        let b = built(&example(&format!("{name}.fault")));
+        assert!(!b.profiles.is_empty());
+        for p in &b.profiles {
+            let svg = faultline::emit::svg::profile_svg(&b.network, p, &Default::default());
+            assert!(
+                svg.starts_with("<?xml") || svg.starts_with("<svg"),
+                "{svg:.80}"
+            );
+            common::snapshots("svg", || {
+                insta::assert_snapshot!(format!("{name}.{}.svg", p.name), svg)
+            });
+        }
+    }
+}
+
+#[test]
+fn manifests_of_every_example_are_reviewed() {
+    for name in ["minimal", "paper-network"] {
+        let b = built(&example(&format!("{name}.fault")));
+        let files = faultline::emit::outputs(&b, name, faultline::emit::SceneFormat::Glb).unwrap();
+        let manifest = files.last().unwrap();
+        assert_eq!(manifest.name, format!("{name}.manifest.ron"));
+        let text = String::from_utf8(manifest.bytes.clone()).unwrap();
+        // Every other output is listed with its hash.
+        for f in &files[..files.len() - 1] {
+            assert!(
+                text.contains(&format!("name: \"{}\"", f.name)),
+                "{} not in the manifest",
+                f.name
+            );
+        }
+        let text = text.replace(faultline::emit::gltf::GENERATOR, "faultline <version>");
+        common::snapshots("manifest", || {
+            insta::assert_snapshot!(format!("{name}.manifest"), text)
+        });
+    }
+}
