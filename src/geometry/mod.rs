@@ -2,6 +2,8 @@
 //! syntax or spans; the build stage feeds it plain numbers.
 
 pub mod body;
+pub mod bvh;
+pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
 pub mod sampled;

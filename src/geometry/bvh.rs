@@ -1,0 +1,351 @@
+//! A static bounding-volume hierarchy over a mesh's triangles.
+//!
+//! An axis-aligned box tree in one flat `Vec`: the root is node 0, an inner
+//! node's two children are adjacent, and a leaf holds up to [`LEAF_SIZE`]
+//! triangles (a range of [`Bvh::order`]). Built top-down by a median split on
+//! the longest axis of the triangles' centroids, ties broken by triangle
+//! index, so the same mesh always gives the same tree. Triangles with an
+//! out-of-range index or a non-finite corner are left out.
+//!
+//! Box tests are closed: boxes that only touch overlap.
+
+use super::intersect::triangle_distance;
+use super::mesh::TriMesh;
+
+/// Most triangles in one leaf.
+pub const LEAF_SIZE: usize = 4;
+
+/// A closed axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+}
+
+impl Aabb {
+    /// The box of no points (the identity of [`union`](Self::union)).
+    pub const EMPTY: Aabb = Aabb {
+        lo: [f64::INFINITY; 3],
+        hi: [f64::NEG_INFINITY; 3],
+    };
+
+    pub fn of_points(points: &[[f64; 3]]) -> Aabb {
+        points
+            .iter()
+            .fold(Aabb::EMPTY, |b, p| b.union(&Aabb { lo: *p, hi: *p }))
+    }
+
+    pub fn union(&self, o: &Aabb) -> Aabb {
+        Aabb {
+            lo: [0, 1, 2].map(|k| self.lo[k].min(o.lo[k])),
+            hi: [0, 1, 2].map(|k| self.hi[k].max(o.hi[k])),
+        }
+    }
+
+    /// The closed boxes share a point.
+    pub fn overlaps(&self, o: &Aabb) -> bool {
+        (0..3).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
+    }
+
+    /// Squared distance between the boxes (0 if they overlap): a lower bound
+    /// for the squared distance of anything inside them.
+    pub fn distance2(&self, o: &Aabb) -> f64 {
+        (0..3)
+            .map(|k| {
+                let g = (o.lo[k] - self.hi[k]).max(self.lo[k] - o.hi[k]).max(0.0);
+                g * g
+            })
+            .sum()
+    }
+
+    fn extent(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| self.hi[k] - self.lo[k])
+    }
+
+    fn half_area(&self) -> f64 {
+        let e = self.extent();
+        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
+    }
+}
+
+/// One node: a leaf if `count > 0` (triangles `order[first..first + count]`),
+/// otherwise an inner node with children `first` and `first + 1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    pub bbox: Aabb,
+    pub first: u32,
+    pub count: u32,
+}
+
+impl Node {
+    pub fn is_leaf(&self) -> bool {
+        self.count > 0
+    }
+}
+
+/// The hierarchy of one mesh. It refers to the mesh's triangles by index and
+/// holds their boxes, so box queries need no mesh; distance queries take the
+/// mesh it was built from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bvh {
+    pub nodes: Vec<Node>,
+    /// Triangle indices, leaf by leaf.
+    pub order: Vec<u32>,
+    /// Bounding box of every triangle of the mesh, by triangle index
+    /// ([`Aabb::EMPTY`] for those left out).
+    pub boxes: Vec<Aabb>,
+}
+
+/// The closest pair found by [`Bvh::closest_pair`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Closest {
+    pub distance: f64,
+    pub tri_a: u32,
+    pub tri_b: u32,
+    pub on_a: [f64; 3],
+    pub on_b: [f64; 3],
+}
+
+impl Bvh {
+    pub fn new(mesh: &TriMesh) -> Bvh {
+        let n = mesh.positions.len();
+        let mut boxes = Vec::with_capacity(mesh.triangles.len());
+        let mut centroids = Vec::with_capacity(mesh.triangles.len());
+        let mut order = Vec::with_capacity(mesh.triangles.len());
+        for (i, t) in mesh.triangles.iter().enumerate() {
+            let ok = t.iter().all(|&v| (v as usize) < n)
+                && t.iter()
+                    .all(|&v| mesh.positions[v as usize].iter().all(|x| x.is_finite()));
+            if !ok {
+                boxes.push(Aabb::EMPTY);
+                centroids.push([0.0; 3]);
+                continue;
+            }
+            let b = Aabb::of_points(&t.map(|v| mesh.positions[v as usize]));
+            centroids.push([0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])));
+            boxes.push(b);
+            order.push(i as u32);
+        }
+        let mut bvh = Bvh {
+            nodes: Vec::with_capacity(2 * order.len() / LEAF_SIZE + 1),
+            order,
+            boxes,
+        };
+        if !bvh.order.is_empty() {
+            bvh.nodes.push(Node {
+                bbox: Aabb::EMPTY,
+                first: 0,
+                count: 0,
+            });
+            let len = bvh.order.len();
+            bvh.build(0, 0, len, &centroids);
+        }
+        bvh
+    }
+
+    fn build(&mut self, node: usize, lo: usize, hi: usize, centroids: &[[f64; 3]]) {
+        let tris = &mut self.order[lo..hi];
+        let bbox = tris
+            .iter()
+            .fold(Aabb::EMPTY, |b, &t| b.union(&self.boxes[t as usize]));
+        if tris.len() <= LEAF_SIZE {
+            self.nodes[node] = Node {
+                bbox,
+                first: lo as u32,
+                count: tris.len() as u32,
+            };
+            return;
+        }
+        let cbox = tris.iter().fold(Aabb::EMPTY, |b, &t| {
+            let c = centroids[t as usize];
+            b.union(&Aabb { lo: c, hi: c })
+        });
+        let e = cbox.extent();
+        let axis = if e[0] >= e[1] && e[0] >= e[2] {
+            0
+        } else if e[1] >= e[2] {
+            1
+        } else {
+            2
+        };
+        let mid = tris.len() / 2;
+        tris.select_nth_unstable_by(mid, |&x, &y| {
+            centroids[x as usize][axis]
+                .total_cmp(&centroids[y as usize][axis])
+                .then(x.cmp(&y))
+        });
+        let first = self.nodes.len();
+        let child = Node {
+            bbox: Aabb::EMPTY,
+            first: 0,
+            count: 0,
+        };
+        self.nodes.push(child);
+        self.nodes.push(child);
+        self.nodes[node] = Node {
+            bbox,
+            first: first as u32,
+            count: 0,
+        };
+        self.build(first, lo, lo + mid, centroids);
+        self.build(first + 1, lo + mid, hi, centroids);
+    }
+
+    /// Box of all (finite, valid) triangles; `None` if there are none.
+    pub fn root(&self) -> Option<Aabb> {
+        self.nodes.first().map(|n| n.bbox)
+    }
+
+    /// Every pair (triangle of `self`, triangle of `other`) whose bounding
+    /// boxes overlap, each once, in a fixed order.
+    pub fn overlapping_pairs(&self, other: &Bvh, visit: impl FnMut(u32, u32)) {
+        self.overlapping_pairs_within(other, None, visit)
+    }
+
+    /// [`overlapping_pairs`](Self::overlapping_pairs) restricted to triangles
+    /// whose boxes also overlap `within`.
+    pub fn overlapping_pairs_within(
+        &self,
+        other: &Bvh,
+        within: Option<Aabb>,
+        mut visit: impl FnMut(u32, u32),
+    ) {
+        if self.nodes.is_empty() || other.nodes.is_empty() {
+            return;
+        }
+        let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
+        let mut stack = vec![(0u32, 0u32)];
+        while let Some((i, j)) = stack.pop() {
+            let (na, nb) = (&self.nodes[i as usize], &other.nodes[j as usize]);
+            if !na.bbox.overlaps(&nb.bbox) || !inside(&na.bbox) || !inside(&nb.bbox) {
+                continue;
+            }
+            match (na.is_leaf(), nb.is_leaf()) {
+                (true, true) => {
+                    let ta = &self.order[na.first as usize..(na.first + na.count) as usize];
+                    let tb = &other.order[nb.first as usize..(nb.first + nb.count) as usize];
+                    for &x in ta {
+                        let bx = &self.boxes[x as usize];
+                        if !inside(bx) {
+                            continue;
+                        }
+                        for &y in tb {
+                            let by = &other.boxes[y as usize];
+                            if bx.overlaps(by) && inside(by) {
+                                visit(x, y);
+                            }
+                        }
+                    }
+                }
+                (false, true) => {
+                    stack.push((na.first + 1, j));
+                    stack.push((na.first, j));
+                }
+                (true, false) => {
+                    stack.push((i, nb.first + 1));
+                    stack.push((i, nb.first));
+                }
+                (false, false) => {
+                    if na.bbox.half_area() >= nb.bbox.half_area() {
+                        stack.push((na.first + 1, j));
+                        stack.push((na.first, j));
+                    } else {
+                        stack.push((i, nb.first + 1));
+                        stack.push((i, nb.first));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The closest pair of points between `mesh` (which `self` was built
+    /// from) and `other_mesh` (`other`'s), by branch and bound: box-box
+    /// distances bound subtrees from below, leaves compare triangles exactly
+    /// with [`triangle_distance`]. Only triangles whose boxes overlap
+    /// `within` take part. `None` if either side has no such triangle. Ties
+    /// go to the first pair found in a fixed traversal order.
+    pub fn closest_pair(
+        &self,
+        mesh: &TriMesh,
+        other: &Bvh,
+        other_mesh: &TriMesh,
+        within: Option<Aabb>,
+    ) -> Option<Closest> {
+        if self.nodes.is_empty() || other.nodes.is_empty() {
+            return None;
+        }
+        let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
+        let corners =
+            |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
+        let mut best: Option<Closest> = None;
+        let mut best2 = f64::INFINITY;
+        let mut stack = vec![(
+            0u32,
+            0u32,
+            self.nodes[0].bbox.distance2(&other.nodes[0].bbox),
+        )];
+        while let Some((i, j, lb)) = stack.pop() {
+            if lb > best2 {
+                continue;
+            }
+            let (na, nb) = (&self.nodes[i as usize], &other.nodes[j as usize]);
+            if !inside(&na.bbox) || !inside(&nb.bbox) {
+                continue;
+            }
+            let split_a = match (na.is_leaf(), nb.is_leaf()) {
+                (true, true) => {
+                    let ta = &self.order[na.first as usize..(na.first + na.count) as usize];
+                    let tb = &other.order[nb.first as usize..(nb.first + nb.count) as usize];
+                    for &x in ta {
+                        let bx = &self.boxes[x as usize];
+                        if !inside(bx) {
+                            continue;
+                        }
+                        for &y in tb {
+                            let by = &other.boxes[y as usize];
+                            if !inside(by) || bx.distance2(by) > best2 {
+                                continue;
+                            }
+                            let (d, p, q) =
+                                triangle_distance(corners(mesh, x), corners(other_mesh, y));
+                            if best.is_none() || d * d < best2 {
+                                best2 = d * d;
+                                best = Some(Closest {
+                                    distance: d,
+                                    tri_a: x,
+                                    tri_b: y,
+                                    on_a: p,
+                                    on_b: q,
+                                });
+                            }
+                        }
+                    }
+                    continue;
+                }
+                (false, true) => true,
+                (true, false) => false,
+                (false, false) => na.bbox.half_area() >= nb.bbox.half_area(),
+            };
+            let kids = if split_a {
+                [(na.first, j), (na.first + 1, j)]
+            } else {
+                [(i, nb.first), (i, nb.first + 1)]
+            };
+            let bound = |(x, y): (u32, u32)| {
+                self.nodes[x as usize]
+                    .bbox
+                    .distance2(&other.nodes[y as usize].bbox)
+            };
+            let (l0, l1) = (bound(kids[0]), bound(kids[1]));
+            // Nearer child popped first; on a tie, the first child.
+            if l1 < l0 {
+                stack.push((kids[0].0, kids[0].1, l0));
+                stack.push((kids[1].0, kids[1].1, l1));
+            } else {
+                stack.push((kids[1].0, kids[1].1, l1));
+                stack.push((kids[0].0, kids[0].1, l0));
+            }
+        }
+        best
+    }
+}

@@ -1,0 +1,395 @@
+//! Triangle-triangle intersection and distance, and whether two meshes meet.
+//!
+//! # The rule
+//! Triangles are closed sets: two triangles that only touch (at a vertex, along
+//! an edge, or overlapping in a common plane) intersect. So two bodies that
+//! share part of a face *meet*; they are not apart by a gap of zero.
+//!
+//! # Exactness
+//! [`triangles_intersect`] is exact for the f64 coordinates it is given: every
+//! decision is the sign of an orientation determinant ([`robust::orient3d`],
+//! [`robust::orient2d`], adaptive exact arithmetic), so coplanar, touching and
+//! degenerate (zero-area) triangles are decided correctly, at world
+//! coordinates too. Coplanar configurations are decided by 2-D tests in the
+//! three coordinate projections: a projection can only merge sets, never
+//! separate them, and at least one of the three is one-to-one on the common
+//! plane, so "meet in all three projections" is exact, and no plane normal
+//! (which would be rounded) is ever computed.
+//!
+//! [`triangle_distance`] is floating point (closest points of the 6
+//! vertex-face and 9 edge-edge feature pairs, computed relative to one vertex
+//! so that world coordinates keep their digits), but it is 0 exactly when
+//! [`triangles_intersect`] says so, and positive otherwise.
+
+use super::bvh::{Aabb, Bvh};
+use super::mesh::TriMesh;
+use robust::{orient2d, orient3d, Coord, Coord3D};
+
+type P = [f64; 3];
+
+fn c3(p: P) -> Coord3D<f64> {
+    Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+/// Orientation of `d` relative to the plane through `a`, `b`, `c` (exact sign).
+#[inline]
+fn o3(a: P, b: P, c: P, d: P) -> f64 {
+    orient3d(c3(a), c3(b), c3(c), c3(d))
+}
+
+/// Exact 2-D orientation of the projections of `a`, `b`, `c` that drop axis `ax`.
+#[inline]
+fn o2(a: P, b: P, c: P, ax: usize) -> f64 {
+    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+    let c2 = |p: P| Coord { x: p[i], y: p[j] };
+    orient2d(c2(a), c2(b), c2(c))
+}
+
+/// `r` (collinear with `p`, `q` in projection `ax`) lies within their box.
+#[inline]
+fn within_2d(p: P, q: P, r: P, ax: usize) -> bool {
+    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+    [i, j]
+        .iter()
+        .all(|&k| p[k].min(q[k]) <= r[k] && r[k] <= p[k].max(q[k]))
+}
+
+fn opposite(x: f64, y: f64) -> bool {
+    (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0)
+}
+
+/// Closed segments `pq` and `rs` meet in projection `ax` (degenerate segments
+/// included).
+fn seg_seg_2d(p: P, q: P, r: P, s: P, ax: usize) -> bool {
+    let d1 = o2(r, s, p, ax);
+    let d2 = o2(r, s, q, ax);
+    let d3 = o2(p, q, r, ax);
+    let d4 = o2(p, q, s, ax);
+    if opposite(d1, d2) && opposite(d3, d4) {
+        return true;
+    }
+    (d1 == 0.0 && within_2d(r, s, p, ax))
+        || (d2 == 0.0 && within_2d(r, s, q, ax))
+        || (d3 == 0.0 && within_2d(p, q, r, ax))
+        || (d4 == 0.0 && within_2d(p, q, s, ax))
+}
+
+/// Point `p` in the closed triangle `t` in projection `ax`.
+fn point_in_tri_2d(p: P, t: [P; 3], ax: usize) -> bool {
+    if o2(t[0], t[1], t[2], ax) == 0.0 {
+        return (0..3).any(|k| seg_seg_2d(p, p, t[k], t[(k + 1) % 3], ax));
+    }
+    let d = [0, 1, 2].map(|k| o2(t[k], t[(k + 1) % 3], p, ax));
+    !(d.iter().any(|&x| x > 0.0) && d.iter().any(|&x| x < 0.0))
+}
+
+/// Closed segment `pq` meets closed triangle `t` in projection `ax`.
+fn seg_tri_2d(p: P, q: P, t: [P; 3], ax: usize) -> bool {
+    point_in_tri_2d(p, t, ax)
+        || point_in_tri_2d(q, t, ax)
+        || (0..3).any(|k| seg_seg_2d(p, q, t[k], t[(k + 1) % 3], ax))
+}
+
+/// The three points are collinear (or coincide): exact.
+fn collinear(t: [P; 3]) -> bool {
+    (0..3).all(|ax| o2(t[0], t[1], t[2], ax) == 0.0)
+}
+
+/// Closed 3-D segments meet (exact, degenerate segments included).
+fn seg_seg_3d(p: P, q: P, r: P, s: P) -> bool {
+    o3(p, q, r, s) == 0.0 && (0..3).all(|ax| seg_seg_2d(p, q, r, s, ax))
+}
+
+/// Point `p`, coplanar with `t`, lies in the closed triangle `t` (exact).
+fn point_in_tri_coplanar(p: P, t: [P; 3]) -> bool {
+    (0..3).all(|ax| point_in_tri_2d(p, t, ax))
+}
+
+/// Closed segment `pq` meets closed triangle `t`; `sp`, `sq` are the
+/// orientations of `p`, `q` relative to `t`'s plane, `degenerate` whether `t`
+/// is collinear.
+fn seg_meets_tri(p: P, q: P, sp: f64, sq: f64, t: [P; 3], degenerate: bool) -> bool {
+    if degenerate {
+        return (0..3).any(|k| seg_seg_3d(p, q, t[k], t[(k + 1) % 3]));
+    }
+    if (sp > 0.0 && sq > 0.0) || (sp < 0.0 && sq < 0.0) {
+        return false;
+    }
+    if sp == 0.0 && sq == 0.0 {
+        return (0..3).all(|ax| seg_tri_2d(p, q, t, ax));
+    }
+    // The segment crosses (or ends on) the plane: its line passes through the
+    // closed triangle iff the three signed volumes have no opposite signs.
+    let v = [0, 1, 2].map(|k| o3(p, q, t[k], t[(k + 1) % 3]));
+    !(v.iter().any(|&x| x > 0.0) && v.iter().any(|&x| x < 0.0))
+}
+
+fn boxes_apart(a: &[P; 3], b: &[P; 3]) -> bool {
+    (0..3).any(|k| {
+        let (alo, ahi) = (
+            a[0][k].min(a[1][k]).min(a[2][k]),
+            a[0][k].max(a[1][k]).max(a[2][k]),
+        );
+        let (blo, bhi) = (
+            b[0][k].min(b[1][k]).min(b[2][k]),
+            b[0][k].max(b[1][k]).max(b[2][k]),
+        );
+        ahi < blo || bhi < alo
+    })
+}
+
+fn all_one_side(o: [f64; 3]) -> bool {
+    o.iter().all(|&x| x > 0.0) || o.iter().all(|&x| x < 0.0)
+}
+
+/// Whether two closed triangles share a point. Exact (see the module docs);
+/// symmetric and independent of vertex order; degenerate triangles are the
+/// segments or points they are.
+///
+/// Two closed non-degenerate triangles meet iff an edge of one meets the
+/// other (an extreme point of the convex intersection lies on the boundary of
+/// one of them); a degenerate one is the union of its edges.
+pub fn triangles_intersect(a: [P; 3], b: [P; 3]) -> bool {
+    if boxes_apart(&a, &b) {
+        return false;
+    }
+    let db = b.map(|p| o3(a[0], a[1], a[2], p));
+    if all_one_side(db) {
+        return false;
+    }
+    let da = a.map(|p| o3(b[0], b[1], b[2], p));
+    if all_one_side(da) {
+        return false;
+    }
+    let (adeg, bdeg) = (collinear(a), collinear(b));
+    (0..3).any(|k| {
+        let m = (k + 1) % 3;
+        seg_meets_tri(a[k], a[m], da[k], da[m], b, bdeg)
+    }) || (0..3).any(|k| {
+        let m = (k + 1) % 3;
+        seg_meets_tri(b[k], b[m], db[k], db[m], a, adeg)
+    })
+}
+
+fn sub(a: P, b: P) -> P {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn add(a: P, b: P) -> P {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale(a: P, s: f64) -> P {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+fn dot(a: P, b: P) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Closest points of closed segments `p1q1` and `p2q2` (Ericson, Real-Time
+/// Collision Detection 5.1.9; exactly degenerate segments are points).
+fn closest_seg_seg(p1: P, q1: P, p2: P, q2: P) -> (P, P) {
+    let (d1, d2, r) = (sub(q1, p1), sub(q2, p2), sub(p1, p2));
+    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
+    let clamp = |x: f64| x.clamp(0.0, 1.0);
+    let (s, t);
+    if a == 0.0 && e == 0.0 {
+        (s, t) = (0.0, 0.0);
+    } else if a == 0.0 {
+        (s, t) = (0.0, clamp(f / e));
+    } else {
+        let c = dot(d1, r);
+        if e == 0.0 {
+            (s, t) = (clamp(-c / a), 0.0);
+        } else {
+            let b = dot(d1, d2);
+            let denom = a * e - b * b;
+            let s0 = if denom > 0.0 {
+                clamp((b * f - c * e) / denom)
+            } else {
+                0.0
+            };
+            let t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                (s, t) = (clamp(-c / a), 0.0);
+            } else if t0 > 1.0 {
+                (s, t) = (clamp((b - c) / a), 1.0);
+            } else {
+                (s, t) = (s0, t0);
+            }
+        }
+    }
+    (add(p1, scale(d1, s)), add(p2, scale(d2, t)))
+}
+
+/// The foot of `p` on the plane of `t` if it falls inside the closed triangle
+/// (and `t` has a plane); otherwise an edge is closer and the edge pairs cover it.
+fn project_inside(p: P, t: [P; 3]) -> Option<P> {
+    let (e0, e1, w) = (sub(t[1], t[0]), sub(t[2], t[0]), sub(p, t[0]));
+    let (d00, d01, d11) = (dot(e0, e0), dot(e0, e1), dot(e1, e1));
+    let (d20, d21) = (dot(w, e0), dot(w, e1));
+    let den = d00 * d11 - d01 * d01;
+    if den <= 0.0 || !den.is_finite() {
+        return None;
+    }
+    let v = (d11 * d20 - d01 * d21) / den;
+    let u = (d00 * d21 - d01 * d20) / den;
+    (v >= 0.0 && u >= 0.0 && v + u <= 1.0).then(|| add(t[0], add(scale(e0, v), scale(e1, u))))
+}
+
+/// A point common to two triangles that [`triangles_intersect`] says meet
+/// (floating point, so within rounding of both): the mean of the points where
+/// edges of each pierce the other, or, for coplanar contacts, of the vertices
+/// inside the other and the edge-edge contacts.
+pub fn intersection_point(a: [P; 3], b: [P; 3]) -> P {
+    let o = a[0];
+    let (la, lb) = (a.map(|p| sub(p, o)), b.map(|p| sub(p, o)));
+    let mut sum = [0.0; 3];
+    let mut n = 0usize;
+    let mut push = |p: P| {
+        sum = add(sum, p);
+        n += 1;
+    };
+    for (x, y, lx, ly) in [(a, b, la, lb), (b, a, lb, la)] {
+        let ydeg = collinear(y);
+        let s = x.map(|p| o3(y[0], y[1], y[2], p));
+        for k in 0..3 {
+            let m = (k + 1) % 3;
+            if !seg_meets_tri(x[k], x[m], s[k], s[m], y, ydeg) {
+                continue;
+            }
+            if (s[k] != 0.0 || s[m] != 0.0) && !ydeg {
+                let t = s[k] / (s[k] - s[m]);
+                push(add(lx[k], scale(sub(lx[m], lx[k]), t)));
+            } else {
+                for (e, le) in [(k, lx[k]), (m, lx[m])] {
+                    if point_in_tri_coplanar(x[e], y) && !ydeg {
+                        push(le);
+                    }
+                }
+                for j in 0..3 {
+                    let i = (j + 1) % 3;
+                    if seg_seg_3d(x[k], x[m], y[j], y[i]) {
+                        let (p, q) = closest_seg_seg(lx[k], lx[m], ly[j], ly[i]);
+                        push(scale(add(p, q), 0.5));
+                    }
+                }
+            }
+        }
+    }
+    if n == 0 {
+        return o;
+    }
+    add(o, scale(sum, 1.0 / n as f64))
+}
+
+/// Distance between two closed triangles, with a closest point on each:
+/// `(d, on_a, on_b)`. `d` is 0 exactly when [`triangles_intersect`] holds
+/// (both points are then [`intersection_point`]), and otherwise positive (at
+/// least `f64::MIN_POSITIVE`, should rounding reach 0). Computed relative to
+/// `a[0]`; ties between feature pairs go to the first in a fixed order
+/// (vertices of `a` on `b`, vertices of `b` on `a`, edge pairs).
+pub fn triangle_distance(a: [P; 3], b: [P; 3]) -> (f64, P, P) {
+    if triangles_intersect(a, b) {
+        let p = intersection_point(a, b);
+        return (0.0, p, p);
+    }
+    let o = a[0];
+    let (la, lb) = (a.map(|p| sub(p, o)), b.map(|p| sub(p, o)));
+    let mut best = (f64::INFINITY, la[0], lb[0]);
+    let mut consider = |p: P, q: P| {
+        let d = sub(p, q);
+        let d2 = dot(d, d);
+        if d2 < best.0 {
+            best = (d2, p, q);
+        }
+    };
+    for &p in &la {
+        if let Some(q) = project_inside(p, lb) {
+            consider(p, q);
+        }
+    }
+    for &q in &lb {
+        if let Some(p) = project_inside(q, la) {
+            consider(p, q);
+        }
+    }
+    for i in 0..3 {
+        for j in 0..3 {
+            let (p, q) = closest_seg_seg(la[i], la[(i + 1) % 3], lb[j], lb[(j + 1) % 3]);
+            consider(p, q);
+        }
+    }
+    let d = best.0.sqrt().max(f64::MIN_POSITIVE);
+    (d, add(o, best.1), add(o, best.2))
+}
+
+/// How two meshes relate inside a box.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Meeting {
+    /// Some triangles meet (touching counts).
+    Intersect {
+        /// Number of intersecting triangle pairs.
+        segments: usize,
+        /// The lexicographically smallest (x, then y, then z) of the pairs'
+        /// [`intersection_point`]s: deterministic, independent of traversal.
+        point: P,
+    },
+    /// No triangles meet: the smallest distance and a closest pair of points
+    /// (`a` on the first mesh). If either mesh has no triangle in the box,
+    /// `gap` is infinite and both points are `[f64::INFINITY; 3]`.
+    Apart { gap: f64, a: P, b: P },
+}
+
+fn corners(m: &TriMesh, t: u32) -> [P; 3] {
+    m.triangles[t as usize].map(|v| m.positions[v as usize])
+}
+
+/// Whether `a` and `b` (with their hierarchies `ba`, `bb`, built from them)
+/// meet, and if not, how far apart they are. With `within = Some((lo, hi))`
+/// only triangles whose bounding boxes meet that closed box take part (a
+/// triangle reaching into the box counts whole; nothing is clipped).
+pub fn meshes_meet(
+    a: &TriMesh,
+    ba: &Bvh,
+    b: &TriMesh,
+    bb: &Bvh,
+    within: Option<(P, P)>,
+) -> Meeting {
+    let w = within.map(|(lo, hi)| Aabb { lo, hi });
+    let mut segments = 0usize;
+    let mut point: Option<P> = None;
+    ba.overlapping_pairs_within(bb, w, |i, j| {
+        let (ta, tb) = (corners(a, i), corners(b, j));
+        if triangles_intersect(ta, tb) {
+            segments += 1;
+            let p = intersection_point(ta, tb);
+            let smaller = point.is_none_or(|q| {
+                (p[0].total_cmp(&q[0]))
+                    .then(p[1].total_cmp(&q[1]))
+                    .then(p[2].total_cmp(&q[2]))
+                    .is_lt()
+            });
+            if smaller {
+                point = Some(p);
+            }
+        }
+    });
+    if let Some(point) = point {
+        return Meeting::Intersect { segments, point };
+    }
+    match ba.closest_pair(a, bb, b, w) {
+        Some(c) => Meeting::Apart {
+            gap: c.distance,
+            a: c.on_a,
+            b: c.on_b,
+        },
+        None => Meeting::Apart {
+            gap: f64::INFINITY,
+            a: [f64::INFINITY; 3],
+            b: [f64::INFINITY; 3],
+        },
+    }
+}
