@@ -9,7 +9,7 @@
 //!
 //! Box tests are closed: boxes that only touch overlap.
 
-use super::intersect::triangle_distance;
+use super::intersect::{clip_to_box, triangle_distance};
 use super::mesh::TriMesh;
 
 /// Most triangles in one leaf.
@@ -261,8 +261,9 @@ impl Bvh {
     /// The closest pair of points between `mesh` (which `self` was built
     /// from) and `other_mesh` (`other`'s), by branch and bound: box-box
     /// distances bound subtrees from below, leaves compare triangles exactly
-    /// with [`triangle_distance`]. Only triangles whose boxes overlap
-    /// `within` take part. `None` if either side has no such triangle. Ties
+    /// with [`triangle_distance`]. With `within`, the meshes' parts inside
+    /// that closed box ([`clip_to_box`]). `None` if either side has nothing
+    /// there. Ties
     /// go to the first pair found in a fixed traversal order.
     pub fn closest_pair(
         &self,
@@ -306,8 +307,17 @@ impl Bvh {
                             if !inside(by) || bx.distance2(by) > best2 {
                                 continue;
                             }
-                            let (d, p, q) =
-                                triangle_distance(corners(mesh, x), corners(other_mesh, y));
+                            let d = match &within {
+                                None => Some(triangle_distance(
+                                    corners(mesh, x),
+                                    corners(other_mesh, y),
+                                )),
+                                Some(w) => pieces_distance(
+                                    &clip_to_box(corners(mesh, x), w),
+                                    &clip_to_box(corners(other_mesh, y), w),
+                                ),
+                            };
+                            let Some((d, p, q)) = d else { continue };
                             if best.is_none() || d * d < best2 {
                                 best2 = d * d;
                                 best = Some(Closest {
@@ -348,4 +358,18 @@ impl Bvh {
         }
         best
     }
+}
+
+/// Closest pair between two sets of triangle pieces; `None` if either is empty.
+fn pieces_distance(a: &[[[f64; 3]; 3]], b: &[[[f64; 3]; 3]]) -> Option<(f64, [f64; 3], [f64; 3])> {
+    let mut best: Option<(f64, [f64; 3], [f64; 3])> = None;
+    for &x in a {
+        for &y in b {
+            let r = triangle_distance(x, y);
+            if best.is_none_or(|b| r.0 < b.0) {
+                best = Some(r);
+            }
+        }
+    }
+    best
 }

@@ -239,19 +239,14 @@ fn project_inside(p: P, t: [P; 3]) -> Option<P> {
     (v >= 0.0 && u >= 0.0 && v + u <= 1.0).then(|| add(t[0], add(scale(e0, v), scale(e1, u))))
 }
 
-/// A point common to two triangles that [`triangles_intersect`] says meet
-/// (floating point, so within rounding of both): the mean of the points where
-/// edges of each pierce the other, or, for coplanar contacts, of the vertices
-/// inside the other and the edge-edge contacts.
-pub fn intersection_point(a: [P; 3], b: [P; 3]) -> P {
+/// Points common to two triangles that [`triangles_intersect`] says meet
+/// (floating point, so within rounding of both): where edges of each pierce
+/// the other, or, for coplanar contacts, the vertices inside the other and
+/// the edge-edge contacts. Relative to `a[0]`.
+fn contact_points(a: [P; 3], b: [P; 3]) -> Vec<P> {
     let o = a[0];
     let (la, lb) = (a.map(|p| sub(p, o)), b.map(|p| sub(p, o)));
-    let mut sum = [0.0; 3];
-    let mut n = 0usize;
-    let mut push = |p: P| {
-        sum = add(sum, p);
-        n += 1;
-    };
+    let mut out = Vec::new();
     for (x, y, lx, ly) in [(a, b, la, lb), (b, a, lb, la)] {
         let ydeg = collinear(y);
         let s = x.map(|p| o3(y[0], y[1], y[2], p));
@@ -262,27 +257,60 @@ pub fn intersection_point(a: [P; 3], b: [P; 3]) -> P {
             }
             if (s[k] != 0.0 || s[m] != 0.0) && !ydeg {
                 let t = s[k] / (s[k] - s[m]);
-                push(add(lx[k], scale(sub(lx[m], lx[k]), t)));
+                out.push(add(lx[k], scale(sub(lx[m], lx[k]), t)));
             } else {
                 for (e, le) in [(k, lx[k]), (m, lx[m])] {
-                    if point_in_tri_coplanar(x[e], y) && !ydeg {
-                        push(le);
+                    if !ydeg && point_in_tri_coplanar(x[e], y) {
+                        out.push(le);
                     }
                 }
                 for j in 0..3 {
                     let i = (j + 1) % 3;
                     if seg_seg_3d(x[k], x[m], y[j], y[i]) {
                         let (p, q) = closest_seg_seg(lx[k], lx[m], ly[j], ly[i]);
-                        push(scale(add(p, q), 0.5));
+                        out.push(scale(add(p, q), 0.5));
                     }
                 }
             }
         }
     }
-    if n == 0 {
-        return o;
+    out
+}
+
+/// The intersection of two triangles as a segment `(p, q)` (equal points for
+/// a single contact point), `None` if they do not meet. For crossing
+/// triangles it is their intersection segment (within rounding); for coplanar
+/// overlaps, the longest segment between contact points (vertices inside the
+/// other triangle and edge crossings), which lies in the overlap.
+pub fn intersection_segment(a: [P; 3], b: [P; 3]) -> Option<(P, P)> {
+    if !triangles_intersect(a, b) {
+        return None;
     }
-    add(o, scale(sum, 1.0 / n as f64))
+    let pts = contact_points(a, b);
+    let o = a[0];
+    let Some(&first) = pts.first() else {
+        return Some((o, o));
+    };
+    let mut best = (-1.0, first, first);
+    for (i, &p) in pts.iter().enumerate() {
+        for &q in &pts[i..] {
+            let d = sub(p, q);
+            let d2 = dot(d, d);
+            if d2 > best.0 {
+                best = (d2, p, q);
+            }
+        }
+    }
+    Some((add(o, best.1), add(o, best.2)))
+}
+
+/// A point common to two triangles that [`triangles_intersect`] says meet:
+/// the midpoint of their [`intersection_segment`] (`a[0]` if they do not meet).
+pub fn intersection_point(a: [P; 3], b: [P; 3]) -> P {
+    match intersection_segment(a, b) {
+        Some((p, q)) => add(p, scale(sub(q, p), 0.5)),
+        None => a[0],
+    }
 }
 
 /// Distance between two closed triangles, with a closest point on each:
@@ -290,8 +318,25 @@ pub fn intersection_point(a: [P; 3], b: [P; 3]) -> P {
 /// (both points are then [`intersection_point`]), and otherwise positive (at
 /// least `f64::MIN_POSITIVE`, should rounding reach 0). Computed relative to
 /// `a[0]`; ties between feature pairs go to the first in a fixed order
-/// (vertices of `a` on `b`, vertices of `b` on `a`, edge pairs).
+/// (vertices of the first on the second, vertices of the second on the
+/// first, edge pairs), the first being the lexicographically smaller triangle,
+/// so that swapping the arguments swaps the points and nothing else.
 pub fn triangle_distance(a: [P; 3], b: [P; 3]) -> (f64, P, P) {
+    // Exactly symmetric: the same computation whichever comes first.
+    let lex = a
+        .iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(x, y)| x.total_cmp(y))
+        .find(|o| o.is_ne());
+    if lex == Some(std::cmp::Ordering::Greater) {
+        let (d, q, p) = distance_ordered(b, a);
+        return (d, p, q);
+    }
+    distance_ordered(a, b)
+}
+
+fn distance_ordered(a: [P; 3], b: [P; 3]) -> (f64, P, P) {
     if triangles_intersect(a, b) {
         let p = intersection_point(a, b);
         return (0.0, p, p);
@@ -334,7 +379,8 @@ pub enum Meeting {
         /// Number of intersecting triangle pairs.
         segments: usize,
         /// The lexicographically smallest (x, then y, then z) of the pairs'
-        /// [`intersection_point`]s: deterministic, independent of traversal.
+        /// [`intersection_point`]s (midpoints of their intersection
+        /// segments): deterministic, independent of traversal.
         point: P,
     },
     /// No triangles meet: the smallest distance and a closest pair of points
@@ -347,10 +393,65 @@ fn corners(m: &TriMesh, t: u32) -> [P; 3] {
     m.triangles[t as usize].map(|v| m.positions[v as usize])
 }
 
+/// The part of triangle `t` inside the closed box `w`, as a fan of triangles
+/// (Sutherland-Hodgman against the six faces, clipped coordinates set exactly
+/// to the face's value). Degenerate pieces stand for a contact of a point or
+/// segment; no pieces if the triangle misses the box. A triangle inside the
+/// box is returned as it is.
+pub fn clip_to_box(t: [P; 3], w: &Aabb) -> Vec<[P; 3]> {
+    let tb = Aabb::of_points(&t);
+    if (0..3).all(|k| w.lo[k] <= tb.lo[k] && tb.hi[k] <= w.hi[k]) {
+        return vec![t];
+    }
+    if !tb.overlaps(w) {
+        return Vec::new();
+    }
+    let mut poly: Vec<P> = t.to_vec();
+    let mut next = Vec::with_capacity(9);
+    for k in 0..3 {
+        for (bound, keep_above) in [(w.lo[k], true), (w.hi[k], false)] {
+            let inside = |p: &P| {
+                if keep_above {
+                    p[k] >= bound
+                } else {
+                    p[k] <= bound
+                }
+            };
+            next.clear();
+            for i in 0..poly.len() {
+                let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+                let (ip, iq) = (inside(&p), inside(&q));
+                if ip {
+                    next.push(p);
+                }
+                if ip != iq {
+                    let s = (bound - p[k]) / (q[k] - p[k]);
+                    let mut x = add(p, scale(sub(q, p), s));
+                    x[k] = bound;
+                    next.push(x);
+                }
+            }
+            std::mem::swap(&mut poly, &mut next);
+            if poly.is_empty() {
+                return Vec::new();
+            }
+        }
+    }
+    match poly.len() {
+        1 => vec![[poly[0]; 3]],
+        2 => vec![[poly[0], poly[1], poly[1]]],
+        n => (1..n - 1)
+            .map(|i| [poly[0], poly[i], poly[i + 1]])
+            .collect(),
+    }
+}
+
 /// Whether `a` and `b` (with their hierarchies `ba`, `bb`, built from them)
 /// meet, and if not, how far apart they are. With `within = Some((lo, hi))`
-/// only triangles whose bounding boxes meet that closed box take part (a
-/// triangle reaching into the box counts whole; nothing is clipped).
+/// both are first cut to that closed box ([`clip_to_box`]): they meet if
+/// their parts inside it do, and the gap is the distance between those parts.
+/// Triangles wholly inside the box are decided exactly; the cut pieces of
+/// triangles crossing its faces carry the rounding of the cut.
 pub fn meshes_meet(
     a: &TriMesh,
     ba: &Bvh,
@@ -359,23 +460,34 @@ pub fn meshes_meet(
     within: Option<(P, P)>,
 ) -> Meeting {
     let w = within.map(|(lo, hi)| Aabb { lo, hi });
+    let pieces = |m: &TriMesh, t: u32| match &w {
+        None => vec![corners(m, t)],
+        Some(w) => clip_to_box(corners(m, t), w),
+    };
     let mut segments = 0usize;
     let mut point: Option<P> = None;
     ba.overlapping_pairs_within(bb, w, |i, j| {
-        let (ta, tb) = (corners(a, i), corners(b, j));
-        if triangles_intersect(ta, tb) {
-            segments += 1;
-            let p = intersection_point(ta, tb);
-            let smaller = point.is_none_or(|q| {
-                (p[0].total_cmp(&q[0]))
-                    .then(p[1].total_cmp(&q[1]))
-                    .then(p[2].total_cmp(&q[2]))
-                    .is_lt()
-            });
-            if smaller {
-                point = Some(p);
+        let (pa, pb) = (pieces(a, i), pieces(b, j));
+        let mut met = false;
+        for &ta in &pa {
+            for &tb in &pb {
+                if !triangles_intersect(ta, tb) {
+                    continue;
+                }
+                met = true;
+                let p = intersection_point(ta, tb);
+                let smaller = point.is_none_or(|q| {
+                    (p[0].total_cmp(&q[0]))
+                        .then(p[1].total_cmp(&q[1]))
+                        .then(p[2].total_cmp(&q[2]))
+                        .is_lt()
+                });
+                if smaller {
+                    point = Some(p);
+                }
             }
         }
+        segments += met as usize;
     });
     if let Some(point) = point {
         return Meeting::Intersect { segments, point };

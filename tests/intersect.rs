@@ -1,0 +1,611 @@
+//! Intersection and gap queries: exact triangle tests against an independent
+//! integer separating-axis reference, distances against sampling refined by
+//! projected gradient, the BVH pair query against brute force, and whole
+//! meshes (boxes, tilted slabs) with known answers.
+
+use faultline::geometry::bvh::{Aabb, Bvh};
+use faultline::geometry::intersect::{
+    meshes_meet, triangle_distance, triangles_intersect, Meeting,
+};
+use faultline::geometry::mesh::TriMesh;
+
+type P = [f64; 3];
+
+/// A small deterministic generator (xorshift64*).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn int(&mut self, lo: i64, hi: i64) -> i64 {
+        lo + (self.next() % (hi - lo + 1) as u64) as i64
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn mesh(positions: Vec<P>, triangles: Vec<[u32; 3]>) -> TriMesh {
+    let normals = vec![[0.0, 0.0, 1.0]; positions.len()];
+    TriMesh {
+        positions,
+        normals,
+        triangles,
+    }
+}
+
+/// A closed box, outward counter-clockwise.
+fn cuboid(lo: P, hi: P) -> TriMesh {
+    let c = |i: usize| {
+        [
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        ]
+    };
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let tris = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    mesh((0..8).map(c).collect(), tris)
+}
+
+fn meet(a: &TriMesh, b: &TriMesh, within: Option<(P, P)>) -> Meeting {
+    meshes_meet(a, &Bvh::new(a), b, &Bvh::new(b), within)
+}
+
+fn add(a: P, b: P) -> P {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn sub(a: P, b: P) -> P {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn scale(a: P, s: f64) -> P {
+    a.map(|x| x * s)
+}
+fn dot(a: P, b: P) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn dist(a: P, b: P) -> f64 {
+    dot(sub(a, b), sub(a, b)).sqrt()
+}
+fn unit(a: P) -> P {
+    scale(a, 1.0 / dot(a, a).sqrt())
+}
+
+#[test]
+fn crossing_boxes_meet() {
+    let a = cuboid([0.0, 0.0, 0.0], [4.0, 1.0, 1.0]);
+    let b = cuboid([1.5, -2.0, -0.5], [2.5, 3.0, 0.5]);
+    match meet(&a, &b, None) {
+        Meeting::Intersect { segments, point } => {
+            assert!(segments > 0);
+            // The representative point is in both (closed) boxes.
+            let (lo, hi) = ([1.5, 0.0, 0.0], [2.5, 1.0, 0.5]);
+            assert!(
+                (0..3).all(|k| point[k] >= lo[k] - 1e-12 && point[k] <= hi[k] + 1e-12),
+                "{point:?}"
+            );
+        }
+        m => panic!("expected a crossing, got {m:?}"),
+    }
+}
+
+#[test]
+fn boxes_apart_give_the_exact_gap() {
+    for origin in [[0.0, 0.0, 0.0], [412_000.0, 2_512_000.0, -300.0]] {
+        let a = cuboid(origin, add(origin, [1.0, 1.0, 1.0]));
+        for (axis, gap) in [(0, 0.75), (1, 2.5), (2, 0.125)] {
+            let mut lo = add(origin, [0.25, 0.25, 0.25]);
+            lo[axis] = origin[axis] + 1.0 + gap;
+            let hi = add(lo, [0.5, 0.5, 0.5]);
+            let b = cuboid(lo, hi);
+            match meet(&a, &b, None) {
+                Meeting::Apart {
+                    gap: g,
+                    a: pa,
+                    b: pb,
+                } => {
+                    assert_eq!(g, gap, "axis {axis} at {origin:?}");
+                    assert_eq!(pa[axis], origin[axis] + 1.0);
+                    assert_eq!(pb[axis], lo[axis]);
+                    assert_eq!(dist(pa, pb), gap);
+                }
+                m => panic!("expected apart, got {m:?}"),
+            }
+            // Symmetric.
+            match meet(&b, &a, None) {
+                Meeting::Apart { gap: g, .. } => assert_eq!(g, gap),
+                m => panic!("expected apart, got {m:?}"),
+            }
+        }
+    }
+}
+
+/// The rule: closed sets, so bodies that share (part of) a face meet.
+#[test]
+fn boxes_touching_at_a_face_meet() {
+    let a = cuboid([0.0, 0.0, 0.0], [1.0, 1.0, 1.0]);
+    let b = cuboid([1.0, 0.0, 0.0], [2.0, 1.0, 1.0]);
+    let c = cuboid([1.0, 0.5, 0.25], [2.0, 0.75, 3.0]);
+    let d = cuboid([1.0, 1.0, 1.0], [2.0, 2.0, 2.0]); // one corner only
+    for other in [&b, &c, &d] {
+        match meet(&a, other, None) {
+            Meeting::Intersect { point, .. } => assert!(point[0] == 1.0, "{point:?}"),
+            m => panic!("touching boxes must meet, got {m:?}"),
+        }
+    }
+    let e = cuboid([1.0 + 1e-12, 0.0, 0.0], [2.0, 1.0, 1.0]);
+    assert!(matches!(meet(&a, &e, None), Meeting::Apart { gap, .. } if gap > 0.0 && gap < 2e-12));
+}
+
+// ---------------------------------------------------------------- reference
+
+type I = [i128; 3];
+
+fn isub(a: I, b: I) -> I {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn icross(a: I, b: I) -> I {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn idot(a: I, b: I) -> i128 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Separating axis test in exact integers for non-degenerate triangles: the
+/// 17 axes (two normals, nine edge-edge crosses, six in-plane edge normals)
+/// decide closed triangles, coplanar ones included.
+fn sat_intersect(a: [I; 3], b: [I; 3]) -> bool {
+    let ea = [0, 1, 2].map(|k| isub(a[(k + 1) % 3], a[k]));
+    let eb = [0, 1, 2].map(|k| isub(b[(k + 1) % 3], b[k]));
+    let (na, nb) = (icross(ea[0], ea[1]), icross(eb[0], eb[1]));
+    let mut axes = vec![na, nb];
+    for &x in &ea {
+        for &y in &eb {
+            axes.push(icross(x, y));
+        }
+        axes.push(icross(na, x));
+    }
+    for &y in &eb {
+        axes.push(icross(nb, y));
+    }
+    !axes.iter().any(|&ax| {
+        let pa = a.map(|p| idot(p, ax));
+        let pb = b.map(|p| idot(p, ax));
+        let (amin, amax) = (*pa.iter().min().unwrap(), *pa.iter().max().unwrap());
+        let (bmin, bmax) = (*pb.iter().min().unwrap(), *pb.iter().max().unwrap());
+        amax < bmin || bmax < amin
+    })
+}
+
+fn random_int_triangle(rng: &mut Rng, r: i64) -> [I; 3] {
+    loop {
+        let t = [0; 3].map(|_| [0; 3].map(|_| rng.int(-r, r) as i128));
+        let n = icross(isub(t[1], t[0]), isub(t[2], t[0]));
+        if n != [0, 0, 0] {
+            return t;
+        }
+    }
+}
+
+fn to_f(t: [I; 3], origin: P, unit: f64) -> [P; 3] {
+    t.map(|p| [0, 1, 2].map(|k| origin[k] + p[k] as f64 * unit))
+}
+
+#[test]
+fn triangle_test_matches_exact_reference() {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let (mut hits, mut coplanar) = (0, 0);
+    // Small integer coordinates: many touching, coplanar and collinear cases.
+    for n in 0..6000 {
+        let r = if n % 2 == 0 { 2 } else { 5 };
+        let (mut ia, mut ib) = (
+            random_int_triangle(&mut rng, r),
+            random_int_triangle(&mut rng, r),
+        );
+        if n % 4 == 1 {
+            // Both in the plane z = x - 2y.
+            for p in ia.iter_mut().chain(ib.iter_mut()) {
+                p[2] = p[0] - 2 * p[1];
+            }
+            if [ia, ib]
+                .iter()
+                .any(|t| icross(isub(t[1], t[0]), isub(t[2], t[0])) == [0, 0, 0])
+            {
+                continue;
+            }
+        }
+        let want = sat_intersect(ia, ib);
+        hits += want as usize;
+        let na = icross(isub(ia[1], ia[0]), isub(ia[2], ia[0]));
+        coplanar += (0..3).all(|k| idot(na, isub(ib[k], ia[0])) == 0) as usize;
+        // Exact at world coordinates and at a dyadic scale too.
+        for (origin, u) in [([0.0; 3], 1.0), ([412_000.0, 2_512_000.0, -800.0], 0.125)] {
+            let (a, b) = (to_f(ia, origin, u), to_f(ib, origin, u));
+            assert_eq!(triangles_intersect(a, b), want, "{ia:?} {ib:?}");
+            assert_eq!(triangles_intersect(b, a), want, "symmetry {ia:?} {ib:?}");
+            let (ar, br) = ([a[1], a[2], a[0]], [b[2], b[1], b[0]]);
+            assert_eq!(triangles_intersect(ar, br), want, "vertex order");
+        }
+    }
+    assert!(hits > 600 && hits < 5400, "{hits} hits: a weak test");
+    assert!(coplanar > 50, "only {coplanar} coplanar pairs");
+}
+
+#[test]
+fn degenerate_triangles_are_their_segments() {
+    let seg = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+    let t = [[1.0, -1.0, -1.0], [1.0, 1.0, -1.0], [1.0, 0.0, 1.0]];
+    assert!(triangles_intersect(seg, t));
+    let t2 = [[3.0, -1.0, -1.0], [3.0, 1.0, -1.0], [3.0, 0.0, 1.0]];
+    assert!(!triangles_intersect(seg, t2));
+    let point = [[1.0, 0.0, 0.0]; 3];
+    assert!(triangles_intersect(point, seg));
+    assert!(triangles_intersect(point, t));
+    assert!(!triangles_intersect([[1.0, 0.0, 1e-300]; 3], seg));
+    let (d, _, _) = triangle_distance(seg, t2);
+    assert_eq!(d, 1.0);
+}
+
+// ---------------------------------------------------------------- distance
+
+/// Projection onto the probability simplex.
+fn project_simplex(v: [f64; 3]) -> [f64; 3] {
+    let mut u = v;
+    u.sort_by(|a, b| b.total_cmp(a));
+    let (mut css, mut theta) = (0.0, 0.0);
+    for (k, &x) in u.iter().enumerate() {
+        css += x;
+        let t = (css - 1.0) / (k + 1) as f64;
+        if x - t > 0.0 {
+            theta = t;
+        }
+    }
+    v.map(|x| (x - theta).max(0.0))
+}
+
+fn combo(t: &[P; 3], w: [f64; 3]) -> P {
+    add(add(scale(t[0], w[0]), scale(t[1], w[1])), scale(t[2], w[2]))
+}
+
+/// Reference distance: the best of a dense barycentric sampling, refined by
+/// accelerated projected gradient on |A alpha - B beta|^2 (convex).
+fn reference_distance(a: &[P; 3], b: &[P; 3]) -> f64 {
+    let n = 12;
+    let samples: Vec<[f64; 3]> = (0..=n)
+        .flat_map(|i| (0..=n - i).map(move |j| [i, j, n - i - j].map(|x| x as f64 / n as f64)))
+        .collect();
+    let (mut best, mut wa, mut wb) = (f64::INFINITY, samples[0], samples[0]);
+    for &x in &samples {
+        let p = combo(a, x);
+        for &y in &samples {
+            let d = dist(p, combo(b, y));
+            if d < best {
+                (best, wa, wb) = (d, x, y);
+            }
+        }
+    }
+    let lip = 2.0 * (a.iter().chain(b).map(|p| dot(*p, *p)).sum::<f64>());
+    let (mut ya, mut yb, mut t) = (wa, wb, 1.0f64);
+    for _ in 0..4000 {
+        let r = sub(combo(a, ya), combo(b, yb));
+        let ga = a.map(|p| 2.0 * dot(p, r));
+        let gb = b.map(|p| -2.0 * dot(p, r));
+        let na = project_simplex([0, 1, 2].map(|k| ya[k] - ga[k] / lip));
+        let nb = project_simplex([0, 1, 2].map(|k| yb[k] - gb[k] / lip));
+        let t1 = (1.0 + (1.0 + 4.0 * t * t).sqrt()) / 2.0;
+        let m = (t - 1.0) / t1;
+        ya = [0, 1, 2].map(|k| (na[k] + m * (na[k] - wa[k])).max(0.0));
+        yb = [0, 1, 2].map(|k| (nb[k] + m * (nb[k] - wb[k])).max(0.0));
+        let (sa, sb) = (ya.iter().sum::<f64>(), yb.iter().sum::<f64>());
+        ya = ya.map(|x| x / sa);
+        yb = yb.map(|x| x / sb);
+        (wa, wb, t) = (na, nb, t1);
+        best = best.min(dist(combo(a, wa), combo(b, wb)));
+    }
+    best
+}
+
+/// Barycentric residual: how far `p` is from the closed triangle, roughly.
+fn on_triangle(p: P, t: &[P; 3]) -> bool {
+    reference_distance(&[p, p, p], t) < 1e-9
+}
+
+#[test]
+fn triangle_distance_matches_sampling() {
+    let mut rng = Rng(12345);
+    let mut apart = 0;
+    for n in 0..150 {
+        let spread = if n % 3 == 0 { 0.6 } else { 1.5 };
+        let mut tri = |off: f64| [0; 3].map(|_| [0; 3].map(|_| off + spread * rng.unit()));
+        let (a, b) = (tri(0.0), tri(0.3));
+        let (d, pa, pb) = triangle_distance(a, b);
+        let meets = triangles_intersect(a, b);
+        assert_eq!(d == 0.0, meets, "0 iff they meet: {a:?} {b:?}");
+        assert_eq!(triangle_distance(b, a).0, d, "symmetric");
+        let r = reference_distance(&a, &b);
+        assert!(d <= r + 1e-12, "above a sampled distance: {d} > {r}");
+        assert!(
+            (d - r).abs() <= 1e-6,
+            "{d} vs reference {r} for {a:?} {b:?}"
+        );
+        assert!((dist(pa, pb) - d).abs() <= 1e-12);
+        if n < 40 {
+            assert!(on_triangle(pa, &a) && on_triangle(pb, &b));
+        }
+        apart += !meets as usize;
+    }
+    assert!(apart > 30 && apart < 140, "{apart} apart");
+}
+
+// ---------------------------------------------------------------- bvh
+
+fn soup(rng: &mut Rng, n: usize, size: f64) -> TriMesh {
+    let mut pos = Vec::new();
+    for _ in 0..n {
+        let c = [0; 3].map(|_| 10.0 * rng.unit());
+        for _ in 0..3 {
+            pos.push(add(c, [0; 3].map(|_| size * (rng.unit() - 0.5))));
+        }
+    }
+    let tris = (0..n as u32)
+        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
+    mesh(pos, tris)
+}
+
+#[test]
+fn bvh_pairs_are_the_brute_force_box_pairs() {
+    let mut rng = Rng(777);
+    for (na, nb, size) in [(1, 1, 1.0), (7, 300, 1.5), (500, 400, 1.0), (64, 65, 4.0)] {
+        let (a, b) = (soup(&mut rng, na, size), soup(&mut rng, nb, size));
+        let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
+        let mut got = Vec::new();
+        ba.overlapping_pairs(&bb, |i, j| got.push((i, j)));
+        let boxes = |m: &TriMesh| -> Vec<Aabb> {
+            m.triangles
+                .iter()
+                .map(|t| Aabb::of_points(&t.map(|v| m.positions[v as usize])))
+                .collect()
+        };
+        let (xa, xb) = (boxes(&a), boxes(&b));
+        let mut want = Vec::new();
+        for (i, x) in xa.iter().enumerate() {
+            for (j, y) in xb.iter().enumerate() {
+                if x.overlaps(y) {
+                    want.push((i as u32, j as u32));
+                }
+            }
+        }
+        let n = got.len();
+        got.sort_unstable();
+        got.dedup();
+        assert_eq!(got.len(), n, "a pair visited twice");
+        assert_eq!(got, want, "{na} x {nb}");
+        // Restricted to a box: exactly the pairs whose triangle boxes meet it.
+        let w = Aabb {
+            lo: [2.0, 3.0, 0.0],
+            hi: [6.0, 5.5, 7.0],
+        };
+        let mut got_w = Vec::new();
+        ba.overlapping_pairs_within(&bb, Some(w), |i, j| got_w.push((i, j)));
+        got_w.sort_unstable();
+        let want_w: Vec<_> = want
+            .iter()
+            .copied()
+            .filter(|&(i, j)| xa[i as usize].overlaps(&w) && xb[j as usize].overlaps(&w))
+            .collect();
+        assert_eq!(got_w, want_w);
+        // The closest pair agrees with brute force over triangle distances.
+        let c = ba.closest_pair(&a, &bb, &b, None).unwrap();
+        let brute = (0..na)
+            .flat_map(|i| (0..nb).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let t = |m: &TriMesh, k: usize| m.triangles[k].map(|v| m.positions[v as usize]);
+                triangle_distance(t(&a, i), t(&b, j)).0
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(c.distance, brute);
+        // Deterministic structure.
+        assert_eq!(Bvh::new(&a), ba);
+        assert!(ba.root().unwrap().overlaps(&Aabb::of_points(&a.positions)));
+    }
+    let empty = TriMesh::default();
+    let be = Bvh::new(&empty);
+    assert!(be.root().is_none());
+    let one = soup(&mut rng, 3, 1.0);
+    Bvh::new(&one).overlapping_pairs(&be, |_, _| panic!("no pairs with an empty tree"));
+    assert_eq!(
+        meet(&one, &empty, None),
+        Meeting::Apart {
+            gap: f64::INFINITY,
+            a: [f64::INFINITY; 3],
+            b: [f64::INFINITY; 3]
+        }
+    );
+}
+
+// ---------------------------------------------------------------- slabs
+
+/// A closed slab: the planar sheet `origin + s u + t v` (s, t in [0, 1],
+/// `n x m` cells) offset by `+-thickness / 2` along the unit normal, closed by
+/// four side strips. Outward counter-clockwise when u x v is along the normal.
+fn slab(origin: P, u: P, v: P, n: usize, m: usize, thickness: f64) -> TriMesh {
+    let nrm = {
+        let c = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        unit(c)
+    };
+    let h = thickness / 2.0;
+    let mut pos = Vec::new();
+    for side in [h, -h] {
+        for i in 0..=n {
+            for j in 0..=m {
+                let p = add(
+                    origin,
+                    add(scale(u, i as f64 / n as f64), scale(v, j as f64 / m as f64)),
+                );
+                pos.push(add(p, scale(nrm, side)));
+            }
+        }
+    }
+    let id = |s: usize, i: usize, j: usize| (s * (n + 1) * (m + 1) + i * (m + 1) + j) as u32;
+    let mut tris = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (a, b, c, d) = (
+                id(0, i, j),
+                id(0, i + 1, j),
+                id(0, i + 1, j + 1),
+                id(0, i, j + 1),
+            );
+            tris.extend([[a, b, c], [a, c, d]]);
+            let (a, b, c, d) = (
+                id(1, i, j),
+                id(1, i + 1, j),
+                id(1, i + 1, j + 1),
+                id(1, i, j + 1),
+            );
+            tris.extend([[a, c, b], [a, d, c]]);
+        }
+    }
+    // The rim, walked once around (counter-clockwise seen along the normal).
+    let mut rim = Vec::new();
+    rim.extend((0..n).map(|i| (i, 0)));
+    rim.extend((0..m).map(|j| (n, j)));
+    rim.extend((1..=n).rev().map(|i| (i, m)));
+    rim.extend((1..=m).rev().map(|j| (0, j)));
+    for k in 0..rim.len() {
+        let (p, q) = (rim[k], rim[(k + 1) % rim.len()]);
+        let (up, uq) = (id(0, p.0, p.1), id(0, q.0, q.1));
+        let (dp, dq) = (id(1, p.0, p.1), id(1, q.0, q.1));
+        tris.extend([[up, dp, dq], [up, dq, uq]]);
+    }
+    mesh(pos, tris)
+}
+
+#[test]
+fn slab_builder_is_closed() {
+    let s = slab([0.0; 3], [3.0, 0.0, 0.5], [0.0, 2.0, 0.25], 5, 4, 0.5);
+    assert!(s.topology().is_closed_manifold(), "{:?}", s.topology());
+    // Volume of a parallelepiped of base |u x v| and height 0.5.
+    let base = dot([-1.0, -0.75, 6.0], [-1.0, -0.75, 6.0]).sqrt();
+    assert!((s.volume() - 0.5 * base).abs() < 1e-9, "{}", s.volume());
+}
+
+#[test]
+fn tilted_slabs_cross_at_their_line() {
+    let origin = [412_000.0, 2_512_000.0, 150.0];
+    // Slab A: mid-plane through `origin` dipping along x.
+    let (ua, va) = ([400.0, 0.0, 80.0], [0.0, 300.0, 0.0]);
+    let oa = sub(origin, [200.0, 150.0, 40.0]);
+    let na = unit([-80.0, 0.0, 400.0]);
+    // Slab B: steep, striking along x, mid-plane through `origin` as well.
+    let (ub, vb) = ([300.0, 0.0, 0.0], [0.0, 60.0, 250.0]);
+    let ob = sub(origin, [150.0, 30.0, 125.0]);
+    let nb = unit([0.0, -250.0 * 300.0, 60.0 * 300.0]);
+    let (ta, tb) = (6.0, 10.0);
+    let a = slab(oa, ua, va, 40, 30, ta);
+    let b = slab(ob, ub, vb, 30, 12, tb);
+    let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
+    let line_dir = unit([
+        na[1] * nb[2] - na[2] * nb[1],
+        na[2] * nb[0] - na[0] * nb[2],
+        na[0] * nb[1] - na[1] * nb[0],
+    ]);
+    let m = meshes_meet(&a, &ba, &b, &bb, None);
+    let Meeting::Intersect { segments, point } = m else {
+        panic!("slabs must cross: {m:?}")
+    };
+    assert!(segments > 100, "{segments}");
+    // The point lies in both closed slabs (so next to the crossing line).
+    let rel = sub(point, origin);
+    assert!(dot(rel, na).abs() <= ta / 2.0 + 1e-6, "{rel:?}");
+    assert!(dot(rel, nb).abs() <= tb / 2.0 + 1e-6, "{rel:?}");
+    // Boxes around points of the line meet; a box away from it does not,
+    // and its gap is positive.
+    for s in [-100.0, 0.0, 80.0] {
+        let c = add(origin, scale(line_dir, s));
+        let w = (sub(c, [20.0; 3]), add(c, [20.0; 3]));
+        assert!(matches!(
+            meshes_meet(&a, &ba, &b, &bb, Some(w)),
+            Meeting::Intersect { .. }
+        ));
+    }
+    // A box holding parts of both slabs, 40 away from the line on the side
+    // where they part at an acute angle, does not contain the crossing.
+    let cross = |x: P, y: P| {
+        [
+            x[1] * y[2] - x[2] * y[1],
+            x[2] * y[0] - x[0] * y[2],
+            x[0] * y[1] - x[1] * y[0],
+        ]
+    };
+    let da = cross(line_dir, na);
+    let mut db = cross(line_dir, nb);
+    if dot(da, db) < 0.0 {
+        db = scale(db, -1.0);
+    }
+    let (p, q) = (add(origin, scale(da, 40.0)), add(origin, scale(db, 40.0)));
+    let w = Aabb::of_points(&[p, q]);
+    let w = (sub(w.lo, [3.0; 3]), add(w.hi, [3.0; 3]));
+    match meshes_meet(&a, &ba, &b, &bb, Some(w)) {
+        Meeting::Apart { gap, .. } => {
+            assert!(gap > 0.0 && gap < dist(p, q), "{gap}")
+        }
+        m => panic!("expected apart in {w:?}, got {m:?}"),
+    }
+    // Determinism: the same answer again, from rebuilt trees, and with the
+    // triangles listed in reverse order (the point is traversal independent).
+    assert_eq!(meshes_meet(&a, &Bvh::new(&a), &b, &Bvh::new(&b), None), m);
+    let mut ra = a.clone();
+    ra.triangles.reverse();
+    assert_eq!(meet(&ra, &b, None), m);
+    match meet(&b, &a, None) {
+        Meeting::Intersect { segments: s2, .. } => assert_eq!(s2, segments),
+        m => panic!("{m:?}"),
+    }
+}
+
+#[test]
+fn parallel_slabs_apart_by_their_offset() {
+    let origin = [412_000.0, 2_512_000.0, 150.0];
+    let (u, v) = ([400.0, 0.0, 80.0], [0.0, 300.0, 30.0]);
+    let c = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    let n = unit(c);
+    let a = slab(origin, u, v, 20, 15, 4.0);
+    // Offset 20 along the normal; thicknesses 4 and 6 leave a gap of 15, and
+    // shifted in-plane so that the rims do not line up.
+    let ob = add(add(origin, scale(n, 20.0)), scale(u, 0.3));
+    let b = slab(ob, u, v, 17, 11, 6.0);
+    match meet(&a, &b, None) {
+        Meeting::Apart { gap, a: pa, b: pb } => {
+            assert!((gap - 15.0).abs() < 1e-8, "{gap}");
+            assert!((dot(sub(pb, pa), n) - 15.0).abs() < 1e-8);
+        }
+        m => panic!("expected apart, got {m:?}"),
+    }
+}
