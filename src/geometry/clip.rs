@@ -1,0 +1,1211 @@
+//! Clipping bodies and surfaces to the model's bounds.
+//!
+//! [`clip_to_box`] cuts a mesh by the six faces of an axis-aligned box, one
+//! after another in the fixed order of [`FACE_ORDER`], drops what lies outside
+//! and, for a closed body, caps every cut with the polygons of its cut loops so
+//! that the result is closed again.
+//!
+//! # Exactness
+//!
+//! - A vertex is classified by comparing one coordinate with the plane's, which
+//!   is exact. A point exactly on a plane counts as lying just below it (on its
+//!   −axis side), as if every plane were raised by an infinitesimal amount. Two
+//!   boxes that share a face therefore split a mesh without gap or overlap, and a
+//!   plane through vertices makes no slivers: where a cut passes through a
+//!   vertex, the vertex itself is the cut point.
+//! - A new vertex on an edge is interpolated from the endpoint inside to the one
+//!   outside, an order that depends on the positions alone, so the two triangles
+//!   sharing the edge (even through rim vertices duplicated for sharp normals)
+//!   get the same bits. Its coordinate along the axis is set to the plane's, and
+//!   its other coordinates are clamped to the edge's range, so it still
+//!   satisfies the planes already applied: every output vertex lies in the box.
+//! - Caps are triangulated in 2-D with exact orientation predicates.
+//!
+//! # Caps
+//!
+//! Each triangle that crosses a plane contributes one directed segment of the
+//! cut; the segments form loops (several, nested, possibly touching at
+//! vertices) that bound the cap. Loops are traced so that touching loops are
+//! separated wherever the region they bound is, the loops winding
+//! counter-clockwise (seen from outside) become outer boundaries and the
+//! clockwise ones holes, each hole is bridged into the smallest outer boundary
+//! that contains it, and the resulting polygons are ear-clipped. Cap triangles
+//! face the plane's outward normal and have their own vertex copies (same
+//! positions as the body's rim), so their normals are sharp.
+//!
+//! A closed input must be a closed, consistently oriented surface once vertices
+//! with equal positions are welded; a cut whose segments do not close up is
+//! reported as [`ClipError::OpenCut`].
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::fmt;
+
+use robust::{orient2d, Coord};
+
+use super::mesh::TriMesh;
+
+/// One face of the clipping box: the plane `axis = min[axis]` (`max == false`,
+/// keeping the side above it) or `axis = max[axis]` (keeping the side below).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct BoxFace {
+    /// 0, 1 or 2 for x, y or z.
+    pub axis: usize,
+    pub max: bool,
+}
+
+impl fmt::Display for BoxFace {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let axis = ["x", "y", "z"].get(self.axis).copied().unwrap_or("?");
+        write!(f, "{axis} {}", if self.max { "max" } else { "min" })
+    }
+}
+
+/// The order in which [`clip_to_box`] applies the box's faces.
+pub const FACE_ORDER: [BoxFace; 6] = [
+    BoxFace {
+        axis: 0,
+        max: false,
+    },
+    BoxFace { axis: 0, max: true },
+    BoxFace {
+        axis: 1,
+        max: false,
+    },
+    BoxFace { axis: 1, max: true },
+    BoxFace {
+        axis: 2,
+        max: false,
+    },
+    BoxFace { axis: 2, max: true },
+];
+
+/// Why a mesh could not be clipped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ClipError {
+    /// A bound is NaN, or `min > max` on this axis.
+    InvalidBox { axis: usize, min: f64, max: f64 },
+    /// The mesh was passed as closed, but its cut by this face does not close
+    /// up: `open_ends` cut vertices have more segments arriving than leaving or
+    /// the reverse. The mesh is not closed (or not consistently oriented) there.
+    OpenCut { face: BoxFace, open_ends: usize },
+    /// The mesh was passed as closed, but a clockwise cut loop (a hole in the
+    /// cap) lies inside no counter-clockwise one: the mesh is inside out or
+    /// self-intersecting there.
+    StrayHole { face: BoxFace },
+}
+
+impl fmt::Display for ClipError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ClipError::InvalidBox { axis, min, max } => {
+                write!(f, "invalid clipping box: axis {axis} from {min} to {max}")
+            }
+            ClipError::OpenCut { face, open_ends } => write!(
+                f,
+                "the cut by the box's {face} face does not close ({open_ends} open ends): \
+                 the body is not a closed surface there"
+            ),
+            ClipError::StrayHole { face } => write!(
+                f,
+                "the cut by the box's {face} face has a hole outside any outline: \
+                 the body is inside out or self-intersecting there"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ClipError {}
+
+/// Clips `mesh` to the box `[min, max]`.
+///
+/// With `closed`, the mesh is taken as a closed, consistently oriented body
+/// (counter-clockwise outward, closed once equal positions are welded) and each
+/// cut is capped, so the result is closed too; otherwise it is an open surface
+/// that is cut and trimmed, without caps.
+///
+/// A mesh that lies in the (closed) box is returned unchanged, one with no
+/// vertex strictly inside a face's half-space comes back empty
+/// ([`TriMesh::default`]). The faces are applied in the order of
+/// [`FACE_ORDER`]; the work is linear in the number of triangles per face that
+/// cuts the mesh, and the output is deterministic.
+///
+/// [`clip_in_place`] does the same without copying a mesh that is inside.
+pub fn clip_to_box(
+    mesh: &TriMesh,
+    min: [f64; 3],
+    max: [f64; 3],
+    closed: bool,
+) -> Result<TriMesh, ClipError> {
+    clip(mesh, min, max, closed).map(Cow::into_owned)
+}
+
+/// [`clip_to_box`] on a mesh the caller owns: one inside the box is left as it
+/// is (no copy), any other replaced by its clipped version. On error the mesh
+/// is unchanged.
+pub fn clip_in_place(
+    mesh: &mut TriMesh,
+    min: [f64; 3],
+    max: [f64; 3],
+    closed: bool,
+) -> Result<(), ClipError> {
+    if let Cow::Owned(clipped) = clip(mesh, min, max, closed)? {
+        *mesh = clipped;
+    }
+    Ok(())
+}
+
+fn clip(
+    mesh: &TriMesh,
+    min: [f64; 3],
+    max: [f64; 3],
+    closed: bool,
+) -> Result<Cow<'_, TriMesh>, ClipError> {
+    for axis in 0..3 {
+        if min[axis].is_nan() || max[axis].is_nan() || min[axis] > max[axis] {
+            return Err(ClipError::InvalidBox {
+                axis,
+                min: min[axis],
+                max: max[axis],
+            });
+        }
+    }
+    let mut cur: Cow<'_, TriMesh> = Cow::Borrowed(mesh);
+    let mut bounds = bounds_of(&cur.positions);
+    for face in FACE_ORDER {
+        let a = face.axis;
+        let c = if face.max { max[a] } else { min[a] };
+        let (lo, hi) = (bounds[0][a], bounds[1][a]);
+        let inside = if face.max { hi <= c } else { lo >= c };
+        if inside {
+            continue;
+        }
+        let reaches_in = if face.max { lo < c } else { hi > c };
+        if !reaches_in {
+            return Ok(Cow::Owned(TriMesh::default()));
+        }
+        let (next, next_bounds) = cut(&cur, face, c, [lo, hi], closed)?;
+        if next.triangles.is_empty() {
+            return Ok(Cow::Owned(TriMesh::default()));
+        }
+        bounds = next_bounds;
+        cur = Cow::Owned(next);
+    }
+    Ok(cur)
+}
+
+fn bounds_of(positions: &[[f64; 3]]) -> [[f64; 3]; 2] {
+    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+    for p in positions {
+        grow(&mut b, *p);
+    }
+    b
+}
+
+/// Extends `b` by `p` (plain comparisons, quicker than `f64::min`).
+#[inline(always)]
+fn grow(b: &mut [[f64; 3]; 2], p: [f64; 3]) {
+    for k in 0..3 {
+        b[0][k] = if p[k] < b[0][k] { p[k] } else { b[0][k] };
+        b[1][k] = if p[k] > b[1][k] { p[k] } else { b[1][k] };
+    }
+}
+
+/// The in-plane frame of a face: `(u, v, outward normal)` is right-handed, so
+/// counter-clockwise in `(u, v)` is counter-clockwise seen from outside.
+#[derive(Clone, Copy)]
+struct Frame {
+    axis: usize,
+    u: usize,
+    v: usize,
+    c: f64,
+    normal: [f64; 3],
+}
+
+impl Frame {
+    fn new(face: BoxFace, c: f64) -> Frame {
+        let (a1, a2) = ((face.axis + 1) % 3, (face.axis + 2) % 3);
+        let (u, v) = if face.max { (a1, a2) } else { (a2, a1) };
+        let mut normal = [0.0; 3];
+        normal[face.axis] = if face.max { 1.0 } else { -1.0 };
+        Frame {
+            axis: face.axis,
+            u,
+            v,
+            c,
+            normal,
+        }
+    }
+
+    /// In-plane coordinates, with −0.0 folded into 0.0 so that equal points
+    /// compare equal under a total order.
+    fn uv(&self, p: [f64; 3]) -> [f64; 2] {
+        [p[self.u] + 0.0, p[self.v] + 0.0]
+    }
+
+    fn point(&self, uv: [f64; 2]) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        p[self.axis] = self.c;
+        p[self.u] = uv[0];
+        p[self.v] = uv[1];
+        p
+    }
+}
+
+const KEEP: u8 = 1;
+/// On the plane, or within [`SNAP`] of it and moved onto it.
+const ON: u8 = 2;
+
+/// Vertices this close to a plane (relative to the largest coordinate along
+/// its axis, mesh or plane) are moved onto it before the cut, so that rounding
+/// (samples meant to lie on the model's bounds, vertices meant to lie on
+/// another's plane) makes no slivers.
+const SNAP: f64 = 1e-12;
+
+/// Set on an [`ON`] vertex once a kept triangle uses it.
+const USED: u8 = 4;
+
+/// The output under construction.
+struct Builder<'a> {
+    src: &'a TriMesh,
+    frame: Frame,
+    closed: bool,
+    flags: Vec<u8>,
+    /// Output index of each input vertex, `u32::MAX` until it has one.
+    remap: Vec<u32>,
+    splits: HashMap<u64, u32>,
+    out: TriMesh,
+    bounds: [[f64; 3]; 2],
+    /// Cap boundary edges, counter-clockwise around the cap in the face frame.
+    rim: Vec<[[f64; 2]; 2]>,
+}
+
+impl Builder<'_> {
+    /// A source position, snapped onto the plane when flagged [`ON`].
+    fn pos(&self, i: u32) -> [f64; 3] {
+        let mut p = self.src.positions[i as usize];
+        if self.flags[i as usize] & ON != 0 {
+            p[self.frame.axis] = self.frame.c;
+        }
+        p
+    }
+
+    fn push(&mut self, p: [f64; 3], n: [f64; 3]) -> u32 {
+        let r = self.out.positions.len() as u32;
+        self.out.positions.push(p);
+        self.out.normals.push(n);
+        grow(&mut self.bounds, p);
+        r
+    }
+
+    /// The output index of input vertex `i` (kept, or on the plane).
+    fn vertex(&mut self, i: u32) -> u32 {
+        let f = &mut self.flags[i as usize];
+        if *f & ON != 0 {
+            *f |= USED;
+        }
+        let r = self.remap[i as usize];
+        if r != u32::MAX {
+            return r;
+        }
+        let r = self.push(self.pos(i), self.src.normals[i as usize]);
+        self.remap[i as usize] = r;
+        r
+    }
+
+    /// The cut point of the edge from kept vertex `vin` to dropped vertex
+    /// `vout`: one of them when it lies on the plane, else a new vertex shared
+    /// by both triangles on the edge.
+    fn split(&mut self, vin: u32, vout: u32) -> u32 {
+        let (fin, fout) = (self.flags[vin as usize], self.flags[vout as usize]);
+        if fin & ON != 0 {
+            return self.vertex(vin);
+        }
+        if fout & ON != 0 {
+            return self.vertex(vout);
+        }
+        let key = (u64::from(vin.min(vout)) << 32) | u64::from(vin.max(vout));
+        if let Some(&r) = self.splits.get(&key) {
+            return r;
+        }
+        let (pi, po) = (
+            self.src.positions[vin as usize],
+            self.src.positions[vout as usize],
+        );
+        let (a, c) = (self.frame.axis, self.frame.c);
+        let t = (c - pi[a]) / (po[a] - pi[a]);
+        let mut p = [0.0; 3];
+        for k in 0..3 {
+            p[k] = if k == a {
+                c
+            } else {
+                let x = pi[k] + t * (po[k] - pi[k]);
+                x.max(pi[k].min(po[k])).min(pi[k].max(po[k]))
+            };
+        }
+        let (ni, no) = (
+            self.src.normals[vin as usize],
+            self.src.normals[vout as usize],
+        );
+        let mut n = [0.0; 3];
+        for k in 0..3 {
+            n[k] = ni[k] + t * (no[k] - ni[k]);
+        }
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let n = if len > 0.0 && len.is_finite() {
+            [n[0] / len, n[1] / len, n[2] / len]
+        } else {
+            ni
+        };
+        let r = self.push(p, n);
+        self.splits.insert(key, r);
+        r
+    }
+
+    fn at(&self, r: u32) -> [f64; 3] {
+        self.out.positions[r as usize]
+    }
+
+    fn uv(&self, r: u32) -> [f64; 2] {
+        self.frame.uv(self.at(r))
+    }
+
+    /// A triangle with a corner on the plane, or crossing it.
+    #[inline(never)]
+    fn triangle(&mut self, t: [u32; 3], f: [u8; 3]) {
+        let kept = (f[0] & KEEP) + (f[1] & KEEP) + (f[2] & KEEP);
+        if kept == 3 {
+            // A triangle lying in a max plane (on-plane points count as inside)
+            // that faces into the body: the body is outside here, and in the
+            // limit the triangle and the cap over it cancel. Drop it and let
+            // its edges cancel against the cap's.
+            if self.closed && (f[0] & f[1] & f[2] & ON) != 0 {
+                let p = t.map(|i| self.frame.uv(self.src.positions[i as usize]));
+                if orient(p[0], p[1], p[2]) <= 0.0 {
+                    self.rim.extend([[p[0], p[1]], [p[1], p[2]], [p[2], p[0]]]);
+                    return;
+                }
+            }
+            let o = t.map(|i| self.vertex(i));
+            // Snapping can move two corners onto the same point.
+            let [p, q, r] = o.map(|i| self.at(i));
+            if p != q && q != r && r != p {
+                self.out.triangles.push(o);
+            }
+            return;
+        }
+        let mut poly = [0u32; 4];
+        let mut len = 0;
+        let (mut exit, mut entry) = (0, 0);
+        for k in 0..3 {
+            let (i, j) = (t[k], t[(k + 1) % 3]);
+            let (ki, kj) = (f[k] & KEEP != 0, f[(k + 1) % 3] & KEEP != 0);
+            if ki {
+                poly[len] = self.vertex(i);
+                len += 1;
+            }
+            if ki != kj {
+                let r = if ki {
+                    self.split(i, j)
+                } else {
+                    self.split(j, i)
+                };
+                poly[len] = r;
+                len += 1;
+                if ki {
+                    exit = r;
+                } else {
+                    entry = r;
+                }
+            }
+        }
+        // Drop repeated points: a cut through a vertex repeats it, and two cut
+        // points can round to the same position (the triangle between them
+        // would be degenerate once positions are welded).
+        let mut q = [0u32; 4];
+        let mut m = 0;
+        for &r in &poly[..len] {
+            if m == 0 || self.at(q[m - 1]) != self.at(r) {
+                q[m] = r;
+                m += 1;
+            }
+        }
+        while m > 1 && self.at(q[m - 1]) == self.at(q[0]) {
+            m -= 1;
+        }
+        if m >= 3 {
+            self.out.triangles.push([q[0], q[1], q[2]]);
+            if m == 4 {
+                self.out.triangles.push([q[0], q[2], q[3]]);
+            }
+        }
+        // The kept part's boundary runs exit -> entry along the plane; the cap
+        // runs the other way.
+        let (entry, exit) = (self.uv(entry), self.uv(exit));
+        if self.closed && entry != exit {
+            self.rim.push([entry, exit]);
+        }
+    }
+}
+
+/// Cuts by one face plane and, for a closed mesh, caps the cut. Returns the
+/// mesh and its bounds.
+fn cut(
+    mesh: &TriMesh,
+    face: BoxFace,
+    c: f64,
+    bounds: [f64; 2],
+    closed: bool,
+) -> Result<(TriMesh, [[f64; 3]; 2]), ClipError> {
+    let frame = Frame::new(face, c);
+    let a = face.axis;
+    let tol = SNAP * c.abs().max(bounds[0].abs()).max(bounds[1].abs());
+    let n = mesh.positions.len();
+    let mut b = Builder {
+        src: mesh,
+        frame,
+        closed,
+        flags: Vec::with_capacity(n),
+        remap: Vec::with_capacity(n),
+        splits: HashMap::with_capacity(256),
+        out: TriMesh {
+            positions: Vec::with_capacity(n),
+            normals: Vec::with_capacity(n),
+            triangles: Vec::with_capacity(mesh.triangles.len()),
+        },
+        bounds: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+        rim: Vec::new(),
+    };
+    // Classify the vertices and copy the kept ones, in order.
+    let mut kept_on = 0usize;
+    for (p, nrm) in mesh.positions.iter().zip(&mesh.normals) {
+        let x = p[a];
+        let on = x == c || (x - c).abs() <= tol;
+        let keep = if on {
+            face.max
+        } else if face.max {
+            x < c
+        } else {
+            x > c
+        };
+        b.flags.push(u8::from(keep) * KEEP + u8::from(on) * ON);
+        if keep {
+            let mut p = *p;
+            if on {
+                p[a] = c;
+                kept_on += 1;
+            }
+            let r = b.push(p, *nrm);
+            b.remap.push(r);
+        } else {
+            b.remap.push(u32::MAX);
+        }
+    }
+    for &t in &mesh.triangles {
+        let f = t.map(|i| b.flags[i as usize]);
+        let (any, all) = (f[0] | f[1] | f[2], f[0] & f[1] & f[2]);
+        if all & KEEP != 0 && any & ON == 0 {
+            let o = t.map(|i| b.remap[i as usize]);
+            b.out.triangles.push(o);
+        } else if any & KEEP != 0 {
+            b.triangle(t, f);
+        }
+    }
+    let bounds = b.bounds;
+    let (mut out, rim) = (b.out, b.rim);
+    if kept_on > 0 {
+        // Vertices on a max plane are copied up front; drop those that no kept
+        // triangle uses (where the body only touches the plane from outside).
+        let unused = |i: usize| b.flags[i] & (KEEP | ON | USED) == KEEP | ON;
+        if (0..n).any(unused) {
+            let mut keep = vec![true; out.positions.len()];
+            for i in (0..n).filter(|&i| unused(i)) {
+                keep[b.remap[i] as usize] = false;
+            }
+            compact(&mut out, &keep);
+        }
+    }
+    if closed && !rim.is_empty() {
+        let cap = cap(&rim).map_err(|e| match e {
+            CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
+            CapError::StrayHole => ClipError::StrayHole { face },
+        })?;
+        let mut ids = vec![u32::MAX; cap.points.len()];
+        for t in &cap.triangles {
+            let o = t.map(|i| {
+                let r = &mut ids[i as usize];
+                if *r == u32::MAX {
+                    *r = out.positions.len() as u32;
+                    out.positions.push(frame.point(cap.points[i as usize]));
+                    out.normals.push(frame.normal);
+                }
+                *r
+            });
+            out.triangles.push(o);
+        }
+    }
+    Ok((out, bounds))
+}
+
+/// Removes the vertices not marked in `keep` (which no triangle uses).
+fn compact(m: &mut TriMesh, keep: &[bool]) {
+    let mut remap = vec![u32::MAX; keep.len()];
+    let mut next = 0usize;
+    for i in 0..keep.len() {
+        if keep[i] {
+            remap[i] = next as u32;
+            m.positions[next] = m.positions[i];
+            m.normals[next] = m.normals[i];
+            next += 1;
+        }
+    }
+    m.positions.truncate(next);
+    m.normals.truncate(next);
+    for t in &mut m.triangles {
+        *t = t.map(|i| remap[i as usize]);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Caps: loops of directed segments in the plane -> triangles.
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    orient2d(
+        Coord { x: a[0], y: a[1] },
+        Coord { x: b[0], y: b[1] },
+        Coord { x: c[0], y: c[1] },
+    )
+}
+
+enum CapError {
+    Open(usize),
+    StrayHole,
+}
+
+struct Cap {
+    points: Vec<[f64; 2]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+/// Triangulates the region bounded by `rim` (directed edges with the region on
+/// their left), returning triangles over the distinct rim points.
+fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
+    // Distinct points, in lexicographic order.
+    let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
+    for (e, s) in rim.iter().enumerate() {
+        occ.push((s[0][0], s[0][1], 2 * e as u32));
+        occ.push((s[1][0], s[1][1], 2 * e as u32 + 1));
+    }
+    occ.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let mut points: Vec<[f64; 2]> = Vec::new();
+    let mut ends = vec![0u32; occ.len()];
+    for &(u, v, k) in &occ {
+        if points.last() != Some(&[u, v]) {
+            points.push([u, v]);
+        }
+        ends[k as usize] = points.len() as u32 - 1;
+    }
+    // Net directed edges: opposite copies of an edge cancel.
+    let mut und: Vec<(u32, u32, i32)> = Vec::with_capacity(rim.len());
+    for e in 0..rim.len() {
+        let (p, q) = (ends[2 * e], ends[2 * e + 1]);
+        match p.cmp(&q) {
+            std::cmp::Ordering::Less => und.push((p, q, 1)),
+            std::cmp::Ordering::Greater => und.push((q, p, -1)),
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    und.sort_unstable();
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(und.len());
+    let mut i = 0;
+    while i < und.len() {
+        let (lo, hi) = (und[i].0, und[i].1);
+        let mut net = 0;
+        while i < und.len() && und[i].0 == lo && und[i].1 == hi {
+            net += und[i].2;
+            i += 1;
+        }
+        for _ in 0..net.unsigned_abs() {
+            edges.push(if net > 0 { (lo, hi) } else { (hi, lo) });
+        }
+    }
+    let mut triangles = Vec::new();
+    if edges.is_empty() {
+        return Ok(Cap { points, triangles });
+    }
+    edges.sort_unstable();
+    let np = points.len();
+    let mut degree = vec![0i64; np];
+    for &(p, q) in &edges {
+        degree[p as usize] += 1;
+        degree[q as usize] -= 1;
+    }
+    let open = degree.iter().filter(|&&d| d != 0).count();
+    if open > 0 {
+        return Err(CapError::Open(open));
+    }
+    let loops = trace_loops(&points, &edges);
+
+    let mut outers: Vec<(Vec<u32>, f64)> = Vec::new();
+    let mut holes: Vec<Vec<u32>> = Vec::new();
+    for l in loops {
+        let area = twice_area(&points, &l);
+        if area > 0.0 {
+            outers.push((l, area));
+        } else if area < 0.0 {
+            holes.push(l);
+        }
+    }
+    let mut owned: Vec<Vec<usize>> = vec![Vec::new(); outers.len()];
+    for (h, hole) in holes.iter().enumerate() {
+        let owner = outers
+            .iter()
+            .enumerate()
+            .filter(|(_, (o, _))| contains(&points, o, hole))
+            .min_by(|x, y| x.1 .1.total_cmp(&y.1 .1))
+            .map(|(k, _)| k)
+            .ok_or(CapError::StrayHole)?;
+        owned[owner].push(h);
+    }
+    for (k, (outer, _)) in outers.iter().enumerate() {
+        let hs: Vec<&[u32]> = owned[k].iter().map(|&h| holes[h].as_slice()).collect();
+        let mut poly = Polygon::new(&points, outer, &hs);
+        poly.triangulate(&mut triangles);
+    }
+    Ok(Cap { points, triangles })
+}
+
+/// Splits the directed edges (sorted by origin, every point with as many in as
+/// out) into closed loops. At a point with several outgoing edges, the loop
+/// takes the first one clockwise from the edge it came by, so that loops that
+/// touch at a point are separated wherever the region (on the left) is.
+fn trace_loops(points: &[[f64; 2]], edges: &[(u32, u32)]) -> Vec<Vec<u32>> {
+    let np = points.len();
+    let mut start = vec![0usize; np + 1];
+    for &(p, _) in edges {
+        start[p as usize + 1] += 1;
+    }
+    for k in 0..np {
+        start[k + 1] += start[k];
+    }
+    let mut used = vec![false; edges.len()];
+    let mut loops = Vec::new();
+    for e0 in 0..edges.len() {
+        if used[e0] {
+            continue;
+        }
+        let mut l = Vec::new();
+        let mut e = e0;
+        loop {
+            used[e] = true;
+            l.push(edges[e].0);
+            let (p, v) = edges[e];
+            let range = start[v as usize]..start[v as usize + 1];
+            let mut next = if range.len() == 1 {
+                range.start
+            } else {
+                first_clockwise(points, p, v, edges, range.clone())
+            };
+            if next == e0 {
+                break;
+            }
+            if used[next] {
+                // Only for inconsistent input: any edge still free.
+                match range.clone().find(|&x| !used[x]) {
+                    Some(x) => next = x,
+                    None => break,
+                }
+            }
+            e = next;
+        }
+        loops.push(l);
+    }
+    loops
+}
+
+/// Of the edges in `range` (all leaving `v`), the one reached first turning
+/// clockwise from the direction back to `p`.
+fn first_clockwise(
+    points: &[[f64; 2]],
+    p: u32,
+    v: u32,
+    edges: &[(u32, u32)],
+    range: std::ops::Range<usize>,
+) -> usize {
+    let (pp, pv) = (points[p as usize], points[v as usize]);
+    // 0: clockwise of the back direction, up to and including opposite to it;
+    // 1: counter-clockwise of it; 2: along it (a full turn).
+    let half = |w: [f64; 2]| {
+        let o = orient(pv, pp, w);
+        if o < 0.0 {
+            0
+        } else if o > 0.0 {
+            1
+        } else if same_direction(pv, pp, w) {
+            2
+        } else {
+            0
+        }
+    };
+    let mut best = range.start;
+    let mut best_w = points[edges[best].1 as usize];
+    let mut best_h = half(best_w);
+    for x in range.skip(1) {
+        let w = points[edges[x].1 as usize];
+        let h = half(w);
+        // `w` comes first when it is in an earlier half, or in the same half
+        // and counter-clockwise of the best so far (a smaller clockwise turn).
+        let earlier = h < best_h || (h == best_h && h < 2 && orient(pv, best_w, w) > 0.0);
+        if earlier {
+            best = x;
+            best_w = w;
+            best_h = h;
+        }
+    }
+    best
+}
+
+/// For `a`, `b` collinear with `o`: whether `o -> a` and `o -> b` point the same way.
+fn same_direction(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> bool {
+    (0..2).all(|k| (a[k] > o[k]) == (b[k] > o[k]) && (a[k] < o[k]) == (b[k] < o[k]))
+}
+
+fn twice_area(points: &[[f64; 2]], l: &[u32]) -> f64 {
+    let o = points[l[0] as usize];
+    let mut s = 0.0;
+    for k in 1..l.len().saturating_sub(1) {
+        let (p, q) = (points[l[k] as usize], points[l[k + 1] as usize]);
+        s += (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+    }
+    s
+}
+
+/// Whether the loop `hole` lies inside the loop `outer` (judged at its first
+/// point not on `outer`).
+fn contains(points: &[[f64; 2]], outer: &[u32], hole: &[u32]) -> bool {
+    for &h in hole {
+        if let Some(w) = winding(points, outer, points[h as usize]) {
+            return w != 0;
+        }
+    }
+    false
+}
+
+/// The winding number of `l` around `p`, or None when `p` is on `l`.
+fn winding(points: &[[f64; 2]], l: &[u32], p: [f64; 2]) -> Option<i32> {
+    let mut w = 0;
+    for k in 0..l.len() {
+        let a = points[l[k] as usize];
+        let b = points[l[(k + 1) % l.len()] as usize];
+        let o = orient(a, b, p);
+        if o == 0.0 && within(a, b, p) {
+            return None;
+        }
+        if a[1] <= p[1] {
+            if b[1] > p[1] && o > 0.0 {
+                w += 1;
+            }
+        } else if b[1] <= p[1] && o < 0.0 {
+            w -= 1;
+        }
+    }
+    Some(w)
+}
+
+/// For `p` collinear with `a`, `b`: whether it lies on the closed segment.
+fn within(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
+    (0..2).all(|k| a[k].min(b[k]) <= p[k] && p[k] <= a[k].max(b[k]))
+}
+
+/// Corners turning less than this (as the sine of the angle) are clipped only
+/// when no other ear is left.
+const STRAIGHT: f64 = 1e-9;
+
+/// A polygon (with its holes bridged in) as a circular doubly linked list of
+/// nodes, and a bucket grid over the nodes for the ear tests.
+struct Polygon<'a> {
+    points: &'a [[f64; 2]],
+    id: Vec<u32>,
+    prev: Vec<u32>,
+    next: Vec<u32>,
+    alive: Vec<bool>,
+    start: u32,
+    len: usize,
+    grid: Grid,
+}
+
+struct Grid {
+    min: [f64; 2],
+    scale: [f64; 2],
+    dims: [usize; 2],
+    cell_start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn cell(&self, p: [f64; 2], k: usize) -> usize {
+        (((p[k] - self.min[k]) * self.scale[k]) as usize).min(self.dims[k] - 1)
+    }
+}
+
+impl<'a> Polygon<'a> {
+    fn new(points: &'a [[f64; 2]], outer: &[u32], holes: &[&[u32]]) -> Polygon<'a> {
+        let total = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
+        let mut poly = Polygon {
+            points,
+            id: Vec::with_capacity(total + 2 * holes.len()),
+            prev: Vec::with_capacity(total + 2 * holes.len()),
+            next: Vec::with_capacity(total + 2 * holes.len()),
+            alive: Vec::with_capacity(total + 2 * holes.len()),
+            start: 0,
+            len: outer.len(),
+            grid: Grid {
+                min: [0.0; 2],
+                scale: [0.0; 2],
+                dims: [1, 1],
+                cell_start: Vec::new(),
+                items: Vec::new(),
+            },
+        };
+        poly.ring(outer);
+        let mut hole_starts: Vec<(u32, usize)> = Vec::with_capacity(holes.len());
+        for h in holes {
+            let first = poly.ring(h);
+            // The hole's leftmost (then lowest) node.
+            let left = (first..first + h.len() as u32)
+                .min_by(|&x, &y| cmp_uv(poly.pt(x), poly.pt(y)))
+                .expect("a hole has nodes");
+            hole_starts.push((left, h.len()));
+        }
+        hole_starts.sort_by(|x, y| cmp_uv(poly.pt(x.0), poly.pt(y.0)).then(x.0.cmp(&y.0)));
+        for (h, n) in hole_starts {
+            poly.bridge(h);
+            poly.len += n + 2;
+        }
+        poly.build_grid();
+        poly
+    }
+
+    fn pt(&self, n: u32) -> [f64; 2] {
+        self.points[self.id[n as usize] as usize]
+    }
+
+    /// Appends a ring of nodes; returns its first node.
+    fn ring(&mut self, ids: &[u32]) -> u32 {
+        let first = self.id.len() as u32;
+        let n = ids.len() as u32;
+        for (k, &i) in ids.iter().enumerate() {
+            let k = k as u32;
+            self.id.push(i);
+            self.prev.push(first + (k + n - 1) % n);
+            self.next.push(first + (k + 1) % n);
+            self.alive.push(true);
+        }
+        first
+    }
+
+    /// Links the hole ring through node `h` into the outer ring, through the
+    /// nearest outer node that sees `h`.
+    fn bridge(&mut self, h: u32) {
+        let ph = self.pt(h);
+        let mut cands: Vec<(f64, u32)> = Vec::new();
+        let mut m = self.start;
+        loop {
+            let pm = self.pt(m);
+            if pm != ph {
+                let d = (pm[0] - ph[0]).powi(2) + (pm[1] - ph[1]).powi(2);
+                cands.push((d, m));
+            }
+            m = self.next[m as usize];
+            if m == self.start {
+                break;
+            }
+        }
+        cands.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        let chosen = cands
+            .iter()
+            .map(|&(_, m)| m)
+            .find(|&m| {
+                let pm = self.pt(m);
+                self.in_wedge(m, ph) && self.in_wedge(h, pm) && !self.blocked(pm, ph)
+            })
+            // Only for invalid input (nothing sees the hole): the nearest node.
+            .or_else(|| cands.first().map(|&(_, m)| m));
+        let Some(m) = chosen else { return };
+        // m -> h ... (hole) ... h2 -> m2 -> (old m.next)
+        let m2 = self.clone_node(m);
+        let h2 = self.clone_node(h);
+        let (mn, hp) = (self.next[m as usize], self.prev[h as usize]);
+        self.next[m as usize] = h;
+        self.prev[h as usize] = m;
+        self.next[m2 as usize] = mn;
+        self.prev[mn as usize] = m2;
+        self.next[h2 as usize] = m2;
+        self.prev[m2 as usize] = h2;
+        self.next[hp as usize] = h2;
+        self.prev[h2 as usize] = hp;
+    }
+
+    fn clone_node(&mut self, n: u32) -> u32 {
+        let r = self.id.len() as u32;
+        self.id.push(self.id[n as usize]);
+        self.prev.push(u32::MAX);
+        self.next.push(u32::MAX);
+        self.alive.push(true);
+        r
+    }
+
+    /// Whether the direction from node `n` to `q` points strictly into the
+    /// polygon's interior (which is on the left of its edges) at `n`.
+    fn in_wedge(&self, n: u32, q: [f64; 2]) -> bool {
+        let (p, x, nx) = (
+            self.pt(self.prev[n as usize]),
+            self.pt(n),
+            self.pt(self.next[n as usize]),
+        );
+        let (l1, l2) = (orient(p, x, q) > 0.0, orient(x, nx, q) > 0.0);
+        if orient(p, x, nx) > 0.0 {
+            l1 && l2
+        } else {
+            l1 || l2
+        }
+    }
+
+    /// Whether the segment `a`-`b` meets any edge other than at its own ends.
+    fn blocked(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+        let (lo, hi) = (
+            [a[0].min(b[0]), a[1].min(b[1])],
+            [a[0].max(b[0]), a[1].max(b[1])],
+        );
+        (0..self.id.len() as u32).any(|n| {
+            if !self.alive[n as usize] || self.next[n as usize] == u32::MAX {
+                return false;
+            }
+            let (p, q) = (self.pt(n), self.pt(self.next[n as usize]));
+            if p[0].max(q[0]) < lo[0]
+                || p[0].min(q[0]) > hi[0]
+                || p[1].max(q[1]) < lo[1]
+                || p[1].min(q[1]) > hi[1]
+            {
+                return false;
+            }
+            let (o1, o2) = (orient(a, b, p), orient(a, b, q));
+            let (o3, o4) = (orient(p, q, a), orient(p, q, b));
+            if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+                return true;
+            }
+            let inside = |s: [f64; 2], t: [f64; 2], o: f64, x: [f64; 2]| {
+                o == 0.0 && x != s && x != t && within(s, t, x)
+            };
+            inside(a, b, o1, p) || inside(a, b, o2, q) || inside(p, q, o3, a) || inside(p, q, o4, b)
+        })
+    }
+
+    fn build_grid(&mut self) {
+        let nodes: Vec<u32> = (0..self.id.len() as u32)
+            .filter(|&n| self.alive[n as usize])
+            .collect();
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for &n in &nodes {
+            let p = self.pt(n);
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let cells = (2 * nodes.len()).max(1) as f64;
+        let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+        let (wide, tall) = (w > 0.0, h > 0.0);
+        let nx = if nodes.len() < 24 || !wide {
+            1.0
+        } else if !tall {
+            cells
+        } else {
+            (cells * w / h).sqrt().ceil().clamp(1.0, cells)
+        };
+        let ny = if nodes.len() < 24 || !tall {
+            1.0
+        } else {
+            (cells / nx).ceil().clamp(1.0, cells)
+        };
+        let dims = [nx as usize, ny as usize];
+        let scale = [
+            if w > 0.0 { nx / w } else { 0.0 },
+            if h > 0.0 { ny / h } else { 0.0 },
+        ];
+        let mut grid = Grid {
+            min: lo,
+            scale,
+            dims,
+            cell_start: vec![0; dims[0] * dims[1] + 1],
+            items: vec![0; nodes.len()],
+        };
+        let cell_of = |g: &Grid, p: [f64; 2]| g.cell(p, 1) * g.dims[0] + g.cell(p, 0);
+        for &n in &nodes {
+            let c = cell_of(&grid, self.pt(n));
+            grid.cell_start[c + 1] += 1;
+        }
+        for c in 0..dims[0] * dims[1] {
+            grid.cell_start[c + 1] += grid.cell_start[c];
+        }
+        let mut fill = grid.cell_start.clone();
+        for &n in &nodes {
+            let c = cell_of(&grid, self.pt(n));
+            grid.items[fill[c] as usize] = n;
+            fill[c] += 1;
+        }
+        self.grid = grid;
+    }
+
+    fn remove(&mut self, n: u32) {
+        let (p, q) = (self.prev[n as usize], self.next[n as usize]);
+        self.next[p as usize] = q;
+        self.prev[q as usize] = p;
+        self.alive[n as usize] = false;
+        if self.start == n {
+            self.start = q;
+        }
+        self.len -= 1;
+    }
+
+    fn emit(&self, a: u32, b: u32, c: u32, out: &mut Vec<[u32; 3]>) {
+        let t = [
+            self.id[a as usize],
+            self.id[b as usize],
+            self.id[c as usize],
+        ];
+        if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+            out.push(t);
+        }
+    }
+
+    /// Ear clipping.
+    fn triangulate(&mut self, out: &mut Vec<[u32; 3]>) {
+        if self.len < 3 {
+            return;
+        }
+        let mut ear = self.start;
+        let mut stop = ear;
+        // First look for ears that are not nearly straight (points on a
+        // straight boundary, up to rounding, would make slivers).
+        let mut careful = true;
+        while self.len > 3 {
+            let (a, c) = (self.prev[ear as usize], self.next[ear as usize]);
+            if self.is_ear(a, ear, c, careful) {
+                self.emit(a, ear, c, out);
+                self.remove(ear);
+                ear = self.next[c as usize];
+                stop = ear;
+                careful = true;
+                continue;
+            }
+            ear = c;
+            if ear == stop && careful {
+                careful = false;
+            } else if ear == stop {
+                // No ear in a whole turn: only for invalid input. Clip a convex
+                // corner anyway, which keeps the cap's boundary (and so the
+                // body's closedness and volume) right.
+                let mut n = stop;
+                loop {
+                    let (p, q) = (self.prev[n as usize], self.next[n as usize]);
+                    if orient(self.pt(p), self.pt(n), self.pt(q)) > 0.0 {
+                        break;
+                    }
+                    n = q;
+                    if n == stop {
+                        break;
+                    }
+                }
+                let (p, q) = (self.prev[n as usize], self.next[n as usize]);
+                self.emit(p, n, q, out);
+                self.remove(n);
+                ear = q;
+                stop = ear;
+                careful = true;
+            }
+        }
+        let (a, c) = (self.prev[ear as usize], self.next[ear as usize]);
+        self.emit(a, ear, c, out);
+    }
+
+    /// Whether the corner at node `b` is an ear: strictly convex (and, when
+    /// `careful`, not within [`STRAIGHT`] of a straight angle), with no other
+    /// node in the closed triangle, and no edge from a node at one of its
+    /// corners pointing into it (or along the new diagonal).
+    fn is_ear(&self, a: u32, b: u32, c: u32, careful: bool) -> bool {
+        let (pa, pb, pc) = (self.pt(a), self.pt(b), self.pt(c));
+        let turn = orient(pa, pb, pc);
+        if turn <= 0.0 {
+            return false;
+        }
+        if careful {
+            let d = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).abs().max((p[1] - q[1]).abs());
+            if turn <= STRAIGHT * d(pa, pb) * d(pb, pc) {
+                return false;
+            }
+        }
+        let lo = [pa[0].min(pb[0]).min(pc[0]), pa[1].min(pb[1]).min(pc[1])];
+        let hi = [pa[0].max(pb[0]).max(pc[0]), pa[1].max(pb[1]).max(pc[1])];
+        let g = &self.grid;
+        let (x0, x1) = (g.cell(lo, 0), g.cell(hi, 0));
+        let (y0, y1) = (g.cell(lo, 1), g.cell(hi, 1));
+        for cy in y0..=y1 {
+            let row = cy * g.dims[0];
+            let items =
+                &g.items[g.cell_start[row + x0] as usize..g.cell_start[row + x1 + 1] as usize];
+            for &n in items {
+                if n == a || n == b || n == c || !self.alive[n as usize] {
+                    continue;
+                }
+                let p = self.pt(n);
+                if p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] {
+                    continue;
+                }
+                let blocks = if p == pa {
+                    self.points_into(n, pa, pb, pc, Some(pc))
+                } else if p == pb {
+                    self.points_into(n, pb, pc, pa, None)
+                } else if p == pc {
+                    self.points_into(n, pc, pa, pb, Some(pa))
+                } else {
+                    orient(pa, pb, p) >= 0.0 && orient(pb, pc, p) >= 0.0 && orient(pc, pa, p) >= 0.0
+                };
+                if blocks {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// For node `n` at the corner `x` of an ear whose angle there runs
+    /// counter-clockwise from `x -> y1` to `x -> y2`: whether one of its edges
+    /// points strictly into that angle, or along `x -> diagonal`.
+    fn points_into(
+        &self,
+        n: u32,
+        x: [f64; 2],
+        y1: [f64; 2],
+        y2: [f64; 2],
+        diagonal: Option<[f64; 2]>,
+    ) -> bool {
+        [self.prev[n as usize], self.next[n as usize]]
+            .into_iter()
+            .any(|m| {
+                let q = self.pt(m);
+                if q == x {
+                    return false;
+                }
+                if orient(x, y1, q) > 0.0 && orient(x, y2, q) < 0.0 {
+                    return true;
+                }
+                diagonal.is_some_and(|d| orient(x, d, q) == 0.0 && same_direction(x, d, q))
+            })
+    }
+}
+
+fn cmp_uv(a: [f64; 2], b: [f64; 2]) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1]))
+}
