@@ -12,7 +12,10 @@
 //!   −axis side), as if every plane were raised by an infinitesimal amount. Two
 //!   boxes that share a face therefore split a mesh without gap or overlap, and a
 //!   plane through vertices makes no slivers: where a cut passes through a
-//!   vertex, the vertex itself is the cut point.
+//!   vertex, the vertex itself is the cut point. Vertices within `1e-12`
+//!   (relative to the coordinates along the axis) of a plane are first moved
+//!   onto it, so rounding (samples meant to lie on the bounds, vertices meant
+//!   to lie on each other's planes) makes no slivers either.
 //! - A new vertex on an edge is interpolated from the endpoint inside to the one
 //!   outside, an order that depends on the positions alone, so the two triangles
 //!   sharing the edge (even through rim vertices duplicated for sharp normals)
@@ -29,7 +32,10 @@
 //! separated wherever the region they bound is, the loops winding
 //! counter-clockwise (seen from outside) become outer boundaries and the
 //! clockwise ones holes, each hole is bridged into the smallest outer boundary
-//! that contains it, and the resulting polygons are ear-clipped. Cap triangles
+//! that contains it, and the resulting polygons are ear-clipped, preferring
+//! ears that are not nearly flat and whose diagonal passes no point nearly
+//! (so no sliver is left for last), and never taking as a diagonal an edge
+//! along which the body touches the plane from inside. Cap triangles
 //! face the plane's outward normal and have their own vertex copies (same
 //! positions as the body's rim), so their normals are sharp.
 //!
@@ -278,6 +284,10 @@ struct Builder<'a> {
     bounds: [[f64; 3]; 2],
     /// Cap boundary edges, counter-clockwise around the cap in the face frame.
     rim: Vec<[[f64; 2]; 2]>,
+    /// Edges of kept triangles that lie in the plane: the body touches the
+    /// plane along them from inside, and a cap diagonal along one would
+    /// share it (a pinch the welded mesh cannot tell from a fold).
+    seams: Vec<[[f64; 2]; 2]>,
 }
 
 impl Builder<'_> {
@@ -391,6 +401,14 @@ impl Builder<'_> {
             let [p, q, r] = o.map(|i| self.at(i));
             if p != q && q != r && r != p {
                 self.out.triangles.push(o);
+                if self.closed {
+                    for k in 0..3 {
+                        if f[k] & f[(k + 1) % 3] & ON != 0 {
+                            let seam = [self.uv(o[k]), self.uv(o[(k + 1) % 3])];
+                            self.seams.push(seam);
+                        }
+                    }
+                }
             }
             return;
         }
@@ -475,6 +493,7 @@ fn cut(
         },
         bounds: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
         rim: Vec::new(),
+        seams: Vec::new(),
     };
     // Classify the vertices and copy the kept ones, in order.
     let mut kept_on = 0usize;
@@ -512,7 +531,7 @@ fn cut(
         }
     }
     let bounds = b.bounds;
-    let (mut out, rim) = (b.out, b.rim);
+    let (mut out, rim, seams) = (b.out, b.rim, b.seams);
     if kept_on > 0 {
         // Vertices on a max plane are copied up front; drop those that no kept
         // triangle uses (where the body only touches the plane from outside).
@@ -526,7 +545,7 @@ fn cut(
         }
     }
     if closed && !rim.is_empty() {
-        let cap = cap(&rim).map_err(|e| match e {
+        let cap = cap(&rim, &seams).map_err(|e| match e {
             CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
             CapError::StrayHole => ClipError::StrayHole { face },
         })?;
@@ -588,8 +607,9 @@ struct Cap {
 }
 
 /// Triangulates the region bounded by `rim` (directed edges with the region on
-/// their left), returning triangles over the distinct rim points.
-fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
+/// their left), returning triangles over the distinct rim points. No diagonal
+/// runs along a seam (an edge of the body lying in the plane) unless it must.
+fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
     // Distinct points, in lexicographic order.
     let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
     for (e, s) in rim.iter().enumerate() {
@@ -617,6 +637,8 @@ fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
     }
     und.sort_unstable();
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(und.len());
+    // Edges that cancelled are seams too.
+    let mut forbidden: Vec<(u32, u32)> = Vec::new();
     let mut i = 0;
     while i < und.len() {
         let (lo, hi) = (und[i].0, und[i].1);
@@ -624,6 +646,9 @@ fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
         while i < und.len() && und[i].0 == lo && und[i].1 == hi {
             net += und[i].2;
             i += 1;
+        }
+        if net == 0 {
+            forbidden.push((lo, hi));
         }
         for _ in 0..net.unsigned_abs() {
             edges.push(if net > 0 { (lo, hi) } else { (hi, lo) });
@@ -645,6 +670,16 @@ fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
         return Err(CapError::Open(open));
     }
     let loops = trace_loops(&points, &edges);
+    let find = |p: [f64; 2]| points.binary_search_by(|q| cmp_uv(*q, p)).ok();
+    for s in seams {
+        if let (Some(p), Some(q)) = (find(s[0]), find(s[1])) {
+            if p != q {
+                forbidden.push((p.min(q) as u32, p.max(q) as u32));
+            }
+        }
+    }
+    forbidden.sort_unstable();
+    forbidden.dedup();
 
     let mut outers: Vec<(Vec<u32>, f64)> = Vec::new();
     let mut holes: Vec<Vec<u32>> = Vec::new();
@@ -669,7 +704,7 @@ fn cap(rim: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
     }
     for (k, (outer, _)) in outers.iter().enumerate() {
         let hs: Vec<&[u32]> = owned[k].iter().map(|&h| holes[h].as_slice()).collect();
-        let mut poly = Polygon::new(&points, outer, &hs);
+        let mut poly = Polygon::new(&points, &forbidden, outer, &hs);
         poly.triangulate(&mut triangles);
     }
     Ok(Cap { points, triangles })
@@ -825,6 +860,8 @@ const STRAIGHT: f64 = 1e-9;
 /// nodes, and a bucket grid over the nodes for the ear tests.
 struct Polygon<'a> {
     points: &'a [[f64; 2]],
+    /// Point pairs (lower id first) no diagonal may join.
+    forbidden: &'a [(u32, u32)],
     id: Vec<u32>,
     prev: Vec<u32>,
     next: Vec<u32>,
@@ -849,10 +886,16 @@ impl Grid {
 }
 
 impl<'a> Polygon<'a> {
-    fn new(points: &'a [[f64; 2]], outer: &[u32], holes: &[&[u32]]) -> Polygon<'a> {
+    fn new(
+        points: &'a [[f64; 2]],
+        forbidden: &'a [(u32, u32)],
+        outer: &[u32],
+        holes: &[&[u32]],
+    ) -> Polygon<'a> {
         let total = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
         let mut poly = Polygon {
             points,
+            forbidden,
             id: Vec::with_capacity(total + 2 * holes.len()),
             prev: Vec::with_capacity(total + 2 * holes.len()),
             next: Vec::with_capacity(total + 2 * holes.len()),
@@ -1087,67 +1130,90 @@ impl<'a> Polygon<'a> {
         }
         let mut ear = self.start;
         let mut stop = ear;
-        // First look for ears that are not nearly straight (points on a
-        // straight boundary, up to rounding, would make slivers).
-        let mut careful = true;
         while self.len > 3 {
             let (a, c) = (self.prev[ear as usize], self.next[ear as usize]);
-            if self.is_ear(a, ear, c, careful) {
+            if self.is_ear(a, ear, c, true) {
                 self.emit(a, ear, c, out);
                 self.remove(ear);
                 ear = self.next[c as usize];
                 stop = ear;
-                careful = true;
                 continue;
             }
             ear = c;
-            if ear == stop && careful {
-                careful = false;
-            } else if ear == stop {
-                // No ear in a whole turn: only for invalid input. Clip a convex
-                // corner anyway, which keeps the cap's boundary (and so the
+            if ear == stop {
+                // No well-shaped ear in a whole turn: take the best-shaped
+                // valid one, or (only for invalid input) the first convex
+                // corner, which still keeps the cap's boundary (and so the
                 // body's closedness and volume) right.
-                let mut n = stop;
-                loop {
-                    let (p, q) = (self.prev[n as usize], self.next[n as usize]);
-                    if orient(self.pt(p), self.pt(n), self.pt(q)) > 0.0 {
-                        break;
-                    }
-                    n = q;
-                    if n == stop {
-                        break;
-                    }
-                }
+                let n = self.best_ear(stop);
                 let (p, q) = (self.prev[n as usize], self.next[n as usize]);
                 self.emit(p, n, q, out);
                 self.remove(n);
                 ear = q;
                 stop = ear;
-                careful = true;
             }
         }
         let (a, c) = (self.prev[ear as usize], self.next[ear as usize]);
         self.emit(a, ear, c, out);
     }
 
-    /// Whether the corner at node `b` is an ear: strictly convex (and, when
-    /// `careful`, not within [`STRAIGHT`] of a straight angle), with no other
+    /// The valid ear with the largest smallest angle, else the first convex
+    /// corner, else `start`.
+    fn best_ear(&self, start: u32) -> u32 {
+        let (mut best, mut best_q) = (None, f64::NEG_INFINITY);
+        let mut convex = None;
+        let mut n = start;
+        loop {
+            let (p, q) = (self.prev[n as usize], self.next[n as usize]);
+            let (pp, pn, pq) = (self.pt(p), self.pt(n), self.pt(q));
+            let turn = orient(pp, pn, pq);
+            if turn > 0.0 {
+                convex.get_or_insert(n);
+                if self.is_ear(p, n, q, false) {
+                    let mut l = [dist2(pp, pn), dist2(pn, pq), dist2(pq, pp)];
+                    l.sort_by(f64::total_cmp);
+                    let quality = turn / (l[1] * l[2]).sqrt();
+                    if quality > best_q {
+                        (best, best_q) = (Some(n), quality);
+                    }
+                }
+            }
+            n = q;
+            if n == start {
+                break;
+            }
+        }
+        best.or(convex).unwrap_or(start)
+    }
+
+    /// Whether the corner at node `b` is an ear: strictly convex, with no other
     /// node in the closed triangle, and no edge from a node at one of its
-    /// corners pointing into it (or along the new diagonal).
+    /// corners pointing into it (or along the new diagonal). When `careful`,
+    /// also not within [`STRAIGHT`] of a straight angle, nor with a node that
+    /// close to the new diagonal (which would leave a sliver to clip later).
     fn is_ear(&self, a: u32, b: u32, c: u32, careful: bool) -> bool {
         let (pa, pb, pc) = (self.pt(a), self.pt(b), self.pt(c));
         let turn = orient(pa, pb, pc);
         if turn <= 0.0 {
             return false;
         }
-        if careful {
-            let d = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).abs().max((p[1] - q[1]).abs());
-            if turn <= STRAIGHT * d(pa, pb) * d(pb, pc) {
+        if !self.forbidden.is_empty() {
+            let (x, y) = (self.id[a as usize], self.id[c as usize]);
+            if self.forbidden.binary_search(&(x.min(y), x.max(y))).is_ok() {
                 return false;
             }
         }
-        let lo = [pa[0].min(pb[0]).min(pc[0]), pa[1].min(pb[1]).min(pc[1])];
-        let hi = [pa[0].max(pb[0]).max(pc[0]), pa[1].max(pb[1]).max(pc[1])];
+        let mut lo = [pa[0].min(pb[0]).min(pc[0]), pa[1].min(pb[1]).min(pc[1])];
+        let mut hi = [pa[0].max(pb[0]).max(pc[0]), pa[1].max(pb[1]).max(pc[1])];
+        let diagonal = dist2(pc, pa);
+        if careful {
+            if turn * turn <= STRAIGHT * STRAIGHT * dist2(pa, pb) * dist2(pb, pc) {
+                return false;
+            }
+            let margin = STRAIGHT * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+            lo = [lo[0] - margin, lo[1] - margin];
+            hi = [hi[0] + margin, hi[1] + margin];
+        }
         let g = &self.grid;
         let (x0, x1) = (g.cell(lo, 0), g.cell(hi, 0));
         let (y0, y1) = (g.cell(lo, 1), g.cell(hi, 1));
@@ -1170,7 +1236,13 @@ impl<'a> Polygon<'a> {
                 } else if p == pc {
                     self.points_into(n, pc, pa, pb, Some(pa))
                 } else {
-                    orient(pa, pb, p) >= 0.0 && orient(pb, pc, p) >= 0.0 && orient(pc, pa, p) >= 0.0
+                    let o = orient(pc, pa, p);
+                    (o >= 0.0 && orient(pa, pb, p) >= 0.0 && orient(pb, pc, p) >= 0.0)
+                        || (careful && o * o <= STRAIGHT * STRAIGHT * diagonal * diagonal && {
+                            let t =
+                                (p[0] - pc[0]) * (pa[0] - pc[0]) + (p[1] - pc[1]) * (pa[1] - pc[1]);
+                            t >= 0.0 && t <= diagonal
+                        })
                 };
                 if blocks {
                     return false;
@@ -1204,6 +1276,10 @@ impl<'a> Polygon<'a> {
                 diagonal.is_some_and(|d| orient(x, d, q) == 0.0 && same_direction(x, d, q))
             })
     }
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
 fn cmp_uv(a: [f64; 2], b: [f64; 2]) -> std::cmp::Ordering {
