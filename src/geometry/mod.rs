@@ -3,6 +3,7 @@
 
 pub mod body;
 pub mod bvh;
+pub mod clip;
 pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
