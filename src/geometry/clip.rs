@@ -705,9 +705,103 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> 
     for (k, (outer, _)) in outers.iter().enumerate() {
         let hs: Vec<&[u32]> = owned[k].iter().map(|&h| holes[h].as_slice()).collect();
         let mut poly = Polygon::new(&points, &forbidden, outer, &hs);
+        let first = triangles.len();
         poly.triangulate(&mut triangles);
+        flip_slivers(&points, &forbidden, &mut triangles[first..]);
     }
     Ok(Cap { points, triangles })
+}
+
+/// Shape of a triangle in 0..=1 (1 for equilateral): 4√3 area over the sum of
+/// its squared sides.
+fn shape(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let sum = dist2(a, b) + dist2(b, c) + dist2(c, a);
+    if sum > 0.0 {
+        2.0 * 3f64.sqrt() * orient(a, b, c) / sum
+    } else {
+        0.0
+    }
+}
+
+/// Ear clipping can leave slivers where the cap's boundary runs nearly
+/// straight through several cut points. Each sliver's longest edge, when it is
+/// a diagonal shared with another cap triangle, is flipped if both new
+/// triangles are properly oriented, better shaped than the worse of the two
+/// old ones, and the new diagonal is not forbidden. The boundary never moves,
+/// so the cap still closes the body exactly.
+fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
+    const SLIVER: f64 = 1e-3;
+    let pt = |v: u32| points[v as usize];
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    for _ in 0..8 {
+        let mut edges: Vec<((u32, u32), usize)> = Vec::with_capacity(tris.len() * 3);
+        for (k, t) in tris.iter().enumerate() {
+            for e in 0..3 {
+                edges.push((key(t[e], t[(e + 1) % 3]), k));
+            }
+        }
+        edges.sort_unstable();
+        let neighbour = |e: (u32, u32), not: usize| -> Option<usize> {
+            let i = edges.partition_point(|x| x.0 < e);
+            let run: Vec<usize> = edges[i..]
+                .iter()
+                .take_while(|x| x.0 == e)
+                .map(|x| x.1)
+                .collect();
+            match run.as_slice() {
+                [a, b] if *a == not => Some(*b),
+                [a, b] if *b == not => Some(*a),
+                _ => None,
+            }
+        };
+        let mut flipped = false;
+        let mut touched = vec![false; tris.len()];
+        for k in 0..tris.len() {
+            if touched[k] {
+                continue;
+            }
+            let t = tris[k];
+            let old_k = shape(pt(t[0]), pt(t[1]), pt(t[2]));
+            if old_k >= SLIVER {
+                continue;
+            }
+            // The longest edge p -> q of t = (p, q, r).
+            let e = (0..3)
+                .max_by(|&i, &j| {
+                    dist2(pt(t[i]), pt(t[(i + 1) % 3]))
+                        .total_cmp(&dist2(pt(t[j]), pt(t[(j + 1) % 3])))
+                })
+                .unwrap_or(0);
+            let (p, q, r) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
+            let Some(m) = neighbour(key(p, q), k).filter(|&m| !touched[m]) else {
+                continue;
+            };
+            let u = tris[m];
+            let Some(s) = u.iter().copied().find(|&v| v != p && v != q) else {
+                continue;
+            };
+            if s == r || forbidden.binary_search(&key(r, s)).is_ok() {
+                continue;
+            }
+            let (a, b) = ([p, s, r], [s, q, r]);
+            let new_shape =
+                shape(pt(a[0]), pt(a[1]), pt(a[2])).min(shape(pt(b[0]), pt(b[1]), pt(b[2])));
+            let old = old_k.min(shape(pt(u[0]), pt(u[1]), pt(u[2])));
+            if new_shape > old
+                && orient(pt(a[0]), pt(a[1]), pt(a[2])) > 0.0
+                && orient(pt(b[0]), pt(b[1]), pt(b[2])) > 0.0
+            {
+                tris[k] = a;
+                tris[m] = b;
+                touched[k] = true;
+                touched[m] = true;
+                flipped = true;
+            }
+        }
+        if !flipped {
+            break;
+        }
+    }
 }
 
 /// Splits the directed edges (sorted by origin, every point with as many in as
