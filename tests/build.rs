@@ -21,26 +21,70 @@ fn example(name: &str) -> String {
     std::fs::read_to_string(common::example(name)).unwrap()
 }
 
+/// Every body closed and consistently oriented (after welding the rim copies
+/// by exact position), outward with positive volume; open surfaces oriented
+/// with a rim. Clipping to the bounds may leave genuinely thin triangles where
+/// a body only grazes a face of the box, so thin is allowed; a triangle with
+/// exactly zero area is not.
 fn assert_closed_bodies(net: &Network) {
     for part in &net.parts {
         let topo = part.mesh.topology_welded();
-        if part.thickness > 0.0 {
+        let m = &part.mesh;
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|v| m.positions[v as usize]);
+            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+            let n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
             assert!(
-                topo.is_closed_manifold(),
+                n.iter().any(|&x| x != 0.0),
+                "{}: a zero-area triangle {t:?}",
+                part.name
+            );
+        }
+        let manifold = topo.non_manifold_edges == 0
+            && topo.inconsistent_edges == 0
+            && topo.pinched_vertices == 0;
+        assert!(
+            manifold,
+            "{} is not an oriented manifold: {topo:?}",
+            part.name
+        );
+        if part.thickness > 0.0 {
+            assert_eq!(
+                topo.boundary_edges, 0,
                 "{} is not closed: {topo:?}",
                 part.name
             );
             assert_eq!(
-                topo.euler_characteristic(),
-                2,
-                "{} is not a sphere",
+                topo.euler_characteristic() % 2,
+                0,
+                "{}: {topo:?}",
                 part.name
             );
             let v = part.mesh.volume();
             assert!(v > 0.0, "{} has volume {v}", part.name);
         } else {
-            assert!(topo.is_oriented_manifold(), "{}: {topo:?}", part.name);
             assert!(topo.boundary_edges > 0, "an open surface has a rim");
+        }
+    }
+}
+
+/// Every vertex of every part inside the model's bounds.
+fn assert_inside_bounds(net: &Network) {
+    let (lo, hi) = net.info.bounds;
+    for part in &net.parts {
+        for p in &part.mesh.positions {
+            for k in 0..3 {
+                assert!(
+                    lo[k] <= p[k] && p[k] <= hi[k],
+                    "{} has {p:?} outside the bounds",
+                    part.name
+                );
+            }
         }
     }
 }
@@ -55,23 +99,29 @@ fn paper_network_builds_seven_closed_bodies_in_order() {
     let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names, b.network.order);
     assert_closed_bodies(&b.network);
+    assert_inside_bounds(&b.network);
     for w in &b.warnings {
         assert_ne!(w.code, "W0601", "the paper network should not fold: {w:?}");
     }
 }
 
 #[test]
-fn body_volume_is_area_times_thickness_for_a_planar_fault() {
-    // minimal.fault: a plane through (30,0,100)-(70,100,0), thickness 2.
+fn clipped_body_volume_matches_the_closed_form() {
+    // minimal.fault: a plane through (30,0,100)-(70,100,0), thickness 2, in a
+    // 100 m cube. The zone's ends are square to the fault, so clipping at
+    // z = 0 and z = 100 cuts off one wedge at each end: legs t/2 along the
+    // normal and (t/2) |n_z / d_z| down the dip.
     let b = built(&example("minimal.fault"));
     let part = &b.network.parts[0];
-    let (dx, dz) = (40.0f64, 100.0f64);
-    let area = (dx * dx + dz * dz).sqrt() * 100.0;
+    let (run, drop, t, width) = (40.0f64, 100.0f64, 2.0, 100.0);
+    let along_dip = (run * run + drop * drop).sqrt();
+    let slab = along_dip * width * t;
+    let wedge = 0.5 * (t / 2.0) * (t / 2.0) * (run / drop);
+    let expected = slab - 2.0 * wedge * width;
     let v = part.mesh.volume();
     assert!(
-        (v - area * 2.0).abs() < 1e-6 * v,
-        "volume {v}, expected {}",
-        area * 2.0
+        (v - expected).abs() < 1e-9 * v,
+        "volume {v}, expected {expected}"
     );
 }
 
@@ -87,6 +137,7 @@ fn generated_networks_give_closed_bodies() {
         let b = built(&src);
         assert_eq!(b.network.parts.len(), 40);
         assert_closed_bodies(&b.network);
+        assert_inside_bounds(&b.network);
     }
 }
 
@@ -157,11 +208,16 @@ fn same_bytes_for_any_declaration_order() {
 fn world_coordinates_keep_millimetres() {
     // The minimal model moved to UTM-like coordinates: the glb's positions,
     // relative to the origin, must be those of the local model to 1 mm.
-    let local = example("minimal.fault");
+    // Bounds wide enough that nothing is clipped, so both builds have the
+    // same triangles in the same order.
+    let local = example("minimal.fault").replace(
+        "(0, 0, 0) to (100, 100, 100)",
+        "(-10, -10, -10) to (110, 110, 110)",
+    );
     let shift = |s: &str| {
         s.replace(
-            "(0, 0, 0) to (100, 100, 100)",
-            "(400000, 2500000, 0) to (400100, 2500100, 100)",
+            "(-10, -10, -10) to (110, 110, 110)",
+            "(399990, 2499990, -10) to (400110, 2500110, 110)",
         )
         .replace(
             "(30, 0, 100) (30, 100, 100)",

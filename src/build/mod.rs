@@ -1,8 +1,10 @@
 //! The build stage: the checked model turned into geometry, fault by fault in
 //! construction order, and handed to the back ends as a [`Network`].
 //!
-//! Each fault is independent here (interactions come with the cut stage), so
-//! faults are built in parallel with rayon; results are collected in
+//! Stages: each fault's surface, its sampled grid and body, the body clipped to
+//! the model's bounds (still closed: the cuts are capped). Each fault is
+//! independent here (interactions come with the cut stage), so faults are
+//! built in parallel with rayon; results are collected in
 //! construction order, and every number depends only on the fault's own data,
 //! so the bytes are the same for any thread count.
 
@@ -16,6 +18,7 @@ use rayon::prelude::*;
 
 use crate::diag::{codes, Diagnostic, Span};
 use crate::geometry::body::{self, Body, Fold, Sheet};
+use crate::geometry::clip;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
 use crate::model::{Aabb, FaultId, ProfileKind, RelationKind, Rgb};
@@ -53,9 +56,11 @@ pub struct Built {
 /// One fault's geometry before assembly.
 struct FaultGeometry {
     id: FaultId,
-    /// Samples along u and v of the grid the body was built on.
-    samples: (usize, usize),
+    /// The body as built, its mesh clipped to the bounds once the clip stage
+    /// has run (its `stats` and `folds` stay those of the whole body).
     body: Body,
+    /// Where each fold is, in model coordinates (taken before clipping).
+    fold_centres: Vec<Option<[f64; 3]>>,
 }
 
 /// Builds every fault of a checked model. Errors (a surface that cannot be
@@ -102,7 +107,11 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
                 body::body(&grid, fault.thickness)
                     .map(|body| FaultGeometry {
                         id: *id,
-                        samples: (grid.nu, grid.nv),
+                        fold_centres: body
+                            .folds
+                            .iter()
+                            .map(|f| fold_centre(&body, (grid.nu, grid.nv), f))
+                            .collect(),
                         body,
                     })
                     .map_err(|e| {
@@ -124,6 +133,37 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
     }
     if !errors.is_empty() {
         return Err(errors);
+    }
+
+    if let Some(bounds) = model.frame.bounds {
+        let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip", || {
+            geometry
+                .par_iter_mut()
+                .map(|g| {
+                    let fault = &model.faults[g.id.index()];
+                    clip::clip_in_place(
+                        &mut g.body.mesh,
+                        bounds.min,
+                        bounds.max,
+                        fault.thickness > 0.0,
+                    )
+                    .map_err(|e| {
+                        Diagnostic::error(
+                            codes::SURFACE_FAILED,
+                            format!(
+                                "the body of fault `{}` cannot be clipped to the bounds",
+                                fault.name
+                            ),
+                        )
+                        .primary(spans.faults[g.id.index()], e.to_string())
+                    })
+                })
+                .collect()
+        });
+        errors.extend(clipped.into_iter().filter_map(Result::err));
+        if !errors.is_empty() {
+            return Err(errors);
+        }
     }
 
     Ok(timings.record("assemble", || assemble(checked, geometry)))
@@ -152,10 +192,16 @@ fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
     for (rank, g) in geometry.into_iter().enumerate() {
         let fault = &model.faults[g.id.index()];
         let span = spans.faults[g.id.index()];
-        for fold in &g.body.folds {
-            warnings.push(fold_warning(&fault.name, fault.thickness, span, fold, &g));
+        for (fold, centre) in g.body.folds.iter().zip(&g.fold_centres) {
+            warnings.push(fold_warning(
+                &fault.name,
+                fault.thickness,
+                span,
+                fold,
+                *centre,
+            ));
         }
-        if frame.bounds.is_some() && !overlaps(&g.body.stats.bbox, &bounds) {
+        if frame.bounds.is_some() && g.body.mesh.triangles.is_empty() {
             warnings.push(
                 Diagnostic::warning(
                     codes::FAULT_OUTSIDE,
@@ -250,10 +296,6 @@ fn relation_record(model: &crate::model::Model, r: &crate::model::Relation) -> R
     }
 }
 
-fn overlaps(a: &([f64; 3], [f64; 3]), b: &Aabb) -> bool {
-    (0..3).all(|k| a.0[k] <= b.max[k] && a.1[k] >= b.min[k])
-}
-
 fn point(p: [f64; 3]) -> String {
     format!("({}, {}, {})", round(p[0]), round(p[1]), round(p[2]))
 }
@@ -275,7 +317,7 @@ fn fold_warning(
     thickness: f64,
     span: Span,
     fold: &Fold,
-    g: &FaultGeometry,
+    centre: Option<[f64; 3]>,
 ) -> Diagnostic {
     let sheet = match fold.sheet {
         Sheet::Upper => "upper",
@@ -283,7 +325,7 @@ fn fold_warning(
     };
     let [i0, i1] = fold.u_range;
     let [j0, j1] = fold.v_range;
-    let where_ = fold_centre(g, fold)
+    let where_ = centre
         .map(|c| format!(" around {}", point(c)))
         .unwrap_or_default();
     Diagnostic::warning(
@@ -300,14 +342,13 @@ fn fold_warning(
 
 /// The upper or lower sheet vertex at the middle of a fold's sample range.
 /// (The body's mesh starts with the upper sheet's samples, then the lower's.)
-fn fold_centre(g: &FaultGeometry, fold: &Fold) -> Option<[f64; 3]> {
+fn fold_centre(body: &Body, (nu, nv): (usize, usize), fold: &Fold) -> Option<[f64; 3]> {
     let i = (fold.u_range[0] + fold.u_range[1]) / 2;
     let j = (fold.v_range[0] + fold.v_range[1]) / 2;
-    let (nu, nv) = g.samples;
     let n = nu * nv;
     let offset = match fold.sheet {
         Sheet::Upper => 0,
         Sheet::Lower => n,
     };
-    g.body.mesh.positions.get(offset + i * nv + j).copied()
+    body.mesh.positions.get(offset + i * nv + j).copied()
 }
