@@ -124,3 +124,20 @@ fn fmt_leaves_a_file_with_syntax_errors_untouched() {
     assert_eq!(code(&faultline(&["fmt", "b.fault"], dir.path())), 1);
     assert_eq!(std::fs::read_to_string(&path).unwrap(), broken);
 }
+
+#[cfg(unix)]
+#[test]
+fn fmt_keeps_the_files_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("p.fault");
+    std::fs::write(
+        &path,
+        "fault a{degree 1x1; control{(0,0,1)(0,1,1);(1,0,0)(1,1,0);}}\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o640)).unwrap();
+    assert_eq!(code(&faultline(&["fmt", "p.fault"], dir.path())), 0);
+    let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o640);
+}

@@ -22,12 +22,14 @@ pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> std::io::Result<()> {
         std::fs::create_dir_all(dir)?;
         let mut builder = tempfile::Builder::new();
         builder.prefix(".faultline-");
-        // Outputs are ordinary files to commit and share, not private
-        // temporaries: rw-r--r-- rather than tempfile's rw-------.
+        // A replaced file keeps its permissions (`fmt` rewrites sources in
+        // place); a new one is an ordinary file to commit and share,
+        // rw-r--r--, not a private temporary (tempfile's rw-------).
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
-            builder.permissions(std::fs::Permissions::from_mode(0o644));
+            let mode = std::fs::metadata(path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
+            builder.permissions(std::fs::Permissions::from_mode(mode));
         }
         let mut tmp = builder.tempfile_in(dir)?;
         tmp.write_all(bytes)?;
