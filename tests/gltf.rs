@@ -406,11 +406,11 @@ fn normals_are_unit_in_f32() {
 }
 
 #[test]
-fn index_type_follows_the_vertex_count() {
+fn indices_are_u32_for_any_vertex_count() {
     let small = read_glb(&glb_of(&two_faults()));
     for mesh in small.doc.meshes() {
         let indices = mesh.primitives().next().unwrap().indices().unwrap();
-        assert_eq!(indices.data_type(), gltf::accessor::DataType::U16);
+        assert_eq!(indices.data_type(), gltf::accessor::DataType::U32);
     }
     let network = big_network();
     assert!(network.parts[0].mesh.positions.len() > 65_535);

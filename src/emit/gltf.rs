@@ -27,8 +27,7 @@
 //!   the root adds no translation back. `POSITION` min/max are exactly those of
 //!   the f32 values written. **Normals** are normalised in f64 and rounded to
 //!   the nearest f32, unit to well within the validator's tolerance.
-//!   **Indices** are u16 when the part has at most 65 535 vertices (the
-//!   largest value of a type is reserved), u32 otherwise.
+//!   **Indices** are u32 for every part.
 //! - one buffer; one buffer view per accessor, each starting on a 4-byte
 //!   boundary, with target `ARRAY_BUFFER` or `ELEMENT_ARRAY_BUFFER`.
 //! - the **scene's `extras`** record the model: `name`, `units`, `crs`,
@@ -460,24 +459,15 @@ fn mesh(
     ));
 
     let triangles = &part.mesh.triangles;
-    let (component, view) = if vertices <= usize::from(u16::MAX) {
-        let view = push_view(root, bin, Target::ElementArrayBuffer, |bin| {
-            // Every index is below `vertices`, so it fits.
-            triangles
-                .iter()
-                .flatten()
-                .for_each(|&i| bin.extend((i as u16).to_le_bytes()))
-        });
-        (ComponentType::U16, view)
-    } else {
-        let view = push_view(root, bin, Target::ElementArrayBuffer, |bin| {
-            triangles
-                .iter()
-                .flatten()
-                .for_each(|i| bin.extend(i.to_le_bytes()))
-        });
-        (ComponentType::U32, view)
-    };
+    // Always u32, as the issue specifies: one index type for every part, so
+    // readers and diffs of the JSON see the same layout for any mesh size.
+    let view = push_view(root, bin, Target::ElementArrayBuffer, |bin| {
+        triangles
+            .iter()
+            .flatten()
+            .for_each(|i| bin.extend(i.to_le_bytes()))
+    });
+    let component = ComponentType::U32;
     let indices = root.push(accessor(
         view,
         3 * triangles.len(),
