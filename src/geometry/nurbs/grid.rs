@@ -11,7 +11,7 @@
 use rayon::prelude::*;
 
 use super::basis::{basis_funs, ders_basis_funs, find_span, Basis};
-use super::surface::{axpy, project, rational_first, Surface};
+use super::surface::{axpy, cross, dot3, project, rational_first, tangents_give_normal, Surface};
 use super::MAX_ORDER;
 use crate::geometry::sampled::SurfaceGrid;
 
@@ -135,14 +135,20 @@ impl Surface {
                     }
                 });
         } else {
+            let scratch = || RowScratch {
+                row: vec![[0.0; 4]; self.nv],
+                drow: vec![[0.0; 4]; self.nv],
+                len2: vec![0.0; nv],
+                good: vec![false; nv],
+            };
             positions
                 .par_chunks_mut(nv)
                 .zip(normals.par_chunks_mut(nv))
                 .zip(su.par_iter().zip(us.par_iter()))
                 .with_min_len(MIN_ROWS_PER_TASK)
-                .for_each_init(scratch, |(row, drow), ((pos, nrm), (s, &u))| {
-                    self.contract_row(s, true, row, drow);
-                    self.row_with_normals::<Q>(row, drow, sv, u, vs, pos, nrm);
+                .for_each_init(scratch, |w, ((pos, nrm), (s, &u))| {
+                    self.contract_row(s, true, &mut w.row, &mut w.drow);
+                    self.row_with_normals::<Q>(w, sv, u, vs, pos, nrm);
                 });
         }
     }
@@ -163,27 +169,53 @@ impl Surface {
 
     /// One output row with unit normals (A4.4 first order, then the cross
     /// product; the fallback of [`Surface::normal`] where it is degenerate).
-    #[allow(clippy::too_many_arguments)]
+    /// In three passes so that the square roots and divisions of the
+    /// normalisation run over a contiguous array (which vectorises), with the
+    /// same operations as [`Surface::unit_cross`], so the bits agree with the
+    /// pointwise normal.
     #[inline]
     fn row_with_normals<const Q: usize>(
         &self,
-        row: &[[f64; 4]],
-        drow: &[[f64; 4]],
+        w: &mut RowScratch,
         sv: &[Sample],
         u: f64,
         vs: &[f64],
         pos: &mut [[f64; 3]],
         nrm: &mut [[f64; 3]],
     ) {
+        let floors = self.derivative_floors();
         for (j, t) in sv.iter().enumerate() {
-            let a = combine::<Q>(row, t.first, &t.n);
-            let au = combine::<Q>(drow, t.first, &t.n);
-            let av = combine::<Q>(row, t.first, &t.d);
+            let a = combine::<Q>(&w.row, t.first, &t.n);
+            let au = combine::<Q>(&w.drow, t.first, &t.n);
+            let av = combine::<Q>(&w.row, t.first, &t.d);
             let (p, du, dv) = rational_first(&a, &au, &av);
             pos[j] = p;
-            nrm[j] = self
-                .unit_cross(&du, &dv)
-                .unwrap_or_else(|| self.fallback_normal(u, vs[j]));
+            let n = cross(&du, &dv);
+            let ln2 = dot3(&n, &n);
+            nrm[j] = n;
+            w.len2[j] = ln2;
+            w.good[j] = tangents_give_normal(floors, dot3(&du, &du), dot3(&dv, &dv), ln2);
+        }
+        for l in w.len2.iter_mut() {
+            *l = 1.0 / l.sqrt();
+        }
+        for (n, &inv) in nrm.iter_mut().zip(&w.len2) {
+            *n = [n[0] * inv, n[1] * inv, n[2] * inv];
+        }
+        for (j, &good) in w.good.iter().enumerate() {
+            if !good {
+                nrm[j] = self.fallback_normal(u, vs[j]);
+            }
         }
     }
+}
+
+/// Per-task buffers of the normal sampler: the net contracted in u (and its
+/// derivative), then per output sample the squared normal length (turned
+/// into its inverse square root) and whether the normal is well defined.
+struct RowScratch {
+    row: Vec<[f64; 4]>,
+    drow: Vec<[f64; 4]>,
+    len2: Vec<f64>,
+    good: Vec<bool>,
 }

@@ -302,22 +302,24 @@ impl Surface {
     /// [`PARALLEL_TANGENTS`]).
     #[inline]
     pub(super) fn unit_cross(&self, su: &[f64; 3], sv: &[f64; 3]) -> Option<[f64; 3]> {
+        let n = cross(su, sv);
+        let ln2 = dot3(&n, &n);
+        if !tangents_give_normal(self.derivative_floors(), dot3(su, su), dot3(sv, sv), ln2) {
+            return None;
+        }
+        let inv = 1.0 / ln2.sqrt();
+        Some([n[0] * inv, n[1] * inv, n[2] * inv])
+    }
+
+    /// Squared smallest lengths of S_u and S_v that count as non-degenerate
+    /// ([`DEGENERATE_DERIVATIVE`] relative to the net's size per unit of
+    /// parameter). The grid sampler computes them once per row.
+    pub(super) fn derivative_floors(&self) -> (f64, f64) {
         let (u0, u1) = self.domain_u();
         let (v0, v1) = self.domain_v();
-        let lu = norm(su);
-        let lv = norm(sv);
-        if lu <= DEGENERATE_DERIVATIVE * self.size / (u1 - u0)
-            || lv <= DEGENERATE_DERIVATIVE * self.size / (v1 - v0)
-        {
-            return None;
-        }
-        let n = cross(su, sv);
-        let ln = norm(&n);
-        // Also refuses NaN: only a clearly non-zero cross product gives a normal.
-        if ln.partial_cmp(&(PARALLEL_TANGENTS * lu * lv)) != Some(std::cmp::Ordering::Greater) {
-            return None;
-        }
-        Some([n[0] / ln, n[1] / ln, n[2] / ln])
+        let tu = DEGENERATE_DERIVATIVE * self.size / (u1 - u0);
+        let tv = DEGENERATE_DERIVATIVE * self.size / (v1 - v0);
+        (tu * tu, tv * tv)
     }
 
     /// The documented fallback of [`Surface::normal`].
@@ -560,4 +562,20 @@ pub(super) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 
 pub(super) fn norm(a: &[f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+#[inline(always)]
+pub(super) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Whether tangents with squared lengths `lu2`, `lv2` and a cross product of
+/// squared length `ln2` give a normal: neither tangent below its floor, and
+/// `|S_u x S_v| > PARALLEL_TANGENTS |S_u| |S_v|`, compared squared (all terms
+/// are non-negative; NaN fails, so it gives no normal).
+#[inline(always)]
+pub(super) fn tangents_give_normal(floors: (f64, f64), lu2: f64, lv2: f64, ln2: f64) -> bool {
+    let min = PARALLEL_TANGENTS * PARALLEL_TANGENTS * lu2 * lv2;
+    !(lu2 <= floors.0 || lv2 <= floors.1)
+        && ln2.partial_cmp(&min) == Some(std::cmp::Ordering::Greater)
 }
