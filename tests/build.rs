@@ -353,7 +353,7 @@ fn gltf_flag_writes_json_and_bin() {
 
 #[test]
 fn gltf_json_of_every_example_is_reviewed() {
-    for name in ["minimal", "paper-network"] {
+    for name in ["minimal", "paper-network", "powerhouse"] {
         let b = built(&example(&format!("{name}.fault")));
         let json = faultline::emit::gltf::json_chunk(&b.network).unwrap();
         let json = json.replace(faultline::emit::gltf::GENERATOR, "faultline <version>");
@@ -399,7 +399,7 @@ fn build_diagnostics_render_as_snapshots() {
 
 #[test]
 fn profile_svgs_of_every_example_are_reviewed() {
-    for name in ["minimal", "paper-network"] {
+    for name in ["minimal", "paper-network", "powerhouse"] {
         let b = built(&example(&format!("{name}.fault")));
         assert!(!b.profiles.is_empty());
         for p in &b.profiles {
@@ -417,7 +417,7 @@ fn profile_svgs_of_every_example_are_reviewed() {
 
 #[test]
 fn manifests_of_every_example_are_reviewed() {
-    for name in ["minimal", "paper-network"] {
+    for name in ["minimal", "paper-network", "powerhouse"] {
         let b = built(&example(&format!("{name}.fault")));
         let files = faultline::emit::outputs(&b, name, faultline::emit::SceneFormat::Glb).unwrap();
         let manifest = files.last().unwrap();
