@@ -42,6 +42,18 @@
 //! A closed input must be a closed, consistently oriented surface once vertices
 //! with equal positions are welded; a cut whose segments do not close up is
 //! reported as [`ClipError::OpenCut`].
+//!
+//! # Limits
+//!
+//! - The output is closed and consistently oriented edge by edge. Where the
+//!   exact intersection is pinched (a plane tangent to a saddle, so that two
+//!   lobes of the cap meet at a vertex), the output is pinched there too.
+//! - A plane that passes within rounding of where two edges meet, without
+//!   going through a vertex, can leave a genuine sliver (two cut points a few
+//!   ulps apart); it stays consistent.
+//! - Snapping moves vertices by up to `1e-12` of the coordinate magnitude.
+//! - An open surface lying wholly in a face plane is kept by both boxes that
+//!   share that face (each sees it in its closed box).
 
 use std::borrow::Cow;
 use std::collections::HashMap;
@@ -805,14 +817,27 @@ fn same_direction(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> bool {
     (0..2).all(|k| (a[k] > o[k]) == (b[k] > o[k]) && (a[k] < o[k]) == (b[k] < o[k]))
 }
 
+/// Twice the signed area of a loop. Where rounding could flip its sign (a
+/// sliver loop), the sign is taken exactly from the turn at the loop's
+/// lowest-leftmost point instead, and only the sign is meaningful.
 fn twice_area(points: &[[f64; 2]], l: &[u32]) -> f64 {
     let o = points[l[0] as usize];
-    let mut s = 0.0;
+    let (mut s, mut size) = (0.0, 0.0);
     for k in 1..l.len().saturating_sub(1) {
         let (p, q) = (points[l[k] as usize], points[l[k + 1] as usize]);
-        s += (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+        let (x, y) = ((p[0] - o[0]) * (q[1] - o[1]), (p[1] - o[1]) * (q[0] - o[0]));
+        s += x - y;
+        size += x.abs() + y.abs();
     }
-    s
+    if s.abs() > 1e-9 * size {
+        return s;
+    }
+    let n = l.len();
+    let m = (0..n)
+        .min_by(|&x, &y| cmp_uv(points[l[x] as usize], points[l[y] as usize]))
+        .unwrap_or(0);
+    let at = |k: usize| points[l[k % n] as usize];
+    orient(at(m + n - 1), at(m), at(m + 1))
 }
 
 /// Whether the loop `hole` lies inside the loop `outer` (judged at its first
