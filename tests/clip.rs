@@ -258,13 +258,6 @@ fn check_closed(m: &TriMesh) -> Result<(), String> {
         if a == b || b == c || c == a {
             return Err(format!("triangle {k} {t:?} is degenerate after welding"));
         }
-        let [p, q, r] = t.map(|i| m.positions[i as usize]);
-        let n = cross(sub(q, p), sub(r, p));
-        if n == [0.0; 3] {
-            return Err(format!(
-                "triangle {k} {t:?} has zero area: {p:?} {q:?} {r:?}"
-            ));
-        }
         for e in [(a, b), (b, c), (c, a)] {
             *count.entry(e).or_default() += 1;
         }
@@ -275,6 +268,21 @@ fn check_closed(m: &TriMesh) -> Result<(), String> {
             let (pa, pb) = (m.positions[first(&w, a)], m.positions[first(&w, b)]);
             return Err(format!(
                 "edge {pa:?} -> {pb:?} used {n} times, the other way {back} times"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// No triangle whose area rounds to zero. (Not asked of every clip: a plane
+/// that passes within rounding of where two edges meet can leave a genuine
+/// sliver, but planes through vertices or along faces must not.)
+fn check_no_slivers(m: &TriMesh) -> Result<(), String> {
+    for (k, t) in m.triangles.iter().enumerate() {
+        let [p, q, r] = t.map(|i| m.positions[i as usize]);
+        if cross(sub(q, p), sub(r, p)) == [0.0; 3] {
+            return Err(format!(
+                "triangle {k} {t:?} has zero area: {p:?} {q:?} {r:?}"
             ));
         }
     }
@@ -379,6 +387,13 @@ fn clip_closed(m: &TriMesh, lo: [f64; 3], hi: [f64; 3]) -> TriMesh {
         "clip to {lo:?}..{hi:?}: volume {} is negative",
         volume(&r)
     );
+    r
+}
+
+/// [`clip_closed`], and no slivers either.
+fn clip_exact(m: &TriMesh, lo: [f64; 3], hi: [f64; 3]) -> TriMesh {
+    let r = clip_closed(m, lo, hi);
+    check_no_slivers(&r).unwrap_or_else(|e| panic!("clip to {lo:?}..{hi:?}: {e}"));
     r
 }
 
@@ -638,7 +653,7 @@ fn planes_through_rings_of_vertices_pinches_and_annuli() {
         ("sphere z >= 2", &s, [-b, -b, 2.0], [b; 3], 0.0),
     ];
     for (name, m, lo, hi, fraction) in cases {
-        let r = std::panic::catch_unwind(|| clip_closed(m, lo, hi));
+        let r = std::panic::catch_unwind(|| clip_exact(m, lo, hi));
         let r = r.unwrap_or_else(|_| panic!("{name}"));
         if !fraction.is_nan() {
             let (v, full) = (volume(&r), volume(m));
@@ -659,8 +674,8 @@ fn terraces_lying_in_a_face_plane() {
     let full = volume(&m);
     for c in [0.0, 2.0] {
         let [(l1, h1), (l2, h2)] = halves(2, c);
-        let below = clip_closed(&m, l1, h1);
-        let above = clip_closed(&m, l2, h2);
+        let below = clip_exact(&m, l1, h1);
+        let above = clip_exact(&m, l2, h2);
         let (v1, v2) = (volume(&below), volume(&above));
         assert!(v1 > 0.0 && v2 > 0.0, "z = {c}: {v1}, {v2}");
         assert!(close(v1 + v2, full, 1e-12, full), "z = {c}: {v1} + {v2}");
@@ -675,7 +690,7 @@ fn regressions_found_by_soaking() {
     // A bottom sheet that touches z = 0 along an edge from below on both
     // sides: the cap must not take that edge as a diagonal.
     let t = terraced_slab();
-    clip_closed(
+    clip_exact(
         &t,
         [-2.1724023310884872, 1.0450580420088444, -0.7989768654768519],
         [-0.1396913246383784, 1.7252538099889287, 0.0],
@@ -683,7 +698,7 @@ fn regressions_found_by_soaking() {
     // An annulus cap whose outer ring's chords touch the inner ring exactly
     // (up to rounding): no sliver left to clip last.
     let r = torus(3.0, 1.0, 24, 12);
-    clip_closed(
+    clip_exact(
         &r,
         [-3.380740392011739, -4.0, 0.0],
         [4.270231428468229, 4.0, 1.010403439202887],
@@ -733,6 +748,32 @@ fn box_in_box_volume_is_the_overlap() {
             );
         }
     }
+}
+
+#[test]
+fn boxes_on_the_grid_cut_exactly_without_slivers() {
+    // Every box whose faces lie on the mesh's grid planes (or outside it):
+    // cuts along faces and through rows of vertices only.
+    let (alo, ahi) = ([0.0, 0.0, 0.0], [4.0, 2.0, 1.0]);
+    let m = box_mesh(alo, ahi, [4, 2, 2]);
+    let xs = [-1.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+    let ys = [-1.0, 0.0, 1.0, 2.0, 3.0];
+    let zs = [-1.0, 0.0, 0.5, 1.0, 2.0];
+    let mut cuts = 0;
+    for (i, j) in (0..xs.len()).flat_map(|i| (i + 1..xs.len()).map(move |j| (i, j))) {
+        for (k, l) in (0..ys.len()).flat_map(|k| (k + 1..ys.len()).map(move |l| (k, l))) {
+            for (p, q) in [(0, 2), (1, 2), (2, 3), (1, 3), (0, 4), (2, 4)] {
+                let (lo, hi) = ([xs[i], ys[k], zs[p]], [xs[j], ys[l], zs[q]]);
+                let r = clip_exact(&m, lo, hi);
+                let expected: f64 = (0..3)
+                    .map(|a| (ahi[a].min(hi[a]) - alo[a].max(lo[a])).max(0.0))
+                    .product();
+                assert_eq!(volume(&r), expected, "{lo:?}..{hi:?}");
+                cuts += usize::from(r != m && !r.triangles.is_empty());
+            }
+        }
+    }
+    assert!(cuts > 500, "{cuts} boxes cut the mesh");
 }
 
 /// `∫ length([w - h/2, w + h/2] ∩ [z0, z1]) dx` for `w = s x + c` over `[x0, x1]`:
