@@ -9,6 +9,9 @@ use faultline::geometry::body::{body, Body, BodyError, Sheet, MAX_COORDINATE};
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::nurbs::Surface;
 use faultline::geometry::sampled::SurfaceGrid;
+
+mod common;
+use common::vec3::{cross, dot, sub};
 use proptest::prelude::*;
 
 // ---------------------------------------------------------------- helpers
@@ -35,22 +38,6 @@ fn grid(nu: usize, nv: usize, f: impl Fn(f64, f64) -> [f64; 3]) -> SurfaceGrid {
         }
     }
     g
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// (b - a) x (c - a) of triangle `t` of `m`.

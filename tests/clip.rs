@@ -8,29 +8,12 @@ use std::f64::consts::PI;
 use faultline::geometry::clip::{clip_in_place, clip_to_box, BoxFace, ClipError};
 use faultline::geometry::mesh::TriMesh;
 
+mod common;
+use common::vec3::{cross, dot, sub};
+use common::xorshift::Rng;
+
 // ---------------------------------------------------------------------------
 // Generators.
-
-/// A small deterministic generator (xorshift64*).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 fn lerp(lo: f64, hi: f64, i: usize, n: usize) -> f64 {
     if i == n {
@@ -291,22 +274,6 @@ fn check_no_slivers(m: &TriMesh) -> Result<(), String> {
 
 fn first(w: &[u32], id: u32) -> usize {
     w.iter().position(|&x| x == id).unwrap()
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Signed volume, relative to `o`.

@@ -9,24 +9,9 @@ use faultline::geometry::intersect::{
 };
 use faultline::geometry::mesh::TriMesh;
 
-type P = [f64; 3];
-
-/// A small deterministic generator (xorshift64*).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn int(&mut self, lo: i64, hi: i64) -> i64 {
-        lo + (self.next() % (hi - lo + 1) as u64) as i64
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+mod common;
+use common::vec3::{add, dist, dot, scale, sub, unit, P};
+use common::xorshift::Rng;
 
 fn mesh(positions: Vec<P>, triangles: Vec<[u32; 3]>) -> TriMesh {
     let normals = vec![[0.0, 0.0, 1.0]; positions.len()];
@@ -63,25 +48,6 @@ fn cuboid(lo: P, hi: P) -> TriMesh {
 
 fn meet(a: &TriMesh, b: &TriMesh, within: Option<(P, P)>) -> Meeting {
     meshes_meet(a, &Bvh::new(a), b, &Bvh::new(b), within)
-}
-
-fn add(a: P, b: P) -> P {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn sub(a: P, b: P) -> P {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn scale(a: P, s: f64) -> P {
-    a.map(|x| x * s)
-}
-fn dot(a: P, b: P) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn dist(a: P, b: P) -> f64 {
-    dot(sub(a, b), sub(a, b)).sqrt()
-}
-fn unit(a: P) -> P {
-    scale(a, 1.0 / dot(a, a).sqrt())
 }
 
 #[test]

@@ -2,6 +2,8 @@
 #![allow(dead_code)]
 
 pub mod mutate;
+pub mod vec3;
+pub mod xorshift;
 
 /// Runs `f` with insta writing to `snapshots/<group>/`, without module prefixes.
 pub fn snapshots<R>(group: &str, f: impl FnOnce() -> R) -> R {
