@@ -9,7 +9,7 @@ use sha2::{Digest, Sha256};
 
 use super::OutputFile;
 use crate::build::network::{Network, RelationRecord};
-use crate::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};
+use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 #[derive(Serialize)]
 struct Manifest<'a> {
@@ -58,11 +58,13 @@ struct FileEntry<'a> {
     sha256: String,
 }
 
-/// The manifest of a build whose other outputs are `files`.
+/// The manifest of a build whose other outputs are `files`; `sections` holds,
+/// per profile, the section of every part in part order.
 pub fn manifest(
     network: &Network,
     relations: &[RelationRecord],
     profiles: &[ProfileSpec],
+    sections: &[Vec<Section>],
     files: &[OutputFile],
 ) -> String {
     let r = Rounder::new(network.info.tolerance);
@@ -91,7 +93,8 @@ pub fn manifest(
         .collect();
     let profiles = profiles
         .iter()
-        .map(|p| profile_entry(network, p, &r))
+        .zip(sections)
+        .map(|(p, s)| profile_entry(network, p, s, &r))
         .collect();
     let files = files
         .iter()
@@ -118,7 +121,12 @@ pub fn manifest(
     text
 }
 
-fn profile_entry(network: &Network, p: &ProfileSpec, r: &Rounder) -> ProfileEntry {
+fn profile_entry(
+    network: &Network,
+    p: &ProfileSpec,
+    sections: &[Section],
+    r: &Rounder,
+) -> ProfileEntry {
     let plane = match &p.kind {
         SectionPlane::Elevation(z) => format!("elevation {}", r.round(*z)),
         SectionPlane::Vertical { from, to } => format!(
@@ -132,13 +140,12 @@ fn profile_entry(network: &Network, p: &ProfileSpec, r: &Rounder) -> ProfileEntr
     let mut faults: Vec<ProfileFault> = Vec::new();
     for fault in &network.order {
         let (mut polygons, mut polylines) = (0, 0);
-        for part in network.parts.iter().filter(|q| &q.fault == fault) {
-            let shape = if part.thickness > 0.0 {
-                Shape::Body
-            } else {
-                Shape::Surface
-            };
-            let s = section_mesh(&part.mesh, &p.kind, shape);
+        for (_, s) in network
+            .parts
+            .iter()
+            .zip(sections)
+            .filter(|(q, _)| &q.fault == fault)
+        {
             polygons += s.polygons.len();
             polylines += s.polylines.len();
         }

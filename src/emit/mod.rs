@@ -5,7 +5,9 @@ pub mod gltf;
 pub mod manifest;
 pub mod svg;
 
+use crate::build::network::Network;
 use crate::build::Built;
+use crate::geometry::section::{section_mesh, Section, SectionPlane, Shape};
 
 /// Which 3-D container to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -26,8 +28,10 @@ pub struct OutputFile {
 
 /// Every file a build of `network` writes, named after the source's `stem`, in
 /// a fixed order: the scene, one SVG per profile (`<stem>.<profile>.svg`),
-/// then the manifest with the hashes of the others. Nothing is written here: the caller decides whether to write
-/// them (atomically) or to compare them with what is on disk.
+/// then the manifest with the hashes of the others. Nothing is written here:
+/// the caller decides whether to write them (atomically) or to compare them
+/// with what is on disk. Each profile's sections are computed once, for both
+/// its drawing and the manifest.
 pub fn outputs(
     built: &Built,
     stem: &str,
@@ -50,16 +54,45 @@ pub fn outputs(
             files.push(OutputFile { name: bin, bytes });
         }
     }
-    for profile in &built.profiles {
+    let sections: Vec<Vec<Section>> = built
+        .profiles
+        .iter()
+        .map(|p| part_sections(network, &p.kind))
+        .collect();
+    for (profile, cut) in built.profiles.iter().zip(&sections) {
+        let svg = svg::profile_svg_of(network, profile, cut, &svg::SvgOptions::default());
         files.push(OutputFile {
             name: format!("{stem}.{}.svg", profile.name),
-            bytes: svg::profile_svg(network, profile, &svg::SvgOptions::default()).into_bytes(),
+            bytes: svg.into_bytes(),
         });
     }
-    let manifest = manifest::manifest(network, &built.relations, &built.profiles, &files);
+    let manifest = manifest::manifest(
+        network,
+        &built.relations,
+        &built.profiles,
+        &sections,
+        &files,
+    );
     files.push(OutputFile {
         name: format!("{stem}.manifest.ron"),
         bytes: manifest.into_bytes(),
     });
     Ok(files)
+}
+
+/// The section of every part of `network` by `plane`, in part order: closed
+/// polygons for bodies, traces for bare surfaces (thickness 0).
+pub fn part_sections(network: &Network, plane: &SectionPlane) -> Vec<Section> {
+    network
+        .parts
+        .iter()
+        .map(|part| {
+            let shape = if part.thickness > 0.0 {
+                Shape::Body
+            } else {
+                Shape::Surface
+            };
+            section_mesh(&part.mesh, plane, shape)
+        })
+        .collect()
 }

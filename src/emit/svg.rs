@@ -44,7 +44,7 @@
 use std::fmt::Write;
 
 use crate::build::network::Network;
-use crate::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};
+use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 /// Default largest width of the frame on paper.
 pub const DEFAULT_WIDTH_MM: f64 = 250.0;
@@ -406,6 +406,18 @@ struct PaperPart {
 
 /// One SVG drawing of `profile` through `network`.
 pub fn profile_svg(network: &Network, profile: &ProfileSpec, options: &SvgOptions) -> String {
+    let sections = super::part_sections(network, &profile.kind);
+    profile_svg_of(network, profile, &sections, options)
+}
+
+/// [`profile_svg`] from sections already computed, one per part in part order
+/// ([`super::part_sections`]).
+pub fn profile_svg_of(
+    network: &Network,
+    profile: &ProfileSpec,
+    sections: &[Section],
+    options: &SvgOptions,
+) -> String {
     let info = &network.info;
     let (lo, hi) = info.bounds;
     let plane = profile.kind;
@@ -474,13 +486,7 @@ pub fn profile_svg(network: &Network, profile: &ProfileSpec, options: &SvgOption
 
     // Sections on paper.
     let mut parts: Vec<PaperPart> = Vec::new();
-    for (i, part) in network.parts.iter().enumerate() {
-        let shape = if part.thickness > 0.0 {
-            Shape::Body
-        } else {
-            Shape::Surface
-        };
-        let section = section_mesh(&part.mesh, &plane, shape);
+    for (i, section) in sections.iter().enumerate() {
         let mut pp = PaperPart {
             part: i,
             polygons: Vec::new(),
