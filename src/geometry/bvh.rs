@@ -107,6 +107,11 @@ pub struct Closest {
 }
 
 impl Bvh {
+    /// The triangles of a leaf.
+    fn leaf(&self, n: &Node) -> &[u32] {
+        &self.order[n.first as usize..(n.first + n.count) as usize]
+    }
+
     pub fn new(mesh: &TriMesh) -> Bvh {
         let n = mesh.positions.len();
         let mut boxes = Vec::with_capacity(mesh.triangles.len());
@@ -222,8 +227,8 @@ impl Bvh {
             }
             match (na.is_leaf(), nb.is_leaf()) {
                 (true, true) => {
-                    let ta = &self.order[na.first as usize..(na.first + na.count) as usize];
-                    let tb = &other.order[nb.first as usize..(nb.first + nb.count) as usize];
+                    let ta = self.leaf(na);
+                    let tb = other.leaf(nb);
                     for &x in ta {
                         let bx = &self.boxes[x as usize];
                         if !inside(bx) {
@@ -295,8 +300,8 @@ impl Bvh {
             }
             let split_a = match (na.is_leaf(), nb.is_leaf()) {
                 (true, true) => {
-                    let ta = &self.order[na.first as usize..(na.first + na.count) as usize];
-                    let tb = &other.order[nb.first as usize..(nb.first + nb.count) as usize];
+                    let ta = self.leaf(na);
+                    let tb = other.leaf(nb);
                     for &x in ta {
                         let bx = &self.boxes[x as usize];
                         if !inside(bx) {
