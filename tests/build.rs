@@ -8,8 +8,7 @@ use std::process::Command;
 
 use faultline::build::{build, network::Network, Built, Timings};
 
-#[path = "../benches/support/generate.rs"]
-mod generate;
+use common::generate;
 
 fn built(src: &str) -> Built {
     let (checked, diags) = faultline::check(src);
@@ -367,12 +366,7 @@ fn gltf_json_of_every_example_is_reviewed() {
 /// code it is named after, and its rendering is a snapshot.
 #[test]
 fn build_diagnostics_render_as_snapshots() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs/build");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    paths.sort();
+    let paths = common::fault_files("tests/inputs/build");
     assert!(paths.len() >= 3);
     for path in paths {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();

@@ -9,13 +9,8 @@ use std::path::Path;
 use faultline::diag::{codes, render_human, render_json};
 
 fn inputs() -> Vec<std::path::PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs/diagnostics");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .expect("inputs directory")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "fault"))
-        .collect();
-    files.sort();
+    let files = common::fault_files("tests/inputs/diagnostics");
+    assert!(!files.is_empty(), "no inputs in tests/inputs/diagnostics");
     files
 }
 

@@ -9,16 +9,9 @@ use faultline::syntax::parse;
 
 /// Every parseable `.fault` file we ship or test with.
 fn sources() -> Vec<(String, String)> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     for dir in ["examples", "tests/inputs/fmt", "tests/inputs/diagnostics"] {
-        let mut paths: Vec<_> = std::fs::read_dir(root.join(dir))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "fault"))
-            .collect();
-        paths.sort();
-        for p in paths {
+        for p in common::fault_files(dir) {
             let text = std::fs::read_to_string(&p).unwrap();
             if parse(&text).is_ok() {
                 out.push((p.file_stem().unwrap().to_string_lossy().into_owned(), text));
@@ -40,15 +33,8 @@ fn fmt(src: &str) -> String {
 
 #[test]
 fn every_example_formats_as_its_snapshot() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     for dir in ["examples", "tests/inputs/fmt"] {
-        let mut paths: Vec<_> = std::fs::read_dir(root.join(dir))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "fault"))
-            .collect();
-        paths.sort();
-        for p in paths {
+        for p in common::fault_files(dir) {
             let name = p.file_stem().unwrap().to_string_lossy().into_owned();
             let out = fmt(&std::fs::read_to_string(&p).unwrap());
             common::snapshots("fmt", || insta::assert_snapshot!(name, out));

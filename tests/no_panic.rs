@@ -5,23 +5,12 @@
 
 mod common;
 
-use std::path::PathBuf;
-
 use common::mutate::mutants;
 
 fn corpus() -> Vec<(String, String)> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     for dir in ["examples", "tests/inputs/fmt", "tests/inputs/crashes"] {
-        let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
-            continue;
-        };
-        let mut paths: Vec<_> = entries
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "fault"))
-            .collect();
-        paths.sort();
-        for p in paths {
+        for p in common::fault_files(dir) {
             let bytes = std::fs::read(&p).unwrap();
             out.push((
                 p.display().to_string(),

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::mutate::Rng;
+use common::generate::Rng;
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::section::{
     orient2d, ring_area, section_mesh, Section, SectionPlane, Shape,
@@ -504,7 +504,7 @@ fn nested_islands_and_inverted_meshes() {
 // ---- random planes --------------------------------------------------------------------
 
 fn uniform(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
-    lo + (hi - lo) * (rng.next() >> 11) as f64 / (1u64 << 53) as f64
+    rng.range(lo, hi)
 }
 
 /// Length of the part of segment a-b inside the rectangle (Liang-Barsky).

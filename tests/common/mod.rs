@@ -1,6 +1,8 @@
 //! Shared test helpers: snapshots live in the top-level `snapshots/` directory.
 #![allow(dead_code)]
 
+#[path = "../../benches/support/generate.rs"]
+pub mod generate;
 pub mod mutate;
 pub mod vec3;
 pub mod xorshift;
@@ -18,4 +20,19 @@ pub fn example(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("examples")
         .join(name)
+}
+
+/// The `.fault` files of a directory of the repository, sorted by path; none
+/// if it does not exist.
+pub fn fault_files(dir: &str) -> Vec<std::path::PathBuf> {
+    let Ok(entries) = std::fs::read_dir(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
+    else {
+        return Vec::new();
+    };
+    let mut paths: Vec<_> = entries
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "fault"))
+        .collect();
+    paths.sort();
+    paths
 }

@@ -1,24 +1,7 @@
 //! Deterministic mutations of source text for robustness tests: truncations,
 //! deletions, insertions of tokens or raw bytes, and byte flips.
 
-/// SplitMix64: tiny, seeded, and the same on every machine.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-    pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+use super::generate::Rng;
 
 /// Fragments that are likely to reach deep into the grammar and the checks.
 const TOKENS: &[&str] = &[
@@ -112,7 +95,7 @@ fn mutate(m: &mut Vec<u8>, rng: &mut Rng) {
             }
         }
         _ => {
-            let b = (rng.next() & 0xff) as u8;
+            let b = (rng.next_u64() & 0xff) as u8;
             m.insert(at, b);
         }
     }
