@@ -229,44 +229,112 @@ fn grow(b: &mut [[f64; 3]; 2], p: [f64; 3]) {
     }
 }
 
-/// The in-plane frame of a face: `(u, v, outward normal)` is right-handed, so
-/// counter-clockwise in `(u, v)` is counter-clockwise seen from outside.
+/// What a mesh is cut by: one plane of the clipping box here, one face of a
+/// fault zone in [`crate::geometry::zone`]. The cut keeps the side a cutter
+/// classifies as kept, and caps it in the cutter's 2-D chart.
+///
+/// Every method must be a pure function of its arguments (the same bits in,
+/// the same bits out): a position shared by several vertices (rim vertices
+/// split for sharp normals) must be classified, cut and charted the same way
+/// each time, or the cut would not close.
+pub(crate) trait Cutter {
+    /// `(keep, on)`: whether `p` is on the kept side, and whether it lies on
+    /// the cutting surface (within the cutter's snap distance). An `on` point
+    /// is kept or not as the cutter decides, the same for all on points.
+    fn classify(&self, p: [f64; 3]) -> (bool, bool);
+    /// An `on` point moved onto the cutting surface.
+    fn snap(&self, p: [f64; 3]) -> [f64; 3];
+    /// The cut point of the edge from kept `inside` to dropped `outside`, and
+    /// where it lies along the edge (0 at `inside`, 1 at `outside`), by which
+    /// the vertex normal is interpolated.
+    fn split(&self, inside: [f64; 3], outside: [f64; 3]) -> ([f64; 3], f64);
+    /// Coordinates of a point of the cutting surface in a 2-D chart that is
+    /// counter-clockwise seen from outside the kept side.
+    fn chart(&self, p: [f64; 3]) -> [f64; 2];
+    /// The normal of a cap vertex at `p`: outward from the kept side.
+    fn cap_normal(&self, p: [f64; 3]) -> [f64; 3];
+}
+
+/// One face of the box as a [`Cutter`]. The chart is the in-plane frame
+/// `(u, v, outward normal)`, right-handed, so counter-clockwise in `(u, v)` is
+/// counter-clockwise seen from outside.
 #[derive(Clone, Copy)]
-struct Frame {
+struct PlaneCut {
     axis: usize,
     u: usize,
     v: usize,
     c: f64,
+    /// Keeps the side below the plane (a max face); on-plane points are kept.
+    max: bool,
+    /// The snap distance ([`SNAP`] relative to the coordinates along the axis).
+    tol: f64,
     normal: [f64; 3],
 }
 
-impl Frame {
-    fn new(face: BoxFace, c: f64) -> Frame {
+impl PlaneCut {
+    fn new(face: BoxFace, c: f64, tol: f64) -> PlaneCut {
         let (a1, a2) = ((face.axis + 1) % 3, (face.axis + 2) % 3);
         let (u, v) = if face.max { (a1, a2) } else { (a2, a1) };
         let mut normal = [0.0; 3];
         normal[face.axis] = if face.max { 1.0 } else { -1.0 };
-        Frame {
+        PlaneCut {
             axis: face.axis,
             u,
             v,
             c,
+            max: face.max,
+            tol,
             normal,
         }
+    }
+}
+
+impl Cutter for PlaneCut {
+    #[inline(always)]
+    fn classify(&self, p: [f64; 3]) -> (bool, bool) {
+        let x = p[self.axis];
+        let on = x == self.c || (x - self.c).abs() <= self.tol;
+        let keep = if on {
+            self.max
+        } else if self.max {
+            x < self.c
+        } else {
+            x > self.c
+        };
+        (keep, on)
+    }
+
+    fn snap(&self, mut p: [f64; 3]) -> [f64; 3] {
+        p[self.axis] = self.c;
+        p
+    }
+
+    /// Interpolated from inside to outside, the axis coordinate set to the
+    /// plane's and the others clamped to the edge's range, so the point still
+    /// satisfies the planes already applied.
+    fn split(&self, pi: [f64; 3], po: [f64; 3]) -> ([f64; 3], f64) {
+        let (a, c) = (self.axis, self.c);
+        let t = (c - pi[a]) / (po[a] - pi[a]);
+        let mut p = [0.0; 3];
+        for k in 0..3 {
+            p[k] = if k == a {
+                c
+            } else {
+                let x = pi[k] + t * (po[k] - pi[k]);
+                x.max(pi[k].min(po[k])).min(pi[k].max(po[k]))
+            };
+        }
+        (p, t)
     }
 
     /// In-plane coordinates, with −0.0 folded into 0.0 so that equal points
     /// compare equal under a total order.
-    fn uv(&self, p: [f64; 3]) -> [f64; 2] {
+    fn chart(&self, p: [f64; 3]) -> [f64; 2] {
         [p[self.u] + 0.0, p[self.v] + 0.0]
     }
 
-    fn point(&self, uv: [f64; 2]) -> [f64; 3] {
-        let mut p = [0.0; 3];
-        p[self.axis] = self.c;
-        p[self.u] = uv[0];
-        p[self.v] = uv[1];
-        p
+    fn cap_normal(&self, _: [f64; 3]) -> [f64; 3] {
+        self.normal
     }
 }
 
@@ -284,9 +352,9 @@ const SNAP: f64 = 1e-12;
 const USED: u8 = 4;
 
 /// The output under construction.
-struct Builder<'a> {
+struct Builder<'a, C> {
     src: &'a TriMesh,
-    frame: Frame,
+    cutter: &'a C,
     closed: bool,
     flags: Vec<u8>,
     /// Output index of each input vertex, `u32::MAX` until it has one.
@@ -294,22 +362,27 @@ struct Builder<'a> {
     splits: HashMap<u64, u32>,
     out: TriMesh,
     bounds: [[f64; 3]; 2],
-    /// Cap boundary edges, counter-clockwise around the cap in the face frame.
+    /// Cap boundary edges, counter-clockwise around the cap in the chart.
     rim: Vec<[[f64; 2]; 2]>,
+    /// The position of each rim point, by the bits of its chart coordinates.
+    rim_points: HashMap<[u64; 2], [f64; 3]>,
+    /// Chart coordinates of output vertices, once computed.
+    charts: HashMap<u32, [f64; 2]>,
     /// Edges of kept triangles that lie in the plane: the body touches the
     /// plane along them from inside, and a cap diagonal along one would
     /// share it (a pinch the welded mesh cannot tell from a fold).
     seams: Vec<[[f64; 2]; 2]>,
 }
 
-impl Builder<'_> {
+impl<C: Cutter> Builder<'_, C> {
     /// A source position, snapped onto the plane when flagged [`ON`].
     fn pos(&self, i: u32) -> [f64; 3] {
-        let mut p = self.src.positions[i as usize];
+        let p = self.src.positions[i as usize];
         if self.flags[i as usize] & ON != 0 {
-            p[self.frame.axis] = self.frame.c;
+            self.cutter.snap(p)
+        } else {
+            p
         }
-        p
     }
 
     fn push(&mut self, p: [f64; 3], n: [f64; 3]) -> u32 {
@@ -354,17 +427,7 @@ impl Builder<'_> {
             self.src.positions[vin as usize],
             self.src.positions[vout as usize],
         );
-        let (a, c) = (self.frame.axis, self.frame.c);
-        let t = (c - pi[a]) / (po[a] - pi[a]);
-        let mut p = [0.0; 3];
-        for k in 0..3 {
-            p[k] = if k == a {
-                c
-            } else {
-                let x = pi[k] + t * (po[k] - pi[k]);
-                x.max(pi[k].min(po[k])).min(pi[k].max(po[k]))
-            };
-        }
+        let (p, t) = self.cutter.split(pi, po);
         let (ni, no) = (
             self.src.normals[vin as usize],
             self.src.normals[vout as usize],
@@ -388,8 +451,24 @@ impl Builder<'_> {
         self.out.positions[r as usize]
     }
 
-    fn uv(&self, r: u32) -> [f64; 2] {
-        self.frame.uv(self.at(r))
+    /// The chart coordinates of output vertex `r` (computed once).
+    fn uv(&mut self, r: u32) -> [f64; 2] {
+        if let Some(&uv) = self.charts.get(&r) {
+            return uv;
+        }
+        let uv = self.cutter.chart(self.at(r));
+        self.charts.insert(r, uv);
+        uv
+    }
+
+    /// Records a cap boundary edge from output vertex `a` to `b`.
+    fn rim_edge(&mut self, a: u32, b: u32) {
+        let (ua, ub) = (self.uv(a), self.uv(b));
+        if ua != ub {
+            self.rim_points.insert(bits(ua), self.at(a));
+            self.rim_points.insert(bits(ub), self.at(b));
+            self.rim.push([ua, ub]);
+        }
     }
 
     /// A triangle with a corner on the plane, or crossing it.
@@ -402,9 +481,13 @@ impl Builder<'_> {
             // limit the triangle and the cap over it cancel. Drop it and let
             // its edges cancel against the cap's.
             if self.closed && (f[0] & f[1] & f[2] & ON) != 0 {
-                let p = t.map(|i| self.frame.uv(self.src.positions[i as usize]));
+                let x = t.map(|i| self.pos(i));
+                let p = x.map(|x| self.cutter.chart(x));
                 if orient(p[0], p[1], p[2]) <= 0.0 {
-                    self.rim.extend([[p[0], p[1]], [p[1], p[2]], [p[2], p[0]]]);
+                    for k in 0..3 {
+                        self.rim_points.insert(bits(p[k]), x[k]);
+                        self.rim.push([p[k], p[(k + 1) % 3]]);
+                    }
                     return;
                 }
             }
@@ -471,9 +554,8 @@ impl Builder<'_> {
         }
         // The kept part's boundary runs exit -> entry along the plane; the cap
         // runs the other way.
-        let (entry, exit) = (self.uv(entry), self.uv(exit));
-        if self.closed && entry != exit {
-            self.rim.push([entry, exit]);
+        if self.closed {
+            self.rim_edge(entry, exit);
         }
     }
 }
@@ -487,13 +569,34 @@ fn cut(
     bounds: [f64; 2],
     closed: bool,
 ) -> Result<(TriMesh, [[f64; 3]; 2]), ClipError> {
-    let frame = Frame::new(face, c);
-    let a = face.axis;
     let tol = SNAP * c.abs().max(bounds[0].abs()).max(bounds[1].abs());
+    let plane = PlaneCut::new(face, c, tol);
+    cut_by(mesh, &plane, closed).map_err(|e| match e {
+        CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
+        CapError::StrayHole => ClipError::StrayHole { face },
+    })
+}
+
+/// Why a cut could not be capped (see [`ClipError`] for the meaning).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum CapError {
+    /// This many cut points have more segments arriving than leaving or the
+    /// reverse.
+    Open(usize),
+    StrayHole,
+}
+
+/// Cuts `mesh` by `cutter`, keeping the side it keeps, and for a closed mesh
+/// caps the cut in the cutter's chart. Returns the mesh and its bounds.
+pub(crate) fn cut_by<C: Cutter>(
+    mesh: &TriMesh,
+    cutter: &C,
+    closed: bool,
+) -> Result<(TriMesh, [[f64; 3]; 2]), CapError> {
     let n = mesh.positions.len();
     let mut b = Builder {
         src: mesh,
-        frame,
+        cutter,
         closed,
         flags: Vec::with_capacity(n),
         remap: Vec::with_capacity(n),
@@ -505,27 +608,22 @@ fn cut(
         },
         bounds: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
         rim: Vec::new(),
+        rim_points: HashMap::new(),
+        charts: HashMap::new(),
         seams: Vec::new(),
     };
     // Classify the vertices and copy the kept ones, in order.
     let mut kept_on = 0usize;
     for (p, nrm) in mesh.positions.iter().zip(&mesh.normals) {
-        let x = p[a];
-        let on = x == c || (x - c).abs() <= tol;
-        let keep = if on {
-            face.max
-        } else if face.max {
-            x < c
-        } else {
-            x > c
-        };
+        let (keep, on) = cutter.classify(*p);
         b.flags.push(u8::from(keep) * KEEP + u8::from(on) * ON);
         if keep {
-            let mut p = *p;
-            if on {
-                p[a] = c;
+            let p = if on {
                 kept_on += 1;
-            }
+                cutter.snap(*p)
+            } else {
+                *p
+            };
             let r = b.push(p, *nrm);
             b.remap.push(r);
         } else {
@@ -543,10 +641,10 @@ fn cut(
         }
     }
     let bounds = b.bounds;
-    let (mut out, rim, seams) = (b.out, b.rim, b.seams);
+    let (mut out, rim, seams, rim_points) = (b.out, b.rim, b.seams, b.rim_points);
     if kept_on > 0 {
-        // Vertices on a max plane are copied up front; drop those that no kept
-        // triangle uses (where the body only touches the plane from outside).
+        // Kept vertices on the surface are copied up front; drop those that no
+        // kept triangle uses (where the body only touches it from outside).
         let unused = |i: usize| b.flags[i] & (KEEP | ON | USED) == KEEP | ON;
         if (0..n).any(unused) {
             let mut keep = vec![true; out.positions.len()];
@@ -557,18 +655,16 @@ fn cut(
         }
     }
     if closed && !rim.is_empty() {
-        let cap = cap(&rim, &seams).map_err(|e| match e {
-            CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
-            CapError::StrayHole => ClipError::StrayHole { face },
-        })?;
+        let cap = cap(&rim, &seams)?;
         let mut ids = vec![u32::MAX; cap.points.len()];
         for t in &cap.triangles {
             let o = t.map(|i| {
                 let r = &mut ids[i as usize];
                 if *r == u32::MAX {
                     *r = out.positions.len() as u32;
-                    out.positions.push(frame.point(cap.points[i as usize]));
-                    out.normals.push(frame.normal);
+                    let p = rim_points[&bits(cap.points[i as usize])];
+                    out.positions.push(p);
+                    out.normals.push(cutter.cap_normal(p));
                 }
                 *r
             });
@@ -576,6 +672,11 @@ fn cut(
         }
     }
     Ok((out, bounds))
+}
+
+/// The bits of chart coordinates, as a map key.
+fn bits(uv: [f64; 2]) -> [u64; 2] {
+    [uv[0].to_bits(), uv[1].to_bits()]
 }
 
 /// Removes the vertices not marked in `keep` (which no triangle uses).
@@ -606,11 +707,6 @@ fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
         Coord { x: b[0], y: b[1] },
         Coord { x: c[0], y: c[1] },
     )
-}
-
-enum CapError {
-    Open(usize),
-    StrayHole,
 }
 
 struct Cap {
