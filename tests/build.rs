@@ -89,14 +89,33 @@ fn assert_inside_bounds(net: &Network) {
 }
 
 #[test]
-fn paper_network_builds_seven_closed_bodies_in_order() {
+fn paper_network_builds_closed_parts_in_order() {
     let b = built(&example("paper-network.fault"));
     assert_eq!(
         b.network.order,
         ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
     );
-    let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, b.network.order);
+    // Parts in construction order of their faults, every fault with one at
+    // least, each named after its fault and the sides of its cuts.
+    let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+    faults.dedup();
+    assert_eq!(faults, b.network.order);
+    for p in &b.network.parts {
+        let expected = if p.sides.is_empty() {
+            p.fault.clone()
+        } else {
+            format!("{}[{}]", p.fault, p.sides.join(","))
+        };
+        assert_eq!(p.name, expected);
+    }
+    let f304: Vec<&str> = b
+        .network
+        .parts
+        .iter()
+        .filter(|p| p.fault == "f304")
+        .map(|p| p.name.as_str())
+        .collect();
+    assert!(f304.len() >= 2, "f304 is cut into parts: {f304:?}");
     assert_closed_bodies(&b.network);
     assert_inside_bounds(&b.network);
     for w in &b.warnings {
@@ -134,7 +153,9 @@ fn generated_networks_give_closed_bodies() {
             relations: true,
         });
         let b = built(&src);
-        assert_eq!(b.network.parts.len(), 40);
+        let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+        faults.dedup();
+        assert_eq!(faults, b.network.order, "every fault has parts, in order");
         assert_closed_bodies(&b.network);
         assert_inside_bounds(&b.network);
     }

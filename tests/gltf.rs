@@ -3,6 +3,7 @@
 //! glTF-Validator.
 
 mod common;
+use common::part;
 
 use faultline::build::network::{ModelInfo, Network, Part};
 use faultline::emit::gltf::{
@@ -26,15 +27,6 @@ fn info(name: Option<&str>, origin: [f64; 3]) -> ModelInfo {
     }
 }
 
-fn part(name: &str, fault: &str, color: [f64; 3], thickness: f64, mesh: TriMesh) -> Part {
-    Part {
-        name: name.to_string(),
-        fault: fault.to_string(),
-        color,
-        thickness,
-        mesh,
-    }
-}
 
 /// An axis-aligned box: four vertices and two outward, counter-clockwise
 /// triangles per face, flat normals.

@@ -6,6 +6,7 @@
 //! `scripts/render-svg.sh`.
 
 mod common;
+use common::part;
 
 use faultline::build::network::{ModelInfo, Network, Part};
 use faultline::emit::svg::{default_scale, profile_svg, text_width, SvgOptions};
@@ -123,15 +124,6 @@ fn translated(mut mesh: TriMesh, d: [f64; 3]) -> TriMesh {
     mesh
 }
 
-fn part(name: &str, fault: &str, color: [f64; 3], thickness: f64, mesh: TriMesh) -> Part {
-    Part {
-        name: name.to_string(),
-        fault: fault.to_string(),
-        color,
-        thickness,
-        mesh,
-    }
-}
 
 /// Five faults in a 1000 x 600 x 300 m block: F1 a zone dipping east, F2
 /// cut into two parts by it, F3 an open sheet, F4 a ring (a hole in plan),

@@ -8,6 +8,7 @@
 //! construction order, and every number depends only on the fault's own data,
 //! so the bytes are the same for any thread count.
 
+pub mod interact;
 pub mod network;
 pub mod output;
 pub mod surface;
@@ -56,6 +57,8 @@ pub struct Built {
 /// One fault's geometry before assembly.
 struct FaultGeometry {
     id: FaultId,
+    /// The mid-surface samples the body was built from.
+    grid: crate::geometry::sampled::SurfaceGrid,
     /// The body as built, its mesh clipped to the bounds once the clip stage
     /// has run (its `stats` and `folds` stay those of the whole body).
     body: Body,
@@ -113,6 +116,7 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
                             .map(|f| fold_centre(&body, (grid.nu, grid.nv), f))
                             .collect(),
                         body,
+                        grid,
                     })
                     .map_err(|e| {
                         Diagnostic::error(
@@ -135,7 +139,17 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         return Err(errors);
     }
 
-    if let Some(bounds) = model.frame.bounds {
+    // Bodies are first clipped to the bounds grown by the largest slip and
+    // thickness (so that a displaced part still fills the bounds), and to the
+    // bounds themselves after the interactions.
+    let grown = model.frame.bounds.map(|b| {
+        let m = interaction_margin(model);
+        Aabb {
+            min: b.min.map(|c| c - m),
+            max: b.max.map(|c| c + m),
+        }
+    });
+    if let Some(bounds) = grown {
         let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip", || {
             geometry
                 .par_iter_mut()
@@ -166,11 +180,97 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         }
     }
 
-    Ok(timings.record("assemble", || assemble(checked, geometry)))
+    let snap = 0.1 * model.frame.tolerance;
+    let bounds = model.frame.bounds.map(|b| (b.min, b.max));
+    let surfaces: Vec<&Surface> = ok.iter().map(|(_, s)| s).collect();
+    let mut bodies = Vec::with_capacity(geometry.len());
+    let mut sources = Vec::with_capacity(geometry.len());
+    for (g, s) in geometry.iter_mut().zip(&surfaces) {
+        let fault = &model.faults[g.id.index()];
+        sources.push(interact::Source {
+            id: g.id,
+            surface: s,
+            grid: &g.grid,
+            thickness: fault.thickness,
+            mesh: std::mem::take(&mut g.body.mesh),
+        });
+    }
+    let interacted = timings.record("interact", || {
+        interact::interact(model, spans, sources, snap, bounds)
+    })?;
+    let mut parts = interacted.parts;
+    if let Some(b) = model.frame.bounds {
+        let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip to bounds", || {
+            parts
+                .par_iter_mut()
+                .zip(&geometry)
+                .map(|(portions, g)| {
+                    let fault = &model.faults[g.id.index()];
+                    for p in portions.iter_mut() {
+                        clip::clip_in_place(&mut p.mesh, b.min, b.max, fault.thickness > 0.0)
+                            .map_err(|e| {
+                                Diagnostic::error(
+                                    codes::SURFACE_FAILED,
+                                    format!(
+                                        "a part of fault `{}` cannot be clipped to the bounds",
+                                        fault.name
+                                    ),
+                                )
+                                .primary(spans.faults[g.id.index()], e.to_string())
+                            })?;
+                    }
+                    portions.retain(|p| !p.mesh.triangles.is_empty());
+                    Ok(())
+                })
+                .collect()
+        });
+        errors.extend(clipped.into_iter().filter_map(Result::err));
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+    }
+    for (g, portions) in geometry.into_iter().zip(parts) {
+        bodies.push((g, portions));
+    }
+    let mut built = timings.record("assemble", || assemble(checked, bodies));
+    built.warnings.extend(interacted.warnings);
+    for (k, m) in interacted.measured {
+        let rel = &model.relations[k];
+        let (y, x) = (
+            &model.faults[rel.younger.index()].name,
+            &model.faults[rel.older.index()].name,
+        );
+        if let Some(r) = built
+            .relations
+            .iter_mut()
+            .find(|r| &r.younger == y && &r.older == x)
+        {
+            r.measured = Some(m);
+        }
+    }
+    Ok(built)
+}
+
+/// How far past the bounds bodies are kept for the interactions: the largest
+/// slip of any cut plus the largest thickness.
+fn interaction_margin(model: &crate::model::Model) -> f64 {
+    let norm = |s: [f64; 3]| (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+    let slip = model
+        .relations
+        .iter()
+        .filter_map(|r| match &r.kind {
+            RelationKind::Cuts { slip, .. } => {
+                Some(norm(slip.or(model.faults[r.younger.index()].slip).unwrap_or([0.0; 3])))
+            }
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    let thick = model.faults.iter().map(|f| f.thickness).fold(0.0, f64::max);
+    slip + thick
 }
 
 /// The network in construction order, with the warnings about its geometry.
-fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
+fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<interact::Portion>)>) -> Built {
     let model = checked.model();
     let spans = &checked.lowered.spans;
     let frame = &model.frame;
@@ -180,7 +280,7 @@ fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
         Aabb::around(
             geometry
                 .iter()
-                .flat_map(|g| [g.body.stats.bbox.0, g.body.stats.bbox.1]),
+                .flat_map(|(g, _)| [g.body.stats.bbox.0, g.body.stats.bbox.1]),
         )
     });
     let bounds = bounds.unwrap_or(Aabb {
@@ -189,7 +289,7 @@ fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
     });
 
     let mut parts = Vec::with_capacity(geometry.len());
-    for (rank, g) in geometry.into_iter().enumerate() {
+    for (rank, (g, portions)) in geometry.into_iter().enumerate() {
         let fault = &model.faults[g.id.index()];
         let span = spans.faults[g.id.index()];
         for (fold, centre) in g.body.folds.iter().zip(&g.fold_centres) {
@@ -201,7 +301,7 @@ fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
                 *centre,
             ));
         }
-        if frame.bounds.is_some() && g.body.mesh.triangles.is_empty() {
+        if frame.bounds.is_some() && portions.is_empty() {
             warnings.push(
                 Diagnostic::warning(
                     codes::FAULT_OUTSIDE,
@@ -218,13 +318,31 @@ fn assemble(checked: &Checked, geometry: Vec<FaultGeometry>) -> Built {
             );
         }
         let color = fault.color.unwrap_or_else(|| Rgb::palette(rank));
-        parts.push(Part {
-            name: fault.name.clone(),
-            fault: fault.name.clone(),
-            color: color.unit(),
-            thickness: fault.thickness,
-            mesh: g.body.mesh,
-        });
+        let mut named: Vec<Part> = portions
+            .into_iter()
+            .map(|p| {
+                let sides: Vec<String> = p
+                    .sides
+                    .iter()
+                    .map(|(y, side)| format!("{}:{}", model.faults[y.index()].name, side.short()))
+                    .collect();
+                let name = if sides.is_empty() {
+                    fault.name.clone()
+                } else {
+                    format!("{}[{}]", fault.name, sides.join(","))
+                };
+                Part {
+                    name,
+                    fault: fault.name.clone(),
+                    sides,
+                    color: color.unit(),
+                    thickness: fault.thickness,
+                    mesh: p.mesh,
+                }
+            })
+            .collect();
+        named.sort_by(|a, b| a.name.cmp(&b.name));
+        parts.extend(named);
     }
 
     let info = ModelInfo {
@@ -293,6 +411,7 @@ fn relation_record(model: &crate::model::Model, r: &crate::model::Relation) -> R
         kind: r.kind.verb(),
         mode,
         slip,
+        measured: None,
     }
 }
 

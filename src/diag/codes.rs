@@ -87,6 +87,13 @@ pub const FAULT_OUTSIDE: &str = "W0602";
 /// system through its observed points is singular).
 pub const SURFACE_FAILED: &str = "E0603";
 
+/// A cutting fault ends inside the fault it cuts: the older fault is
+/// dragged along a slit instead of split.
+pub const CUT_ENDS_INSIDE: &str = "W0710";
+/// A cut or abut cannot be built (the part is not a closed surface where the
+/// cutting zone crosses it).
+pub const CUT_FAILED: &str = "E0711";
+
 /// Every code with a one-line summary, for `faultline explain` and the docs.
 pub const ALL: &[(&str, &str)] = &[
     (SYNTAX, "syntax error"),
@@ -129,4 +136,6 @@ pub const ALL: &[(&str, &str)] = &[
     (OFFSET_FOLDS, "fault-zone offset folds over"),
     (FAULT_OUTSIDE, "fault outside the bounds"),
     (SURFACE_FAILED, "surface cannot be built"),
+    (CUT_ENDS_INSIDE, "a cutting fault ends inside the fault it cuts"),
+    (CUT_FAILED, "a cut cannot be built"),
 ];

@@ -8,7 +8,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use super::OutputFile;
-use crate::build::network::{Network, RelationRecord};
+use crate::build::network::{Measurement, Network, RelationRecord};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 #[derive(Serialize)]
@@ -29,6 +29,8 @@ struct Manifest<'a> {
 struct PartEntry<'a> {
     name: &'a str,
     fault: &'a str,
+    /// The side of each fault that cut it, in construction order.
+    sides: &'a [String],
     triangles: usize,
     vertices: usize,
     area: f64,
@@ -76,6 +78,7 @@ pub fn manifest(
             PartEntry {
                 name: &p.name,
                 fault: &p.fault,
+                sides: &p.sides,
                 triangles: p.mesh.triangles.len(),
                 vertices: p.mesh.positions.len(),
                 area: r.round(p.mesh.area()),
@@ -88,6 +91,14 @@ pub fn manifest(
         .iter()
         .map(|rel| RelationRecord {
             slip: rel.slip.map(|s| r.point(s)),
+            measured: rel.measured.as_ref().map(|m| Measurement {
+                projected_slip: r.point(m.projected_slip),
+                intersection_length: r.round(m.intersection_length),
+                on_surface_deviation: r.round(m.on_surface_deviation),
+                offset: m.offset.map(|x| r.round(x)),
+                expected_offset: m.expected_offset.map(|x| r.round(x)),
+                ..m.clone()
+            }),
             ..rel.clone()
         })
         .collect();

@@ -368,6 +368,8 @@ struct Builder<'a, C> {
     rim_points: HashMap<[u64; 2], [f64; 3]>,
     /// Chart coordinates of output vertices, once computed.
     charts: HashMap<u32, [f64; 2]>,
+    /// Output vertices on the cutting surface (cut points and vertices on it).
+    border: Vec<u32>,
     /// Edges of kept triangles that lie in the plane: the body touches the
     /// plane along them from inside, and a cap diagonal along one would
     /// share it (a pinch the welded mesh cannot tell from a fold).
@@ -405,6 +407,9 @@ impl<C: Cutter> Builder<'_, C> {
         }
         let r = self.push(self.pos(i), self.src.normals[i as usize]);
         self.remap[i as usize] = r;
+        if self.flags[i as usize] & ON != 0 {
+            self.border.push(r);
+        }
         r
     }
 
@@ -444,6 +449,7 @@ impl<C: Cutter> Builder<'_, C> {
         };
         let r = self.push(p, n);
         self.splits.insert(key, r);
+        self.border.push(r);
         r
     }
 
@@ -571,15 +577,26 @@ fn cut(
 ) -> Result<(TriMesh, [[f64; 3]; 2]), ClipError> {
     let tol = SNAP * c.abs().max(bounds[0].abs()).max(bounds[1].abs());
     let plane = PlaneCut::new(face, c, tol);
-    cut_by(mesh, &plane, closed).map_err(|e| match e {
-        CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
-        CapError::StrayHole => ClipError::StrayHole { face },
-    })
+    cut_by(mesh, &plane, closed)
+        .map(|c| (c.mesh, c.bounds))
+        .map_err(|e| match e {
+            CapError::Open(open_ends) => ClipError::OpenCut { face, open_ends },
+            CapError::StrayHole => ClipError::StrayHole { face },
+        })
+}
+
+/// What [`cut_by`] returns.
+pub(crate) struct Cut {
+    pub mesh: TriMesh,
+    pub bounds: [[f64; 3]; 2],
+    /// Positions of the cut's border on the cutting surface: the cut points
+    /// and the vertices that lay on it, each once.
+    pub border: Vec<[f64; 3]>,
 }
 
 /// Why a cut could not be capped (see [`ClipError`] for the meaning).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum CapError {
+pub enum CapError {
     /// This many cut points have more segments arriving than leaving or the
     /// reverse.
     Open(usize),
@@ -592,7 +609,7 @@ pub(crate) fn cut_by<C: Cutter>(
     mesh: &TriMesh,
     cutter: &C,
     closed: bool,
-) -> Result<(TriMesh, [[f64; 3]; 2]), CapError> {
+) -> Result<Cut, CapError> {
     let n = mesh.positions.len();
     let mut b = Builder {
         src: mesh,
@@ -610,6 +627,7 @@ pub(crate) fn cut_by<C: Cutter>(
         rim: Vec::new(),
         rim_points: HashMap::new(),
         charts: HashMap::new(),
+        border: Vec::new(),
         seams: Vec::new(),
     };
     // Classify the vertices and copy the kept ones, in order.
@@ -641,6 +659,9 @@ pub(crate) fn cut_by<C: Cutter>(
         }
     }
     let bounds = b.bounds;
+    let mut border: Vec<[f64; 3]> = b.border.iter().map(|&r| b.out.positions[r as usize]).collect();
+    border.sort_unstable_by(|p, q| cmp3(*p, *q));
+    border.dedup();
     let (mut out, rim, seams, rim_points) = (b.out, b.rim, b.seams, b.rim_points);
     if kept_on > 0 {
         // Kept vertices on the surface are copied up front; drop those that no
@@ -671,7 +692,17 @@ pub(crate) fn cut_by<C: Cutter>(
             out.triangles.push(o);
         }
     }
-    Ok((out, bounds))
+    Ok(Cut {
+        mesh: out,
+        bounds,
+        border,
+    })
+}
+
+fn cmp3(p: [f64; 3], q: [f64; 3]) -> std::cmp::Ordering {
+    p[0].total_cmp(&q[0])
+        .then(p[1].total_cmp(&q[1]))
+        .then(p[2].total_cmp(&q[2]))
 }
 
 /// The bits of chart coordinates, as a map key.

@@ -4,8 +4,13 @@
 pub mod body;
 pub mod bvh;
 pub mod clip;
+pub mod cut;
+pub mod foot;
 pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
 pub mod sampled;
 pub mod section;
+pub mod trace;
+pub mod vec3;
+pub mod zone;

@@ -36,3 +36,21 @@ pub fn fault_files(dir: &str) -> Vec<std::path::PathBuf> {
     paths.sort();
     paths
 }
+
+/// A part with no sides, for back-end tests that build networks by hand.
+pub fn part(
+    name: &str,
+    fault: &str,
+    color: [f64; 3],
+    thickness: f64,
+    mesh: faultline::geometry::mesh::TriMesh,
+) -> faultline::build::network::Part {
+    faultline::build::network::Part {
+        name: name.to_string(),
+        fault: fault.to_string(),
+        sides: Vec::new(),
+        color,
+        thickness,
+        mesh,
+    }
+}

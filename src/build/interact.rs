@@ -1,0 +1,501 @@
+//! The interaction stage: the model's relations become geometry, fault by
+//! fault in construction order (DSL.md, the NURBS paper's section 3.2).
+//!
+//! When fault Y is built, first each `Y abuts X` trims Y at X's zone (the
+//! side of X holding the smaller share of Y's area is dropped), then each
+//! `Y cuts X` splits every current part of X into the part on Y's hanging
+//! wall and the part on its footwall, both ending on Y's faces, the
+//! hanging-wall one displaced by the slip projected onto Y:
+//!
+//! - `large`: the hanging-wall part is X moved rigidly by the slip, then cut;
+//!   X is built past the bounds by the largest slip (the bounds clip comes
+//!   after this stage), so no gap opens at the model's edge.
+//! - `small`: X is dragged across Y's zone ([`cut::drag`]), the drag
+//!   reaching max(2 t_Y, 2 |slip|) beyond Y's faces, then Y's zone is cut out.
+//! - Where Y ends inside a part of X (the cut would run along Y's tangent
+//!   continuation), X is not split: it is dragged with the slip tapering to
+//!   zero at Y's edge, and a warning says so (large falls back to small).
+//!
+//! Cuts of different older faults by the same younger one are independent
+//! and run in parallel; each result depends only on its inputs, so the bytes
+//! are the same for any thread count.
+
+use rayon::prelude::*;
+
+use crate::diag::{codes, Diagnostic};
+use crate::geometry::cut::{self, Piece, Side, Zone};
+use crate::geometry::foot::Projector;
+use crate::geometry::mesh::TriMesh;
+use crate::geometry::nurbs::Surface;
+use crate::geometry::sampled::SurfaceGrid;
+use crate::geometry::trace;
+use crate::geometry::vec3::{add, dot, norm, scale, sub, unit};
+use crate::model::{FaultId, Model, RelationKind};
+use crate::syntax::ast::CutMode;
+
+use super::network::Measurement;
+
+/// One fault as the stage receives it, in construction order.
+pub struct Source<'a> {
+    pub id: FaultId,
+    pub surface: &'a Surface,
+    /// The mid-surface samples the body was built from.
+    pub grid: &'a SurfaceGrid,
+    pub thickness: f64,
+    /// The body (clipped to the bounds grown by the largest slip).
+    pub mesh: TriMesh,
+}
+
+/// A part of a fault: the side it lies on of each fault that cut it, in
+/// construction order, and its mesh.
+#[derive(Clone, Debug)]
+pub struct Portion {
+    pub sides: Vec<(FaultId, Side)>,
+    pub mesh: TriMesh,
+}
+
+/// What the stage returns: the parts of each fault (in construction order),
+/// the measurements of each cut (by relation index) and warnings.
+pub struct Interacted {
+    pub parts: Vec<Vec<Portion>>,
+    pub measured: Vec<(usize, Measurement)>,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// A cut to apply: relation index, older fault's rank, mode and slip.
+struct CutJob {
+    relation: usize,
+    older: usize,
+    mode: CutMode,
+    slip: [f64; 3],
+}
+
+/// Runs every relation of `model` on `sources` (in construction order).
+/// `snap` is how close to a face a vertex is moved onto it; `bounds` limits
+/// the measured traces.
+pub fn interact(
+    model: &Model,
+    spans: &crate::model::SourceMap,
+    sources: Vec<Source<'_>>,
+    snap: f64,
+    bounds: Option<([f64; 3], [f64; 3])>,
+) -> Result<Interacted, Vec<Diagnostic>> {
+    let mut rank = vec![usize::MAX; model.faults.len()];
+    for (r, s) in sources.iter().enumerate() {
+        rank[s.id.index()] = r;
+    }
+    let projectors: Vec<Projector> = sources
+        .par_iter()
+        .map(|s| Projector::new(s.surface, s.grid))
+        .collect();
+    let zone = |r: usize| Zone {
+        proj: &projectors[r],
+        half: sources[r].thickness / 2.0,
+        snap,
+    };
+    let mut parts: Vec<Vec<Portion>> = Vec::with_capacity(sources.len());
+    let mut measured = Vec::new();
+    let mut warnings = Vec::new();
+    let mut errors = Vec::new();
+
+    for (y, src) in sources.iter().enumerate() {
+        let closed = src.thickness > 0.0;
+        let mut own = vec![Portion {
+            sides: Vec::new(),
+            mesh: src.mesh.clone(),
+        }];
+        // Relations of which Y is the younger fault, by the older's rank.
+        let mut mine: Vec<(usize, usize)> = model
+            .relations
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.younger == src.id)
+            .map(|(k, r)| (rank[r.older.index()], k))
+            .collect();
+        mine.sort_unstable();
+
+        for &(x, k) in &mine {
+            if !matches!(model.relations[k].kind, RelationKind::Abuts) {
+                continue;
+            }
+            let z = zone(x);
+            match abut(&own, &z, closed) {
+                Ok(trimmed) => own = trimmed,
+                Err(e) => errors.push(cut_failed(model, spans, k, &e)),
+            }
+        }
+        parts.push(own);
+
+        let jobs: Vec<CutJob> = mine
+            .iter()
+            .filter_map(|&(x, k)| match &model.relations[k].kind {
+                RelationKind::Cuts { mode, slip } => {
+                    let slip = slip.or(model.faults[src.id.index()].slip).unwrap_or([0.0; 3]);
+                    let mode = mode.unwrap_or(if norm(slip) <= src.thickness {
+                        CutMode::Small
+                    } else {
+                        CutMode::Large
+                    });
+                    Some(CutJob {
+                        relation: k,
+                        older: x,
+                        mode,
+                        slip,
+                    })
+                }
+                _ => None,
+            })
+            .collect();
+        if jobs.is_empty() {
+            continue;
+        }
+        let z = zone(y);
+        let inputs: Vec<(CutJob, Vec<Portion>)> = jobs
+            .into_iter()
+            .map(|j| {
+                let taken = std::mem::take(&mut parts[j.older]);
+                (j, taken)
+            })
+            .collect();
+        let results: Vec<_> = inputs
+            .into_par_iter()
+            .map(|(job, portions)| {
+                let older = &sources[job.older];
+                let out = cut_fault(&portions, older, &z, src.id, &job, bounds);
+                (job, portions, out)
+            })
+            .collect();
+        for (job, portions, out) in results {
+            match out {
+                Ok(done) => {
+                    if done.slit {
+                        warnings.push(slit_warning(model, spans, &job, &done.measurement));
+                    }
+                    parts[job.older] = done.portions;
+                    measured.push((job.relation, done.measurement));
+                }
+                Err(e) => {
+                    parts[job.older] = portions;
+                    errors.push(cut_failed(model, spans, job.relation, &e));
+                }
+            }
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    measured.sort_by_key(|m| m.0);
+    Ok(Interacted {
+        parts,
+        measured,
+        warnings,
+    })
+}
+
+/// Y trimmed at X's zone: each portion's two sides, the side with the
+/// smaller total area dropped (and what lies inside the zone).
+fn abut(own: &[Portion], x: &Zone, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
+    let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
+    let mut area = [0.0; 2];
+    for p in own {
+        let feet = cut::Feet::default();
+        for (k, side) in [Side::Hanging, Side::Foot].into_iter().enumerate() {
+            let piece = cut::piece(&p.mesh, x, side, closed, &feet)?;
+            if piece.mesh.triangles.is_empty() {
+                continue;
+            }
+            area[k] += piece.mesh.area();
+            sides[k].push(Portion {
+                sides: p.sides.clone(),
+                mesh: piece.mesh,
+            });
+        }
+    }
+    let [hw, fw] = sides;
+    Ok(if area[0] >= area[1] { hw } else { fw })
+}
+
+/// The result of cutting every part of one fault.
+struct CutDone {
+    portions: Vec<Portion>,
+    measurement: Measurement,
+    /// Y ends inside X: not split, dragged with a taper.
+    slit: bool,
+}
+
+fn cut_fault(
+    portions: &[Portion],
+    older: &Source,
+    y: &Zone,
+    yid: FaultId,
+    job: &CutJob,
+    bounds: Option<([f64; 3], [f64; 3])>,
+) -> Result<CutDone, cut::CutError> {
+    let closed = older.thickness > 0.0;
+    let reach = (2.0 * 2.0 * y.half).max(2.0 * norm(job.slip));
+    let far = y.half + reach;
+    let g = older.grid;
+    // X's mid-surface against Y's: the trace, whether Y divides X inside the
+    // bounds (every trace point has its foot on Y proper), Y's mean normal
+    // where they meet.
+    let d = distances(&g.positions, y, far);
+    let trace = level_trace(g.nu, g.nv, &g.positions, &d, 0.0, y, bounds);
+    let slit = trace.iter().any(|t| !t.on_y);
+    let normal = trace
+        .iter()
+        .filter(|t| t.on_y)
+        .fold([0.0; 3], |acc, t| add(acc, t.normal));
+    let normal = unit(normal).unwrap_or(y.proj.mean_normal());
+    let slip = Zone::project_slip(job.slip, normal);
+
+    let mut pieces: Vec<(Vec<(FaultId, Side)>, Side, Piece)> = Vec::new();
+    let mut deviation: f64 = 0.0;
+    if !slit {
+        for p in portions {
+            let feet = cut::Feet::default();
+            let (hw, fw) = match job.mode {
+                CutMode::Large => (
+                    cut::piece(
+                        &cut::translate(&p.mesh, slip),
+                        y,
+                        Side::Hanging,
+                        closed,
+                        &feet,
+                    )?,
+                    cut::piece(&p.mesh, y, Side::Foot, closed, &feet)?,
+                ),
+                CutMode::Small => {
+                    let mut m = p.mesh.clone();
+                    cut::drag(&mut m, y, slip, reach, None);
+                    (
+                        cut::piece(&m, y, Side::Hanging, closed, &feet)?,
+                        cut::piece(&m, y, Side::Foot, closed, &feet)?,
+                    )
+                }
+            };
+            for (side, pc) in [(Side::Hanging, hw), (Side::Foot, fw)] {
+                // Measured from scratch, not with the feet the cut used.
+                for &(b, _) in &pc.border {
+                    deviation = deviation.max((y.proj.foot(b).distance - y.level(side)).abs());
+                }
+                if !pc.mesh.triangles.is_empty() {
+                    pieces.push((p.sides.clone(), side, pc));
+                }
+            }
+        }
+    }
+    let mode = if slit { CutMode::Small } else { job.mode };
+    let portions = if slit {
+        // Not split: every part dragged, the slip tapering to zero at Y's edge.
+        portions
+            .iter()
+            .map(|p| {
+                let mut m = p.mesh.clone();
+                cut::drag(&mut m, y, slip, reach, Some(reach));
+                Portion {
+                    sides: p.sides.clone(),
+                    mesh: m,
+                }
+            })
+            .collect()
+    } else {
+        pieces
+            .into_iter()
+            .map(|(mut sides, side, pc)| {
+                sides.push((yid, side));
+                Portion {
+                    sides,
+                    mesh: pc.mesh,
+                }
+            })
+            .collect()
+    };
+    let length = trace::length(&trace.iter().map(|t| t.segment).collect::<Vec<_>>());
+    let (offset, expected) = if slit {
+        (None, None)
+    } else {
+        offset(older, y, mode, slip, reach, bounds, &d)
+    };
+    let measurement = Measurement {
+        mode: match mode {
+            CutMode::Small => "small",
+            CutMode::Large => "large",
+        },
+        projected_slip: slip,
+        intersection_length: length + 0.0,
+        on_surface_deviation: deviation,
+        offset,
+        expected_offset: expected,
+    };
+    Ok(CutDone {
+        portions,
+        measurement,
+        slit,
+    })
+}
+
+/// Signed distances to Y's mid-surface: exact (from the foot) within `far`
+/// of it (and a sample spacing), from the nearest sample's tangent plane
+/// beyond, which decides the side and nothing more.
+fn distances(positions: &[[f64; 3]], y: &Zone, far: f64) -> Vec<f64> {
+    let mut hint = (0, 0);
+    positions
+        .iter()
+        .map(|&p| {
+            let q = y.proj.side_hint(p, &mut hint);
+            if q.abs() > far + y.proj.margin() {
+                q
+            } else {
+                y.proj.foot_near(p, &mut hint).distance
+            }
+        })
+        .collect()
+}
+
+/// A segment of a trace on Y, inside the bounds.
+struct TracePiece {
+    segment: [[f64; 3]; 2],
+    /// Both ends project onto Y proper (not its continuation).
+    on_y: bool,
+    /// Y's normal at the first end's foot.
+    normal: [f64; 3],
+    /// The foot point on Y's mid-surface of each end.
+    feet: [[f64; 3]; 2],
+}
+
+/// Where a sampled surface crosses `d = level` of Y, inside the bounds.
+fn level_trace(
+    nu: usize,
+    nv: usize,
+    positions: &[[f64; 3]],
+    d: &[f64],
+    level: f64,
+    y: &Zone,
+    bounds: Option<([f64; 3], [f64; 3])>,
+) -> Vec<TracePiece> {
+    let values: Vec<f64> = d.iter().map(|x| x - level).collect();
+    let mut hint = (0, 0);
+    trace::zero_segments(nu, nv, positions, &values)
+        .into_iter()
+        .filter(|s| within(bounds, s[0]) && within(bounds, s[1]))
+        .map(|s| {
+            let f0 = y.proj.foot_near(s[0], &mut hint);
+            let f1 = y.proj.foot_near(s[1], &mut hint);
+            TracePiece {
+                segment: s,
+                on_y: f0.inside && f1.inside,
+                normal: f0.normal,
+                feet: [f0.point, f1.point],
+            }
+        })
+        .collect()
+}
+
+/// Vector-Link, measured: the hanging-wall side of X as the cut displaced it
+/// and X undisplaced, both crossing the same face of Y (the hanging-wall face
+/// for a large cut, the drag's reach for a small one); their traces, footed
+/// onto Y, differ by the displacement alone (the traces of one surface on
+/// two faces would also differ by the thickness over the angle between the
+/// faults). Returns the median distance of the displaced trace's points from
+/// the undisplaced trace, and the projected slip's component across that
+/// trace, which it should equal.
+#[allow(clippy::too_many_arguments)]
+fn offset(
+    x: &Source,
+    y: &Zone,
+    mode: CutMode,
+    slip: [f64; 3],
+    reach: f64,
+    bounds: Option<([f64; 3], [f64; 3])>,
+    d: &[f64],
+) -> (Option<f64>, Option<f64>) {
+    let g = x.grid;
+    let (moved, level) = match mode {
+        CutMode::Large => (
+            g.positions.iter().map(|&p| add(p, slip)).collect::<Vec<_>>(),
+            y.half,
+        ),
+        CutMode::Small => {
+            let mut m = TriMesh {
+                positions: g.positions.clone(),
+                normals: g.normals.clone(),
+                triangles: Vec::new(),
+            };
+            cut::drag(&mut m, y, slip, reach, None);
+            (m.positions, y.half + reach)
+        }
+    };
+    let dm = distances(&moved, y, level);
+    let feet = |t: Vec<TracePiece>| -> Vec<[[f64; 3]; 2]> {
+        t.into_iter().filter(|t| t.on_y).map(|t| t.feet).collect()
+    };
+    let hw = feet(level_trace(g.nu, g.nv, &moved, &dm, level, y, bounds));
+    let fw = feet(level_trace(g.nu, g.nv, &g.positions, d, level, y, bounds));
+    if hw.is_empty() || fw.is_empty() {
+        return (None, None);
+    }
+    // Across the undisplaced trace: the slip without its component along it.
+    let along = fw.iter().map(|s| sub(s[1], s[0])).fold([0.0; 3], |acc, e| {
+        let e = if dot(acc, e) < 0.0 { scale(e, -1.0) } else { e };
+        add(acc, e)
+    });
+    let expected = unit(along).map(|t| norm(sub(slip, scale(t, dot(slip, t)))));
+    // The median: robust to the ends, where the bounds trim the two traces
+    // differently.
+    let mut ds: Vec<f64> = hw
+        .iter()
+        .map(|s| trace::distance_to(&fw, s[0]))
+        .filter(|d| d.is_finite())
+        .collect();
+    ds.sort_by(f64::total_cmp);
+    (ds.get(ds.len() / 2).copied(), expected)
+}
+
+/// Whether `p` lies in the closed box (everywhere without one).
+fn within(bounds: Option<([f64; 3], [f64; 3])>, p: [f64; 3]) -> bool {
+    bounds.is_none_or(|(lo, hi)| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]))
+}
+
+fn cut_failed(
+    model: &Model,
+    spans: &crate::model::SourceMap,
+    k: usize,
+    e: &cut::CutError,
+) -> Diagnostic {
+    let r = &model.relations[k];
+    Diagnostic::error(
+        codes::CUT_FAILED,
+        format!(
+            "`{} {} {}` cannot be built",
+            model.faults[r.younger.index()].name,
+            r.kind.verb(),
+            model.faults[r.older.index()].name
+        ),
+    )
+    .primary(spans.relations[k], e.to_string())
+}
+
+fn slit_warning(
+    model: &Model,
+    spans: &crate::model::SourceMap,
+    job: &CutJob,
+    _m: &Measurement,
+) -> Diagnostic {
+    let r = &model.relations[job.relation];
+    let (y, x) = (
+        &model.faults[r.younger.index()].name,
+        &model.faults[r.older.index()].name,
+    );
+    let mut d = Diagnostic::warning(
+        codes::CUT_ENDS_INSIDE,
+        format!("`{y}` ends inside `{x}`: `{x}` is dragged along a slit, not split"),
+    )
+    .primary(spans.relations[job.relation], "this cut")
+    .with_note(format!(
+        "`{y}` does not divide `{x}` within the bounds; the slip tapers to zero at `{y}`'s edge and `{x}` keeps one part"
+    ));
+    if job.mode == CutMode::Large {
+        d = d.with_note("large displacement needs two separate parts, so this cut falls back to small");
+    }
+    d.with_help(format!("extend `{y}` across `{x}`, or make it abut `{x}`"))
+}

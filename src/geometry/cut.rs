@@ -1,0 +1,225 @@
+//! Cutting a fault's part by a younger fault's zone (NURBS paper, section
+//! 3.2): the part on the hanging-wall side and the part on the footwall side,
+//! each ending on the zone's face on its side (On-To-Surface), the
+//! hanging-wall one displaced by the slip (Vector-Link).
+//!
+//! - [`Zone`] is the cutting fault: its exact mid-surface (through a
+//!   [`Projector`]) and half its thickness.
+//! - [`piece`] keeps one side of a mesh, beyond the zone's face on that side,
+//!   capped on that face so a closed part stays closed.
+//! - [`drag`] is the small-displacement deformation: the mesh moved by
+//!   `slip * w(d)`, w rising smoothly from 0 to 1 across the zone and its
+//!   drag reach, normals carried through the deformation exactly.
+//! - [`Zone::project_slip`] removes the slip's component normal to the zone,
+//!   so the displaced side slides along it.
+//!
+//! Nothing here knows about relations or names; the build's interaction stage
+//! decides what to cut, in which order, and what the pieces are called.
+
+use super::clip::{self, CapError};
+use super::foot::{Foot, Projector};
+use super::mesh::TriMesh;
+use super::vec3::{add, dot, norm, scale, sub, unit};
+pub use super::zone::Feet;
+use super::zone::Face;
+
+/// The side of a fault zone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Side {
+    /// The side the oriented normal points to (DSL.md).
+    Hanging,
+    Foot,
+}
+
+impl Side {
+    /// `hw` or `fw`, as in part names.
+    pub fn short(self) -> &'static str {
+        match self {
+            Side::Hanging => "hw",
+            Side::Foot => "fw",
+        }
+    }
+}
+
+/// The cutting fault: its mid-surface and half thickness.
+pub struct Zone<'a> {
+    pub proj: &'a Projector<'a>,
+    pub half: f64,
+    /// Vertices within this distance of a face are moved onto it.
+    pub snap: f64,
+}
+
+/// One side of a mesh cut by a zone.
+pub struct Piece {
+    pub mesh: TriMesh,
+    /// The vertices on the zone's face (the border of the cut), with the
+    /// feet the cut found for them.
+    pub border: Vec<([f64; 3], Foot)>,
+}
+
+/// Why a cut failed: the mesh is not a closed, consistently oriented surface
+/// where the face crosses it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CutError(pub CapError);
+
+impl std::fmt::Display for CutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            CapError::Open(n) => write!(
+                f,
+                "the cut does not close ({n} open ends): the part is not a closed surface there"
+            ),
+            CapError::StrayHole => write!(
+                f,
+                "the cut has a hole outside any outline: the part is inside out or self-intersecting there"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CutError {}
+
+impl Zone<'_> {
+    /// The face on `side`: its signed distance from the mid-surface.
+    pub fn level(&self, side: Side) -> f64 {
+        match side {
+            Side::Hanging => self.half,
+            Side::Foot => -self.half,
+        }
+    }
+
+    /// The side of the zone a point lies on (by its foot), and whether it
+    /// lies outside the zone.
+    pub fn side_of(&self, p: [f64; 3]) -> (Side, bool) {
+        let d = self.proj.foot(p).distance;
+        let side = if d > 0.0 { Side::Hanging } else { Side::Foot };
+        (side, d.abs() > self.half)
+    }
+
+    /// `slip` without its component along `normal` (a unit vector).
+    pub fn project_slip(slip: [f64; 3], normal: [f64; 3]) -> [f64; 3] {
+        sub(slip, scale(normal, dot(slip, normal)))
+    }
+
+    /// The area-weighted mean oriented normal of the zone where `mesh` comes
+    /// within `reach` of its mid-surface (over its whole grid if nowhere).
+    pub fn mean_normal_near(&self, mesh: &TriMesh, reach: f64) -> Option<[f64; 3]> {
+        let mut sum = [0.0; 3];
+        let mut hint = (0, 0);
+        for &p in &mesh.positions {
+            if self.proj.side_hint(p, &mut hint).abs() <= reach + self.proj.margin() {
+                let f = self.proj.foot_near(p, &mut hint);
+                if f.inside && f.distance.abs() <= reach {
+                    sum = add(sum, f.normal);
+                }
+            }
+        }
+        unit(sum)
+    }
+}
+
+/// The side `side` of `mesh`, beyond the zone's face there, capped when
+/// `closed`. The piece is empty when no part of the mesh is on that side.
+/// `feet` may be shared by the cuts of one mesh (or of several).
+pub fn piece(
+    mesh: &TriMesh,
+    zone: &Zone,
+    side: Side,
+    closed: bool,
+    feet: &Feet,
+) -> Result<Piece, CutError> {
+    let face = Face::new(
+        zone.proj,
+        zone.level(side),
+        side == Side::Hanging,
+        zone.snap,
+        feet,
+    );
+    let c = clip::cut_by(mesh, &face, closed).map_err(CutError)?;
+    let border = c.border.into_iter().map(|p| (p, face.foot(p))).collect();
+    Ok(Piece {
+        mesh: c.mesh,
+        border,
+    })
+}
+
+/// The part of `mesh` inside the zone (between its faces), capped: what a
+/// cut removes.
+pub fn inside(mesh: &TriMesh, zone: &Zone, closed: bool) -> Result<TriMesh, CutError> {
+    let feet = Feet::default();
+    let below = Face::new(zone.proj, zone.half, false, zone.snap, &feet);
+    let c = clip::cut_by(mesh, &below, closed).map_err(CutError)?;
+    let above = Face::new(zone.proj, -zone.half, true, zone.snap, &feet);
+    let c = clip::cut_by(&c.mesh, &above, closed).map_err(CutError)?;
+    Ok(c.mesh)
+}
+
+/// `mesh` moved by `slip` (rigidly).
+pub fn translate(mesh: &TriMesh, slip: [f64; 3]) -> TriMesh {
+    TriMesh {
+        positions: mesh.positions.iter().map(|&p| add(p, slip)).collect(),
+        normals: mesh.normals.clone(),
+        triangles: mesh.triangles.clone(),
+    }
+}
+
+/// Small displacement: every point p of `mesh` moved by `slip * w(d(p))`,
+/// where d is the signed distance to the zone's mid-surface and w rises from
+/// 0 at `d = -(half + reach)` to 1 at `d = half + reach` (quintic smoothstep,
+/// so the surface stays C2 across the zone). `slip` must be parallel to the
+/// zone (see [`Zone::project_slip`]). Normals follow the deformation
+/// gradient `F = I + slip ⊗ w'(d) n`, exactly: `n' ∝ n - w'(d) (slip·n) n_Y`.
+///
+/// With `taper = Some(len)` (a slit: the zone ends inside the mesh), the slip
+/// is also scaled by a smoothstep of the foot's distance from the zone's
+/// edge over `len`, so it vanishes at the edge and beyond (normals then
+/// follow only the across-zone part of the gradient).
+pub fn drag(mesh: &mut TriMesh, zone: &Zone, slip: [f64; 3], reach: f64, taper: Option<f64>) {
+    let edge = zone.half + reach;
+    if !(edge > 0.0) || norm(slip) == 0.0 {
+        return;
+    }
+    let mut hint = (0, 0);
+    let taper_at = |len: f64, (u, v): (f64, f64)| {
+        smoothstep((zone.proj.edge_distance(u, v) / len).clamp(0.0, 1.0))
+    };
+    for (p, n) in mesh.positions.iter_mut().zip(mesh.normals.iter_mut()) {
+        let quick = zone.proj.side_hint(*p, &mut hint);
+        let (d, ny, along) = if quick.abs() > edge + zone.proj.margin() {
+            // Outside the drag: fixed (footwall) or moved by the whole slip,
+            // tapered by where the nearest sample is for a slit.
+            if quick < 0.0 {
+                continue;
+            }
+            let along = taper.map_or(1.0, |len| taper_at(len, zone.proj.sample_params(hint)));
+            (quick, None, along)
+        } else {
+            let f = zone.proj.foot_near(*p, &mut hint);
+            let along = match taper {
+                Some(len) if f.inside => taper_at(len, (f.u, f.v)),
+                Some(_) => 0.0,
+                None => 1.0,
+            };
+            (f.distance, Some(f.normal), along)
+        };
+        let x = ((d + edge) / (2.0 * edge)).clamp(0.0, 1.0);
+        let w = smoothstep(x) * along;
+        if w == 0.0 {
+            continue;
+        }
+        let slip = scale(slip, along);
+        *p = add(*p, scale(slip, smoothstep(x)));
+        if let (Some(ny), true) = (ny, x > 0.0 && x < 1.0) {
+            let dw = 30.0 * x * x * (x - 1.0) * (x - 1.0) / (2.0 * edge);
+            let m = sub(*n, scale(ny, dw * dot(slip, *n)));
+            if let Some(m) = unit(m) {
+                *n = m;
+            }
+        }
+    }
+}
+
+/// C2 smoothstep on [0, 1]: 6x^5 - 15x^4 + 10x^3.
+fn smoothstep(x: f64) -> f64 {
+    x * x * x * (x * (x * 6.0 - 15.0) + 10.0)
+}

@@ -1,0 +1,174 @@
+//! A face of a fault zone as a cutting surface: the level set `d(p) = level`
+//! of the signed distance to the fault's mid-surface ([`Projector`]), so that
+//! the upper face of a zone of thickness t is `level = t/2` and the lower one
+//! `level = -t/2`, exactly the offsets the fault's body is built from.
+//!
+//! [`Face`] implements the clipper's [`Cutter`]: a cut by it keeps one side
+//! and caps the cut with triangles whose vertices lie on the face, charted in
+//! the fault's own (u, v) parameters (scaled to lengths), so a cut through a
+//! curved fault is capped as easily as one through a plane.
+//!
+//! Exactness: classification and cut points come from the exact NURBS
+//! surface (Newton to convergence), so every cut vertex lies on the face to
+//! rounding; a vertex within `snap` of the face is moved onto it, so a face
+//! through (or near) a vertex leaves no sliver. Every answer is a pure
+//! function of the positions asked about (see [`Cutter`]).
+
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+
+use super::clip::Cutter;
+use super::foot::{Foot, Projector};
+use super::vec3::{add, scale, sub};
+
+/// Feet by the bits of the point asked about, shared by the cuts of one
+/// mesh by both faces of a zone (a foot is a pure function of the point).
+pub type Feet = RefCell<HashMap<[u64; 3], Foot>>;
+
+/// One face of a fault zone, keeping one side.
+pub struct Face<'p, 's> {
+    proj: &'p Projector<'s>,
+    /// +1 keeps `d > level`, -1 keeps `d < level`.
+    keep: f64,
+    level: f64,
+    snap: f64,
+    lengths: (f64, f64),
+    /// Chart `(v, u)` instead of `(u, v)`, so that it is counter-clockwise
+    /// seen from outside the kept side.
+    swap: bool,
+    feet: &'p Feet,
+    hint: Cell<(usize, usize)>,
+}
+
+impl<'p, 's> Face<'p, 's> {
+    /// The face `d = level` of the fault `proj` projects onto, keeping the
+    /// side `d > level` (`beyond`) or `d < level`. Vertices within `snap` of
+    /// the face are moved onto it.
+    pub fn new(
+        proj: &'p Projector<'s>,
+        level: f64,
+        beyond: bool,
+        snap: f64,
+        feet: &'p Feet,
+    ) -> Face<'p, 's> {
+        let keep = if beyond { 1.0 } else { -1.0 };
+        // Outward from the kept side is -keep along the oriented normal,
+        // i.e. -keep * orientation along S_u x S_v, to which (u, v) is
+        // right-handed.
+        let swap = -keep * proj.orientation() < 0.0;
+        Face {
+            proj,
+            keep,
+            level,
+            snap,
+            lengths: proj.lengths(),
+            swap,
+            feet,
+            hint: Cell::new((0, 0)),
+        }
+    }
+
+    /// The signed value whose positive side is kept, for a foot.
+    fn value(&self, f: &Foot) -> f64 {
+        self.keep * (f.distance - self.level)
+    }
+
+    /// The foot of `p`, remembered by its position's bits.
+    pub fn foot(&self, p: [f64; 3]) -> Foot {
+        let key = p.map(f64::to_bits);
+        if let Some(f) = self.feet.borrow().get(&key) {
+            return *f;
+        }
+        let f = self.proj.foot(p);
+        self.feet.borrow_mut().insert(key, f);
+        f
+    }
+
+    /// How far `p` is from the face (0 on it).
+    pub fn deviation(&self, p: [f64; 3]) -> f64 {
+        (self.proj.foot(p).distance - self.level).abs()
+    }
+}
+
+impl Cutter for Face<'_, '_> {
+    fn classify(&self, p: [f64; 3]) -> (bool, bool) {
+        let mut hint = self.hint.get();
+        let quick = self.keep * (self.proj.side_hint(p, &mut hint) - self.level);
+        self.hint.set(hint);
+        if quick.abs() > self.proj.margin() {
+            return (quick > 0.0, false);
+        }
+        let v = self.value(&self.foot(p));
+        (v > self.snap, v.abs() <= self.snap)
+    }
+
+    fn snap(&self, p: [f64; 3]) -> [f64; 3] {
+        let f = self.foot(p);
+        let q = add(f.point, scale(f.normal, self.level));
+        // The snapped point is its own foot (to rounding): remember it so
+        // that its chart is the foot's parameters.
+        self.feet.borrow_mut().insert(q.map(f64::to_bits), f);
+        q
+    }
+
+    /// Regula falsi (Illinois) on the exact value along the edge, each foot
+    /// started from the previous one.
+    fn split(&self, pi: [f64; 3], po: [f64; 3]) -> ([f64; 3], f64) {
+        let d = sub(po, pi);
+        let at = |t: f64| add(pi, scale(d, t));
+        let fi = self.foot(pi);
+        let fo = self.proj.foot_from(po, (fi.u, fi.v));
+        let (mut t0, mut v0) = (0.0, self.value(&fi));
+        let (mut t1, mut v1) = (1.0, self.value(&fo));
+        let mut best = (t0, fi, v0.abs());
+        let mut start = (fi.u, fi.v);
+        let mut side = 0i8;
+        for _ in 0..64 {
+            if !(v0 > 0.0 && v1 < 0.0) {
+                break;
+            }
+            let t = (t0 - v0 * (t1 - t0) / (v1 - v0)).clamp(t0, t1);
+            let f = self.proj.foot_from(at(t), start);
+            start = (f.u, f.v);
+            let v = self.value(&f);
+            if v.abs() < best.2 {
+                best = (t, f, v.abs());
+            }
+            if v.abs() <= self.snap * 1e-6 || t1 - t0 <= 4.0 * f64::EPSILON {
+                break;
+            }
+            if v > 0.0 {
+                (t0, v0) = (t, v);
+                if side == 1 {
+                    v1 *= 0.5;
+                }
+                side = 1;
+            } else {
+                (t1, v1) = (t, v);
+                if side == -1 {
+                    v0 *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        let p = at(best.0);
+        self.feet.borrow_mut().insert(p.map(f64::to_bits), best.1);
+        (p, best.0)
+    }
+
+    fn chart(&self, p: [f64; 3]) -> [f64; 2] {
+        let f = self.foot(p);
+        // Beyond an edge the chart continues in the tangent plane there.
+        let a = f.u * self.lengths.0 + f.beyond[0] + 0.0;
+        let b = f.v * self.lengths.1 + f.beyond[1] + 0.0;
+        if self.swap {
+            [b, a]
+        } else {
+            [a, b]
+        }
+    }
+
+    fn cap_normal(&self, p: [f64; 3]) -> [f64; 3] {
+        scale(self.foot(p).normal, -self.keep)
+    }
+}
