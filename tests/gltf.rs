@@ -5,7 +5,7 @@
 mod common;
 use common::part;
 
-use faultline::build::network::{ModelInfo, Network, Part};
+use faultline::build::network::{ModelInfo, Network};
 use faultline::emit::gltf::{
     glb, gltf_separate, json_chunk, srgb_to_linear, GltfError, GENERATOR, ROUGHNESS,
 };
@@ -26,7 +26,6 @@ fn info(name: Option<&str>, origin: [f64; 3]) -> ModelInfo {
         tolerance: 0.01,
     }
 }
-
 
 /// An axis-aligned box: four vertices and two outward, counter-clockwise
 /// triangles per face, flat normals.

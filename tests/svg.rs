@@ -8,7 +8,7 @@
 mod common;
 use common::part;
 
-use faultline::build::network::{ModelInfo, Network, Part};
+use faultline::build::network::{ModelInfo, Network};
 use faultline::emit::svg::{default_scale, profile_svg, text_width, SvgOptions};
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};
@@ -123,7 +123,6 @@ fn translated(mut mesh: TriMesh, d: [f64; 3]) -> TriMesh {
     }
     mesh
 }
-
 
 /// Five faults in a 1000 x 600 x 300 m block: F1 a zone dipping east, F2
 /// cut into two parts by it, F3 an open sheet, F4 a ring (a hole in plan),

@@ -130,7 +130,9 @@ pub fn interact(
             .iter()
             .filter_map(|&(x, k)| match &model.relations[k].kind {
                 RelationKind::Cuts { mode, slip } => {
-                    let slip = slip.or(model.faults[src.id.index()].slip).unwrap_or([0.0; 3]);
+                    let slip = slip
+                        .or(model.faults[src.id.index()].slip)
+                        .unwrap_or([0.0; 3]);
                     let mode = mode.unwrap_or(if norm(slip) <= src.thickness {
                         CutMode::Small
                     } else {
@@ -199,8 +201,8 @@ fn abut(own: &[Portion], x: &Zone, closed: bool) -> Result<Vec<Portion>, cut::Cu
     let mut area = [0.0; 2];
     for p in own {
         let feet = cut::Feet::default();
-        for (k, side) in [Side::Hanging, Side::Foot].into_iter().enumerate() {
-            let piece = cut::piece(&p.mesh, x, side, closed, &feet)?;
+        let (hw, fw) = cut::sides(&p.mesh, &p.mesh, x, closed, &feet)?;
+        for (k, piece) in [hw, fw].into_iter().enumerate() {
             if piece.mesh.triangles.is_empty() {
                 continue;
             }
@@ -248,29 +250,20 @@ fn cut_fault(
     let normal = unit(normal).unwrap_or(y.proj.mean_normal());
     let slip = Zone::project_slip(job.slip, normal);
 
-    let mut pieces: Vec<(Vec<(FaultId, Side)>, Side, Piece)> = Vec::new();
+    let mut pieces: Vec<(&Portion, Side, Piece)> = Vec::new();
     let mut deviation: f64 = 0.0;
     if !slit {
         for p in portions {
             let feet = cut::Feet::default();
             let (hw, fw) = match job.mode {
-                CutMode::Large => (
-                    cut::piece(
-                        &cut::translate(&p.mesh, slip),
-                        y,
-                        Side::Hanging,
-                        closed,
-                        &feet,
-                    )?,
-                    cut::piece(&p.mesh, y, Side::Foot, closed, &feet)?,
-                ),
+                CutMode::Large => {
+                    let moved = cut::translate(&p.mesh, slip);
+                    cut::sides(&moved, &p.mesh, y, closed, &feet)?
+                }
                 CutMode::Small => {
                     let mut m = p.mesh.clone();
                     cut::drag(&mut m, y, slip, reach, None);
-                    (
-                        cut::piece(&m, y, Side::Hanging, closed, &feet)?,
-                        cut::piece(&m, y, Side::Foot, closed, &feet)?,
-                    )
+                    cut::sides(&m, &m, y, closed, &feet)?
                 }
             };
             for (side, pc) in [(Side::Hanging, hw), (Side::Foot, fw)] {
@@ -279,7 +272,7 @@ fn cut_fault(
                     deviation = deviation.max((y.proj.foot(b).distance - y.level(side)).abs());
                 }
                 if !pc.mesh.triangles.is_empty() {
-                    pieces.push((p.sides.clone(), side, pc));
+                    pieces.push((p, side, pc));
                 }
             }
         }
@@ -301,7 +294,8 @@ fn cut_fault(
     } else {
         pieces
             .into_iter()
-            .map(|(mut sides, side, pc)| {
+            .map(|(p, side, pc)| {
+                let mut sides = p.sides.clone();
                 sides.push((yid, side));
                 Portion {
                     sides,
@@ -314,7 +308,7 @@ fn cut_fault(
     let (offset, expected) = if slit {
         (None, None)
     } else {
-        offset(older, y, mode, slip, reach, bounds, &d)
+        offset(older, y, mode, slip, reach, bounds)
     };
     let measurement = Measurement {
         mode: match mode {
@@ -399,7 +393,6 @@ fn level_trace(
 /// faults). Returns the median distance of the displaced trace's points from
 /// the undisplaced trace, and the projected slip's component across that
 /// trace, which it should equal.
-#[allow(clippy::too_many_arguments)]
 fn offset(
     x: &Source,
     y: &Zone,
@@ -407,12 +400,14 @@ fn offset(
     slip: [f64; 3],
     reach: f64,
     bounds: Option<([f64; 3], [f64; 3])>,
-    d: &[f64],
 ) -> (Option<f64>, Option<f64>) {
     let g = x.grid;
     let (moved, level) = match mode {
         CutMode::Large => (
-            g.positions.iter().map(|&p| add(p, slip)).collect::<Vec<_>>(),
+            g.positions
+                .iter()
+                .map(|&p| add(p, slip))
+                .collect::<Vec<_>>(),
             y.half,
         ),
         CutMode::Small => {
@@ -422,10 +417,13 @@ fn offset(
                 triangles: Vec::new(),
             };
             cut::drag(&mut m, y, slip, reach, None);
-            (m.positions, y.half + reach)
+            // Past the reach by a sample spacing, so that both samples on
+            // either side of the trace moved rigidly.
+            (m.positions, y.half + reach + spacing(g))
         }
     };
     let dm = distances(&moved, y, level);
+    let d = &distances(&g.positions, y, level);
     let feet = |t: Vec<TracePiece>| -> Vec<[[f64; 3]; 2]> {
         t.into_iter().filter(|t| t.on_y).map(|t| t.feet).collect()
     };
@@ -449,6 +447,29 @@ fn offset(
         .collect();
     ds.sort_by(f64::total_cmp);
     (ds.get(ds.len() / 2).copied(), expected)
+}
+
+/// The largest distance between neighbouring samples of a grid.
+fn spacing(g: &SurfaceGrid) -> f64 {
+    let mut s: f64 = 0.0;
+    for i in 0..g.nu {
+        for j in 0..g.nv {
+            let p = g.positions[g.index(i, j)];
+            if i + 1 < g.nu {
+                s = s.max(crate::geometry::vec3::dist(
+                    p,
+                    g.positions[g.index(i + 1, j)],
+                ));
+            }
+            if j + 1 < g.nv {
+                s = s.max(crate::geometry::vec3::dist(
+                    p,
+                    g.positions[g.index(i, j + 1)],
+                ));
+            }
+        }
+    }
+    s
 }
 
 /// Whether `p` lies in the closed box (everywhere without one).
@@ -495,7 +516,9 @@ fn slit_warning(
         "`{y}` does not divide `{x}` within the bounds; the slip tapers to zero at `{y}`'s edge and `{x}` keeps one part"
     ));
     if job.mode == CutMode::Large {
-        d = d.with_note("large displacement needs two separate parts, so this cut falls back to small");
+        d = d.with_note(
+            "large displacement needs two separate parts, so this cut falls back to small",
+        );
     }
     d.with_help(format!("extend `{y}` across `{x}`, or make it abut `{x}`"))
 }

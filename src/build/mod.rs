@@ -259,9 +259,10 @@ fn interaction_margin(model: &crate::model::Model) -> f64 {
         .relations
         .iter()
         .filter_map(|r| match &r.kind {
-            RelationKind::Cuts { slip, .. } => {
-                Some(norm(slip.or(model.faults[r.younger.index()].slip).unwrap_or([0.0; 3])))
-            }
+            RelationKind::Cuts { slip, .. } => Some(norm(
+                slip.or(model.faults[r.younger.index()].slip)
+                    .unwrap_or([0.0; 3]),
+            )),
             _ => None,
         })
         .fold(0.0, f64::max);

@@ -136,6 +136,9 @@ pub const ALL: &[(&str, &str)] = &[
     (OFFSET_FOLDS, "fault-zone offset folds over"),
     (FAULT_OUTSIDE, "fault outside the bounds"),
     (SURFACE_FAILED, "surface cannot be built"),
-    (CUT_ENDS_INSIDE, "a cutting fault ends inside the fault it cuts"),
+    (
+        CUT_ENDS_INSIDE,
+        "a cutting fault ends inside the fault it cuts",
+    ),
     (CUT_FAILED, "a cut cannot be built"),
 ];

@@ -605,11 +605,7 @@ pub enum CapError {
 
 /// Cuts `mesh` by `cutter`, keeping the side it keeps, and for a closed mesh
 /// caps the cut in the cutter's chart. Returns the mesh and its bounds.
-pub(crate) fn cut_by<C: Cutter>(
-    mesh: &TriMesh,
-    cutter: &C,
-    closed: bool,
-) -> Result<Cut, CapError> {
+pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Result<Cut, CapError> {
     let n = mesh.positions.len();
     let mut b = Builder {
         src: mesh,
@@ -659,7 +655,11 @@ pub(crate) fn cut_by<C: Cutter>(
         }
     }
     let bounds = b.bounds;
-    let mut border: Vec<[f64; 3]> = b.border.iter().map(|&r| b.out.positions[r as usize]).collect();
+    let mut border: Vec<[f64; 3]> = b
+        .border
+        .iter()
+        .map(|&r| b.out.positions[r as usize])
+        .collect();
     border.sort_unstable_by(|p, q| cmp3(*p, *q));
     border.dedup();
     let (mut out, rim, seams, rim_points) = (b.out, b.rim, b.seams, b.rim_points);
@@ -847,8 +847,83 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> 
         let first = triangles.len();
         poly.triangulate(&mut triangles);
         flip_slivers(&points, &forbidden, &mut triangles[first..]);
+        delaunay_flips(&points, &forbidden, &mut triangles[first..]);
     }
     Ok(Cap { points, triangles })
+}
+
+/// Lawson's flips to the constrained Delaunay triangulation of the cap's
+/// polygon (boundary and forbidden edges kept), with exact incircle tests.
+/// For a plane cap this only improves shapes; on a curved cutting face (a
+/// fault's, charted in its parameters) it keeps triangles short across the
+/// face's curvature, and it makes the triangulation unique, so the two caps
+/// made on one face from the two sides (a piece and the zone's share) are the
+/// same triangles and the pieces fit without gap or overlap.
+fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
+    let pt = |v: u32| points[v as usize];
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut edges: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(tris.len() * 2);
+    for (k, t) in tris.iter().enumerate() {
+        for e in 0..3 {
+            let slot = edges
+                .entry(key(t[e], t[(e + 1) % 3]))
+                .or_insert([u32::MAX; 2]);
+            if slot[0] == u32::MAX {
+                slot[0] = k as u32;
+            } else {
+                slot[1] = k as u32;
+            }
+        }
+    }
+    let mut stack: Vec<(u32, u32)> = edges.keys().copied().collect();
+    stack.sort_unstable();
+    let mut budget = 64 * tris.len() + 64;
+    while let Some(e) = stack.pop() {
+        if budget == 0 {
+            break;
+        }
+        let Some(&[a, b]) = edges.get(&e) else {
+            continue;
+        };
+        if b == u32::MAX || forbidden.binary_search(&e).is_ok() {
+            continue;
+        }
+        // t1 = (p, q, r) with the edge as p -> q, t2 = (q, p, s).
+        let t1 = tris[a as usize];
+        let i = (0..3)
+            .find(|&i| key(t1[i], t1[(i + 1) % 3]) == e)
+            .unwrap_or(0);
+        let (p, q, r) = (t1[i], t1[(i + 1) % 3], t1[(i + 2) % 3]);
+        let Some(s) = tris[b as usize].iter().copied().find(|&v| v != p && v != q) else {
+            continue;
+        };
+        if s == r || forbidden.binary_search(&key(r, s)).is_ok() || edges.contains_key(&key(r, s)) {
+            continue;
+        }
+        let inside = robust::incircle(c(pt(p)), c(pt(q)), c(pt(r)), c(pt(s))) > 0.0;
+        if !inside || orient(pt(p), pt(s), pt(r)) <= 0.0 || orient(pt(s), pt(q), pt(r)) <= 0.0 {
+            continue;
+        }
+        budget -= 1;
+        tris[a as usize] = [p, s, r];
+        tris[b as usize] = [s, q, r];
+        edges.remove(&e);
+        edges.insert(key(r, s), [a, b]);
+        for (x, y, from, to) in [(q, r, a, b), (p, s, b, a)] {
+            if let Some(slot) = edges.get_mut(&key(x, y)) {
+                for t in slot.iter_mut() {
+                    if *t == from {
+                        *t = to;
+                    }
+                }
+            }
+        }
+        stack.extend([key(p, s), key(s, q), key(q, r), key(r, p)]);
+    }
+}
+
+fn c(p: [f64; 2]) -> Coord<f64> {
+    Coord { x: p[0], y: p[1] }
 }
 
 /// Shape of a triangle in 0..=1 (1 for equilateral): 4√3 area over the sum of

@@ -5,8 +5,9 @@
 //!
 //! - [`Zone`] is the cutting fault: its exact mid-surface (through a
 //!   [`Projector`]) and half its thickness.
-//! - [`piece`] keeps one side of a mesh, beyond the zone's face on that side,
-//!   capped on that face so a closed part stays closed.
+//! - [`sides`] keeps each side of a mesh beyond the zone's face on that
+//!   side, capped on that face so a closed part stays closed; [`inside`] is
+//!   what lies between the faces.
 //! - [`drag`] is the small-displacement deformation: the mesh moved by
 //!   `slip * w(d)`, w rising smoothly from 0 to 1 across the zone and its
 //!   drag reach, normals carried through the deformation exactly.
@@ -20,8 +21,8 @@ use super::clip::{self, CapError};
 use super::foot::{Foot, Projector};
 use super::mesh::TriMesh;
 use super::vec3::{add, dot, norm, scale, sub, unit};
-pub use super::zone::Feet;
 use super::zone::Face;
+pub use super::zone::Feet;
 
 /// The side of a fault zone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -118,23 +119,18 @@ impl Zone<'_> {
     }
 }
 
-/// The side `side` of `mesh`, beyond the zone's face there, capped when
-/// `closed`. The piece is empty when no part of the mesh is on that side.
+/// `mesh` beyond the level `d = level` of the zone (`above`: where
+/// `d > level`, else where `d < level`), capped on that level when `closed`.
 /// `feet` may be shared by the cuts of one mesh (or of several).
-pub fn piece(
+pub fn cut_at(
     mesh: &TriMesh,
     zone: &Zone,
-    side: Side,
+    level: f64,
+    above: bool,
     closed: bool,
     feet: &Feet,
 ) -> Result<Piece, CutError> {
-    let face = Face::new(
-        zone.proj,
-        zone.level(side),
-        side == Side::Hanging,
-        zone.snap,
-        feet,
-    );
+    let face = Face::new(zone.proj, level, above, zone.snap, feet);
     let c = clip::cut_by(mesh, &face, closed).map_err(CutError)?;
     let border = c.border.into_iter().map(|p| (p, face.foot(p))).collect();
     Ok(Piece {
@@ -143,15 +139,36 @@ pub fn piece(
     })
 }
 
+/// The hanging-wall piece of `hw_source` (beyond the upper face) and the
+/// footwall piece of `fw_source` (beyond the lower face); they are the same
+/// mesh unless the hanging wall was moved first.
+///
+/// The hanging-wall piece is cut from what lies above the lower face, which
+/// is cut from the same edges as the footwall piece: so the footwall piece,
+/// the zone's share ([`inside`]) and the hanging-wall piece of one mesh are
+/// cut from the same edges face by face, their caps are the same triangles,
+/// and their volumes add up to the mesh's to rounding (not just to the
+/// caps' sag on a curved zone).
+pub fn sides(
+    hw_source: &TriMesh,
+    fw_source: &TriMesh,
+    zone: &Zone,
+    closed: bool,
+    feet: &Feet,
+) -> Result<(Piece, Piece), CutError> {
+    let h = zone.half;
+    let fw = cut_at(fw_source, zone, -h, false, closed, feet)?;
+    let rest = cut_at(hw_source, zone, -h, true, closed, feet)?;
+    let hw = cut_at(&rest.mesh, zone, h, true, closed, feet)?;
+    Ok((hw, fw))
+}
+
 /// The part of `mesh` inside the zone (between its faces), capped: what a
-/// cut removes.
-pub fn inside(mesh: &TriMesh, zone: &Zone, closed: bool) -> Result<TriMesh, CutError> {
-    let feet = Feet::default();
-    let below = Face::new(zone.proj, zone.half, false, zone.snap, &feet);
-    let c = clip::cut_by(mesh, &below, closed).map_err(CutError)?;
-    let above = Face::new(zone.proj, -zone.half, true, zone.snap, &feet);
-    let c = clip::cut_by(&c.mesh, &above, closed).map_err(CutError)?;
-    Ok(c.mesh)
+/// cut removes (cut as [`sides`] cuts, so the three fit exactly).
+pub fn inside(mesh: &TriMesh, zone: &Zone, closed: bool, feet: &Feet) -> Result<TriMesh, CutError> {
+    let h = zone.half;
+    let rest = cut_at(mesh, zone, -h, true, closed, feet)?;
+    Ok(cut_at(&rest.mesh, zone, h, false, closed, feet)?.mesh)
 }
 
 /// `mesh` moved by `slip` (rigidly).
@@ -176,7 +193,7 @@ pub fn translate(mesh: &TriMesh, slip: [f64; 3]) -> TriMesh {
 /// follow only the across-zone part of the gradient).
 pub fn drag(mesh: &mut TriMesh, zone: &Zone, slip: [f64; 3], reach: f64, taper: Option<f64>) {
     let edge = zone.half + reach;
-    if !(edge > 0.0) || norm(slip) == 0.0 {
+    if edge.is_nan() || edge <= 0.0 || norm(slip) == 0.0 {
         return;
     }
     let mut hint = (0, 0);

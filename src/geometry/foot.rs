@@ -107,7 +107,8 @@ impl<'a> Projector<'a> {
             }
         }
         let sign = orientation(mean);
-        let mean = unit([mean[0] * sign, mean[1] * sign, mean[2] * sign]).unwrap_or([0.0, 0.0, 1.0]);
+        let mean =
+            unit([mean[0] * sign, mean[1] * sign, mean[2] * sign]).unwrap_or([0.0, 0.0, 1.0]);
         let lengths = lengths(grid, &pu, &pv);
         Projector {
             mean,
@@ -196,7 +197,7 @@ impl<'a> Projector<'a> {
             let g = [dot(r, su), dot(r, sv)];
             let (a, b, c) = (dot(su, su), dot(su, sv), dot(sv, sv));
             let det = a * c - b * b;
-            if !(det > 0.0) || !det.is_finite() {
+            if det.is_nan() || det <= 0.0 || !det.is_finite() {
                 break;
             }
             let du = -(c * g[0] - b * g[1]) / det;

@@ -111,49 +111,60 @@ impl Cutter for Face<'_, '_> {
         q
     }
 
-    /// Regula falsi (Illinois) on the exact value along the edge, each foot
-    /// started from the previous one.
+    /// Regula falsi (Illinois) on the exact distance along the edge, each
+    /// foot started from the previous one. The edge is walked from its
+    /// lexicographically smaller end whichever side is kept, so the cut
+    /// point of an edge depends on the edge and the face only: the two cuts
+    /// made on one face from either side (a piece and the zone's share) meet
+    /// at the same points.
     fn split(&self, pi: [f64; 3], po: [f64; 3]) -> ([f64; 3], f64) {
-        let d = sub(po, pi);
-        let at = |t: f64| add(pi, scale(d, t));
-        let fi = self.foot(pi);
-        let fo = self.proj.foot_from(po, (fi.u, fi.v));
-        let (mut t0, mut v0) = (0.0, self.value(&fi));
-        let (mut t1, mut v1) = (1.0, self.value(&fo));
-        let mut best = (t0, fi, v0.abs());
-        let mut start = (fi.u, fi.v);
+        let flip = cmp3(po, pi).is_lt();
+        let (a, b) = if flip { (po, pi) } else { (pi, po) };
+        let d = sub(b, a);
+        let at = |t: f64| add(a, scale(d, t));
+        let fa = self.foot(a);
+        let fb = self.proj.foot_from(b, (fa.u, fa.v));
+        // g = distance - level; g(0) and g(1) have opposite signs.
+        let (mut t0, mut g0) = (0.0, fa.distance - self.level);
+        let (mut t1, mut g1) = (1.0, fb.distance - self.level);
+        let mut best = if g0.abs() <= g1.abs() {
+            (t0, fa, g0.abs())
+        } else {
+            (t1, fb, g1.abs())
+        };
+        let mut start = (fa.u, fa.v);
         let mut side = 0i8;
         for _ in 0..64 {
-            if !(v0 > 0.0 && v1 < 0.0) {
+            if g0 * g1 >= 0.0 || (g0 * g1).is_nan() {
                 break;
             }
-            let t = (t0 - v0 * (t1 - t0) / (v1 - v0)).clamp(t0, t1);
+            let t = (t0 - g0 * (t1 - t0) / (g1 - g0)).clamp(t0, t1);
             let f = self.proj.foot_from(at(t), start);
             start = (f.u, f.v);
-            let v = self.value(&f);
-            if v.abs() < best.2 {
-                best = (t, f, v.abs());
+            let g = f.distance - self.level;
+            if g.abs() < best.2 {
+                best = (t, f, g.abs());
             }
-            if v.abs() <= self.snap * 1e-6 || t1 - t0 <= 4.0 * f64::EPSILON {
+            if g.abs() <= self.snap * 1e-6 || t1 - t0 <= 4.0 * f64::EPSILON {
                 break;
             }
-            if v > 0.0 {
-                (t0, v0) = (t, v);
+            if (g > 0.0) == (g0 > 0.0) {
+                (t0, g0) = (t, g);
                 if side == 1 {
-                    v1 *= 0.5;
+                    g1 *= 0.5;
                 }
                 side = 1;
             } else {
-                (t1, v1) = (t, v);
+                (t1, g1) = (t, g);
                 if side == -1 {
-                    v0 *= 0.5;
+                    g0 *= 0.5;
                 }
                 side = -1;
             }
         }
         let p = at(best.0);
         self.feet.borrow_mut().insert(p.map(f64::to_bits), best.1);
-        (p, best.0)
+        (p, if flip { 1.0 - best.0 } else { best.0 })
     }
 
     fn chart(&self, p: [f64; 3]) -> [f64; 2] {
@@ -171,4 +182,10 @@ impl Cutter for Face<'_, '_> {
     fn cap_normal(&self, p: [f64; 3]) -> [f64; 3] {
         scale(self.foot(p).normal, -self.keep)
     }
+}
+
+fn cmp3(p: [f64; 3], q: [f64; 3]) -> std::cmp::Ordering {
+    p[0].total_cmp(&q[0])
+        .then(p[1].total_cmp(&q[1]))
+        .then(p[2].total_cmp(&q[2]))
 }

@@ -1,0 +1,217 @@
+//! Cutting a body by a fault zone (geometry::cut): each piece closed and on
+//! its side, its border on the exact face (On-To-Surface, against closed
+//! forms), volume conserved, the drag rigid outside its reach.
+
+use faultline::geometry::body;
+use faultline::geometry::cut::{self, Feet, Side, Zone};
+
+use faultline::geometry::foot::Projector;
+use faultline::geometry::mesh::TriMesh;
+use faultline::geometry::nurbs::Surface;
+
+/// A bilinear patch through four corners (degree 1 x 1).
+fn plane(c: [[f64; 3]; 4]) -> Surface {
+    Surface::clamped_uniform(1, 1, 2, 2, vec![c[0], c[1], c[2], c[3]], vec![1.0; 4]).unwrap()
+}
+
+/// The vertical plane x = 50 over y, z in [-20, 120].
+fn wall() -> Surface {
+    plane([
+        [50.0, -20.0, -20.0],
+        [50.0, -20.0, 120.0],
+        [50.0, 120.0, -20.0],
+        [50.0, 120.0, 120.0],
+    ])
+}
+
+/// A quarter cylinder of radius r about the z axis, z in [-20, 120]
+/// (rational quadratic in u, exact).
+fn quarter_cylinder(r: f64) -> Surface {
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let arc = [[r, 0.0], [r, r], [0.0, r]];
+    let mut pts = Vec::new();
+    let mut weights = Vec::new();
+    for (i, a) in arc.iter().enumerate() {
+        for z in [-20.0, 120.0] {
+            pts.push([a[0], a[1], z]);
+            weights.push(if i == 1 { w } else { 1.0 });
+        }
+    }
+    Surface::clamped_uniform(2, 1, 3, 2, pts, weights).unwrap()
+}
+
+/// A gently dipping fault zone across x and y in [10, 100] (inside the
+/// angular range of the quarter cylinder's arc, and across the wall).
+fn dipping_body(thickness: f64) -> TriMesh {
+    let s = plane([
+        [10.0, 10.0, 40.0],
+        [10.0, 100.0, 40.0],
+        [100.0, 10.0, 70.0],
+        [100.0, 100.0, 70.0],
+    ]);
+    body::body(&s.grid(41, 21, true), thickness).unwrap().mesh
+}
+
+fn closed_with_positive_volume(m: &TriMesh, what: &str) {
+    assert!(!m.triangles.is_empty(), "{what} is empty");
+    let t = m.topology_welded();
+    assert!(t.is_closed_manifold(), "{what} is not closed: {t:?}");
+    assert!(m.volume() > 0.0, "{what} has volume {}", m.volume());
+}
+
+fn signed_distance(proj: &Projector, p: [f64; 3]) -> f64 {
+    proj.foot(p).distance
+}
+
+#[test]
+fn a_plane_zone_splits_a_body_into_two_closed_pieces_on_its_faces() {
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = Zone {
+        proj: &proj,
+        half: 1.5,
+        snap: 1e-6,
+    };
+    let x = dipping_body(2.0);
+    let feet = Feet::default();
+    let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+    for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
+        closed_with_positive_volume(&p.mesh, side.short());
+        assert!(!p.border.is_empty());
+        // The vertical plane's oriented normal is +x (east), so the hanging
+        // wall is x > 51.5 and the footwall x < 48.5.
+        for (b, _) in &p.border {
+            let expected = if side == Side::Hanging { 51.5 } else { 48.5 };
+            assert!((b[0] - expected).abs() <= 1e-9, "border at {b:?}");
+        }
+        for q in &p.mesh.positions {
+            let d = signed_distance(&proj, *q);
+            match side {
+                Side::Hanging => assert!(d >= 1.5 - 1e-9, "{q:?} not beyond the face"),
+                Side::Foot => assert!(d <= -1.5 + 1e-9, "{q:?} not beyond the face"),
+            }
+        }
+    }
+}
+
+#[test]
+fn pieces_and_the_zone_conserve_volume() {
+    for (name, y) in [("wall", wall()), ("cylinder", quarter_cylinder(60.0))] {
+        let grid = y.grid(40, 8, true);
+        let proj = Projector::new(&y, &grid);
+        let zone = Zone {
+            proj: &proj,
+            half: 1.0,
+            snap: 1e-6,
+        };
+        let x = dipping_body(3.0);
+        let feet = Feet::default();
+        let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+        let (hw, fw) = (hw.mesh, fw.mesh);
+        let inside = cut::inside(&x, &zone, true, &feet).unwrap();
+        closed_with_positive_volume(&inside, "the zone's share");
+        let sum = hw.volume() + fw.volume() + inside.volume();
+        let whole = x.volume();
+        assert!(
+            (sum - whole).abs() <= 1e-6 * whole,
+            "{name}: {sum} != {whole} (hw {}, fw {}, zone {})",
+            hw.volume(),
+            fw.volume(),
+            inside.volume()
+        );
+    }
+}
+
+#[test]
+fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
+    // On-To-Surface against the closed form: the faces of a zone of half
+    // thickness h about a cylinder of radius r are the cylinders r ± h.
+    let r = 60.0;
+    let y = quarter_cylinder(r);
+    let grid = y.grid(40, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let h = 1.25;
+    let zone = Zone {
+        proj: &proj,
+        half: h,
+        snap: 1e-6,
+    };
+    let x = dipping_body(2.0);
+    let feet = Feet::default();
+    // The cylinder's normal points outward (its mean is horizontal, to the
+    // north-east: east decides); check which radius each side ends on.
+    let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+    for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
+        closed_with_positive_volume(&p.mesh, side.short());
+        let radii: Vec<f64> = p.border.iter().map(|(b, _)| b[0].hypot(b[1])).collect();
+        let target = if side == Side::Hanging { r + h } else { r - h };
+        for rho in &radii {
+            assert!(
+                (rho - target).abs() <= 1e-9 * r,
+                "{side:?}: radius {rho}, expected {target}"
+            );
+        }
+    }
+}
+
+#[test]
+fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = Zone {
+        proj: &proj,
+        half: 0.0,
+        snap: 1e-6,
+    };
+    let x = dipping_body(0.0);
+    let feet = Feet::default();
+    let (hw, fw) = cut::sides(&x, &x, &zone, false, &feet).unwrap();
+    let area = hw.mesh.area() + fw.mesh.area();
+    assert!((area - x.area()).abs() <= 1e-9 * x.area());
+    for (b, _) in hw.border.iter().chain(&fw.border) {
+        assert!((b[0] - 50.0).abs() <= 1e-9);
+    }
+}
+
+#[test]
+fn the_drag_is_rigid_beyond_its_reach_and_smooth_inside() {
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = Zone {
+        proj: &proj,
+        half: 1.0,
+        snap: 1e-6,
+    };
+    let x = dipping_body(1.0);
+    let mut m = x.clone();
+    let slip = [0.0, 0.0, -3.0];
+    let reach = 6.0;
+    cut::drag(&mut m, &zone, slip, reach, None);
+    for ((p, q), n) in x.positions.iter().zip(&m.positions).zip(&m.normals) {
+        let d = p[0] - 50.0;
+        let moved = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        if d >= 1.0 + reach {
+            assert!(
+                (moved[2] + 3.0).abs() <= 1e-12 && moved[0] == 0.0,
+                "{p:?} moved {moved:?}"
+            );
+        } else if d <= -(1.0 + reach) {
+            assert_eq!(moved, [0.0; 3], "{p:?} moved");
+        } else {
+            assert!(moved[2] <= 0.0 && moved[2] >= -3.0, "{p:?} moved {moved:?}");
+        }
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        assert!((len - 1.0).abs() <= 1e-12);
+    }
+    // The dragged body is still closed (the drag moves vertices only).
+    closed_with_positive_volume(&m, "the dragged body");
+}
+
+#[test]
+fn slip_is_projected_onto_the_zone() {
+    let s = Zone::project_slip([1.0, 2.0, -3.0], [1.0, 0.0, 0.0]);
+    assert_eq!(s, [0.0, 2.0, -3.0]);
+}

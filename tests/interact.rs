@@ -1,0 +1,319 @@
+//! The interaction stage on whole models: cuts and abuts become parts that
+//! end on the younger fault's faces, displaced by the slip, checked against
+//! closed forms (figure 4's faults are planes) and on every example.
+
+mod common;
+
+use faultline::build::{build, network::Part, Built, Timings};
+use faultline::geometry::cut::{self, Feet, Zone};
+use faultline::geometry::foot::Projector;
+
+fn built(src: &str) -> Built {
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
+    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(common::example(name)).unwrap()
+}
+
+fn parts<'a>(b: &'a Built, fault: &str) -> Vec<&'a Part> {
+    b.network
+        .parts
+        .iter()
+        .filter(|p| p.fault == fault)
+        .collect()
+}
+
+/// A plane through `p0` with unit normal `n`.
+struct Plane {
+    p0: [f64; 3],
+    n: [f64; 3],
+}
+
+impl Plane {
+    /// Through three points, normal oriented with non-negative z.
+    fn through(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Plane {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let mut n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let s = if n[2] < 0.0 { -1.0 } else { 1.0 };
+        n = n.map(|c| c * s / l);
+        Plane { p0: a, n }
+    }
+
+    fn distance(&self, p: [f64; 3]) -> f64 {
+        (0..3).map(|k| (p[k] - self.p0[k]) * self.n[k]).sum()
+    }
+
+    fn moved(&self, by: [f64; 3]) -> Plane {
+        Plane {
+            p0: [self.p0[0] + by[0], self.p0[1] + by[1], self.p0[2] + by[2]],
+            n: self.n,
+        }
+    }
+}
+
+/// figure4.fault's planes, from its control nets.
+fn y_small() -> Plane {
+    Plane::through(
+        [143.7, -20.0, -20.0],
+        [143.7, 220.0, -20.0],
+        [56.3, -20.0, 220.0],
+    )
+}
+fn y_large() -> Plane {
+    Plane::through(
+        [343.7, -20.0, -20.0],
+        [343.7, 220.0, -20.0],
+        [256.3, -20.0, 220.0],
+    )
+}
+fn x_plane(x0: f64) -> Plane {
+    Plane::through(
+        [x0, -20.0, 10.7],
+        [x0 + 100.0, -20.0, 10.7],
+        [x0, 220.0, 149.3],
+    )
+}
+
+fn measured(b: &Built, younger: &str) -> faultline::build::network::Measurement {
+    b.relations
+        .iter()
+        .find(|r| r.younger == younger)
+        .and_then(|r| r.measured.clone())
+        .unwrap_or_else(|| panic!("no measurement for {younger}"))
+}
+
+#[test]
+fn figure_4_splits_both_older_faults_into_named_sides() {
+    let b = built(&example("figure4.fault"));
+    let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "x_large[y_large:fw]",
+            "x_large[y_large:hw]",
+            "x_small[y_small:fw]",
+            "x_small[y_small:hw]",
+            "y_large",
+            "y_small"
+        ]
+    );
+    assert!(b.warnings.is_empty(), "{:#?}", b.warnings);
+}
+
+#[test]
+fn cut_parts_end_on_the_younger_faults_faces_and_never_enter_its_zone() {
+    // On-To-Surface and no overlap, against the exact planes: every vertex
+    // of a cut part lies outside the younger zone (|d| >= t/2), and the
+    // border reaches the face (some vertex at |d| = t/2).
+    let b = built(&example("figure4.fault"));
+    let tol = 1e-6;
+    for (x, y) in [("x_small", y_small()), ("x_large", y_large())] {
+        for part in parts(&b, x) {
+            let d: Vec<f64> = part.mesh.positions.iter().map(|&p| y.distance(p)).collect();
+            let hw = part.name.ends_with(":hw]");
+            for &d in &d {
+                if hw {
+                    assert!(d >= 1.0 - tol, "{}: a vertex {d} from the plane", part.name);
+                } else {
+                    assert!(
+                        d <= -1.0 + tol,
+                        "{}: a vertex {d} from the plane",
+                        part.name
+                    );
+                }
+            }
+            let on_face = d.iter().filter(|d| (d.abs() - 1.0).abs() <= tol).count();
+            assert!(
+                on_face >= 4,
+                "{}: {on_face} border vertices on the face",
+                part.name
+            );
+        }
+    }
+    for r in &b.relations {
+        let m = r.measured.as_ref().unwrap();
+        assert!(m.on_surface_deviation <= 1e-3, "{r:?}");
+    }
+}
+
+#[test]
+fn large_displacement_moves_the_hanging_wall_rigidly_by_the_projected_slip() {
+    // Vector-Link: the hanging-wall part lies on the older plane moved by
+    // the slip projected onto the younger plane; the footwall part on the
+    // older plane itself; and the measured offset equals the expected one.
+    let b = built(&example("figure4.fault"));
+    let m = measured(&b, "y_large");
+    assert_eq!(m.mode, "large");
+    let y = y_large();
+    let s = [0.0, 0.0, -25.0];
+    let sn: f64 = (0..3).map(|k| s[k] * y.n[k]).sum();
+    let sp = [s[0] - sn * y.n[0], s[1] - sn * y.n[1], s[2] - sn * y.n[2]];
+    for k in 0..3 {
+        assert!(
+            (m.projected_slip[k] - sp[k]).abs() <= 1e-9,
+            "{:?} vs {sp:?}",
+            m.projected_slip
+        );
+    }
+    let x = x_plane(205.0);
+    for part in parts(&b, "x_large") {
+        let plane = if part.name.ends_with(":hw]") {
+            x.moved(sp)
+        } else {
+            x.moved([0.0; 3])
+        };
+        for &p in &part.mesh.positions {
+            // Sheets at ±t/2 = ±0.75, or the cap on the younger face in
+            // between; never farther from the (moved) mid-plane.
+            let d = plane.distance(p);
+            assert!(
+                d.abs() <= 0.75 + 1e-6,
+                "{}: {p:?} is {d} off its plane",
+                part.name
+            );
+        }
+    }
+    let (offset, expected) = (m.offset.unwrap(), m.expected_offset.unwrap());
+    assert!(
+        (offset - expected).abs() <= 1e-3,
+        "offset {offset}, expected {expected}"
+    );
+    assert!(
+        expected > 20.0,
+        "the slip is mostly across the trace: {expected}"
+    );
+}
+
+#[test]
+fn small_displacement_drags_the_older_fault_and_is_rigid_beyond_the_reach() {
+    let b = built(&example("figure4.fault"));
+    let m = measured(&b, "y_small");
+    assert_eq!(m.mode, "small");
+    let y = y_small();
+    let sp = m.projected_slip;
+    let slip_len = (sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]).sqrt();
+    let reach = (2.0f64 * 2.0).max(2.0 * 3.0);
+    let x = x_plane(-20.0);
+    // A vertex made on an edge (by the bounds clip) interpolates its ends: it
+    // is rigid only if the whole edge is, a grid cell's diagonal (6.7 m)
+    // beyond the reach.
+    let rigid = 1.0 + reach + 7.0;
+    for part in parts(&b, "x_small") {
+        for &p in &part.mesh.positions {
+            let d = y.distance(p);
+            if d > rigid {
+                let dd = x.moved(sp).distance(p);
+                assert!(
+                    dd.abs() <= 0.75 + 1e-6,
+                    "{p:?} beyond the reach is {dd} off"
+                );
+            } else if d < -rigid {
+                let dd = x.distance(p);
+                assert!(dd.abs() <= 0.75 + 1e-6, "{p:?} on the footwall is {dd} off");
+            } else {
+                // Inside the drag: between the two planes.
+                let (lo, hi) = (x.moved(sp).distance(p), x.distance(p));
+                assert!(lo.min(hi) <= 0.75 + 1e-6, "{p:?} outside the drag");
+            }
+        }
+    }
+    let (offset, expected) = (m.offset.unwrap(), m.expected_offset.unwrap());
+    assert!(
+        (offset - expected).abs() <= 1e-3,
+        "offset {offset}, expected {expected}"
+    );
+    assert!(expected <= slip_len + 1e-9);
+}
+
+#[test]
+fn with_zero_slip_the_parts_and_the_zone_share_conserve_the_older_volume() {
+    let src = example("figure4.fault");
+    let zero = src
+        .replace("small slip (0, 0, -3)", "small slip (0, 0, 0)")
+        .replace("large slip (0, 0, -25)", "large slip (0, 0, 0)");
+    let uncut = src
+        .replace("y_small cuts x_small small slip (0, 0, -3);", "")
+        .replace("y_large cuts x_large large slip (0, 0, -25);", "");
+    assert_ne!(zero, src);
+    let (b, whole) = (built(&zero), built(&uncut));
+    let (checked, _) = faultline::check(&uncut);
+    let model = checked.as_ref().unwrap().model();
+    for (x, y) in [("x_small", "y_small"), ("x_large", "y_large")] {
+        let v_parts: f64 = parts(&b, x).iter().map(|p| p.mesh.volume()).sum();
+        let x_body = &parts(&whole, x)[0].mesh;
+        let fault = model.faults.iter().find(|f| f.name == y).unwrap();
+        let surface = faultline::build::surface::surface(fault).unwrap();
+        let grid = surface.grid(
+            fault.resolution.0 as usize,
+            fault.resolution.1 as usize,
+            true,
+        );
+        let proj = Projector::new(&surface, &grid);
+        let zone = Zone {
+            proj: &proj,
+            half: fault.thickness / 2.0,
+            snap: 1e-4,
+        };
+        let v_zone = cut::inside(x_body, &zone, true, &Feet::default())
+            .unwrap()
+            .volume();
+        let v_whole = x_body.volume();
+        assert!(
+            (v_parts + v_zone - v_whole).abs() <= 1e-6 * v_whole,
+            "{x}: parts {v_parts} + zone {v_zone} != {v_whole}"
+        );
+    }
+}
+
+#[test]
+fn every_cut_of_every_example_ends_on_its_face() {
+    for path in common::fault_files("examples") {
+        let b = built(&std::fs::read_to_string(&path).unwrap());
+        for r in &b.relations {
+            if let Some(m) = &r.measured {
+                assert!(
+                    m.on_surface_deviation <= b.network.info.tolerance,
+                    "{}: {} cuts {}: deviation {}",
+                    path.display(),
+                    r.younger,
+                    r.older,
+                    m.on_surface_deviation
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn an_abutting_fault_keeps_its_larger_side_and_ends_at_the_older_one() {
+    // f2 abuts the vertical wall f1 at x = 50 from the west, reaching 10 m
+    // past it: the 10 m beyond are dropped, the rest ends on f1's west face.
+    let src = r#"
+model "abut" { bounds (0, 0, 0) to (100, 100, 100); resolution 20 x 20; }
+fault f1 { degree 1 x 1; thickness 2;
+  control { (50, -10, -10) (50, 110, -10); (50, -10, 110) (50, 110, 110); } }
+fault f2 { degree 1 x 1; thickness 1;
+  control { (0, -10, 20) (0, 110, 20); (60, -10, 80) (60, 110, 80); } }
+f2 abuts f1;
+"#;
+    let b = built(src);
+    let f2 = parts(&b, "f2");
+    assert_eq!(f2.len(), 1);
+    assert_eq!(f2[0].name, "f2");
+    let xs: Vec<f64> = f2[0].mesh.positions.iter().map(|p| p[0]).collect();
+    let max = xs.iter().copied().fold(f64::MIN, f64::max);
+    assert!(
+        (max - 49.0).abs() <= 1e-9,
+        "f2 ends at x = {max}, expected 49 (f1's west face)"
+    );
+    assert!(f2[0].mesh.topology_welded().is_closed_manifold());
+}
