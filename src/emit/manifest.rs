@@ -169,13 +169,16 @@ fn hex(bytes: &[u8]) -> String {
 }
 
 /// Rounds to the decimals the tolerance resolves (0.001 -> 3 decimals), via
-/// decimal text so that the printed value is exactly the rounded one.
-struct Rounder {
+/// decimal text so that the printed value is exactly the rounded one. Public
+/// so that other review outputs (`faultline diff`) round as the manifest does.
+#[derive(Clone, Copy, Debug)]
+pub struct Rounder {
     decimals: usize,
 }
 
 impl Rounder {
-    fn new(tolerance: f64) -> Self {
+    /// The rounding that `tolerance` resolves (3 decimals if it is not finite).
+    pub fn new(tolerance: f64) -> Self {
         let d = (-tolerance.log10()).ceil();
         Rounder {
             decimals: if d.is_finite() {
@@ -186,7 +189,8 @@ impl Rounder {
         }
     }
 
-    fn round(&self, x: f64) -> f64 {
+    /// `x` rounded, with -0 written as 0.
+    pub fn round(&self, x: f64) -> f64 {
         let v: f64 = format!("{x:.*}", self.decimals).parse().unwrap_or(x);
         if v == 0.0 {
             0.0
@@ -195,7 +199,8 @@ impl Rounder {
         }
     }
 
-    fn point(&self, p: [f64; 3]) -> [f64; 3] {
+    /// Each coordinate rounded.
+    pub fn point(&self, p: [f64; 3]) -> [f64; 3] {
         p.map(|c| self.round(c))
     }
 }
