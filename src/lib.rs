@@ -3,6 +3,7 @@
 //! ```text
 //! .fault text --syntax--> AST --model--> Model --check--> Plan --build--> Network --emit--> files
 //! ```
+//! [`diff`] compares two checked models and their builds.
 //! Each stage owns its types and hands the next one its result or diagnostics;
 //! [`check`] runs the front end, the CLI is a thin layer over these functions.
 
@@ -10,6 +11,7 @@ pub mod build;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod diff;
 pub mod emit;
 pub mod fmt;
 pub mod geometry;

@@ -1,0 +1,248 @@
+//! The diff as text: one line per change, subject first.
+
+use std::fmt;
+
+use super::{Change, Diff, Value};
+
+/// How many names of an order a line shows from where it first differs.
+const ORDER_WINDOW: usize = 5;
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::None => f.write_str("none"),
+            Value::Number(x) => write!(f, "{x}"),
+            Value::Point(p) => {
+                let coords: Vec<String> = p.iter().map(|c| c.to_string()).collect();
+                write!(f, "({})", coords.join(", "))
+            }
+            Value::Pair([u, v]) => write!(f, "{u} x {v}"),
+            Value::Numbers(xs) => {
+                let xs: Vec<String> = xs.iter().map(|x| x.to_string()).collect();
+                f.write_str(&xs.join(" "))
+            }
+            Value::Word(w) => f.write_str(w),
+            Value::Text(s) => write!(f, "\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\"")),
+            Value::Box([lo, hi]) => write!(
+                f,
+                "{} to {}",
+                Value::Point(lo.to_vec()),
+                Value::Point(hi.to_vec())
+            ),
+        }
+    }
+}
+
+pub(super) fn render(diff: &Diff) -> String {
+    if diff.changes.is_empty() {
+        return "no changes\n".into();
+    }
+    let mut out = String::new();
+    for c in &diff.changes {
+        out.push_str(&line(c, &diff.units));
+        out.push('\n');
+    }
+    out
+}
+
+fn point(p: &[f64; 3]) -> Value {
+    Value::Point(p.to_vec())
+}
+
+fn line(c: &Change, units: &str) -> String {
+    match c {
+        Change::Model { property, old, new } => format!("model: {property} {old} -> {new}"),
+        Change::FaultAdded { fault } => format!("fault {fault}: added"),
+        Change::FaultRemoved { fault } => format!("fault {fault}: removed"),
+        Change::NetKind { fault, old, new } => {
+            format!("fault {fault}: surface given by `{new}` instead of `{old}`")
+        }
+        Change::NetShape {
+            fault,
+            net,
+            old,
+            new,
+        } => format!(
+            "fault {fault}: `{net}` net changed shape, {} x {} -> {} x {} points",
+            old[0], old[1], new[0], new[1]
+        ),
+        Change::FaultMoved {
+            fault,
+            net,
+            row,
+            point: k,
+            distance,
+            old,
+            new,
+            moved,
+        } => format!(
+            "fault {fault}: moved {distance} {units} at `{net}` row {row} point {k}, {} -> {}{}",
+            point(old),
+            point(new),
+            of(*moved, "point", "moved")
+        ),
+        Change::Weights {
+            fault,
+            net,
+            row,
+            point: k,
+            old,
+            new,
+            changed,
+        } => format!(
+            "fault {fault}: weight at `{net}` row {row} point {k} {old} -> {new}{}",
+            of(*changed, "weight", "changed")
+        ),
+        Change::FaultProperty {
+            fault,
+            property,
+            old,
+            new,
+        } => format!("fault {fault}: {property} {old} -> {new}"),
+        Change::RelationAdded {
+            younger,
+            older,
+            kind,
+            mode,
+            slip,
+        } => format!(
+            "relation {}: added",
+            statement(younger, kind, older, *mode, slip)
+        ),
+        Change::RelationRemoved {
+            younger,
+            older,
+            kind,
+            mode,
+            slip,
+        } => format!(
+            "relation {}: removed",
+            statement(younger, kind, older, *mode, slip)
+        ),
+        Change::RelationChanged {
+            younger,
+            older,
+            property,
+            old,
+            new,
+        } => match *property {
+            "kind" => format!("relation {old}: now {new}"),
+            _ => format!("relation {younger} cuts {older}: {property} {old} -> {new}"),
+        },
+        Change::OrderChanged { position, old, new } => format!(
+            "order: differs from position {position}: {} (was {})",
+            window(new, *position),
+            window(old, *position)
+        ),
+        Change::ProfileAdded { profile, plane } => format!("profile {profile}: added ({plane})"),
+        Change::ProfileRemoved { profile, plane } => {
+            format!("profile {profile}: removed ({plane})")
+        }
+        Change::ProfileChanged { profile, old, new } => {
+            format!("profile {profile}: {old} -> {new}")
+        }
+        Change::PartAdded {
+            part, area, volume, ..
+        } => format!("part {part}: added ({})", measures(*area, *volume, units)),
+        Change::PartRemoved {
+            part, area, volume, ..
+        } => format!("part {part}: removed ({})", measures(*area, *volume, units)),
+        Change::PartChanged {
+            part,
+            quantity,
+            old,
+            new,
+            delta,
+            relative,
+        } => {
+            let unit = match *quantity {
+                "volume" => cubed(units),
+                _ => squared(units),
+            };
+            let value = |x: &Option<f64>| x.map_or("none".to_string(), |x| format!("{x} {unit}"));
+            let mut s = format!("part {part}: {quantity} {} -> {}", value(old), value(new));
+            if let Some(d) = delta {
+                let sign = if *d > 0.0 { "+" } else { "" };
+                s.push_str(&format!(" ({sign}{d} {unit}"));
+                if let Some(r) = relative {
+                    s.push_str(&format!(", {}", percent(*r)));
+                }
+                s.push(')');
+            }
+            s
+        }
+    }
+}
+
+/// `; 3 of 20 points moved`, nothing when it was the only one.
+fn of(count: usize, noun: &str, verb: &str) -> String {
+    if count == 1 {
+        String::new()
+    } else {
+        format!("; {count} {noun}s {verb}")
+    }
+}
+
+/// A relation as the DSL writes it.
+pub(super) fn statement(
+    younger: &str,
+    kind: &str,
+    older: &str,
+    mode: Option<&str>,
+    slip: &Option<[f64; 3]>,
+) -> String {
+    let mut s = format!("{younger} {kind} {older}");
+    if let Some(m) = mode {
+        s.push(' ');
+        s.push_str(m);
+    }
+    if let Some(p) = slip {
+        s.push_str(&format!(" slip {}", point(p)));
+    }
+    s
+}
+
+/// Up to [`ORDER_WINDOW`] names from `position` (from 1) on.
+fn window(order: &[String], position: usize) -> String {
+    let rest = order.get(position - 1..).unwrap_or_default();
+    if rest.is_empty() {
+        return "the end".into();
+    }
+    let mut s = rest
+        .iter()
+        .take(ORDER_WINDOW)
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .join(", ");
+    if rest.len() > ORDER_WINDOW {
+        s.push_str(", ...");
+    }
+    s
+}
+
+fn measures(area: f64, volume: Option<f64>, units: &str) -> String {
+    let area = format!("area {area} {}", squared(units));
+    match volume {
+        Some(v) => format!("volume {v} {}, {area}", cubed(units)),
+        None => area,
+    }
+}
+
+fn squared(units: &str) -> String {
+    format!("{units}²")
+}
+
+fn cubed(units: &str) -> String {
+    format!("{units}³")
+}
+
+/// A relative change as a percentage with three significant digits.
+fn percent(r: f64) -> String {
+    let p = r * 100.0;
+    if p == 0.0 {
+        return "0%".into();
+    }
+    let magnitude = p.abs().log10().floor();
+    let decimals = (2.0 - magnitude).clamp(0.0, 9.0) as usize;
+    format!("{p:+.decimals$}%")
+}
