@@ -20,6 +20,7 @@ pub fn run(cli: &Cli) -> u8 {
         Command::Check { files } => check(&r, files),
         Command::Order { file, dot } => order(&r, file, *dot),
         Command::Fmt { files, check } => fmt(&r, files, *check),
+        Command::Diff { old, new } => diff(&r, old, new),
         Command::Build {
             file,
             out_dir,
@@ -122,6 +123,53 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
         }
     }
     code
+}
+
+/// `diff`: check both models (a model with errors prints its diagnostics, as
+/// `check` does, and nothing is compared), build both, print the changes.
+/// Warnings of the two models are not printed: `check` shows them.
+fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
+    let (Some(old_source), Some(new_source)) = (read(r, old), read(r, new)) else {
+        return USAGE;
+    };
+    let sides = [(old, &old_source), (new, &new_source)];
+    let mut checked = Vec::new();
+    let mut errors: Vec<Diagnostic> = Vec::new();
+    for (path, source) in sides {
+        let (c, diags) = crate::check(source);
+        if c.is_none() {
+            r.diagnostics(&path.display().to_string(), source, &diags);
+            errors.extend(diags);
+        }
+        checked.push(c);
+    }
+    let (Some(a), Some(b)) = (&checked[0], &checked[1]) else {
+        r.summary(&errors);
+        return FAILED;
+    };
+    match crate::diff::diff(a, b) {
+        Ok(d) => {
+            if r.json() {
+                print!("{}", d.json_lines());
+            } else {
+                print!("{}", d.text());
+            }
+            if d.is_empty() {
+                OK
+            } else {
+                FAILED
+            }
+        }
+        Err(failed) => {
+            for ((path, source), diags) in sides.iter().zip([&failed.old, &failed.new]) {
+                r.diagnostics(&path.display().to_string(), source, diags);
+            }
+            errors.extend(failed.old);
+            errors.extend(failed.new);
+            r.summary(&errors);
+            FAILED
+        }
+    }
 }
 
 struct BuildOptions<'a> {

@@ -1,7 +1,7 @@
 //! The command line: argument parsing and the commands, over the library.
 //!
-//! Exit codes: 0 success, 1 the model has errors (or `--check` found a
-//! difference), 2 usage or I/O errors.
+//! Exit codes: 0 success, 1 the model has errors (or `--check` or `diff`
+//! found a difference), 2 usage or I/O errors.
 
 mod commands;
 mod report;
@@ -70,6 +70,15 @@ pub enum Command {
         /// Print the time each stage took (to stderr).
         #[arg(long)]
         timings: bool,
+    },
+    /// What changed from one model to another: faults, relations, order,
+    /// profiles, and each part's volume and area. Exit 0 when the models are
+    /// equivalent, 1 when they differ (or one has errors).
+    Diff {
+        /// The model before.
+        old: PathBuf,
+        /// The model after.
+        new: PathBuf,
     },
     /// Rewrite files in the canonical layout.
     Fmt {

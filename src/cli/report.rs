@@ -41,6 +41,11 @@ impl Reporter {
         }
     }
 
+    /// Whether output is JSON lines (`--message-format json`).
+    pub fn json(&self) -> bool {
+        self.format == MessageFormat::Json
+    }
+
     /// A usage or I/O problem that is not about the source text.
     pub fn failure(&self, message: &str) {
         match self.format {
