@@ -118,7 +118,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
                     ("volume", volume_a, volume_b),
                     ("area", Some(area_a), Some(area_b)),
                 ] {
-                    if let Some(c) = measure(len, &pa.name, quantity, x, y) {
+                    if let Some(c) = measure(len, pb, quantity, x, y) {
                         out.push(c);
                     }
                 }
@@ -132,7 +132,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
 /// rounds them) or differ by at most [`RELATIVE`].
 fn measure(
     len: &Lengths,
-    part: &str,
+    part: &Part,
     quantity: &'static str,
     old: Option<f64>,
     new: Option<f64>,
@@ -152,7 +152,8 @@ fn measure(
         .filter(|(x, _)| *x != 0.0)
         .map(|(x, d)| round_relative(d / x));
     Some(Change::PartChanged {
-        part: part.into(),
+        part: part.name.clone(),
+        fault: part.fault.clone(),
         quantity,
         old,
         new,

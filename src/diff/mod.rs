@@ -179,6 +179,7 @@ pub enum Change {
     /// delta / old (both `None` where a side has no volume or old is 0).
     PartChanged {
         part: String,
+        fault: String,
         quantity: &'static str,
         old: Option<f64>,
         new: Option<f64>,

@@ -154,6 +154,7 @@ fn line(c: &Change, units: &str) -> String {
             new,
             delta,
             relative,
+            ..
         } => {
             let unit = match *quantity {
                 "volume" => cubed(units),
