@@ -347,8 +347,18 @@ fn net_shape_kind_weights_knots_degree_resolution() {
     let weighted = ONE
         .replace("(0, 10, 10);", "(0, 10, 10) w 3;")
         .replace("(10, 0, 0)", "(10, 0, 0) w 1.5");
+    let c = model_changes(ONE, &weighted);
+    let text = diff::Diff {
+        units: "m".into(),
+        changes: c.clone(),
+    }
+    .text();
     assert_eq!(
-        model_changes(ONE, &weighted),
+        text,
+        "fault f: weight 1 -> 3 at `control` row 1 point 2; 2 weights changed\n"
+    );
+    assert_eq!(
+        c,
         [Change::Weights {
             fault: "f".into(),
             net: "control",

@@ -90,7 +90,7 @@ fn line(c: &Change, units: &str) -> String {
             new,
             changed,
         } => format!(
-            "fault {fault}: weight at `{net}` row {row} point {k} {old} -> {new}{}",
+            "fault {fault}: weight {old} -> {new} at `{net}` row {row} point {k}{}",
             of(*changed, "weight", "changed")
         ),
         Change::FaultProperty {
