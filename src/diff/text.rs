@@ -247,3 +247,35 @@ fn percent(r: f64) -> String {
     let decimals = (2.0 - magnitude).clamp(0.0, 9.0) as usize;
     format!("{p:+.decimals$}%")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentages_keep_three_significant_digits() {
+        assert_eq!(percent(0.25), "+25.0%");
+        assert_eq!(percent(-0.000018046), "-0.00180%");
+        assert_eq!(percent(1.5), "+150%");
+        assert_eq!(percent(0.0), "0%");
+    }
+
+    #[test]
+    fn an_order_window_shows_a_few_names_from_the_difference() {
+        let order: Vec<String> = (1..=8).map(|i| format!("f{i}")).collect();
+        assert_eq!(window(&order, 2), "f2, f3, f4, f5, f6, ...");
+        assert_eq!(window(&order, 7), "f7, f8");
+        assert_eq!(window(&order, 9), "the end");
+    }
+
+    #[test]
+    fn values_read_as_the_dsl_writes_them() {
+        assert_eq!(
+            Value::Point(vec![1.5, -2.0, 0.0]).to_string(),
+            "(1.5, -2, 0)"
+        );
+        assert_eq!(Value::Pair([3, 2]).to_string(), "3 x 2");
+        assert_eq!(Value::Text("a \"b\"".into()).to_string(), r#""a \"b\"""#);
+        assert_eq!(Value::None.to_string(), "none");
+    }
+}
