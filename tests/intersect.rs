@@ -5,7 +5,7 @@
 
 use faultline::geometry::bvh::{Aabb, Bvh};
 use faultline::geometry::intersect::{
-    meshes_meet, triangle_distance, triangles_intersect, Meeting,
+    first_contact, meshes_meet, triangle_distance, triangles_intersect, Meeting,
 };
 use faultline::geometry::mesh::TriMesh;
 
@@ -212,6 +212,96 @@ fn triangle_test_matches_exact_reference() {
     }
     assert!(hits > 600 && hits < 5400, "{hits} hits: a weak test");
     assert!(coplanar > 50, "only {coplanar} coplanar pairs");
+}
+
+/// Triangles in one axis plane (the caps of clipped bodies in a face of the
+/// bounds) take a 2-D path; it must agree with the reference too, in each of
+/// the three axis planes, at world coordinates, degenerate triangles included
+/// (against their edges).
+#[test]
+fn triangles_in_one_axis_plane_match_the_reference() {
+    let mut rng = Rng(0xC0FF_EE00_1234_5678);
+    let mut hits = 0;
+    for n in 0..3000 {
+        let ax = n % 3;
+        let r = if n % 2 == 0 { 2 } else { 6 };
+        let (mut ia, mut ib) = (
+            random_int_triangle(&mut rng, r),
+            random_int_triangle(&mut rng, r),
+        );
+        for p in ia.iter_mut().chain(ib.iter_mut()) {
+            p[ax] = 3;
+        }
+        let flat = |t: &[I; 3]| icross(isub(t[1], t[0]), isub(t[2], t[0])) == [0, 0, 0];
+        if flat(&ia) || flat(&ib) {
+            continue;
+        }
+        let want = sat_intersect(ia, ib);
+        hits += want as usize;
+        for (origin, u) in [([0.0; 3], 1.0), ([412_000.0, 2_512_000.0, -800.0], 0.125)] {
+            let (a, b) = (to_f(ia, origin, u), to_f(ib, origin, u));
+            assert_eq!(triangles_intersect(a, b), want, "{ia:?} {ib:?}");
+            assert_eq!(triangles_intersect(b, a), want, "symmetry {ia:?} {ib:?}");
+        }
+    }
+    assert!(hits > 300 && hits < 2700, "{hits} hits: a weak test");
+    // A segment lying inside a triangle of its plane, and one beside it.
+    let t = [[0.0, 0.0, 5.0], [4.0, 0.0, 5.0], [0.0, 4.0, 5.0]];
+    let inside = [[1.0, 1.0, 5.0], [1.5, 1.0, 5.0], [2.0, 1.0, 5.0]];
+    let beside = [[3.0, 3.0, 5.0], [3.5, 3.0, 5.0], [4.0, 3.0, 5.0]];
+    assert!(triangles_intersect(inside, t));
+    assert!(!triangles_intersect(beside, t));
+}
+
+#[test]
+fn first_contact_agrees_with_meshes_meet() {
+    let a = cuboid([0.0, 0.0, 0.0], [4.0, 1.0, 1.0]);
+    let cases = [
+        cuboid([1.5, -2.0, -0.5], [2.5, 3.0, 0.5]),
+        cuboid([4.0, 0.0, 0.0], [5.0, 1.0, 1.0]),
+        cuboid([5.0, 0.0, 0.0], [6.0, 1.0, 1.0]),
+    ];
+    for b in &cases {
+        let (ba, bb) = (Bvh::new(&a), Bvh::new(b));
+        let got = first_contact(&a, &ba, b, &bb, |_, _| false);
+        match meshes_meet(&a, &ba, b, &bb, None) {
+            Meeting::Intersect { .. } => {
+                let (i, j, p) = got.expect("they meet");
+                let t =
+                    |m: &TriMesh, k: u32| m.triangles[k as usize].map(|v| m.positions[v as usize]);
+                assert!(triangles_intersect(t(&a, i), t(b, j)));
+                // The point lies in both closed boxes.
+                for m in [&a, b] {
+                    let bx = Aabb::of_points(&m.positions);
+                    assert!((0..3).all(|k| bx.lo[k] - 1e-9 <= p[k] && p[k] <= bx.hi[k] + 1e-9));
+                }
+                // The same answer every time, and nothing when every pair is skipped.
+                assert_eq!(first_contact(&a, &ba, b, &bb, |_, _| false), got);
+                assert_eq!(first_contact(&a, &ba, b, &bb, |_, _| true), None);
+            }
+            Meeting::Apart { .. } => assert_eq!(got, None),
+        }
+    }
+}
+
+#[test]
+fn closest_pair_with_slack_is_within_the_slack() {
+    let mut rng = Rng(4242);
+    for slack in [0.0, 0.01, 0.3] {
+        let a = soup(&mut rng, 300, 1.0);
+        let mut b = soup(&mut rng, 200, 1.0);
+        b.positions.iter_mut().for_each(|p| p[2] += 12.0);
+        let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
+        let exact = ba.closest_pair(&a, &bb, &b, None).unwrap().distance;
+        for relative in [0.0, 0.05] {
+            let c = ba
+                .closest_pair_within(&a, &bb, &b, None, slack, relative)
+                .unwrap();
+            let bound = slack.max(relative * c.distance);
+            assert!(c.distance >= exact && c.distance <= exact + bound + 1e-12);
+            assert!((dist(c.on_a, c.on_b) - c.distance).abs() < 1e-9);
+        }
+    }
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! node's two children are adjacent, and a leaf holds up to [`LEAF_SIZE`]
 //! triangles (a range of [`Bvh::order`]). Built top-down by a median split on
 //! the longest axis of the triangles' centroids, ties broken by triangle
-//! index, so the same mesh always gives the same tree. Triangles with an
+//! index, so the same mesh always gives the same tree; the node boxes are then
+//! fitted bottom-up in one pass (each triangle box read once). Triangles with an
 //! out-of-range index or a non-finite corner are left out.
 //!
 //! Box tests are closed: boxes that only touch overlap.
@@ -66,6 +67,13 @@ impl Aabb {
         let e = self.extent();
         e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
     }
+}
+
+/// A triangle and its box's centre, while the tree is built.
+#[derive(Clone, Copy)]
+struct Item {
+    c: [f64; 3],
+    t: u32,
 }
 
 /// One node: a leaf if `count > 0` (triangles `order[first..first + count]`),
@@ -142,30 +150,45 @@ impl Bvh {
                 first: 0,
                 count: 0,
             });
-            let len = bvh.order.len();
-            bvh.build(0, 0, len, &centroids);
+            let mut items: Vec<Item> = bvh
+                .order
+                .iter()
+                .map(|&t| Item {
+                    c: centroids[t as usize],
+                    t,
+                })
+                .collect();
+            bvh.build(0, 0, &mut items);
+            for (o, it) in bvh.order.iter_mut().zip(&items) {
+                *o = it.t;
+            }
+            bvh.fit_boxes();
         }
         bvh
     }
 
-    fn build(&mut self, node: usize, lo: usize, hi: usize, centroids: &[[f64; 3]]) {
-        let tris = &mut self.order[lo..hi];
-        let bbox = tris
-            .iter()
-            .fold(Aabb::EMPTY, |b, &t| b.union(&self.boxes[t as usize]));
-        if tris.len() <= LEAF_SIZE {
+    /// Splits `items` (those of `order[lo..lo + items.len()]`) under `node`:
+    /// topology only, the boxes are filled in bottom-up by
+    /// [`fit_boxes`](Self::fit_boxes), so each triangle box is read once
+    /// rather than once per level. The centroids travel with their triangles,
+    /// so each level reads contiguous memory.
+    fn build(&mut self, node: usize, lo: usize, items: &mut [Item]) {
+        if items.len() <= LEAF_SIZE {
             self.nodes[node] = Node {
-                bbox,
+                bbox: Aabb::EMPTY,
                 first: lo as u32,
-                count: tris.len() as u32,
+                count: items.len() as u32,
             };
             return;
         }
-        let cbox = tris.iter().fold(Aabb::EMPTY, |b, &t| {
-            let c = centroids[t as usize];
-            b.union(&Aabb { lo: c, hi: c })
-        });
-        let e = cbox.extent();
+        let (mut clo, mut chi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for it in items.iter() {
+            for k in 0..3 {
+                clo[k] = clo[k].min(it.c[k]);
+                chi[k] = chi[k].max(it.c[k]);
+            }
+        }
+        let e = [0, 1, 2].map(|k| chi[k] - clo[k]);
         let axis = if e[0] >= e[1] && e[0] >= e[2] {
             0
         } else if e[1] >= e[2] {
@@ -173,11 +196,9 @@ impl Bvh {
         } else {
             2
         };
-        let mid = tris.len() / 2;
-        tris.select_nth_unstable_by(mid, |&x, &y| {
-            centroids[x as usize][axis]
-                .total_cmp(&centroids[y as usize][axis])
-                .then(x.cmp(&y))
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |x, y| {
+            x.c[axis].total_cmp(&y.c[axis]).then(x.t.cmp(&y.t))
         });
         let first = self.nodes.len();
         let child = Node {
@@ -188,12 +209,30 @@ impl Bvh {
         self.nodes.push(child);
         self.nodes.push(child);
         self.nodes[node] = Node {
-            bbox,
+            bbox: Aabb::EMPTY,
             first: first as u32,
             count: 0,
         };
-        self.build(first, lo, lo + mid, centroids);
-        self.build(first + 1, lo + mid, hi, centroids);
+        let (left, right) = items.split_at_mut(mid);
+        self.build(first, lo, left);
+        self.build(first + 1, lo + mid, right);
+    }
+
+    /// Every node's box, bottom-up: children are always stored after their
+    /// parent, so one reverse pass sees both children before the parent.
+    fn fit_boxes(&mut self) {
+        for i in (0..self.nodes.len()).rev() {
+            let n = self.nodes[i];
+            let bbox = if n.is_leaf() {
+                self.leaf(&n)
+                    .iter()
+                    .fold(Aabb::EMPTY, |b, &t| b.union(&self.boxes[t as usize]))
+            } else {
+                let (a, b) = (n.first as usize, n.first as usize + 1);
+                self.nodes[a].bbox.union(&self.nodes[b].bbox)
+            };
+            self.nodes[i].bbox = bbox;
+        }
     }
 
     /// Box of all (finite, valid) triangles; `None` if there are none.
@@ -215,8 +254,23 @@ impl Bvh {
         within: Option<Aabb>,
         mut visit: impl FnMut(u32, u32),
     ) {
+        self.overlapping_pairs_until(other, within, |i, j| {
+            visit(i, j);
+            false
+        });
+    }
+
+    /// The pairs of [`overlapping_pairs_within`](Self::overlapping_pairs_within)
+    /// in the same fixed order, until `visit` returns `true`; returns whether
+    /// it did (the traversal stopped early).
+    pub fn overlapping_pairs_until(
+        &self,
+        other: &Bvh,
+        within: Option<Aabb>,
+        mut visit: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
         if self.nodes.is_empty() || other.nodes.is_empty() {
-            return;
+            return false;
         }
         let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
         let mut stack = vec![(0u32, 0u32)];
@@ -236,8 +290,8 @@ impl Bvh {
                         }
                         for &y in tb {
                             let by = &other.boxes[y as usize];
-                            if bx.overlaps(by) && inside(by) {
-                                visit(x, y);
+                            if bx.overlaps(by) && inside(by) && visit(x, y) {
+                                return true;
                             }
                         }
                     }
@@ -261,6 +315,7 @@ impl Bvh {
                 }
             }
         }
+        false
     }
 
     /// The closest pair of points between `mesh` (which `self` was built
@@ -277,6 +332,24 @@ impl Bvh {
         other_mesh: &TriMesh,
         within: Option<Aabb>,
     ) -> Option<Closest> {
+        self.closest_pair_within(mesh, other, other_mesh, within, 0.0, 0.0)
+    }
+
+    /// [`closest_pair`](Self::closest_pair) to within a slack: a pair of
+    /// subtrees is dropped unless it could beat the best distance `d` so far
+    /// by more than `max(slack, relative * d)`, so the distance found exceeds
+    /// the smallest by at most that (exactly the smallest for both 0). Where
+    /// many pairs are nearly equidistant (parallel bodies), a slack saves
+    /// visiting all of them.
+    pub fn closest_pair_within(
+        &self,
+        mesh: &TriMesh,
+        other: &Bvh,
+        other_mesh: &TriMesh,
+        within: Option<Aabb>,
+        slack: f64,
+        relative: f64,
+    ) -> Option<Closest> {
         if self.nodes.is_empty() || other.nodes.is_empty() {
             return None;
         }
@@ -284,6 +357,7 @@ impl Bvh {
         let corners =
             |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
         let mut best: Option<Closest> = None;
+        // The squared distance a pair must get below to be worth visiting.
         let mut best2 = f64::INFINITY;
         let mut stack = vec![(
             0u32,
@@ -323,8 +397,9 @@ impl Bvh {
                                 ),
                             };
                             let Some((d, p, q)) = d else { continue };
-                            if best.is_none() || d * d < best2 {
-                                best2 = d * d;
+                            let better = best.is_none_or(|b: Closest| d < b.distance);
+                            if better {
+                                best2 = (d - slack.max(relative * d)).max(0.0).powi(2);
                                 best = Some(Closest {
                                     distance: d,
                                     tri_a: x,

@@ -157,6 +157,9 @@ pub fn triangles_intersect(a: [P; 3], b: [P; 3]) -> bool {
     if boxes_apart(&a, &b) {
         return false;
     }
+    if let Some(ax) = common_axis_plane(&a, &b) {
+        return tri_tri_2d(a, b, ax);
+    }
     let db = b.map(|p| o3(a[0], a[1], a[2], p));
     if all_one_side(db) {
         return false;
@@ -173,6 +176,23 @@ pub fn triangles_intersect(a: [P; 3], b: [P; 3]) -> bool {
         let m = (k + 1) % 3;
         seg_meets_tri(b[k], b[m], db[k], db[m], a, adeg)
     })
+}
+
+/// The axis `k` if all six corners have the same coordinate `k` (two caps in
+/// one face of a clip box): then the projection dropping `k` is one-to-one
+/// on their plane and decides alone, without any 3-D orientation (whose
+/// exact arithmetic is slow on exactly coplanar points).
+fn common_axis_plane(a: &[P; 3], b: &[P; 3]) -> Option<usize> {
+    (0..3).find(|&k| a.iter().chain(b).all(|p| p[k] == a[0][k]))
+}
+
+/// Closed triangles in a common plane meet in projection `ax` iff an edge of
+/// one meets an edge of the other or one holds a corner of the other
+/// (degenerate triangles included: a segment's edges are the segment).
+fn tri_tri_2d(a: [P; 3], b: [P; 3], ax: usize) -> bool {
+    (0..3).any(|i| (0..3).any(|j| seg_seg_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3], ax)))
+        || point_in_tri_2d(a[0], b, ax)
+        || point_in_tri_2d(b[0], a, ax)
 }
 
 fn sub(a: P, b: P) -> P {
@@ -504,4 +524,37 @@ pub fn meshes_meet(
             b: [f64::INFINITY; 3],
         },
     }
+}
+
+/// The first triangle pair of `a` and `b` that meets, in the fixed traversal
+/// order of [`Bvh::overlapping_pairs_until`], as `(triangle of a, triangle of
+/// b, a common point)`; `None` if the meshes do not meet. It stops at the
+/// first contact, so deciding "they cross" costs one descent of the trees
+/// where they do; where they do not, every pair of overlapping boxes is
+/// visited (as [`meshes_meet`] does before its gap search, which this skips).
+/// Deterministic: the same meshes give the same pair and point.
+///
+/// Pairs for which `skip(i, j)` holds are not tested (e.g. to look at the
+/// cheap pairs first and at the others only if those do not meet).
+pub fn first_contact(
+    a: &TriMesh,
+    ba: &Bvh,
+    b: &TriMesh,
+    bb: &Bvh,
+    skip: impl Fn(u32, u32) -> bool,
+) -> Option<(u32, u32, P)> {
+    let mut found = None;
+    ba.overlapping_pairs_until(bb, None, |i, j| {
+        if skip(i, j) {
+            return false;
+        }
+        let (ta, tb) = (corners(a, i), corners(b, j));
+        if triangles_intersect(ta, tb) {
+            found = Some((i, j, intersection_point(ta, tb)));
+            true
+        } else {
+            false
+        }
+    });
+    found
 }
