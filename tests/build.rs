@@ -431,3 +431,44 @@ fn manifests_of_every_example_are_reviewed() {
         });
     }
 }
+
+#[test]
+fn every_build_code_has_an_input() {
+    let named: Vec<String> = common::fault_files("tests/inputs/build")
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for (code, _) in faultline::diag::codes::ALL {
+        if code[1..].starts_with("06") || code[1..].starts_with("07") {
+            assert!(
+                named.iter().any(|n| n.starts_with(&format!("{code}-"))),
+                "no input in tests/inputs/build for {code}"
+            );
+        }
+    }
+}
+
+/// The consistency warnings of a random network (which has some) are the
+/// same, in the same order, on one thread and on three.
+#[test]
+fn consistency_warnings_are_the_same_for_any_thread_count() {
+    let src = generate::network(&generate::NetworkSpec {
+        faults: 60,
+        resolution: (16, 10),
+        seed: 7,
+        relations: true,
+    });
+    let warnings = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| built(&src).warnings)
+    };
+    let one = warnings(1);
+    assert!(
+        one.iter().any(|w| w.code.starts_with("W07")),
+        "the generated network should raise consistency warnings"
+    );
+    assert_eq!(one, warnings(3));
+}

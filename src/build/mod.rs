@@ -8,6 +8,7 @@
 //! construction order, and every number depends only on the fault's own data,
 //! so the bytes are the same for any thread count.
 
+mod consistency;
 pub mod network;
 pub mod output;
 pub mod surface;
@@ -166,7 +167,10 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         }
     }
 
-    Ok(timings.record("assemble", || assemble(checked, geometry)))
+    let consistency = timings.record("consistency", || consistency::check(checked, &geometry));
+    let mut built = timings.record("assemble", || assemble(checked, geometry));
+    built.warnings.extend(consistency);
+    Ok(built)
 }
 
 /// The network in construction order, with the warnings about its geometry.

@@ -87,6 +87,16 @@ pub const FAULT_OUTSIDE: &str = "W0602";
 /// system through its observed points is singular).
 pub const SURFACE_FAILED: &str = "E0603";
 
+/// Two fault bodies cross inside the bounds with no relation between them, or
+/// only `after` (which asserts no geometric interaction).
+pub const UNRELATED_CROSSING: &str = "W0701";
+/// A `cuts` or `abuts` between faults whose bodies do not meet inside the bounds.
+pub const RELATION_GAP: &str = "W0702";
+/// A cut's slip has a component normal to the cutting fault larger than the tolerance.
+pub const SLIP_OFF_FAULT: &str = "W0703";
+/// An explicit `small` cut whose slip exceeds the cutting fault's thickness by far.
+pub const SMALL_CUT_LARGE_SLIP: &str = "W0704";
+
 /// Every code with a one-line summary, for `faultline explain` and the docs.
 pub const ALL: &[(&str, &str)] = &[
     (SYNTAX, "syntax error"),
@@ -129,4 +139,8 @@ pub const ALL: &[(&str, &str)] = &[
     (OFFSET_FOLDS, "fault-zone offset folds over"),
     (FAULT_OUTSIDE, "fault outside the bounds"),
     (SURFACE_FAILED, "surface cannot be built"),
+    (UNRELATED_CROSSING, "faults cross without a relation"),
+    (RELATION_GAP, "related faults do not meet"),
+    (SLIP_OFF_FAULT, "slip not in the cutting fault's plane"),
+    (SMALL_CUT_LARGE_SLIP, "small cut with a large slip"),
 ];

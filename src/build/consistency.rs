@@ -1,0 +1,528 @@
+//! Consistency checks: do the relations fit the geometry? Run on the clipped
+//! bodies, before any interaction is applied, so what they see is what the
+//! geologist drew.
+//!
+//! - W0701: two bodies cross, but no relation says how they meet (or only
+//!   `after`, which asserts no geometric interaction).
+//! - W0702: `cuts` or `abuts` between faults whose bodies do not meet inside
+//!   the bounds: the gap and where.
+//! - W0703: a cut's slip has a component normal to the cutting fault.
+//! - W0704: an explicit `small` cut whose slip is far beyond the cutting
+//!   zone's thickness ([`SMALL_SLIP_FACTOR`]).
+//!
+//! # Cost
+//! One triangle BVH per fault (in parallel). Pairs of faults are found by
+//! sort-and-sweep over the bodies' boxes along x, so a network of constant
+//! density costs about linearly in its faults. Unrelated pairs (and pairs
+//! related only by `after`) whose boxes overlap get a crosses-only query that
+//! stops at the first contact; `cuts` and `abuts` pairs get the whole contact
+//! (for the cutting fault's normal there) and, only where they do not meet, a
+//! branch-and-bound closest pair to within the model tolerance. Pairs run in
+//! parallel (rayon); each pair's answer is computed sequentially in a fixed
+//! traversal order and the results are collected in a sorted order, so the
+//! warnings are the same bytes for any thread count.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Matrix3, SymmetricEigen};
+use rayon::prelude::*;
+
+use super::{point, round, FaultGeometry};
+use crate::diag::{self, codes, Diagnostic};
+use crate::geometry::bvh::{Aabb as Box3, Bvh};
+use crate::geometry::intersect::first_contact;
+use crate::geometry::mesh::{cross, dot, sub, TriMesh};
+use crate::model::{Aabb, FaultId, Model, Relation, RelationKind, SourceMap};
+use crate::syntax::ast::CutMode;
+use crate::Checked;
+
+/// W0704: an explicit `small` cut whose |slip| exceeds the cutting fault's
+/// thickness by more than this factor. `small` drags the older fault across
+/// the zone for at most max(2 t, 2 |slip|) on each side (DSL.md); at four
+/// times the thickness the drag is dominated by the slip, not the zone, and
+/// the older fault would be stretched into a ramp longer than the zone is
+/// wide: that is a `large` cut.
+pub const SMALL_SLIP_FACTOR: f64 = 4.0;
+
+/// Triangles whose oriented normal makes more than this cosine with the
+/// contact's principal direction count toward the mean normal (about 37
+/// degrees): the two sheets do, the strips that close the body (square to
+/// the sheets) do not.
+const SHEET_COSINE: f64 = 0.8;
+
+/// W0702 reports the gap to within the model tolerance or this fraction of
+/// it, whichever is larger (a gap of 80 m to within 8 cm): enough to say how
+/// far a fault falls short, and it spares the closest-pair search most of
+/// the nearly equidistant pairs of nearly parallel faults.
+pub const GAP_PRECISION: f64 = 1e-3;
+
+type P = [f64; 3];
+
+/// One fault's geometry as the checks see it.
+struct Fault<'a> {
+    id: FaultId,
+    mesh: &'a TriMesh,
+    bvh: Bvh,
+    /// Per triangle: a cap lying in a face of the bounds.
+    caps: Vec<bool>,
+}
+
+/// A pair to check, by index into the faults in construction order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Task {
+    /// Two faults whose boxes overlap, with no relation or only `after`
+    /// (the relation's index): do they cross?
+    Cross {
+        first: usize,
+        second: usize,
+        after: Option<usize>,
+    },
+    /// A `cuts` or `abuts` relation (its index): do they meet, and the slip.
+    Related { relation: usize },
+}
+
+/// The consistency warnings of a built (clipped) network, sorted by position.
+pub(super) fn check(checked: &Checked, geometry: &[FaultGeometry]) -> Vec<Diagnostic> {
+    let model = checked.model();
+    let spans = &checked.lowered.spans;
+    let faults: Vec<Fault> = geometry
+        .par_iter()
+        .map(|g| {
+            let mesh = &g.body.mesh;
+            let caps = match model.frame.bounds {
+                Some(b) => (0..mesh.triangles.len())
+                    .map(|t| on_bounds_face(&corners(mesh, t as u32), &b))
+                    .collect(),
+                None => vec![false; mesh.triangles.len()],
+            };
+            Fault {
+                id: g.id,
+                mesh,
+                bvh: Bvh::new(mesh),
+                caps,
+            }
+        })
+        .collect();
+    let mut rank = vec![usize::MAX; model.faults.len()];
+    for (i, f) in faults.iter().enumerate() {
+        rank[f.id.index()] = i;
+    }
+    let cx = Cx {
+        model,
+        spans,
+        faults: &faults,
+        rank: &rank,
+    };
+    let tasks = tasks(&cx);
+    let mut out: Vec<Diagnostic> = tasks
+        .par_iter()
+        .flat_map_iter(|t| match *t {
+            Task::Cross {
+                first,
+                second,
+                after,
+            } => cx
+                .cross(first, second, after)
+                .into_iter()
+                .collect::<Vec<_>>(),
+            Task::Related { relation } => cx.related(relation),
+        })
+        .collect();
+    out.extend(small_slips(model, spans));
+    diag::sort(&mut out);
+    out
+}
+
+/// What every check reads.
+struct Cx<'a> {
+    model: &'a Model,
+    spans: &'a SourceMap,
+    faults: &'a [Fault<'a>],
+    /// Index in `faults` by `FaultId`.
+    rank: &'a [usize],
+}
+
+/// Every check to run, sorted: the overlapping pairs without a `cuts` or
+/// `abuts`, then every `cuts` and `abuts`.
+fn tasks(cx: &Cx) -> Vec<Task> {
+    let mut related = BTreeMap::new();
+    for (k, r) in cx.model.relations.iter().enumerate() {
+        let (a, b) = (cx.rank[r.younger.index()], cx.rank[r.older.index()]);
+        related.insert((a.min(b), a.max(b)), k);
+    }
+    let mut tasks = Vec::new();
+    for (first, second) in overlapping_pairs(cx.faults) {
+        let rel = related.get(&(first, second)).copied();
+        let after = match rel.map(|k| &cx.model.relations[k].kind) {
+            Some(RelationKind::After) | None => rel,
+            Some(_) => continue,
+        };
+        tasks.push(Task::Cross {
+            first,
+            second,
+            after,
+        });
+    }
+    for (k, r) in cx.model.relations.iter().enumerate() {
+        if !matches!(r.kind, RelationKind::After) {
+            tasks.push(Task::Related { relation: k });
+        }
+    }
+    tasks.sort();
+    tasks
+}
+
+/// Pairs `(i, j)`, `i < j`, of faults whose (non-empty) boxes overlap, by
+/// sort-and-sweep along x; sorted.
+fn overlapping_pairs(faults: &[Fault]) -> Vec<(usize, usize)> {
+    let mut boxes: Vec<(usize, Box3)> = faults
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| f.bvh.root().map(|b| (i, b)))
+        .collect();
+    boxes.sort_by(|a, b| a.1.lo[0].total_cmp(&b.1.lo[0]).then(a.0.cmp(&b.0)));
+    let mut active: Vec<(usize, Box3)> = Vec::new();
+    let mut pairs = Vec::new();
+    for (i, b) in boxes {
+        active.retain(|(_, a)| a.hi[0] >= b.lo[0]);
+        for (j, a) in &active {
+            if a.overlaps(&b) {
+                pairs.push((i.min(*j), i.max(*j)));
+            }
+        }
+        active.push((i, b));
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+impl Cx<'_> {
+    /// A point where the bodies of `a` and `b` meet, if they do. Pairs of
+    /// triangles off the faces of the bounds are tried first: where bodies
+    /// cross, they meet there, and the caps in a face (long slivers with
+    /// large boxes, exactly coplanar with what touches that face, which
+    /// makes their exact tests slow) are tried only if nothing else meets.
+    fn contact(&self, a: &Fault, b: &Fault) -> Option<P> {
+        let cap = |i: u32, j: u32| a.caps[i as usize] || b.caps[j as usize];
+        first_contact(a.mesh, &a.bvh, b.mesh, &b.bvh, cap)
+            .or_else(|| first_contact(a.mesh, &a.bvh, b.mesh, &b.bvh, |i, j| !cap(i, j)))
+            .map(|(_, _, p)| p)
+    }
+
+    fn name(&self, i: usize) -> &str {
+        &self.model.faults[self.faults[i].id.index()].name
+    }
+
+    fn units(&self) -> &'static str {
+        self.model.frame.units.symbol()
+    }
+
+    /// W0701 for two faults without `cuts`/`abuts`: `second` is later in
+    /// construction order, so the likelier younger one; the caret goes there.
+    fn cross(&self, first: usize, second: usize, after: Option<usize>) -> Option<Diagnostic> {
+        let (a, b) = (&self.faults[second], &self.faults[first]);
+        let at = self.contact(a, b)?;
+        let (na, nb) = (self.name(second), self.name(first));
+        let (sa, sb) = (
+            self.spans.faults[a.id.index()],
+            self.spans.faults[b.id.index()],
+        );
+        let d = match after {
+            None => Diagnostic::warning(
+                codes::UNRELATED_CROSSING,
+                format!("faults `{na}` and `{nb}` cross, but no relation says how they meet"),
+            )
+            .primary(sa, format!("`{na}` crosses `{nb}`"))
+            .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
+            .with_note(format!("their bodies meet at {}", point(at)))
+            .with_help(format!(
+                "say which is younger and how it meets the other, e.g. `{na} cuts {nb};` or `{na} abuts {nb};`"
+            )),
+            Some(k) => {
+                let r = &self.model.relations[k];
+                let (y, o) = (self.fault_name(r.younger), self.fault_name(r.older));
+                Diagnostic::warning(
+                    codes::UNRELATED_CROSSING,
+                    format!("`{y} after {o}` asserts no geometric interaction, but the faults cross"),
+                )
+                .primary(sa, format!("`{na}` crosses `{nb}`"))
+                .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
+                .secondary(self.spans.relations[k], "order only")
+                .with_note(format!("their bodies meet at {}", point(at)))
+                .with_help(format!(
+                    "say how they meet: `{y} cuts {o};` or `{y} abuts {o};` instead of `after`, or move them apart"
+                ))
+            }
+        };
+        Some(d)
+    }
+
+    fn fault_name(&self, id: FaultId) -> &str {
+        &self.model.faults[id.index()].name
+    }
+
+    /// W0702 and W0703 for one `cuts` or `abuts` relation.
+    fn related(&self, k: usize) -> Vec<Diagnostic> {
+        let r = &self.model.relations[k];
+        let (iy, io) = (self.rank[r.younger.index()], self.rank[r.older.index()]);
+        let (y, o) = (&self.faults[iy], &self.faults[io]);
+        if y.mesh.triangles.is_empty() || o.mesh.triangles.is_empty() {
+            // W0602 already says the fault is outside the bounds.
+            return Vec::new();
+        }
+        let slip = cut_slip(self.model, r).filter(|s| s.iter().any(|&c| c != 0.0));
+        let mut out = Vec::new();
+        let met = self.contact(y, o).is_some();
+        if !met {
+            out.push(self.gap(k, y, o));
+        }
+        if let Some(slip) = slip {
+            let near = if met {
+                self.near_contact(y, o)
+            } else {
+                Vec::new()
+            };
+            let normal = mean_normal(y, near.iter().copied())
+                .or_else(|| mean_normal(y, 0..y.mesh.triangles.len() as u32));
+            if let Some(n) = normal {
+                out.extend(self.slip_warning(k, slip, n, met && !near.is_empty()));
+            }
+        }
+        out
+    }
+
+    /// The triangles of `y` next to where it meets `o`: those whose boxes
+    /// overlap the box of a triangle of `o`, caps in the faces of the bounds
+    /// left out on both sides (a cap's box spans a whole cut, far from the
+    /// contact). Sorted, each once.
+    fn near_contact(&self, y: &Fault, o: &Fault) -> Vec<u32> {
+        let mut tris = Vec::new();
+        y.bvh.overlapping_pairs(&o.bvh, |i, j| {
+            if tris.last() != Some(&i) && !y.caps[i as usize] && !o.caps[j as usize] {
+                tris.push(i);
+            }
+        });
+        tris.sort_unstable();
+        tris.dedup();
+        tris
+    }
+    /// W0702: the relation's faults do not meet.
+    fn gap(&self, k: usize, y: &Fault, o: &Fault) -> Diagnostic {
+        let r = &self.model.relations[k];
+        let (ny, no) = (self.fault_name(r.younger), self.fault_name(r.older));
+        let verb = r.kind.verb();
+        let slack = self.model.frame.tolerance;
+        let c = y
+            .bvh
+            .closest_pair_within(y.mesh, &o.bvh, o.mesh, None, slack, GAP_PRECISION)
+            .expect("both meshes have triangles");
+        let u = self.units();
+        Diagnostic::warning(
+            codes::RELATION_GAP,
+            format!("`{ny} {verb} {no}`, but the faults do not meet inside the bounds"),
+        )
+        .primary(
+            self.spans.relations[k],
+            format!("`{ny}` stops {} {u} short of `{no}`", round(c.distance)),
+        )
+        .with_note(format!(
+            "their bodies come closest between {} on `{ny}` and {} on `{no}`",
+            point(c.on_a),
+            point(c.on_b)
+        ))
+        .with_help(format!(
+            "extend `{ny}` (or `{no}`) so that they meet, or write `{ny} after {no};` if they do not interact"
+        ))
+    }
+
+    /// W0703: the slip's component along the cutting fault's mean normal.
+    fn slip_warning(&self, k: usize, slip: P, n: P, met: bool) -> Option<Diagnostic> {
+        let r = &self.model.relations[k];
+        let along = dot(slip, n);
+        if along.abs() <= self.model.frame.tolerance {
+            return None;
+        }
+        let projected = [0, 1, 2].map(|c| slip[c] - along * n[c]);
+        let (ny, no) = (self.fault_name(r.younger), self.fault_name(r.older));
+        let u = self.units();
+        let over = if met {
+            format!("where it meets `{no}`")
+        } else {
+            "over its whole surface".to_string()
+        };
+        let mut d = Diagnostic::warning(
+            codes::SLIP_OFF_FAULT,
+            format!("the slip of `{ny} cuts {no}` is not in the plane of `{ny}`"),
+        )
+        .primary(
+            self.spans.relations[k],
+            format!("{} {u} of the slip is normal to `{ny}`", round(along)),
+        );
+        let explicit = matches!(r.kind, RelationKind::Cuts { slip: Some(_), .. });
+        if !explicit {
+            d = d.secondary(
+                self.spans.faults[r.younger.index()],
+                format!("the slip is `{ny}`'s"),
+            );
+        }
+        Some(
+            d.with_note(format!(
+                "slip {} has a component of {} {u} along the mean normal {} of `{ny}` {over}; \
+                 in the fault's plane it is {}",
+                point(slip),
+                round(along),
+                unit_point(n),
+                point(projected)
+            ))
+            .with_help(format!(
+                "the cut moves `{no}` by the projected slip; give a slip along `{ny}`, e.g. `slip {}`",
+                point(projected)
+            )),
+        )
+    }
+}
+
+/// A cut's slip: the relation's, else the younger fault's; `None` for
+/// `abuts` and `after`, or no slip at all.
+fn cut_slip(model: &Model, r: &Relation) -> Option<P> {
+    match &r.kind {
+        RelationKind::Cuts { slip, .. } => slip.or(model.fault(r.younger).slip),
+        _ => None,
+    }
+}
+
+/// W0704: explicit `small` cuts with a slip far beyond the zone's thickness.
+fn small_slips(model: &Model, spans: &SourceMap) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for (k, r) in model.relations.iter().enumerate() {
+        let RelationKind::Cuts {
+            mode: Some(CutMode::Small),
+            ..
+        } = r.kind
+        else {
+            continue;
+        };
+        let Some(slip) = cut_slip(model, r) else {
+            continue;
+        };
+        let y = model.fault(r.younger);
+        let length = dot(slip, slip).sqrt();
+        if length <= SMALL_SLIP_FACTOR * y.thickness {
+            continue;
+        }
+        let (ny, no) = (&y.name, &model.fault(r.older).name);
+        let u = model.frame.units.symbol();
+        out.push(
+            Diagnostic::warning(
+                codes::SMALL_CUT_LARGE_SLIP,
+                format!("`{ny} cuts {no} small` with a slip far larger than `{ny}` is thick"),
+            )
+            .primary(
+                spans.relations[k],
+                format!(
+                    "|slip| is {} {u}, more than {} times the thickness of `{ny}` ({} {u})",
+                    round(length),
+                    SMALL_SLIP_FACTOR,
+                    round(y.thickness)
+                ),
+            )
+            .with_note(
+                "a small cut drags the older fault across the cutting zone; with this slip the drag \
+                 would be a long ramp rather than a bend within the zone",
+            )
+            .with_help(format!(
+                "write `{ny} cuts {no} large`, or leave the mode out (it then follows from the slip)"
+            )),
+        );
+    }
+    out
+}
+
+/// The mean unit normal of `tris` of `mesh`, oriented per DSL.md (z >= 0;
+/// vertical: east, then north). The triangles' normals are first oriented
+/// along their principal direction (so a nearly vertical fault's normals do
+/// not cancel), only those of the sheets count ([`SHEET_COSINE`]), and caps
+/// lying in a face of the bounds are left out. `None` if nothing counts.
+fn mean_normal(f: &Fault, tris: impl Iterator<Item = u32> + Clone) -> Option<P> {
+    let normals = || {
+        tris.clone().filter_map(|t| {
+            if f.caps[t as usize] {
+                return None;
+            }
+            let c = corners(f.mesh, t);
+            let n = cross(sub(c[1], c[0]), sub(c[2], c[0]));
+            (dot(n, n) > 0.0).then_some(n)
+        })
+    };
+    // Principal direction of the area-weighted normal tensor.
+    let mut m = Matrix3::<f64>::zeros();
+    for n in normals() {
+        let len = dot(n, n).sqrt();
+        for i in 0..3 {
+            for j in 0..3 {
+                m[(i, j)] += n[i] * n[j] / len;
+            }
+        }
+    }
+    if m.iter().all(|&x| x == 0.0) {
+        return None;
+    }
+    let eig = SymmetricEigen::new(m);
+    let k = eig.eigenvalues.imax();
+    let e = [0, 1, 2].map(|i| eig.eigenvectors[(i, k)]);
+    let mut sum = [0.0; 3];
+    for n in normals() {
+        let c = dot(n, e) / dot(n, n).sqrt();
+        if c.abs() >= SHEET_COSINE {
+            let s = c.signum();
+            sum = [0, 1, 2].map(|i| sum[i] + s * n[i]);
+        }
+    }
+    let len = dot(sum, sum).sqrt();
+    (len > 0.0).then(|| orient(sum.map(|x| x / len)))
+}
+
+fn corners(m: &TriMesh, t: u32) -> [P; 3] {
+    m.triangles[t as usize].map(|v| m.positions[v as usize])
+}
+
+/// A triangle lying in a face of the bounds (a clip cap).
+fn on_bounds_face(c: &[P; 3], b: &Aabb) -> bool {
+    (0..3).any(|k| {
+        [b.min[k], b.max[k]]
+            .iter()
+            .any(|&f| c.iter().all(|p| p[k] == f))
+    })
+}
+
+/// DSL.md's orientation of a fault normal: non-negative z; for a vertical
+/// fault (|z| within rounding of 0), east, then north.
+fn orient(n: P) -> P {
+    const VERTICAL: f64 = 1e-9;
+    let flip = if n[2].abs() > VERTICAL {
+        n[2] < 0.0
+    } else if n[0].abs() > VERTICAL {
+        n[0] < 0.0
+    } else {
+        n[1] < 0.0
+    };
+    if flip {
+        n.map(|x| -x)
+    } else {
+        n
+    }
+}
+
+/// A unit vector for a message: four decimals.
+fn unit_point(n: P) -> String {
+    let f = |x: f64| {
+        let s = format!("{:.4}", x);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    format!("({}, {}, {})", f(n[0]), f(n[1]), f(n[2]))
+}
