@@ -291,21 +291,22 @@ impl Cx<'_> {
         out
     }
 
-    /// The triangles of `y` next to where it meets `o`: those whose boxes
-    /// overlap the box of a triangle of `o`, caps in the faces of the bounds
-    /// left out on both sides (a cap's box spans a whole cut, far from the
-    /// contact). Sorted, each once.
+    /// The triangles of `y` next to where it meets `o`: those in a leaf of
+    /// `y`'s tree whose box overlaps that of a leaf of `o` holding more than
+    /// caps (the caps in the faces of the bounds are left out on both sides:
+    /// a cap's box spans a whole cut, far from the contact). Sorted, each once.
     fn near_contact(&self, y: &Fault, o: &Fault) -> Vec<u32> {
         let mut tris = Vec::new();
-        y.bvh.overlapping_pairs(&o.bvh, |i, j| {
-            if tris.last() != Some(&i) && !y.caps[i as usize] && !o.caps[j as usize] {
-                tris.push(i);
+        y.bvh.overlapping_leaves(&o.bvh, |ly, lo| {
+            if lo.iter().any(|&j| !o.caps[j as usize]) {
+                tris.extend(ly.iter().copied().filter(|&i| !y.caps[i as usize]));
             }
         });
         tris.sort_unstable();
         tris.dedup();
         tris
     }
+
     /// W0702: the relation's faults do not meet.
     fn gap(&self, k: usize, y: &Fault, o: &Fault) -> Diagnostic {
         let r = &self.model.relations[k];

@@ -260,6 +260,38 @@ impl Bvh {
         });
     }
 
+    /// Every pair of leaves (of `self`, of `other`) whose boxes overlap, as
+    /// their triangles, each once, in a fixed order: the neighbourhood of a
+    /// contact without a test per triangle pair.
+    pub fn overlapping_leaves(&self, other: &Bvh, mut visit: impl FnMut(&[u32], &[u32])) {
+        if self.nodes.is_empty() || other.nodes.is_empty() {
+            return;
+        }
+        let mut stack = vec![(0u32, 0u32)];
+        while let Some((i, j)) = stack.pop() {
+            let (na, nb) = (&self.nodes[i as usize], &other.nodes[j as usize]);
+            if !na.bbox.overlaps(&nb.bbox) {
+                continue;
+            }
+            let split_a = match (na.is_leaf(), nb.is_leaf()) {
+                (true, true) => {
+                    visit(self.leaf(na), other.leaf(nb));
+                    continue;
+                }
+                (false, true) => true,
+                (true, false) => false,
+                (false, false) => na.bbox.half_area() >= nb.bbox.half_area(),
+            };
+            if split_a {
+                stack.push((na.first + 1, j));
+                stack.push((na.first, j));
+            } else {
+                stack.push((i, nb.first + 1));
+                stack.push((i, nb.first));
+            }
+        }
+    }
+
     /// The pairs of [`overlapping_pairs_within`](Self::overlapping_pairs_within)
     /// in the same fixed order, until `visit` returns `true`; returns whether
     /// it did (the traversal stopped early).
