@@ -16,6 +16,14 @@ fn built(src: &str) -> Built {
     build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
+/// The stems of every `.fault` file in `examples/`.
+fn example_names() -> Vec<String> {
+    common::fault_files("examples")
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect()
+}
+
 fn example(name: &str) -> String {
     std::fs::read_to_string(common::example(name)).unwrap()
 }
@@ -373,7 +381,8 @@ fn gltf_flag_writes_json_and_bin() {
 
 #[test]
 fn gltf_json_of_every_example_is_reviewed() {
-    for name in ["minimal", "paper-network", "powerhouse"] {
+    for name in example_names() {
+        let name = name.as_str();
         let b = built(&example(&format!("{name}.fault")));
         let json = faultline::emit::gltf::json_chunk(&b.network).unwrap();
         let json = json.replace(faultline::emit::gltf::GENERATOR, "faultline <version>");
@@ -414,7 +423,8 @@ fn build_diagnostics_render_as_snapshots() {
 
 #[test]
 fn profile_svgs_of_every_example_are_reviewed() {
-    for name in ["minimal", "paper-network", "powerhouse"] {
+    for name in example_names() {
+        let name = name.as_str();
         let b = built(&example(&format!("{name}.fault")));
         assert!(!b.profiles.is_empty());
         for p in &b.profiles {
@@ -432,7 +442,8 @@ fn profile_svgs_of_every_example_are_reviewed() {
 
 #[test]
 fn manifests_of_every_example_are_reviewed() {
-    for name in ["minimal", "paper-network", "powerhouse"] {
+    for name in example_names() {
+        let name = name.as_str();
         let b = built(&example(&format!("{name}.fault")));
         let files = faultline::emit::outputs(&b, name, faultline::emit::SceneFormat::Glb).unwrap();
         let manifest = files.last().unwrap();
@@ -451,4 +462,50 @@ fn manifests_of_every_example_are_reviewed() {
             insta::assert_snapshot!(format!("{name}.manifest"), text)
         });
     }
+}
+
+#[test]
+fn every_build_code_has_an_input() {
+    let named: Vec<String> = common::fault_files("tests/inputs/build")
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    // E0711 (a cut cannot be capped) needs a part that is not a closed
+    // surface, which no model can produce; tests/cut.rs covers it on a mesh.
+    for (code, _) in faultline::diag::codes::ALL {
+        if *code == faultline::diag::codes::CUT_FAILED {
+            continue;
+        }
+        if code[1..].starts_with("06") || code[1..].starts_with("07") {
+            assert!(
+                named.iter().any(|n| n.starts_with(&format!("{code}-"))),
+                "no input in tests/inputs/build for {code}"
+            );
+        }
+    }
+}
+
+/// The consistency warnings of a random network (which has some) are the
+/// same, in the same order, on one thread and on three.
+#[test]
+fn consistency_warnings_are_the_same_for_any_thread_count() {
+    let src = generate::network(&generate::NetworkSpec {
+        faults: 60,
+        resolution: (16, 10),
+        seed: 7,
+        relations: true,
+    });
+    let warnings = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| built(&src).warnings)
+    };
+    let one = warnings(1);
+    assert!(
+        one.iter().any(|w| w.code.starts_with("W07")),
+        "the generated network should raise consistency warnings"
+    );
+    assert_eq!(one, warnings(3));
 }

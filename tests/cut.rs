@@ -215,3 +215,32 @@ fn slip_is_projected_onto_the_zone() {
     let s = Zone::project_slip([1.0, 2.0, -3.0], [1.0, 0.0, 0.0]);
     assert_eq!(s, [0.0, 2.0, -3.0]);
 }
+
+#[test]
+fn a_mesh_that_is_not_closed_cannot_be_capped() {
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = Zone {
+        proj: &proj,
+        half: 1.0,
+        snap: 1e-6,
+    };
+    // A closed body without one triangle that the upper face crosses: the
+    // cut has open ends.
+    let mut x = dipping_body(2.0);
+    let k = x
+        .triangles
+        .iter()
+        .position(|t| {
+            let xs = t.map(|v| x.positions[v as usize][0]);
+            xs.iter().any(|&c| c < 51.0) && xs.iter().any(|&c| c > 51.0)
+        })
+        .unwrap();
+    x.triangles.remove(k);
+    let e = cut::sides(&x, &x, &zone, true, &Feet::default()).err();
+    assert!(
+        matches!(e, Some(cut::CutError(faultline::geometry::clip::CapError::Open(_)))),
+        "{e:?}"
+    );
+}

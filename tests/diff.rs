@@ -113,25 +113,57 @@ fn a_moved_fault_reports_its_largest_control_point_move() {
 #[test]
 fn a_moved_pick_of_the_paper_network_reports_its_through_point() {
     let paper = std::fs::read_to_string(common::example("paper-network.fault")).unwrap();
-    let moved = paper.replacen("(-25.5, 7.8, -20)", "(-22.5, 11.8, -20)", 1);
-    assert_eq!(
-        model_changes(&paper, &moved),
-        [Change::FaultMoved {
-            fault: "f304".into(),
-            net: "through",
-            row: 1,
-            point: 1,
-            distance: 5.0,
-            old: [-25.5, 7.8, -20.0],
-            new: [-22.5, 11.8, -20.0],
-            moved: 1,
-        }]
+    // f304's first pick, moved by (3, 4, 0).
+    let block = paper.find("fault f304").unwrap();
+    let open = block + paper[block..].find("through {").unwrap();
+    let start = open + paper[open..].find('(').unwrap();
+    let end = start + paper[start..].find(')').unwrap() + 1;
+    let old: Vec<f64> = paper[start + 1..end - 1]
+        .split(',')
+        .map(|c| c.trim().parse().unwrap())
+        .collect();
+    let new = [old[0] + 3.0, old[1] + 4.0, old[2]];
+    let moved = format!(
+        "{}({}, {}, {}){}",
+        &paper[..start],
+        new[0],
+        new[1],
+        new[2],
+        &paper[end..]
     );
+    let changes = model_changes(&paper, &moved);
+    assert_eq!(changes.len(), 1, "{changes:#?}");
+    let Change::FaultMoved {
+        fault,
+        net,
+        row,
+        point,
+        distance,
+        moved,
+        ..
+    } = &changes[0]
+    else {
+        panic!("{changes:#?}");
+    };
+    assert_eq!(
+        (fault.as_str(), *net, *row, *point, *moved),
+        ("f304", "through", 1, 1, 1)
+    );
+    assert!((distance - 5.0).abs() < 1e-9, "moved {distance}");
 }
 
 #[test]
 fn changed_relations_report_mode_slip_and_kind() {
-    let c = changes("base", "relations");
+    let all = changes("base", "relations");
+    // The relation changes, then what they do to the parts: a's hanging wall
+    // now moves by the slip, and c (no longer abutting a) is whole.
+    let c: Vec<Change> = all
+        .iter()
+        .filter(|c| !matches!(c, Change::PartChanged { .. }))
+        .cloned()
+        .collect();
+    let faults = parts_changed(&all);
+    assert!(faults.contains(&"a") && faults.contains(&"c"), "{all:#?}");
     let relation = |property: &'static str, old: Value, new: Value| Change::RelationChanged {
         younger: if property == "kind" { "c" } else { "b" }.into(),
         older: "a".into(),
@@ -162,11 +194,13 @@ fn changed_relations_report_mode_slip_and_kind() {
     let text = diff::diff(&checked("base"), &checked("relations"))
         .unwrap()
         .text();
-    assert_eq!(
-        text,
-        "relation b cuts a: mode small -> large\n\
-         relation b cuts a: slip (0, 0, 0) -> (0, 0, -3)\n\
-         relation c abuts a: now c after a\n"
+    assert!(
+        text.starts_with(
+            "relation b cuts a: mode small -> large\n\
+             relation b cuts a: slip (0, 0, 0) -> (0, 0, -3)\n\
+             relation c abuts a: now c after a\n"
+        ),
+        "{text}"
     );
 }
 

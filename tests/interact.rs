@@ -154,7 +154,7 @@ fn large_displacement_moves_the_hanging_wall_rigidly_by_the_projected_slip() {
     let m = measured(&b, "y_large");
     assert_eq!(m.mode, "large");
     let y = y_large();
-    let s = [0.0, 0.0, -25.0];
+    let s = [8.5546, 0.0, -23.4908];
     let sn: f64 = (0..3).map(|k| s[k] * y.n[k]).sum();
     let sp = [s[0] - sn * y.n[0], s[1] - sn * y.n[1], s[2] - sn * y.n[2]];
     for k in 0..3 {
@@ -238,11 +238,12 @@ fn small_displacement_drags_the_older_fault_and_is_rigid_beyond_the_reach() {
 fn with_zero_slip_the_parts_and_the_zone_share_conserve_the_older_volume() {
     let src = example("figure4.fault");
     let zero = src
-        .replace("small slip (0, 0, -3)", "small slip (0, 0, 0)")
-        .replace("large slip (0, 0, -25)", "large slip (0, 0, 0)");
+        .replace("small slip (1.0265, 0, -2.8189)", "small slip (0, 0, 0)")
+        .replace("large slip (8.5546, 0, -23.4908)", "large slip (0, 0, 0)");
     let uncut = src
-        .replace("y_small cuts x_small small slip (0, 0, -3);", "")
-        .replace("y_large cuts x_large large slip (0, 0, -25);", "");
+        .replace("y_small cuts x_small small slip (1.0265, 0, -2.8189);", "")
+        .replace("y_large cuts x_large large slip (8.5546, 0, -23.4908);", "");
+    assert!(!uncut.contains("cuts"));
     assert_ne!(zero, src);
     let (b, whole) = (built(&zero), built(&uncut));
     let (checked, _) = faultline::check(&uncut);

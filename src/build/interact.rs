@@ -242,7 +242,13 @@ fn cut_fault(
     // where they meet.
     let d = distances(&g.positions, y, far);
     let trace = level_trace(g.nu, g.nv, &g.positions, &d, 0.0, y, bounds);
-    let slit = trace.iter().any(|t| !t.on_y);
+    // Crossing only Y's continuation past its edge: they do not meet (W0702
+    // says so); X is left as it is. Crossing Y and its continuation: Y ends
+    // inside X, a slit.
+    let beyond = trace.iter().any(|t| !t.on_y);
+    let meets = trace.iter().any(|t| t.on_y);
+    let apart = beyond && !meets;
+    let slit = beyond && meets;
     let normal = trace
         .iter()
         .filter(|t| t.on_y)
@@ -252,7 +258,7 @@ fn cut_fault(
 
     let mut pieces: Vec<(&Portion, Side, Piece)> = Vec::new();
     let mut deviation: f64 = 0.0;
-    if !slit {
+    if !slit && !apart {
         for p in portions {
             let feet = cut::Feet::default();
             let (hw, fw) = match job.mode {
@@ -278,7 +284,9 @@ fn cut_fault(
         }
     }
     let mode = if slit { CutMode::Small } else { job.mode };
-    let portions = if slit {
+    let portions = if apart {
+        portions.to_vec()
+    } else if slit {
         // Not split: every part dragged, the slip tapering to zero at Y's edge.
         portions
             .iter()
@@ -305,7 +313,7 @@ fn cut_fault(
             .collect()
     };
     let length = trace::length(&trace.iter().map(|t| t.segment).collect::<Vec<_>>());
-    let (offset, expected) = if slit {
+    let (offset, expected) = if slit || apart {
         (None, None)
     } else {
         offset(older, y, mode, slip, reach, bounds)

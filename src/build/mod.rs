@@ -8,6 +8,7 @@
 //! construction order, and every number depends only on the fault's own data,
 //! so the bytes are the same for any thread count.
 
+mod consistency;
 pub mod interact;
 pub mod network;
 pub mod output;
@@ -180,6 +181,22 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         }
     }
 
+    let consistency = timings.record("consistency", || {
+        // On the bodies as the bounds clip them (before any interaction).
+        let exact: Vec<std::borrow::Cow<'_, crate::geometry::mesh::TriMesh>> = geometry
+            .par_iter()
+            .map(|g| match model.frame.bounds {
+                Some(b) => {
+                    let closed = model.faults[g.id.index()].thickness > 0.0;
+                    clip::clip_to_box(&g.body.mesh, b.min, b.max, closed)
+                        .map_or(std::borrow::Cow::Borrowed(&g.body.mesh), std::borrow::Cow::Owned)
+                }
+                None => std::borrow::Cow::Borrowed(&g.body.mesh),
+            })
+            .collect();
+        let bodies: Vec<_> = geometry.iter().zip(&exact).map(|(g, m)| (g.id, m.as_ref())).collect();
+        consistency::check(checked, &bodies)
+    });
     let snap = 0.1 * model.frame.tolerance;
     let bounds = model.frame.bounds.map(|b| (b.min, b.max));
     let surfaces: Vec<&Surface> = ok.iter().map(|(_, s)| s).collect();
@@ -233,6 +250,7 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         bodies.push((g, portions));
     }
     let mut built = timings.record("assemble", || assemble(checked, bodies));
+    built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
     for (k, m) in interacted.measured {
         let rel = &model.relations[k];
