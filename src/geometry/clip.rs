@@ -253,6 +253,9 @@ pub(crate) trait Cutter {
     fn chart(&self, p: [f64; 3]) -> [f64; 2];
     /// The normal of a cap vertex at `p`: outward from the kept side.
     fn cap_normal(&self, p: [f64; 3]) -> [f64; 3];
+    /// The cutting surface is curved: caps get the constrained Delaunay
+    /// triangulation, which keeps triangles short across the curvature.
+    const CURVED: bool = false;
 }
 
 /// One face of the box as a [`Cutter`]. The chart is the in-plane frame
@@ -676,7 +679,7 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
         }
     }
     if closed && !rim.is_empty() {
-        let cap = cap(&rim, &seams)?;
+        let cap = cap(&rim, &seams, C::CURVED)?;
         let mut ids = vec![u32::MAX; cap.points.len()];
         for t in &cap.triangles {
             let o = t.map(|i| {
@@ -748,7 +751,11 @@ struct Cap {
 /// Triangulates the region bounded by `rim` (directed edges with the region on
 /// their left), returning triangles over the distinct rim points. No diagonal
 /// runs along a seam (an edge of the body lying in the plane) unless it must.
-fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> {
+///
+/// With `delaunay` (a curved cutting face) the region is given the
+/// constrained Delaunay triangulation ([`super::cdt`]) when that uses no
+/// forbidden edge; otherwise (and for planes) it is ear-clipped.
+fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]], delaunay: bool) -> Result<Cap, CapError> {
     // Distinct points, in lexicographic order.
     let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
     for (e, s) in rim.iter().enumerate() {
@@ -808,7 +815,6 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> 
     if open > 0 {
         return Err(CapError::Open(open));
     }
-    let loops = trace_loops(&points, &edges);
     let find = |p: [f64; 2]| points.binary_search_by(|q| cmp_uv(*q, p)).ok();
     for s in seams {
         if let (Some(p), Some(q)) = (find(s[0]), find(s[1])) {
@@ -819,6 +825,15 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> 
     }
     forbidden.sort_unstable();
     forbidden.dedup();
+    if delaunay {
+        if let Some(t) = delaunay_region(&points, &edges, &forbidden) {
+            return Ok(Cap {
+                points,
+                triangles: t,
+            });
+        }
+    }
+    let loops = trace_loops(&points, &edges);
 
     let mut outers: Vec<(Vec<u32>, f64)> = Vec::new();
     let mut holes: Vec<Vec<u32>> = Vec::new();
@@ -847,9 +862,42 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]]) -> Result<Cap, CapError> 
         let first = triangles.len();
         poly.triangulate(&mut triangles);
         flip_slivers(&points, &forbidden, &mut triangles[first..]);
-        delaunay_flips(&points, &forbidden, &mut triangles[first..]);
+        if delaunay {
+            delaunay_flips(&points, &forbidden, &mut triangles[first..]);
+        }
     }
     Ok(Cap { points, triangles })
+}
+
+/// The constrained Delaunay triangulation of the region left of `edges`
+/// over the points they use, if it exists and uses no forbidden edge.
+fn delaunay_region(
+    points: &[[f64; 2]],
+    edges: &[(u32, u32)],
+    forbidden: &[(u32, u32)],
+) -> Option<Vec<[u32; 3]>> {
+    let mut index = vec![u32::MAX; points.len()];
+    let mut used: Vec<u32> = Vec::new();
+    for &(a, b) in edges {
+        for v in [a, b] {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = used.len() as u32;
+                used.push(v);
+            }
+        }
+    }
+    let sub: Vec<[f64; 2]> = used.iter().map(|&v| points[v as usize]).collect();
+    let sub_edges: Vec<(u32, u32)> = edges
+        .iter()
+        .map(|&(a, b)| (index[a as usize], index[b as usize]))
+        .collect();
+    let tris = super::cdt::region(&sub, &sub_edges)?;
+    let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| used[v as usize])).collect();
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let blocked = tris.iter().any(|t| {
+        (0..3).any(|k| forbidden.binary_search(&key(t[k], t[(k + 1) % 3])).is_ok())
+    });
+    (!blocked).then_some(tris)
 }
 
 /// Lawson's flips to the constrained Delaunay triangulation of the cap's

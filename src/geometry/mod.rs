@@ -3,6 +3,7 @@
 
 pub mod body;
 pub mod bvh;
+mod cdt;
 pub mod clip;
 pub mod cut;
 pub mod foot;

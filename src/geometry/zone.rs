@@ -91,6 +91,8 @@ impl<'p, 's> Face<'p, 's> {
 }
 
 impl Cutter for Face<'_, '_> {
+    const CURVED: bool = true;
+
     fn classify(&self, p: [f64; 3]) -> (bool, bool) {
         let mut hint = self.hint.get();
         let quick = self.keep * (self.proj.side_hint(p, &mut hint) - self.level);

@@ -1,0 +1,77 @@
+//! Constrained Delaunay triangulation of a cap (spade): the region to the
+//! left of a set of directed boundary edges, triangulated so that no
+//! triangle's circumcircle holds a point it can see. On a curved cutting
+//! face (a fault's, charted in its parameters) this keeps triangles short
+//! across the face, so they stay close to it; and it is unique, so the caps
+//! made on one face from either side are the same triangles.
+
+use std::collections::{HashSet, VecDeque};
+
+use spade::handles::FixedFaceHandle;
+use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
+
+/// Triangles (counter-clockwise, over indices into `points`) of the region
+/// left of `edges`, or `None` if the edges cross each other, repeat a point,
+/// or do not bound a region consistently (the caller then falls back to ear
+/// clipping).
+pub(crate) fn region(points: &[[f64; 2]], edges: &[(u32, u32)]) -> Option<Vec<[u32; 3]>> {
+    let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let constraints: Vec<[usize; 2]> = edges.iter().map(|&(a, b)| [a as usize, b as usize]).collect();
+    let mut conflict = false;
+    let cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
+        ConstrainedDelaunayTriangulation::try_bulk_load_cdt(vertices, constraints, |_| {
+            conflict = true
+        })
+        .ok()?;
+    if conflict || cdt.num_vertices() != points.len() || cdt.num_constraints() != edges.len() {
+        return None;
+    }
+    let directed: HashSet<(u32, u32)> = edges.iter().copied().collect();
+    let mut inside = vec![0u8; cdt.num_all_faces()];
+    let mut queue: VecDeque<FixedFaceHandle<spade::handles::InnerTag>> = VecDeque::new();
+    for f in cdt.inner_faces() {
+        for e in f.adjacent_edges() {
+            if !e.is_constraint_edge() {
+                continue;
+            }
+            let (a, b) = (e.from().fix().index() as u32, e.to().fix().index() as u32);
+            // The face lies left of its own edges: inside if that is one of
+            // ours in the same direction.
+            let mark = if directed.contains(&(a, b)) { 1 } else { 2 };
+            let slot = &mut inside[f.fix().index()];
+            if *slot != 0 && *slot != mark {
+                return None;
+            }
+            *slot = mark;
+            if mark == 1 {
+                queue.push_back(f.fix());
+            }
+        }
+    }
+    while let Some(f) = queue.pop_front() {
+        for e in cdt.face(f).adjacent_edges() {
+            if e.is_constraint_edge() {
+                continue;
+            }
+            let Some(g) = e.rev().face().as_inner() else {
+                return None;
+            };
+            match inside[g.fix().index()] {
+                0 => {
+                    inside[g.fix().index()] = 1;
+                    queue.push_back(g.fix());
+                }
+                2 => return None,
+                _ => {}
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for f in cdt.inner_faces() {
+        if inside[f.fix().index()] == 1 {
+            out.push(f.vertices().map(|v| v.fix().index() as u32));
+        }
+    }
+    out.sort_unstable();
+    Some(out)
+}
