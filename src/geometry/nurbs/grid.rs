@@ -3,9 +3,11 @@
 //! Basis functions are computed once per u sample and once per v sample. For
 //! each u sample the control net is contracted in u into one row of `nv`
 //! homogeneous points (and its u derivative); each v sample then needs only
-//! `degree_v + 1` terms of that row. Output rows are computed in parallel, but
-//! every value is produced by the same operations in the same order whatever
-//! the split, so the result is bit-identical for any number of threads, and
+//! `degree_v + 1` terms of that row. With normals, v samples are processed
+//! [`LANES`] at a time in structure-of-arrays form (vectorised across
+//! samples, each lane doing the pointwise operations). Output rows are
+//! computed in parallel, but every value is produced by the same operations
+//! in the same order whatever the split, so the result is bit-identical for any number of threads, and
 //! equal to [`Surface::point`] / [`Surface::normal`] at the same parameters.
 
 use rayon::prelude::*;
@@ -135,11 +137,14 @@ impl Surface {
                     }
                 });
         } else {
+            let chunks = v_chunks(sv, Q);
+            let floors = self.derivative_floors();
             let scratch = || RowScratch {
                 row: vec![[0.0; 4]; self.nv],
                 drow: vec![[0.0; 4]; self.nv],
-                len2: vec![0.0; nv],
-                good: vec![false; nv],
+                rowb: vec![[[0.0; 2]; 4]; self.nv],
+                drowb: vec![[[0.0; 2]; 4]; self.nv],
+                hom: vec![[[Lanes::default(); 4]; 3]; chunks.chunks.len()],
             };
             positions
                 .par_chunks_mut(nv)
@@ -148,7 +153,11 @@ impl Surface {
                 .with_min_len(MIN_ROWS_PER_TASK)
                 .for_each_init(scratch, |w, ((pos, nrm), (s, &u))| {
                     self.contract_row(s, true, &mut w.row, &mut w.drow);
-                    self.row_with_normals::<Q>(w, sv, u, vs, pos, nrm);
+                    if finite_rows(&w.row, &w.drow) {
+                        self.row_with_normals(floors, w, &chunks, u, vs, pos, nrm);
+                    } else {
+                        self.row_with_normals_scalar::<Q>(w, sv, u, vs, pos, nrm);
+                    }
                 });
         }
     }
@@ -168,54 +177,229 @@ impl Surface {
     }
 
     /// One output row with unit normals (A4.4 first order, then the cross
-    /// product; the fallback of [`Surface::normal`] where it is degenerate).
-    /// In three passes so that the square roots and divisions of the
-    /// normalisation run over a contiguous array (which vectorises), with the
-    /// same operations as [`Surface::unit_cross`], so the bits agree with the
-    /// pointwise normal.
-    #[inline]
-    fn row_with_normals<const Q: usize>(
+    /// product; the fallback of [`Surface::normal`] where it is degenerate),
+    /// [`LANES`] samples at a time in structure-of-arrays form so that every
+    /// step runs on vectors of samples: first the v contraction of every
+    /// chunk of the row, then per chunk the division by w, the tangents,
+    /// their cross product and its normalisation (short dependency chains
+    /// that overlap from one chunk to the next), then the output in the
+    /// caller's layout. Each lane performs exactly the operations of
+    /// [`Surface::first_derivatives`] and [`Surface::unit_cross`] in their
+    /// order (see [`VChunk`] for the zero-weight padding), so the bits agree
+    /// with the pointwise normal.
+    #[allow(clippy::too_many_arguments)]
+    fn row_with_normals(
         &self,
+        floors: (f64, f64),
         w: &mut RowScratch,
+        chunks: &VChunks,
+        u: f64,
+        vs: &[f64],
+        pos: &mut [[f64; 3]],
+        nrm: &mut [[f64; 3]],
+    ) {
+        for (b, r) in w.rowb.iter_mut().zip(&w.row) {
+            *b = r.map(|x| [x, x]);
+        }
+        for (b, r) in w.drowb.iter_mut().zip(&w.drow) {
+            *b = r.map(|x| [x, x]);
+        }
+        let (row, drow) = (&w.rowb[..], &w.drowb[..]);
+        for (c, h) in chunks.chunks.iter().zip(w.hom.iter_mut()) {
+            let weights = &chunks.weights[c.weights..c.weights + 2 * c.len];
+            let (wn, wd) = weights.split_at(c.len);
+            let (row, drow) = (
+                &row[c.start..c.start + c.len],
+                &drow[c.start..c.start + c.len],
+            );
+            contract_v(row, drow, wn, wd, h);
+        }
+        let pos = pos.chunks_mut(LANES);
+        let nrm = nrm.chunks_mut(LANES);
+        for (((h, pos), nrm), vs) in w.hom.iter().zip(pos).zip(nrm).zip(vs.chunks(LANES)) {
+            let (p, n, good) = lanes_normal(floors, h);
+            for (k, (pos, nrm)) in pos.iter_mut().zip(nrm.iter_mut()).enumerate() {
+                *pos = [p[0].0[k], p[1].0[k], p[2].0[k]];
+                *nrm = [n[0].0[k], n[1].0[k], n[2].0[k]];
+            }
+            if good != ALL_GOOD {
+                for (k, (nrm, &v)) in nrm.iter_mut().zip(vs).enumerate() {
+                    if good & (1 << k) == 0 {
+                        *nrm = self.fallback_normal(u, v);
+                    }
+                }
+            }
+        }
+    }
+
+    /// One output row with unit normals, one sample at a time: the same
+    /// operations per sample as [`Surface::row_with_normals`] without the
+    /// padding, for rows whose contracted values are not all finite.
+    fn row_with_normals_scalar<const Q: usize>(
+        &self,
+        w: &RowScratch,
         sv: &[Sample],
         u: f64,
         vs: &[f64],
         pos: &mut [[f64; 3]],
         nrm: &mut [[f64; 3]],
     ) {
-        let floors = self.derivative_floors();
         for (j, t) in sv.iter().enumerate() {
             let a = combine::<Q>(&w.row, t.first, &t.n);
             let au = combine::<Q>(&w.drow, t.first, &t.n);
             let av = combine::<Q>(&w.row, t.first, &t.d);
             let (p, du, dv) = rational_first(&a, &au, &av);
             pos[j] = p;
-            let n = cross(&du, &dv);
-            let ln2 = dot3(&n, &n);
-            nrm[j] = n;
-            w.len2[j] = ln2;
-            w.good[j] = tangents_give_normal(floors, dot3(&du, &du), dot3(&dv, &dv), ln2);
-        }
-        for l in w.len2.iter_mut() {
-            *l = 1.0 / l.sqrt();
-        }
-        for (n, &inv) in nrm.iter_mut().zip(&w.len2) {
-            *n = [n[0] * inv, n[1] * inv, n[2] * inv];
-        }
-        for (j, &good) in w.good.iter().enumerate() {
-            if !good {
-                nrm[j] = self.fallback_normal(u, vs[j]);
-            }
+            nrm[j] = self
+                .unit_cross(&du, &dv)
+                .unwrap_or_else(|| self.fallback_normal(u, vs[j]));
         }
     }
 }
 
-/// Per-task buffers of the normal sampler: the net contracted in u (and its
-/// derivative), then per output sample the squared normal length (turned
-/// into its inverse square root) and whether the normal is well defined.
+/// Per-task buffers of the normal sampler: the net contracted in u and its
+/// u derivative.
 struct RowScratch {
     row: Vec<[f64; 4]>,
     drow: Vec<[f64; 4]>,
-    len2: Vec<f64>,
-    good: Vec<bool>,
+    /// `row` and `drow` with every value doubled, so that the v contraction
+    /// reads each as a whole vector.
+    rowb: Vec<Pair4>,
+    drowb: Vec<Pair4>,
+    /// Per chunk of output samples: `[A, A_u, A_v]` contracted in v.
+    hom: Vec<[Hom; 3]>,
+}
+
+/// A homogeneous point with every coordinate doubled.
+type Pair4 = [[f64; 2]; 4];
+
+/// Output samples handled together by the normal sampler: two SSE2 vectors
+/// (or one AVX vector) of f64 per quantity.
+const LANES: usize = 4;
+
+/// One value per lane, aligned so that loads and stores are whole vectors.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(16))]
+struct Lanes([f64; LANES]);
+
+/// `LANES` consecutive v samples of one row, whose basis windows are merged
+/// into one window of control columns `start..start + len`. A lane whose own
+/// window `first..first + Q` starts later or ends earlier gets weight +0.0 on
+/// the extra columns. That does not change its sums by a single bit: the
+/// accumulator starts at +0.0, and while it is +0.0 adding `+0.0 * x` (which
+/// is ±0 for finite `x`) leaves +0.0; after the lane's last genuine term,
+/// adding ±0 leaves any non-zero value unchanged and keeps +0.0 as +0.0 (the
+/// sum is never -0.0: starting from +0.0, round-to-nearest gives -0.0 only for
+/// -0.0 + -0.0). Finite `x` is checked per row ([`finite_rows`]); lanes past
+/// the end of the row repeat the last sample and are not written.
+#[derive(Clone, Copy)]
+struct VChunk {
+    start: usize,
+    len: usize,
+    /// Offset into [`VChunks::weights`] of this chunk's `len` basis values
+    /// (one [`Lanes`] per column) followed by its `len` first derivatives.
+    weights: usize,
+}
+
+/// The v samples of a grid cut into [`VChunk`]s, with their padded basis
+/// values and derivatives.
+struct VChunks {
+    chunks: Vec<VChunk>,
+    weights: Vec<Lanes>,
+}
+
+fn v_chunks(sv: &[Sample], order: usize) -> VChunks {
+    let mut chunks = Vec::with_capacity(sv.len().div_ceil(LANES));
+    let mut weights = Vec::new();
+    for lanes in sv.chunks(LANES) {
+        let start = lanes.iter().map(|t| t.first).min().unwrap_or(0);
+        let end = lanes.iter().map(|t| t.first + order).max().unwrap_or(0);
+        let len = end - start;
+        let at = weights.len();
+        weights.resize(at + 2 * len, Lanes::default());
+        for k in 0..LANES {
+            let t = &lanes[k.min(lanes.len() - 1)];
+            for l in 0..order {
+                let col = t.first - start + l;
+                weights[at + col].0[k] = t.n[l];
+                weights[at + len + col].0[k] = t.d[l];
+            }
+        }
+        chunks.push(VChunk {
+            start,
+            len,
+            weights: at,
+        });
+    }
+    VChunks { chunks, weights }
+}
+
+/// Whether every contracted value of a row (and of its derivative) is finite,
+/// the condition for the zero-weight padding of [`VChunk`].
+fn finite_rows(row: &[[f64; 4]], drow: &[[f64; 4]]) -> bool {
+    row.iter().chain(drow).flatten().all(|x| x.is_finite())
+}
+
+/// Homogeneous values of a chunk of samples, one [`Lanes`] per component.
+type Hom = [Lanes; 4];
+
+/// The v contraction of one chunk: per lane `a = sum_l N_l row[l]`,
+/// `au = sum_l N_l drow[l]`, `av = sum_l N'_l row[l]` (`out = [a, au, av]`),
+/// each summed from +0.0 in increasing `l` as [`combine`] does. One component
+/// at a time, so that the accumulators stay in registers.
+#[inline(always)]
+fn contract_v(row: &[Pair4], drow: &[Pair4], wn: &[Lanes], wd: &[Lanes], out: &mut [Hom; 3]) {
+    for c in 0..4 {
+        let (mut a, mut au, mut av) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for (((p, pd), n), d) in row.iter().zip(drow).zip(wn).zip(wd) {
+            let (x, xd) = (p[c], pd[c]);
+            for k in 0..LANES {
+                a[k] += n.0[k] * x[k % 2];
+                au[k] += n.0[k] * xd[k % 2];
+                av[k] += d.0[k] * x[k % 2];
+            }
+        }
+        (out[0][c].0, out[1][c].0, out[2][c].0) = (a, au, av);
+    }
+}
+
+/// All lanes have a normal.
+const ALL_GOOD: u32 = (1 << LANES) - 1;
+
+/// Per lane: the point, the unit normal and (bit `k` of the mask) whether the
+/// normal is defined: the operations of [`rational_first`], [`cross`],
+/// [`dot3`], [`tangents_give_normal`] and [`Surface::unit_cross`] in their
+/// order.
+#[inline(always)]
+fn lanes_normal(floors: (f64, f64), h: &[Hom; 3]) -> ([Lanes; 3], [Lanes; 3], u32) {
+    let [a, au, av] = h;
+    let mut p = [Lanes::default(); 3];
+    let mut n = [Lanes::default(); 3];
+    let mut good = 0;
+    for k in 0..LANES {
+        let inv = 1.0 / a[3].0[k];
+        let s = [a[0].0[k] * inv, a[1].0[k] * inv, a[2].0[k] * inv];
+        let d = |h: &Hom| {
+            [
+                (h[0].0[k] - h[3].0[k] * s[0]) * inv,
+                (h[1].0[k] - h[3].0[k] * s[1]) * inv,
+                (h[2].0[k] - h[3].0[k] * s[2]) * inv,
+            ]
+        };
+        let (du, dv) = (d(au), d(av));
+        let c = cross(&du, &dv);
+        let ln2 = dot3(&c, &c);
+        good |= u32::from(tangents_give_normal(
+            floors,
+            dot3(&du, &du),
+            dot3(&dv, &dv),
+            ln2,
+        )) << k;
+        let inv_len = 1.0 / ln2.sqrt();
+        for i in 0..3 {
+            p[i].0[k] = s[i];
+            n[i].0[k] = c[i] * inv_len;
+        }
+    }
+    (p, n, good)
 }
