@@ -47,6 +47,7 @@ use json::accessor::{ComponentType, GenericComponentType, Type};
 use json::buffer::Target;
 use json::mesh::{Mode, Semantic};
 use json::validation::{Checked::Valid, USize64};
+use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::build::network::{Network, Part};
@@ -162,7 +163,7 @@ impl std::error::Error for GltfError {}
 pub fn glb(network: &Network) -> Result<Vec<u8>, GltfError> {
     let doc = build(network, None)?;
     let json = serde_json::to_string(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
-    let bytes = glb_container(json.as_bytes(), &doc.bin)?;
+    let bytes = glb_container(json.as_bytes(), &doc.bin, network)?;
     #[cfg(debug_assertions)]
     check_read_back(&bytes, network);
     Ok(bytes)
@@ -177,7 +178,9 @@ pub fn gltf_separate(network: &Network, bin_name: &str) -> Result<(String, Vec<u
     let doc = build(network, Some(uri))?;
     let json =
         serde_json::to_string_pretty(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
-    Ok((json, doc.bin))
+    let mut bin = vec![0; doc.bin.len];
+    doc.bin.write(network, &mut bin);
+    Ok((json, bin))
 }
 
 /// The JSON document that [`glb`] writes, pretty-printed: stable, for reading
@@ -197,10 +200,85 @@ pub fn srgb_to_linear(c: f64) -> f64 {
     }
 }
 
-/// A document being written: the JSON (extras included) and the buffer.
+/// A document being written: the JSON (extras included) and the layout of the
+/// buffer, whose bytes are written straight into the output afterwards.
 struct Document {
     json: Value,
-    bin: Vec<u8>,
+    bin: BinLayout,
+}
+
+/// Where each part's data goes in the buffer: `len` bytes in all; per part
+/// with triangles, in part order, the offsets of its positions, normals and
+/// indices (each 4-byte aligned, as glTF requires).
+struct BinLayout {
+    len: usize,
+    origin: [f64; 3],
+    parts: Vec<Option<PartViews>>,
+}
+
+#[derive(Clone, Copy)]
+struct PartViews {
+    positions: usize,
+    normals: usize,
+    indices: usize,
+    end: usize,
+}
+
+impl BinLayout {
+    /// Fills `bin` (`self.len` bytes) with the positions relative to the
+    /// origin and the unit normals as f32 and the indices as u32, all
+    /// little-endian; parts in parallel, each into its own range.
+    fn write(&self, network: &Network, bin: &mut [u8]) {
+        let mut ranges = Vec::with_capacity(self.parts.len());
+        let mut rest = bin;
+        let mut at = 0;
+        for (part, views) in network.parts.iter().zip(&self.parts) {
+            if let Some(v) = views {
+                let (_, tail) = rest.split_at_mut(v.positions - at);
+                let (mine, tail) = tail.split_at_mut(v.end - v.positions);
+                ranges.push((part, *v, mine));
+                rest = tail;
+                at = v.end;
+            }
+        }
+        let origin = self.origin;
+        ranges.into_par_iter().for_each(|(part, v, out)| {
+            let (pos, out) = out.split_at_mut(v.normals - v.positions);
+            let (nrm, idx) = out.split_at_mut(v.indices - v.normals);
+            let mesh = &part.mesh;
+            for (dst, p) in pos.chunks_exact_mut(12).zip(&mesh.positions) {
+                write_f32x3(dst, relative_f32(p, origin));
+            }
+            for (dst, n) in nrm
+                .chunks_mut(12 * UNIT_LANES)
+                .zip(mesh.normals.chunks(UNIT_LANES))
+            {
+                let units = unit_f32_lanes(n);
+                for (dst, u) in dst.chunks_exact_mut(12).zip(units) {
+                    write_f32x3(dst, u);
+                }
+            }
+            for (dst, t) in idx.chunks_exact_mut(12).zip(&mesh.triangles) {
+                for (d, i) in dst.chunks_exact_mut(4).zip(t) {
+                    d.copy_from_slice(&i.to_le_bytes());
+                }
+            }
+        });
+    }
+}
+
+/// Three little-endian f32 into 12 bytes.
+#[inline]
+fn write_f32x3(dst: &mut [u8], v: [f32; 3]) {
+    for (d, c) in dst.chunks_exact_mut(4).zip(v) {
+        d.copy_from_slice(&c.to_le_bytes());
+    }
+}
+
+/// A position relative to the origin, narrowed to f32.
+#[inline]
+fn relative_f32(p: &[f64; 3], origin: [f64; 3]) -> [f32; 3] {
+    [0, 1, 2].map(|k| (p[k] - origin[k]) as f32)
 }
 
 /// What makes a material: parts that agree on all of it share one.
@@ -227,7 +305,13 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         },
         ..json::Root::default()
     };
-    let mut bin = Vec::new();
+    let mut bin = 0;
+    let mut views = Vec::with_capacity(network.parts.len());
+    let encoded: Vec<Result<Option<Encoded>, GltfError>> = network
+        .parts
+        .par_iter()
+        .map(|part| encode(part, info.origin))
+        .collect();
     let top = root.push(json::Node {
         name: Some(model_name.clone()),
         matrix: Some(Z_UP_TO_Y_UP),
@@ -235,14 +319,18 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     });
     let mut materials: Vec<(MaterialKey, json::Index<json::Material>)> = Vec::new();
     let mut children = Vec::with_capacity(network.parts.len());
-    for part in &network.parts {
-        let data = encode(part, info.origin)?;
-        let mesh = match data {
+    for (part, data) in network.parts.iter().zip(encoded) {
+        let mesh = match data? {
             Some(data) => {
                 let material = material(&mut root, &mut materials, part)?;
-                Some(mesh(&mut root, &mut bin, part, &data, material))
+                let (mesh, v) = mesh(&mut root, &mut bin, part, &data, material);
+                views.push(Some(v));
+                Some(mesh)
             }
-            None => None,
+            None => {
+                views.push(None);
+                None
+            }
         };
         children.push(root.push(json::Node {
             name: Some(part.name.clone()),
@@ -260,10 +348,10 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         nodes: vec![top],
     });
     root.scene = Some(scene);
-    if !bin.is_empty() {
-        align4(&mut bin);
+    if bin > 0 {
+        bin = bin.next_multiple_of(4);
         root.push(json::Buffer {
-            byte_length: USize64::from(bin.len()),
+            byte_length: USize64::from(bin),
             name: None,
             uri: buffer_uri,
             extensions: None,
@@ -294,14 +382,19 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     }
     Ok(Document {
         json: sorted_keys(doc),
-        bin,
+        bin: BinLayout {
+            len: bin,
+            origin: info.origin,
+            parts: views,
+        },
     })
 }
 
-/// A part's checked f32 data, `None` when it has no triangles.
+/// A part's checked data: its vertex count and the bounds of its f32
+/// positions (`None` when it has no triangles). The bytes themselves are
+/// written by [`BinLayout::write`], with the same conversions.
 struct Encoded {
-    positions: Vec<[f32; 3]>,
-    normals: Vec<[f32; 3]>,
+    vertices: usize,
     min: [f32; 3],
     max: [f32; 3],
 }
@@ -317,7 +410,11 @@ fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
         });
     }
     let vertices = mesh.positions.len();
-    for (triangle, t) in mesh.triangles.iter().enumerate() {
+    // The largest index first (a loop without early exit, which vectorises);
+    // only a mesh with a bad index is searched for the first one.
+    let largest = mesh.triangles.iter().flatten().fold(0, |m, &i| m.max(i));
+    let indices_ok = (largest as usize) < vertices && largest != u32::MAX;
+    for (triangle, t) in mesh.triangles.iter().enumerate().filter(|_| !indices_ok) {
         // u32::MAX is reserved (primitive restart) even if a mesh were that large.
         if let Some(&index) = t.iter().find(|&&i| i as usize >= vertices || i == u32::MAX) {
             return Err(GltfError::IndexOutOfRange {
@@ -328,8 +425,8 @@ fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
             });
         }
     }
-    let mut positions = Vec::with_capacity(vertices);
-    let mut normals = Vec::with_capacity(vertices);
+    let mut min = [f32::INFINITY; 3];
+    let mut max = [f32::NEG_INFINITY; 3];
     for (vertex, (p, n)) in mesh.positions.iter().zip(&mesh.normals).enumerate() {
         if !p.iter().all(|c| c.is_finite()) {
             return Err(GltfError::NonFinite {
@@ -338,14 +435,17 @@ fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
                 vertex,
             });
         }
-        let relative = [0, 1, 2].map(|k| (p[k] - origin[k]) as f32);
+        let relative = relative_f32(p, origin);
         if !relative.iter().all(|c| c.is_finite()) {
             return Err(GltfError::OutOfRange {
                 part: name(),
                 vertex,
             });
         }
-        positions.push(relative);
+        for k in 0..3 {
+            min[k] = min[k].min(relative[k]);
+            max[k] = max[k].max(relative[k]);
+        }
         if !n.iter().all(|c| c.is_finite()) {
             return Err(GltfError::NonFinite {
                 part: name(),
@@ -353,40 +453,65 @@ fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
                 vertex,
             });
         }
-        normals.push(unit_f32(*n).ok_or_else(|| GltfError::ZeroNormal {
-            part: name(),
-            vertex,
-        })?);
+        if n.iter().all(|&c| c == 0.0) {
+            return Err(GltfError::ZeroNormal {
+                part: name(),
+                vertex,
+            });
+        }
     }
     if mesh.triangles.is_empty() {
         return Ok(None);
     }
-    let mut min = [f32::INFINITY; 3];
-    let mut max = [f32::NEG_INFINITY; 3];
-    for p in &positions {
-        for k in 0..3 {
-            min[k] = min[k].min(p[k]);
-            max[k] = max[k].max(p[k]);
-        }
-    }
-    Ok(Some(Encoded {
-        positions,
-        normals,
-        min,
-        max,
-    }))
+    Ok(Some(Encoded { vertices, min, max }))
 }
 
-/// The nearest f32 vector to the direction of `n`; `None` for a zero vector.
-fn unit_f32(n: [f64; 3]) -> Option<[f32; 3]> {
-    // Scale by the largest component first so that squaring cannot overflow.
-    let scale = n.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if scale == 0.0 {
-        return None;
+/// Normals converted together by [`unit_f32_lanes`].
+const UNIT_LANES: usize = 4;
+
+/// The nearest f32 vectors to the directions of up to [`UNIT_LANES`]
+/// normals, none of them zero ([`encode`] checks): each is divided by its
+/// largest component first, so that squaring cannot overflow, then by its
+/// length. In structure-of-arrays form, so that the divisions and square
+/// roots run on vectors of normals; each lane does the operations of one
+/// normal in the same order. Missing lanes repeat the first normal.
+// Indexed loops over lanes and components: the structure-of-arrays form is the point.
+#[allow(clippy::needless_range_loop)]
+fn unit_f32_lanes(normals: &[[f64; 3]]) -> [[f32; 3]; UNIT_LANES] {
+    let mut n = [[0.0; UNIT_LANES]; 3];
+    for k in 0..UNIT_LANES {
+        let v = normals
+            .get(k)
+            .or(normals.first())
+            .copied()
+            .unwrap_or([1.0; 3]);
+        for c in 0..3 {
+            n[c][k] = v[c];
+        }
     }
-    let s = n.map(|c| c / scale);
-    let len = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    Some(s.map(|c| (c / len) as f32))
+    let mut scale = [0.0f64; UNIT_LANES];
+    for c in 0..3 {
+        for k in 0..UNIT_LANES {
+            scale[k] = scale[k].max(n[c][k].abs());
+        }
+    }
+    let mut s = [[0.0; UNIT_LANES]; 3];
+    for c in 0..3 {
+        for k in 0..UNIT_LANES {
+            s[c][k] = n[c][k] / scale[k];
+        }
+    }
+    let mut len = [0.0f64; UNIT_LANES];
+    for k in 0..UNIT_LANES {
+        len[k] = (s[0][k] * s[0][k] + s[1][k] * s[1][k] + s[2][k] * s[2][k]).sqrt();
+    }
+    let mut out = [[0.0f32; 3]; UNIT_LANES];
+    for (k, o) in out.iter_mut().enumerate() {
+        for c in 0..3 {
+            o[c] = (s[c][k] / len[k]) as f32;
+        }
+    }
+    out
 }
 
 fn material(
@@ -424,32 +549,24 @@ fn material(
     Ok(index)
 }
 
+/// The mesh of a part and its buffer views, appended at byte `*bin` of the
+/// buffer (which advances past them).
 fn mesh(
     root: &mut json::Root,
-    bin: &mut Vec<u8>,
+    bin: &mut usize,
     part: &Part,
     data: &Encoded,
     material: json::Index<json::Material>,
-) -> json::Index<json::Mesh> {
-    let vertices = data.positions.len();
+) -> (json::Index<json::Mesh>, PartViews) {
+    let vertices = data.vertices;
     let vec3 = |v: [f32; 3]| Value::from(v.map(f64::from).to_vec());
 
-    let view = push_view(root, bin, Target::ArrayBuffer, |bin| {
-        data.positions
-            .iter()
-            .flatten()
-            .for_each(|c| bin.extend(c.to_le_bytes()))
-    });
+    let (view, at_positions) = push_view(root, bin, Target::ArrayBuffer, 12 * vertices);
     let positions = root.push(accessor(view, vertices, ComponentType::F32, Type::Vec3, {
         Some((vec3(data.min), vec3(data.max)))
     }));
 
-    let view = push_view(root, bin, Target::ArrayBuffer, |bin| {
-        data.normals
-            .iter()
-            .flatten()
-            .for_each(|c| bin.extend(c.to_le_bytes()))
-    });
+    let (view, at_normals) = push_view(root, bin, Target::ArrayBuffer, 12 * vertices);
     let normals = root.push(accessor(
         view,
         vertices,
@@ -461,12 +578,7 @@ fn mesh(
     let triangles = &part.mesh.triangles;
     // Always u32, as the issue specifies: one index type for every part, so
     // readers and diffs of the JSON see the same layout for any mesh size.
-    let view = push_view(root, bin, Target::ElementArrayBuffer, |bin| {
-        triangles
-            .iter()
-            .flatten()
-            .for_each(|i| bin.extend(i.to_le_bytes()))
-    });
+    let (view, at_indices) = push_view(root, bin, Target::ElementArrayBuffer, 12 * triangles.len());
     let component = ComponentType::U32;
     let indices = root.push(accessor(
         view,
@@ -476,7 +588,13 @@ fn mesh(
         None,
     ));
 
-    root.push(json::Mesh {
+    let views = PartViews {
+        positions: at_positions,
+        normals: at_normals,
+        indices: at_indices,
+        end: *bin,
+    };
+    let mesh = root.push(json::Mesh {
         extensions: None,
         extras: Default::default(),
         name: Some(part.name.clone()),
@@ -493,29 +611,31 @@ fn mesh(
             targets: None,
         }],
         weights: None,
-    })
+    });
+    (mesh, views)
 }
 
-/// Appends a buffer view, starting on a 4-byte boundary, of what `write` adds.
+/// Appends a buffer view of `len` bytes at byte `*bin` rounded up to a 4-byte
+/// boundary (advancing `*bin` past it); returns it and its offset.
 fn push_view(
     root: &mut json::Root,
-    bin: &mut Vec<u8>,
+    bin: &mut usize,
     target: Target,
-    write: impl FnOnce(&mut Vec<u8>),
-) -> json::Index<json::buffer::View> {
-    align4(bin);
-    let offset = bin.len();
-    write(bin);
-    root.push(json::buffer::View {
+    len: usize,
+) -> (json::Index<json::buffer::View>, usize) {
+    let offset = bin.next_multiple_of(4);
+    *bin = offset + len;
+    let view = root.push(json::buffer::View {
         buffer: json::Index::new(0),
-        byte_length: USize64::from(bin.len() - offset),
+        byte_length: USize64::from(len),
         byte_offset: Some(USize64::from(offset)),
         byte_stride: None,
         name: None,
         target: Some(Valid(target)),
         extensions: None,
         extras: Default::default(),
-    })
+    });
+    (view, offset)
 }
 
 fn accessor(
@@ -540,10 +660,6 @@ fn accessor(
         normalized: false,
         sparse: None,
     }
-}
-
-fn align4(bin: &mut Vec<u8>) {
-    bin.resize(bin.len().next_multiple_of(4), 0);
 }
 
 /// Writes the numbers in `value` (f32 values widened to f64 by serde_json) as
@@ -610,32 +726,32 @@ const CHUNK_JSON: u32 = 0x4E4F_534A;
 const CHUNK_BIN: u32 = 0x004E_4942;
 
 /// The GLB container: 12-byte header, the JSON chunk padded with spaces and,
-/// if there is a buffer, the BIN chunk padded with zeros.
-fn glb_container(json: &[u8], bin: &[u8]) -> Result<Vec<u8>, GltfError> {
+/// if there is a buffer, the BIN chunk padded with zeros, its data written in
+/// place (one allocation for the whole file).
+fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<u8>, GltfError> {
     let json_len = json.len().next_multiple_of(4);
-    let bin_len = bin.len().next_multiple_of(4);
-    let total = 12
-        + 8
-        + json_len as u64
-        + if bin.is_empty() {
-            0
-        } else {
-            8 + bin_len as u64
-        };
+    let bin_len = bin.len.next_multiple_of(4);
+    let total = 12 + 8 + json_len as u64 + if bin.len == 0 { 0 } else { 8 + bin_len as u64 };
     let length = u32::try_from(total).map_err(|_| GltfError::TooLarge { bytes: total })?;
-    let mut out = Vec::with_capacity(total as usize);
-    out.extend(GLB_MAGIC);
-    out.extend(GLB_VERSION.to_le_bytes());
-    out.extend(length.to_le_bytes());
-    out.extend((json_len as u32).to_le_bytes());
-    out.extend(CHUNK_JSON.to_le_bytes());
-    out.extend(json);
-    out.resize(out.len() + json_len - json.len(), b' ');
-    if !bin.is_empty() {
-        out.extend((bin_len as u32).to_le_bytes());
-        out.extend(CHUNK_BIN.to_le_bytes());
-        out.extend(bin);
-        out.resize(out.len() + bin_len - bin.len(), 0);
+    // Zeroed in one allocation (fresh pages from the system, not written
+    // twice), then filled in place: headers and JSON, then the buffer.
+    let mut out = vec![0u8; total as usize];
+    let mut head = Vec::with_capacity(28 + json_len);
+    head.extend(GLB_MAGIC);
+    head.extend(GLB_VERSION.to_le_bytes());
+    head.extend(length.to_le_bytes());
+    head.extend((json_len as u32).to_le_bytes());
+    head.extend(CHUNK_JSON.to_le_bytes());
+    head.extend(json);
+    head.resize(head.len() + json_len - json.len(), b' ');
+    if bin.len > 0 {
+        head.extend((bin_len as u32).to_le_bytes());
+        head.extend(CHUNK_BIN.to_le_bytes());
+    }
+    out[..head.len()].copy_from_slice(&head);
+    if bin.len > 0 {
+        let start = head.len();
+        bin.write(network, &mut out[start..start + bin.len]);
     }
     Ok(out)
 }

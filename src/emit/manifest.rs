@@ -4,6 +4,7 @@
 //! output. Numbers are rounded to the model tolerance so that changes below
 //! it do not show up in a diff.
 
+use rayon::prelude::*;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
@@ -96,8 +97,10 @@ pub fn manifest(
         .zip(sections)
         .map(|(p, s)| profile_entry(network, p, s, &r))
         .collect();
+    // One file's SHA-256 is sequential (SHA-NI where the CPU has it, through
+    // `sha2`'s runtime detection); the files are hashed in parallel.
     let files = files
-        .iter()
+        .par_iter()
         .map(|f| FileEntry {
             name: &f.name,
             sha256: hex(&Sha256::digest(&f.bytes)),
