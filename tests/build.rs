@@ -46,8 +46,18 @@ fn assert_closed_bodies(net: &Network) {
                 u[2] * v[0] - u[0] * v[2],
                 u[0] * v[1] - u[1] * v[0],
             ];
+            // A part that pokes out of a corner of the bounds by less than
+            // the clip's snap distance leaves a cap of zero width there: its
+            // triangles lie on two faces of the bounds at once (an edge of
+            // the box). Anywhere else a zero-area triangle is a bug.
+            let on_box_edge = [a, b, c].iter().all(|p| {
+                (0..3)
+                    .filter(|&k| p[k] == net.info.bounds.0[k] || p[k] == net.info.bounds.1[k])
+                    .count()
+                    >= 2
+            });
             assert!(
-                n.iter().any(|&x| x != 0.0),
+                n.iter().any(|&x| x != 0.0) || on_box_edge,
                 "{}: a zero-area triangle {t:?}",
                 part.name
             );

@@ -240,7 +240,10 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
     x.triangles.remove(k);
     let e = cut::sides(&x, &x, &zone, true, &Feet::default()).err();
     assert!(
-        matches!(e, Some(cut::CutError(faultline::geometry::clip::CapError::Open(_)))),
+        matches!(
+            e,
+            Some(cut::CutError(faultline::geometry::clip::CapError::Open(_)))
+        ),
         "{e:?}"
     );
 }

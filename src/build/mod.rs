@@ -188,13 +188,19 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
             .map(|g| match model.frame.bounds {
                 Some(b) => {
                     let closed = model.faults[g.id.index()].thickness > 0.0;
-                    clip::clip_to_box(&g.body.mesh, b.min, b.max, closed)
-                        .map_or(std::borrow::Cow::Borrowed(&g.body.mesh), std::borrow::Cow::Owned)
+                    clip::clip_to_box(&g.body.mesh, b.min, b.max, closed).map_or(
+                        std::borrow::Cow::Borrowed(&g.body.mesh),
+                        std::borrow::Cow::Owned,
+                    )
                 }
                 None => std::borrow::Cow::Borrowed(&g.body.mesh),
             })
             .collect();
-        let bodies: Vec<_> = geometry.iter().zip(&exact).map(|(g, m)| (g.id, m.as_ref())).collect();
+        let bodies: Vec<_> = geometry
+            .iter()
+            .zip(&exact)
+            .map(|(g, m)| (g.id, m.as_ref()))
+            .collect();
         consistency::check(checked, &bodies)
     });
     let snap = 0.1 * model.frame.tolerance;

@@ -16,7 +16,10 @@ use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 /// clipping).
 pub(crate) fn region(points: &[[f64; 2]], edges: &[(u32, u32)]) -> Option<Vec<[u32; 3]>> {
     let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
-    let constraints: Vec<[usize; 2]> = edges.iter().map(|&(a, b)| [a as usize, b as usize]).collect();
+    let constraints: Vec<[usize; 2]> = edges
+        .iter()
+        .map(|&(a, b)| [a as usize, b as usize])
+        .collect();
     let mut conflict = false;
     let cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
         ConstrainedDelaunayTriangulation::try_bulk_load_cdt(vertices, constraints, |_| {

@@ -894,19 +894,16 @@ fn delaunay_region(
     let tris = super::cdt::region(&sub, &sub_edges)?;
     let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| used[v as usize])).collect();
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    let blocked = tris.iter().any(|t| {
-        (0..3).any(|k| forbidden.binary_search(&key(t[k], t[(k + 1) % 3])).is_ok())
-    });
+    let blocked = tris
+        .iter()
+        .any(|t| (0..3).any(|k| forbidden.binary_search(&key(t[k], t[(k + 1) % 3])).is_ok()));
     (!blocked).then_some(tris)
 }
 
-/// Lawson's flips to the constrained Delaunay triangulation of the cap's
-/// polygon (boundary and forbidden edges kept), with exact incircle tests.
-/// For a plane cap this only improves shapes; on a curved cutting face (a
-/// fault's, charted in its parameters) it keeps triangles short across the
-/// face's curvature, and it makes the triangulation unique, so the two caps
-/// made on one face from the two sides (a piece and the zone's share) are the
-/// same triangles and the pieces fit without gap or overlap.
+/// Lawson's flips toward the constrained Delaunay triangulation of the cap's
+/// polygon (boundary and forbidden edges kept), with exact incircle tests:
+/// on a curved cutting face where [`super::cdt`] could not triangulate the
+/// outline, this shortens the ear-clipped triangles across the curvature.
 fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
     let pt = |v: u32| points[v as usize];
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
@@ -925,7 +922,10 @@ fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u3
     }
     let mut stack: Vec<(u32, u32)> = edges.keys().copied().collect();
     stack.sort_unstable();
-    let mut budget = 64 * tris.len() + 64;
+    // Lawson's flips can take O(n^2) steps from an ear-clipped start; this is
+    // the fallback when the exact triangulation fails (a cap outline that
+    // rounding made touch itself), so it improves and then stops.
+    let mut budget = 8 * tris.len() + 64;
     while let Some(e) = stack.pop() {
         if budget == 0 {
             break;

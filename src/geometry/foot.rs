@@ -68,6 +68,10 @@ pub struct Projector<'a> {
     scale: f64,
     /// Area-weighted mean normal, oriented, unit (+z if undefined).
     mean: [f64; 3],
+    /// [`Projector::sure`]'s bound on the error of [`Projector::side_hint`]:
+    /// absolute, and relative to the distance.
+    sure_abs: f64,
+    sure_rel: f64,
     lengths: (f64, f64),
 }
 
@@ -84,14 +88,21 @@ impl<'a> Projector<'a> {
         let pv = sample_parameters(grid.nv, v0, v1);
         let mut mean = [0.0; 3];
         let mut spacing: f64 = 0.0;
+        // The smallest cosine between neighbouring sample normals.
+        let mut cos: f64 = 1.0;
         for i in 0..grid.nu {
             for j in 0..grid.nv {
-                let p = grid.positions[grid.index(i, j)];
+                let k = grid.index(i, j);
+                let p = grid.positions[k];
                 if i + 1 < grid.nu {
-                    spacing = spacing.max(dist(p, grid.positions[grid.index(i + 1, j)]));
+                    let q = grid.index(i + 1, j);
+                    spacing = spacing.max(dist(p, grid.positions[q]));
+                    cos = cos.min(dot(grid.normals[k], grid.normals[q]));
                 }
                 if j + 1 < grid.nv {
-                    spacing = spacing.max(dist(p, grid.positions[grid.index(i, j + 1)]));
+                    let q = grid.index(i, j + 1);
+                    spacing = spacing.max(dist(p, grid.positions[q]));
+                    cos = cos.min(dot(grid.normals[k], grid.normals[q]));
                 }
                 if i + 1 < grid.nu && j + 1 < grid.nv {
                     let a = sub(grid.positions[grid.index(i + 1, j + 1)], p);
@@ -110,7 +121,16 @@ impl<'a> Projector<'a> {
         let mean =
             unit([mean[0] * sign, mean[1] * sign, mean[2] * sign]).unwrap_or([0.0, 0.0, 1.0]);
         let lengths = lengths(grid, &pu, &pv);
+        let cos = cos.clamp(-1.0, 1.0);
+        let sin = (1.0 - cos * cos).max(0.0).sqrt();
+        let scale = surface.size().max(f64::MIN_POSITIVE);
         Projector {
+            // Where the nearest sample is at most a spacing from the foot, and
+            // the normals there differ by at most the largest neighbour angle,
+            // the tangent plane's distance is off by at most spacing * sin
+            // plus |d| * (1 - cos); doubled for safety, plus rounding.
+            sure_abs: 2.0 * spacing * sin + 1e-9 * scale,
+            sure_rel: 2.0 * (1.0 - cos),
             mean,
             lengths,
             surface,
@@ -120,7 +140,7 @@ impl<'a> Projector<'a> {
             sign,
             spacing,
             stride: (grid.nu.div_ceil(8).max(1), grid.nv.div_ceil(8).max(1)),
-            scale: surface.size().max(f64::MIN_POSITIVE),
+            scale,
         }
     }
 
@@ -143,10 +163,19 @@ impl<'a> Projector<'a> {
         ((u - u0).min(u1 - u) * lu).min((v - v0).min(v1 - v) * lv)
     }
 
-    /// Points farther than this from a level (in signed distance) are
-    /// classified by [`Projector::side_hint`] alone.
+    /// A sample spacing: the distance within which the quick distance of
+    /// [`Projector::side_hint`] is taken as possibly inexact by callers that
+    /// want exact distances near a level.
     pub fn margin(&self) -> f64 {
         self.spacing
+    }
+
+    /// Whether the quick distance `quick` ([`Projector::side_hint`]) is
+    /// certainly on the same side of `level` as the exact one: farther from
+    /// it than the hint's error bound (from the sample spacing and the
+    /// largest angle between neighbouring normals; zero for a plane).
+    pub fn sure(&self, quick: f64, level: f64) -> bool {
+        (quick - level).abs() > self.sure_abs + quick.abs() * self.sure_rel
     }
 
     /// Mean lengths of the surface per unit of u and of v (from the
@@ -186,7 +215,11 @@ impl<'a> Projector<'a> {
     pub fn foot_from(&self, p: [f64; 3], (mut u, mut v): (f64, f64)) -> Foot {
         let (u0, u1) = self.surface.domain_u();
         let (v0, v1) = self.surface.domain_v();
-        let tiny = 1e-15 * ((u1 - u0) + (v1 - v0));
+        // Steps below 1e-12 of the domain move the foot by far less than any
+        // tolerance (the distance error is second order in them); a step that
+        // does not shrink means rounding has taken over.
+        let tiny = 1e-12 * ((u1 - u0) + (v1 - v0));
+        let mut last = f64::INFINITY;
         for _ in 0..MAX_NEWTON {
             // Gauss-Newton: the residual terms of the Hessian are the
             // distance times the curvature, small where feet are asked for
@@ -205,9 +238,10 @@ impl<'a> Projector<'a> {
             let (nu, nv) = ((u + du).clamp(u0, u1), (v + dv).clamp(v0, v1));
             let moved = (nu - u).abs() + (nv - v).abs();
             (u, v) = (nu, nv);
-            if moved <= tiny {
+            if moved <= tiny || (moved < 1e3 * tiny && moved >= 0.5 * last) {
                 break;
             }
+            last = moved;
         }
         let (point, su, sv) = self.surface.first_derivatives(u, v);
         let n = match unit(cross(su, sv)) {

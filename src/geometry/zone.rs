@@ -19,7 +19,7 @@ use std::collections::HashMap;
 
 use super::clip::Cutter;
 use super::foot::{Foot, Projector};
-use super::vec3::{add, scale, sub};
+use super::vec3::{add, dist, dot, scale, sub};
 
 /// Feet by the bits of the point asked about, shared by the cuts of one
 /// mesh by both faces of a zone (a foot is a pure function of the point).
@@ -38,6 +38,8 @@ pub struct Face<'p, 's> {
     swap: bool,
     feet: &'p Feet,
     hint: Cell<(usize, usize)>,
+    /// The last point classified from its hint, with its distance.
+    last: Cell<Option<([f64; 3], f64)>>,
 }
 
 impl<'p, 's> Face<'p, 's> {
@@ -65,6 +67,7 @@ impl<'p, 's> Face<'p, 's> {
             swap,
             feet,
             hint: Cell::new((0, 0)),
+            last: Cell::new(None),
         }
     }
 
@@ -94,11 +97,25 @@ impl Cutter for Face<'_, '_> {
     const CURVED: bool = true;
 
     fn classify(&self, p: [f64; 3]) -> (bool, bool) {
+        // The signed distance changes by at most about the distance moved
+        // (by twice that, allowing for the tangent continuation past the
+        // fault's edges): a point near the last one classified far from the
+        // face is on the same side, without a walk.
+        if let Some((q, dq)) = self.last.get() {
+            let reach = 2.0 * dist(p, q) + self.proj.margin();
+            if (dq - self.level).abs() > reach {
+                return (self.keep * (dq - self.level) > 0.0, false);
+            }
+        }
         let mut hint = self.hint.get();
-        let quick = self.keep * (self.proj.side_hint(p, &mut hint) - self.level);
+        let d = self.proj.side_hint(p, &mut hint);
         self.hint.set(hint);
-        if quick.abs() > self.proj.margin() {
-            return (quick > 0.0, false);
+        if self.proj.sure(d, self.level) {
+            self.last.set(Some((p, d)));
+        }
+        // Off the face by more than the snap distance and the hint's error.
+        if self.proj.sure(d, self.level) && (d - self.level).abs() > 2.0 * self.snap {
+            return (self.keep * (d - self.level) > 0.0, false);
         }
         let v = self.value(&self.foot(p));
         (v > self.snap, v.abs() <= self.snap)
@@ -113,12 +130,14 @@ impl Cutter for Face<'_, '_> {
         q
     }
 
-    /// Regula falsi (Illinois) on the exact distance along the edge, each
-    /// foot started from the previous one. The edge is walked from its
-    /// lexicographically smaller end whichever side is kept, so the cut
-    /// point of an edge depends on the edge and the face only: the two cuts
-    /// made on one face from either side (a piece and the zone's share) meet
-    /// at the same points.
+    /// Safeguarded Newton on the exact distance along the edge: the
+    /// distance's derivative along the edge is the foot normal's component
+    /// along it, so a step is one foot (started from the previous one); a
+    /// step that leaves the bracket is replaced by regula falsi. The edge is
+    /// walked from its lexicographically smaller end whichever side is kept,
+    /// so the cut point of an edge depends on the edge and the face only: the
+    /// two cuts made on one face from either side (a piece and the zone's
+    /// share) meet at the same points.
     fn split(&self, pi: [f64; 3], po: [f64; 3]) -> ([f64; 3], f64) {
         let flip = cmp3(po, pi).is_lt();
         let (a, b) = if flip { (po, pi) } else { (pi, po) };
@@ -134,16 +153,25 @@ impl Cutter for Face<'_, '_> {
         } else {
             (t1, fb, g1.abs())
         };
-        let mut start = (fa.u, fa.v);
-        let mut side = 0i8;
+        let (mut t, mut f, mut g) = if g0.abs() <= g1.abs() {
+            (t0, fa, g0)
+        } else {
+            (t1, fb, g1)
+        };
         for _ in 0..64 {
             if g0 * g1 >= 0.0 || (g0 * g1).is_nan() {
                 break;
             }
-            let t = (t0 - g0 * (t1 - t0) / (g1 - g0)).clamp(t0, t1);
-            let f = self.proj.foot_from(at(t), start);
-            start = (f.u, f.v);
-            let g = f.distance - self.level;
+            let slope = dot(f.normal, d);
+            let newton = t - g / slope;
+            let next = if slope != 0.0 && newton > t0 && newton < t1 {
+                newton
+            } else {
+                (t0 - g0 * (t1 - t0) / (g1 - g0)).clamp(t0, t1)
+            };
+            f = self.proj.foot_from(at(next), (f.u, f.v));
+            t = next;
+            g = f.distance - self.level;
             if g.abs() < best.2 {
                 best = (t, f, g.abs());
             }
@@ -152,16 +180,8 @@ impl Cutter for Face<'_, '_> {
             }
             if (g > 0.0) == (g0 > 0.0) {
                 (t0, g0) = (t, g);
-                if side == 1 {
-                    g1 *= 0.5;
-                }
-                side = 1;
             } else {
                 (t1, g1) = (t, g);
-                if side == -1 {
-                    g0 *= 0.5;
-                }
-                side = -1;
             }
         }
         let p = at(best.0);
