@@ -29,13 +29,18 @@ What it models (fictional but plausible, not survey data):
   * Sizes: six master faults cross the whole block (thickness 2-3 m), 18
     medium faults are 150-300 m long, the rest are short (60-200 m) faults of
     limited height, 0.3-1 m thick; four are bare slip surfaces (thickness 0).
-  * Each fault's mid-surface is a gently curved analytic surface: horizontal
-    traces with a little bend and S-shape, a dip that steepens or flattens
-    slightly with depth. It is written as a 4 x 5 (masters 4 x 7) grid of
-    picks on that surface (`through`; rows are horizontal, at four
-    elevations), or for about one fault in seven as a cubic control net that
-    interpolates the same picks at the Greville abscissae of the default
-    clamped uniform knots (`control`).
+  * Each fault's mid-surface is its horizontal trace at ZREF moved down the
+    dip line of the fault's centre: a plane for most faults; for the master
+    faults and about one in five of the others (P_CURVED) a gently curved trace
+    (a little bend and S-shape), which makes the surface a cylinder along
+    that dip line. Every row of picks on a curved fault has the same extent,
+    so its rows are translates of one another and the NURBS surface through
+    them is exactly such a cylinder too (a curved candidate whose rows would
+    end at different places, e.g. on a fault it abuts, is made planar). It
+    is written as a 4 x 5 (masters 4 x 7) grid of picks on that surface
+    (`through`; rows are horizontal, at four elevations), or for about one
+    fault in seven as a cubic control net that interpolates the same picks at
+    the Greville abscissae of the default clamped uniform knots (`control`).
   * Ages: every fault has a relative age (its set's, plus a random rank within
     it). Faults are placed one by one; where a new fault would run into an
     existing one, it either stops short of it, ends on it with a small
@@ -45,18 +50,24 @@ What it models (fictional but plausible, not survey data):
     elevation in the block (checked every 20 m): no contact (with a clearance),
     a clean cut (the younger fault's extent covers the older one's wherever they
     meet and both extend at least 12 m past the intersection), or a clean abut.
-    Faults of one set never touch and keep at least 15 m apart.
+    Faults of one set never touch and keep at least 15 m apart, and faults
+    that do not touch inside the block do not cross just outside it either
+    (their zones would meet inside it).
   * Relations follow from that: `Y cuts X` for every clean crossing, `Y abuts X`
     for every ending, with Y the younger fault, so the precedence graph is
     acyclic by construction. A few `after` relations give ages between faults
     that come near each other without touching. Slips are mostly normal
-    dip-slip (some reverse, some oblique), a small fault-level slip within the
-    zone's thickness, and per relation `large slip` of a few metres on master and
-    medium faults, computed in the tangent plane of the younger fault at the
-    middle of the intersection.
+    dip-slip (some reverse, some oblique on planar faults), a small fault-level
+    slip within the zone's thickness, and per relation `large slip` of a few
+    metres on master and medium faults. A slip is along the dip line of the
+    younger fault's centre (turned toward the strike by the rake on an oblique
+    one), which lies in the whole surface (planar or a cylinder along it), so
+    it is in the plane of the cutting fault wherever the faults meet.
   * The checks use the analytic surfaces; the NURBS surfaces faultline builds
-    through the picks (rounded to 0.1 m) follow them to within about 0.3 m,
-    well inside the margins above.
+    through the picks follow them to within about 0.3 m between picks, well
+    inside the margins above. Picks and slips are written with four decimals,
+    so that each slip lies in the NURBS surface of its fault to far less than
+    the model's tolerance (0.001 m): faultline warns (W0703) otherwise.
   * The block is larger than the paper example's 400 x 300 m: at that size the
     67 faults could not all be placed under these rules.
   * Names f101..f167 follow the order in which the faults are met going east
@@ -68,12 +79,13 @@ import math
 import random
 import sys
 
-SEED = 4547
+SEED = 2
 XMAX, YMAX, ZMAX = 480.0, 360.0, 400.0
 ZREF = 190.0  # reference elevation of the fault frames
 FULL_ROWS = (-20.0, 120.0, 280.0, 420.0)  # row elevations of faults crossing the block
 LEVEL_STEP = 20.0  # elevations at which intersections are checked
 CUT_MARGIN = 12.0  # both faults extend at least this far past an intersection
+P_CURVED = {"A": 1.0, "B": 0.6, "C": 0.4}  # share of faults with curved traces
 SAME_GROUP_GAP = 15.0  # faults of one set keep at least this far apart
 CLEARANCE = 8.0  # faults that do not touch keep at least this far apart
 
@@ -368,6 +380,7 @@ def verdict(y, x):
     same = y.group == x.group
     info = []
     any_cross = False
+    edge = False
     for z in zs:
         cr = level_info(y, x, z)
         inb = [c for c in cr if c[4]]
@@ -377,7 +390,14 @@ def verdict(y, x):
             return REJECT, []
         if act:
             any_cross = True
+        # crossing just outside the block: the zones would touch inside it
+        pad = CLEARANCE + (y.thick + x.thick) / 2
+        if any(c[3] and not c[4] and inside(c[2], pad) for c in cr):
+            edge = True
         info.append((z, inb, act))
+    if not any_cross and edge:
+        stat("v: crossing at the edge")
+        return REJECT, []
     if not any_cross:
         # no contact: keep a clearance between the traces in the block
         for z, inb, act in info:
@@ -539,6 +559,8 @@ def plan_ends(f, placed, nominal, rng):
                     e if c is None else side * max(side * e, side * c[0] + extra / max(c[1], 0.3))
                     for e, c in zip(end, crossings)
                 ]
+                if f.curved:  # the same extent in every row
+                    end = [side * max(side * e for e in end)] * len(end)
                 continue
             if not any(c is not None and c[1] > 0.3 for c in crossings):
                 stat("ends: cannot stop")
@@ -549,6 +571,8 @@ def plan_ends(f, placed, nominal, rng):
                 e if c is None else side * min(side * e, side * c[0] - gap / max(c[1], 0.3))
                 for e, c in zip(end, crossings)
             ]
+            if f.curved:
+                end = [side * min(side * e for e in end)] * len(end)
             break
         ends[side] = end
     a0s, a1s = ends[-1], ends[+1]
@@ -563,16 +587,9 @@ def make_candidate(f, rng):
     strike = rng.uniform(*g[1])
     sigma = g[2] if rng.random() > f.p_antithetic else -g[2]
     dip = rng.uniform(*g[3])
-    c0 = 1.0 / math.tan(math.radians(dip))
-    # dip change with depth, keeping 60-88 degrees over the rows
-    q = rng.uniform(-1.0, 1.0) * 8e-5
-    for _ in range(20):
-        cots = [c0 - 2 * q * (z - ZREF) for z in (FULL_ROWS[0], FULL_ROWS[-1])]
-        if all(1 / math.tan(math.radians(88)) <= c <= 1 / math.tan(math.radians(60)) for c in cots):
-            break
-        q *= 0.5
-    else:
-        q = 0.0
+    # The dip is constant down the fault: each row is the trace at ZREF moved
+    # down the dip (see Fault), so that a down-dip slip lies in the surface.
+    q = 0.0
     if f.cls == "A":
         length = 900.0
         e2, e3 = rng.uniform(0.003, 0.008), rng.uniform(-0.002, 0.002)
@@ -604,9 +621,12 @@ def make_candidate(f, rng):
             return None
         rows = tuple(lo + (hi - lo) * k / 3 for k in range(4))
         frac = rng.uniform(0.35, 0.65)
+    f.curved = f.cls == "A" or rng.random() < P_CURVED[f.cls]
     b2 = rng.choice((-1, 1)) * 8 * e2 / length
     b3 = 48 * e3 / (length * length)
-    gz = rng.uniform(-0.3, 0.3)
+    if not f.curved:
+        b2 = b3 = 0.0
+    gz = 0.0
     # the origin is where the fault's trace is at ZREF; move it so that the
     # centre of the fault at the middle of its rows is at the sampled point
     f.setup((0.0, 0.0), strike, sigma, dip, q, b2, b3, gz, rows)
@@ -622,6 +642,10 @@ def make_candidate(f, rng):
     else:
         taper = (rng.uniform(0.7, 0.85), rng.uniform(0.93, 1.0), rng.uniform(0.93, 1.0), rng.uniform(0.7, 0.85))
         nominal = {s: [(lo_len if s < 0 else hi_len) * t for t in taper] for s in (-1, 1)}
+    if f.curved:
+        # the same extent in every row: the rows are then translates of one
+        # another and the surface through them is a cylinder along the dip
+        nominal = {s: [min(v) for _ in v] for s, v in nominal.items()}
     return nominal
 
 
@@ -632,6 +656,10 @@ def stat(key):
     STATS[key] = STATS.get(key, 0) + 1
 
 
+def constant_ends(ends):
+    return all(abs(v - side[0]) < 1e-9 for side in ends for v in side)
+
+
 def place(f, placed, rng, tries):
     for _ in range(tries):
         nominal = make_candidate(f, rng)
@@ -639,6 +667,12 @@ def place(f, placed, rng, tries):
             stat("height")
             continue
         ends = plan_ends(f, placed, nominal, rng)
+        if ends is not None and f.curved and not constant_ends(ends):
+            # a curved fault whose rows end at different places is no longer a
+            # cylinder along its dip: its slip would leave the surface; flatten
+            f.curved = False
+            f.b2 = f.b3 = 0.0
+            ends = plan_ends(f, placed, nominal, rng)
         if ends is None:
             stat("ends")
             continue
@@ -814,12 +848,12 @@ def decorate(faults, relations, rng):
     for f in faults:
         r = rng.random()
         f.sense, f.rake = (1, 0.0) if r < 0.78 else ((-1, 0.0) if r < 0.88 else (1, rng.choice((-1, 1)) * rng.uniform(15, 35)))
-        zc = min(max((f.zlo + f.zhi) / 2, 0.0), ZMAX)
-        a0, a1 = f.ext(zc)
+        if f.curved:
+            f.rake = 0.0  # only the dip direction lies in a curved fault everywhere
         if f.thick > 0 and id(f) in cutters:
             cap = {"A": (1.2, 2.4), "B": (0.4, 1.4), "C": (0.1, 0.5)}[f.cls]
             mag = min(rng.uniform(*cap), f.thick)
-            f.slip = f.slip_at((a0 + a1) / 2, zc, mag, f.sense, f.rake)
+            f.slip = f.slip_at(0.0, ZREF, mag, f.sense, f.rake)
         else:
             f.slip = None
         k = 0.0 if f.cls == "A" else rng.uniform(-0.12, 0.38)
@@ -830,14 +864,12 @@ def decorate(faults, relations, rng):
         if v == "abuts":
             rels.append(("abuts", y, o, ""))
             continue
-        mid = cl[len(cl) // 2]
-        z, c = mid
         mode = ""
         if y.cls in "AB" and y.thick > 0 and rng.random() < (0.65 if y.cls == "A" else 0.35):
             mag = rng.uniform(3.0, 6.0) if y.cls == "A" else rng.uniform(1.5, 4.0)
             mag = max(mag, y.thick + 0.5)
-            s = y.slip_at(c[0], z, mag, y.sense, y.rake)
-            mode = " large slip (%s, %s, %s)" % tuple(num(v, 3) for v in s)
+            s = y.slip_at(0.0, ZREF, mag, y.sense, y.rake)
+            mode = " large slip (%s, %s, %s)" % tuple(num(v, 4) for v in s)
         elif y.slip is not None and rng.random() < 0.5:
             mode = " small"
         rels.append(("cuts", y, o, mode))
@@ -876,7 +908,7 @@ def fault_text(f):
     out.append('    label "F%s, %s%s";' % (f.name[1:], label, extra))
     out.append("    thickness %s;" % ("%.1f" % f.thick))
     if f.slip is not None:
-        out.append("    slip (%s, %s, %s);" % tuple(num(v, 3) for v in f.slip))
+        out.append("    slip (%s, %s, %s);" % tuple(num(v, 4) for v in f.slip))
     out.append('    color "%s";' % f.color)
     cols = 7 if f.cls == "A" else 5
     if f.cls == "A":
@@ -892,7 +924,7 @@ def fault_text(f):
         grid = control_net(grid)
     out.append("    %s {" % ("control" if f.control else "through"))
     for row in grid:
-        out.append("        %s;" % " ".join("(%s, %s, %s)" % tuple(num(c) for c in p) for p in row))
+        out.append("        %s;" % " ".join("(%s, %s, %s)" % tuple(num(c, 4) for c in p) for p in row))
     out.append("    }")
     out.append("}")
     return "\n".join(out)
@@ -924,6 +956,9 @@ def main():
         "// short (60-200 m), limited in height and 0.3-1 m thick, four of them bare",
         "// surfaces. Dips 60-88 degrees, slips mostly normal dip-slip. Each fault is a",
         "// 4 x 5 (masters 4 x 7) grid of picks at four elevations, a few a control net.",
+        "// Most faults are planar; the masters and a few others are curved along the",
+        "// strike only (each row of picks the same trace moved down the dip), so that",
+        "// every slip, down the dip, lies in its fault wherever it cuts another.",
         "// Relations: %d cuts, %d abuts, %d after, the younger fault always first."
         % (kinds["cuts"], kinds["abuts"], kinds["after"]),
         "",
