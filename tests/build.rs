@@ -464,6 +464,25 @@ fn manifests_of_every_example_are_reviewed() {
     }
 }
 
+/// Every example's relations fit its geometry: building it gives no
+/// consistency (W07xx) warning.
+#[test]
+fn examples_are_consistent() {
+    let paths = common::fault_files("examples");
+    assert!(!paths.is_empty());
+    for path in paths {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let b = built(&std::fs::read_to_string(&path).unwrap());
+        let w07: Vec<String> = b
+            .warnings
+            .iter()
+            .filter(|w| w.code.starts_with("W07"))
+            .map(|w| format!("{}: {}", w.code, w.message))
+            .collect();
+        assert!(w07.is_empty(), "{name}: {w07:#?}");
+    }
+}
+
 #[test]
 fn every_build_code_has_an_input() {
     let named: Vec<String> = common::fault_files("tests/inputs/build")
