@@ -174,10 +174,13 @@ impl View {
     }
 }
 
-/// Points on paper (rounded to 0.01 mm) without repeats and without points
-/// exactly on the line through their neighbours, decided in whole hundredths
-/// of a millimetre; `closed` for a ring.
+/// Points on paper (rounded to 0.01 mm) without repeats and without the
+/// points that lie within half a hundredth of a millimetre of the chord that
+/// skips them (a section through many thin cap triangles crosses many nearly
+/// collinear edges); `closed` for a ring, whose seam is simplified where its
+/// points are exactly on the line through their neighbours.
 fn simplify(pts: Vec<Pt>, closed: bool) -> Vec<Pt> {
+    const HALF_UNIT: f64 = 0.005;
     let key = |p: Pt| [(p[0] * 100.0).round() as i64, (p[1] * 100.0).round() as i64];
     let straight = |a: Pt, b: Pt, c: Pt| {
         let (a, b, c) = (key(a), key(b), key(c));
@@ -185,15 +188,35 @@ fn simplify(pts: Vec<Pt>, closed: bool) -> Vec<Pt> {
             - (b[1] - a[1]) as i128 * (c[0] - b[0]) as i128;
         cross == 0
     };
-    let mut out: Vec<Pt> = Vec::with_capacity(pts.len());
-    for p in pts {
-        if out.last() == Some(&p) {
+    // How far `p` is from the chord a-c (infinite beyond its ends).
+    let off = |p: Pt, a: Pt, c: Pt| {
+        let (dx, dy) = (c[0] - a[0], c[1] - a[1]);
+        let l2 = dx * dx + dy * dy;
+        if l2 == 0.0 {
+            return f64::INFINITY;
+        }
+        let t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2;
+        if !(0.0..=1.0).contains(&t) {
+            return f64::INFINITY;
+        }
+        ((p[0] - a[0]) * dy - (p[1] - a[1]) * dx).abs() / l2.sqrt()
+    };
+    let mut r: Vec<Pt> = pts;
+    r.dedup();
+    let mut out: Vec<Pt> = Vec::with_capacity(r.len());
+    let mut skipped: Vec<Pt> = Vec::new();
+    for (i, &p) in r.iter().enumerate() {
+        if out.is_empty() || i + 1 == r.len() {
+            out.push(p);
             continue;
         }
-        while out.len() >= 2 && straight(out[out.len() - 2], out[out.len() - 1], p) {
-            out.pop();
+        let (a, c) = (out[out.len() - 1], r[i + 1]);
+        if off(p, a, c) <= HALF_UNIT && skipped.iter().all(|&q| off(q, a, c) <= HALF_UNIT) {
+            skipped.push(p);
+        } else {
+            out.push(p);
+            skipped.clear();
         }
-        out.push(p);
     }
     if closed {
         loop {
