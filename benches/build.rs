@@ -1,6 +1,9 @@
-//! Whole builds, source text to .glb bytes in memory: the examples, and
+//! Whole builds, source text to .glb bytes in memory: the examples;
 //! generated networks of 100 and 1,000 faults at 40 x 30 without relations
-//! (interactions are measured separately once they exist).
+//! (bodies only); and with relations (cuts, abuts: the interaction stage and
+//! the consistency checks) of 100, 1,000 and 5,000 faults at 40 x 30 and of
+//! 100 faults at 160 x 80. The generator keeps the density constant, so the
+//! cost should grow about linearly with the number of faults.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 
@@ -19,7 +22,7 @@ fn build_glb(src: &str) -> usize {
 
 fn bench_examples(c: &mut Criterion) {
     let mut g = c.benchmark_group("build_example");
-    for name in ["minimal", "paper-network"] {
+    for name in ["minimal", "figure4", "paper-network", "powerhouse"] {
         let path = format!("{}/examples/{name}.fault", env!("CARGO_MANIFEST_DIR"));
         let src = std::fs::read_to_string(path).expect("example");
         g.bench_with_input(BenchmarkId::from_parameter(name), &src, |b, s| {
@@ -46,5 +49,28 @@ fn bench_generated(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_examples, bench_generated);
+fn bench_interactions(c: &mut Criterion) {
+    let mut g = c.benchmark_group("build_with_relations");
+    g.sample_size(10);
+    for (faults, resolution) in [
+        (100, (40, 30)),
+        (1_000, (40, 30)),
+        (5_000, (40, 30)),
+        (100, (160, 80)),
+    ] {
+        let src = generate::network(&generate::NetworkSpec {
+            faults,
+            resolution,
+            seed: 11,
+            relations: true,
+        });
+        let id = format!("{faults}@{}x{}", resolution.0, resolution.1);
+        g.bench_with_input(BenchmarkId::from_parameter(id), &src, |b, s| {
+            b.iter(|| black_box(build_glb(s)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_examples, bench_generated, bench_interactions);
 criterion_main!(benches);

@@ -51,10 +51,11 @@ pub const SMALL_SLIP_FACTOR: f64 = 4.0;
 const SHEET_COSINE: f64 = 0.8;
 
 /// W0702 reports the gap to within the model tolerance or this fraction of
-/// it, whichever is larger (a gap of 80 m to within 8 cm): enough to say how
+/// it, whichever is larger (a gap of 80 m to within 4 m): enough to say how
 /// far a fault falls short, and it spares the closest-pair search most of
-/// the nearly equidistant pairs of nearly parallel faults.
-pub const GAP_PRECISION: f64 = 1e-3;
+/// the nearly equidistant pairs of nearly parallel faults (at 1e-3 the
+/// search took half of a 1,000-fault build).
+pub const GAP_PRECISION: f64 = 5e-2;
 
 type P = [f64; 3];
 
