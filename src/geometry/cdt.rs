@@ -56,9 +56,8 @@ pub(crate) fn region(points: &[[f64; 2]], edges: &[(u32, u32)]) -> Option<Vec<[u
             if e.is_constraint_edge() {
                 continue;
             }
-            let Some(g) = e.rev().face().as_inner() else {
-                return None;
-            };
+            // Reaching the outer face: the edges do not close a region.
+            let g = e.rev().face().as_inner()?;
             match inside[g.fix().index()] {
                 0 => {
                     inside[g.fix().index()] = 1;
