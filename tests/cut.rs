@@ -75,7 +75,7 @@ fn a_plane_zone_splits_a_body_into_two_closed_pieces_on_its_faces() {
     };
     let x = dipping_body(2.0);
     let feet = Feet::default();
-    let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+    let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
         closed_with_positive_volume(&p.mesh, side.short());
         assert!(!p.border.is_empty());
@@ -107,7 +107,7 @@ fn pieces_and_the_zone_conserve_volume() {
         };
         let x = dipping_body(3.0);
         let feet = Feet::default();
-        let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+        let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
         let (hw, fw) = (hw.mesh, fw.mesh);
         let inside = cut::inside(&x, &zone, true, &feet).unwrap();
         closed_with_positive_volume(&inside, "the zone's share");
@@ -141,7 +141,7 @@ fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
     let feet = Feet::default();
     // The cylinder's normal points outward (its mean is horizontal, to the
     // north-east: east decides); check which radius each side ends on.
-    let (hw, fw) = cut::sides(&x, &x, &zone, true, &feet).unwrap();
+    let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
         closed_with_positive_volume(&p.mesh, side.short());
         let radii: Vec<f64> = p.border.iter().map(|(b, _)| b[0].hypot(b[1])).collect();
@@ -167,7 +167,7 @@ fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
     };
     let x = dipping_body(0.0);
     let feet = Feet::default();
-    let (hw, fw) = cut::sides(&x, &x, &zone, false, &feet).unwrap();
+    let (hw, fw) = cut::sides(&x, &x, &zone, false).unwrap();
     let area = hw.mesh.area() + fw.mesh.area();
     assert!((area - x.area()).abs() <= 1e-9 * x.area());
     for (b, _) in hw.border.iter().chain(&fw.border) {
@@ -238,7 +238,7 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
         })
         .unwrap();
     x.triangles.remove(k);
-    let e = cut::sides(&x, &x, &zone, true, &Feet::default()).err();
+    let e = cut::sides(&x, &x, &zone, true).err();
     assert!(
         matches!(
             e,

@@ -200,8 +200,7 @@ fn abut(own: &[Portion], x: &Zone, closed: bool) -> Result<Vec<Portion>, cut::Cu
     let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
     let mut area = [0.0; 2];
     for p in own {
-        let feet = cut::Feet::default();
-        let (hw, fw) = cut::sides(&p.mesh, &p.mesh, x, closed, &feet)?;
+        let (hw, fw) = cut::sides(&p.mesh, &p.mesh, x, closed)?;
         for (k, piece) in [hw, fw].into_iter().enumerate() {
             if piece.mesh.triangles.is_empty() {
                 continue;
@@ -259,19 +258,23 @@ fn cut_fault(
     let mut pieces: Vec<(&Portion, Side, Piece)> = Vec::new();
     let mut deviation: f64 = 0.0;
     if !slit && !apart {
-        for p in portions {
-            let feet = cut::Feet::default();
-            let (hw, fw) = match job.mode {
+        // The parts of X are cut in parallel, collected in order.
+        let cut: Vec<Result<(Piece, Piece), cut::CutError>> = portions
+            .par_iter()
+            .map(|p| match job.mode {
                 CutMode::Large => {
                     let moved = cut::translate(&p.mesh, slip);
-                    cut::sides(&moved, &p.mesh, y, closed, &feet)?
+                    cut::sides(&moved, &p.mesh, y, closed)
                 }
                 CutMode::Small => {
                     let mut m = p.mesh.clone();
                     cut::drag(&mut m, y, slip, reach, None);
-                    cut::sides(&m, &m, y, closed, &feet)?
+                    cut::sides(&m, &m, y, closed)
                 }
-            };
+            })
+            .collect();
+        for (p, c) in portions.iter().zip(cut) {
+            let (hw, fw) = c?;
             for (side, pc) in [(Side::Hanging, hw), (Side::Foot, fw)] {
                 // Measured from scratch, not with the feet the cut used.
                 for &(b, _) in &pc.border {

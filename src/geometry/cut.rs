@@ -149,18 +149,26 @@ pub fn cut_at(
 /// cut from the same edges face by face, their caps are the same triangles,
 /// and their volumes add up to the mesh's to rounding (not just to the
 /// caps' sag on a curved zone).
+///
+/// The two sides are cut in parallel (each with its own memo of feet; a
+/// foot is a pure function of the point, so the results do not depend on
+/// it).
 pub fn sides(
     hw_source: &TriMesh,
     fw_source: &TriMesh,
     zone: &Zone,
     closed: bool,
-    feet: &Feet,
 ) -> Result<(Piece, Piece), CutError> {
     let h = zone.half;
-    let fw = cut_at(fw_source, zone, -h, false, closed, feet)?;
-    let rest = cut_at(hw_source, zone, -h, true, closed, feet)?;
-    let hw = cut_at(&rest.mesh, zone, h, true, closed, feet)?;
-    Ok((hw, fw))
+    let (fw, hw) = rayon::join(
+        || cut_at(fw_source, zone, -h, false, closed, &Feet::default()),
+        || {
+            let feet = Feet::default();
+            let rest = cut_at(hw_source, zone, -h, true, closed, &feet)?;
+            cut_at(&rest.mesh, zone, h, true, closed, &feet)
+        },
+    );
+    Ok((hw?, fw?))
 }
 
 /// The part of `mesh` inside the zone (between its faces), capped: what a
