@@ -74,7 +74,6 @@ fn a_plane_zone_splits_a_body_into_two_closed_pieces_on_its_faces() {
         snap: 1e-6,
     };
     let x = dipping_body(2.0);
-    let feet = Feet::default();
     let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
         closed_with_positive_volume(&p.mesh, side.short());
@@ -138,7 +137,6 @@ fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
         snap: 1e-6,
     };
     let x = dipping_body(2.0);
-    let feet = Feet::default();
     // The cylinder's normal points outward (its mean is horizontal, to the
     // north-east: east decides); check which radius each side ends on.
     let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
@@ -166,7 +164,6 @@ fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
         snap: 1e-6,
     };
     let x = dipping_body(0.0);
-    let feet = Feet::default();
     let (hw, fw) = cut::sides(&x, &x, &zone, false).unwrap();
     let area = hw.mesh.area() + fw.mesh.area();
     assert!((area - x.area()).abs() <= 1e-9 * x.area());
