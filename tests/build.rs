@@ -2,9 +2,7 @@
 //! deterministic and a failed build writes nothing.
 
 mod common;
-
-use std::path::Path;
-use std::process::Command;
+use common::faultline;
 
 use faultline::build::{build, network::Network, Built, Timings};
 
@@ -283,14 +281,6 @@ fn world_coordinates_keep_millimetres() {
             assert!((p[k] - q[k]).abs() < 1e-3, "{p:?} vs {q:?}");
         }
     }
-}
-
-fn faultline(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_faultline"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
 }
 
 #[test]

@@ -52,6 +52,15 @@ fn dipping_body(thickness: f64) -> TriMesh {
     body::body(&s.grid(41, 21, true), thickness).unwrap().mesh
 }
 
+/// The zone of half thickness `half` about the surface `proj` projects onto.
+fn zone<'a>(proj: &'a Projector<'a>, half: f64) -> Zone<'a> {
+    Zone {
+        proj,
+        half,
+        snap: 1e-6,
+    }
+}
+
 fn closed_with_positive_volume(m: &TriMesh, what: &str) {
     assert!(!m.triangles.is_empty(), "{what} is empty");
     let t = m.topology_welded();
@@ -68,11 +77,7 @@ fn a_plane_zone_splits_a_body_into_two_closed_pieces_on_its_faces() {
     let y = wall();
     let grid = y.grid(8, 8, true);
     let proj = Projector::new(&y, &grid);
-    let zone = Zone {
-        proj: &proj,
-        half: 1.5,
-        snap: 1e-6,
-    };
+    let zone = zone(&proj, 1.5);
     let x = dipping_body(2.0);
     let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
@@ -99,11 +104,7 @@ fn pieces_and_the_zone_conserve_volume() {
     for (name, y) in [("wall", wall()), ("cylinder", quarter_cylinder(60.0))] {
         let grid = y.grid(40, 8, true);
         let proj = Projector::new(&y, &grid);
-        let zone = Zone {
-            proj: &proj,
-            half: 1.0,
-            snap: 1e-6,
-        };
+        let zone = zone(&proj, 1.0);
         let x = dipping_body(3.0);
         let feet = Feet::default();
         let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
@@ -158,11 +159,7 @@ fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
     let y = wall();
     let grid = y.grid(8, 8, true);
     let proj = Projector::new(&y, &grid);
-    let zone = Zone {
-        proj: &proj,
-        half: 0.0,
-        snap: 1e-6,
-    };
+    let zone = zone(&proj, 0.0);
     let x = dipping_body(0.0);
     let (hw, fw) = cut::sides(&x, &x, &zone, false).unwrap();
     let area = hw.mesh.area() + fw.mesh.area();
@@ -177,11 +174,7 @@ fn the_drag_is_rigid_beyond_its_reach_and_smooth_inside() {
     let y = wall();
     let grid = y.grid(8, 8, true);
     let proj = Projector::new(&y, &grid);
-    let zone = Zone {
-        proj: &proj,
-        half: 1.0,
-        snap: 1e-6,
-    };
+    let zone = zone(&proj, 1.0);
     let x = dipping_body(1.0);
     let mut m = x.clone();
     let slip = [0.0, 0.0, -3.0];
@@ -218,11 +211,7 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
     let y = wall();
     let grid = y.grid(8, 8, true);
     let proj = Projector::new(&y, &grid);
-    let zone = Zone {
-        proj: &proj,
-        half: 1.0,
-        snap: 1e-6,
-    };
+    let zone = zone(&proj, 1.0);
     // A closed body without one triangle that the upper face crosses: the
     // cut has open ends.
     let mut x = dipping_body(2.0);

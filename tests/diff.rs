@@ -4,7 +4,6 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use faultline::build::{build, Built, Timings};
 use faultline::diff::{self, Change, Value};
@@ -468,17 +467,11 @@ fn profiles_added_removed_changed() {
 
 // The command line.
 
-fn faultline(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_faultline"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("runs")
+fn faultline(args: &[&str]) -> std::process::Output {
+    common::faultline(args, std::path::Path::new(env!("CARGO_MANIFEST_DIR")))
 }
 
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited")
-}
+use common::code;
 
 fn path(name: &str) -> String {
     input(name).display().to_string()

@@ -54,3 +54,18 @@ pub fn part(
         mesh,
     }
 }
+
+/// Runs the `faultline` binary with `args` in `dir` (without colour).
+pub fn faultline(args: &[&str], dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_faultline"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("faultline runs")
+}
+
+/// The exit code of a finished command.
+pub fn code(o: &std::process::Output) -> i32 {
+    o.status.code().expect("exited")
+}
