@@ -215,11 +215,13 @@ impl<'a> Projector<'a> {
     pub fn foot_from(&self, p: [f64; 3], (mut u, mut v): (f64, f64)) -> Foot {
         let (u0, u1) = self.surface.domain_u();
         let (v0, v1) = self.surface.domain_v();
-        // Steps below 1e-12 of the domain move the foot by far less than any
+        // Steps below 1e-10 of the domain move the foot by far less than any
         // tolerance (the distance error is second order in them); a step that
-        // does not shrink means rounding has taken over.
-        let tiny = 1e-12 * ((u1 - u0) + (v1 - v0));
+        // does not shrink means rounding has taken over. Such a last step is
+        // not taken, so the derivatives at hand are the foot's.
+        let tiny = 1e-10 * ((u1 - u0) + (v1 - v0));
         let mut last = f64::INFINITY;
+        let mut at = None;
         for _ in 0..MAX_NEWTON {
             // Gauss-Newton: the residual terms of the Hessian are the
             // distance times the curvature, small where feet are asked for
@@ -231,19 +233,21 @@ impl<'a> Projector<'a> {
             let (a, b, c) = (dot(su, su), dot(su, sv), dot(sv, sv));
             let det = a * c - b * b;
             if det.is_nan() || det <= 0.0 || !det.is_finite() {
+                at = Some((s, su, sv));
                 break;
             }
             let du = -(c * g[0] - b * g[1]) / det;
             let dv = -(a * g[1] - b * g[0]) / det;
             let (nu, nv) = ((u + du).clamp(u0, u1), (v + dv).clamp(v0, v1));
             let moved = (nu - u).abs() + (nv - v).abs();
-            (u, v) = (nu, nv);
             if moved <= tiny || (moved < 1e3 * tiny && moved >= 0.5 * last) {
+                at = Some((s, su, sv));
                 break;
             }
+            (u, v) = (nu, nv);
             last = moved;
         }
-        let (point, su, sv) = self.surface.first_derivatives(u, v);
+        let (point, su, sv) = at.unwrap_or_else(|| self.surface.first_derivatives(u, v));
         let n = match unit(cross(su, sv)) {
             Some(n) => n,
             None => self.surface.normal(u, v),
