@@ -163,7 +163,8 @@ pub fn interact(
             .into_par_iter()
             .map(|(job, portions)| {
                 let older = &sources[job.older];
-                let out = cut_fault(&portions, older, &z, src.id, &job, bounds);
+                let spacing = projectors[job.older].margin();
+                let out = cut_fault(&portions, older, &z, src.id, &job, bounds, spacing);
                 (job, portions, out)
             })
             .collect();
@@ -231,6 +232,8 @@ fn cut_fault(
     yid: FaultId,
     job: &CutJob,
     bounds: Option<([f64; 3], [f64; 3])>,
+    // The older fault's sample spacing.
+    x_spacing: f64,
 ) -> Result<CutDone, cut::CutError> {
     let closed = older.thickness > 0.0;
     let reach = (2.0 * 2.0 * y.half).max(2.0 * norm(job.slip));
@@ -319,7 +322,7 @@ fn cut_fault(
     let (offset, expected) = if slit || apart {
         (None, None)
     } else {
-        offset(older, y, mode, slip, reach, bounds)
+        offset(older, y, mode, slip, reach, bounds, x_spacing)
     };
     let measurement = Measurement {
         mode: match mode {
@@ -411,6 +414,7 @@ fn offset(
     slip: [f64; 3],
     reach: f64,
     bounds: Option<([f64; 3], [f64; 3])>,
+    x_spacing: f64,
 ) -> (Option<f64>, Option<f64>) {
     let g = x.grid;
     let (moved, level) = match mode {
@@ -430,7 +434,7 @@ fn offset(
             cut::drag(&mut m, y, slip, reach, None);
             // Past the reach by a sample spacing, so that both samples on
             // either side of the trace moved rigidly.
-            (m.positions, y.half + reach + spacing(g))
+            (m.positions, y.half + reach + x_spacing)
         }
     };
     let dm = distances(&moved, y, level);
@@ -458,29 +462,6 @@ fn offset(
         .collect();
     ds.sort_by(f64::total_cmp);
     (ds.get(ds.len() / 2).copied(), expected)
-}
-
-/// The largest distance between neighbouring samples of a grid.
-fn spacing(g: &SurfaceGrid) -> f64 {
-    let mut s: f64 = 0.0;
-    for i in 0..g.nu {
-        for j in 0..g.nv {
-            let p = g.positions[g.index(i, j)];
-            if i + 1 < g.nu {
-                s = s.max(crate::geometry::vec3::dist(
-                    p,
-                    g.positions[g.index(i + 1, j)],
-                ));
-            }
-            if j + 1 < g.nv {
-                s = s.max(crate::geometry::vec3::dist(
-                    p,
-                    g.positions[g.index(i, j + 1)],
-                ));
-            }
-        }
-    }
-    s
 }
 
 /// Whether `p` lies in the closed box (everywhere without one).

@@ -59,8 +59,9 @@
 
 use std::fmt;
 
-use super::mesh::{cross, dot, norm, norm2, sub, TriMesh};
+use super::mesh::TriMesh;
 use super::sampled::SurfaceGrid;
+use super::vec3::{cross, dot, norm, norm2, sub};
 
 /// A positive thickness below this fraction of the grid's scale (its bounding
 /// box diagonal or its largest coordinate magnitude, whichever is larger) is

@@ -89,33 +89,9 @@ impl Zone<'_> {
         }
     }
 
-    /// The side of the zone a point lies on (by its foot), and whether it
-    /// lies outside the zone.
-    pub fn side_of(&self, p: [f64; 3]) -> (Side, bool) {
-        let d = self.proj.foot(p).distance;
-        let side = if d > 0.0 { Side::Hanging } else { Side::Foot };
-        (side, d.abs() > self.half)
-    }
-
     /// `slip` without its component along `normal` (a unit vector).
     pub fn project_slip(slip: [f64; 3], normal: [f64; 3]) -> [f64; 3] {
         sub(slip, scale(normal, dot(slip, normal)))
-    }
-
-    /// The area-weighted mean oriented normal of the zone where `mesh` comes
-    /// within `reach` of its mid-surface (over its whole grid if nowhere).
-    pub fn mean_normal_near(&self, mesh: &TriMesh, reach: f64) -> Option<[f64; 3]> {
-        let mut sum = [0.0; 3];
-        let mut hint = (0, 0);
-        for &p in &mesh.positions {
-            if self.proj.side_hint(p, &mut hint).abs() <= reach + self.proj.margin() {
-                let f = self.proj.foot_near(p, &mut hint);
-                if f.inside && f.distance.abs() <= reach {
-                    sum = add(sum, f.normal);
-                }
-            }
-        }
-        unit(sum)
     }
 }
 

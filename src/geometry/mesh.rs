@@ -4,6 +4,8 @@
 //! origin before narrowing to f32. Triangles are counter-clockwise seen from the
 //! side their normal points to; for a closed body that is outward.
 
+use super::vec3::{cross, dot, norm, norm2, sub};
+
 /// An indexed triangle mesh with one normal per vertex.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriMesh {
@@ -260,28 +262,4 @@ fn fan_components(fan: &[(u32, u32, u32)], nodes: &mut Vec<u32>, parent: &mut Ve
         }
     }
     groups
-}
-
-pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(crate) fn norm2(a: [f64; 3]) -> f64 {
-    dot(a, a)
-}
-
-pub(crate) fn norm(a: [f64; 3]) -> f64 {
-    norm2(a).sqrt()
 }

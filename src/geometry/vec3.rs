@@ -1,4 +1,5 @@
-//! Small 3-vector helpers on `[f64; 3]`, shared by the cut stage's modules.
+//! Small 3-vector helpers on `[f64; 3]`, shared by the geometry core and the
+//! build stage.
 
 pub fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
@@ -24,8 +25,12 @@ pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+pub fn norm2(a: [f64; 3]) -> f64 {
+    dot(a, a)
+}
+
 pub fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
+    norm2(a).sqrt()
 }
 
 pub fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {

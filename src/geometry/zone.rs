@@ -86,11 +86,6 @@ impl<'p, 's> Face<'p, 's> {
         self.feet.borrow_mut().insert(key, f);
         f
     }
-
-    /// How far `p` is from the face (0 on it).
-    pub fn deviation(&self, p: [f64; 3]) -> f64 {
-        (self.proj.foot(p).distance - self.level).abs()
-    }
 }
 
 impl Cutter for Face<'_, '_> {
