@@ -29,7 +29,7 @@ use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, dot, norm, scale, sub, unit};
+use crate::geometry::vec3::{add, dist, dot, norm, scale, sub, unit};
 use crate::model::{FaultId, Model, RelationKind};
 use crate::syntax::ast::CutMode;
 
@@ -237,12 +237,18 @@ fn cut_fault(
 ) -> Result<CutDone, cut::CutError> {
     let closed = older.thickness > 0.0;
     let reach = (2.0 * 2.0 * y.half).max(2.0 * norm(job.slip));
-    let far = y.half + reach;
     let g = older.grid;
     // X's mid-surface against Y's: the trace, whether Y divides X inside the
     // bounds (every trace point has its foot on Y proper), Y's mean normal
-    // where they meet.
-    let d = distances(&g.positions, y, far);
+    // where they meet. The distances also serve the offset measurement, at
+    // Y's hanging-wall face (large) or past the drag's reach by a sample
+    // spacing, so that both samples on either side of the trace moved
+    // rigidly (small).
+    let measured_at = match job.mode {
+        CutMode::Large => y.half,
+        CutMode::Small => y.half + reach + x_spacing,
+    };
+    let d = distances(g.nu, g.nv, &g.positions, y, &[0.0, measured_at]);
     let trace = level_trace(g.nu, g.nv, &g.positions, &d, 0.0, y, bounds);
     // Crossing only Y's continuation past its edge: they do not meet (W0702
     // says so); X is left as it is. Crossing Y and its continuation: Y ends
@@ -322,7 +328,7 @@ fn cut_fault(
     let (offset, expected) = if slit || apart {
         (None, None)
     } else {
-        offset(older, y, mode, slip, reach, bounds, x_spacing)
+        offset(older, &d, y, mode, slip, reach, bounds, measured_at)
     };
     let measurement = Measurement {
         mode: match mode {
@@ -342,22 +348,56 @@ fn cut_fault(
     })
 }
 
-/// Signed distances to Y's mid-surface: exact (from the foot) within `far`
-/// of it (and a sample spacing), from the nearest sample's tangent plane
-/// beyond, which decides the side and nothing more.
-fn distances(positions: &[[f64; 3]], y: &Zone, far: f64) -> Vec<f64> {
+/// Signed distances to Y's mid-surface of a sampled surface (`nu` x `nv`
+/// samples), for its traces at `levels`: exact (from the foot) where a level
+/// may be within two sample spacings (the distance changes by at most about
+/// twice the distance moved, allowing for Y's tangent continuation past its
+/// edges), so both ends of every grid edge that crosses a level are exact.
+/// Elsewhere the value is only on the right side of every level: the quick
+/// distance from the nearest sample's tangent plane, or, where the last
+/// point valued is far enough from every level, that point's value.
+fn distances(nu: usize, nv: usize, positions: &[[f64; 3]], y: &Zone, levels: &[f64]) -> Vec<f64> {
+    let near = 2.0 * spacing(nu, nv, positions) + y.proj.margin();
+    let clear = |d: f64, by: f64| levels.iter().all(|&l| (d - l).abs() > by);
     let mut hint = (0, 0);
+    // The last point valued, its value and the value's error bound.
+    let mut last: Option<([f64; 3], f64, f64)> = None;
     positions
         .iter()
         .map(|&p| {
-            let q = y.proj.side_hint(p, &mut hint);
-            if q.abs() > far + y.proj.margin() {
-                q
-            } else {
-                y.proj.foot_near(p, &mut hint).distance
+            if let Some((q, dq, err)) = last {
+                if clear(dq, 2.0 * dist(p, q) + near + err) {
+                    return dq;
+                }
             }
+            let quick = y.proj.side_hint(p, &mut hint);
+            let err = y.proj.hint_error(quick);
+            let (d, err) = if clear(quick, near.max(err)) {
+                (quick, err)
+            } else {
+                (y.proj.foot_near(p, &mut hint).distance, 0.0)
+            };
+            last = Some((p, d, err));
+            d
         })
         .collect()
+}
+
+/// The largest distance between neighbouring samples of a grid.
+fn spacing(nu: usize, nv: usize, positions: &[[f64; 3]]) -> f64 {
+    let at = |i: usize, j: usize| positions[i * nv + j];
+    let mut s: f64 = 0.0;
+    for i in 0..nu {
+        for j in 0..nv {
+            if i + 1 < nu {
+                s = s.max(dist(at(i, j), at(i + 1, j)));
+            }
+            if j + 1 < nv {
+                s = s.max(dist(at(i, j), at(i, j + 1)));
+            }
+        }
+    }
+    s
 }
 
 /// A segment of a trace on Y, inside the bounds.
@@ -407,24 +447,25 @@ fn level_trace(
 /// faults). Returns the median distance of the displaced trace's points from
 /// the undisplaced trace, and the projected slip's component across that
 /// trace, which it should equal.
+#[allow(clippy::too_many_arguments)]
 fn offset(
     x: &Source,
+    // Distances of X's samples, exact near `level`.
+    d: &[f64],
     y: &Zone,
     mode: CutMode,
     slip: [f64; 3],
     reach: f64,
     bounds: Option<([f64; 3], [f64; 3])>,
-    x_spacing: f64,
+    level: f64,
 ) -> (Option<f64>, Option<f64>) {
     let g = x.grid;
-    let (moved, level) = match mode {
-        CutMode::Large => (
-            g.positions
-                .iter()
-                .map(|&p| add(p, slip))
-                .collect::<Vec<_>>(),
-            y.half,
-        ),
+    let moved = match mode {
+        CutMode::Large => g
+            .positions
+            .iter()
+            .map(|&p| add(p, slip))
+            .collect::<Vec<_>>(),
         CutMode::Small => {
             let mut m = TriMesh {
                 positions: g.positions.clone(),
@@ -432,13 +473,10 @@ fn offset(
                 triangles: Vec::new(),
             };
             cut::drag(&mut m, y, slip, reach, None);
-            // Past the reach by a sample spacing, so that both samples on
-            // either side of the trace moved rigidly.
-            (m.positions, y.half + reach + x_spacing)
+            m.positions
         }
     };
-    let dm = distances(&moved, y, level);
-    let d = &distances(&g.positions, y, level);
+    let dm = distances(g.nu, g.nv, &moved, y, &[level]);
     let feet = |t: Vec<TracePiece>| -> Vec<[[f64; 3]; 2]> {
         t.into_iter().filter(|t| t.on_y).map(|t| t.feet).collect()
     };

@@ -175,7 +175,13 @@ impl<'a> Projector<'a> {
     /// it than the hint's error bound (from the sample spacing and the
     /// largest angle between neighbouring normals; zero for a plane).
     pub fn sure(&self, quick: f64, level: f64) -> bool {
-        (quick - level).abs() > self.sure_abs + quick.abs() * self.sure_rel
+        (quick - level).abs() > self.hint_error(quick)
+    }
+
+    /// The bound on the error of the quick distance `quick` that
+    /// [`Projector::sure`] uses.
+    pub fn hint_error(&self, quick: f64) -> f64 {
+        self.sure_abs + quick.abs() * self.sure_rel
     }
 
     /// Mean lengths of the surface per unit of u and of v (from the
