@@ -8,8 +8,8 @@
 //! hanging-wall one displaced by the slip projected onto Y:
 //!
 //! - `large`: the hanging-wall part is X moved rigidly by the slip, then cut;
-//!   X is built past the bounds by the largest slip (the bounds clip comes
-//!   after this stage), so no gap opens at the model's edge.
+//!   X is built past the bounds by the sum of the slips of its cuts (the
+//!   bounds clip comes after this stage), so no gap opens at the model's edge.
 //! - `small`: X is dragged across Y's zone ([`cut::drag`]), the drag
 //!   reaching max(2 t_Y, 2 |slip|) beyond Y's faces, then Y's zone is cut out.
 //! - Where Y ends inside a part of X (the cut would run along Y's tangent
@@ -42,7 +42,7 @@ pub struct Source<'a> {
     /// The mid-surface samples the body was built from.
     pub grid: &'a SurfaceGrid,
     pub thickness: f64,
-    /// The body (clipped to the bounds grown by the largest slip).
+    /// The body (clipped to the bounds grown by the slips that move it).
     pub mesh: TriMesh,
 }
 

@@ -140,38 +140,35 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         return Err(errors);
     }
 
-    // Bodies are first clipped to the bounds grown by the largest slip and
-    // thickness (so that a displaced part still fills the bounds), and to the
-    // bounds themselves after the interactions.
-    let grown = model.frame.bounds.map(|b| {
-        let m = interaction_margin(model);
-        Aabb {
-            min: b.min.map(|c| c - m),
-            max: b.max.map(|c| c + m),
-        }
-    });
-    if let Some(bounds) = grown {
+    // Bodies are first clipped to the bounds grown by how far the cuts can
+    // move each fault's parts (so that a displaced part still fills the
+    // bounds), and to the bounds themselves after the interactions; a body
+    // the interactions leave as it is, to the bounds at once.
+    let margins = interaction_margins(model);
+    let touched = touched(model);
+    if let Some(bounds) = model.frame.bounds {
         let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip", || {
             geometry
                 .par_iter_mut()
                 .map(|g| {
                     let fault = &model.faults[g.id.index()];
-                    clip::clip_in_place(
-                        &mut g.body.mesh,
-                        bounds.min,
-                        bounds.max,
-                        fault.thickness > 0.0,
+                    let (min, max) = if touched[g.id.index()] {
+                        grown(&g.body.mesh, &bounds, margins[g.id.index()])
+                    } else {
+                        (bounds.min, bounds.max)
+                    };
+                    clip::clip_in_place(&mut g.body.mesh, min, max, fault.thickness > 0.0).map_err(
+                        |e| {
+                            Diagnostic::error(
+                                codes::SURFACE_FAILED,
+                                format!(
+                                    "the body of fault `{}` cannot be clipped to the bounds",
+                                    fault.name
+                                ),
+                            )
+                            .primary(spans.faults[g.id.index()], e.to_string())
+                        },
                     )
-                    .map_err(|e| {
-                        Diagnostic::error(
-                            codes::SURFACE_FAILED,
-                            format!(
-                                "the body of fault `{}` cannot be clipped to the bounds",
-                                fault.name
-                            ),
-                        )
-                        .primary(spans.faults[g.id.index()], e.to_string())
-                    })
                 })
                 .collect()
         });
@@ -186,14 +183,15 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         let exact: Vec<std::borrow::Cow<'_, crate::geometry::mesh::TriMesh>> = geometry
             .par_iter()
             .map(|g| match model.frame.bounds {
-                Some(b) => {
+                Some(b) if touched[g.id.index()] => {
                     let closed = model.faults[g.id.index()].thickness > 0.0;
                     clip::clip_to_box(&g.body.mesh, b.min, b.max, closed).map_or(
                         std::borrow::Cow::Borrowed(&g.body.mesh),
                         std::borrow::Cow::Owned,
                     )
                 }
-                None => std::borrow::Cow::Borrowed(&g.body.mesh),
+                // Not touched by the interactions: clipped to the bounds above.
+                _ => std::borrow::Cow::Borrowed(&g.body.mesh),
             })
             .collect();
         let bodies: Vec<_> = geometry
@@ -277,21 +275,63 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
 
 /// How far past the bounds bodies are kept for the interactions: the largest
 /// slip of any cut plus the largest thickness.
-fn interaction_margin(model: &crate::model::Model) -> f64 {
+/// The box a body is clipped to before the interactions: the bounds grown
+/// by `margin`, except on a side where the body reaches less than `margin`
+/// past that. The clip only saves the interactions work (the bounds clip
+/// after them is exact), and a body ending just past a face (a fault drawn
+/// to the bounds' edge plus the margin) would be cut through its rim into
+/// caps of slivers.
+fn grown(
+    mesh: &crate::geometry::mesh::TriMesh,
+    bounds: &Aabb,
+    margin: f64,
+) -> ([f64; 3], [f64; 3]) {
+    let min = bounds.min.map(|c| c - margin);
+    let max = bounds.max.map(|c| c + margin);
+    let Some((lo, hi)) = mesh.bounding_box() else {
+        return (min, max);
+    };
+    let (mut min, mut max) = (min, max);
+    for k in 0..3 {
+        if lo[k] >= min[k] - margin {
+            min[k] = min[k].min(lo[k]);
+        }
+        if hi[k] <= max[k] + margin {
+            max[k] = max[k].max(hi[k]);
+        }
+    }
+    (min, max)
+}
+
+/// Per fault (by index): whether the interactions change its body (it is
+/// cut, or it abuts another). The others are clipped to the bounds once,
+/// before the consistency checks, which then see the body the output gets.
+fn touched(model: &crate::model::Model) -> Vec<bool> {
+    let mut touched = vec![false; model.faults.len()];
+    for r in &model.relations {
+        match r.kind {
+            RelationKind::Cuts { .. } => touched[r.older.index()] = true,
+            RelationKind::Abuts => touched[r.younger.index()] = true,
+            RelationKind::After => {}
+        }
+    }
+    touched
+}
+
+/// Per fault (by index): how far its parts can be moved by the cuts of
+/// younger faults (each moves a hanging wall by at most its slip, and the
+/// moves add up), plus the largest thickness.
+fn interaction_margins(model: &crate::model::Model) -> Vec<f64> {
     let norm = |s: [f64; 3]| (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    let slip = model
-        .relations
-        .iter()
-        .filter_map(|r| match &r.kind {
-            RelationKind::Cuts { slip, .. } => Some(norm(
-                slip.or(model.faults[r.younger.index()].slip)
-                    .unwrap_or([0.0; 3]),
-            )),
-            _ => None,
-        })
-        .fold(0.0, f64::max);
     let thick = model.faults.iter().map(|f| f.thickness).fold(0.0, f64::max);
-    slip + thick
+    let mut margins = vec![thick; model.faults.len()];
+    for r in &model.relations {
+        if let RelationKind::Cuts { slip, .. } = &r.kind {
+            let slip = slip.or(model.faults[r.younger.index()].slip);
+            margins[r.older.index()] += norm(slip.unwrap_or([0.0; 3]));
+        }
+    }
+    margins
 }
 
 /// The network in construction order, with the warnings about its geometry.

@@ -28,7 +28,10 @@
 //!
 //! Each triangle that crosses a plane contributes one directed segment of the
 //! cut; the segments form loops (several, nested, possibly touching at
-//! vertices) that bound the cap. Loops are traced so that touching loops are
+//! vertices) that bound the cap. The cap is the constrained Delaunay
+//! triangulation of the region they bound (spade) unless that would use an
+//! edge along which the body touches the plane from inside. Otherwise the
+//! loops are traced so that touching loops are
 //! separated wherever the region they bound is, the loops winding
 //! counter-clockwise (seen from outside) become outer boundaries and the
 //! clockwise ones holes, each hole is bridged into the smallest outer boundary
@@ -253,8 +256,9 @@ pub(crate) trait Cutter {
     fn chart(&self, p: [f64; 3]) -> [f64; 2];
     /// The normal of a cap vertex at `p`: outward from the kept side.
     fn cap_normal(&self, p: [f64; 3]) -> [f64; 3];
-    /// The cutting surface is curved: caps get the constrained Delaunay
-    /// triangulation, which keeps triangles short across the curvature.
+    /// The cutting surface is curved: where a cap cannot have the
+    /// constrained Delaunay triangulation, the ear-clipped fallback is still
+    /// flipped toward it, to keep triangles short across the curvature.
     const CURVED: bool = false;
 }
 
@@ -752,9 +756,12 @@ struct Cap {
 /// their left), returning triangles over the distinct rim points. No diagonal
 /// runs along a seam (an edge of the body lying in the plane) unless it must.
 ///
-/// With `delaunay` (a curved cutting face) the region is given the
-/// constrained Delaunay triangulation ([`super::cdt`]) when that uses no
-/// forbidden edge; otherwise (and for planes) it is ear-clipped.
+/// The region is given the constrained Delaunay triangulation
+/// ([`super::cdt`]) when that uses no forbidden edge: well-shaped triangles
+/// even where the cut runs straight through many points (a plane through a
+/// planar fault), and on a curved cutting face short triangles across it.
+/// Otherwise it is ear-clipped, slivers flipped, and on a `curved` face
+/// (`delaunay`) improved toward Delaunay by bounded flips.
 fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]], delaunay: bool) -> Result<Cap, CapError> {
     // Distinct points, in lexicographic order.
     let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
@@ -825,13 +832,11 @@ fn cap(rim: &[[[f64; 2]; 2]], seams: &[[[f64; 2]; 2]], delaunay: bool) -> Result
     }
     forbidden.sort_unstable();
     forbidden.dedup();
-    if delaunay {
-        if let Some(t) = delaunay_region(&points, &edges, &forbidden) {
-            return Ok(Cap {
-                points,
-                triangles: t,
-            });
-        }
+    if let Some(t) = delaunay_region(&points, &edges, &forbidden) {
+        return Ok(Cap {
+            points,
+            triangles: t,
+        });
     }
     let loops = trace_loops(&points, &edges);
 
@@ -993,40 +998,57 @@ fn shape(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 /// so the cap still closes the body exactly.
 fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
     const SLIVER: f64 = 1e-3;
+    // More than two triangles on an edge: never flipped across.
+    const MANY: u32 = u32::MAX - 1;
     let pt = |v: u32| points[v as usize];
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    for _ in 0..8 {
-        let mut edges: Vec<((u32, u32), usize)> = Vec::with_capacity(tris.len() * 3);
-        for (k, t) in tris.iter().enumerate() {
-            for e in 0..3 {
-                edges.push((key(t[e], t[(e + 1) % 3]), k));
+    let sliver = |t: &[u32; 3]| {
+        let s = shape(pt(t[0]), pt(t[1]), pt(t[2]));
+        (s.is_nan() || s < SLIVER).then_some(s)
+    };
+    let mut slivers: Vec<(usize, f64)> = tris
+        .iter()
+        .enumerate()
+        .filter_map(|(k, t)| sliver(t).map(|s| (k, s)))
+        .collect();
+    if slivers.is_empty() {
+        return;
+    }
+    // The triangles on each edge, kept up to date across flips.
+    let mut edges: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(tris.len() * 2);
+    for (k, t) in tris.iter().enumerate() {
+        for e in 0..3 {
+            let slot = edges
+                .entry(key(t[e], t[(e + 1) % 3]))
+                .or_insert([u32::MAX; 2]);
+            if slot[0] == u32::MAX {
+                slot[0] = k as u32;
+            } else if slot[1] == u32::MAX {
+                slot[1] = k as u32;
+            } else {
+                slot[1] = MANY;
             }
         }
-        edges.sort_unstable();
-        let neighbour = |e: (u32, u32), not: usize| -> Option<usize> {
-            let i = edges.partition_point(|x| x.0 < e);
-            let run: Vec<usize> = edges[i..]
-                .iter()
-                .take_while(|x| x.0 == e)
-                .map(|x| x.1)
-                .collect();
-            match run.as_slice() {
-                [a, b] if *a == not => Some(*b),
-                [a, b] if *b == not => Some(*a),
-                _ => None,
-            }
-        };
+    }
+    let mut touched = vec![false; tris.len()];
+    for pass in 0..8 {
+        // A pass visits the slivers in order; a triangle not yet touched in
+        // the pass is as it was when the pass began, and so is its shape.
+        if pass > 0 {
+            slivers.clear();
+            slivers.extend(
+                tris.iter()
+                    .enumerate()
+                    .filter_map(|(k, t)| sliver(t).map(|s| (k, s))),
+            );
+            touched.iter_mut().for_each(|t| *t = false);
+        }
         let mut flipped = false;
-        let mut touched = vec![false; tris.len()];
-        for k in 0..tris.len() {
+        for &(k, old_k) in &slivers {
             if touched[k] {
                 continue;
             }
             let t = tris[k];
-            let old_k = shape(pt(t[0]), pt(t[1]), pt(t[2]));
-            if old_k >= SLIVER {
-                continue;
-            }
             // The longest edge p -> q of t = (p, q, r).
             let e = (0..3)
                 .max_by(|&i, &j| {
@@ -1035,9 +1057,14 @@ fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32;
                 })
                 .unwrap_or(0);
             let (p, q, r) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
-            let Some(m) = neighbour(key(p, q), k).filter(|&m| !touched[m]) else {
-                continue;
+            let m = match edges.get(&key(p, q)) {
+                Some(&[a, b]) if b != MANY && b != u32::MAX && a == k as u32 => b as usize,
+                Some(&[a, b]) if b != MANY && b == k as u32 => a as usize,
+                _ => continue,
             };
+            if touched[m] {
+                continue;
+            }
             let u = tris[m];
             let Some(s) = u.iter().copied().find(|&v| v != p && v != q) else {
                 continue;
@@ -1058,6 +1085,25 @@ fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32;
                 touched[k] = true;
                 touched[m] = true;
                 flipped = true;
+                // (p, q) becomes (r, s); (q, r) moves from k to m, (p, s)
+                // from m to k.
+                edges.remove(&key(p, q));
+                let (k, m) = (k as u32, m as u32);
+                let slot = edges.entry(key(r, s)).or_insert([u32::MAX; 2]);
+                *slot = if slot[0] == u32::MAX {
+                    [k, m]
+                } else {
+                    [slot[0], MANY]
+                };
+                for (x, y, from, to) in [(q, r, k, m), (p, s, m, k)] {
+                    if let Some(slot) = edges.get_mut(&key(x, y)) {
+                        for t in slot.iter_mut() {
+                            if *t == from {
+                                *t = to;
+                            }
+                        }
+                    }
+                }
             }
         }
         if !flipped {
