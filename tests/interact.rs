@@ -318,3 +318,34 @@ f2 abuts f1;
     );
     assert!(f2[0].mesh.topology_welded().is_closed_manifold());
 }
+
+#[test]
+fn parts_moved_by_several_cuts_still_fill_the_bounds() {
+    // The wall x (y = 50) reaches 200 m above the bounds; y1 and y2 (x = 30
+    // and x = 70, hanging walls east) each move it 15 m down. East of y2 it
+    // moves 30 m, more than either slip: it must still reach the top of the
+    // bounds, so it is built past them by the sum of its cuts' slips.
+    let src = r#"
+model "two cuts" { bounds (0, 0, 0) to (100, 100, 100); resolution 24 x 40; }
+fault x { degree 1 x 1; thickness 1;
+  control { (-20, 50, -20) (120, 50, -20); (-20, 50, 300) (120, 50, 300); } }
+fault y1 { degree 1 x 1; thickness 1;
+  control { (30, -10, -10) (30, 110, -10); (30, -10, 110) (30, 110, 110); } }
+fault y2 { degree 1 x 1; thickness 1;
+  control { (70, -10, -10) (70, 110, -10); (70, -10, 110) (70, 110, 110); } }
+y1 cuts x large slip (0, 0, -15);
+y2 cuts x large slip (0, 0, -15);
+"#;
+    let b = built(src);
+    let x = parts(&b, "x");
+    let names: Vec<&str> = x.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["x[y1:fw,y2:fw]", "x[y1:hw,y2:fw]", "x[y1:hw,y2:hw]"]);
+    for p in x {
+        let top = p.mesh.positions.iter().map(|q| q[2]).fold(f64::MIN, f64::max);
+        assert!(
+            (top - 100.0).abs() <= 1e-9,
+            "{} reaches z = {top}, not the top of the bounds",
+            p.name
+        );
+    }
+}
