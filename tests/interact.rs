@@ -339,9 +339,17 @@ y2 cuts x large slip (0, 0, -15);
     let b = built(src);
     let x = parts(&b, "x");
     let names: Vec<&str> = x.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["x[y1:fw,y2:fw]", "x[y1:hw,y2:fw]", "x[y1:hw,y2:hw]"]);
+    assert_eq!(
+        names,
+        ["x[y1:fw,y2:fw]", "x[y1:hw,y2:fw]", "x[y1:hw,y2:hw]"]
+    );
     for p in x {
-        let top = p.mesh.positions.iter().map(|q| q[2]).fold(f64::MIN, f64::max);
+        let top = p
+            .mesh
+            .positions
+            .iter()
+            .map(|q| q[2])
+            .fold(f64::MIN, f64::max);
         assert!(
             (top - 100.0).abs() <= 1e-9,
             "{} reaches z = {top}, not the top of the bounds",

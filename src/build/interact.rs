@@ -62,10 +62,9 @@ pub struct Interacted {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// A cut to apply: relation index, older fault's rank, mode and slip.
+/// A cut to apply: relation index, mode and slip.
 struct CutJob {
     relation: usize,
-    older: usize,
     mode: CutMode,
     slip: [f64; 3],
 }
@@ -73,6 +72,12 @@ struct CutJob {
 /// Runs every relation of `model` on `sources` (in construction order).
 /// `snap` is how close to a face a vertex is moved onto it; `bounds` limits
 /// the measured traces.
+///
+/// A relation changes only the parts of one fault (the older one of a cut,
+/// the younger one of an abut), and reads the other only through its
+/// mid-surface and thickness. So each fault's parts are built on their own,
+/// in parallel: its abuts, then the cuts by its younger faults in
+/// construction order, which is the order the model asks for.
 pub fn interact(
     model: &Model,
     spans: &crate::model::SourceMap,
@@ -93,105 +98,102 @@ pub fn interact(
         half: sources[r].thickness / 2.0,
         snap,
     };
-    let mut parts: Vec<Vec<Portion>> = Vec::with_capacity(sources.len());
-    let mut measured = Vec::new();
-    let mut warnings = Vec::new();
-    let mut errors = Vec::new();
-
-    for (y, src) in sources.iter().enumerate() {
-        let closed = src.thickness > 0.0;
-        let mut own = vec![Portion {
-            sides: Vec::new(),
-            mesh: src.mesh.clone(),
-        }];
-        // Relations of which Y is the younger fault, by the older's rank.
-        let mut mine: Vec<(usize, usize)> = model
-            .relations
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.younger == src.id)
-            .map(|(k, r)| (rank[r.older.index()], k))
-            .collect();
-        mine.sort_unstable();
-
-        for &(x, k) in &mine {
-            if !matches!(model.relations[k].kind, RelationKind::Abuts) {
-                continue;
-            }
-            let z = zone(x);
-            match abut(&own, &z, closed) {
-                Ok(trimmed) => own = trimmed,
-                Err(e) => errors.push(cut_failed(model, spans, k, &e)),
-            }
-        }
-        parts.push(own);
-
-        let jobs: Vec<CutJob> = mine
-            .iter()
-            .filter_map(|&(x, k)| match &model.relations[k].kind {
-                RelationKind::Cuts { mode, slip } => {
-                    let slip = slip
-                        .or(model.faults[src.id.index()].slip)
-                        .unwrap_or([0.0; 3]);
-                    let mode = mode.unwrap_or(if norm(slip) <= src.thickness {
-                        CutMode::Small
-                    } else {
-                        CutMode::Large
-                    });
-                    Some(CutJob {
-                        relation: k,
-                        older: x,
-                        mode,
-                        slip,
-                    })
+    // Diagnostics in the order of the relations' faults in construction
+    // order: (younger, abut before cut, older).
+    type Keyed = ((usize, u8, usize), Diagnostic);
+    let built: Vec<(
+        Vec<Portion>,
+        Vec<(usize, Measurement)>,
+        Vec<Keyed>,
+        Vec<Keyed>,
+    )> = sources
+        .par_iter()
+        .enumerate()
+        .map(|(x, src)| {
+            let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
+            let mut own = vec![Portion {
+                sides: Vec::new(),
+                mesh: src.mesh.clone(),
+            }];
+            let by_rank = |mut v: Vec<(usize, usize)>| {
+                v.sort_unstable();
+                v
+            };
+            let abuts = by_rank(
+                model
+                    .relations
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| r.younger == src.id && matches!(r.kind, RelationKind::Abuts))
+                    .map(|(k, r)| (rank[r.older.index()], k))
+                    .collect(),
+            );
+            for (o, k) in abuts {
+                match abut(&own, &zone(o), src.thickness > 0.0) {
+                    Ok(trimmed) => own = trimmed,
+                    Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
                 }
-                _ => None,
-            })
-            .collect();
-        if jobs.is_empty() {
-            continue;
-        }
-        let z = zone(y);
-        let inputs: Vec<(CutJob, Vec<Portion>)> = jobs
-            .into_iter()
-            .map(|j| {
-                let taken = std::mem::take(&mut parts[j.older]);
-                (j, taken)
-            })
-            .collect();
-        let results: Vec<_> = inputs
-            .into_par_iter()
-            .map(|(job, portions)| {
-                let older = &sources[job.older];
-                let spacing = projectors[job.older].margin();
-                let out = cut_fault(&portions, older, &z, src.id, &job, bounds, spacing);
-                (job, portions, out)
-            })
-            .collect();
-        for (job, portions, out) in results {
-            match out {
-                Ok(done) => {
-                    if done.slit {
-                        warnings.push(slit_warning(model, spans, &job, &done.measurement));
+            }
+            let cuts = by_rank(
+                model
+                    .relations
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| r.older == src.id)
+                    .map(|(k, r)| (rank[r.younger.index()], k))
+                    .collect(),
+            );
+            for (y, k) in cuts {
+                let RelationKind::Cuts { mode, slip } = &model.relations[k].kind else {
+                    continue;
+                };
+                let younger = &model.faults[sources[y].id.index()];
+                let slip = slip.or(younger.slip).unwrap_or([0.0; 3]);
+                let mode = mode.unwrap_or(if norm(slip) <= younger.thickness {
+                    CutMode::Small
+                } else {
+                    CutMode::Large
+                });
+                let job = CutJob {
+                    relation: k,
+                    mode,
+                    slip,
+                };
+                let spacing = projectors[x].margin();
+                match cut_fault(&own, src, &zone(y), sources[y].id, &job, bounds, spacing) {
+                    Ok(done) => {
+                        if done.slit {
+                            warnings.push(((y, 1, x), slit_warning(model, spans, &job)));
+                        }
+                        own = done.portions;
+                        measured.push((k, done.measurement));
                     }
-                    parts[job.older] = done.portions;
-                    measured.push((job.relation, done.measurement));
-                }
-                Err(e) => {
-                    parts[job.older] = portions;
-                    errors.push(cut_failed(model, spans, job.relation, &e));
+                    Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
                 }
             }
-        }
+            (own, measured, warnings, errors)
+        })
+        .collect();
+    let mut parts = Vec::with_capacity(built.len());
+    let (mut measured, mut warnings, mut errors) = (Vec::new(), Vec::new(), Vec::new());
+    for (own, m, w, e) in built {
+        parts.push(own);
+        measured.extend(m);
+        warnings.extend(w);
+        errors.extend(e);
     }
+    let unkey = |mut v: Vec<Keyed>| {
+        v.sort_by_key(|d| d.0);
+        v.into_iter().map(|d| d.1).collect::<Vec<_>>()
+    };
     if !errors.is_empty() {
-        return Err(errors);
+        return Err(unkey(errors));
     }
     measured.sort_by_key(|m| m.0);
     Ok(Interacted {
         parts,
         measured,
-        warnings,
+        warnings: unkey(warnings),
     })
 }
 
@@ -526,12 +528,7 @@ fn cut_failed(
     .primary(spans.relations[k], e.to_string())
 }
 
-fn slit_warning(
-    model: &Model,
-    spans: &crate::model::SourceMap,
-    job: &CutJob,
-    _m: &Measurement,
-) -> Diagnostic {
+fn slit_warning(model: &Model, spans: &crate::model::SourceMap, job: &CutJob) -> Diagnostic {
     let r = &model.relations[job.relation];
     let (y, x) = (
         &model.faults[r.younger.index()].name,
