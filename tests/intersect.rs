@@ -665,3 +665,91 @@ fn parallel_slabs_apart_by_their_offset() {
         m => panic!("expected apart, got {m:?}"),
     }
 }
+
+/// The plain median split (centres compared as floats) that [`Bvh::new`]
+/// must reproduce node for node: the traversal order, and so which contact
+/// or closest pair the consistency warnings print, follows the tree.
+fn reference_tree(m: &TriMesh) -> (Vec<(u32, u32)>, Vec<u32>) {
+    #[derive(Clone, Copy)]
+    struct Item {
+        c: P,
+        t: u32,
+    }
+    fn build(nodes: &mut Vec<(u32, u32)>, node: usize, lo: usize, items: &mut [Item]) {
+        if items.len() <= faultline::geometry::bvh::LEAF_SIZE {
+            nodes[node] = (lo as u32, items.len() as u32);
+            return;
+        }
+        let (mut clo, mut chi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for it in items.iter() {
+            for k in 0..3 {
+                clo[k] = clo[k].min(it.c[k]);
+                chi[k] = chi[k].max(it.c[k]);
+            }
+        }
+        let e = [0, 1, 2].map(|k| chi[k] - clo[k]);
+        let axis = if e[0] >= e[1] && e[0] >= e[2] {
+            0
+        } else if e[1] >= e[2] {
+            1
+        } else {
+            2
+        };
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |x, y| {
+            x.c[axis].total_cmp(&y.c[axis]).then(x.t.cmp(&y.t))
+        });
+        let first = nodes.len();
+        nodes.push((0, 0));
+        nodes.push((0, 0));
+        nodes[node] = (first as u32, 0);
+        let (left, right) = items.split_at_mut(mid);
+        build(nodes, first, lo, left);
+        build(nodes, first + 1, lo + mid, right);
+    }
+    let mut items: Vec<Item> = (0..m.triangles.len() as u32)
+        .map(|t| {
+            let b = Aabb::of_points(&m.triangles[t as usize].map(|v| m.positions[v as usize]));
+            Item {
+                c: [0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])),
+                t,
+            }
+        })
+        .collect();
+    let mut nodes = vec![(0, 0)];
+    build(&mut nodes, 0, 0, &mut items);
+    (nodes, items.iter().map(|i| i.t).collect())
+}
+
+#[test]
+fn bvh_is_the_plain_median_split() {
+    let mut rng = Rng(4242);
+    let mut meshes = vec![
+        soup(&mut rng, 1, 1.0),
+        soup(&mut rng, 5, 1.0),
+        soup(&mut rng, 3000, 0.5),
+        // Many equal centres and coordinates: ties everywhere.
+        slab([0.0; 3], [40.0, 0.0, 0.0], [0.0, 0.0, 30.0], 40, 30, 1.0),
+        slab(
+            [412_000.0, 2_512_000.0, -50.0],
+            [300.0, 80.0, 0.0],
+            [10.0, -40.0, 200.0],
+            57,
+            33,
+            2.5,
+        ),
+    ];
+    // Rounded soup: coinciding centres, and a signed zero.
+    let mut r = soup(&mut rng, 2000, 2.0);
+    for p in &mut r.positions {
+        *p = p.map(|x| (x - 5.0).round());
+    }
+    meshes.push(r);
+    for m in &meshes {
+        let b = Bvh::new(m);
+        let (nodes, order) = reference_tree(m);
+        assert_eq!(b.order, order);
+        let got: Vec<(u32, u32)> = b.nodes.iter().map(|n| (n.first, n.count)).collect();
+        assert_eq!(got, nodes);
+    }
+}

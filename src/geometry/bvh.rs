@@ -4,14 +4,26 @@
 //! node's two children are adjacent, and a leaf holds up to [`LEAF_SIZE`]
 //! triangles (a range of [`Bvh::order`]). Built top-down by a median split on
 //! the longest axis of the triangles' centroids, ties broken by triangle
-//! index, so the same mesh always gives the same tree; the node boxes are then
-//! fitted bottom-up in one pass (each triangle box read once). Triangles with an
-//! out-of-range index or a non-finite corner are left out.
+//! index, so the same mesh always gives the same tree (the traversal orders,
+//! and so which contact or closest pair a query reports, follow from it); the
+//! centroids are ranked along each axis once (a radix sort) and the splits
+//! compare ranks. The node boxes are then fitted bottom-up in one pass (each
+//! triangle box read once). Triangles with an out-of-range index or a
+//! non-finite corner are left out.
 //!
 //! Box tests are closed: boxes that only touch overlap.
+//!
+//! Distance queries also bound pairs from below by each node's slab (its
+//! vertices between two planes along its mean normal) and each triangle's
+//! own frame, much tighter than boxes for tilted sheets; they only skip pairs
+//! that provably cannot replace the best so far, so the answer is the one the
+//! boxes alone would give.
+
+use std::sync::OnceLock;
 
 use super::intersect::{clip_to_box, triangle_distance};
 use super::mesh::TriMesh;
+use super::vec3::{cross, dot, sub};
 
 /// Most triangles in one leaf.
 pub const LEAF_SIZE: usize = 4;
@@ -69,11 +81,51 @@ impl Aabb {
     }
 }
 
-/// A triangle and its box's centre, while the tree is built.
+/// A triangle while the tree is built: its rank along each axis (by its box
+/// centre's coordinate, ties by triangle index) stands in for the coordinate.
+/// Ranks order the triangles exactly as the coordinates do, so the splits are
+/// the same, but a comparison is one integer compare and an item half the size.
 #[derive(Clone, Copy)]
 struct Item {
-    c: [f64; 3],
+    r: [u32; 3],
     t: u32,
+}
+
+/// The positions `0..keys.len()` sorted by key, ties in position order: a
+/// least-significant-byte-first radix sort (stable), skipping the bytes all
+/// keys share. Several times cheaper than comparison sorting the pairs.
+fn radix_sort(keys: &[u64]) -> Vec<u32> {
+    let n = keys.len();
+    let mut counts = [[0usize; 256]; 8];
+    for &key in keys {
+        for (b, c) in counts.iter_mut().enumerate() {
+            c[((key >> (8 * b)) & 255) as usize] += 1;
+        }
+    }
+    let mut idx: Vec<u32> = (0..n as u32).collect();
+    let mut next = vec![0u32; n];
+    for (b, count) in counts.iter_mut().enumerate() {
+        if count.contains(&n) {
+            continue;
+        }
+        let mut sum = 0;
+        for c in count.iter_mut() {
+            (*c, sum) = (sum, sum + *c);
+        }
+        for &i in &idx {
+            let d = ((keys[i as usize] >> (8 * b)) & 255) as usize;
+            next[count[d]] = i;
+            count[d] += 1;
+        }
+        std::mem::swap(&mut idx, &mut next);
+    }
+    idx
+}
+
+/// A key whose integer order is [`f64::total_cmp`]'s.
+fn total_key(x: f64) -> u64 {
+    let b = x.to_bits() as i64;
+    ((b ^ (((b >> 63) as u64) >> 1) as i64) as u64) ^ (1 << 63)
 }
 
 /// One node: a leaf if `count > 0` (triangles `order[first..first + count]`),
@@ -94,7 +146,7 @@ impl Node {
 /// The hierarchy of one mesh. It refers to the mesh's triangles by index and
 /// holds their boxes, so box queries need no mesh; distance queries take the
 /// mesh it was built from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Bvh {
     pub nodes: Vec<Node>,
     /// Triangle indices, leaf by leaf.
@@ -102,6 +154,16 @@ pub struct Bvh {
     /// Bounding box of every triangle of the mesh, by triangle index
     /// ([`Aabb::EMPTY`] for those left out).
     pub boxes: Vec<Aabb>,
+    /// Every node's [`Slab`], made by the first distance query (only those
+    /// need them) and kept for the next.
+    slabs: OnceLock<Vec<Slab>>,
+}
+
+/// Trees are equal if their structure is: the slabs follow from it.
+impl PartialEq for Bvh {
+    fn eq(&self, o: &Bvh) -> bool {
+        self.nodes == o.nodes && self.order == o.order && self.boxes == o.boxes
+    }
 }
 
 /// The closest pair found by [`Bvh::closest_pair`].
@@ -143,6 +205,7 @@ impl Bvh {
             nodes: Vec::with_capacity(2 * order.len() / LEAF_SIZE + 1),
             order,
             boxes,
+            slabs: OnceLock::new(),
         };
         if !bvh.order.is_empty() {
             bvh.nodes.push(Node {
@@ -150,15 +213,25 @@ impl Bvh {
                 first: 0,
                 count: 0,
             });
-            let mut items: Vec<Item> = bvh
-                .order
-                .iter()
-                .map(|&t| Item {
-                    c: centroids[t as usize],
-                    t,
-                })
-                .collect();
-            bvh.build(0, 0, &mut items);
+            let m = bvh.order.len();
+            let mut items: Vec<Item> = bvh.order.iter().map(|&t| Item { r: [0; 3], t }).collect();
+            // By rank along each axis, the centre coordinate.
+            let mut at: [Vec<f64>; 3] = Default::default();
+            let mut keys: Vec<u64> = Vec::with_capacity(m);
+            for k in 0..3 {
+                keys.clear();
+                keys.extend((0..m).map(|i| total_key(centroids[bvh.order[i] as usize][k])));
+                // `order` is by triangle index, so ties by position are ties by index.
+                let sorted = radix_sort(&keys);
+                at[k] = sorted
+                    .iter()
+                    .map(|&i| centroids[bvh.order[i as usize] as usize][k])
+                    .collect();
+                for (rank, &i) in sorted.iter().enumerate() {
+                    items[i as usize].r[k] = rank as u32;
+                }
+            }
+            bvh.build(0, 0, &mut items, &at);
             for (o, it) in bvh.order.iter_mut().zip(&items) {
                 *o = it.t;
             }
@@ -170,9 +243,10 @@ impl Bvh {
     /// Splits `items` (those of `order[lo..lo + items.len()]`) under `node`:
     /// topology only, the boxes are filled in bottom-up by
     /// [`fit_boxes`](Self::fit_boxes), so each triangle box is read once
-    /// rather than once per level. The centroids travel with their triangles,
-    /// so each level reads contiguous memory.
-    fn build(&mut self, node: usize, lo: usize, items: &mut [Item]) {
+    /// rather than once per level. The ranks travel with their triangles, so
+    /// each level reads contiguous memory; `at[k][r]` is the centre coordinate
+    /// of rank `r` along axis `k`.
+    fn build(&mut self, node: usize, lo: usize, items: &mut [Item], at: &[Vec<f64>; 3]) {
         if items.len() <= LEAF_SIZE {
             self.nodes[node] = Node {
                 bbox: Aabb::EMPTY,
@@ -181,14 +255,15 @@ impl Bvh {
             };
             return;
         }
-        let (mut clo, mut chi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        let (mut rlo, mut rhi) = ([u32::MAX; 3], [0u32; 3]);
         for it in items.iter() {
             for k in 0..3 {
-                clo[k] = clo[k].min(it.c[k]);
-                chi[k] = chi[k].max(it.c[k]);
+                rlo[k] = rlo[k].min(it.r[k]);
+                rhi[k] = rhi[k].max(it.r[k]);
             }
         }
-        let e = [0, 1, 2].map(|k| chi[k] - clo[k]);
+        // The extent of the centres: the extreme ranks hold the extreme coordinates.
+        let e = [0, 1, 2].map(|k| at[k][rhi[k] as usize] - at[k][rlo[k] as usize]);
         let axis = if e[0] >= e[1] && e[0] >= e[2] {
             0
         } else if e[1] >= e[2] {
@@ -197,9 +272,7 @@ impl Bvh {
             2
         };
         let mid = items.len() / 2;
-        items.select_nth_unstable_by(mid, |x, y| {
-            x.c[axis].total_cmp(&y.c[axis]).then(x.t.cmp(&y.t))
-        });
+        items.select_nth_unstable_by_key(mid, |x| x.r[axis]);
         let first = self.nodes.len();
         let child = Node {
             bbox: Aabb::EMPTY,
@@ -214,8 +287,8 @@ impl Bvh {
             count: 0,
         };
         let (left, right) = items.split_at_mut(mid);
-        self.build(first, lo, left);
-        self.build(first + 1, lo + mid, right);
+        self.build(first, lo, left, at);
+        self.build(first + 1, lo + mid, right, at);
     }
 
     /// Every node's box, bottom-up: children are always stored after their
@@ -372,7 +445,9 @@ impl Bvh {
     /// by more than `max(slack, relative * d)`, so the distance found exceeds
     /// the smallest by at most that (exactly the smallest for both 0). Where
     /// many pairs are nearly equidistant (parallel bodies), a slack saves
-    /// visiting all of them.
+    /// visiting all of them. Pairs whose slabs or triangle frames prove them
+    /// farther than the best so far are skipped too; that changes nothing
+    /// but the cost (see the module docs).
     pub fn closest_pair_within(
         &self,
         mesh: &TriMesh,
@@ -391,6 +466,15 @@ impl Bvh {
         let mut best: Option<Closest> = None;
         // The squared distance a pair must get below to be worth visiting.
         let mut best2 = f64::INFINITY;
+        let sa = self.slabs.get_or_init(|| self.make_slabs(mesh));
+        let sb = other.slabs.get_or_init(|| other.make_slabs(other_mesh));
+        let (mut fa, mut fb) = (Frames::new(mesh), Frames::new(other_mesh));
+        // Rounding of the slabs' and frames' projections, which are in
+        // world coordinates.
+        let reach = [self.nodes[0].bbox, other.nodes[0].bbox]
+            .iter()
+            .flat_map(|b| b.lo.iter().chain(&b.hi))
+            .fold(0.0f64, |m, x| m.max(x.abs()));
         let mut stack = vec![(
             0u32,
             0u32,
@@ -404,6 +488,15 @@ impl Bvh {
             if !inside(&na.bbox) || !inside(&nb.bbox) {
                 continue;
             }
+            // Nothing in a pair provably farther than the best so far can
+            // replace it: skipping the pair changes nothing.
+            if let Some(b) = &best {
+                let (a, c) = (&sa[i as usize], &sb[j as usize]);
+                let sep = a.separation(c, &nb.bbox).max(c.separation(a, &na.bbox));
+                if sep > b.distance + 1e-9 * (b.distance + reach) {
+                    continue;
+                }
+            }
             let split_a = match (na.is_leaf(), nb.is_leaf()) {
                 (true, true) => {
                     let ta = self.leaf(na);
@@ -413,19 +506,28 @@ impl Bvh {
                         if !inside(bx) {
                             continue;
                         }
+                        let cx = corners(mesh, x);
                         for &y in tb {
                             let by = &other.boxes[y as usize];
                             if !inside(by) || bx.distance2(by) > best2 {
                                 continue;
                             }
+                            let cy = corners(other_mesh, y);
+                            // A pair provably farther than the best cannot
+                            // replace it: skipping it changes nothing.
+                            if let Some(b) = &best {
+                                let limit = b.distance + 1e-9 * (b.distance + reach);
+                                if fa.get(x).separation(&cy) > limit
+                                    || fb.get(y).separation(&cx) > limit
+                                {
+                                    continue;
+                                }
+                            }
                             let d = match &within {
-                                None => Some(triangle_distance(
-                                    corners(mesh, x),
-                                    corners(other_mesh, y),
-                                )),
+                                None => Some(triangle_distance(cx, cy)),
                                 Some(w) => pieces_distance(
-                                    &clip_to_box(corners(mesh, x), w),
-                                    &clip_to_box(corners(other_mesh, y), w),
+                                    &clip_to_box(cx, w),
+                                    &clip_to_box(cy, w),
                                 ),
                             };
                             let Some((d, p, q)) = d else { continue };
@@ -469,6 +571,179 @@ impl Bvh {
             }
         }
         best
+    }
+}
+
+/// A node's geometry between two parallel planes: every vertex `x` below it
+/// has `lo <= n . x <= hi` (`n` unit, or zero when it has no normal). For a
+/// sheet, much tighter than its box where the sheet is tilted.
+#[derive(Clone, Copy, Debug)]
+struct Slab {
+    /// The area-weighted normal, signs aligned (unnormalised).
+    m: [f64; 3],
+    n: [f64; 3],
+    lo: f64,
+    hi: f64,
+}
+
+impl Slab {
+    fn with_normal(m: [f64; 3]) -> Slab {
+        let len = dot(m, m).sqrt();
+        let n = if len > 0.0 && len.is_finite() {
+            m.map(|c| c / len)
+        } else {
+            [0.0; 3]
+        };
+        Slab {
+            m,
+            n,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Bounds of `n . x` over `x` below `other` (in `bbox`, its box): the
+    /// part along `other.n` from its slab, the rest from the box.
+    fn range_of(&self, other: &Slab, bbox: &Aabb) -> (f64, f64) {
+        let a = dot(self.n, other.n);
+        let r = [0, 1, 2].map(|k| self.n[k] - a * other.n[k]);
+        let (mut lo, mut hi) = if a >= 0.0 {
+            (a * other.lo, a * other.hi)
+        } else {
+            (a * other.hi, a * other.lo)
+        };
+        for k in 0..3 {
+            let (p, q) = (r[k] * bbox.lo[k], r[k] * bbox.hi[k]);
+            lo += p.min(q);
+            hi += p.max(q);
+        }
+        (lo, hi)
+    }
+
+    /// A lower bound of the distance between this node and `other` (in
+    /// `bbox`): their gap along `n`.
+    fn separation(&self, other: &Slab, bbox: &Aabb) -> f64 {
+        // A zero normal makes this 0, or bounds `other` by its box alone.
+        let (lo, hi) = self.range_of(other, bbox);
+        (lo - self.hi).max(self.lo - hi).max(0.0)
+    }
+}
+
+impl Bvh {
+    /// Every node's [`Slab`], bottom-up: a leaf's from its vertices, an inner
+    /// node's normal from its children's and its interval from their slabs
+    /// and boxes.
+    fn make_slabs(&self, mesh: &TriMesh) -> Vec<Slab> {
+        let corners = |t: u32| mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]);
+        let aligned = |m: [f64; 3], n: [f64; 3]| {
+            let s = if dot(m, n) < 0.0 { -1.0 } else { 1.0 };
+            [0, 1, 2].map(|k| m[k] + s * n[k])
+        };
+        let mut out = vec![Slab::with_normal([0.0; 3]); self.nodes.len()];
+        for i in (0..self.nodes.len()).rev() {
+            let node = &self.nodes[i];
+            out[i] = if node.is_leaf() {
+                let tris = self.leaf(node);
+                let m = tris.iter().fold([0.0; 3], |m, &t| {
+                    let c = corners(t);
+                    aligned(m, cross(sub(c[1], c[0]), sub(c[2], c[0])))
+                });
+                let mut s = Slab::with_normal(m);
+                for &t in tris {
+                    for p in corners(t) {
+                        let d = dot(s.n, p);
+                        s.lo = s.lo.min(d);
+                        s.hi = s.hi.max(d);
+                    }
+                }
+                s
+            } else {
+                let (a, b) = (node.first as usize, node.first as usize + 1);
+                let mut s = Slab::with_normal(aligned(out[a].m, out[b].m));
+                for c in [a, b] {
+                    let (lo, hi) = s.range_of(&out[c], &self.nodes[c].bbox);
+                    s.lo = s.lo.min(lo);
+                    s.hi = s.hi.max(hi);
+                }
+                s
+            };
+        }
+        out
+    }
+}
+
+/// A triangle's orthonormal frame (its unit normal, its first edge, their
+/// cross product; all zero if it has no normal) and the extent of its
+/// corners along each axis: in that frame, the distance to another triangle
+/// is at least the root of the summed squared gaps between the projections
+/// ([`Frame::separation`]). Rounding of the frame only weakens the bound.
+#[derive(Clone, Copy)]
+struct Frame {
+    axes: [[f64; 3]; 3],
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl Frame {
+    fn new(t: &[[f64; 3]; 3]) -> Frame {
+        let unit = |v: [f64; 3]| {
+            let len = dot(v, v).sqrt();
+            (len > 0.0 && len.is_finite()).then(|| v.map(|c| c / len))
+        };
+        let e = sub(t[1], t[0]);
+        let axes = unit(cross(e, sub(t[2], t[0])))
+            .and_then(|n| {
+                let u = unit(sub(e, n.map(|c| c * dot(e, n))))?;
+                Some([n, u, cross(n, u)])
+            })
+            .unwrap_or([[0.0; 3]; 3]);
+        let (lo, hi) = extent(&axes, t);
+        Frame { axes, lo, hi }
+    }
+
+    /// A lower bound of the distance from this frame's triangle to `t`.
+    fn separation(&self, t: &[[f64; 3]; 3]) -> f64 {
+        let (lo, hi) = extent(&self.axes, t);
+        (0..3)
+            .map(|k| {
+                let g = (lo[k] - self.hi[k]).max(self.lo[k] - hi[k]).max(0.0);
+                g * g
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// The range of `t`'s corners along each of `axes`.
+fn extent(axes: &[[f64; 3]; 3], t: &[[f64; 3]; 3]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    for k in 0..3 {
+        let p = t.map(|c| dot(axes[k], c));
+        lo[k] = p[0].min(p[1]).min(p[2]);
+        hi[k] = p[0].max(p[1]).max(p[2]);
+    }
+    (lo, hi)
+}
+
+/// Triangle frames of one mesh, made when first asked for.
+struct Frames<'a> {
+    mesh: &'a TriMesh,
+    frames: Vec<Option<Frame>>,
+}
+
+impl<'a> Frames<'a> {
+    fn new(mesh: &'a TriMesh) -> Self {
+        Frames {
+            mesh,
+            frames: vec![None; mesh.triangles.len()],
+        }
+    }
+
+    fn get(&mut self, t: u32) -> &Frame {
+        let m = self.mesh;
+        self.frames[t as usize]
+            .get_or_insert_with(|| Frame::new(&m.triangles[t as usize].map(|v| m.positions[v as usize])))
     }
 }
 
