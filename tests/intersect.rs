@@ -253,6 +253,45 @@ fn triangles_in_one_axis_plane_match_the_reference() {
     assert!(!triangles_intersect(beside, t));
 }
 
+/// A triangle in an axis plane against one on one side of it, touching it
+/// at a corner, an edge or not at all (a cap against a clipped body's rim):
+/// the 2-D path agrees with the reference.
+#[test]
+fn triangles_touching_an_axis_plane_match_the_reference() {
+    let mut rng = Rng(0x5EED_0F_CAB5);
+    let (mut hits, mut touching) = (0, 0);
+    for n in 0..6000 {
+        let ax = n % 3;
+        let r = if n % 2 == 0 { 2 } else { 5 };
+        let (mut ia, mut ib) = (
+            random_int_triangle(&mut rng, r),
+            random_int_triangle(&mut rng, r),
+        );
+        for p in ia.iter_mut() {
+            p[ax] = 0;
+        }
+        // `b` above the plane, some of its corners on it.
+        let side = if n % 4 < 2 { 1 } else { -1 };
+        for p in ib.iter_mut() {
+            p[ax] = if rng.below(2) == 0 { 0 } else { side * rng.int(1, r) as i128 };
+        }
+        let flat = |t: &[I; 3]| icross(isub(t[1], t[0]), isub(t[2], t[0])) == [0, 0, 0];
+        if flat(&ia) || flat(&ib) {
+            continue;
+        }
+        let on = ib.iter().filter(|p| p[ax] == 0).count();
+        touching += (on > 0) as usize;
+        let want = sat_intersect(ia, ib);
+        hits += want as usize;
+        for (origin, u) in [([0.0; 3], 1.0), ([412_000.0, 2_512_000.0, -800.0], 0.125)] {
+            let (a, b) = (to_f(ia, origin, u), to_f(ib, origin, u));
+            assert_eq!(triangles_intersect(a, b), want, "{ia:?} {ib:?}");
+            assert_eq!(triangles_intersect(b, a), want, "symmetry {ia:?} {ib:?}");
+        }
+    }
+    assert!(hits > 500 && touching > 4000, "{hits} hits, {touching} touching: a weak test");
+}
+
 #[test]
 fn first_contact_agrees_with_meshes_meet() {
     let a = cuboid([0.0, 0.0, 0.0], [4.0, 1.0, 1.0]);

@@ -30,7 +30,7 @@ use rayon::prelude::*;
 use super::{point, round};
 use crate::diag::{self, codes, Diagnostic};
 use crate::geometry::bvh::{Aabb as Box3, Bvh};
-use crate::geometry::intersect::first_contact;
+use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
 use crate::model::{Aabb, FaultId, Model, Relation, RelationKind, SourceMap};
@@ -208,9 +208,7 @@ impl Cx<'_> {
     /// makes their exact tests slow) are tried only if nothing else meets.
     fn contact(&self, a: &Fault, b: &Fault) -> Option<P> {
         let cap = |i: u32, j: u32| a.caps[i as usize] || b.caps[j as usize];
-        first_contact(a.mesh, &a.bvh, b.mesh, &b.bvh, cap)
-            .or_else(|| first_contact(a.mesh, &a.bvh, b.mesh, &b.bvh, |i, j| !cap(i, j)))
-            .map(|(_, _, p)| p)
+        first_contact_deferring(a.mesh, &a.bvh, b.mesh, &b.bvh, cap).map(|(_, _, p)| p)
     }
 
     fn name(&self, i: usize) -> &str {

@@ -160,6 +160,9 @@ pub fn triangles_intersect(a: [P; 3], b: [P; 3]) -> bool {
     if let Some(ax) = common_axis_plane(&a, &b) {
         return tri_tri_2d(a, b, ax);
     }
+    if let Some(meets) = touching_axis_plane(&a, &b).or_else(|| touching_axis_plane(&b, &a)) {
+        return meets;
+    }
     let db = b.map(|p| o3(a[0], a[1], a[2], p));
     if all_one_side(db) {
         return false;
@@ -186,13 +189,59 @@ fn common_axis_plane(a: &[P; 3], b: &[P; 3]) -> Option<usize> {
     (0..3).find(|&k| a.iter().chain(b).all(|p| p[k] == a[0][k]))
 }
 
+/// Whether `a` and `b` meet, if `a` lies in an axis plane and `b` on one
+/// side of it (a cap in a face of the bounds and a triangle of a body clipped
+/// to them); `None` otherwise. Then `b` meets the plane in the hull of its
+/// corners on it, and the projection dropping that axis decides alone,
+/// without a 3-D orientation (exact arithmetic is slow on the exactly
+/// coplanar corners).
+fn touching_axis_plane(a: &[P; 3], b: &[P; 3]) -> Option<bool> {
+    let k = (0..3).find(|&k| a[1][k] == a[0][k] && a[2][k] == a[0][k])?;
+    let f = a[0][k];
+    if !(b.iter().all(|p| p[k] >= f) || b.iter().all(|p| p[k] <= f)) {
+        return None;
+    }
+    let on: Vec<P> = b.iter().copied().filter(|p| p[k] == f).collect();
+    Some(match on[..] {
+        [] => false,
+        [p] => point_in_tri_2d(p, *a, k),
+        [p, q] => seg_tri_2d(p, q, *a, k),
+        _ => tri_tri_2d(*a, *b, k),
+    })
+}
+
 /// Closed triangles in a common plane meet in projection `ax` iff an edge of
 /// one meets an edge of the other or one holds a corner of the other
 /// (degenerate triangles included: a segment's edges are the segment).
 fn tri_tri_2d(a: [P; 3], b: [P; 3], ax: usize) -> bool {
+    if outside_an_edge(&a, &b, ax) || outside_an_edge(&b, &a, ax) {
+        return false;
+    }
     (0..3).any(|i| (0..3).any(|j| seg_seg_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3], ax)))
         || point_in_tri_2d(a[0], b, ax)
         || point_in_tri_2d(b[0], a, ax)
+}
+
+/// All of `b` lies strictly outside one edge of the non-degenerate `a` (in
+/// projection `ax`): then they are apart. Exact. Disjoint triangles always
+/// have such an edge (one or the other way round), so this settles the
+/// common case (caps in one face of the bounds, whose long boxes overlap)
+/// with a few orientations instead of every edge pair.
+fn outside_an_edge(a: &[P; 3], b: &[P; 3], ax: usize) -> bool {
+    let o = o2(a[0], a[1], a[2], ax);
+    if o == 0.0 {
+        return false;
+    }
+    (0..3).any(|k| {
+        b.iter().all(|&p| {
+            let s = o2(a[k], a[(k + 1) % 3], p, ax);
+            if o > 0.0 {
+                s < 0.0
+            } else {
+                s > 0.0
+            }
+        })
+    })
 }
 
 fn sub(a: P, b: P) -> P {
@@ -524,6 +573,34 @@ pub fn meshes_meet(
             b: [f64::INFINITY; 3],
         },
     }
+}
+
+/// [`first_contact`] with the pairs for which `later(i, j)` holds tried only
+/// if no other pair meets, in the same order: the same answer as
+/// `first_contact(.., later)` followed by `first_contact(.., !later)`, with
+/// one traversal of the trees instead of two.
+pub fn first_contact_deferring(
+    a: &TriMesh,
+    ba: &Bvh,
+    b: &TriMesh,
+    bb: &Bvh,
+    later: impl Fn(u32, u32) -> bool,
+) -> Option<(u32, u32, P)> {
+    let mut deferred = Vec::new();
+    let meets = |i: u32, j: u32| {
+        let (ta, tb) = (corners(a, i), corners(b, j));
+        triangles_intersect(ta, tb).then(|| (i, j, intersection_point(ta, tb)))
+    };
+    let mut found = None;
+    ba.overlapping_pairs_until(bb, None, |i, j| {
+        if later(i, j) {
+            deferred.push((i, j));
+            return false;
+        }
+        found = meets(i, j);
+        found.is_some()
+    });
+    found.or_else(|| deferred.into_iter().find_map(|(i, j)| meets(i, j)))
 }
 
 /// The first triangle pair of `a` and `b` that meets, in the fixed traversal
