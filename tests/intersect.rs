@@ -273,7 +273,11 @@ fn triangles_touching_an_axis_plane_match_the_reference() {
         // `b` above the plane, some of its corners on it.
         let side = if n % 4 < 2 { 1 } else { -1 };
         for p in ib.iter_mut() {
-            p[ax] = if rng.below(2) == 0 { 0 } else { side * rng.int(1, r) as i128 };
+            p[ax] = if rng.below(2) == 0 {
+                0
+            } else {
+                side * rng.int(1, r) as i128
+            };
         }
         let flat = |t: &[I; 3]| icross(isub(t[1], t[0]), isub(t[2], t[0])) == [0, 0, 0];
         if flat(&ia) || flat(&ib) {
@@ -289,7 +293,10 @@ fn triangles_touching_an_axis_plane_match_the_reference() {
             assert_eq!(triangles_intersect(b, a), want, "symmetry {ia:?} {ib:?}");
         }
     }
-    assert!(hits > 500 && touching > 4000, "{hits} hits, {touching} touching: a weak test");
+    assert!(
+        hits > 500 && touching > 4000,
+        "{hits} hits, {touching} touching: a weak test"
+    );
 }
 
 #[test]

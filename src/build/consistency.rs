@@ -15,12 +15,25 @@
 //! sort-and-sweep over the bodies' boxes along x, so a network of constant
 //! density costs about linearly in its faults. Unrelated pairs (and pairs
 //! related only by `after`) whose boxes overlap get a crosses-only query that
-//! stops at the first contact; `cuts` and `abuts` pairs get the whole contact
-//! (for the cutting fault's normal there) and, only where they do not meet, a
-//! branch-and-bound closest pair to within the model tolerance. Pairs run in
-//! parallel (rayon); each pair's answer is computed sequentially in a fixed
-//! traversal order and the results are collected in a sorted order, so the
-//! warnings are the same bytes for any thread count.
+//! stops at the first contact; `cuts` and `abuts` pairs get the same query
+//! and, where they meet and a slip is given, the leaves around the contact
+//! (for the cutting fault's normal there). The caps in the faces of the
+//! bounds are tried last, in the same traversal: where bodies cross, their
+//! sheets meet first, and the caps' long boxes overlap much. Where a
+//! relation's faults do not meet, a branch-and-bound closest pair to within
+//! the model tolerance or [`GAP_PRECISION`] of the gap; slabs and triangle
+//! frames let it skip most pairs that cannot beat the best so far, without
+//! changing its answer. Pairs run in parallel (rayon); each pair's answer is
+//! computed sequentially in a fixed traversal order and the results are
+//! collected in a sorted order, so the warnings are the same bytes for any
+//! thread count.
+//!
+//! What a warning prints (the contact point, the closest pair, the triangles
+//! near a contact) follows the trees' traversal order, so the trees are
+//! exactly the plain median split ([`Bvh`]), however they are built.
+//! Most of the stage is the clip of the bodies to the bounds (before this
+//! check) and building the trees; on generated networks, also the W0702
+//! searches.
 
 use std::collections::BTreeMap;
 

@@ -525,10 +525,9 @@ impl Bvh {
                             }
                             let d = match &within {
                                 None => Some(triangle_distance(cx, cy)),
-                                Some(w) => pieces_distance(
-                                    &clip_to_box(cx, w),
-                                    &clip_to_box(cy, w),
-                                ),
+                                Some(w) => {
+                                    pieces_distance(&clip_to_box(cx, w), &clip_to_box(cy, w))
+                                }
                             };
                             let Some((d, p, q)) = d else { continue };
                             let better = best.is_none_or(|b: Closest| d < b.distance);
@@ -742,8 +741,9 @@ impl<'a> Frames<'a> {
 
     fn get(&mut self, t: u32) -> &Frame {
         let m = self.mesh;
-        self.frames[t as usize]
-            .get_or_insert_with(|| Frame::new(&m.triangles[t as usize].map(|v| m.positions[v as usize])))
+        self.frames[t as usize].get_or_insert_with(|| {
+            Frame::new(&m.triangles[t as usize].map(|v| m.positions[v as usize]))
+        })
     }
 }
 
