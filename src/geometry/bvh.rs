@@ -92,19 +92,23 @@ struct Item {
 }
 
 /// The positions `0..keys.len()` sorted by key, ties in position order: a
-/// least-significant-byte-first radix sort (stable), skipping the bytes all
-/// keys share. Several times cheaper than comparison sorting the pairs.
+/// least-significant-digit-first radix sort (stable) on 11-bit digits,
+/// skipping the digits all keys share. Several times cheaper than comparison
+/// sorting the pairs.
 fn radix_sort(keys: &[u64]) -> Vec<u32> {
+    const BITS: usize = 11;
+    const PASSES: usize = 64_usize.div_ceil(BITS);
+    let digit = |key: u64, p: usize| ((key >> (BITS * p)) & ((1 << BITS) - 1)) as usize;
     let n = keys.len();
-    let mut counts = [[0usize; 256]; 8];
+    let mut counts = vec![[0usize; 1 << BITS]; PASSES];
     for &key in keys {
-        for (b, c) in counts.iter_mut().enumerate() {
-            c[((key >> (8 * b)) & 255) as usize] += 1;
+        for (p, c) in counts.iter_mut().enumerate() {
+            c[digit(key, p)] += 1;
         }
     }
     let mut idx: Vec<u32> = (0..n as u32).collect();
     let mut next = vec![0u32; n];
-    for (b, count) in counts.iter_mut().enumerate() {
+    for (p, count) in counts.iter_mut().enumerate() {
         if count.contains(&n) {
             continue;
         }
@@ -113,7 +117,7 @@ fn radix_sort(keys: &[u64]) -> Vec<u32> {
             (*c, sum) = (sum, sum + *c);
         }
         for &i in &idx {
-            let d = ((keys[i as usize] >> (8 * b)) & 255) as usize;
+            let d = digit(keys[i as usize], p);
             next[count[d]] = i;
             count[d] += 1;
         }

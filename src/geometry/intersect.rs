@@ -201,11 +201,16 @@ fn touching_axis_plane(a: &[P; 3], b: &[P; 3]) -> Option<bool> {
     if !(b.iter().all(|p| p[k] >= f) || b.iter().all(|p| p[k] <= f)) {
         return None;
     }
-    let on: Vec<P> = b.iter().copied().filter(|p| p[k] == f).collect();
-    Some(match on[..] {
-        [] => false,
-        [p] => point_in_tri_2d(p, *a, k),
-        [p, q] => seg_tri_2d(p, q, *a, k),
+    let mut on = [[0.0; 3]; 3];
+    let mut n = 0;
+    for p in b.iter().filter(|p| p[k] == f) {
+        on[n] = *p;
+        n += 1;
+    }
+    Some(match n {
+        0 => false,
+        1 => point_in_tri_2d(on[0], *a, k),
+        2 => seg_tri_2d(on[0], on[1], *a, k),
         _ => tri_tri_2d(*a, *b, k),
     })
 }
