@@ -5,7 +5,8 @@
 
 use faultline::geometry::bvh::{Aabb, Bvh};
 use faultline::geometry::intersect::{
-    first_contact, meshes_meet, triangle_distance, triangles_intersect, Meeting,
+    first_contact, first_contact_deferring, meshes_meet, triangle_distance, triangles_intersect,
+    Meeting,
 };
 use faultline::geometry::mesh::TriMesh;
 
@@ -297,6 +298,25 @@ fn triangles_touching_an_axis_plane_match_the_reference() {
         hits > 500 && touching > 4000,
         "{hits} hits, {touching} touching: a weak test"
     );
+}
+
+/// Deferring some pairs in one traversal gives what two traversals give.
+#[test]
+fn deferring_is_two_passes_in_one() {
+    let mut rng = Rng(99);
+    let mut found = 0;
+    for (na, nb, size) in [(300, 300, 1.0), (50, 400, 2.0), (400, 400, 0.3)] {
+        let (a, b) = (soup(&mut rng, na, size), soup(&mut rng, nb, size));
+        let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
+        for m in [2, 3, 7] {
+            let later = |i: u32, j: u32| (i + 2 * j) % m != 0;
+            let two = first_contact(&a, &ba, &b, &bb, later)
+                .or_else(|| first_contact(&a, &ba, &b, &bb, |i, j| !later(i, j)));
+            assert_eq!(first_contact_deferring(&a, &ba, &b, &bb, later), two);
+            found += two.is_some() as usize;
+        }
+    }
+    assert!(found >= 6, "only {found} contacts: a weak test");
 }
 
 #[test]
@@ -797,5 +817,131 @@ fn bvh_is_the_plain_median_split() {
         assert_eq!(b.order, order);
         let got: Vec<(u32, u32)> = b.nodes.iter().map(|n| (n.first, n.count)).collect();
         assert_eq!(got, nodes);
+    }
+}
+
+/// The closest-pair search with box bounds alone, as it was before slabs
+/// and triangle frames: the pruning they add must not change any answer
+/// (the W0702 numbers follow it), with or without slack.
+fn reference_closest(
+    ta: &Bvh,
+    a: &TriMesh,
+    tb: &Bvh,
+    b: &TriMesh,
+    slack: f64,
+    relative: f64,
+) -> Option<faultline::geometry::bvh::Closest> {
+    use faultline::geometry::bvh::Closest;
+    let tri = |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
+    let leaf = |t: &Bvh, n: &faultline::geometry::bvh::Node| {
+        t.order[n.first as usize..(n.first + n.count) as usize].to_vec()
+    };
+    let half_area = |b: &Aabb| {
+        let e = [0, 1, 2].map(|k| b.hi[k] - b.lo[k]);
+        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
+    };
+    let (mut best, mut best2): (Option<Closest>, f64) = (None, f64::INFINITY);
+    let mut stack = vec![(0u32, 0u32, ta.nodes[0].bbox.distance2(&tb.nodes[0].bbox))];
+    while let Some((i, j, lb)) = stack.pop() {
+        if lb > best2 {
+            continue;
+        }
+        let (na, nb) = (&ta.nodes[i as usize], &tb.nodes[j as usize]);
+        let split_a = match (na.is_leaf(), nb.is_leaf()) {
+            (true, true) => {
+                for x in leaf(ta, na) {
+                    for y in leaf(tb, nb) {
+                        if ta.boxes[x as usize].distance2(&tb.boxes[y as usize]) > best2 {
+                            continue;
+                        }
+                        let (d, p, q) = triangle_distance(tri(a, x), tri(b, y));
+                        if best.is_none_or(|c| d < c.distance) {
+                            best2 = (d - slack.max(relative * d)).max(0.0).powi(2);
+                            best = Some(Closest {
+                                distance: d,
+                                tri_a: x,
+                                tri_b: y,
+                                on_a: p,
+                                on_b: q,
+                            });
+                        }
+                    }
+                }
+                continue;
+            }
+            (false, true) => true,
+            (true, false) => false,
+            (false, false) => half_area(&na.bbox) >= half_area(&nb.bbox),
+        };
+        let kids = if split_a {
+            [(na.first, j), (na.first + 1, j)]
+        } else {
+            [(i, nb.first), (i, nb.first + 1)]
+        };
+        let bound = |(x, y): (u32, u32)| {
+            ta.nodes[x as usize]
+                .bbox
+                .distance2(&tb.nodes[y as usize].bbox)
+        };
+        let (l0, l1) = (bound(kids[0]), bound(kids[1]));
+        if l1 < l0 {
+            stack.push((kids[0].0, kids[0].1, l0));
+            stack.push((kids[1].0, kids[1].1, l1));
+        } else {
+            stack.push((kids[1].0, kids[1].1, l1));
+            stack.push((kids[0].0, kids[0].1, l0));
+        }
+    }
+    best
+}
+
+#[test]
+fn closest_pair_pruning_changes_no_answer() {
+    let origin = [412_000.0, 2_512_000.0, 150.0];
+    let (u, v) = ([400.0, 0.0, 80.0], [0.0, 300.0, 30.0]);
+    let mut rng = Rng(2024);
+    let mut cases = vec![
+        // Nearly parallel sheets, and one standing on the other's side.
+        (
+            slab(origin, u, v, 20, 15, 4.0),
+            slab(
+                add(origin, [30.0, 20.0, 40.0]),
+                [400.0, 10.0, 85.0],
+                v,
+                18,
+                14,
+                6.0,
+            ),
+        ),
+        (
+            slab(origin, u, v, 20, 15, 4.0),
+            slab(
+                add(origin, [100.0, 50.0, 60.0]),
+                [0.0, 200.0, 0.0],
+                [0.0, 0.0, 150.0],
+                9,
+                7,
+                2.0,
+            ),
+        ),
+    ];
+    for _ in 0..3 {
+        cases.push((soup(&mut rng, 300, 1.0), {
+            let mut s = soup(&mut rng, 300, 1.0);
+            for p in &mut s.positions {
+                p[2] += 12.0;
+            }
+            s
+        }));
+    }
+    for (a, b) in &cases {
+        let (ta, tb) = (Bvh::new(a), Bvh::new(b));
+        for (slack, relative) in [(0.0, 0.0), (1e-3, 0.0), (0.0, 5e-2), (0.5, 5e-2)] {
+            assert_eq!(
+                ta.closest_pair_within(a, &tb, b, None, slack, relative),
+                reference_closest(&ta, a, &tb, b, slack, relative),
+                "slack {slack}, relative {relative}"
+            );
+        }
     }
 }
