@@ -5,7 +5,8 @@
 
 use faultline::geometry::bvh::{Aabb, Bvh};
 use faultline::geometry::intersect::{
-    first_contact, meshes_meet, triangle_distance, triangles_intersect, Meeting,
+    first_contact, first_contact_deferring, meshes_meet, triangle_distance, triangles_intersect,
+    Meeting,
 };
 use faultline::geometry::mesh::TriMesh;
 
@@ -251,6 +252,71 @@ fn triangles_in_one_axis_plane_match_the_reference() {
     let beside = [[3.0, 3.0, 5.0], [3.5, 3.0, 5.0], [4.0, 3.0, 5.0]];
     assert!(triangles_intersect(inside, t));
     assert!(!triangles_intersect(beside, t));
+}
+
+/// A triangle in an axis plane against one on one side of it, touching it
+/// at a corner, an edge or not at all (a cap against a clipped body's rim):
+/// the 2-D path agrees with the reference.
+#[test]
+fn triangles_touching_an_axis_plane_match_the_reference() {
+    let mut rng = Rng(0x5EED_0F_CAB5);
+    let (mut hits, mut touching) = (0, 0);
+    for n in 0..6000 {
+        let ax = n % 3;
+        let r = if n % 2 == 0 { 2 } else { 5 };
+        let (mut ia, mut ib) = (
+            random_int_triangle(&mut rng, r),
+            random_int_triangle(&mut rng, r),
+        );
+        for p in ia.iter_mut() {
+            p[ax] = 0;
+        }
+        // `b` above the plane, some of its corners on it.
+        let side = if n % 4 < 2 { 1 } else { -1 };
+        for p in ib.iter_mut() {
+            p[ax] = if rng.below(2) == 0 {
+                0
+            } else {
+                side * rng.int(1, r) as i128
+            };
+        }
+        let flat = |t: &[I; 3]| icross(isub(t[1], t[0]), isub(t[2], t[0])) == [0, 0, 0];
+        if flat(&ia) || flat(&ib) {
+            continue;
+        }
+        let on = ib.iter().filter(|p| p[ax] == 0).count();
+        touching += (on > 0) as usize;
+        let want = sat_intersect(ia, ib);
+        hits += want as usize;
+        for (origin, u) in [([0.0; 3], 1.0), ([412_000.0, 2_512_000.0, -800.0], 0.125)] {
+            let (a, b) = (to_f(ia, origin, u), to_f(ib, origin, u));
+            assert_eq!(triangles_intersect(a, b), want, "{ia:?} {ib:?}");
+            assert_eq!(triangles_intersect(b, a), want, "symmetry {ia:?} {ib:?}");
+        }
+    }
+    assert!(
+        hits > 500 && touching > 4000,
+        "{hits} hits, {touching} touching: a weak test"
+    );
+}
+
+/// Deferring some pairs in one traversal gives what two traversals give.
+#[test]
+fn deferring_is_two_passes_in_one() {
+    let mut rng = Rng(99);
+    let mut found = 0;
+    for (na, nb, size) in [(300, 300, 1.0), (50, 400, 2.0), (400, 400, 0.3)] {
+        let (a, b) = (soup(&mut rng, na, size), soup(&mut rng, nb, size));
+        let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
+        for m in [2, 3, 7] {
+            let later = |i: u32, j: u32| (i + 2 * j) % m != 0;
+            let two = first_contact(&a, &ba, &b, &bb, later)
+                .or_else(|| first_contact(&a, &ba, &b, &bb, |i, j| !later(i, j)));
+            assert_eq!(first_contact_deferring(&a, &ba, &b, &bb, later), two);
+            found += two.is_some() as usize;
+        }
+    }
+    assert!(found >= 6, "only {found} contacts: a weak test");
 }
 
 #[test]
@@ -663,5 +729,219 @@ fn parallel_slabs_apart_by_their_offset() {
             assert!((dot(sub(pb, pa), n) - 15.0).abs() < 1e-8);
         }
         m => panic!("expected apart, got {m:?}"),
+    }
+}
+
+/// The plain median split (centres compared as floats) that [`Bvh::new`]
+/// must reproduce node for node: the traversal order, and so which contact
+/// or closest pair the consistency warnings print, follows the tree.
+fn reference_tree(m: &TriMesh) -> (Vec<(u32, u32)>, Vec<u32>) {
+    #[derive(Clone, Copy)]
+    struct Item {
+        c: P,
+        t: u32,
+    }
+    fn build(nodes: &mut Vec<(u32, u32)>, node: usize, lo: usize, items: &mut [Item]) {
+        if items.len() <= faultline::geometry::bvh::LEAF_SIZE {
+            nodes[node] = (lo as u32, items.len() as u32);
+            return;
+        }
+        let (mut clo, mut chi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for it in items.iter() {
+            for k in 0..3 {
+                clo[k] = clo[k].min(it.c[k]);
+                chi[k] = chi[k].max(it.c[k]);
+            }
+        }
+        let e = [0, 1, 2].map(|k| chi[k] - clo[k]);
+        let axis = if e[0] >= e[1] && e[0] >= e[2] {
+            0
+        } else if e[1] >= e[2] {
+            1
+        } else {
+            2
+        };
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |x, y| {
+            x.c[axis].total_cmp(&y.c[axis]).then(x.t.cmp(&y.t))
+        });
+        let first = nodes.len();
+        nodes.push((0, 0));
+        nodes.push((0, 0));
+        nodes[node] = (first as u32, 0);
+        let (left, right) = items.split_at_mut(mid);
+        build(nodes, first, lo, left);
+        build(nodes, first + 1, lo + mid, right);
+    }
+    let mut items: Vec<Item> = (0..m.triangles.len() as u32)
+        .map(|t| {
+            let b = Aabb::of_points(&m.triangles[t as usize].map(|v| m.positions[v as usize]));
+            Item {
+                c: [0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])),
+                t,
+            }
+        })
+        .collect();
+    let mut nodes = vec![(0, 0)];
+    build(&mut nodes, 0, 0, &mut items);
+    (nodes, items.iter().map(|i| i.t).collect())
+}
+
+#[test]
+fn bvh_is_the_plain_median_split() {
+    let mut rng = Rng(4242);
+    let mut meshes = vec![
+        soup(&mut rng, 1, 1.0),
+        soup(&mut rng, 5, 1.0),
+        soup(&mut rng, 3000, 0.5),
+        // Many equal centres and coordinates: ties everywhere.
+        slab([0.0; 3], [40.0, 0.0, 0.0], [0.0, 0.0, 30.0], 40, 30, 1.0),
+        slab(
+            [412_000.0, 2_512_000.0, -50.0],
+            [300.0, 80.0, 0.0],
+            [10.0, -40.0, 200.0],
+            57,
+            33,
+            2.5,
+        ),
+    ];
+    // Rounded soup: coinciding centres, and a signed zero.
+    let mut r = soup(&mut rng, 2000, 2.0);
+    for p in &mut r.positions {
+        *p = p.map(|x| (x - 5.0).round());
+    }
+    meshes.push(r);
+    for m in &meshes {
+        let b = Bvh::new(m);
+        let (nodes, order) = reference_tree(m);
+        assert_eq!(b.order, order);
+        let got: Vec<(u32, u32)> = b.nodes.iter().map(|n| (n.first, n.count)).collect();
+        assert_eq!(got, nodes);
+    }
+}
+
+/// The closest-pair search with box bounds alone, as it was before slabs
+/// and triangle frames: the pruning they add must not change any answer
+/// (the W0702 numbers follow it), with or without slack.
+fn reference_closest(
+    ta: &Bvh,
+    a: &TriMesh,
+    tb: &Bvh,
+    b: &TriMesh,
+    slack: f64,
+    relative: f64,
+) -> Option<faultline::geometry::bvh::Closest> {
+    use faultline::geometry::bvh::Closest;
+    let tri = |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
+    let leaf = |t: &Bvh, n: &faultline::geometry::bvh::Node| {
+        t.order[n.first as usize..(n.first + n.count) as usize].to_vec()
+    };
+    let half_area = |b: &Aabb| {
+        let e = [0, 1, 2].map(|k| b.hi[k] - b.lo[k]);
+        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
+    };
+    let (mut best, mut best2): (Option<Closest>, f64) = (None, f64::INFINITY);
+    let mut stack = vec![(0u32, 0u32, ta.nodes[0].bbox.distance2(&tb.nodes[0].bbox))];
+    while let Some((i, j, lb)) = stack.pop() {
+        if lb > best2 {
+            continue;
+        }
+        let (na, nb) = (&ta.nodes[i as usize], &tb.nodes[j as usize]);
+        let split_a = match (na.is_leaf(), nb.is_leaf()) {
+            (true, true) => {
+                for x in leaf(ta, na) {
+                    for y in leaf(tb, nb) {
+                        if ta.boxes[x as usize].distance2(&tb.boxes[y as usize]) > best2 {
+                            continue;
+                        }
+                        let (d, p, q) = triangle_distance(tri(a, x), tri(b, y));
+                        if best.is_none_or(|c| d < c.distance) {
+                            best2 = (d - slack.max(relative * d)).max(0.0).powi(2);
+                            best = Some(Closest {
+                                distance: d,
+                                tri_a: x,
+                                tri_b: y,
+                                on_a: p,
+                                on_b: q,
+                            });
+                        }
+                    }
+                }
+                continue;
+            }
+            (false, true) => true,
+            (true, false) => false,
+            (false, false) => half_area(&na.bbox) >= half_area(&nb.bbox),
+        };
+        let kids = if split_a {
+            [(na.first, j), (na.first + 1, j)]
+        } else {
+            [(i, nb.first), (i, nb.first + 1)]
+        };
+        let bound = |(x, y): (u32, u32)| {
+            ta.nodes[x as usize]
+                .bbox
+                .distance2(&tb.nodes[y as usize].bbox)
+        };
+        let (l0, l1) = (bound(kids[0]), bound(kids[1]));
+        if l1 < l0 {
+            stack.push((kids[0].0, kids[0].1, l0));
+            stack.push((kids[1].0, kids[1].1, l1));
+        } else {
+            stack.push((kids[1].0, kids[1].1, l1));
+            stack.push((kids[0].0, kids[0].1, l0));
+        }
+    }
+    best
+}
+
+#[test]
+fn closest_pair_pruning_changes_no_answer() {
+    let origin = [412_000.0, 2_512_000.0, 150.0];
+    let (u, v) = ([400.0, 0.0, 80.0], [0.0, 300.0, 30.0]);
+    let mut rng = Rng(2024);
+    let mut cases = vec![
+        // Nearly parallel sheets, and one standing on the other's side.
+        (
+            slab(origin, u, v, 20, 15, 4.0),
+            slab(
+                add(origin, [30.0, 20.0, 40.0]),
+                [400.0, 10.0, 85.0],
+                v,
+                18,
+                14,
+                6.0,
+            ),
+        ),
+        (
+            slab(origin, u, v, 20, 15, 4.0),
+            slab(
+                add(origin, [100.0, 50.0, 60.0]),
+                [0.0, 200.0, 0.0],
+                [0.0, 0.0, 150.0],
+                9,
+                7,
+                2.0,
+            ),
+        ),
+    ];
+    for _ in 0..3 {
+        cases.push((soup(&mut rng, 300, 1.0), {
+            let mut s = soup(&mut rng, 300, 1.0);
+            for p in &mut s.positions {
+                p[2] += 12.0;
+            }
+            s
+        }));
+    }
+    for (a, b) in &cases {
+        let (ta, tb) = (Bvh::new(a), Bvh::new(b));
+        for (slack, relative) in [(0.0, 0.0), (1e-3, 0.0), (0.0, 5e-2), (0.5, 5e-2)] {
+            assert_eq!(
+                ta.closest_pair_within(a, &tb, b, None, slack, relative),
+                reference_closest(&ta, a, &tb, b, slack, relative),
+                "slack {slack}, relative {relative}"
+            );
+        }
     }
 }
