@@ -1,6 +1,8 @@
 //! Grid evaluation throughput: a bicubic 8 x 8 rational net sampled at
 //! 160 x 80 (the default fault resolution), positions alone and with unit
-//! normals, on a one-thread pool and on the default pool.
+//! normals, on a one-thread pool and on the default pool. Pointwise first
+//! derivatives (the foot-point searches' call) at 1,024 scattered
+//! parameters, on that net and on a degree 2 x 5 one (the general path).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use faultline::geometry::nurbs::Surface;
@@ -10,6 +12,10 @@ const NV: usize = 80;
 
 /// A wavy 8 x 8 net ~400 units across with weights between 0.5 and 2.
 fn surface() -> Surface {
+    wavy(3, 3)
+}
+
+fn wavy(p: usize, q: usize) -> Surface {
     let n = 8;
     let mut pts = Vec::new();
     let mut w = Vec::new();
@@ -20,7 +26,33 @@ fn surface() -> Surface {
             w.push(1.25 + 0.75 * ((i * 7 + j * 3) as f64).sin());
         }
     }
-    Surface::clamped_uniform(3, 3, n, n, pts, w).expect("valid bench surface")
+    Surface::clamped_uniform(p, q, n, n, pts, w).expect("valid bench surface")
+}
+
+/// 1,024 parameters scattered over the unit square (a fixed LCG).
+fn scattered() -> Vec<(f64, f64)> {
+    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = || {
+        x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..1024).map(|_| (next(), next())).collect()
+}
+
+fn bench_first_derivatives(c: &mut Criterion) {
+    let params = scattered();
+    let mut g = c.benchmark_group("nurbs_first_derivatives");
+    g.throughput(Throughput::Elements(params.len() as u64));
+    for (name, s) in [("bicubic", wavy(3, 3)), ("degree_2x5", wavy(2, 5))] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for &(u, v) in &params {
+                    black_box(s.first_derivatives(black_box(u), v));
+                }
+            })
+        });
+    }
+    g.finish();
 }
 
 fn bench_grid(c: &mut Criterion) {
@@ -42,5 +74,5 @@ fn bench_grid(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_grid);
+criterion_group!(benches, bench_grid, bench_first_derivatives);
 criterion_main!(benches);

@@ -1,4 +1,6 @@
-//! Prints a generated fault network: `cargo run --release --example gen_network -- 1000 [40x30] [seed]`.
+//! Prints a generated fault network:
+//! `cargo run --release --example gen_network -- 1000 [40x30] [seed] [--no-relations]`
+//! (`--no-relations`: independent faults, bodies only, as in the build bench).
 
 #[path = "../benches/support/generate.rs"]
 mod generate;
@@ -14,13 +16,21 @@ fn main() {
         })
         .unwrap_or((40, 30));
     let seed = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
+    let relations = match args.next().as_deref() {
+        None => true,
+        Some("--no-relations") => false,
+        Some(other) => {
+            eprintln!("gen_network: unknown argument `{other}` (expected --no-relations)");
+            std::process::exit(2);
+        }
+    };
     print!(
         "{}",
         generate::network(&generate::NetworkSpec {
             faults,
             resolution,
             seed,
-            relations: true,
+            relations,
         })
     );
 }

@@ -1,6 +1,6 @@
 //! Properties of the NURBS core, one per test.
 
-use faultline::geometry::nurbs::basis::{basis_funs, ders_basis_funs, find_span};
+use faultline::geometry::nurbs::basis::{basis_and_first, basis_funs, ders_basis_funs, find_span};
 use faultline::geometry::nurbs::{
     interpolate, sample_parameters, Direction, NurbsError, Surface, MAX_DEGREE, MAX_ORDER,
 };
@@ -256,6 +256,114 @@ fn derivative_paths_agree() {
         assert!(dist(&d.point, &p) <= 1e-12 * s.size());
         assert!(dist(&d.du, &du) <= 1e-11 * scale);
         assert!(dist(&d.dv, &dv) <= 1e-11 * scale);
+    }
+}
+
+/// The general path for `(S, S_u, S_v)`: A2.3 (`ders_basis_funs`, n = 1),
+/// the net contracted in u once per basis row, then in v, then the
+/// first-order A4.4 (`S = A/w` by one reciprocal).
+fn first_derivatives_reference(s: &Surface, u: f64, v: f64) -> [[f64; 3]; 3] {
+    let ((u0, u1), (v0, v1)) = (s.domain_u(), s.domain_v());
+    let (u, v) = (u.clamp(u0, u1), v.clamp(v0, v1));
+    let (p, q) = (s.degree_u(), s.degree_v());
+    let (su, sv) = (find_span(s.knots_u(), p, u), find_span(s.knots_v(), q, v));
+    let mut bu = [[0.0; MAX_ORDER]; 3];
+    let mut bv = [[0.0; MAX_ORDER]; 3];
+    ders_basis_funs(su, u, p, 1, s.knots_u(), &mut bu);
+    ders_basis_funs(sv, v, q, 1, s.knots_v(), &mut bv);
+    let ctrl = s.homogeneous_points();
+    let contract = |b: &[f64; MAX_ORDER], j: usize| {
+        let mut acc = [0.0; 4];
+        for k in 0..=p {
+            for c in 0..4 {
+                acc[c] += b[k] * ctrl[(su - p + k) * s.nv() + j][c];
+            }
+        }
+        acc
+    };
+    let (mut a, mut au, mut av) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+    for l in 0..=q {
+        let (t, tu) = (contract(&bu[0], sv - q + l), contract(&bu[1], sv - q + l));
+        for c in 0..4 {
+            a[c] += bv[0][l] * t[c];
+            au[c] += bv[0][l] * tu[c];
+            av[c] += bv[1][l] * t[c];
+        }
+    }
+    let inv = 1.0 / a[3];
+    let pt = [a[0] * inv, a[1] * inv, a[2] * inv];
+    let d = |h: [f64; 4]| std::array::from_fn(|c| (h[c] - h[3] * pt[c]) * inv);
+    [pt, d(au), d(av)]
+}
+
+/// Random parameters in `[lo, hi]`, plus every knot and the ends exactly
+/// (span boundaries, where basis functions vanish and zeros have signs).
+fn test_parameters(rng: &mut Rng, knots: &[f64], lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let mut ts: Vec<f64> = (0..n).map(|_| rng.range(lo, hi)).collect();
+    ts.extend(knots.iter().copied());
+    ts.extend([lo - 1.0, hi + 1.0]);
+    ts
+}
+
+#[test]
+fn fast_first_derivative_basis_is_bit_identical() {
+    let mut rng = Rng(40);
+    for p in 1..=MAX_DEGREE {
+        for _ in 0..20 {
+            let count = rng.index(p + 1, p + 8);
+            let knots = random_knots(&mut rng, count, p, -1.5, 2.5);
+            for u in test_parameters(&mut rng, &knots, -1.5, 2.5, 50) {
+                let u = u.clamp(-1.5, 2.5);
+                let span = find_span(&knots, p, u);
+                let mut general = [[0.0; MAX_ORDER]; 3];
+                ders_basis_funs(span, u, p, 1, &knots, &mut general);
+                let (mut n, mut d) = ([f64::NAN; MAX_ORDER], [f64::NAN; MAX_ORDER]);
+                basis_and_first(span, u, p, &knots, &mut n, &mut d);
+                for r in 0..=p {
+                    assert_eq!(
+                        n[r].to_bits(),
+                        general[0][r].to_bits(),
+                        "N p={p} u={u} r={r}"
+                    );
+                    assert_eq!(
+                        d[r].to_bits(),
+                        general[1][r].to_bits(),
+                        "N' p={p} u={u} r={r}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn fast_first_derivatives_are_bit_identical() {
+    let mut rng = Rng(41);
+    for p in 1..=MAX_DEGREE {
+        for q in 1..=MAX_DEGREE {
+            for _ in 0..3 {
+                let (nu, nv) = (rng.index(p + 1, p + 6), rng.index(q + 1, q + 6));
+                let ku = random_knots(&mut rng, nu, p, 0.0, 1.0);
+                let kv = random_knots(&mut rng, nv, q, -2.0, 3.0);
+                let pts = (0..nu * nv)
+                    .map(|_| std::array::from_fn(|_| rng.range(-300.0, 300.0)))
+                    .collect();
+                let w = (0..nu * nv).map(|_| rng.range(0.1, 10.0)).collect();
+                let s = Surface::new(p, q, ku.clone(), kv.clone(), nu, nv, pts, w)
+                    .expect("random surface is valid");
+                let us = test_parameters(&mut rng, &ku, 0.0, 1.0, 12);
+                let vs = test_parameters(&mut rng, &kv, -2.0, 3.0, 12);
+                for &u in &us {
+                    for &v in &vs {
+                        let (pt, du, dv) = s.first_derivatives(u, v);
+                        let fast = [pt, du, dv].map(|x| x.map(f64::to_bits));
+                        let general =
+                            first_derivatives_reference(&s, u, v).map(|x| x.map(f64::to_bits));
+                        assert_eq!(fast, general, "degree {p} x {q} at ({u}, {v})");
+                    }
+                }
+            }
+        }
     }
 }
 

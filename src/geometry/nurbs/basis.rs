@@ -67,6 +67,74 @@ pub fn basis_funs(span: usize, u: f64, degree: usize, knots: &[f64], out: &mut B
     }
 }
 
+/// Basis values `n` and first derivatives `d` at `u` in `span`: the `n = 1`
+/// case of [`ders_basis_funs`] without its tables (the hot path of foot-point
+/// searches and normal grids). Entries past `degree` are not written.
+///
+/// Bit-identical to [`ders_basis_funs`]: the values by the operations of
+/// [`basis_funs`]; for the derivatives, A2.3 with n = 1 reduces to
+/// `p (1/den[r-1] N[r-1] + (-1/den[r]) N[r])` over the degree `p - 1` values
+/// `N` and the last level's knot differences `den`, with the first term
+/// absent (the sum starting at +0.0) for `r = 0` and the second for `r = p`.
+/// Here `-1/x = -(1/x)` and `a + -(b) = a - b` exactly, and each reciprocal
+/// is computed once instead of twice.
+pub fn basis_and_first(
+    span: usize,
+    u: f64,
+    degree: usize,
+    knots: &[f64],
+    n: &mut Basis,
+    d: &mut Basis,
+) {
+    basis_and_first_inline(span, u, degree, knots, n, d)
+}
+
+/// [`basis_and_first`], always inlined: with a constant `degree` its loops
+/// unroll.
+#[inline(always)]
+pub(super) fn basis_and_first_inline(
+    span: usize,
+    u: f64,
+    degree: usize,
+    knots: &[f64],
+    n: &mut Basis,
+    d: &mut Basis,
+) {
+    let p = degree;
+    let mut left = [0.0; MAX_ORDER];
+    let mut right = [0.0; MAX_ORDER];
+    n[0] = 1.0;
+    for j in 1..p {
+        left[j] = u - knots[span + 1 - j];
+        right[j] = knots[span + j] - u;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    // The last level, j = p: `n` holds the degree p - 1 values.
+    left[p] = u - knots[span + 1 - p];
+    right[p] = knots[span + p] - u;
+    let scale = p as f64;
+    let mut saved = 0.0;
+    let mut rising = 0.0;
+    for r in 0..p {
+        let den = right[r + 1] + left[p - r];
+        let lower = n[r];
+        let temp = lower / den;
+        n[r] = saved + right[r + 1] * temp;
+        saved = left[p - r] * temp;
+        let falling = (1.0 / den) * lower;
+        d[r] = (rising - falling) * scale;
+        rising = falling;
+    }
+    n[p] = saved;
+    d[p] = rising * scale;
+}
+
 /// Basis functions and their derivatives up to order `n <= 2` at `u` in
 /// `span` (The NURBS Book, A2.3). Derivatives of order above `degree` are 0.
 ///

@@ -12,7 +12,7 @@
 
 use rayon::prelude::*;
 
-use super::basis::{basis_funs, ders_basis_funs, find_span, Basis};
+use super::basis::{basis_and_first, basis_funs, find_span, Basis};
 use super::surface::{axpy, cross, dot3, project, rational_first, tangents_give_normal, Surface};
 use super::MAX_ORDER;
 use crate::geometry::sampled::SurfaceGrid;
@@ -53,10 +53,7 @@ fn samples(knots: &[f64], degree: usize, params: &[f64], derivs: bool) -> Vec<Sa
                 d: [0.0; MAX_ORDER],
             };
             if derivs {
-                let mut ders = [[0.0; MAX_ORDER]; 3];
-                ders_basis_funs(span, t, degree, 1, knots, &mut ders);
-                s.n = ders[0];
-                s.d = ders[1];
+                basis_and_first(span, t, degree, knots, &mut s.n, &mut s.d);
             } else {
                 basis_funs(span, t, degree, knots, &mut s.n);
             }

@@ -1,7 +1,10 @@
 //! The rational tensor-product surface: validated construction and pointwise
 //! evaluation.
 
-use super::basis::{basis_funs, ders_basis_funs, find_span, Basis, BasisDerivs};
+use super::basis::{
+    basis_and_first, basis_and_first_inline, basis_funs, ders_basis_funs, find_span, Basis,
+    BasisDerivs,
+};
 use super::error::{Direction, NurbsError};
 use super::{MAX_DEGREE, MAX_ORDER};
 
@@ -209,23 +212,92 @@ impl Surface {
 
     /// Position and first derivatives `(S, S_u, S_v)` (A3.6 with d = 1 for the
     /// homogeneous derivatives, then the first-order case of A4.4).
+    ///
+    /// The hot call of foot-point searches, so it uses [`basis_and_first`]
+    /// and contracts each control point once for both `A` and `A_u`
+    /// (unrolled for bicubic surfaces). Every accumulator still sums the same
+    /// terms in the same order as the general A2.3/A3.6 path
+    /// ([`ders_basis_funs`], [`Surface::contract_u`] per basis row), so the
+    /// bits are those of that path (tested for every degree).
     pub fn first_derivatives(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let (u, v) = self.clamp_params(u, v);
+        let (p, q) = (self.degree_u, self.degree_v);
         let (su, sv) = (self.span_u(u), self.span_v(v));
-        let mut du = [[0.0; MAX_ORDER]; 3];
-        let mut dv = [[0.0; MAX_ORDER]; 3];
-        ders_basis_funs(su, u, self.degree_u, 1, &self.knots_u, &mut du);
-        ders_basis_funs(sv, v, self.degree_v, 1, &self.knots_v, &mut dv);
-        let (r0, c0) = (su - self.degree_u, sv - self.degree_v);
-        let (mut a, mut au, mut av) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-        for (l, (&n0, &n1)) in dv[0].iter().zip(&dv[1]).enumerate().take(self.degree_v + 1) {
-            let t = self.contract_u(r0, &du[0], c0 + l);
-            let tu = self.contract_u(r0, &du[1], c0 + l);
-            axpy(&mut a, n0, &t);
-            axpy(&mut au, n0, &tu);
-            axpy(&mut av, n1, &t);
-        }
+        let (mut nu, mut du) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        let (mut nv, mut dv) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        let (r0, c0) = (su - p, sv - q);
+        let (a, au, av) = if (p, q) == (3, 3) {
+            // Constant degrees: the basis loops unroll too.
+            basis_and_first_inline(su, u, 3, &self.knots_u, &mut nu, &mut du);
+            basis_and_first_inline(sv, v, 3, &self.knots_v, &mut nv, &mut dv);
+            self.contract_first_fixed::<4, 4>(r0, c0, [&nu, &du, &nv, &dv])
+        } else {
+            basis_and_first(su, u, p, &self.knots_u, &mut nu, &mut du);
+            basis_and_first(sv, v, q, &self.knots_v, &mut nv, &mut dv);
+            self.contract_first(r0, c0, [&nu, &du, &nv, &dv])
+        };
         rational_first(&a, &au, &av)
+    }
+
+    /// `(A, A_u, A_v)` at the window starting at control point `(r0, c0)`
+    /// from the basis values and derivatives `[N_u, N_u', N_v, N_v']`: per
+    /// column `l`, `t = sum_k N_u[k] P[r0+k][c0+l]` and `t_u` likewise with
+    /// `N_u'` (as [`Surface::contract_u`]), then `A += N_v[l] t`,
+    /// `A_u += N_v[l] t_u`, `A_v += N_v'[l] t`.
+    #[inline(always)]
+    fn contract_first(
+        &self,
+        r0: usize,
+        c0: usize,
+        b: [&Basis; 4],
+    ) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        let [nu, du, nv, dv] = b;
+        let (p, q) = (self.degree_u, self.degree_v);
+        let (mut a, mut au, mut av) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for l in 0..=q {
+            let (mut t, mut tu) = ([0.0; 4], [0.0; 4]);
+            for k in 0..=p {
+                let x = &self.ctrl[(r0 + k) * self.nv + c0 + l];
+                axpy(&mut t, nu[k], x);
+                axpy(&mut tu, du[k], x);
+            }
+            axpy(&mut a, nv[l], &t);
+            axpy(&mut au, nv[l], &tu);
+            axpy(&mut av, dv[l], &t);
+        }
+        (a, au, av)
+    }
+
+    /// [`Surface::contract_first`] for orders `P = degree_u + 1` and
+    /// `Q = degree_v + 1` known at compile time (fully unrolled, one bounds
+    /// check per control row).
+    #[inline(always)]
+    fn contract_first_fixed<const P: usize, const Q: usize>(
+        &self,
+        r0: usize,
+        c0: usize,
+        b: [&Basis; 4],
+    ) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        let [nu, du, nv, dv] = b;
+        let rows: [&[[f64; 4]; Q]; P] = std::array::from_fn(|k| {
+            let start = (r0 + k) * self.nv + c0;
+            self.ctrl[start..]
+                .first_chunk::<Q>()
+                .expect("the basis window lies inside the control net")
+        });
+        let (mut a, mut au, mut av) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for l in 0..Q {
+            let (mut t, mut tu) = ([0.0; 4], [0.0; 4]);
+            for k in 0..P {
+                let x = &rows[k][l];
+                axpy(&mut t, nu[k], x);
+                axpy(&mut tu, du[k], x);
+            }
+            axpy(&mut a, nv[l], &t);
+            axpy(&mut au, nv[l], &tu);
+            axpy(&mut av, dv[l], &t);
+        }
+        (a, au, av)
     }
 
     /// Position and all partial derivatives up to order 2: The NURBS Book
