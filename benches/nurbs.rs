@@ -1,6 +1,7 @@
 //! Grid evaluation throughput: a bicubic 8 x 8 rational net sampled at
 //! 160 x 80 (the default fault resolution), positions alone and with unit
-//! normals, on a one-thread pool and on the default pool. Pointwise first
+//! normals, on a one-thread pool and on the default pool (and with the
+//! portable kernel alone, without the run-time AVX2 choice). Pointwise first
 //! derivatives (the foot-point searches' call) at 1,024 scattered
 //! parameters, on that net and on a degree 2 x 5 one (the general path).
 
@@ -69,6 +70,9 @@ fn bench_grid(c: &mut Criterion) {
         });
         g.bench_function(format!("{name}/default_pool"), |b| {
             b.iter(|| black_box(s.grid(black_box(NU), NV, normals)))
+        });
+        g.bench_function(format!("{name}/1thread_portable"), |b| {
+            single.install(|| b.iter(|| black_box(s.grid_portable(black_box(NU), NV, normals))))
         });
     }
     g.finish();

@@ -262,6 +262,7 @@ fn derivative_paths_agree() {
 /// The general path for `(S, S_u, S_v)`: A2.3 (`ders_basis_funs`, n = 1),
 /// the net contracted in u once per basis row, then in v, then the
 /// first-order A4.4 (`S = A/w` by one reciprocal).
+#[allow(clippy::needless_range_loop)] // indices as in the book
 fn first_derivatives_reference(s: &Surface, u: f64, v: f64) -> [[f64; 3]; 3] {
     let ((u0, u1), (v0, v1)) = (s.domain_u(), s.domain_v());
     let (u, v) = (u.clamp(u0, u1), v.clamp(v0, v1));
@@ -624,6 +625,73 @@ fn grid_equals_pointwise_evaluation() {
             }
         }
         assert_eq!(g.normals.len(), if with_normals { nu * nv } else { 0 });
+    }
+}
+
+/// The bits of a grid's positions and normals.
+fn grid_bits(g: &faultline::geometry::sampled::SurfaceGrid) -> Vec<u64> {
+    g.positions
+        .iter()
+        .chain(&g.normals)
+        .flatten()
+        .map(|x| x.to_bits())
+        .collect()
+}
+
+/// A random surface whose first control row collapses to one point (a pole:
+/// its normals take the fallback of `Surface::normal`).
+fn random_pole_surface(rng: &mut Rng) -> Surface {
+    let s = random_surface(rng, 4, 0.5, 2.0);
+    let (nu, nv) = (s.nu(), s.nv());
+    let mut pts: Vec<[f64; 3]> = (0..nu * nv)
+        .map(|k| s.control_point(k / nv, k % nv).expect("inside the net"))
+        .collect();
+    for p in pts.iter_mut().take(nv) {
+        *p = [1.0, 2.0, 3.0];
+    }
+    let w = (0..nu * nv)
+        .map(|k| s.weight(k / nv, k % nv).expect("inside the net"))
+        .collect();
+    let (ku, kv) = (s.knots_u().to_vec(), s.knots_v().to_vec());
+    Surface::new(s.degree_u(), s.degree_v(), ku, kv, nu, nv, pts, w).expect("valid pole surface")
+}
+
+#[test]
+fn grid_kernels_are_bit_identical_to_pointwise() {
+    let mut rng = Rng(42);
+    for round in 0..80 {
+        let s = if round % 5 == 4 {
+            random_pole_surface(&mut rng)
+        } else {
+            random_surface(&mut rng, 7, 0.1, 10.0)
+        };
+        let (nu, nv) = (rng.index(1, 50), rng.index(1, 90));
+        let with_normals = round % 4 != 0;
+        let g = s.grid(nu, nv, with_normals);
+        assert_eq!(
+            grid_bits(&g),
+            grid_bits(&s.grid_portable(nu, nv, with_normals))
+        );
+        let us = sample_parameters(nu, s.domain_u().0, s.domain_u().1);
+        let vs = sample_parameters(nv, s.domain_v().0, s.domain_v().1);
+        for (i, &u) in us.iter().enumerate() {
+            for (j, &v) in vs.iter().enumerate() {
+                let k = g.index(i, j);
+                let bits = |x: [f64; 3]| x.map(f64::to_bits);
+                assert_eq!(
+                    bits(g.positions[k]),
+                    bits(s.point(u, v)),
+                    "point at ({u}, {v})"
+                );
+                if with_normals {
+                    assert_eq!(
+                        bits(g.normals[k]),
+                        bits(s.normal(u, v)),
+                        "normal at ({u}, {v})"
+                    );
+                }
+            }
+        }
     }
 }
 

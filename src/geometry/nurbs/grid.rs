@@ -9,6 +9,10 @@
 //! computed in parallel, but every value is produced by the same operations
 //! in the same order whatever the split, so the result is bit-identical for any number of threads, and
 //! equal to [`Surface::point`] / [`Surface::normal`] at the same parameters.
+//! On x86-64 CPUs with AVX2 the normal rows run through a copy of the lane
+//! kernel written with AVX2 intrinsics (chosen at run time, without FMA:
+//! every lane still performs the same correctly rounded operations, so the
+//! bits are those of the portable kernel on any machine; tested).
 
 use rayon::prelude::*;
 
@@ -83,6 +87,16 @@ impl Surface {
     /// (as [`Surface::normal`], with its fallback) are filled when
     /// `with_normals`, else left empty. Runs on the current rayon pool.
     pub fn grid(&self, nu: usize, nv: usize, with_normals: bool) -> SurfaceGrid {
+        self.grid_with(nu, nv, with_normals, Kernel::detect())
+    }
+
+    /// [`Surface::grid`] with the portable kernel only, whatever the CPU:
+    /// for tests and benchmarks that compare the kernels.
+    pub fn grid_portable(&self, nu: usize, nv: usize, with_normals: bool) -> SurfaceGrid {
+        self.grid_with(nu, nv, with_normals, Kernel::Portable)
+    }
+
+    fn grid_with(&self, nu: usize, nv: usize, with_normals: bool, kernel: Kernel) -> SurfaceGrid {
         let (u0, u1) = self.domain_u();
         let (v0, v1) = self.domain_v();
         let us = sample_parameters(nu, u0, u1);
@@ -93,13 +107,13 @@ impl Surface {
         let mut normals = vec![[0.0; 3]; if with_normals { nu * nv } else { 0 }];
         if nu > 0 && nv > 0 {
             match self.degree_v + 1 {
-                2 => self.fill::<2>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                3 => self.fill::<3>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                4 => self.fill::<4>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                5 => self.fill::<5>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                6 => self.fill::<6>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                7 => self.fill::<7>(&su, &sv, &us, &vs, &mut positions, &mut normals),
-                _ => self.fill::<8>(&su, &sv, &us, &vs, &mut positions, &mut normals),
+                2 => self.fill::<2>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                3 => self.fill::<3>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                4 => self.fill::<4>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                5 => self.fill::<5>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                6 => self.fill::<6>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                7 => self.fill::<7>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
+                _ => self.fill::<8>(&su, &sv, &us, &vs, kernel, &mut positions, &mut normals),
             }
         }
         SurfaceGrid {
@@ -111,12 +125,14 @@ impl Surface {
     }
 
     /// Fills all rows in parallel; `normals` is empty when not wanted.
+    #[allow(clippy::too_many_arguments)]
     fn fill<const Q: usize>(
         &self,
         su: &[Sample],
         sv: &[Sample],
         us: &[f64],
         vs: &[f64],
+        kernel: Kernel,
         positions: &mut [[f64; 3]],
         normals: &mut [[f64; 3]],
     ) {
@@ -151,6 +167,15 @@ impl Surface {
                 .for_each_init(scratch, |w, ((pos, nrm), (s, &u))| {
                     self.contract_row(s, true, &mut w.row, &mut w.drow);
                     if finite_rows(&w.row, &w.drow) {
+                        #[cfg(target_arch = "x86_64")]
+                        if kernel == Kernel::Avx2 {
+                            // SAFETY: `Kernel::Avx2` is only chosen after
+                            // `is_x86_feature_detected!("avx2")`.
+                            unsafe {
+                                avx2::row_with_normals(self, floors, w, &chunks, u, vs, pos, nrm)
+                            };
+                            return;
+                        }
                         self.row_with_normals(floors, w, &chunks, u, vs, pos, nrm);
                     } else {
                         self.row_with_normals_scalar::<Q>(w, sv, u, vs, pos, nrm);
@@ -251,6 +276,24 @@ impl Surface {
                 .unit_cross(&du, &dv)
                 .unwrap_or_else(|| self.fallback_normal(u, vs[j]));
         }
+    }
+}
+
+/// Which copy of the normal kernel runs.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kernel {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Kernel {
+    fn detect() -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Kernel::Avx2;
+        }
+        Kernel::Portable
     }
 }
 
@@ -399,4 +442,142 @@ fn lanes_normal(floors: (f64, f64), h: &[Hom; 3]) -> ([Lanes; 3], [Lanes; 3], u3
         }
     }
     (p, n, good)
+}
+
+/// The normal rows with AVX2 intrinsics, one 256-bit vector per quantity of
+/// a [`VChunk`]: the operations of [`contract_v`] and [`lanes_normal`] lane
+/// by lane (no FMA: each product and sum is rounded as there), with the
+/// output transposed into the caller's layout by shuffles.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    use super::{Lanes, RowScratch, Surface, VChunks, ALL_GOOD, LANES};
+    use crate::geometry::nurbs::PARALLEL_TANGENTS;
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn load(l: &Lanes) -> __m256d {
+        // SAFETY: `Lanes` holds `LANES` = 4 contiguous f64; unaligned load.
+        unsafe { _mm256_loadu_pd(l.0.as_ptr()) }
+    }
+
+    /// Writes four points given as x, y, z vectors to `out` (exactly four
+    /// `[f64; 3]`, i.e. 12 contiguous f64) as x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn store_points(out: &mut [[f64; 3]], [x, y, z]: [__m256d; 3]) {
+        assert_eq!(out.len(), 4);
+        let xy = _mm256_unpacklo_pd(x, y); // x0 y0 x2 y2
+        let zx = _mm256_shuffle_pd::<0b1010>(z, x); // z0 x1 z2 x3
+        let yz = _mm256_unpackhi_pd(y, z); // y1 z1 y3 z3
+        let o0 = _mm256_permute2f128_pd::<0x20>(xy, zx);
+        let o1 = _mm256_permute2f128_pd::<0x30>(yz, xy);
+        let o2 = _mm256_permute2f128_pd::<0x31>(zx, yz);
+        let dst = out.as_mut_ptr().cast::<f64>();
+        // SAFETY: `out` is 4 `[f64; 3]` = 12 contiguous f64 (checked above).
+        unsafe {
+            _mm256_storeu_pd(dst, o0);
+            _mm256_storeu_pd(dst.add(4), o1);
+            _mm256_storeu_pd(dst.add(8), o2);
+        }
+    }
+
+    /// Lane `k` of each of three vectors.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn lane(v: [__m256d; 3], k: usize) -> [f64; 3] {
+        let mut a = [[0.0; LANES]; 3];
+        for (a, v) in a.iter_mut().zip(v) {
+            // SAFETY: `a` holds 4 f64.
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        }
+        [a[0][k], a[1][k], a[2][k]]
+    }
+
+    /// [`Surface::row_with_normals`] with AVX2.
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn row_with_normals(
+        s: &Surface,
+        floors: (f64, f64),
+        w: &RowScratch,
+        chunks: &VChunks,
+        u: f64,
+        vs: &[f64],
+        pos: &mut [[f64; 3]],
+        nrm: &mut [[f64; 3]],
+    ) {
+        let one = _mm256_set1_pd(1.0);
+        let (f0, f1) = (_mm256_set1_pd(floors.0), _mm256_set1_pd(floors.1));
+        let pt2 = _mm256_set1_pd(PARALLEL_TANGENTS * PARALLEL_TANGENTS);
+        for (ci, c) in chunks.chunks.iter().enumerate() {
+            let weights = &chunks.weights[c.weights..c.weights + 2 * c.len];
+            let (wn, wd) = weights.split_at(c.len);
+            let row = &w.row[c.start..c.start + c.len];
+            let drow = &w.drow[c.start..c.start + c.len];
+            let zero = _mm256_setzero_pd();
+            let (mut a, mut au, mut av) = ([zero; 4], [zero; 4], [zero; 4]);
+            for (((p, pd), n), d) in row.iter().zip(drow).zip(wn).zip(wd) {
+                let (n, d) = (load(n), load(d));
+                for i in 0..4 {
+                    let (x, xd) = (_mm256_set1_pd(p[i]), _mm256_set1_pd(pd[i]));
+                    a[i] = _mm256_add_pd(a[i], _mm256_mul_pd(n, x));
+                    au[i] = _mm256_add_pd(au[i], _mm256_mul_pd(n, xd));
+                    av[i] = _mm256_add_pd(av[i], _mm256_mul_pd(d, x));
+                }
+            }
+            // rational_first
+            let inv = _mm256_div_pd(one, a[3]);
+            let pt: [__m256d; 3] = std::array::from_fn(|i| _mm256_mul_pd(a[i], inv));
+            let d = |h: &[__m256d; 4]| -> [__m256d; 3] {
+                std::array::from_fn(|i| {
+                    _mm256_mul_pd(_mm256_sub_pd(h[i], _mm256_mul_pd(h[3], pt[i])), inv)
+                })
+            };
+            let (du, dv) = (d(&au), d(&av));
+            // cross, dot3
+            let cross = [
+                _mm256_sub_pd(_mm256_mul_pd(du[1], dv[2]), _mm256_mul_pd(du[2], dv[1])),
+                _mm256_sub_pd(_mm256_mul_pd(du[2], dv[0]), _mm256_mul_pd(du[0], dv[2])),
+                _mm256_sub_pd(_mm256_mul_pd(du[0], dv[1]), _mm256_mul_pd(du[1], dv[0])),
+            ];
+            let dot = |x: &[__m256d; 3], y: &[__m256d; 3]| {
+                let xy = _mm256_add_pd(_mm256_mul_pd(x[0], y[0]), _mm256_mul_pd(x[1], y[1]));
+                _mm256_add_pd(xy, _mm256_mul_pd(x[2], y[2]))
+            };
+            let (ln2, lu2, lv2) = (dot(&cross, &cross), dot(&du, &du), dot(&dv, &dv));
+            // tangents_give_normal: !(lu2 <= f0 || lv2 <= f1) && ln2 > min,
+            // ordered comparisons (false for NaN, as in Rust).
+            let min = _mm256_mul_pd(_mm256_mul_pd(pt2, lu2), lv2);
+            let short = _mm256_or_pd(
+                _mm256_cmp_pd::<_CMP_LE_OQ>(lu2, f0),
+                _mm256_cmp_pd::<_CMP_LE_OQ>(lv2, f1),
+            );
+            let ok = _mm256_andnot_pd(short, _mm256_cmp_pd::<_CMP_GT_OQ>(ln2, min));
+            let good = _mm256_movemask_pd(ok) as u32;
+            // unit_cross
+            let inv_len = _mm256_div_pd(one, _mm256_sqrt_pd(ln2));
+            let n: [__m256d; 3] = std::array::from_fn(|i| _mm256_mul_pd(cross[i], inv_len));
+
+            let lo = ci * LANES;
+            let m = (vs.len() - lo).min(LANES);
+            if m == LANES {
+                store_points(&mut pos[lo..lo + LANES], pt);
+                store_points(&mut nrm[lo..lo + LANES], n);
+            } else {
+                for k in 0..m {
+                    pos[lo + k] = lane(pt, k);
+                    nrm[lo + k] = lane(n, k);
+                }
+            }
+            if good & ALL_GOOD != ALL_GOOD {
+                for k in 0..m {
+                    if good & (1 << k) == 0 {
+                        nrm[lo + k] = s.fallback_normal(u, vs[lo + k]);
+                    }
+                }
+            }
+        }
+    }
 }
