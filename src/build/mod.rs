@@ -181,41 +181,57 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         }
     }
 
-    let consistency = timings.record("consistency", || {
-        // On the bodies as the bounds clip them (before any interaction).
-        let exact: Vec<std::borrow::Cow<'_, crate::geometry::mesh::TriMesh>> = geometry
+    // Each body clipped to the bounds themselves, for the consistency checks
+    // (before any interaction). A fault that no relation names leaves the
+    // interaction stage as it entered it (one portion, no sides, its mesh
+    // unchanged), so its final part is this same clip of the same mesh: it is
+    // kept for the output instead of clipping a copy again, and the
+    // interaction stage gets an empty mesh for it instead of one to copy.
+    let mut named = vec![false; model.faults.len()];
+    for r in &model.relations {
+        named[r.younger.index()] = true;
+        named[r.older.index()] = true;
+    }
+    let (consistency, mut exact) = timings.record("consistency", || {
+        let exact: Vec<Option<crate::geometry::mesh::TriMesh>> = geometry
             .par_iter()
-            .map(|g| match model.frame.bounds {
-                Some(b) => {
-                    let closed = model.faults[g.id.index()].thickness > 0.0;
-                    clip::clip_to_box(&g.body.mesh, b.min, b.max, closed).map_or(
-                        std::borrow::Cow::Borrowed(&g.body.mesh),
-                        std::borrow::Cow::Owned,
-                    )
-                }
-                None => std::borrow::Cow::Borrowed(&g.body.mesh),
+            .map(|g| {
+                let b = model.frame.bounds?;
+                let closed = model.faults[g.id.index()].thickness > 0.0;
+                clip::clip_to_box(&g.body.mesh, b.min, b.max, closed).ok()
             })
             .collect();
         let bodies: Vec<_> = geometry
             .iter()
             .zip(&exact)
-            .map(|(g, m)| (g.id, m.as_ref()))
+            .map(|(g, m)| (g.id, m.as_ref().unwrap_or(&g.body.mesh)))
             .collect();
-        consistency::check(checked, &bodies)
+        (consistency::check(checked, &bodies), exact)
     });
+    for (e, g) in exact.iter_mut().zip(&geometry) {
+        if named[g.id.index()] {
+            *e = None; // clipped again after the interactions
+        }
+    }
+    let untouched = |g: &FaultGeometry, exact: &Option<_>| !named[g.id.index()] && exact.is_some();
     let snap = 0.1 * model.frame.tolerance;
     let bounds = model.frame.bounds.map(|b| (b.min, b.max));
     let surfaces: Vec<&Surface> = ok.iter().map(|(_, s)| s).collect();
     let mut bodies = Vec::with_capacity(geometry.len());
     let mut sources = Vec::with_capacity(geometry.len());
-    for (g, s) in geometry.iter_mut().zip(&surfaces) {
+    for ((g, s), e) in geometry.iter_mut().zip(&surfaces).zip(&exact) {
         let fault = &model.faults[g.id.index()];
+        let mesh = std::mem::take(&mut g.body.mesh);
         sources.push(interact::Source {
             id: g.id,
             surface: s,
             grid: &g.grid,
             thickness: fault.thickness,
-            mesh: std::mem::take(&mut g.body.mesh),
+            mesh: if untouched(g, e) {
+                Default::default()
+            } else {
+                mesh
+            },
         });
     }
     let interacted = timings.record("interact", || {
@@ -227,8 +243,19 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
             parts
                 .par_iter_mut()
                 .zip(&geometry)
-                .map(|(portions, g)| {
+                .zip(&mut exact)
+                .map(|((portions, g), exact)| {
                     let fault = &model.faults[g.id.index()];
+                    if untouched(g, exact) {
+                        // Already clipped to the bounds (see above).
+                        let mesh = exact.take().unwrap_or_default();
+                        *portions = vec![interact::Portion {
+                            sides: Vec::new(),
+                            mesh,
+                        }];
+                        portions.retain(|p| !p.mesh.triangles.is_empty());
+                        return Ok(());
+                    }
                     for p in portions.iter_mut() {
                         clip::clip_in_place(&mut p.mesh, b.min, b.max, fault.thickness > 0.0)
                             .map_err(|e| {

@@ -30,10 +30,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// Writes every file to a temporary sibling first (in parallel); only when all
 /// are written are they renamed into place, in order. On an error nothing is
 /// replaced. Not flushed to the disk: see the module documentation.
-pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> std::io::Result<()> {
+pub fn write_all_atomic<B: AsRef<[u8]> + Sync>(files: &[(PathBuf, B)]) -> std::io::Result<()> {
     let staged = files
         .par_iter()
-        .map(|(path, bytes)| stage(path, bytes, false).map(|tmp| (tmp, path)))
+        .map(|(path, bytes)| stage(path, bytes.as_ref(), false).map(|tmp| (tmp, path)))
         .collect::<std::io::Result<Vec<_>>>()?;
     for (tmp, path) in staged {
         tmp.persist(path).map_err(|e| e.error)?;

@@ -220,7 +220,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     } else {
         let staged: Vec<_> = files
             .iter()
-            .map(|f| (opts.out_dir.join(&f.name), f.bytes.clone()))
+            .map(|f| (opts.out_dir.join(&f.name), &f.bytes[..]))
             .collect();
         match timings.record("write", || crate::build::output::write_all_atomic(&staged)) {
             Ok(()) => {
