@@ -259,7 +259,7 @@ fn triangles_in_one_axis_plane_match_the_reference() {
 /// the 2-D path agrees with the reference.
 #[test]
 fn triangles_touching_an_axis_plane_match_the_reference() {
-    let mut rng = Rng(0x5EED_0F_CAB5);
+    let mut rng = Rng(0x5E_ED0F_CAB5);
     let (mut hits, mut touching) = (0, 0);
     for n in 0..6000 {
         let ax = n % 3;

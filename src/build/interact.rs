@@ -101,12 +101,14 @@ pub fn interact(
     // Diagnostics in the order of the relations' faults in construction
     // order: (younger, abut before cut, older).
     type Keyed = ((usize, u8, usize), Diagnostic);
-    let built: Vec<(
+    // One fault's parts, measurements, warnings and errors.
+    type Built = (
         Vec<Portion>,
         Vec<(usize, Measurement)>,
         Vec<Keyed>,
         Vec<Keyed>,
-    )> = sources
+    );
+    let built: Vec<Built> = sources
         .par_iter()
         .enumerate()
         .map(|(x, src)| {

@@ -206,20 +206,39 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
     let surfaces: Vec<&Surface> = ok.iter().map(|(_, s)| s).collect();
     let mut bodies = Vec::with_capacity(geometry.len());
     let mut sources = Vec::with_capacity(geometry.len());
+    // A body the interactions leave as it is goes to the output as it is
+    // (clipped to the bounds above); the interaction stage gets an empty mesh
+    // for it instead of one to copy.
+    let mut kept: Vec<Option<crate::geometry::mesh::TriMesh>> = Vec::with_capacity(geometry.len());
     for (g, s) in geometry.iter_mut().zip(&surfaces) {
         let fault = &model.faults[g.id.index()];
+        let mesh = std::mem::take(&mut g.body.mesh);
+        let (mesh, keep) = if touched[g.id.index()] {
+            (mesh, None)
+        } else {
+            (Default::default(), Some(mesh))
+        };
+        kept.push(keep);
         sources.push(interact::Source {
             id: g.id,
             surface: s,
             grid: &g.grid,
             thickness: fault.thickness,
-            mesh: std::mem::take(&mut g.body.mesh),
+            mesh,
         });
     }
     let interacted = timings.record("interact", || {
         interact::interact(model, spans, sources, snap, bounds)
     })?;
     let mut parts = interacted.parts;
+    for (portions, kept) in parts.iter_mut().zip(kept) {
+        if let Some(mesh) = kept {
+            *portions = vec![interact::Portion {
+                sides: Vec::new(),
+                mesh,
+            }];
+        }
+    }
     if let Some(b) = model.frame.bounds {
         let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip to bounds", || {
             parts

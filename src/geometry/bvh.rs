@@ -615,8 +615,8 @@ impl Slab {
         } else {
             (a * other.hi, a * other.lo)
         };
-        for k in 0..3 {
-            let (p, q) = (r[k] * bbox.lo[k], r[k] * bbox.hi[k]);
+        for ((&rk, &l), &h) in r.iter().zip(&bbox.lo).zip(&bbox.hi) {
+            let (p, q) = (rk * l, rk * h);
             lo += p.min(q);
             hi += p.max(q);
         }
