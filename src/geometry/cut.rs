@@ -20,7 +20,7 @@
 use super::clip::{self, CapError};
 use super::foot::{Foot, Projector};
 use super::mesh::TriMesh;
-use super::vec3::{add, dot, norm, scale, sub, unit};
+use super::vec3::{add, dist, dot, norm, scale, sub, unit};
 use super::zone::Face;
 pub use super::zone::Feet;
 
@@ -184,9 +184,27 @@ pub fn drag(mesh: &mut TriMesh, zone: &Zone, slip: [f64; 3], reach: f64, taper: 
     let taper_at = |len: f64, (u, v): (f64, f64)| {
         smoothstep((zone.proj.edge_distance(u, v) / len).clamp(0.0, 1.0))
     };
+    // The last point found beyond the drag, and its quick distance: the
+    // distance changes by at most about twice the distance moved (allowing
+    // for the tangent continuation past the zone's edges), so a point near
+    // it is beyond the drag on the same side, without a walk.
+    let mut last: Option<([f64; 3], f64)> = None;
     for (p, n) in mesh.positions.iter_mut().zip(mesh.normals.iter_mut()) {
+        if let Some((q, dq)) = last {
+            let reach = 2.0 * dist(*p, q) + zone.proj.margin() + zone.proj.hint_error(dq);
+            if dq.abs() > edge + reach {
+                if dq < 0.0 {
+                    continue;
+                }
+                if taper.is_none() {
+                    *p = add(*p, slip);
+                    continue;
+                }
+            }
+        }
         let quick = zone.proj.side_hint(*p, &mut hint);
         let (d, ny, along) = if quick.abs() > edge + zone.proj.margin() {
+            last = Some((*p, quick));
             // Outside the drag: fixed (footwall) or moved by the whole slip,
             // tapered by where the nearest sample is for a slit.
             if quick < 0.0 {
