@@ -307,7 +307,30 @@ impl<'a> Projector<'a> {
         let g = self.grid;
         let (mut i, mut j) = (start.0.min(g.nu - 1), start.1.min(g.nv - 1));
         let mut best = dist2(p, g.positions[g.index(i, j)]);
+        let nv = g.nv as isize;
+        // Index offsets of the neighbours, in the order of `NEIGHBOURS`.
+        let offsets = NEIGHBOURS.map(|(di, dj)| di * nv + dj);
         loop {
+            if i > 0 && j > 0 && i + 1 < g.nu && j + 1 < g.nv {
+                // Away from the grid's edges: every neighbour exists.
+                let k = g.index(i, j) as isize;
+                let mut next = None;
+                for (n, o) in offsets.iter().enumerate() {
+                    let d = dist2(p, g.positions[(k + o) as usize]);
+                    if d < best {
+                        best = d;
+                        next = Some(n);
+                    }
+                }
+                match next {
+                    Some(n) => {
+                        let (di, dj) = NEIGHBOURS[n];
+                        (i, j) = ((i as isize + di) as usize, (j as isize + dj) as usize);
+                        continue;
+                    }
+                    None => return (i, j),
+                }
+            }
             let mut next = None;
             for (di, dj) in NEIGHBOURS {
                 let (ni, nj) = (i as isize + di, j as isize + dj);
