@@ -5,7 +5,9 @@
 //! across the face, so they stay close to it; and it is unique, so the caps
 //! made on one face from either side are the same triangles.
 
-use std::collections::{HashSet, VecDeque};
+use std::collections::VecDeque;
+
+use super::FastSet as HashSet;
 
 use spade::handles::FixedFaceHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};

@@ -58,8 +58,8 @@
 //! - An open surface lying wholly in a face plane is kept by both boxes that
 //!   share that face (each sees it in its closed box).
 
+use super::FastMap as HashMap;
 use std::borrow::Cow;
-use std::collections::HashMap;
 use std::fmt;
 
 use robust::{orient2d, Coord};
@@ -620,7 +620,7 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
         closed,
         flags: Vec::with_capacity(n),
         remap: Vec::with_capacity(n),
-        splits: HashMap::with_capacity(256),
+        splits: HashMap::with_capacity_and_hasher(256, Default::default()),
         out: TriMesh {
             positions: Vec::with_capacity(n),
             normals: Vec::with_capacity(n),
@@ -628,8 +628,8 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
         },
         bounds: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
         rim: Vec::new(),
-        rim_points: HashMap::new(),
-        charts: HashMap::new(),
+        rim_points: HashMap::default(),
+        charts: HashMap::default(),
         border: Vec::new(),
         seams: Vec::new(),
     };
@@ -912,7 +912,8 @@ fn delaunay_region(
 fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
     let pt = |v: u32| points[v as usize];
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    let mut edges: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(tris.len() * 2);
+    let mut edges: HashMap<(u32, u32), [u32; 2]> =
+        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
     for (k, t) in tris.iter().enumerate() {
         for e in 0..3 {
             let slot = edges
@@ -1015,7 +1016,8 @@ fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32;
         return;
     }
     // The triangles on each edge, kept up to date across flips.
-    let mut edges: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(tris.len() * 2);
+    let mut edges: HashMap<(u32, u32), [u32; 2]> =
+        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
     for (k, t) in tris.iter().enumerate() {
         for e in 0..3 {
             let slot = edges

@@ -15,3 +15,9 @@ pub mod section;
 pub mod trace;
 pub mod vec3;
 pub mod zone;
+
+/// Hash maps and sets keyed by vertex ids and position bits, on the hot paths
+/// of cuts, caps and sections: a fast hasher with a fixed seed (foldhash).
+/// Nothing depends on their iteration order.
+pub(crate) type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
+pub(crate) type FastSet<K> = std::collections::HashSet<K, foldhash::fast::FixedState>;

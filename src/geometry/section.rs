@@ -35,8 +35,8 @@
 //! hole of the smallest ring around it and is reported clockwise. An island in
 //! a hole is a polygon of its own. Rings do not repeat their first point.
 
+use super::FastMap as HashMap;
 use std::cmp::Ordering;
-use std::collections::HashMap;
 
 use crate::geometry::mesh::TriMesh;
 
@@ -212,7 +212,7 @@ pub fn section_mesh(mesh: &TriMesh, plane: &SectionPlane, shape: Shape) -> Secti
         }
     }
 
-    let mut points: HashMap<Edge, [f64; 2]> = HashMap::new();
+    let mut points: HashMap<Edge, [f64; 2]> = HashMap::default();
     let mut point = |e: Edge| -> [f64; 2] {
         *points
             .entry(e)
@@ -414,7 +414,8 @@ fn edge(a: u32, b: u32) -> Edge {
 /// Welds positions by exact value (+0 and -0 alike): the distinct positions in
 /// order of first appearance, and each input vertex's welded id.
 fn weld(positions: &[[f64; 3]]) -> (Vec<[f64; 3]>, Vec<u32>) {
-    let mut map: HashMap<[u64; 3], u32> = HashMap::with_capacity(positions.len());
+    let mut map: HashMap<[u64; 3], u32> =
+        HashMap::with_capacity_and_hasher(positions.len(), Default::default());
     let mut unique = Vec::new();
     let mut ids = Vec::with_capacity(positions.len());
     for p in positions {
@@ -440,8 +441,8 @@ struct Chain {
 /// ones from the edges no segment ends at, then the loops, each in the order of
 /// its first segment, so the result depends only on the triangle order.
 fn chain(segments: &[(Edge, Edge)]) -> Vec<Chain> {
-    let mut by_start: HashMap<Edge, Vec<usize>> = HashMap::new();
-    let mut ends: HashMap<Edge, usize> = HashMap::new();
+    let mut by_start: HashMap<Edge, Vec<usize>> = HashMap::default();
+    let mut ends: HashMap<Edge, usize> = HashMap::default();
     for (i, &(a, b)) in segments.iter().enumerate() {
         by_start.entry(a).or_default().push(i);
         *ends.entry(b).or_default() += 1;
@@ -530,7 +531,7 @@ fn tidy_ring(mut ring: Vec<[f64; 2]>) -> Vec<Vec<[f64; 2]>> {
     clean_ring(&mut ring);
     let mut out = Vec::new();
     let mut stack: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
-    let mut at: HashMap<[u64; 2], usize> = HashMap::new();
+    let mut at: HashMap<[u64; 2], usize> = HashMap::default();
     for p in ring {
         let key = p.map(f64::to_bits);
         if let Some(&j) = at.get(&key) {

@@ -14,8 +14,8 @@
 //! through (or near) a vertex leaves no sliver. Every answer is a pure
 //! function of the positions asked about (see [`Cutter`]).
 
+use super::FastMap as HashMap;
 use std::cell::{Cell, RefCell};
-use std::collections::HashMap;
 
 use super::clip::Cutter;
 use super::foot::{Foot, Projector};
