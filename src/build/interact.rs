@@ -43,7 +43,7 @@ pub struct Source<'a> {
     pub grid: &'a SurfaceGrid,
     pub thickness: f64,
     /// The body (clipped to the bounds grown by the slips that move it).
-    pub mesh: TriMesh,
+    pub mesh: &'a TriMesh,
 }
 
 /// A part of a fault: the side it lies on of each fault that cut it, in
@@ -115,7 +115,7 @@ pub fn interact(
             let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
             let mut own = vec![Portion {
                 sides: Vec::new(),
-                mesh: src.mesh.clone(),
+                mesh: TriMesh::clone(src.mesh),
             }];
             let by_rank = |mut v: Vec<(usize, usize)>| {
                 v.sort_unstable();

@@ -21,6 +21,7 @@ use rayon::prelude::*;
 use crate::diag::{codes, Diagnostic, Span};
 use crate::geometry::body::{self, Body, Fold, Sheet};
 use crate::geometry::clip;
+use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
 use crate::model::{Aabb, FaultId, ProfileKind, RelationKind, Rgb};
@@ -41,6 +42,11 @@ impl Timings {
         let out = f();
         self.stages.push((stage, start.elapsed()));
         out
+    }
+
+    /// A stage timed by the caller (stages that run side by side).
+    pub fn push(&mut self, stage: &'static str, took: Duration) {
+        self.stages.push((stage, took));
     }
 }
 
@@ -178,61 +184,69 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
         }
     }
 
-    let consistency = timings.record("consistency", || {
-        // On the bodies as the bounds clip them (before any interaction).
-        let exact: Vec<std::borrow::Cow<'_, crate::geometry::mesh::TriMesh>> = geometry
-            .par_iter()
-            .map(|g| match model.frame.bounds {
-                Some(b) if touched[g.id.index()] => {
-                    let closed = model.faults[g.id.index()].thickness > 0.0;
-                    clip::clip_to_box(&g.body.mesh, b.min, b.max, closed).map_or(
-                        std::borrow::Cow::Borrowed(&g.body.mesh),
-                        std::borrow::Cow::Owned,
-                    )
-                }
-                // Not touched by the interactions: clipped to the bounds above.
-                _ => std::borrow::Cow::Borrowed(&g.body.mesh),
-            })
-            .collect();
-        let bodies: Vec<_> = geometry
-            .iter()
-            .zip(&exact)
-            .map(|(g, m)| (g.id, m.as_ref()))
-            .collect();
-        consistency::check(checked, &bodies)
-    });
     let snap = 0.1 * model.frame.tolerance;
     let bounds = model.frame.bounds.map(|b| (b.min, b.max));
     let surfaces: Vec<&Surface> = ok.iter().map(|(_, s)| s).collect();
-    let mut bodies = Vec::with_capacity(geometry.len());
-    let mut sources = Vec::with_capacity(geometry.len());
+    let meshes: Vec<TriMesh> = geometry
+        .iter_mut()
+        .map(|g| std::mem::take(&mut g.body.mesh))
+        .collect();
     // A body the interactions leave as it is goes to the output as it is
     // (clipped to the bounds above); the interaction stage gets an empty mesh
-    // for it instead of one to copy.
-    let mut kept: Vec<Option<crate::geometry::mesh::TriMesh>> = Vec::with_capacity(geometry.len());
-    for (g, s) in geometry.iter_mut().zip(&surfaces) {
-        let fault = &model.faults[g.id.index()];
-        let mesh = std::mem::take(&mut g.body.mesh);
-        let (mesh, keep) = if touched[g.id.index()] {
-            (mesh, None)
-        } else {
-            (Default::default(), Some(mesh))
-        };
-        kept.push(keep);
-        sources.push(interact::Source {
-            id: g.id,
-            surface: s,
-            grid: &g.grid,
-            thickness: fault.thickness,
-            mesh,
-        });
-    }
-    let interacted = timings.record("interact", || {
-        interact::interact(model, spans, sources, snap, bounds)
-    })?;
+    // for it.
+    let empty = TriMesh::default();
+    // The consistency checks and the interactions read the same bodies and
+    // write nothing the other reads: they run side by side, so that each
+    // fills the other's idle threads.
+    let ((consistency, consistency_time), (interacted, interact_time)) = rayon::join(
+        || {
+            let start = Instant::now();
+            // On the bodies as the bounds clip them (before any interaction).
+            let exact: Vec<std::borrow::Cow<'_, TriMesh>> = meshes
+                .par_iter()
+                .zip(&geometry)
+                .map(|(mesh, g)| match model.frame.bounds {
+                    Some(b) if touched[g.id.index()] => {
+                        let closed = model.faults[g.id.index()].thickness > 0.0;
+                        clip::clip_to_box(mesh, b.min, b.max, closed)
+                            .map_or(std::borrow::Cow::Borrowed(mesh), std::borrow::Cow::Owned)
+                    }
+                    // Not touched by the interactions: clipped to the bounds above.
+                    _ => std::borrow::Cow::Borrowed(mesh),
+                })
+                .collect();
+            let bodies: Vec<_> = geometry
+                .iter()
+                .zip(&exact)
+                .map(|(g, m)| (g.id, m.as_ref()))
+                .collect();
+            (consistency::check(checked, &bodies), start.elapsed())
+        },
+        || {
+            let start = Instant::now();
+            let sources = geometry
+                .iter()
+                .zip(&surfaces)
+                .zip(&meshes)
+                .map(|((g, s), mesh)| interact::Source {
+                    id: g.id,
+                    surface: s,
+                    grid: &g.grid,
+                    thickness: model.faults[g.id.index()].thickness,
+                    mesh: if touched[g.id.index()] { mesh } else { &empty },
+                })
+                .collect();
+            let out = interact::interact(model, spans, sources, snap, bounds);
+            (out, start.elapsed())
+        },
+    );
+    timings.push("consistency", consistency_time);
+    timings.push("interact", interact_time);
+    let interacted = interacted?;
+    let mut bodies = Vec::with_capacity(geometry.len());
     let mut parts = interacted.parts;
-    for (portions, kept) in parts.iter_mut().zip(kept) {
-        if let Some(mesh) = kept {
+    for ((portions, mesh), g) in parts.iter_mut().zip(meshes).zip(&geometry) {
+        if !touched[g.id.index()] {
             *portions = vec![interact::Portion {
                 sides: Vec::new(),
                 mesh,
