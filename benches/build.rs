@@ -20,6 +20,15 @@ fn build_glb(src: &str) -> usize {
         .len()
 }
 
+/// Whether `src` builds; else the first error's message.
+fn builds(src: &str) -> Result<(), String> {
+    let (checked, _) = faultline::check(src);
+    let checked = checked.ok_or("the model has errors")?;
+    faultline::build::build(&checked, &mut faultline::build::Timings::default())
+        .map(|_| ())
+        .map_err(|d| d.first().map_or(String::new(), |d| d.message.clone()))
+}
+
 fn bench_examples(c: &mut Criterion) {
     let mut g = c.benchmark_group("build_example");
     for name in ["minimal", "figure4", "paper-network", "powerhouse"] {
@@ -65,6 +74,12 @@ fn bench_interactions(c: &mut Criterion) {
             relations: true,
         });
         let id = format!("{faults}@{}x{}", resolution.0, resolution.1);
+        // A random network may hold a cut the build cannot make (E0711; the
+        // 5,000-fault ones do, see tests/known-failures/): say so and go on.
+        if let Err(e) = builds(&src) {
+            eprintln!("build_with_relations/{id}: skipped, the network does not build: {e}");
+            continue;
+        }
         g.bench_with_input(BenchmarkId::from_parameter(id), &src, |b, s| {
             b.iter(|| black_box(build_glb(s)))
         });

@@ -905,6 +905,31 @@ fn delaunay_region(
     (!blocked).then_some(tris)
 }
 
+/// In [`edge_triangles`]: more than two triangles on an edge (never flipped
+/// across).
+const MANY: u32 = u32::MAX - 1;
+
+/// The triangles on each edge (lower id first): `[t, u32::MAX]` for a border
+/// edge, `[t, MANY]` for one with more than two.
+fn edge_triangles(tris: &[[u32; 3]]) -> HashMap<(u32, u32), [u32; 2]> {
+    let mut edges: HashMap<(u32, u32), [u32; 2]> =
+        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
+    for (k, t) in tris.iter().enumerate() {
+        for e in 0..3 {
+            let (a, b) = (t[e], t[(e + 1) % 3]);
+            let slot = edges.entry((a.min(b), a.max(b))).or_insert([u32::MAX; 2]);
+            if slot[0] == u32::MAX {
+                slot[0] = k as u32;
+            } else if slot[1] == u32::MAX {
+                slot[1] = k as u32;
+            } else {
+                slot[1] = MANY;
+            }
+        }
+    }
+    edges
+}
+
 /// Lawson's flips toward the constrained Delaunay triangulation of the cap's
 /// polygon (boundary and forbidden edges kept), with exact incircle tests:
 /// on a curved cutting face where [`super::cdt`] could not triangulate the
@@ -912,20 +937,7 @@ fn delaunay_region(
 fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
     let pt = |v: u32| points[v as usize];
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    let mut edges: HashMap<(u32, u32), [u32; 2]> =
-        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
-    for (k, t) in tris.iter().enumerate() {
-        for e in 0..3 {
-            let slot = edges
-                .entry(key(t[e], t[(e + 1) % 3]))
-                .or_insert([u32::MAX; 2]);
-            if slot[0] == u32::MAX {
-                slot[0] = k as u32;
-            } else {
-                slot[1] = k as u32;
-            }
-        }
-    }
+    let mut edges = edge_triangles(tris);
     let mut stack: Vec<(u32, u32)> = edges.keys().copied().collect();
     stack.sort_unstable();
     // Lawson's flips can take O(n^2) steps from an ear-clipped start; this is
@@ -939,7 +951,7 @@ fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u3
         let Some(&[a, b]) = edges.get(&e) else {
             continue;
         };
-        if b == u32::MAX || forbidden.binary_search(&e).is_ok() {
+        if b == u32::MAX || b == MANY || forbidden.binary_search(&e).is_ok() {
             continue;
         }
         // t1 = (p, q, r) with the edge as p -> q, t2 = (q, p, s).
@@ -999,8 +1011,6 @@ fn shape(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 /// so the cap still closes the body exactly.
 fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32; 3]]) {
     const SLIVER: f64 = 1e-3;
-    // More than two triangles on an edge: never flipped across.
-    const MANY: u32 = u32::MAX - 1;
     let pt = |v: u32| points[v as usize];
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
     let sliver = |t: &[u32; 3]| {
@@ -1016,22 +1026,7 @@ fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32;
         return;
     }
     // The triangles on each edge, kept up to date across flips.
-    let mut edges: HashMap<(u32, u32), [u32; 2]> =
-        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
-    for (k, t) in tris.iter().enumerate() {
-        for e in 0..3 {
-            let slot = edges
-                .entry(key(t[e], t[(e + 1) % 3]))
-                .or_insert([u32::MAX; 2]);
-            if slot[0] == u32::MAX {
-                slot[0] = k as u32;
-            } else if slot[1] == u32::MAX {
-                slot[1] = k as u32;
-            } else {
-                slot[1] = MANY;
-            }
-        }
-    }
+    let mut edges = edge_triangles(tris);
     let mut touched = vec![false; tris.len()];
     for pass in 0..8 {
         // A pass visits the slivers in order; a triangle not yet touched in
