@@ -16,9 +16,11 @@
 //!   continuation), X is not split: it is dragged with the slip tapering to
 //!   zero at Y's edge, and a warning says so (large falls back to small).
 //!
-//! Cuts of different older faults by the same younger one are independent
-//! and run in parallel; each result depends only on its inputs, so the bytes
-//! are the same for any thread count.
+//! Each fault's parts depend only on its own relations (the other fault of
+//! each is read through its mid-surface), so the faults are built in
+//! parallel, and the parts of one in parallel within a cut; each result
+//! depends only on its inputs, so the bytes are the same for any thread
+//! count.
 
 use rayon::prelude::*;
 
