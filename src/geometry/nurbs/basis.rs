@@ -55,16 +55,31 @@ pub fn basis_funs(span: usize, u: f64, degree: usize, knots: &[f64], out: &mut B
     *out = [0.0; MAX_ORDER];
     out[0] = 1.0;
     for j in 1..=degree {
-        left[j] = u - knots[span + 1 - j];
-        right[j] = knots[span + j] - u;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = out[r] / (right[r + 1] + left[j - r]);
-            out[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        out[j] = saved;
+        raise(j, span, u, knots, &mut left, &mut right, out);
     }
+}
+
+/// One level of A2.2: the degree `j - 1` values in `n` become those of
+/// degree `j` (the knot distances `left[j]`, `right[j]` filled in first).
+#[inline(always)]
+fn raise(
+    j: usize,
+    span: usize,
+    u: f64,
+    knots: &[f64],
+    left: &mut Basis,
+    right: &mut Basis,
+    n: &mut Basis,
+) {
+    left[j] = u - knots[span + 1 - j];
+    right[j] = knots[span + j] - u;
+    let mut saved = 0.0;
+    for r in 0..j {
+        let temp = n[r] / (right[r + 1] + left[j - r]);
+        n[r] = saved + right[r + 1] * temp;
+        saved = left[j - r] * temp;
+    }
+    n[j] = saved;
 }
 
 /// Basis values `n` and first derivatives `d` at `u` in `span`: the `n = 1`
@@ -105,15 +120,7 @@ pub(super) fn basis_and_first_inline(
     let mut right = [0.0; MAX_ORDER];
     n[0] = 1.0;
     for j in 1..p {
-        left[j] = u - knots[span + 1 - j];
-        right[j] = knots[span + j] - u;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = n[r] / (right[r + 1] + left[j - r]);
-            n[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        n[j] = saved;
+        raise(j, span, u, knots, &mut left, &mut right, n);
     }
     // The last level, j = p: `n` holds the degree p - 1 values.
     left[p] = u - knots[span + 1 - p];
