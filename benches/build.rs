@@ -74,8 +74,8 @@ fn bench_interactions(c: &mut Criterion) {
             relations: true,
         });
         let id = format!("{faults}@{}x{}", resolution.0, resolution.1);
-        // A random network may hold a cut the build cannot make (E0711; the
-        // 5,000-fault ones do, see tests/known-failures/): say so and go on.
+        // Should a random network hold a relation the build cannot make
+        // (none of seeds 11 to 15 does), say so and go on.
         if let Err(e) = builds(&src) {
             eprintln!("build_with_relations/{id}: skipped, the network does not build: {e}");
             continue;

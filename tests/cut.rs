@@ -124,6 +124,73 @@ fn pieces_and_the_zone_conserve_volume() {
 }
 
 #[test]
+fn past_the_zones_edge_a_vertex_near_a_face_moves_onto_it_not_to_the_edge() {
+    // Y: the wall x = 50 cut off at y = 20; X crosses it for y in [10, 100],
+    // so mostly along its tangent continuation. With a snap of 0.5, X's
+    // vertices at x = 50.5 (0.3 from the face x = 50.8) are moved onto the
+    // face: along its normal, by 0.3, wherever their foot is. (They were
+    // moved to the foot on the edge plus the level, up to 80 m away, which
+    // folded the cap.) Every vertex of a piece is one of X's, one of them
+    // moved by at most the snap, or a cut point on one of X's edges.
+    let y = plane([
+        [50.0, -20.0, -20.0],
+        [50.0, -20.0, 120.0],
+        [50.0, 20.0, -20.0],
+        [50.0, 20.0, 120.0],
+    ]);
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = Zone {
+        proj: &proj,
+        half: 0.8,
+        snap: 0.5,
+    };
+    let x = dipping_body(1.0);
+    let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
+    let near = |q: [f64; 3]| {
+        x.positions.iter().any(|p| {
+            let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() <= 0.5 + 1e-9
+        })
+    };
+    let on_edge = |q: [f64; 3]| {
+        x.triangles.iter().any(|t| {
+            (0..3).any(|k| {
+                let (a, b) = (
+                    x.positions[t[k] as usize],
+                    x.positions[t[(k + 1) % 3] as usize],
+                );
+                let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+                let aq = [q[0] - a[0], q[1] - a[1], q[2] - a[2]];
+                let l2 = ab.iter().map(|c| c * c).sum::<f64>();
+                let t = (0..3).map(|i| ab[i] * aq[i]).sum::<f64>() / l2;
+                let off = (0..3)
+                    .map(|i| (aq[i] - t * ab[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                (-1e-12..=1.0 + 1e-12).contains(&t) && off <= 1e-9
+            })
+        })
+    };
+    let mut snapped = 0;
+    for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
+        closed_with_positive_volume(&p.mesh, side.short());
+        for &q in &p.mesh.positions {
+            if x.positions.contains(&q) || on_edge(q) {
+                continue;
+            }
+            assert!(
+                near(q),
+                "{}: {q:?} is neither X's nor near it",
+                side.short()
+            );
+            snapped += 1;
+        }
+    }
+    assert!(snapped > 0, "no vertex was snapped: the test tests nothing");
+}
+
+#[test]
 fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
     // On-To-Surface against the closed form: the faces of a zone of half
     // thickness h about a cylinder of radius r are the cylinders r ± h.
@@ -198,6 +265,78 @@ fn the_drag_is_rigid_beyond_its_reach_and_smooth_inside() {
     }
     // The dragged body is still closed (the drag moves vertices only).
     closed_with_positive_volume(&m, "the dragged body");
+}
+
+#[test]
+fn a_slit_tapers_the_slip_continuously_to_zero_at_the_zones_edge() {
+    // Y: the square x = 50, y and z in [30, 70], coarsely sampled (spacing
+    // 5.7 m); X: rows of points 5 cm apart along y, on Y's hanging wall
+    // beyond the drag and inside it, and on its footwall. A slit moves each
+    // point by the slip times a taper of where its foot on Y is: points whose
+    // feet are beyond Y's edge stay, those far inside move by the whole slip
+    // (on the hanging wall), and nowhere does the motion jump between
+    // neighbours (it did when the taper followed the nearest sample, which
+    // folded thin parts).
+    let y = plane([
+        [50.0, 30.0, 30.0],
+        [50.0, 30.0, 70.0],
+        [50.0, 70.0, 30.0],
+        [50.0, 70.0, 70.0],
+    ]);
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = zone(&proj, 1.0);
+    let (slip, reach, len) = ([0.0, 0.0, -3.0], 6.0, 12.0);
+    let mut positions = Vec::new();
+    for x in [75.0, 53.0, 50.5, 38.0] {
+        for k in 0..=1200 {
+            positions.push([x, 20.0 + 0.05 * k as f64, 47.0]);
+        }
+    }
+    let x = TriMesh {
+        normals: vec![[1.0, 0.0, 0.0]; positions.len()],
+        positions,
+        triangles: Vec::new(),
+    };
+    let mut m = x.clone();
+    cut::drag(&mut m, &zone, slip, reach, Some(len));
+    let moved: Vec<f64> = x
+        .positions
+        .iter()
+        .zip(&m.positions)
+        .map(|(p, q)| {
+            assert!(
+                q[0] == p[0] && q[1] == p[1],
+                "{p:?} moved off the slip's line"
+            );
+            q[2] - p[2]
+        })
+        .collect();
+    // The steepest the motion may change along y: the smoothstep's largest
+    // slope (15/8) over the taper length, times the slip.
+    let steepest = 1.875 / len * 3.0;
+    for (k, (p, dz)) in x.positions.iter().zip(&moved).enumerate() {
+        let (fy, d) = (p[1], p[0] - 50.0);
+        if fy <= 30.0 || fy >= 70.0 || d < -(1.0 + reach) {
+            assert_eq!(
+                *dz, 0.0,
+                "{p:?}: its foot is beyond Y's edge or it is on the footwall"
+            );
+        } else if d > 1.0 + reach && (30.0 + len..=70.0 - len).contains(&fy) {
+            assert!(
+                (dz + 3.0).abs() <= 1e-12,
+                "{p:?} moved {dz}, not the whole slip"
+            );
+        }
+        assert!(*dz <= 0.0 && *dz >= -3.0, "{p:?} moved {dz}");
+        if k % 1201 != 0 {
+            let jump = (dz - moved[k - 1]).abs();
+            assert!(
+                jump <= steepest * 0.05 + 1e-9,
+                "{p:?}: the motion jumps by {jump} from its neighbour 5 cm away"
+            );
+        }
+    }
 }
 
 #[test]

@@ -357,3 +357,53 @@ y2 cuts x large slip (0, 0, -15);
         );
     }
 }
+
+/// Triangles whose turn disagrees with their vertices' normals: the surface
+/// folded over there. Needles (width under 1e-6 of their length) are left
+/// out: rounding, not the build, decides which way they face.
+fn folded(m: &faultline::geometry::mesh::TriMesh) -> usize {
+    use common::vec3::{cross, dist, dot, sub};
+    m.triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|i| m.positions[i as usize]);
+            let turn = cross(sub(b, a), sub(c, a));
+            let twice_area = dot(turn, turn).sqrt();
+            let longest = dist(a, b).max(dist(b, c)).max(dist(c, a));
+            if twice_area <= 1e-6 * longest * longest {
+                return false;
+            }
+            let n = t.iter().fold([0.0; 3], |s, &i| {
+                let n = m.normals[i as usize];
+                [s[0] + n[0], s[1] + n[1], s[2] + n[2]]
+            });
+            dot(turn, n) < 0.0
+        })
+        .count()
+}
+
+#[test]
+fn networks_that_once_failed_build_closed_unfolded_parts() {
+    // Cut out of generated 5,000-fault networks; each file's header says
+    // what went wrong. An abut along the older fault's tangent continuation
+    // (a vertex snapped to the face at its foot on the edge, far away), and
+    // a slit whose taper stepped with the cutting fault's samples.
+    for name in ["abut-near-edge", "slit-near-abut"] {
+        let path = format!(
+            "{}/tests/inputs/interact/{name}.fault",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let b = built(&std::fs::read_to_string(path).unwrap());
+        assert!(!b.network.parts.is_empty());
+        for p in &b.network.parts {
+            let t = p.mesh.topology_welded();
+            assert!(
+                t.is_closed_manifold(),
+                "{name}: {} is not closed: {t:?}",
+                p.name
+            );
+            assert!(p.mesh.volume() > 0.0, "{name}: {} has no volume", p.name);
+            assert_eq!(folded(&p.mesh), 0, "{name}: {} folds over", p.name);
+        }
+    }
+}

@@ -305,12 +305,15 @@ fn cut_fault(
     let portions = if apart {
         portions.to_vec()
     } else if slit {
-        // Not split: every part dragged, the slip tapering to zero at Y's edge.
+        // Not split: every part dragged, the slip tapering to zero at Y's
+        // edge over twice the reach (at least 4 |slip|), so that the taper's
+        // gradient times the slip stays below about a half and the drag
+        // cannot fold X, even where Y's curvature spreads its feet.
         portions
             .iter()
             .map(|p| {
                 let mut m = p.mesh.clone();
-                cut::drag(&mut m, y, slip, reach, Some(reach));
+                cut::drag(&mut m, y, slip, reach, Some(2.0 * reach));
                 Portion {
                     sides: p.sides.clone(),
                     mesh: m,

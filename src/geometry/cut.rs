@@ -206,11 +206,16 @@ pub fn drag(mesh: &mut TriMesh, zone: &Zone, slip: [f64; 3], reach: f64, taper: 
         let (d, ny, along) = if quick.abs() > edge + zone.proj.margin() {
             last = Some((*p, quick));
             // Outside the drag: fixed (footwall) or moved by the whole slip,
-            // tapered by where the nearest sample is for a slit.
+            // tapered for a slit by where the exact foot is (the nearest
+            // sample's parameters would step the taper from sample to
+            // sample and tear the surface, or fold it).
             if quick < 0.0 {
                 continue;
             }
-            let along = taper.map_or(1.0, |len| taper_at(len, zone.proj.sample_params(hint)));
+            let along = taper.map_or(1.0, |len| {
+                let f = zone.proj.foot_near(*p, &mut hint);
+                taper_at(len, (f.u, f.v))
+            });
             (quick, None, along)
         } else {
             let f = zone.proj.foot_near(*p, &mut hint);

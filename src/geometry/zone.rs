@@ -116,9 +116,17 @@ impl Cutter for Face<'_, '_> {
         (v > self.snap, v.abs() <= self.snap)
     }
 
+    /// Along the foot's normal: onto `foot + level * normal` where the foot
+    /// is on the surface proper; beyond an edge, where the face continues as
+    /// the tangent plane there, without losing the offset along it (the foot
+    /// is on the edge, possibly far away).
     fn snap(&self, p: [f64; 3]) -> [f64; 3] {
         let f = self.foot(p);
-        let q = add(f.point, scale(f.normal, self.level));
+        let q = if f.inside {
+            add(f.point, scale(f.normal, self.level))
+        } else {
+            sub(p, scale(f.normal, f.distance - self.level))
+        };
         // The snapped point is its own foot (to rounding): remember it so
         // that its chart is the foot's parameters.
         self.feet.borrow_mut().insert(q.map(f64::to_bits), f);
