@@ -3,7 +3,7 @@
 //! projected gradient, the BVH pair query against brute force, and whole
 //! meshes (boxes, tilted slabs) with known answers.
 
-use faultline::geometry::bvh::{Aabb, Bvh};
+use faultline::geometry::bvh::{triangle_box, Aabb, Bvh};
 use faultline::geometry::intersect::{
     first_contact, first_contact_deferring, meshes_meet, triangle_distance, triangles_intersect,
     Meeting,
@@ -499,7 +499,7 @@ fn bvh_pairs_are_the_brute_force_box_pairs() {
         let (a, b) = (soup(&mut rng, na, size), soup(&mut rng, nb, size));
         let (ba, bb) = (Bvh::new(&a), Bvh::new(&b));
         let mut got = Vec::new();
-        ba.overlapping_pairs(&bb, |i, j| got.push((i, j)));
+        ba.overlapping_pairs(&a, &bb, &b, |i, j| got.push((i, j)));
         let boxes = |m: &TriMesh| -> Vec<Aabb> {
             m.triangles
                 .iter()
@@ -526,7 +526,7 @@ fn bvh_pairs_are_the_brute_force_box_pairs() {
             hi: [6.0, 5.5, 7.0],
         };
         let mut got_w = Vec::new();
-        ba.overlapping_pairs_within(&bb, Some(w), |i, j| got_w.push((i, j)));
+        ba.overlapping_pairs_within(&a, &bb, &b, Some(w), |i, j| got_w.push((i, j)));
         got_w.sort_unstable();
         let want_w: Vec<_> = want
             .iter()
@@ -552,7 +552,9 @@ fn bvh_pairs_are_the_brute_force_box_pairs() {
     let be = Bvh::new(&empty);
     assert!(be.root().is_none());
     let one = soup(&mut rng, 3, 1.0);
-    Bvh::new(&one).overlapping_pairs(&be, |_, _| panic!("no pairs with an empty tree"));
+    Bvh::new(&one).overlapping_pairs(&one, &be, &empty, |_, _| {
+        panic!("no pairs with an empty tree")
+    });
     assert_eq!(
         meet(&one, &empty, None),
         Meeting::Apart {
@@ -851,7 +853,7 @@ fn reference_closest(
             (true, true) => {
                 for x in leaf(ta, na) {
                     for y in leaf(tb, nb) {
-                        if ta.boxes[x as usize].distance2(&tb.boxes[y as usize]) > best2 {
+                        if triangle_box(a, x).distance2(&triangle_box(b, y)) > best2 {
                             continue;
                         }
                         let (d, p, q) = triangle_distance(tri(a, x), tri(b, y));

@@ -28,6 +28,11 @@ use super::vec3::{cross, dot, sub};
 /// Most triangles in one leaf.
 pub const LEAF_SIZE: usize = 4;
 
+/// The box of triangle `t` of `mesh`.
+pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
+    Aabb::of_points(&mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]))
+}
+
 /// A closed axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
@@ -147,17 +152,15 @@ impl Node {
     }
 }
 
-/// The hierarchy of one mesh. It refers to the mesh's triangles by index and
-/// holds their boxes, so box queries need no mesh; distance queries take the
-/// mesh it was built from.
+/// The hierarchy of one mesh. It refers to the mesh's triangles by index;
+/// queries take the mesh it was built from, for the triangles' own boxes
+/// ([`triangle_box`], recomputed where a leaf is reached: storing them would
+/// double the tree's memory, the largest share of a network's checks).
 #[derive(Clone, Debug)]
 pub struct Bvh {
     pub nodes: Vec<Node>,
     /// Triangle indices, leaf by leaf.
     pub order: Vec<u32>,
-    /// Bounding box of every triangle of the mesh, by triangle index
-    /// ([`Aabb::EMPTY`] for those left out).
-    pub boxes: Vec<Aabb>,
     /// Every node's [`Slab`], made by the first distance query (only those
     /// need them) and kept for the next.
     slabs: OnceLock<Vec<Slab>>,
@@ -166,7 +169,7 @@ pub struct Bvh {
 /// Trees are equal if their structure is: the slabs follow from it.
 impl PartialEq for Bvh {
     fn eq(&self, o: &Bvh) -> bool {
-        self.nodes == o.nodes && self.order == o.order && self.boxes == o.boxes
+        self.nodes == o.nodes && self.order == o.order
     }
 }
 
@@ -200,7 +203,7 @@ impl Bvh {
                 centroids.push([0.0; 3]);
                 continue;
             }
-            let b = Aabb::of_points(&t.map(|v| mesh.positions[v as usize]));
+            let b = triangle_box(mesh, i as u32);
             centroids.push([0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])));
             boxes.push(b);
             order.push(i as u32);
@@ -208,7 +211,6 @@ impl Bvh {
         let mut bvh = Bvh {
             nodes: Vec::with_capacity(2 * order.len() / LEAF_SIZE + 1),
             order,
-            boxes,
             slabs: OnceLock::new(),
         };
         if !bvh.order.is_empty() {
@@ -239,7 +241,10 @@ impl Bvh {
             for (o, it) in bvh.order.iter_mut().zip(&items) {
                 *o = it.t;
             }
-            bvh.fit_boxes();
+            bvh.fit_boxes(&boxes);
+            // Median splits leave some leaves short, so the node count can
+            // pass the estimate and the vector double.
+            bvh.nodes.shrink_to_fit();
         }
         bvh
     }
@@ -297,13 +302,13 @@ impl Bvh {
 
     /// Every node's box, bottom-up: children are always stored after their
     /// parent, so one reverse pass sees both children before the parent.
-    fn fit_boxes(&mut self) {
+    fn fit_boxes(&mut self, boxes: &[Aabb]) {
         for i in (0..self.nodes.len()).rev() {
             let n = self.nodes[i];
             let bbox = if n.is_leaf() {
                 self.leaf(&n)
                     .iter()
-                    .fold(Aabb::EMPTY, |b, &t| b.union(&self.boxes[t as usize]))
+                    .fold(Aabb::EMPTY, |b, &t| b.union(&boxes[t as usize]))
             } else {
                 let (a, b) = (n.first as usize, n.first as usize + 1);
                 self.nodes[a].bbox.union(&self.nodes[b].bbox)
@@ -317,21 +322,30 @@ impl Bvh {
         self.nodes.first().map(|n| n.bbox)
     }
 
-    /// Every pair (triangle of `self`, triangle of `other`) whose bounding
-    /// boxes overlap, each once, in a fixed order.
-    pub fn overlapping_pairs(&self, other: &Bvh, visit: impl FnMut(u32, u32)) {
-        self.overlapping_pairs_within(other, None, visit)
+    /// Every pair (triangle of `mesh`, which `self` was built from, triangle
+    /// of `other_mesh`, `other`'s) whose bounding boxes overlap, each once,
+    /// in a fixed order.
+    pub fn overlapping_pairs(
+        &self,
+        mesh: &TriMesh,
+        other: &Bvh,
+        other_mesh: &TriMesh,
+        visit: impl FnMut(u32, u32),
+    ) {
+        self.overlapping_pairs_within(mesh, other, other_mesh, None, visit)
     }
 
     /// [`overlapping_pairs`](Self::overlapping_pairs) restricted to triangles
     /// whose boxes also overlap `within`.
     pub fn overlapping_pairs_within(
         &self,
+        mesh: &TriMesh,
         other: &Bvh,
+        other_mesh: &TriMesh,
         within: Option<Aabb>,
         mut visit: impl FnMut(u32, u32),
     ) {
-        self.overlapping_pairs_until(other, within, |i, j| {
+        self.overlapping_pairs_until(mesh, other, other_mesh, within, |i, j| {
             visit(i, j);
             false
         });
@@ -374,7 +388,9 @@ impl Bvh {
     /// it did (the traversal stopped early).
     pub fn overlapping_pairs_until(
         &self,
+        mesh: &TriMesh,
         other: &Bvh,
+        other_mesh: &TriMesh,
         within: Option<Aabb>,
         mut visit: impl FnMut(u32, u32) -> bool,
     ) -> bool {
@@ -392,13 +408,16 @@ impl Bvh {
                 (true, true) => {
                     let ta = self.leaf(na);
                     let tb = other.leaf(nb);
+                    let mut boxes_b = [Aabb::EMPTY; LEAF_SIZE];
+                    for (b, &y) in boxes_b.iter_mut().zip(tb) {
+                        *b = triangle_box(other_mesh, y);
+                    }
                     for &x in ta {
-                        let bx = &self.boxes[x as usize];
-                        if !inside(bx) {
+                        let bx = triangle_box(mesh, x);
+                        if !inside(&bx) {
                             continue;
                         }
-                        for &y in tb {
-                            let by = &other.boxes[y as usize];
+                        for (by, &y) in boxes_b.iter().zip(tb) {
                             if bx.overlaps(by) && inside(by) && visit(x, y) {
                                 return true;
                             }
@@ -505,14 +524,17 @@ impl Bvh {
                 (true, true) => {
                     let ta = self.leaf(na);
                     let tb = other.leaf(nb);
+                    let mut boxes_b = [Aabb::EMPTY; LEAF_SIZE];
+                    for (b, &y) in boxes_b.iter_mut().zip(tb) {
+                        *b = triangle_box(other_mesh, y);
+                    }
                     for &x in ta {
-                        let bx = &self.boxes[x as usize];
-                        if !inside(bx) {
+                        let bx = triangle_box(mesh, x);
+                        if !inside(&bx) {
                             continue;
                         }
                         let cx = corners(mesh, x);
-                        for &y in tb {
-                            let by = &other.boxes[y as usize];
+                        for (by, &y) in boxes_b.iter().zip(tb) {
                             if !inside(by) || bx.distance2(by) > best2 {
                                 continue;
                             }
@@ -729,25 +751,36 @@ fn extent(axes: &[[f64; 3]; 3], t: &[[f64; 3]; 3]) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
-/// Triangle frames of one mesh, made when first asked for.
+/// Triangle frames of one mesh, made when first asked for. A search asks
+/// for few of a mesh's triangles: the index is zeroed memory (pages never
+/// touched cost nothing), the frames are kept densely in the order made.
 struct Frames<'a> {
     mesh: &'a TriMesh,
-    frames: Vec<Option<Frame>>,
+    /// Per triangle: 0, or 1 + its frame's index in `made`.
+    index: Vec<u32>,
+    made: Vec<Frame>,
 }
 
 impl<'a> Frames<'a> {
     fn new(mesh: &'a TriMesh) -> Self {
         Frames {
             mesh,
-            frames: vec![None; mesh.triangles.len()],
+            index: vec![0; mesh.triangles.len()],
+            made: Vec::new(),
         }
     }
 
     fn get(&mut self, t: u32) -> &Frame {
-        let m = self.mesh;
-        self.frames[t as usize].get_or_insert_with(|| {
-            Frame::new(&m.triangles[t as usize].map(|v| m.positions[v as usize]))
-        })
+        let k = self.index[t as usize];
+        if k == 0 {
+            let m = self.mesh;
+            self.made.push(Frame::new(
+                &m.triangles[t as usize].map(|v| m.positions[v as usize]),
+            ));
+            self.index[t as usize] = self.made.len() as u32;
+            return &self.made[self.made.len() - 1];
+        }
+        &self.made[k as usize - 1]
     }
 }
 

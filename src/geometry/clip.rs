@@ -699,6 +699,11 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
             out.triangles.push(o);
         }
     }
+    // Sized for the input and grown by the cut points and the cap: give
+    // back what the part does not use, since parts are kept.
+    out.positions.shrink_to_fit();
+    out.normals.shrink_to_fit();
+    out.triangles.shrink_to_fit();
     Ok(Cut {
         mesh: out,
         bounds,

@@ -540,7 +540,7 @@ pub fn meshes_meet(
     };
     let mut segments = 0usize;
     let mut point: Option<P> = None;
-    ba.overlapping_pairs_within(bb, w, |i, j| {
+    ba.overlapping_pairs_within(a, bb, b, w, |i, j| {
         let (pa, pb) = (pieces(a, i), pieces(b, j));
         let mut met = false;
         for &ta in &pa {
@@ -597,7 +597,7 @@ pub fn first_contact_deferring(
         triangles_intersect(ta, tb).then(|| (i, j, intersection_point(ta, tb)))
     };
     let mut found = None;
-    ba.overlapping_pairs_until(bb, None, |i, j| {
+    ba.overlapping_pairs_until(a, bb, b, None, |i, j| {
         if later(i, j) {
             deferred.push((i, j));
             return false;
@@ -626,7 +626,7 @@ pub fn first_contact(
     skip: impl Fn(u32, u32) -> bool,
 ) -> Option<(u32, u32, P)> {
     let mut found = None;
-    ba.overlapping_pairs_until(bb, None, |i, j| {
+    ba.overlapping_pairs_until(a, bb, b, None, |i, j| {
         if skip(i, j) {
             return false;
         }
