@@ -2,8 +2,9 @@
 //! generated networks of 100 and 1,000 faults at 40 x 30 without relations
 //! (bodies only); and with relations (cuts, abuts: the interaction stage and
 //! the consistency checks) of 100, 1,000 and 5,000 faults at 40 x 30 and of
-//! 100 faults at 160 x 80. The generator keeps the density constant, so the
-//! cost should grow about linearly with the number of faults.
+//! 100 and 1,000 faults at 160 x 80 (5,000 at 160 x 80 would need about
+//! 45 GB). The generator keeps the density constant, so the cost should grow
+//! about linearly with the number of faults.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 
@@ -66,6 +67,7 @@ fn bench_interactions(c: &mut Criterion) {
         (1_000, (40, 30)),
         (5_000, (40, 30)),
         (100, (160, 80)),
+        (1_000, (160, 80)),
     ] {
         let src = generate::network(&generate::NetworkSpec {
             faults,

@@ -604,14 +604,13 @@ impl Bvh {
 /// sheet, much tighter than its box where the sheet is tilted.
 #[derive(Clone, Copy, Debug)]
 struct Slab {
-    /// The area-weighted normal, signs aligned (unnormalised).
-    m: [f64; 3],
     n: [f64; 3],
     lo: f64,
     hi: f64,
 }
 
 impl Slab {
+    /// Along `m` (an area-weighted normal, unnormalised), empty.
     fn with_normal(m: [f64; 3]) -> Slab {
         let len = dot(m, m).sqrt();
         let n = if len > 0.0 && len.is_finite() {
@@ -620,7 +619,6 @@ impl Slab {
             [0.0; 3]
         };
         Slab {
-            m,
             n,
             lo: f64::INFINITY,
             hi: f64::NEG_INFINITY,
@@ -665,6 +663,9 @@ impl Bvh {
             [0, 1, 2].map(|k| m[k] + s * n[k])
         };
         let mut out = vec![Slab::with_normal([0.0; 3]); self.nodes.len()];
+        // Each node's area-weighted normal, signs aligned (unnormalised):
+        // only the build needs them, so they are not kept in the slabs.
+        let mut normals = vec![[0.0; 3]; self.nodes.len()];
         for i in (0..self.nodes.len()).rev() {
             let node = &self.nodes[i];
             out[i] = if node.is_leaf() {
@@ -673,6 +674,7 @@ impl Bvh {
                     let c = corners(t);
                     aligned(m, cross(sub(c[1], c[0]), sub(c[2], c[0])))
                 });
+                normals[i] = m;
                 let mut s = Slab::with_normal(m);
                 for &t in tris {
                     for p in corners(t) {
@@ -684,7 +686,8 @@ impl Bvh {
                 s
             } else {
                 let (a, b) = (node.first as usize, node.first as usize + 1);
-                let mut s = Slab::with_normal(aligned(out[a].m, out[b].m));
+                normals[i] = aligned(normals[a], normals[b]);
+                let mut s = Slab::with_normal(normals[i]);
                 for c in [a, b] {
                     let (lo, hi) = s.range_of(&out[c], &self.nodes[c].bbox);
                     s.lo = s.lo.min(lo);
