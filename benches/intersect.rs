@@ -14,7 +14,10 @@ use faultline::geometry::sampled::SurfaceGrid;
 /// A wavy sheet ~400 x 300 units at UTM-like coordinates, sampled 160 x 80:
 /// `steep` stands it up (striking along x), `shift` moves it along its normal.
 fn grid(steep: bool, shift: f64) -> SurfaceGrid {
-    let (nu, nv) = (160, 80);
+    grid_at((160, 80), steep, shift)
+}
+
+fn grid_at((nu, nv): (usize, usize), steep: bool, shift: f64) -> SurfaceGrid {
     let mut positions = Vec::with_capacity(nu * nv);
     let mut normals = Vec::with_capacity(nu * nv);
     for i in 0..nu {
@@ -82,6 +85,13 @@ fn bench_intersect(c: &mut Criterion) {
     g.sample_size(30);
     g.bench_function("bvh_build_160x80", |b| {
         b.iter(|| black_box(Bvh::new(black_box(&flat))))
+    });
+    // The size of a generated network's fault.
+    let small = body(&grid_at((40, 30), false, 0.0), 5.0)
+        .expect("valid bench body")
+        .mesh;
+    g.bench_function("bvh_build_40x30", |b| {
+        b.iter(|| black_box(Bvh::new(black_box(&small))))
     });
     g.bench_function("crossing_160x80_pair", |b| {
         b.iter(|| black_box(meshes_meet(&flat, &bf, &steep, &bs, None)))

@@ -59,6 +59,23 @@ fn assert_closed_bodies(net: &Network) {
                 "{}: a zero-area triangle {t:?}",
                 part.name
             );
+            // Turned the way its vertices' normals point: the surface does
+            // not fold over (a needle, narrower than 1e-6 of its length,
+            // faces whichever way rounding says).
+            let len = |p: [f64; 3], q: [f64; 3]| {
+                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+            };
+            let longest = len(a, b).max(len(b, c)).max(len(c, a));
+            let twice_area = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            let normals = t.map(|v| m.normals[v as usize]);
+            let along: f64 = (0..3)
+                .map(|k| n[k] * (normals[0][k] + normals[1][k] + normals[2][k]))
+                .sum();
+            assert!(
+                twice_area <= 1e-6 * longest * longest || along >= 0.0,
+                "{}: triangle {t:?} at {a:?} folds over",
+                part.name
+            );
         }
         let manifold = topo.non_manifold_edges == 0
             && topo.inconsistent_edges == 0
@@ -136,6 +153,15 @@ fn paper_network_builds_closed_parts_in_order() {
     assert_inside_bounds(&b.network);
     for w in &b.warnings {
         assert_ne!(w.code, "W0601", "the paper network should not fold: {w:?}");
+    }
+}
+
+#[test]
+fn every_example_builds_closed_parts_inside_the_bounds() {
+    for name in example_names() {
+        let b = built(&example(&format!("{name}.fault")));
+        assert_closed_bodies(&b.network);
+        assert_inside_bounds(&b.network);
     }
 }
 
