@@ -208,8 +208,8 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
                 .map(|(mesh, g)| match model.frame.bounds {
                     Some(b) if touched[g.id.index()] => {
                         let closed = model.faults[g.id.index()].thickness > 0.0;
-                        clip::clip_to_box(mesh, b.min, b.max, closed)
-                            .map_or(std::borrow::Cow::Borrowed(mesh), std::borrow::Cow::Owned)
+                        clip::clip_borrowed(mesh, b.min, b.max, closed)
+                            .unwrap_or(std::borrow::Cow::Borrowed(mesh))
                     }
                     // Not touched by the interactions: clipped to the bounds above.
                     _ => std::borrow::Cow::Borrowed(mesh),

@@ -161,6 +161,17 @@ pub fn clip_to_box(
     clip(mesh, min, max, closed).map(Cow::into_owned)
 }
 
+/// [`clip_to_box`] without a copy of a mesh that is inside the box: borrowed
+/// then, owned if the box cut it.
+pub fn clip_borrowed(
+    mesh: &TriMesh,
+    min: [f64; 3],
+    max: [f64; 3],
+    closed: bool,
+) -> Result<Cow<'_, TriMesh>, ClipError> {
+    clip(mesh, min, max, closed)
+}
+
 /// [`clip_to_box`] on a mesh the caller owns: one inside the box is left as it
 /// is (no copy), any other replaced by its clipped version. On error the mesh
 /// is unchanged.
