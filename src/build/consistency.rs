@@ -13,7 +13,11 @@
 //! # Cost
 //! One triangle BVH per fault (in parallel). Pairs of faults are found by
 //! sort-and-sweep over the bodies' boxes along x, so a network of constant
-//! density costs about linearly in its faults. Unrelated pairs (and pairs
+//! density costs about linearly in its faults. The checks run in groups
+//! along that sweep, and a fault's clipped body and tree live only from the
+//! first group that reads them to the last, so memory follows the sweep
+//! front rather than the network (1,000 faults at 40 x 30: 1.0 -> 0.76 GB
+//! for the whole build). Unrelated pairs (and pairs
 //! related only by `after`) whose boxes overlap get a crosses-only query that
 //! stops at the first contact; `cuts` and `abuts` pairs get the same query
 //! and, where they meet and a slip is given, the leaves around the contact
@@ -35,6 +39,7 @@
 //! check) and building the trees; on generated networks, also the W0702
 //! searches.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -76,10 +81,28 @@ type P = [f64; 3];
 /// One fault's geometry as the checks see it.
 struct Fault<'a> {
     id: FaultId,
-    mesh: &'a TriMesh,
+    mesh: Cow<'a, TriMesh>,
     bvh: Bvh,
     /// Per triangle: a cap lying in a face of the bounds.
     caps: Vec<bool>,
+}
+
+impl<'a> Fault<'a> {
+    fn new(id: FaultId, mesh: Cow<'a, TriMesh>, bounds: Option<&Aabb>) -> Fault<'a> {
+        let caps = match bounds {
+            Some(b) => (0..mesh.triangles.len())
+                .map(|t| on_bounds_face(&corners(&mesh, t as u32), b))
+                .collect(),
+            None => vec![false; mesh.triangles.len()],
+        };
+        let bvh = Bvh::new(&mesh);
+        Fault {
+            id,
+            mesh,
+            bvh,
+            caps,
+        }
+    }
 }
 
 /// A pair to check, by index into the faults in construction order.
@@ -96,55 +119,137 @@ enum Task {
     Related { relation: usize },
 }
 
+impl Task {
+    /// The two faults it reads.
+    fn faults(&self, model: &Model, rank: &[usize]) -> [usize; 2] {
+        match *self {
+            Task::Cross { first, second, .. } => [first, second],
+            Task::Related { relation } => {
+                let r = &model.relations[relation];
+                [rank[r.younger.index()], rank[r.older.index()]]
+            }
+        }
+    }
+}
+
+/// Faults whose trees are made, used and dropped together, in sweep order:
+/// a fault's tree lives from the first group of checks that reads it to the
+/// last, so a network holds about a sweep front's trees at a time, not all.
+const GROUP: usize = 256;
+
 /// The consistency warnings of a built (clipped) network, sorted by position.
 ///
-/// `bodies` are the faults' bodies clipped to the bounds, in construction
-/// order.
-pub(super) fn check(checked: &Checked, bodies: &[(FaultId, &TriMesh)]) -> Vec<Diagnostic> {
+/// `bodies` are the faults' bodies in construction order, and `exact(i)` is
+/// body `i` as the bounds clip it (what the checks look at), made when the
+/// checks first need it and dropped after their last look.
+///
+/// # Memory
+/// The checks are run in groups along x (the sweep that finds the pairs):
+/// each fault's clipped body and tree are made for the first group that
+/// reads it and dropped after the last. Each check's answer is its own, and
+/// the warnings are sorted at the end, so the grouping changes nothing in
+/// the output.
+pub(super) fn check<'m>(
+    checked: &Checked,
+    bodies: &[(FaultId, &'m TriMesh)],
+    exact: impl Fn(usize) -> Cow<'m, TriMesh> + Sync,
+) -> Vec<Diagnostic> {
     let model = checked.model();
     let spans = &checked.lowered.spans;
-    let faults: Vec<Fault> = bodies
-        .par_iter()
-        .map(|&(id, mesh)| {
-            let caps = match model.frame.bounds {
-                Some(b) => (0..mesh.triangles.len())
-                    .map(|t| on_bounds_face(&corners(mesh, t as u32), &b))
-                    .collect(),
-                None => vec![false; mesh.triangles.len()],
-            };
-            Fault {
-                id,
-                mesh,
-                bvh: Bvh::new(mesh),
-                caps,
-            }
-        })
-        .collect();
     let mut rank = vec![usize::MAX; model.faults.len()];
-    for (i, f) in faults.iter().enumerate() {
-        rank[f.id.index()] = i;
+    for (i, (id, _)) in bodies.iter().enumerate() {
+        rank[id.index()] = i;
     }
-    let cx = Cx {
-        model,
-        spans,
-        faults: &faults,
-        rank: &rank,
-    };
-    let tasks = tasks(&cx);
-    let mut out: Vec<Diagnostic> = tasks
+    // Boxes that hold the clipped bodies: each body's, within the bounds.
+    let boxes: Vec<Option<Box3>> = bodies
         .par_iter()
-        .flat_map_iter(|t| match *t {
-            Task::Cross {
-                first,
-                second,
-                after,
-            } => cx
-                .cross(first, second, after)
-                .into_iter()
-                .collect::<Vec<_>>(),
-            Task::Related { relation } => cx.related(relation),
+        .map(|(_, mesh)| {
+            if mesh.triangles.is_empty() {
+                return None;
+            }
+            let mut b = Box3::of_points(&mesh.positions);
+            if let Some(w) = model.frame.bounds {
+                for k in 0..3 {
+                    b.lo[k] = b.lo[k].max(w.min[k]);
+                    b.hi[k] = b.hi[k].min(w.max[k]);
+                }
+            }
+            // Grown by far more than the clip's snap (which can move a
+            // vertex onto a face just outside the body's own box).
+            let pad = 1e-9 * (1.0 + b.lo.iter().chain(&b.hi).fold(0.0f64, |m, x| m.max(x.abs())));
+            for k in 0..3 {
+                b.lo[k] -= pad;
+                b.hi[k] += pad;
+            }
+            (0..3).all(|k| b.lo[k] <= b.hi[k]).then_some(b)
         })
         .collect();
+    let tasks = tasks(model, &rank, &boxes);
+    // Sweep position of each fault, and the group of each task: that of its
+    // later fault.
+    let mut sweep: Vec<usize> = (0..bodies.len()).collect();
+    sweep.sort_by(|&a, &b| {
+        let x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.lo[0]);
+        x(a).total_cmp(&x(b)).then(a.cmp(&b))
+    });
+    let mut position = vec![0; bodies.len()];
+    for (p, &i) in sweep.iter().enumerate() {
+        position[i] = p;
+    }
+    let groups = bodies.len().div_ceil(GROUP).max(1);
+    let mut by_group: Vec<Vec<Task>> = vec![Vec::new(); groups];
+    let mut last = vec![None; bodies.len()];
+    for t in &tasks {
+        let f = t.faults(model, &rank);
+        let g = position[f[0]].max(position[f[1]]) / GROUP;
+        by_group[g].push(*t);
+        for i in f {
+            last[i] = Some(last[i].map_or(g, |l: usize| l.max(g)));
+        }
+    }
+    let bounds = model.frame.bounds;
+    let mut live: Vec<Option<Fault>> = (0..bodies.len()).map(|_| None).collect();
+    let mut found: Vec<(Task, Vec<Diagnostic>)> = Vec::with_capacity(tasks.len());
+    for (g, group) in by_group.iter().enumerate() {
+        let mut needed: Vec<usize> = group
+            .iter()
+            .flat_map(|t| t.faults(model, &rank))
+            .filter(|&i| live[i].is_none())
+            .collect();
+        needed.sort_unstable();
+        needed.dedup();
+        let made: Vec<(usize, Fault)> = needed
+            .par_iter()
+            .map(|&i| (i, Fault::new(bodies[i].0, exact(i), bounds.as_ref())))
+            .collect();
+        for (i, f) in made {
+            live[i] = Some(f);
+        }
+        let cx = Cx {
+            model,
+            spans,
+            faults: &live,
+            rank: &rank,
+        };
+        found.par_extend(group.par_iter().map(|t| {
+            let d = match *t {
+                Task::Cross {
+                    first,
+                    second,
+                    after,
+                } => cx.cross(first, second, after).into_iter().collect(),
+                Task::Related { relation } => cx.related(relation),
+            };
+            (*t, d)
+        }));
+        for (i, l) in last.iter().enumerate() {
+            if *l == Some(g) {
+                live[i] = None;
+            }
+        }
+    }
+    found.sort_by_key(|(t, _)| *t);
+    let mut out: Vec<Diagnostic> = found.into_iter().flat_map(|(_, d)| d).collect();
     out.extend(small_slips(model, spans));
     diag::sort(&mut out);
     out
@@ -154,23 +259,25 @@ pub(super) fn check(checked: &Checked, bodies: &[(FaultId, &TriMesh)]) -> Vec<Di
 struct Cx<'a> {
     model: &'a Model,
     spans: &'a SourceMap,
-    faults: &'a [Fault<'a>],
+    /// By index in construction order: the faults the current group reads.
+    faults: &'a [Option<Fault<'a>>],
     /// Index in `faults` by `FaultId`.
     rank: &'a [usize],
 }
 
-/// Every check to run, sorted: the overlapping pairs without a `cuts` or
-/// `abuts`, then every `cuts` and `abuts`.
-fn tasks(cx: &Cx) -> Vec<Task> {
+/// Every check to run, sorted: the pairs whose boxes overlap without a
+/// `cuts` or `abuts` (their clipped bodies' boxes are compared again when
+/// they are made), then every `cuts` and `abuts`.
+fn tasks(model: &Model, rank: &[usize], boxes: &[Option<Box3>]) -> Vec<Task> {
     let mut related = BTreeMap::new();
-    for (k, r) in cx.model.relations.iter().enumerate() {
-        let (a, b) = (cx.rank[r.younger.index()], cx.rank[r.older.index()]);
+    for (k, r) in model.relations.iter().enumerate() {
+        let (a, b) = (rank[r.younger.index()], rank[r.older.index()]);
         related.insert((a.min(b), a.max(b)), k);
     }
     let mut tasks = Vec::new();
-    for (first, second) in overlapping_pairs(cx.faults) {
+    for (first, second) in overlapping_pairs(boxes) {
         let rel = related.get(&(first, second)).copied();
-        let after = match rel.map(|k| &cx.model.relations[k].kind) {
+        let after = match rel.map(|k| &model.relations[k].kind) {
             Some(RelationKind::After) | None => rel,
             Some(_) => continue,
         };
@@ -180,7 +287,7 @@ fn tasks(cx: &Cx) -> Vec<Task> {
             after,
         });
     }
-    for (k, r) in cx.model.relations.iter().enumerate() {
+    for (k, r) in model.relations.iter().enumerate() {
         if !matches!(r.kind, RelationKind::After) {
             tasks.push(Task::Related { relation: k });
         }
@@ -191,11 +298,11 @@ fn tasks(cx: &Cx) -> Vec<Task> {
 
 /// Pairs `(i, j)`, `i < j`, of faults whose (non-empty) boxes overlap, by
 /// sort-and-sweep along x; sorted.
-fn overlapping_pairs(faults: &[Fault]) -> Vec<(usize, usize)> {
-    let mut boxes: Vec<(usize, Box3)> = faults
+fn overlapping_pairs(boxes: &[Option<Box3>]) -> Vec<(usize, usize)> {
+    let mut boxes: Vec<(usize, Box3)> = boxes
         .iter()
         .enumerate()
-        .filter_map(|(i, f)| f.bvh.root().map(|b| (i, b)))
+        .filter_map(|(i, b)| b.map(|b| (i, b)))
         .collect();
     boxes.sort_by(|a, b| a.1.lo[0].total_cmp(&b.1.lo[0]).then(a.0.cmp(&b.0)));
     let mut active: Vec<(usize, Box3)> = Vec::new();
@@ -221,11 +328,18 @@ impl Cx<'_> {
     /// makes their exact tests slow) are tried only if nothing else meets.
     fn contact(&self, a: &Fault, b: &Fault) -> Option<P> {
         let cap = |i: u32, j: u32| a.caps[i as usize] || b.caps[j as usize];
-        first_contact_deferring(a.mesh, &a.bvh, b.mesh, &b.bvh, cap).map(|(_, _, p)| p)
+        first_contact_deferring(&a.mesh, &a.bvh, &b.mesh, &b.bvh, cap).map(|(_, _, p)| p)
+    }
+
+    /// A fault the current group reads (made for it).
+    fn fault(&self, i: usize) -> &Fault<'_> {
+        self.faults[i]
+            .as_ref()
+            .expect("a group's faults are made before its checks")
     }
 
     fn name(&self, i: usize) -> &str {
-        &self.model.faults[self.faults[i].id.index()].name
+        &self.model.faults[self.fault(i).id.index()].name
     }
 
     fn units(&self) -> &'static str {
@@ -235,7 +349,13 @@ impl Cx<'_> {
     /// W0701 for two faults without `cuts`/`abuts`: `second` is later in
     /// construction order, so the likelier younger one; the caret goes there.
     fn cross(&self, first: usize, second: usize, after: Option<usize>) -> Option<Diagnostic> {
-        let (a, b) = (&self.faults[second], &self.faults[first]);
+        let (a, b) = (self.fault(second), self.fault(first));
+        // The sweep compared boxes that hold the clipped bodies; their own
+        // boxes (the trees' roots) decide, as they always did.
+        match (a.bvh.root(), b.bvh.root()) {
+            (Some(ra), Some(rb)) if ra.overlaps(&rb) => {}
+            _ => return None,
+        }
         let at = self.contact(a, b)?;
         let (na, nb) = (self.name(second), self.name(first));
         let (sa, sb) = (
@@ -280,7 +400,7 @@ impl Cx<'_> {
     fn related(&self, k: usize) -> Vec<Diagnostic> {
         let r = &self.model.relations[k];
         let (iy, io) = (self.rank[r.younger.index()], self.rank[r.older.index()]);
-        let (y, o) = (&self.faults[iy], &self.faults[io]);
+        let (y, o) = (self.fault(iy), self.fault(io));
         if y.mesh.triangles.is_empty() || o.mesh.triangles.is_empty() {
             // W0602 already says the fault is outside the bounds.
             return Vec::new();
@@ -330,7 +450,7 @@ impl Cx<'_> {
         let slack = self.model.frame.tolerance;
         let c = y
             .bvh
-            .closest_pair_within(y.mesh, &o.bvh, o.mesh, None, slack, GAP_PRECISION)
+            .closest_pair_within(&y.mesh, &o.bvh, &o.mesh, None, slack, GAP_PRECISION)
             .expect("both meshes have triangles");
         let u = self.units();
         Diagnostic::warning(
@@ -465,7 +585,7 @@ fn mean_normal(f: &Fault, tris: impl Iterator<Item = u32> + Clone) -> Option<P> 
             if f.caps[t as usize] {
                 return None;
             }
-            let c = corners(f.mesh, t);
+            let c = corners(&f.mesh, t);
             let n = cross(sub(c[1], c[0]), sub(c[2], c[0]));
             (dot(n, n) > 0.0).then_some(n)
         })

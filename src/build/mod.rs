@@ -201,11 +201,11 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
     let ((consistency, consistency_time), (interacted, interact_time)) = rayon::join(
         || {
             let start = Instant::now();
-            // On the bodies as the bounds clip them (before any interaction).
-            let exact: Vec<std::borrow::Cow<'_, TriMesh>> = meshes
-                .par_iter()
-                .zip(&geometry)
-                .map(|(mesh, g)| match model.frame.bounds {
+            // On the bodies as the bounds clip them (before any interaction),
+            // each made when the checks first need it.
+            let exact = |i: usize| {
+                let (mesh, g): (&TriMesh, &FaultGeometry) = (&meshes[i], &geometry[i]);
+                match model.frame.bounds {
                     Some(b) if touched[g.id.index()] => {
                         let closed = model.faults[g.id.index()].thickness > 0.0;
                         clip::clip_borrowed(mesh, b.min, b.max, closed)
@@ -213,14 +213,14 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
                     }
                     // Not touched by the interactions: clipped to the bounds above.
                     _ => std::borrow::Cow::Borrowed(mesh),
-                })
-                .collect();
-            let bodies: Vec<_> = geometry
+                }
+            };
+            let bodies: Vec<(FaultId, &TriMesh)> = geometry
                 .iter()
-                .zip(&exact)
-                .map(|(g, m)| (g.id, m.as_ref()))
+                .zip(&meshes)
+                .map(|(g, m)| (g.id, m))
                 .collect();
-            (consistency::check(checked, &bodies), start.elapsed())
+            (consistency::check(checked, &bodies, exact), start.elapsed())
         },
         || {
             let start = Instant::now();
