@@ -3,7 +3,7 @@
 //! (bodies only); and with relations (cuts, abuts: the interaction stage and
 //! the consistency checks) of 100, 1,000 and 5,000 faults at 40 x 30 and of
 //! 100 and 1,000 faults at 160 x 80 (5,000 at 160 x 80 would need about
-//! 45 GB). The generator keeps the density constant, so the cost should grow
+//! 30 GB). The generator keeps the density constant, so the cost should grow
 //! about linearly with the number of faults.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
