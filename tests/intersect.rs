@@ -3,7 +3,8 @@
 //! projected gradient, the BVH pair query against brute force, and whole
 //! meshes (boxes, tilted slabs) with known answers.
 
-use faultline::geometry::bvh::{triangle_box, Aabb, Bvh};
+use faultline::geometry::aabb::Aabb;
+use faultline::geometry::bvh::{triangle_box, Bvh};
 use faultline::geometry::intersect::{
     first_contact, first_contact_deferring, meshes_meet, triangle_distance, triangles_intersect,
     Meeting,
@@ -339,7 +340,7 @@ fn first_contact_agrees_with_meshes_meet() {
                 // The point lies in both closed boxes.
                 for m in [&a, b] {
                     let bx = Aabb::of_points(&m.positions);
-                    assert!((0..3).all(|k| bx.lo[k] - 1e-9 <= p[k] && p[k] <= bx.hi[k] + 1e-9));
+                    assert!((0..3).all(|k| bx.min[k] - 1e-9 <= p[k] && p[k] <= bx.max[k] + 1e-9));
                 }
                 // The same answer every time, and nothing when every pair is skipped.
                 assert_eq!(first_contact(&a, &ba, b, &bb, |_, _| false), got);
@@ -522,8 +523,8 @@ fn bvh_pairs_are_the_brute_force_box_pairs() {
         assert_eq!(got, want, "{na} x {nb}");
         // Restricted to a box: exactly the pairs whose triangle boxes meet it.
         let w = Aabb {
-            lo: [2.0, 3.0, 0.0],
-            hi: [6.0, 5.5, 7.0],
+            min: [2.0, 3.0, 0.0],
+            max: [6.0, 5.5, 7.0],
         };
         let mut got_w = Vec::new();
         ba.overlapping_pairs_within(&a, &bb, &b, Some(w), |i, j| got_w.push((i, j)));
@@ -691,7 +692,7 @@ fn tilted_slabs_cross_at_their_line() {
     }
     let (p, q) = (add(origin, scale(da, 40.0)), add(origin, scale(db, 40.0)));
     let w = Aabb::of_points(&[p, q]);
-    let w = (sub(w.lo, [3.0; 3]), add(w.hi, [3.0; 3]));
+    let w = (sub(w.min, [3.0; 3]), add(w.max, [3.0; 3]));
     match meshes_meet(&a, &ba, &b, &bb, Some(w)) {
         Meeting::Apart { gap, .. } => {
             assert!(gap > 0.0 && gap < dist(p, q), "{gap}")
@@ -779,7 +780,7 @@ fn reference_tree(m: &TriMesh) -> (Vec<(u32, u32)>, Vec<u32>) {
         .map(|t| {
             let b = Aabb::of_points(&m.triangles[t as usize].map(|v| m.positions[v as usize]));
             Item {
-                c: [0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])),
+                c: [0, 1, 2].map(|k| 0.5 * (b.min[k] + b.max[k])),
                 t,
             }
         })
@@ -839,7 +840,7 @@ fn reference_closest(
         t.order[n.first as usize..(n.first + n.count) as usize].to_vec()
     };
     let half_area = |b: &Aabb| {
-        let e = [0, 1, 2].map(|k| b.hi[k] - b.lo[k]);
+        let e = [0, 1, 2].map(|k| b.max[k] - b.min[k]);
         e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
     };
     let (mut best, mut best2): (Option<Closest>, f64) = (None, f64::INFINITY);

@@ -47,7 +47,8 @@ use rayon::prelude::*;
 
 use super::{point, round};
 use crate::diag::{self, codes, Diagnostic};
-use crate::geometry::bvh::{Aabb as Box3, Bvh};
+use crate::geometry::aabb::Aabb as Box3;
+use crate::geometry::bvh::Bvh;
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
@@ -170,18 +171,23 @@ pub(super) fn check<'m>(
             let mut b = Box3::of_points(&mesh.positions);
             if let Some(w) = model.frame.bounds {
                 for k in 0..3 {
-                    b.lo[k] = b.lo[k].max(w.min[k]);
-                    b.hi[k] = b.hi[k].min(w.max[k]);
+                    b.min[k] = b.min[k].max(w.min[k]);
+                    b.max[k] = b.max[k].min(w.max[k]);
                 }
             }
             // Grown by far more than the clip's snap (which can move a
             // vertex onto a face just outside the body's own box).
-            let pad = 1e-9 * (1.0 + b.lo.iter().chain(&b.hi).fold(0.0f64, |m, x| m.max(x.abs())));
+            let pad = 1e-9
+                * (1.0
+                    + b.min
+                        .iter()
+                        .chain(&b.max)
+                        .fold(0.0f64, |m, x| m.max(x.abs())));
             for k in 0..3 {
-                b.lo[k] -= pad;
-                b.hi[k] += pad;
+                b.min[k] -= pad;
+                b.max[k] += pad;
             }
-            (0..3).all(|k| b.lo[k] <= b.hi[k]).then_some(b)
+            (0..3).all(|k| b.min[k] <= b.max[k]).then_some(b)
         })
         .collect();
     let tasks = tasks(model, &rank, &boxes);
@@ -189,7 +195,7 @@ pub(super) fn check<'m>(
     // later fault.
     let mut sweep: Vec<usize> = (0..bodies.len()).collect();
     sweep.sort_by(|&a, &b| {
-        let x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.lo[0]);
+        let x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.min[0]);
         x(a).total_cmp(&x(b)).then(a.cmp(&b))
     });
     let mut position = vec![0; bodies.len()];
@@ -304,11 +310,11 @@ fn overlapping_pairs(boxes: &[Option<Box3>]) -> Vec<(usize, usize)> {
         .enumerate()
         .filter_map(|(i, b)| b.map(|b| (i, b)))
         .collect();
-    boxes.sort_by(|a, b| a.1.lo[0].total_cmp(&b.1.lo[0]).then(a.0.cmp(&b.0)));
+    boxes.sort_by(|a, b| a.1.min[0].total_cmp(&b.1.min[0]).then(a.0.cmp(&b.0)));
     let mut active: Vec<(usize, Box3)> = Vec::new();
     let mut pairs = Vec::new();
     for (i, b) in boxes {
-        active.retain(|(_, a)| a.hi[0] >= b.lo[0]);
+        active.retain(|(_, a)| a.max[0] >= b.min[0]);
         for (j, a) in &active {
             if a.overlaps(&b) {
                 pairs.push((i.min(*j), i.max(*j)));

@@ -59,6 +59,7 @@
 
 use std::fmt;
 
+use super::aabb::Aabb;
 use super::mesh::TriMesh;
 use super::sampled::SurfaceGrid;
 use super::vec3::{cross, dot, norm, norm2, sub};
@@ -261,7 +262,7 @@ struct Mid<'a> {
 
 /// A checked grid's bounding box and unit normals (with room for a body's).
 struct Valid {
-    bbox: Bbox,
+    bbox: Aabb,
     normals: Vec<[f64; 3]>,
 }
 
@@ -287,7 +288,7 @@ fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Valid, BodyError> {
     if vertices > u32::MAX as usize {
         return Err(BodyError::TooLarge { vertices });
     }
-    let mut bbox = Bbox::EMPTY;
+    let mut bbox = Aabb::EMPTY;
     let capacity = if thickness > 0.0 { vertices } else { expected };
     let mut normals = Vec::with_capacity(capacity);
     let finite = |v: [f64; 3]| v[0].is_finite() & v[1].is_finite() & v[2].is_finite();
@@ -301,7 +302,7 @@ fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Valid, BodyError> {
             return Err(BodyError::OutOfRange { index });
         }
         normals.push(unit(n).ok_or(BodyError::ZeroNormal { index })?);
-        bbox.add(p);
+        bbox.include(p);
     }
     if thickness > 0.0 {
         let min = MIN_RELATIVE_THICKNESS * bbox.scale();
@@ -320,7 +321,7 @@ fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Valid, BodyError> {
 /// the position of its first sample and, in `normals`, the mean of its
 /// normals, so that its offsets coincide exactly and the cells it collapses
 /// are left out. Returns the new positions, or `None` if there is no pole.
-fn weld_poles(grid: &SurfaceGrid, normals: &mut [[f64; 3]], bbox: &Bbox) -> Option<Vec<[f64; 3]>> {
+fn weld_poles(grid: &SurfaceGrid, normals: &mut [[f64; 3]], bbox: &Aabb) -> Option<Vec<[f64; 3]>> {
     let (nu, nv, p) = (grid.nu, grid.nv, &grid.positions);
     let tol = POLE_TOLERANCE * bbox.scale();
     let close = |a: usize, b: usize| (0..3).all(|k| (p[a][k] - p[b][k]).abs() <= tol);
@@ -380,51 +381,6 @@ fn unit(d: [f64; 3]) -> Option<[f64; 3]> {
     let e = d.map(|x| x / m);
     let len = norm(e);
     (m > 0.0 && m * len >= MIN_NORMAL_LENGTH).then(|| e.map(|x| x / len))
-}
-
-/// A running axis-aligned bounding box (of finite points).
-#[derive(Clone, Copy)]
-struct Bbox {
-    lo: [f64; 3],
-    hi: [f64; 3],
-}
-
-impl Bbox {
-    const EMPTY: Bbox = Bbox {
-        lo: [f64::INFINITY; 3],
-        hi: [f64::NEG_INFINITY; 3],
-    };
-
-    #[inline]
-    fn add(&mut self, p: [f64; 3]) {
-        // Plain comparisons (the points are finite): faster than f64::min
-        // and than iterator chains here, where it runs twice per sample.
-        let lesser = |a: f64, b: f64| if b < a { b } else { a };
-        let greater = |a: f64, b: f64| if b > a { b } else { a };
-        let (lo, hi) = (self.lo, self.hi);
-        self.lo = [
-            lesser(lo[0], p[0]),
-            lesser(lo[1], p[1]),
-            lesser(lo[2], p[2]),
-        ];
-        self.hi = [
-            greater(hi[0], p[0]),
-            greater(hi[1], p[1]),
-            greater(hi[2], p[2]),
-        ];
-    }
-
-    /// The larger of the diagonal and the largest coordinate magnitude: the
-    /// scale of relative tolerances.
-    fn scale(&self) -> f64 {
-        let (lo, hi) = (self.lo, self.hi);
-        let magnitude = (0..3).fold(0.0f64, |m, k| m.max(lo[k].abs()).max(hi[k].abs()));
-        norm(sub(hi, lo)).max(magnitude)
-    }
-
-    fn centre(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| (self.lo[k] + self.hi[k]) / 2.0)
-    }
 }
 
 /// Twice the area and six times the signed volume (about `centre`) of the
@@ -540,8 +496,8 @@ fn vote(normals: &[[f64; 3]], r: [u32; 4], g: [f64; 3]) -> f64 {
 /// Thickness 0: the mid-surface itself, wound to face its normals.
 fn open_surface(grid: &Mid, normals: Vec<[f64; 3]>) -> Result<Body, BodyError> {
     let mid = grid.positions;
-    let mut bbox = Bbox::EMPTY;
-    mid.iter().for_each(|&p| bbox.add(p));
+    let mut bbox = Aabb::EMPTY;
+    mid.iter().for_each(|&p| bbox.include(p));
     let mut triangles = Vec::with_capacity(2 * (grid.nu - 1) * (grid.nv - 1));
     let (mut twice_area, mut orientation) = (0.0, 0.0);
     for_each_cell(grid, |_, r| {
@@ -562,7 +518,7 @@ fn open_surface(grid: &Mid, normals: Vec<[f64; 3]>) -> Result<Body, BodyError> {
         vertices: mid.len(),
         area: twice_area / 2.0,
         volume: None,
-        bbox: (bbox.lo, bbox.hi),
+        bbox: (bbox.min, bbox.max),
     };
     let mesh = TriMesh {
         positions: mid.to_vec(),
@@ -591,7 +547,7 @@ fn closed_body(grid: &Mid, mut normals: Vec<[f64; 3]>, half: f64) -> Result<Body
     let mut positions = Vec::with_capacity(2 * n + 2 * rim);
     positions.resize(2 * n, [0.0; 3]);
     normals.resize(2 * n, [0.0; 3]);
-    let mut bbox = Bbox::EMPTY;
+    let mut bbox = Aabb::EMPTY;
     let (upper, lower) = positions.split_at_mut(n);
     let (unit, opposite) = normals.split_at_mut(n);
     for k in 0..n {
@@ -599,8 +555,8 @@ fn closed_body(grid: &Mid, mut normals: Vec<[f64; 3]>, half: f64) -> Result<Body
         upper[k] = [p[0] + half * d[0], p[1] + half * d[1], p[2] + half * d[2]];
         lower[k] = [p[0] - half * d[0], p[1] - half * d[1], p[2] - half * d[2]];
         opposite[k] = neg(d);
-        bbox.add(upper[k]);
-        bbox.add(lower[k]);
+        bbox.include(upper[k]);
+        bbox.include(lower[k]);
     }
     let mut measure = Measure {
         centre: bbox.centre(),
@@ -673,7 +629,7 @@ fn closed_body(grid: &Mid, mut normals: Vec<[f64; 3]>, half: f64) -> Result<Body
         vertices: positions.len(),
         area: measure.twice_area / 2.0,
         volume: Some(measure.six_volume / 6.0),
-        bbox: (bbox.lo, bbox.hi),
+        bbox: (bbox.min, bbox.max),
     };
     let mesh = TriMesh {
         positions,

@@ -21,6 +21,7 @@
 
 use std::sync::OnceLock;
 
+use super::aabb::Aabb;
 use super::intersect::{clip_to_box, triangle_distance};
 use super::mesh::TriMesh;
 use super::vec3::{cross, dot, sub};
@@ -31,59 +32,6 @@ pub const LEAF_SIZE: usize = 4;
 /// The box of triangle `t` of `mesh`.
 pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
     Aabb::of_points(&mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]))
-}
-
-/// A closed axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    pub lo: [f64; 3],
-    pub hi: [f64; 3],
-}
-
-impl Aabb {
-    /// The box of no points (the identity of [`union`](Self::union)).
-    pub const EMPTY: Aabb = Aabb {
-        lo: [f64::INFINITY; 3],
-        hi: [f64::NEG_INFINITY; 3],
-    };
-
-    pub fn of_points(points: &[[f64; 3]]) -> Aabb {
-        points
-            .iter()
-            .fold(Aabb::EMPTY, |b, p| b.union(&Aabb { lo: *p, hi: *p }))
-    }
-
-    pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            lo: [0, 1, 2].map(|k| self.lo[k].min(o.lo[k])),
-            hi: [0, 1, 2].map(|k| self.hi[k].max(o.hi[k])),
-        }
-    }
-
-    /// The closed boxes share a point.
-    pub fn overlaps(&self, o: &Aabb) -> bool {
-        (0..3).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
-    }
-
-    /// Squared distance between the boxes (0 if they overlap): a lower bound
-    /// for the squared distance of anything inside them.
-    pub fn distance2(&self, o: &Aabb) -> f64 {
-        (0..3)
-            .map(|k| {
-                let g = (o.lo[k] - self.hi[k]).max(self.lo[k] - o.hi[k]).max(0.0);
-                g * g
-            })
-            .sum()
-    }
-
-    fn extent(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| self.hi[k] - self.lo[k])
-    }
-
-    fn half_area(&self) -> f64 {
-        let e = self.extent();
-        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
-    }
 }
 
 /// A triangle while the tree is built: its rank along each axis (by its box
@@ -204,7 +152,7 @@ impl Bvh {
                 continue;
             }
             let b = triangle_box(mesh, i as u32);
-            centroids.push([0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])));
+            centroids.push([0, 1, 2].map(|k| 0.5 * (b.min[k] + b.max[k])));
             boxes.push(b);
             order.push(i as u32);
         }
@@ -496,7 +444,7 @@ impl Bvh {
         // world coordinates.
         let reach = [self.nodes[0].bbox, other.nodes[0].bbox]
             .iter()
-            .flat_map(|b| b.lo.iter().chain(&b.hi))
+            .flat_map(|b| b.min.iter().chain(&b.max))
             .fold(0.0f64, |m, x| m.max(x.abs()));
         let mut stack = vec![(
             0u32,
@@ -635,7 +583,7 @@ impl Slab {
         } else {
             (a * other.hi, a * other.lo)
         };
-        for ((&rk, &l), &h) in r.iter().zip(&bbox.lo).zip(&bbox.hi) {
+        for ((&rk, &l), &h) in r.iter().zip(&bbox.min).zip(&bbox.max) {
             let (p, q) = (rk * l, rk * h);
             lo += p.min(q);
             hi += p.max(q);

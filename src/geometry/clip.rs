@@ -64,6 +64,7 @@ use std::fmt;
 
 use robust::{orient2d, Coord};
 
+use super::aabb::Aabb;
 use super::mesh::TriMesh;
 
 /// One face of the clipping box: the plane `axis = min[axis]` (`max == false`,
@@ -203,11 +204,12 @@ fn clip(
         }
     }
     let mut cur: Cow<'_, TriMesh> = Cow::Borrowed(mesh);
-    let mut bounds = bounds_of(&cur.positions);
+    let mut bounds = Aabb::EMPTY;
+    cur.positions.iter().for_each(|&p| bounds.include(p));
     for face in FACE_ORDER {
         let a = face.axis;
         let c = if face.max { max[a] } else { min[a] };
-        let (lo, hi) = (bounds[0][a], bounds[1][a]);
+        let (lo, hi) = (bounds.min[a], bounds.max[a]);
         let inside = if face.max { hi <= c } else { lo >= c };
         if inside {
             continue;
@@ -224,23 +226,6 @@ fn clip(
         cur = Cow::Owned(next);
     }
     Ok(cur)
-}
-
-fn bounds_of(positions: &[[f64; 3]]) -> [[f64; 3]; 2] {
-    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
-    for p in positions {
-        grow(&mut b, *p);
-    }
-    b
-}
-
-/// Extends `b` by `p` (plain comparisons, quicker than `f64::min`).
-#[inline(always)]
-fn grow(b: &mut [[f64; 3]; 2], p: [f64; 3]) {
-    for k in 0..3 {
-        b[0][k] = if p[k] < b[0][k] { p[k] } else { b[0][k] };
-        b[1][k] = if p[k] > b[1][k] { p[k] } else { b[1][k] };
-    }
 }
 
 /// What a mesh is cut by: one plane of the clipping box here, one face of a
@@ -379,7 +364,7 @@ struct Builder<'a, C> {
     remap: Vec<u32>,
     splits: HashMap<u64, u32>,
     out: TriMesh,
-    bounds: [[f64; 3]; 2],
+    bounds: Aabb,
     /// Cap boundary edges, counter-clockwise around the cap in the chart.
     rim: Vec<[[f64; 2]; 2]>,
     /// The position of each rim point, by the bits of its chart coordinates.
@@ -409,7 +394,7 @@ impl<C: Cutter> Builder<'_, C> {
         let r = self.out.positions.len() as u32;
         self.out.positions.push(p);
         self.out.normals.push(n);
-        grow(&mut self.bounds, p);
+        self.bounds.include(p);
         r
     }
 
@@ -592,7 +577,7 @@ fn cut(
     c: f64,
     bounds: [f64; 2],
     closed: bool,
-) -> Result<(TriMesh, [[f64; 3]; 2]), ClipError> {
+) -> Result<(TriMesh, Aabb), ClipError> {
     let tol = SNAP * c.abs().max(bounds[0].abs()).max(bounds[1].abs());
     let plane = PlaneCut::new(face, c, tol);
     cut_by(mesh, &plane, closed)
@@ -606,7 +591,7 @@ fn cut(
 /// What [`cut_by`] returns.
 pub(crate) struct Cut {
     pub mesh: TriMesh,
-    pub bounds: [[f64; 3]; 2],
+    pub bounds: Aabb,
     /// Positions of the cut's border on the cutting surface: the cut points
     /// and the vertices that lay on it, each once.
     pub border: Vec<[f64; 3]>,
@@ -637,7 +622,7 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
             normals: Vec::with_capacity(n),
             triangles: Vec::with_capacity(mesh.triangles.len()),
         },
-        bounds: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+        bounds: Aabb::EMPTY,
         rim: Vec::new(),
         rim_points: HashMap::default(),
         charts: HashMap::default(),

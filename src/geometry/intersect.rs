@@ -21,7 +21,8 @@
 //! so that world coordinates keep their digits), but it is 0 exactly when
 //! [`triangles_intersect`] says so, and positive otherwise.
 
-use super::bvh::{Aabb, Bvh};
+use super::aabb::Aabb;
+use super::bvh::Bvh;
 use super::mesh::TriMesh;
 use robust::{orient2d, orient3d, Coord, Coord3D};
 
@@ -474,7 +475,7 @@ fn corners(m: &TriMesh, t: u32) -> [P; 3] {
 /// box is returned as it is.
 pub fn clip_to_box(t: [P; 3], w: &Aabb) -> Vec<[P; 3]> {
     let tb = Aabb::of_points(&t);
-    if (0..3).all(|k| w.lo[k] <= tb.lo[k] && tb.hi[k] <= w.hi[k]) {
+    if (0..3).all(|k| w.min[k] <= tb.min[k] && tb.max[k] <= w.max[k]) {
         return vec![t];
     }
     if !tb.overlaps(w) {
@@ -483,7 +484,7 @@ pub fn clip_to_box(t: [P; 3], w: &Aabb) -> Vec<[P; 3]> {
     let mut poly: Vec<P> = t.to_vec();
     let mut next = Vec::with_capacity(9);
     for k in 0..3 {
-        for (bound, keep_above) in [(w.lo[k], true), (w.hi[k], false)] {
+        for (bound, keep_above) in [(w.min[k], true), (w.max[k], false)] {
             let inside = |p: &P| {
                 if keep_above {
                     p[k] >= bound
@@ -533,7 +534,7 @@ pub fn meshes_meet(
     bb: &Bvh,
     within: Option<(P, P)>,
 ) -> Meeting {
-    let w = within.map(|(lo, hi)| Aabb { lo, hi });
+    let w = within.map(|(min, max)| Aabb { min, max });
     let pieces = |m: &TriMesh, t: u32| match &w {
         None => vec![corners(m, t)],
         Some(w) => clip_to_box(corners(m, t), w),

@@ -1,6 +1,7 @@
 //! The geometry core: NURBS, tessellation, fault bodies. It knows nothing about
 //! syntax or spans; the build stage feeds it plain numbers.
 
+pub mod aabb;
 pub mod body;
 pub mod bvh;
 mod cdt;

@@ -66,39 +66,9 @@ impl Units {
     }
 }
 
-/// An axis-aligned box, `min < max` on every axis.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    pub min: [f64; 3],
-    pub max: [f64; 3],
-}
-
-impl Aabb {
-    /// The smallest box holding all points, or `None` for no points.
-    pub fn around(points: impl IntoIterator<Item = [f64; 3]>) -> Option<Aabb> {
-        let mut it = points.into_iter();
-        let first = it.next()?;
-        let mut b = Aabb {
-            min: first,
-            max: first,
-        };
-        for p in it {
-            for ((lo, hi), c) in b.min.iter_mut().zip(b.max.iter_mut()).zip(p) {
-                *lo = lo.min(c);
-                *hi = hi.max(c);
-            }
-        }
-        Some(b)
-    }
-
-    /// Length of the diagonal: the model size that relative tolerances refer to.
-    pub fn diagonal(&self) -> f64 {
-        (0..3)
-            .map(|k| (self.max[k] - self.min[k]).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    }
-}
+/// The clip box is the geometry core's box; the lowering checks `min < max`
+/// on every axis.
+pub use crate::geometry::aabb::Aabb;
 
 /// The model frame: units, reference system, clip box, defaults.
 #[derive(Clone, Debug, PartialEq)]
