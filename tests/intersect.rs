@@ -6,10 +6,10 @@
 use faultline::geometry::aabb::Aabb;
 use faultline::geometry::bvh::{triangle_box, Bvh};
 use faultline::geometry::intersect::{
-    first_contact, first_contact_deferring, meshes_meet, triangle_distance, triangles_intersect,
-    Meeting,
+    first_contact, first_contact_deferring, meshes_meet, Meeting,
 };
 use faultline::geometry::mesh::TriMesh;
+use faultline::geometry::triangle::{triangle_distance, triangles_intersect};
 
 mod common;
 use common::vec3::{add, dist, dot, scale, sub, unit, P};

@@ -6,9 +6,8 @@ mod common;
 
 use common::generate::Rng;
 use faultline::geometry::mesh::TriMesh;
-use faultline::geometry::section::{
-    orient2d, ring_area, section_mesh, Section, SectionPlane, Shape,
-};
+use faultline::geometry::predicates::orient2d;
+use faultline::geometry::section::{ring_area, section_mesh, Section, SectionPlane, Shape};
 
 // ---- meshes -----------------------------------------------------------------------
 

@@ -92,7 +92,7 @@ impl<'a> Fault<'a> {
     fn new(id: FaultId, mesh: Cow<'a, TriMesh>, bounds: Option<&Aabb>) -> Fault<'a> {
         let caps = match bounds {
             Some(b) => (0..mesh.triangles.len())
-                .map(|t| on_bounds_face(&corners(&mesh, t as u32), b))
+                .map(|t| on_bounds_face(&mesh.corners(t as u32), b))
                 .collect(),
             None => vec![false; mesh.triangles.len()],
         };
@@ -591,7 +591,7 @@ fn mean_normal(f: &Fault, tris: impl Iterator<Item = u32> + Clone) -> Option<P> 
             if f.caps[t as usize] {
                 return None;
             }
-            let c = corners(&f.mesh, t);
+            let c = f.mesh.corners(t);
             let n = cross(sub(c[1], c[0]), sub(c[2], c[0]));
             (dot(n, n) > 0.0).then_some(n)
         })
@@ -622,10 +622,6 @@ fn mean_normal(f: &Fault, tris: impl Iterator<Item = u32> + Clone) -> Option<P> 
     }
     let len = dot(sum, sum).sqrt();
     (len > 0.0).then(|| orient(sum.map(|x| x / len)))
-}
-
-fn corners(m: &TriMesh, t: u32) -> [P; 3] {
-    m.triangles[t as usize].map(|v| m.positions[v as usize])
 }
 
 /// A triangle lying in a face of the bounds (a clip cap).

@@ -62,7 +62,7 @@ use std::fmt;
 use super::aabb::Aabb;
 use super::mesh::TriMesh;
 use super::sampled::SurfaceGrid;
-use super::vec3::{cross, dot, norm, norm2, sub};
+use super::vec3::{add, cross, dot, neg, norm, norm2, sub};
 
 /// A positive thickness below this fraction of the grid's scale (its bounding
 /// box diagonal or its largest coordinate magnitude, whichever is larger) is
@@ -301,7 +301,7 @@ fn validate(grid: &SurfaceGrid, thickness: f64) -> Result<Valid, BodyError> {
         if !in_range(p) {
             return Err(BodyError::OutOfRange { index });
         }
-        normals.push(unit(n).ok_or(BodyError::ZeroNormal { index })?);
+        normals.push(unit_normal(n).ok_or(BodyError::ZeroNormal { index })?);
         bbox.include(p);
     }
     if thickness > 0.0 {
@@ -359,7 +359,7 @@ fn weld_poles(grid: &SurfaceGrid, normals: &mut [[f64; 3]], bbox: &Aabb) -> Opti
     }
     for k in 0..p.len() {
         let r = root[k] as usize;
-        normals[k] = unit(sums[r]).unwrap_or(normals[r]);
+        normals[k] = unit_normal(sums[r]).unwrap_or(normals[r]);
     }
     Some(positions)
 }
@@ -367,7 +367,7 @@ fn weld_poles(grid: &SurfaceGrid, normals: &mut [[f64; 3]], bbox: &Aabb) -> Opti
 /// `d` scaled to unit length; `None` if shorter than [`MIN_NORMAL_LENGTH`].
 /// Normals already unit to rounding (the usual case) pass through unchanged.
 #[inline]
-fn unit(d: [f64; 3]) -> Option<[f64; 3]> {
+fn unit_normal(d: [f64; 3]) -> Option<[f64; 3]> {
     let len2 = norm2(d);
     if (len2 - 1.0).abs() <= 8.0 * f64::EPSILON {
         return Some(d);
@@ -399,16 +399,6 @@ impl Measure {
         self.twice_area += norm(g1) + norm(g2);
         self.six_volume += dot(sub(p, self.centre), add(g1, g2));
     }
-}
-
-#[inline]
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-#[inline]
-fn neg(a: [f64; 3]) -> [f64; 3] {
-    [-a[0], -a[1], -a[2]]
 }
 
 /// Does triangle `t` have two corners at the same position?

@@ -22,8 +22,8 @@
 use std::sync::OnceLock;
 
 use super::aabb::Aabb;
-use super::intersect::{clip_to_box, triangle_distance};
 use super::mesh::TriMesh;
+use super::triangle::{part_in_box, triangle_distance};
 use super::vec3::{cross, dot, sub};
 
 /// Most triangles in one leaf.
@@ -31,7 +31,7 @@ pub const LEAF_SIZE: usize = 4;
 
 /// The box of triangle `t` of `mesh`.
 pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
-    Aabb::of_points(&mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]))
+    Aabb::of_points(&mesh.corners(t))
 }
 
 /// A triangle while the tree is built: its rank along each axis (by its box
@@ -432,8 +432,6 @@ impl Bvh {
             return None;
         }
         let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
-        let corners =
-            |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
         let mut best: Option<Closest> = None;
         // The squared distance a pair must get below to be worth visiting.
         let mut best2 = f64::INFINITY;
@@ -481,12 +479,12 @@ impl Bvh {
                         if !inside(&bx) {
                             continue;
                         }
-                        let cx = corners(mesh, x);
+                        let cx = mesh.corners(x);
                         for (by, &y) in boxes_b.iter().zip(tb) {
                             if !inside(by) || bx.distance2(by) > best2 {
                                 continue;
                             }
-                            let cy = corners(other_mesh, y);
+                            let cy = other_mesh.corners(y);
                             // A pair provably farther than the best cannot
                             // replace it: skipping it changes nothing.
                             if let Some(b) = &best {
@@ -500,7 +498,7 @@ impl Bvh {
                             let d = match &within {
                                 None => Some(triangle_distance(cx, cy)),
                                 Some(w) => {
-                                    pieces_distance(&clip_to_box(cx, w), &clip_to_box(cy, w))
+                                    pieces_distance(&part_in_box(cx, w), &part_in_box(cy, w))
                                 }
                             };
                             let Some((d, p, q)) = d else { continue };
@@ -605,7 +603,6 @@ impl Bvh {
     /// node's normal from its children's and its interval from their slabs
     /// and boxes.
     fn make_slabs(&self, mesh: &TriMesh) -> Vec<Slab> {
-        let corners = |t: u32| mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]);
         let aligned = |m: [f64; 3], n: [f64; 3]| {
             let s = if dot(m, n) < 0.0 { -1.0 } else { 1.0 };
             [0, 1, 2].map(|k| m[k] + s * n[k])
@@ -619,13 +616,13 @@ impl Bvh {
             out[i] = if node.is_leaf() {
                 let tris = self.leaf(node);
                 let m = tris.iter().fold([0.0; 3], |m, &t| {
-                    let c = corners(t);
+                    let c = mesh.corners(t);
                     aligned(m, cross(sub(c[1], c[0]), sub(c[2], c[0])))
                 });
                 normals[i] = m;
                 let mut s = Slab::with_normal(m);
                 for &t in tris {
-                    for p in corners(t) {
+                    for p in mesh.corners(t) {
                         let d = dot(s.n, p);
                         s.lo = s.lo.min(d);
                         s.hi = s.hi.max(d);

@@ -62,10 +62,11 @@ use super::FastMap as HashMap;
 use std::borrow::Cow;
 use std::fmt;
 
-use robust::{orient2d, Coord};
+use robust::Coord;
 
 use super::aabb::Aabb;
 use super::mesh::TriMesh;
+use super::predicates::orient2d;
 
 /// One face of the clipping box: the plane `axis = min[axis]` (`max == false`,
 /// keeping the side above it) or `axis = max[axis]` (keeping the side below).
@@ -492,7 +493,7 @@ impl<C: Cutter> Builder<'_, C> {
             if self.closed && (f[0] & f[1] & f[2] & ON) != 0 {
                 let x = t.map(|i| self.pos(i));
                 let p = x.map(|x| self.cutter.chart(x));
-                if orient(p[0], p[1], p[2]) <= 0.0 {
+                if orient2d(p[0], p[1], p[2]) <= 0.0 {
                     for k in 0..3 {
                         self.rim_points.insert(bits(p[k]), x[k]);
                         self.rim.push([p[k], p[(k + 1) % 3]]);
@@ -740,14 +741,6 @@ fn compact(m: &mut TriMesh, keep: &[bool]) {
 // ---------------------------------------------------------------------------
 // Caps: loops of directed segments in the plane -> triangles.
 
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    orient2d(
-        Coord { x: a[0], y: a[1] },
-        Coord { x: b[0], y: b[1] },
-        Coord { x: c[0], y: c[1] },
-    )
-}
-
 struct Cap {
     points: Vec<[f64; 2]>,
     triangles: Vec<[u32; 3]>,
@@ -968,7 +961,7 @@ fn delaunay_flips(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u3
             continue;
         }
         let inside = robust::incircle(c(pt(p)), c(pt(q)), c(pt(r)), c(pt(s))) > 0.0;
-        if !inside || orient(pt(p), pt(s), pt(r)) <= 0.0 || orient(pt(s), pt(q), pt(r)) <= 0.0 {
+        if !inside || orient2d(pt(p), pt(s), pt(r)) <= 0.0 || orient2d(pt(s), pt(q), pt(r)) <= 0.0 {
             continue;
         }
         budget -= 1;
@@ -998,7 +991,7 @@ fn c(p: [f64; 2]) -> Coord<f64> {
 fn shape(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let sum = dist2(a, b) + dist2(b, c) + dist2(c, a);
     if sum > 0.0 {
-        2.0 * 3f64.sqrt() * orient(a, b, c) / sum
+        2.0 * 3f64.sqrt() * orient2d(a, b, c) / sum
     } else {
         0.0
     }
@@ -1075,8 +1068,8 @@ fn flip_slivers(points: &[[f64; 2]], forbidden: &[(u32, u32)], tris: &mut [[u32;
                 shape(pt(a[0]), pt(a[1]), pt(a[2])).min(shape(pt(b[0]), pt(b[1]), pt(b[2])));
             let old = old_k.min(shape(pt(u[0]), pt(u[1]), pt(u[2])));
             if new_shape > old
-                && orient(pt(a[0]), pt(a[1]), pt(a[2])) > 0.0
-                && orient(pt(b[0]), pt(b[1]), pt(b[2])) > 0.0
+                && orient2d(pt(a[0]), pt(a[1]), pt(a[2])) > 0.0
+                && orient2d(pt(b[0]), pt(b[1]), pt(b[2])) > 0.0
             {
                 tris[k] = a;
                 tris[m] = b;
@@ -1171,7 +1164,7 @@ fn first_clockwise(
     // 0: clockwise of the back direction, up to and including opposite to it;
     // 1: counter-clockwise of it; 2: along it (a full turn).
     let half = |w: [f64; 2]| {
-        let o = orient(pv, pp, w);
+        let o = orient2d(pv, pp, w);
         if o < 0.0 {
             0
         } else if o > 0.0 {
@@ -1190,7 +1183,7 @@ fn first_clockwise(
         let h = half(w);
         // `w` comes first when it is in an earlier half, or in the same half
         // and counter-clockwise of the best so far (a smaller clockwise turn).
-        let earlier = h < best_h || (h == best_h && h < 2 && orient(pv, best_w, w) > 0.0);
+        let earlier = h < best_h || (h == best_h && h < 2 && orient2d(pv, best_w, w) > 0.0);
         if earlier {
             best = x;
             best_w = w;
@@ -1225,7 +1218,7 @@ fn twice_area(points: &[[f64; 2]], l: &[u32]) -> f64 {
         .min_by(|&x, &y| cmp_uv(points[l[x] as usize], points[l[y] as usize]))
         .unwrap_or(0);
     let at = |k: usize| points[l[k % n] as usize];
-    orient(at(m + n - 1), at(m), at(m + 1))
+    orient2d(at(m + n - 1), at(m), at(m + 1))
 }
 
 /// Whether the loop `hole` lies inside the loop `outer` (judged at its first
@@ -1245,7 +1238,7 @@ fn winding(points: &[[f64; 2]], l: &[u32], p: [f64; 2]) -> Option<i32> {
     for k in 0..l.len() {
         let a = points[l[k] as usize];
         let b = points[l[(k + 1) % l.len()] as usize];
-        let o = orient(a, b, p);
+        let o = orient2d(a, b, p);
         if o == 0.0 && within(a, b, p) {
             return None;
         }
@@ -1419,8 +1412,8 @@ impl<'a> Polygon<'a> {
             self.pt(n),
             self.pt(self.next[n as usize]),
         );
-        let (l1, l2) = (orient(p, x, q) > 0.0, orient(x, nx, q) > 0.0);
-        if orient(p, x, nx) > 0.0 {
+        let (l1, l2) = (orient2d(p, x, q) > 0.0, orient2d(x, nx, q) > 0.0);
+        if orient2d(p, x, nx) > 0.0 {
             l1 && l2
         } else {
             l1 || l2
@@ -1445,8 +1438,8 @@ impl<'a> Polygon<'a> {
             {
                 return false;
             }
-            let (o1, o2) = (orient(a, b, p), orient(a, b, q));
-            let (o3, o4) = (orient(p, q, a), orient(p, q, b));
+            let (o1, o2) = (orient2d(a, b, p), orient2d(a, b, q));
+            let (o3, o4) = (orient2d(p, q, a), orient2d(p, q, b));
             if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
                 return true;
             }
@@ -1579,7 +1572,7 @@ impl<'a> Polygon<'a> {
         loop {
             let (p, q) = (self.prev[n as usize], self.next[n as usize]);
             let (pp, pn, pq) = (self.pt(p), self.pt(n), self.pt(q));
-            let turn = orient(pp, pn, pq);
+            let turn = orient2d(pp, pn, pq);
             if turn > 0.0 {
                 convex.get_or_insert(n);
                 if self.is_ear(p, n, q, false) {
@@ -1606,7 +1599,7 @@ impl<'a> Polygon<'a> {
     /// close to the new diagonal (which would leave a sliver to clip later).
     fn is_ear(&self, a: u32, b: u32, c: u32, careful: bool) -> bool {
         let (pa, pb, pc) = (self.pt(a), self.pt(b), self.pt(c));
-        let turn = orient(pa, pb, pc);
+        let turn = orient2d(pa, pb, pc);
         if turn <= 0.0 {
             return false;
         }
@@ -1649,8 +1642,8 @@ impl<'a> Polygon<'a> {
                 } else if p == pc {
                     self.points_into(n, pc, pa, pb, Some(pa))
                 } else {
-                    let o = orient(pc, pa, p);
-                    (o >= 0.0 && orient(pa, pb, p) >= 0.0 && orient(pb, pc, p) >= 0.0)
+                    let o = orient2d(pc, pa, p);
+                    (o >= 0.0 && orient2d(pa, pb, p) >= 0.0 && orient2d(pb, pc, p) >= 0.0)
                         || (careful && o * o <= STRAIGHT * STRAIGHT * diagonal * diagonal && {
                             let t =
                                 (p[0] - pc[0]) * (pa[0] - pc[0]) + (p[1] - pc[1]) * (pa[1] - pc[1]);
@@ -1683,10 +1676,10 @@ impl<'a> Polygon<'a> {
                 if q == x {
                     return false;
                 }
-                if orient(x, y1, q) > 0.0 && orient(x, y2, q) < 0.0 {
+                if orient2d(x, y1, q) > 0.0 && orient2d(x, y2, q) < 0.0 {
                     return true;
                 }
-                diagonal.is_some_and(|d| orient(x, d, q) == 0.0 && same_direction(x, d, q))
+                diagonal.is_some_and(|d| orient2d(x, d, q) == 0.0 && same_direction(x, d, q))
             })
     }
 }

@@ -63,6 +63,12 @@ impl Topology {
 const DEGENERATE_REL: f64 = 1e-24;
 
 impl TriMesh {
+    /// The corner positions of triangle `t`.
+    #[inline]
+    pub fn corners(&self, t: u32) -> [[f64; 3]; 3] {
+        self.triangles[t as usize].map(|v| self.positions[v as usize])
+    }
+
     /// Total surface area.
     pub fn area(&self) -> f64 {
         self.area_and_volume().0

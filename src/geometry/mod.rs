@@ -11,9 +11,11 @@ pub mod foot;
 pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
+pub mod predicates;
 pub mod sampled;
 pub mod section;
 pub mod trace;
+pub mod triangle;
 pub mod vec3;
 pub mod zone;
 

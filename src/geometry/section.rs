@@ -38,7 +38,8 @@
 use super::FastMap as HashMap;
 use std::cmp::Ordering;
 
-use crate::geometry::mesh::TriMesh;
+use super::mesh::TriMesh;
+use super::predicates::orient2d;
 
 /// The plane a profile cuts, as plain numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -337,69 +338,6 @@ fn lex(a: [f64; 3], b: [f64; 3]) -> Ordering {
     a[0].total_cmp(&b[0])
         .then(a[1].total_cmp(&b[1]))
         .then(a[2].total_cmp(&b[2]))
-}
-
-// ---- exact orientation -------------------------------------------------------------
-
-/// Positive when `c` is to the left of the line a -> b, negative to the right,
-/// zero on it; the sign is exact (a floating-point filter, then exact
-/// expansion arithmetic when the filter cannot decide).
-pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let left = (a[0] - c[0]) * (b[1] - c[1]);
-    let right = (a[1] - c[1]) * (b[0] - c[0]);
-    let det = left - right;
-    // Shewchuk's ccwerrboundA = (3 + 16 eps) eps.
-    const BOUND: f64 = 3.330_669_073_875_472e-16;
-    if det.abs() > BOUND * (left.abs() + right.abs()) {
-        return det;
-    }
-    orient2d_exact(a, b, c)
-}
-
-/// The sign of the orientation determinant, computed exactly: its six
-/// products as exact two-term products, summed as a non-overlapping expansion.
-fn orient2d_exact(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    // (ax-cx)(by-cy) - (ay-cy)(bx-cx)
-    //   = ax by - ax cy - cx by - ay bx + ay cx + cy bx
-    let terms = [
-        (a[0], b[1], 1.0),
-        (a[0], c[1], -1.0),
-        (c[0], b[1], -1.0),
-        (a[1], b[0], -1.0),
-        (a[1], c[0], 1.0),
-        (c[1], b[0], 1.0),
-    ];
-    let mut e: Vec<f64> = Vec::with_capacity(12);
-    for (x, y, s) in terms {
-        let (hi, lo) = two_product(x, y);
-        grow(&mut e, s * lo);
-        grow(&mut e, s * hi);
-    }
-    e.iter().rev().copied().find(|&v| v != 0.0).unwrap_or(0.0)
-}
-
-fn two_product(a: f64, b: f64) -> (f64, f64) {
-    let x = a * b;
-    (x, a.mul_add(b, -x))
-}
-
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let x = a + b;
-    let bv = x - a;
-    let av = x - bv;
-    (x, (a - av) + (b - bv))
-}
-
-/// Shewchuk's Grow-Expansion: adds `b` to the non-overlapping expansion `e`
-/// (increasing magnitude) exactly.
-fn grow(e: &mut Vec<f64>, b: f64) {
-    let mut q = b;
-    for v in e.iter_mut() {
-        let (x, y) = two_sum(q, *v);
-        *v = y;
-        q = x;
-    }
-    e.push(q);
 }
 
 // ---- welding and chaining -------------------------------------------------------------
