@@ -12,6 +12,9 @@
 //!   wrapped in a `model { }`, `fault f { }` or `profile p { }` block (or
 //!   taken as it is, `items`) and only parsed; with `error=`, the parse must
 //!   fail with exactly those codes.
+//! - `append`: the block continues the previous ```` ```fault ```` block of
+//!   the file (a tutorial's next step): that block's whole text (with what
+//!   it continued) followed by this one is checked as a whole model.
 //!
 //! An unknown tag, an indented fence or an unclosed block fails the test too,
 //! so that no block is skipped by mistake.
@@ -35,6 +38,7 @@ struct Block {
 struct Expect {
     codes: BTreeSet<String>,
     fragment: Option<Fragment>,
+    append: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,11 +120,15 @@ fn expect(info: &str) -> Result<Expect, String> {
                     _ => return Err(format!("`{tag}`: a fragment is items, model, fault or profile")),
                 })
             }
+            "append" if value.is_empty() => e.append = true,
             _ => return Err(format!("unknown tag `{tag}`")),
         }
     }
     if e.fragment.is_some() && e.codes.iter().any(|c| !c.starts_with('E')) {
         return Err("a fragment is only parsed: it cannot expect a warning".into());
+    }
+    if e.fragment.is_some() && e.append {
+        return Err("a fragment cannot continue another block".into());
     }
     Ok(e)
 }
@@ -170,16 +178,28 @@ fn failures(name: &str, markdown: &str) -> Vec<String> {
         return vec![format!("{name}: no ```fault block found")];
     }
     let mut out = Vec::new();
+    // The whole text of the previous block (with what it continued).
+    let mut previous: Option<String> = None;
     for b in &blocks {
         let at = format!("{name}:{}", b.line);
         let e = match expect(&b.info) {
             Ok(e) => e,
             Err(why) => {
                 out.push(format!("{at}: {why}"));
+                previous = None;
                 continue;
             }
         };
-        match codes(&b.text, e.fragment) {
+        let text = match (&previous, e.append) {
+            (Some(p), true) => format!("{p}{}", b.text),
+            (None, true) => {
+                out.push(format!("{at}: `append` with no block before it"));
+                continue;
+            }
+            (_, false) => b.text.clone(),
+        };
+        previous = Some(text.clone());
+        match codes(&text, e.fragment) {
             Ok(got) if got == e.codes => {}
             Ok(got) => out.push(format!(
                 "{at}: expected the codes {:?}, got {:?}",
@@ -241,6 +261,13 @@ fn a_good_block_passes() {
         failures("t.md", &md("fault,fragment=fault,error=E0101", "thickness 2 m;\n")),
         Vec::<String>::new()
     );
+    // A next step: the profile only makes sense after the fault.
+    let steps = format!(
+        "{}{}",
+        md("fault", GOOD),
+        md("fault,append", "profile p { elevation 5; }\n")
+    );
+    assert_eq!(failures("t.md", &steps), Vec::<String>::new());
 }
 
 /// The checker is not vacuous: each wrong block is caught, at its line.
@@ -268,6 +295,13 @@ fn wrong_blocks_are_caught() {
         assert_eq!(failed.len(), 1, "{case}: {failed:?}");
         assert!(failed[0].starts_with("t.md:3: "), "{failed:?}");
     }
+    // A step that breaks what it continues (a second fault of the same name).
+    let steps = format!("{}{}", md("fault", GOOD), md("fault,append", GOOD));
+    let failed = failures("t.md", &steps);
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert!(failed[0].contains("E0201"), "{failed:?}");
+    // A step with nothing to continue.
+    assert_eq!(failures("t.md", &md("fault,append", GOOD)).len(), 1);
     assert_eq!(failures("t.md", "no blocks").len(), 1);
     assert_eq!(failures("t.md", "```fault\nmodel {}\n").len(), 1);
     assert_eq!(failures("t.md", "- item\n  ```fault\n  model {}\n  ```\n").len(), 1);
