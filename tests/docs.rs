@@ -117,7 +117,11 @@ fn expect(info: &str) -> Result<Expect, String> {
                     "model" => Fragment::Model,
                     "fault" => Fragment::Fault,
                     "profile" => Fragment::Profile,
-                    _ => return Err(format!("`{tag}`: a fragment is items, model, fault or profile")),
+                    _ => {
+                        return Err(format!(
+                            "`{tag}`: a fragment is items, model, fault or profile"
+                        ))
+                    }
                 })
             }
             "append" if value.is_empty() => e.append = true,
@@ -258,7 +262,10 @@ fn a_good_block_passes() {
         Vec::<String>::new()
     );
     assert_eq!(
-        failures("t.md", &md("fault,fragment=fault,error=E0101", "thickness 2 m;\n")),
+        failures(
+            "t.md",
+            &md("fault,fragment=fault,error=E0101", "thickness 2 m;\n")
+        ),
         Vec::<String>::new()
     );
     // A next step: the profile only makes sense after the fault.
@@ -304,5 +311,8 @@ fn wrong_blocks_are_caught() {
     assert_eq!(failures("t.md", &md("fault,append", GOOD)).len(), 1);
     assert_eq!(failures("t.md", "no blocks").len(), 1);
     assert_eq!(failures("t.md", "```fault\nmodel {}\n").len(), 1);
-    assert_eq!(failures("t.md", "- item\n  ```fault\n  model {}\n  ```\n").len(), 1);
+    assert_eq!(
+        failures("t.md", "- item\n  ```fault\n  model {}\n  ```\n").len(),
+        1
+    );
 }
