@@ -316,3 +316,96 @@ fn wrong_blocks_are_caught() {
         1
     );
 }
+
+/// The GitHub anchor of a Markdown heading: lower case, punctuation dropped,
+/// spaces to hyphens.
+fn anchor(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || matches!(c, ' ' | '-' | '_'))
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The anchors of a Markdown file's headings (outside code blocks).
+fn anchors(markdown: &str) -> BTreeSet<String> {
+    let mut fenced = false;
+    let mut out = BTreeSet::new();
+    for line in markdown.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+        } else if !fenced && line.starts_with('#') {
+            out.insert(anchor(line.trim_start_matches('#')));
+        }
+    }
+    out
+}
+
+/// The targets of the inline links `](target)` of a text.
+fn links(markdown: &str) -> Vec<String> {
+    markdown
+        .split("](")
+        .skip(1)
+        .filter_map(|rest| rest.split_once(')').map(|(t, _)| t.to_string()))
+        .collect()
+}
+
+/// The documentation is the repository's own: no pointer to the design
+/// contract or anything else outside it, and every relative link (and its
+/// anchor) resolves.
+#[test]
+fn docs_point_inside_the_repository() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("README.md")];
+    let mut docs: Vec<_> = std::fs::read_dir(root.join("docs"))
+        .expect("docs/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    files.extend(docs);
+    let mut failed = Vec::new();
+    for file in files.iter().chain([&root.join("grammar/faultline.pest")]) {
+        let name = file.strip_prefix(root).unwrap().display().to_string();
+        let text = std::fs::read_to_string(file).unwrap();
+        for outside in ["DSL.md", "/work/", "../shared"] {
+            if text.contains(outside) {
+                failed.push(format!("{name}: mentions `{outside}`"));
+            }
+        }
+    }
+    for file in &files {
+        let name = file.strip_prefix(root).unwrap().display().to_string();
+        let text = std::fs::read_to_string(file).unwrap();
+        for target in links(&text) {
+            if target.starts_with("http://") || target.starts_with("https://") {
+                continue;
+            }
+            let (path, fragment) = target.split_once('#').unwrap_or((&target, ""));
+            let dir = file.parent().unwrap();
+            let linked = if path.is_empty() {
+                file.clone()
+            } else {
+                dir.join(path)
+            };
+            let Ok(linked) = linked.canonicalize() else {
+                failed.push(format!("{name}: link to `{target}`: no such file"));
+                continue;
+            };
+            if !linked.starts_with(root.canonicalize().unwrap()) {
+                failed.push(format!("{name}: link to `{target}` leaves the repository"));
+                continue;
+            }
+            let is_md = linked.extension().is_some_and(|e| e == "md");
+            if !fragment.is_empty() && is_md {
+                let there = std::fs::read_to_string(&linked).unwrap();
+                if !anchors(&there).contains(fragment) {
+                    failed.push(format!("{name}: link to `{target}`: no such heading"));
+                }
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
