@@ -367,7 +367,9 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
     assert!(
         matches!(
             e,
-            Some(cut::CutError(faultline::geometry::clip::CapError::Open(_)))
+            Some(cut::CutError(
+                faultline::geometry::triangulate::CapError::Open(_)
+            ))
         ),
         "{e:?}"
     );

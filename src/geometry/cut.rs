@@ -17,9 +17,10 @@
 //! Nothing here knows about relations or names; the build's interaction stage
 //! decides what to cut, in which order, and what the pieces are called.
 
-use super::clip::{self, CapError};
 use super::foot::{Foot, Projector};
+use super::halfspace::cut_by;
 use super::mesh::TriMesh;
+pub use super::triangulate::CapError;
 use super::vec3::{add, dist, dot, norm, scale, sub, unit};
 use super::zone::Face;
 pub use super::zone::Feet;
@@ -107,7 +108,7 @@ pub fn cut_at(
     feet: &Feet,
 ) -> Result<Piece, CutError> {
     let face = Face::new(zone.proj, level, above, zone.snap, feet);
-    let c = clip::cut_by(mesh, &face, closed).map_err(CutError)?;
+    let c = cut_by(mesh, &face, closed).map_err(CutError)?;
     let border = c.border.into_iter().map(|p| (p, face.foot(p))).collect();
     Ok(Piece {
         mesh: c.mesh,

@@ -4,10 +4,10 @@
 pub mod aabb;
 pub mod body;
 pub mod bvh;
-mod cdt;
 pub mod clip;
 pub mod cut;
 pub mod foot;
+pub(crate) mod halfspace;
 pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
@@ -16,6 +16,7 @@ pub mod sampled;
 pub mod section;
 pub mod trace;
 pub mod triangle;
+pub mod triangulate;
 pub mod vec3;
 pub mod zone;
 

@@ -1,5 +1,5 @@
 //! Exact orientation predicates, all through the `robust` crate (Shewchuk's
-//! adaptive-precision `orient2d` and `orient3d`: a floating-point filter,
+//! adaptive-precision `orient2d`, `incircle` and `orient3d`: a floating-point filter,
 //! then exact expansion arithmetic when the filter cannot decide). Every
 //! geometric decision of the core that must not be rounded (which side of
 //! a plane or line a point is on, whether triangles meet, whether a cap's
@@ -15,6 +15,14 @@ type P = [f64; 3];
 pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let c2 = |p: [f64; 2]| Coord { x: p[0], y: p[1] };
     robust::orient2d(c2(a), c2(b), c2(c))
+}
+
+/// Positive when `d` lies inside the circle through `a`, `b`, `c` (taken
+/// counter-clockwise), negative outside, zero on it. The sign is exact.
+#[inline]
+pub fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    let c2 = |p: [f64; 2]| Coord { x: p[0], y: p[1] };
+    robust::incircle(c2(a), c2(b), c2(c), c2(d))
 }
 
 /// [`orient2d`] of the projections of `a`, `b`, `c` that drop axis `ax`

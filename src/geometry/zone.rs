@@ -17,8 +17,8 @@
 use super::FastMap as HashMap;
 use std::cell::{Cell, RefCell};
 
-use super::clip::Cutter;
 use super::foot::{Foot, Projector};
+use super::halfspace::Cutter;
 use super::vec3::{add, dist, dot, scale, sub};
 
 /// Feet by the bits of the point asked about, shared by the cuts of one

@@ -7,7 +7,7 @@
 
 use std::collections::VecDeque;
 
-use super::FastSet as HashSet;
+use crate::geometry::FastSet as HashSet;
 
 use spade::handles::FixedFaceHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
@@ -78,4 +78,35 @@ pub(crate) fn region(points: &[[f64; 2]], edges: &[(u32, u32)]) -> Option<Vec<[u
     }
     out.sort_unstable();
     Some(out)
+}
+
+/// The constrained Delaunay triangulation of the region left of `edges`
+/// over the points they use, if it exists and uses no forbidden edge.
+pub(super) fn delaunay_region(
+    points: &[[f64; 2]],
+    edges: &[(u32, u32)],
+    forbidden: &[(u32, u32)],
+) -> Option<Vec<[u32; 3]>> {
+    let mut index = vec![u32::MAX; points.len()];
+    let mut used: Vec<u32> = Vec::new();
+    for &(a, b) in edges {
+        for v in [a, b] {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = used.len() as u32;
+                used.push(v);
+            }
+        }
+    }
+    let sub: Vec<[f64; 2]> = used.iter().map(|&v| points[v as usize]).collect();
+    let sub_edges: Vec<(u32, u32)> = edges
+        .iter()
+        .map(|&(a, b)| (index[a as usize], index[b as usize]))
+        .collect();
+    let tris = region(&sub, &sub_edges)?;
+    let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| used[v as usize])).collect();
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let blocked = tris
+        .iter()
+        .any(|t| (0..3).any(|k| forbidden.binary_search(&key(t[k], t[(k + 1) % 3])).is_ok()));
+    (!blocked).then_some(tris)
 }
