@@ -16,6 +16,7 @@ use super::aabb::Aabb;
 use super::mesh::TriMesh;
 use super::predicates::orient2d;
 use super::triangulate::{triangulate, CapError};
+use super::vec3::lex_cmp;
 
 /// What a mesh is cut by: one plane of the clipping box ([`super::clip`]), one
 /// face of a fault zone ([`super::zone`]). The cut keeps the side a cutter
@@ -337,7 +338,7 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
         .iter()
         .map(|&r| b.out.positions[r as usize])
         .collect();
-    border.sort_unstable_by(|p, q| cmp3(*p, *q));
+    border.sort_unstable_by(|p, q| lex_cmp(*p, *q));
     border.dedup();
     let (mut out, rim, seams, rim_points) = (b.out, b.rim, b.seams, b.rim_points);
     if kept_on > 0 {
@@ -379,12 +380,6 @@ pub(crate) fn cut_by<C: Cutter>(mesh: &TriMesh, cutter: &C, closed: bool) -> Res
         bounds,
         border,
     })
-}
-
-fn cmp3(p: [f64; 3], q: [f64; 3]) -> std::cmp::Ordering {
-    p[0].total_cmp(&q[0])
-        .then(p[1].total_cmp(&q[1]))
-        .then(p[2].total_cmp(&q[2]))
 }
 
 /// The bits of chart coordinates, as a map key.

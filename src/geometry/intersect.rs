@@ -7,6 +7,7 @@ use super::aabb::Aabb;
 use super::bvh::Bvh;
 use super::mesh::TriMesh;
 use super::triangle::{intersection_point, part_in_box, triangles_intersect};
+use super::vec3::lex_cmp;
 
 type P = [f64; 3];
 
@@ -58,12 +59,7 @@ pub fn meshes_meet(
                 }
                 met = true;
                 let p = intersection_point(ta, tb);
-                let smaller = point.is_none_or(|q| {
-                    (p[0].total_cmp(&q[0]))
-                        .then(p[1].total_cmp(&q[1]))
-                        .then(p[2].total_cmp(&q[2]))
-                        .is_lt()
-                });
+                let smaller = point.is_none_or(|q| lex_cmp(p, q).is_lt());
                 if smaller {
                     point = Some(p);
                 }

@@ -63,3 +63,13 @@ pub fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
     let l = norm(a);
     (l > 0.0 && l.is_finite()).then(|| scale(a, 1.0 / l))
 }
+
+/// The total lexicographic order of points (x, then y, then z, each by
+/// `f64::total_cmp`): how the core picks one of several candidates, or
+/// orders an edge's ends, independently of traversal.
+#[inline]
+pub fn lex_cmp(a: [f64; 3], b: [f64; 3]) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0])
+        .then(a[1].total_cmp(&b[1]))
+        .then(a[2].total_cmp(&b[2]))
+}

@@ -19,7 +19,7 @@ use std::cell::{Cell, RefCell};
 
 use super::foot::{Foot, Projector};
 use super::halfspace::Cutter;
-use super::vec3::{add, dist, dot, scale, sub};
+use super::vec3::{add, dist, dot, lex_cmp, scale, sub};
 
 /// Feet by the bits of the point asked about, shared by the cuts of one
 /// mesh by both faces of a zone (a foot is a pure function of the point).
@@ -142,7 +142,7 @@ impl Cutter for Face<'_, '_> {
     /// two cuts made on one face from either side (a piece and the zone's
     /// share) meet at the same points.
     fn split(&self, pi: [f64; 3], po: [f64; 3]) -> ([f64; 3], f64) {
-        let flip = cmp3(po, pi).is_lt();
+        let flip = lex_cmp(po, pi).is_lt();
         let (a, b) = if flip { (po, pi) } else { (pi, po) };
         let d = sub(b, a);
         let at = |t: f64| add(a, scale(d, t));
@@ -207,10 +207,4 @@ impl Cutter for Face<'_, '_> {
     fn cap_normal(&self, p: [f64; 3]) -> [f64; 3] {
         scale(self.foot(p).normal, -self.keep)
     }
-}
-
-fn cmp3(p: [f64; 3], q: [f64; 3]) -> std::cmp::Ordering {
-    p[0].total_cmp(&q[0])
-        .then(p[1].total_cmp(&q[1]))
-        .then(p[2].total_cmp(&q[2]))
 }
