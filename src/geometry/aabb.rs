@@ -1,6 +1,6 @@
 //! The one axis-aligned box of the crate: the model's clip bounds, a fault
 //! body's extent while it is built, a clip's running bounds and the nodes of
-//! a [`Bvh`](super::bvh::Bvh) are all an [`Aabb`].
+//! a box tree (`bvh::Bvh`) are all an [`Aabb`].
 //!
 //! Boxes are closed: boxes that only touch overlap. A box may be empty
 //! ([`Aabb::EMPTY`], `min > max`); the model's bounds are checked to have

@@ -432,9 +432,12 @@ impl Bvh {
             return None;
         }
         let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
-        let mut best: Option<Closest> = None;
-        // The squared distance a pair must get below to be worth visiting.
-        let mut best2 = f64::INFINITY;
+        let mut best = Best {
+            found: None,
+            bound2: f64::INFINITY,
+            slack,
+            relative,
+        };
         let sa = self.slabs.get_or_init(|| self.make_slabs(mesh));
         let sb = other.slabs.get_or_init(|| other.make_slabs(other_mesh));
         let (mut fa, mut fb) = (Frames::new(mesh), Frames::new(other_mesh));
@@ -450,7 +453,7 @@ impl Bvh {
             self.nodes[0].bbox.distance2(&other.nodes[0].bbox),
         )];
         while let Some((i, j, lb)) = stack.pop() {
-            if lb > best2 {
+            if lb > best.bound2 {
                 continue;
             }
             let (na, nb) = (&self.nodes[i as usize], &other.nodes[j as usize]);
@@ -459,10 +462,10 @@ impl Bvh {
             }
             // Nothing in a pair provably farther than the best so far can
             // replace it: skipping the pair changes nothing.
-            if let Some(b) = &best {
+            if let Some(limit) = best.limit(reach) {
                 let (a, c) = (&sa[i as usize], &sb[j as usize]);
                 let sep = a.separation(c, &nb.bbox).max(c.separation(a, &na.bbox));
-                if sep > b.distance + 1e-9 * (b.distance + reach) {
+                if sep > limit {
                     continue;
                 }
             }
@@ -481,14 +484,13 @@ impl Bvh {
                         }
                         let cx = mesh.corners(x);
                         for (by, &y) in boxes_b.iter().zip(tb) {
-                            if !inside(by) || bx.distance2(by) > best2 {
+                            if !inside(by) || bx.distance2(by) > best.bound2 {
                                 continue;
                             }
                             let cy = other_mesh.corners(y);
                             // A pair provably farther than the best cannot
                             // replace it: skipping it changes nothing.
-                            if let Some(b) = &best {
-                                let limit = b.distance + 1e-9 * (b.distance + reach);
+                            if let Some(limit) = best.limit(reach) {
                                 if fa.get(x).separation(&cy) > limit
                                     || fb.get(y).separation(&cx) > limit
                                 {
@@ -502,17 +504,13 @@ impl Bvh {
                                 }
                             };
                             let Some((d, p, q)) = d else { continue };
-                            let better = best.is_none_or(|b: Closest| d < b.distance);
-                            if better {
-                                best2 = (d - slack.max(relative * d)).max(0.0).powi(2);
-                                best = Some(Closest {
-                                    distance: d,
-                                    tri_a: x,
-                                    tri_b: y,
-                                    on_a: p,
-                                    on_b: q,
-                                });
-                            }
+                            best.offer(Closest {
+                                distance: d,
+                                tri_a: x,
+                                tri_b: y,
+                                on_a: p,
+                                on_b: q,
+                            });
                         }
                     }
                     continue;
@@ -526,22 +524,64 @@ impl Bvh {
             } else {
                 [(i, nb.first), (i, nb.first + 1)]
             };
-            let bound = |(x, y): (u32, u32)| {
-                self.nodes[x as usize]
-                    .bbox
-                    .distance2(&other.nodes[y as usize].bbox)
-            };
-            let (l0, l1) = (bound(kids[0]), bound(kids[1]));
-            // Nearer child popped first; on a tie, the first child.
-            if l1 < l0 {
-                stack.push((kids[0].0, kids[0].1, l0));
-                stack.push((kids[1].0, kids[1].1, l1));
-            } else {
-                stack.push((kids[1].0, kids[1].1, l1));
-                stack.push((kids[0].0, kids[0].1, l0));
-            }
+            self.push_nearer_last(other, kids, &mut stack);
         }
-        best
+        best.found
+    }
+
+    /// Pushes the two child pairs `kids` with their box distances, the nearer
+    /// last so that it is popped first (on a tie, the first child).
+    fn push_nearer_last(
+        &self,
+        other: &Bvh,
+        kids: [(u32, u32); 2],
+        stack: &mut Vec<(u32, u32, f64)>,
+    ) {
+        let bound = |(x, y): (u32, u32)| {
+            self.nodes[x as usize]
+                .bbox
+                .distance2(&other.nodes[y as usize].bbox)
+        };
+        let (l0, l1) = (bound(kids[0]), bound(kids[1]));
+        if l1 < l0 {
+            stack.push((kids[0].0, kids[0].1, l0));
+            stack.push((kids[1].0, kids[1].1, l1));
+        } else {
+            stack.push((kids[1].0, kids[1].1, l1));
+            stack.push((kids[0].0, kids[0].1, l0));
+        }
+    }
+}
+
+/// The best pair so far of [`Bvh::closest_pair_within`], and the squared
+/// distance a pair must get below to be worth visiting (the best's, less the
+/// slack the caller allows).
+struct Best {
+    found: Option<Closest>,
+    bound2: f64,
+    slack: f64,
+    relative: f64,
+}
+
+impl Best {
+    /// The distance beyond which a pair provably cannot replace the best,
+    /// with room for the rounding of projections in world coordinates
+    /// (`reach`, the largest coordinate magnitude); `None` before a first pair.
+    #[inline]
+    fn limit(&self, reach: f64) -> Option<f64> {
+        self.found
+            .as_ref()
+            .map(|b| b.distance + 1e-9 * (b.distance + reach))
+    }
+
+    /// Keeps `c` if it is strictly nearer than the best so far.
+    #[inline]
+    fn offer(&mut self, c: Closest) {
+        if self.found.is_none_or(|b| c.distance < b.distance) {
+            let d = c.distance;
+            self.bound2 = (d - self.slack.max(self.relative * d)).max(0.0).powi(2);
+            self.found = Some(c);
+        }
     }
 }
 

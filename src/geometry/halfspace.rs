@@ -1,7 +1,7 @@
 //! The half-space cutter: cuts a mesh by one surface, keeps one side and,
 //! for a closed mesh, caps the cut so the kept part is closed again. What
 //! the surface is comes from a [`Cutter`]: one face plane of the clipping
-//! box ([`super::clip`]), or one face of a fault zone ([`super::zone`]),
+//! box (the layer above, `clip`), or one face of a fault zone (`zone`),
 //! which is curved and charted in the fault's own parameters.
 //!
 //! Each triangle that crosses the surface is split along it (the new vertex
@@ -18,8 +18,8 @@ use super::predicates::orient2d;
 use super::triangulate::{triangulate, CapError};
 use super::vec3::lex_cmp;
 
-/// What a mesh is cut by: one plane of the clipping box ([`super::clip`]), one
-/// face of a fault zone ([`super::zone`]). The cut keeps the side a cutter
+/// What a mesh is cut by: one plane of the clipping box (`clip`), one
+/// face of a fault zone (`zone`). The cut keeps the side a cutter
 /// classifies as kept, and caps it in the cutter's 2-D chart.
 ///
 /// Every method must be a pure function of its arguments (the same bits in,

@@ -1,5 +1,31 @@
-//! The geometry core: NURBS, tessellation, fault bodies. It knows nothing about
-//! syntax or spans; the build stage feeds it plain numbers.
+//! The geometry core: NURBS, tessellation, fault bodies, cuts and sections.
+//! It knows nothing about syntax or spans; the construction stage feeds it
+//! plain numbers.
+//!
+//! # Layers
+//!
+//! Each module imports only modules of the layers below it (no cycles):
+//!
+//! ```text
+//! cutting    clip         the box clip: a body or surface cut to the model's bounds
+//!            halfspace    one cut by a surface (a box face, a zone face), capped
+//!            triangulate  caps: cut loops -> triangles (cdt, loops, ear, flips)
+//! queries    intersect    mesh vs mesh: do they meet, how far apart
+//!            bvh          the box tree over a mesh's triangles
+//! meshes     mesh         TriMesh, its measures and topology
+//! triangles  triangle     triangle vs triangle: meet (exactly), distance, part in a box
+//!            predicates   exact orientation and incircle signs (robust)
+//! boxes      aabb         the one axis-aligned box (the model's bounds too)
+//! vectors    vec3         [f64; 3] helpers
+//! ```
+//!
+//! Beside the stack, using it: `nurbs` (the surfaces, The NURBS Book) and
+//! `sampled` (a surface sampled on a grid); `foot` (the closest point on a
+//! fault's mid-surface); `body` (a fault's body from its samples); `zone` (a
+//! zone face as a curved `halfspace` cutter) and `cut` (a part cut by a
+//! younger fault's zone, dragged or displaced); `section` (plane sections for
+//! the profiles); `trace` (where a mid-surface crosses a level of another
+//! fault's distance).
 
 pub mod aabb;
 pub mod body;

@@ -27,7 +27,7 @@ use flips::{delaunay_flips, flip_slivers};
 use loops::{contains, trace_loops, twice_area};
 
 /// Why a cut could not be capped (see
-/// [`ClipError`](super::clip::ClipError) for the meaning).
+/// `clip::ClipError` for the meaning).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CapError {
     /// This many cut points have more segments arriving than leaving or the
@@ -58,57 +58,16 @@ pub(crate) fn triangulate(
     seams: &[[[f64; 2]; 2]],
     delaunay: bool,
 ) -> Result<Cap, CapError> {
-    // Distinct points, in lexicographic order.
-    let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
-    for (e, s) in rim.iter().enumerate() {
-        occ.push((s[0][0], s[0][1], 2 * e as u32));
-        occ.push((s[1][0], s[1][1], 2 * e as u32 + 1));
-    }
-    occ.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
-    let mut points: Vec<[f64; 2]> = Vec::new();
-    let mut ends = vec![0u32; occ.len()];
-    for &(u, v, k) in &occ {
-        if points.last() != Some(&[u, v]) {
-            points.push([u, v]);
-        }
-        ends[k as usize] = points.len() as u32 - 1;
-    }
-    // Net directed edges: opposite copies of an edge cancel.
-    let mut und: Vec<(u32, u32, i32)> = Vec::with_capacity(rim.len());
-    for e in 0..rim.len() {
-        let (p, q) = (ends[2 * e], ends[2 * e + 1]);
-        match p.cmp(&q) {
-            std::cmp::Ordering::Less => und.push((p, q, 1)),
-            std::cmp::Ordering::Greater => und.push((q, p, -1)),
-            std::cmp::Ordering::Equal => {}
-        }
-    }
-    und.sort_unstable();
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(und.len());
-    // Edges that cancelled are seams too.
-    let mut forbidden: Vec<(u32, u32)> = Vec::new();
-    let mut i = 0;
-    while i < und.len() {
-        let (lo, hi) = (und[i].0, und[i].1);
-        let mut net = 0;
-        while i < und.len() && und[i].0 == lo && und[i].1 == hi {
-            net += und[i].2;
-            i += 1;
-        }
-        if net == 0 {
-            forbidden.push((lo, hi));
-        }
-        for _ in 0..net.unsigned_abs() {
-            edges.push(if net > 0 { (lo, hi) } else { (hi, lo) });
-        }
-    }
-    let mut triangles = Vec::new();
+    let (points, ends) = distinct_points(rim);
+    let (mut edges, mut forbidden) = net_edges(&ends);
     if edges.is_empty() {
-        return Ok(Cap { points, triangles });
+        return Ok(Cap {
+            points,
+            triangles: Vec::new(),
+        });
     }
     edges.sort_unstable();
-    let np = points.len();
-    let mut degree = vec![0i64; np];
+    let mut degree = vec![0i64; points.len()];
     for &(p, q) in &edges {
         degree[p as usize] += 1;
         degree[q as usize] -= 1;
@@ -127,18 +86,81 @@ pub(crate) fn triangulate(
     }
     forbidden.sort_unstable();
     forbidden.dedup();
-    if let Some(t) = delaunay_region(&points, &edges, &forbidden) {
-        return Ok(Cap {
-            points,
-            triangles: t,
-        });
-    }
-    let loops = trace_loops(&points, &edges);
+    let triangles = match delaunay_region(&points, &edges, &forbidden) {
+        Some(t) => t,
+        None => ear_clipped(&points, &edges, &forbidden, delaunay)?,
+    };
+    Ok(Cap { points, triangles })
+}
 
+/// The rim's distinct points in lexicographic order, and the point of each
+/// segment end (`2 e` the start of segment `e`, `2 e + 1` its end).
+fn distinct_points(rim: &[[[f64; 2]; 2]]) -> (Vec<[f64; 2]>, Vec<u32>) {
+    let mut occ: Vec<(f64, f64, u32)> = Vec::with_capacity(rim.len() * 2);
+    for (e, s) in rim.iter().enumerate() {
+        occ.push((s[0][0], s[0][1], 2 * e as u32));
+        occ.push((s[1][0], s[1][1], 2 * e as u32 + 1));
+    }
+    occ.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let mut points: Vec<[f64; 2]> = Vec::new();
+    let mut ends = vec![0u32; occ.len()];
+    for &(u, v, k) in &occ {
+        if points.last() != Some(&[u, v]) {
+            points.push([u, v]);
+        }
+        ends[k as usize] = points.len() as u32 - 1;
+    }
+    (points, ends)
+}
+
+/// Net directed edges between the segments' end points: opposite copies of
+/// an edge cancel, and an edge that cancelled is a seam (forbidden as a
+/// diagonal), as the body touches the plane along it.
+fn net_edges(ends: &[u32]) -> (Vec<(u32, u32)>, Vec<(u32, u32)>) {
+    let mut und: Vec<(u32, u32, i32)> = Vec::with_capacity(ends.len() / 2);
+    for e in 0..ends.len() / 2 {
+        let (p, q) = (ends[2 * e], ends[2 * e + 1]);
+        match p.cmp(&q) {
+            std::cmp::Ordering::Less => und.push((p, q, 1)),
+            std::cmp::Ordering::Greater => und.push((q, p, -1)),
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    und.sort_unstable();
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(und.len());
+    let mut forbidden: Vec<(u32, u32)> = Vec::new();
+    let mut i = 0;
+    while i < und.len() {
+        let (lo, hi) = (und[i].0, und[i].1);
+        let mut net = 0;
+        while i < und.len() && und[i].0 == lo && und[i].1 == hi {
+            net += und[i].2;
+            i += 1;
+        }
+        if net == 0 {
+            forbidden.push((lo, hi));
+        }
+        for _ in 0..net.unsigned_abs() {
+            edges.push(if net > 0 { (lo, hi) } else { (hi, lo) });
+        }
+    }
+    (edges, forbidden)
+}
+
+/// The fallback where the constrained Delaunay triangulation fails or would
+/// use a seam: the loops traced, each hole given to the smallest outer loop
+/// around it, each polygon ear-clipped and its slivers flipped (and, with
+/// `delaunay`, flipped toward Delaunay).
+fn ear_clipped(
+    points: &[[f64; 2]],
+    edges: &[(u32, u32)],
+    forbidden: &[(u32, u32)],
+    delaunay: bool,
+) -> Result<Vec<[u32; 3]>, CapError> {
     let mut outers: Vec<(Vec<u32>, f64)> = Vec::new();
     let mut holes: Vec<Vec<u32>> = Vec::new();
-    for l in loops {
-        let area = twice_area(&points, &l);
+    for l in trace_loops(points, edges) {
+        let area = twice_area(points, &l);
         if area > 0.0 {
             outers.push((l, area));
         } else if area < 0.0 {
@@ -150,23 +172,24 @@ pub(crate) fn triangulate(
         let owner = outers
             .iter()
             .enumerate()
-            .filter(|(_, (o, _))| contains(&points, o, hole))
+            .filter(|(_, (o, _))| contains(points, o, hole))
             .min_by(|x, y| x.1 .1.total_cmp(&y.1 .1))
             .map(|(k, _)| k)
             .ok_or(CapError::StrayHole)?;
         owned[owner].push(h);
     }
+    let mut triangles = Vec::new();
     for (k, (outer, _)) in outers.iter().enumerate() {
         let hs: Vec<&[u32]> = owned[k].iter().map(|&h| holes[h].as_slice()).collect();
-        let mut poly = Polygon::new(&points, &forbidden, outer, &hs);
+        let mut poly = Polygon::new(points, forbidden, outer, &hs);
         let first = triangles.len();
         poly.clip_ears(&mut triangles);
-        flip_slivers(&points, &forbidden, &mut triangles[first..]);
+        flip_slivers(points, forbidden, &mut triangles[first..]);
         if delaunay {
-            delaunay_flips(&points, &forbidden, &mut triangles[first..]);
+            delaunay_flips(points, forbidden, &mut triangles[first..]);
         }
     }
-    Ok(Cap { points, triangles })
+    Ok(triangles)
 }
 
 fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
