@@ -48,7 +48,7 @@ fn cuboid(lo: P, hi: P) -> TriMesh {
     mesh((0..8).map(c).collect(), tris)
 }
 
-fn meet(a: &TriMesh, b: &TriMesh, within: Option<(P, P)>) -> Meeting {
+fn meet(a: &TriMesh, b: &TriMesh, within: Option<Aabb>) -> Meeting {
     meshes_meet(a, &Bvh::new(a), b, &Bvh::new(b), within)
 }
 
@@ -670,7 +670,10 @@ fn tilted_slabs_cross_at_their_line() {
     // and its gap is positive.
     for s in [-100.0, 0.0, 80.0] {
         let c = add(origin, scale(line_dir, s));
-        let w = (sub(c, [20.0; 3]), add(c, [20.0; 3]));
+        let w = Aabb {
+            min: sub(c, [20.0; 3]),
+            max: add(c, [20.0; 3]),
+        };
         assert!(matches!(
             meshes_meet(&a, &ba, &b, &bb, Some(w)),
             Meeting::Intersect { .. }
@@ -692,7 +695,10 @@ fn tilted_slabs_cross_at_their_line() {
     }
     let (p, q) = (add(origin, scale(da, 40.0)), add(origin, scale(db, 40.0)));
     let w = Aabb::of_points(&[p, q]);
-    let w = (sub(w.min, [3.0; 3]), add(w.max, [3.0; 3]));
+    let w = Aabb {
+        min: sub(w.min, [3.0; 3]),
+        max: add(w.max, [3.0; 3]),
+    };
     match meshes_meet(&a, &ba, &b, &bb, Some(w)) {
         Meeting::Apart { gap, .. } => {
             assert!(gap > 0.0 && gap < dist(p, q), "{gap}")

@@ -30,26 +30,19 @@ pub enum Meeting {
 }
 
 /// Whether `a` and `b` (with their hierarchies `ba`, `bb`, built from them)
-/// meet, and if not, how far apart they are. With `within = Some((lo, hi))`
-/// both are first cut to that closed box ([`part_in_box`]): they meet if
+/// meet, and if not, how far apart they are. With `within = Some(w)` both
+/// are first cut to that closed box ([`part_in_box`]): they meet if
 /// their parts inside it do, and the gap is the distance between those parts.
 /// Triangles wholly inside the box are decided exactly; the cut pieces of
 /// triangles crossing its faces carry the rounding of the cut.
-pub fn meshes_meet(
-    a: &TriMesh,
-    ba: &Bvh,
-    b: &TriMesh,
-    bb: &Bvh,
-    within: Option<(P, P)>,
-) -> Meeting {
-    let w = within.map(|(min, max)| Aabb { min, max });
-    let pieces = |m: &TriMesh, t: u32| match &w {
+pub fn meshes_meet(a: &TriMesh, ba: &Bvh, b: &TriMesh, bb: &Bvh, within: Option<Aabb>) -> Meeting {
+    let pieces = |m: &TriMesh, t: u32| match &within {
         None => vec![m.corners(t)],
         Some(w) => part_in_box(m.corners(t), w),
     };
     let mut segments = 0usize;
     let mut point: Option<P> = None;
-    ba.overlapping_pairs_within(a, bb, b, w, |i, j| {
+    ba.overlapping_pairs_within(a, bb, b, within, |i, j| {
         let (pa, pb) = (pieces(a, i), pieces(b, j));
         let mut met = false;
         for &ta in &pa {
@@ -70,7 +63,7 @@ pub fn meshes_meet(
     if let Some(point) = point {
         return Meeting::Intersect { segments, point };
     }
-    match ba.closest_pair(a, bb, b, w) {
+    match ba.closest_pair(a, bb, b, within) {
         Some(c) => Meeting::Apart {
             gap: c.distance,
             a: c.on_a,
