@@ -53,18 +53,19 @@ impl Aabb {
     /// a clip's output), and a NaN coordinate leaves the box as it was.
     #[inline(always)]
     pub fn include(&mut self, p: [f64; 3]) {
-        for k in 0..3 {
-            self.min[k] = if p[k] < self.min[k] {
-                p[k]
-            } else {
-                self.min[k]
-            };
-            self.max[k] = if p[k] > self.max[k] {
-                p[k]
-            } else {
-                self.max[k]
-            };
-        }
+        let lesser = |a: f64, b: f64| if b < a { b } else { a };
+        let greater = |a: f64, b: f64| if b > a { b } else { a };
+        let (lo, hi) = (self.min, self.max);
+        self.min = [
+            lesser(lo[0], p[0]),
+            lesser(lo[1], p[1]),
+            lesser(lo[2], p[2]),
+        ];
+        self.max = [
+            greater(hi[0], p[0]),
+            greater(hi[1], p[1]),
+            greater(hi[2], p[2]),
+        ];
     }
 
     pub fn union(&self, o: &Aabb) -> Aabb {

@@ -113,10 +113,13 @@ fn distinct_points(rim: &[[[f64; 2]; 2]]) -> (Vec<[f64; 2]>, Vec<u32>) {
     (points, ends)
 }
 
+/// An edge between two of a cap's points, by index.
+type Edge = (u32, u32);
+
 /// Net directed edges between the segments' end points: opposite copies of
 /// an edge cancel, and an edge that cancelled is a seam (forbidden as a
 /// diagonal), as the body touches the plane along it.
-fn net_edges(ends: &[u32]) -> (Vec<(u32, u32)>, Vec<(u32, u32)>) {
+fn net_edges(ends: &[u32]) -> (Vec<Edge>, Vec<Edge>) {
     let mut und: Vec<(u32, u32, i32)> = Vec::with_capacity(ends.len() / 2);
     for e in 0..ends.len() / 2 {
         let (p, q) = (ends[2 * e], ends[2 * e + 1]);
