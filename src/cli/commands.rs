@@ -44,24 +44,56 @@ pub fn run(cli: &Cli) -> u8 {
     }
 }
 
-/// Reads a source file, reporting I/O problems as usage errors.
-fn read(r: &Reporter, path: &Path) -> Option<String> {
-    match std::fs::read_to_string(path) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            r.failure(&format!("cannot read {}: {e}", path.display()));
-            None
+/// Why a source file gave no text; either way it has been reported.
+enum Unread {
+    /// An I/O failure: a usage error (exit 2).
+    Io,
+    /// Bytes that are not UTF-8: an error in the file (E0107, exit 1).
+    NotUtf8(Diagnostic),
+}
+
+impl Unread {
+    /// The exit code, after the closing summary of an error in the file.
+    fn exit(self, r: &Reporter) -> u8 {
+        match self {
+            Unread::Io => USAGE,
+            Unread::NotUtf8(d) => {
+                r.summary(&[d]);
+                FAILED
+            }
         }
     }
+}
+
+/// Reads a source file: I/O problems are usage errors, text that is not
+/// UTF-8 is reported as a located error in the file.
+fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        r.failure(&format!("cannot read {}: {e}", path.display()));
+        Unread::Io
+    })?;
+    crate::syntax::decode(bytes).map_err(|bad| {
+        let name = path.display().to_string();
+        r.diagnostics(&name, &bad.text, std::slice::from_ref(&bad.error));
+        Unread::NotUtf8(bad.error)
+    })
 }
 
 fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
     let mut code = OK;
     let mut all: Vec<Diagnostic> = Vec::new();
     for path in files {
-        let Some(source) = read(r, path) else {
-            code = USAGE;
-            continue;
+        let source = match read(r, path) {
+            Ok(source) => source,
+            Err(Unread::Io) => {
+                code = USAGE;
+                continue;
+            }
+            Err(Unread::NotUtf8(d)) => {
+                code = code.max(FAILED);
+                all.push(d);
+                continue;
+            }
         };
         let (_, diags) = crate::check(&source);
         r.diagnostics(&path.display().to_string(), &source, &diags);
@@ -75,8 +107,9 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
 }
 
 fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
-    let Some(source) = read(r, path) else {
-        return USAGE;
+    let source = match read(r, path) {
+        Ok(source) => source,
+        Err(e) => return e.exit(r),
     };
     let (checked, diags) = crate::check(&source);
     r.diagnostics(&path.display().to_string(), &source, &diags);
@@ -98,9 +131,12 @@ fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
 fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
     let mut code = OK;
     for path in files {
-        let Some(source) = read(r, path) else {
-            code = USAGE;
-            continue;
+        let source = match read(r, path) {
+            Ok(source) => source,
+            Err(e) => {
+                code = code.max(e.exit(r));
+                continue;
+            }
         };
         let file = match crate::syntax::parse(&source) {
             Ok(file) => file,
@@ -129,8 +165,9 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
 /// `check` does, and nothing is compared), build both, print the changes.
 /// Warnings of the two models are not printed: `check` shows them.
 fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
-    let (Some(old_source), Some(new_source)) = (read(r, old), read(r, new)) else {
-        return USAGE;
+    let (old_source, new_source) = match (read(r, old), read(r, new)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (a, b) => return unread_pair(r, a.err(), b.err()),
     };
     let sides = [(old, &old_source), (new, &new_source)];
     let mut checked = Vec::new();
@@ -172,6 +209,20 @@ fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
     }
 }
 
+/// The exit code of `diff` when one of its files gave no text: a usage
+/// error if either could not be read, else the errors of both in one summary.
+fn unread_pair(r: &Reporter, old: Option<Unread>, new: Option<Unread>) -> u8 {
+    let mut errors = Vec::new();
+    for e in [old, new].into_iter().flatten() {
+        match e {
+            Unread::Io => return USAGE,
+            Unread::NotUtf8(d) => errors.push(d),
+        }
+    }
+    r.summary(&errors);
+    FAILED
+}
+
 struct BuildOptions<'a> {
     out_dir: &'a Path,
     format: SceneFormat,
@@ -184,8 +235,9 @@ struct BuildOptions<'a> {
 /// the whole build succeeded.
 fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     let started = std::time::Instant::now();
-    let Some(source) = read(r, path) else {
-        return USAGE;
+    let source = match read(r, path) {
+        Ok(source) => source,
+        Err(e) => return e.exit(r),
     };
     let name = path.display().to_string();
     let mut timings = crate::build::Timings::default();

@@ -16,6 +16,8 @@ pub const DUPLICATE_PROPERTY: &str = "E0104";
 pub const DUPLICATE_MODEL: &str = "E0105";
 /// A property that does not belong in this block (e.g. `knots` with `through`).
 pub const MISPLACED_PROPERTY: &str = "E0106";
+/// The file is not valid UTF-8 (located at the first invalid byte).
+pub const NOT_UTF8: &str = "E0107";
 
 /// Two faults with the same name.
 pub const DUPLICATE_FAULT: &str = "E0201";
@@ -111,6 +113,7 @@ pub const ALL: &[(&str, &str)] = &[
     (DUPLICATE_PROPERTY, "property given twice"),
     (DUPLICATE_MODEL, "more than one model item"),
     (MISPLACED_PROPERTY, "property not allowed here"),
+    (NOT_UTF8, "file is not valid UTF-8"),
     (DUPLICATE_FAULT, "duplicate fault name"),
     (DUPLICATE_PROFILE, "duplicate profile name"),
     (UNKNOWN_FAULT, "unknown fault"),

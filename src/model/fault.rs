@@ -155,10 +155,12 @@ fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize))
         return (Net::Through { grid: empty_grid() }, (1, 1));
     };
     let grid = grid(cx, net);
+    let lowered_from = cx.diags.len();
     let degree = (
         degree(cx, p.degree, Direction::U, grid.rows, net),
         degree(cx, p.degree, Direction::V, grid.cols, net),
     );
+    silence_lowered(cx, lowered_from, &block.name.name, degree);
     if is_control {
         let knots_u = p.knots_u.and_then(|k| knots(cx, k, degree.0, grid.rows));
         let knots_v = p.knots_v.and_then(|k| knots(cx, k, degree.1, grid.cols));
@@ -277,6 +279,18 @@ fn weight(cx: &mut Cx, w: &ast::Number) -> f64 {
 
 /// The degree in one direction: as given (an error if the net is too small), or
 /// the default lowered to fit the net (with a note).
+/// N0401 is printed on every command until the degree is written: its help
+/// gives the exact line that keeps the lowered degree and silences it.
+fn silence_lowered(cx: &mut Cx, from: usize, fault: &str, (u, v): (usize, usize)) {
+    for d in &mut cx.diags[from..] {
+        if d.code == codes::DEGREE_LOWERED {
+            d.help = Some(format!(
+                "to keep this degree and silence this note, write `degree {u} x {v};` in fault `{fault}`"
+            ));
+        }
+    }
+}
+
 fn degree(
     cx: &mut Cx,
     given: Option<&ast::Pair>,

@@ -144,21 +144,40 @@ impl Cx {
         None
     }
 
-    /// `u x v` whole numbers in the resolution range.
+    /// `u x v` whole numbers in the resolution range. One error per pair,
+    /// naming both values when both are out of range.
     pub(super) fn resolution(&mut self, pair: &ast::Pair) -> Option<(u32, u32)> {
-        let u = self.whole(
-            &pair.u,
-            RESOLUTION_RANGE,
-            codes::RESOLUTION_RANGE,
-            "resolution",
+        let fits = |v: f64| {
+            v.fract() == 0.0
+                && v >= *RESOLUTION_RANGE.start() as f64
+                && v <= *RESOLUTION_RANGE.end() as f64
+        };
+        let (u, v) = (self.number(&pair.u), self.number(&pair.v));
+        let bad: Vec<(&ast::Number, &str)> = [(&pair.u, u, "u"), (&pair.v, v, "v")]
+            .into_iter()
+            .filter(|&(_, value, _)| !fits(value))
+            .map(|(n, _, dir)| (n, dir))
+            .collect();
+        let Some(&(first, _)) = bad.first() else {
+            return Some((u as u32, v as u32));
+        };
+        let rule = format!(
+            "resolution must be a whole number from {} to {}",
+            RESOLUTION_RANGE.start(),
+            RESOLUTION_RANGE.end()
         );
-        let v = self.whole(
-            &pair.v,
-            RESOLUTION_RANGE,
-            codes::RESOLUTION_RANGE,
-            "resolution",
-        );
-        Some((u? as u32, v? as u32))
+        let found: Vec<String> = bad
+            .iter()
+            .map(|(n, dir)| format!("`{}` in {dir}", n.text))
+            .collect();
+        let mut d = Diagnostic::error(codes::RESOLUTION_RANGE, "resolution out of range")
+            .primary(first.span, rule)
+            .with_note(format!("found {}", found.join(" and ")));
+        if let Some(&(second, _)) = bad.get(1) {
+            d = d.secondary(second.span, "out of range too");
+        }
+        self.push(d);
+        None
     }
 
     /// Reports a property given twice; true the first time.

@@ -47,4 +47,5 @@ mod errors;
 mod lexer;
 mod parser;
 
+pub use errors::{decode, NotUtf8};
 pub use parser::parse;
