@@ -183,6 +183,259 @@ fn unit_after_number(a: &Around) -> Option<String> {
     ))
 }
 
+/// `(1, 2)` where `(x, y, z)` is needed, and `(1, 2, 3)` where `(x, y)` is.
+fn coordinate_count(a: &Around, positives: &[Rule]) -> Option<Diagnostic> {
+    let found = a.found()?;
+    let text = found.text(a.source);
+    if positives == [Rule::comma_z] && text == ")" {
+        return Some(
+            Diagnostic::error(
+                codes::SYNTAX,
+                "expected a third coordinate: a point here is `(x, y, z)`",
+            )
+            .primary(found.span, "expected `,` and a z coordinate"),
+        );
+    }
+    if positives == [Rule::rparen2] && text == "," {
+        return Some(
+            Diagnostic::error(
+                codes::SYNTAX,
+                "expected `)`: a section point is `(x, y)`, without z",
+            )
+            .primary(found.span, "expected `)`"),
+        );
+    }
+    None
+}
+
+/// `}` is missing: say which block is open and point at its `{`.
+fn unclosed_block(a: &Around, caret: Span) -> Diagnostic {
+    let mut open: Vec<usize> = Vec::new();
+    for i in a.item..a.found.min(a.toks.len()) {
+        match a.text(i) {
+            "{" => open.push(i),
+            "}" => {
+                open.pop();
+            }
+            _ => {}
+        }
+    }
+    let what = match open.last() {
+        Some(&b) if b > 0 && matches!(a.text(b - 1), "control" | "through") => {
+            format!("the `{}` net", a.text(b - 1))
+        }
+        _ => match a.text(a.item) {
+            "model" => "the model block".to_string(),
+            kw @ ("fault" | "profile") => format!("{kw} `{}`", a.text(a.item + 1)),
+            _ => "the block".to_string(),
+        },
+    };
+    let mut d = Diagnostic::error(codes::SYNTAX, format!("expected `}}` to close {what}"))
+        .primary(caret, "expected `}`");
+    if let Some(&b) = open.last() {
+        d = d.secondary(a.toks[b].span, "this `{` is not closed");
+    }
+    d
+}
+
+/// What the statement around the error is, in words ("thickness", "row").
+fn context(a: &Around) -> Option<String> {
+    let end = a.found.min(a.toks.len());
+    let mut start = a.item;
+    for i in (a.item..end).rev() {
+        if matches!(a.text(i), ";" | "{" | "}") {
+            start = i + 1;
+            break;
+        }
+    }
+    let start = (start..end).find(|&i| !a.toks[i].is_comment())?;
+    let first = a.text(start);
+    let next = (start + 1..end)
+        .find(|&i| !a.toks[i].is_comment())
+        .map(|i| a.text(i));
+    Some(match first {
+        "(" => "row".to_string(),
+        "knots" => "knot vector".to_string(),
+        "control" | "through" => format!("`{first}` net"),
+        "model" | "fault" | "profile" => format!("{first} header"),
+        _ if next.is_some_and(|n| VERBS.contains(&n)) => "relation".to_string(),
+        _ if [FAULT_PROPS, MODEL_PROPS, PROFILE_PROPS]
+            .concat()
+            .contains(&first) =>
+        {
+            first.to_string()
+        }
+        _ => return None,
+    })
+}
+
+/// True when token `i` starts a top-level item on its own line, which is where
+/// the parser resynchronises after an error.
+fn is_item_start(a: &Around, i: usize) -> bool {
+    let Some(t) = a.toks.get(i) else {
+        return false;
+    };
+    if t.kind != TokKind::Ident {
+        return false;
+    }
+    let line_start = a.source[..t.span.start].rfind('\n').map_or(0, |n| n + 1);
+    if !a.source[line_start..t.span.start].trim().is_empty() {
+        return false;
+    }
+    let text = t.text(a.source);
+    if matches!(text, "model" | "fault" | "profile") {
+        return true;
+    }
+    let next = (i + 1..a.toks.len()).find(|&j| !a.toks[j].is_comment());
+    next.is_some_and(|j| a.toks[j].kind == TokKind::Ident && VERBS.contains(&a.text(j)))
+}
+
+/// Where to resume after the item that starts at `item_start` failed at `at`:
+/// the next line whose first token starts an item, or `None` if there is none.
+pub(super) fn resync(source: &str, toks: &[Tok], item_start: usize, at: usize) -> Option<usize> {
+    let item = first_token_at(toks, item_start);
+    let a = Around {
+        source,
+        toks,
+        item,
+        found: toks.len(),
+    };
+    let from = toks.partition_point(|t| t.span.start < at).max(item + 1);
+    (from..toks.len())
+        .find(|&i| is_item_start(&a, i))
+        .map(|i| toks[i].span.start)
+}
+
+fn describe_found(a: &Around) -> String {
+    match a.found() {
+        None => "end of file".to_string(),
+        Some(t) => match t.kind {
+            TokKind::Str { .. } => "a string".to_string(),
+            TokKind::LineComment | TokKind::BlockComment { .. } => "a comment".to_string(),
+            _ => format!("`{}`", t.text(a.source)),
+        },
+    }
+}
+
+/// Each expected rule in words, in grammar order, without duplicates.
+fn words(positives: &[Rule]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    // Closing punctuation reads best last: "a fault property or `}`".
+    let mut rules = positives.to_vec();
+    rules.sort_by_key(|r| matches!(r, Rule::semi | Rule::rbrace));
+    for r in &rules {
+        for w in rule_words(*r) {
+            if !out.contains(&w) {
+                out.push(w);
+            }
+        }
+    }
+    if out.is_empty() {
+        out.push("something else".to_string());
+    }
+    out
+}
+
+fn code(s: &str) -> String {
+    format!("`{s}`")
+}
+
+fn list(names: &[&str]) -> String {
+    names.iter().map(|n| code(n)).collect::<Vec<_>>().join(", ")
+}
+
+fn rule_words(r: Rule) -> Vec<String> {
+    let w = match r {
+        Rule::semi => code(";"),
+        Rule::lbrace => code("{"),
+        Rule::rbrace => code("}"),
+        Rule::comma | Rule::comma_z => code(","),
+        Rule::rparen | Rule::rparen2 => code(")"),
+        Rule::pair_x => "`x` (as in `160 x 80`)".to_string(),
+        Rule::number => "a number".to_string(),
+        Rule::ident => "a name".to_string(),
+        Rule::string => "a string".to_string(),
+        Rule::point3 | Rule::net_point => "a point `(x, y, z)`".to_string(),
+        Rule::point2 => "a point `(x, y)`".to_string(),
+        Rule::pair => "a pair `n x m`".to_string(),
+        Rule::net_row => "a row of points".to_string(),
+        Rule::item | Rule::next_item => {
+            "an item (`model`, `fault`, `profile`, or a relation such as `f2 cuts f1;`)".to_string()
+        }
+        Rule::model_prop => format!("a model property ({})", list(MODEL_PROPS)),
+        Rule::fault_prop => format!("a fault property ({})", list(FAULT_PROPS)),
+        Rule::profile_prop => format!("a profile property ({})", list(PROFILE_PROPS)),
+        Rule::cut_mode => return vec![code("small"), code("large")],
+        Rule::knot_dir => "`u` or `v`".to_string(),
+        Rule::weight | Rule::kw_w => "a weight `w`".to_string(),
+        Rule::EOI => return Vec::new(),
+        other => match keyword(other) {
+            Some(k) => code(k),
+            None => return Vec::new(),
+        },
+    };
+    vec![w]
+}
+
+fn keyword(r: Rule) -> Option<&'static str> {
+    Some(match r {
+        Rule::kw_model => "model",
+        Rule::kw_fault => "fault",
+        Rule::kw_profile => "profile",
+        Rule::kw_to => "to",
+        Rule::kw_slip => "slip",
+        Rule::kw_cuts => "cuts",
+        Rule::kw_abuts => "abuts",
+        Rule::kw_after => "after",
+        Rule::kw_small => "small",
+        Rule::kw_large => "large",
+        _ => return None,
+    })
+}
+
+/// "X", "X or Y", "one of X, Y, Z".
+fn join(words: &[String]) -> String {
+    match words {
+        [one] => one.clone(),
+        [a, b] => format!("{a} or {b}"),
+        _ => format!("one of {}", words.join(", ")),
+    }
+}
+
+/// The primary label: what was expected, unless that is too long for a label
+/// (the message says it in full).
+fn short(words: &[String]) -> String {
+    let all = join(words);
+    if all.len() <= 48 {
+        format!("expected {all}")
+    } else {
+        "not expected here".to_string()
+    }
+}
+
+/// The keyword closest to a misspelt identifier, when the grammar wanted one.
+fn suggestion(a: &Around, positives: &[Rule]) -> Option<&'static str> {
+    let found = a.found().filter(|t| t.kind == TokKind::Ident)?;
+    let text = found.text(a.source);
+    let mut candidates: Vec<&'static str> = Vec::new();
+    for r in positives {
+        match r {
+            Rule::fault_prop => candidates.extend(FAULT_PROPS),
+            Rule::model_prop => candidates.extend(MODEL_PROPS),
+            Rule::profile_prop => candidates.extend(PROFILE_PROPS),
+            Rule::item => candidates.extend(["model", "fault", "profile"]),
+            Rule::cut_mode => candidates.extend(["small", "large"]),
+            other => candidates.extend(keyword(*other)),
+        }
+    }
+    candidates
+        .into_iter()
+        .map(|c| (strsim::levenshtein(c, text), c))
+        .filter(|&(d, c)| d > 0 && d <= 2 && d < c.len())
+        .min()
+        .map(|(_, c)| c)
+}
+
 /// A source file whose bytes are not UTF-8: the text to show the user (each
 /// invalid sequence replaced by U+FFFD, so every byte before the first one is
 /// where it was) and the E0107 error at the first invalid byte.
