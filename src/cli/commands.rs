@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::report::Reporter;
+use super::report::{contents, Reporter};
 use super::{Cli, Command};
 use crate::diag::{self, Diagnostic};
 use crate::emit::SceneFormat;
@@ -95,10 +95,15 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
                 continue;
             }
         };
-        let (_, diags) = crate::check(&source);
+        let (checked, diags) = crate::check(&source);
         r.diagnostics(&path.display().to_string(), &source, &diags);
         if diag::has_errors(&diags) && code == OK {
             code = FAILED;
+        }
+        if let Some(c) = checked {
+            let m = c.model();
+            let what = contents(m.faults.len(), m.relations.len(), None, &diags);
+            r.progress(&format!("checked {}: {what}", path.display()));
         }
         all.extend(diags);
     }
@@ -276,7 +281,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             .collect();
         match timings.record("write", || crate::build::output::write_all_atomic(&staged)) {
             Ok(()) => {
-                for (p, bytes) in &staged {
+                for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
                 }
                 OK
@@ -287,17 +292,41 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             }
         }
     };
-    if opts.timings {
-        for (stage, d) in &timings.stages {
-            eprintln!("{stage:>10} {:>9.3} ms", d.as_secs_f64() * 1e3);
-        }
-        eprintln!(
-            "{:>10} {:>9.3} ms",
-            "total",
-            started.elapsed().as_secs_f64() * 1e3
+    if code == OK {
+        let m = checked.model();
+        let warned: Vec<Diagnostic> = diags.into_iter().chain(built.warnings).collect();
+        let what = contents(
+            m.faults.len(),
+            m.relations.len(),
+            Some(built.network.parts.len()),
+            &warned,
         );
+        let verb = if opts.check { "up to date" } else { "built" };
+        let secs = started.elapsed().as_secs_f64();
+        r.progress(&format!("{verb} {name}: {what}, {secs:.2} s"));
+    }
+    if opts.timings {
+        let mut rows: Vec<(&str, f64)> = timings
+            .stages
+            .iter()
+            .map(|(stage, d)| (*stage, d.as_secs_f64() * 1e3))
+            .collect();
+        rows.push(("total", started.elapsed().as_secs_f64() * 1e3));
+        eprint!("{}", timing_table(&rows));
     }
     code
+}
+
+/// `--timings`: stage names left-aligned, milliseconds right-aligned, each
+/// column as wide as its widest entry.
+fn timing_table(rows: &[(&str, f64)]) -> String {
+    let cells: Vec<(&str, String)> = rows.iter().map(|(s, ms)| (*s, format!("{ms:.3}"))).collect();
+    let name_w = cells.iter().map(|(s, _)| s.len()).max().unwrap_or(0);
+    let ms_w = cells.iter().map(|(_, ms)| ms.len()).max().unwrap_or(0);
+    cells
+        .iter()
+        .map(|(s, ms)| format!("{s:<name_w$}  {ms:>ms_w$} ms\n"))
+        .collect()
 }
 
 /// `build --check`: which outputs are missing or differ from what is on disk.

@@ -11,9 +11,25 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+/// Examples and where to read on, shown by `faultline --help`.
+const EXAMPLES: &str = "\
+Examples:
+  faultline check model.fault            diagnostics only; a one-line summary when it checks
+  faultline order --dot model.fault      the precedence graph as Graphviz DOT
+  faultline build model.fault -o out     write out/model.glb, one SVG per profile, the manifest
+  faultline build --check model.fault    are the files in out/ up to date? (for CI)
+  faultline fmt --check *.fault          which files are not in the canonical layout
+  faultline diff old.fault new.fault     what changed in the interpretation
+
+Exit status: 0 success, 1 the model has errors (or a --check or diff found a
+difference), 2 usage or I/O errors.
+
+A first model in ten minutes: docs/tutorial.md. The language: docs/language.md.
+Every diagnostic code: docs/diagnostics.md.";
+
 /// faultline: compile geological fault networks (.fault) into NURBS fault bodies.
 #[derive(Debug, Parser)]
-#[command(name = "faultline", version, about, long_about = None)]
+#[command(name = "faultline", version, about, after_long_help = EXAMPLES)]
 pub struct Cli {
     /// How diagnostics are printed.
     #[arg(long, value_enum, global = true, default_value_t = MessageFormat::Human)]
@@ -21,6 +37,10 @@ pub struct Cli {
     /// When to colour diagnostics.
     #[arg(long, value_enum, global = true, default_value_t = Color::Auto)]
     pub color: Color,
+    /// Print only diagnostics and errors: no summary line on success, no
+    /// "wrote" lines.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -35,27 +55,35 @@ pub enum MessageFormat {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Color {
+    /// Colour when stderr is a terminal and NO_COLOR is not set.
     Auto,
+    /// Always colour (ANSI escapes).
     Always,
+    /// Never colour.
     Never,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Check models and print their diagnostics.
+    /// Check models and print their diagnostics, and for each model without
+    /// errors a one-line summary (faults, relations, warnings) to stderr.
     Check {
+        /// The .fault files to check.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
     /// Print the construction order, one fault per line.
     Order {
+        /// The .fault file.
         file: PathBuf,
         /// Print the precedence graph as Graphviz DOT instead.
         #[arg(long)]
         dot: bool,
     },
-    /// Build every fault body and write the outputs (a .glb by default).
+    /// Build every fault body and write the outputs (a .glb by default, an
+    /// SVG per profile, the manifest), then a one-line summary to stderr.
     Build {
+        /// The .fault file; the outputs are named after its stem.
         file: PathBuf,
         /// Output directory.
         #[arg(short = 'o', long = "out-dir", default_value = "out")]
@@ -82,6 +110,7 @@ pub enum Command {
     },
     /// Rewrite files in the canonical layout.
     Fmt {
+        /// The .fault files to rewrite in place.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Write nothing; list the files that would change and exit 1 if any would.

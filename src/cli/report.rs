@@ -9,6 +9,7 @@ use crate::diag::{self, Diagnostic};
 pub struct Reporter {
     format: MessageFormat,
     color: bool,
+    quiet: bool,
 }
 
 impl Reporter {
@@ -23,6 +24,7 @@ impl Reporter {
         Reporter {
             format: cli.message_format,
             color,
+            quiet: cli.quiet,
         }
     }
 
@@ -58,6 +60,19 @@ impl Reporter {
         }
     }
 
+    /// `--quiet`: only diagnostics and errors.
+    pub fn quiet(&self) -> bool {
+        self.quiet
+    }
+
+    /// A line of progress for a human ("wrote ...", the summary of a success):
+    /// stderr, not with `--quiet` nor in JSON mode, where tools read stdout.
+    pub fn progress(&self, line: &str) {
+        if !self.quiet && self.format == MessageFormat::Human {
+            eprintln!("{line}");
+        }
+    }
+
     /// The closing summary line of a check (human format only).
     pub fn summary(&self, diags: &[Diagnostic]) {
         if self.format != MessageFormat::Human {
@@ -87,4 +102,25 @@ fn counted(errors: usize, _: &str, warnings: usize) -> String {
             plural(w, "warning")
         ),
     }
+}
+
+/// What a model holds, for the one-line summary of a success:
+/// "7 faults, 13 relations, 0 warnings".
+pub fn contents(faults: usize, relations: usize, parts: Option<usize>, diags: &[Diagnostic]) -> String {
+    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
+    let warnings = diags
+        .iter()
+        .filter(|d| d.severity == diag::Severity::Warning)
+        .count();
+    let notes = diags
+        .iter()
+        .filter(|d| d.severity == diag::Severity::Note)
+        .count();
+    let mut items = vec![plural(faults, "fault"), plural(relations, "relation")];
+    items.extend(parts.map(|p| plural(p, "part")));
+    items.push(plural(warnings, "warning"));
+    if notes > 0 {
+        items.push(plural(notes, "note"));
+    }
+    items.join(", ")
 }
