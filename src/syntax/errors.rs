@@ -459,9 +459,15 @@ pub fn decode(bytes: Vec<u8>) -> Result<String, NotUtf8> {
         None => &bytes[at..],
     };
     let hex: Vec<String> = bad.iter().map(|b| format!("0x{b:02X}")).collect();
-    let what = match e.utf8_error().error_len() {
-        Some(_) => format!("byte {} is not UTF-8", hex.join(" ")),
-        None => format!("the file ends inside a character ({})", hex.join(" ")),
+    let (what, help) = match e.utf8_error().error_len() {
+        Some(_) => (
+            format!("byte {} is not UTF-8", hex.join(" ")),
+            "save the file as UTF-8, e.g. `iconv -f LATIN1 -t UTF-8 old.fault > new.fault`",
+        ),
+        None => (
+            format!("the file ends inside a character ({})", hex.join(" ")),
+            "the file looks cut short: restore its end, or remove the incomplete character",
+        ),
     };
     let text = String::from_utf8_lossy(bytes).into_owned();
     let replacement = '\u{FFFD}'.len_utf8();
@@ -470,8 +476,6 @@ pub fn decode(bytes: Vec<u8>) -> Result<String, NotUtf8> {
         .with_note(format!(
             "at byte offset {at}; a .fault file is UTF-8 text (ASCII is UTF-8)"
         ))
-        .with_help(
-            "save the file as UTF-8, e.g. `iconv -f LATIN1 -t UTF-8 old.fault > new.fault`",
-        );
+        .with_help(help);
     Err(NotUtf8 { text, error })
 }
