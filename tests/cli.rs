@@ -127,3 +127,195 @@ fn fmt_keeps_the_files_permissions() {
     let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
     assert_eq!(mode, 0o640);
 }
+
+/// A small model that builds in a moment, even in a debug build.
+const SMALL: &str = "model { bounds (0, 0, 0) to (10, 10, 10); resolution 8 x 8; }\n\
+                     fault a { degree 1 x 1; control { (2, 0, 10) (2, 10, 10); (8, 0, 0) (8, 10, 0); } }\n";
+
+/// The model of `warnings_alone_do_not_fail_check`, saved in Latin-1: the
+/// é of its label is the single byte 0xE9 on line 2.
+const LATIN1: &[u8] = b"model { bounds (0, 0, 0) to (10, 10, 10); }\n\
+    fault a { label \"Mont\xe9limar\"; degree 1 x 1; control { (0, 0, 10) (0, 10, 10); (10, 0, 0) (10, 10, 0); } }\n";
+
+#[test]
+fn a_file_that_is_not_utf8_is_a_located_error_in_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.fault"), LATIN1).unwrap();
+    std::fs::write(dir.path().join("good.fault"), SMALL).unwrap();
+    let commands: [&[&str]; 8] = [
+        &["check", "bad.fault"],
+        &["check", "good.fault", "bad.fault"],
+        &["order", "bad.fault"],
+        &["fmt", "bad.fault"],
+        &["fmt", "--check", "bad.fault"],
+        &["build", "bad.fault"],
+        &["build", "--check", "bad.fault"],
+        &["diff", "good.fault", "bad.fault"],
+    ];
+    for args in commands {
+        let o = faultline(args, dir.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 1, "{args:?}: {err}");
+        assert!(err.contains("error[E0107]"), "{args:?}: {err}");
+        assert!(
+            err.contains("bad.fault:2:22"),
+            "{args:?}: line and column: {err}"
+        );
+        assert!(
+            !err.contains("cannot read"),
+            "{args:?}: not an I/O error: {err}"
+        );
+    }
+    assert_eq!(std::fs::read(dir.path().join("bad.fault")).unwrap(), LATIN1);
+    assert!(
+        !dir.path().join("out").exists(),
+        "a failed build writes nothing"
+    );
+
+    let o = faultline(
+        &["--message-format", "json", "check", "bad.fault"],
+        dir.path(),
+    );
+    assert_eq!(code(&o), 1);
+    let v: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+    assert_eq!(
+        (v["code"].as_str(), v["line"].as_u64(), v["column"].as_u64()),
+        (Some("E0107"), Some(2), Some(22))
+    );
+    assert_eq!(
+        v["labels"][0]["start"],
+        LATIN1.iter().position(|&b| b == 0xE9).unwrap()
+    );
+}
+
+#[test]
+fn check_prints_a_summary_on_success_except_quiet_or_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = faultline(&["check", &example()], dir.path());
+    assert_eq!(code(&o), 0);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        err.trim(),
+        format!("checked {}: 7 faults, 13 relations, 0 warnings", example())
+    );
+
+    std::fs::write(dir.path().join("bad.fault"), "fault a { thickness -1; }\n").unwrap();
+    let o = faultline(&["check", "bad.fault"], dir.path());
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("checked"),
+        "no summary on errors"
+    );
+
+    for flags in [&["--quiet"][..], &["-q"], &["--message-format", "json"]] {
+        let o = faultline(&[flags, &["check", &example()]].concat(), dir.path());
+        assert_eq!(code(&o), 0);
+        assert!(
+            o.stderr.is_empty(),
+            "{flags:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(o.stdout.is_empty(), "{flags:?}");
+    }
+}
+
+/// The summary line with its time (which varies) replaced by `T`.
+fn summary_of(stderr: &[u8]) -> String {
+    let text = String::from_utf8_lossy(stderr);
+    let last = text.lines().last().unwrap_or_default().to_string();
+    let (head, secs) = last.rsplit_once(", ").expect("a time at the end");
+    let secs = secs.strip_suffix(" s").expect("in seconds");
+    assert!(secs.parse::<f64>().is_ok_and(|s| s >= 0.0), "{last}");
+    format!("{head}, T s")
+}
+
+#[test]
+fn build_and_build_check_print_a_summary_on_success() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.fault"), SMALL).unwrap();
+    let o = faultline(&["build", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        summary_of(&o.stderr),
+        "built m.fault: 1 fault, 0 relations, 1 part, 0 warnings, T s"
+    );
+    let o = faultline(&["build", "--check", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0);
+    assert_eq!(
+        summary_of(&o.stderr),
+        "checked the outputs of m.fault in out: up to date; 1 fault, 0 relations, 1 part, 0 warnings, T s"
+    );
+    for args in [
+        &["-q", "build", "m.fault"][..],
+        &["build", "--check", "--quiet", "m.fault"],
+    ] {
+        let o = faultline(args, dir.path());
+        assert_eq!(code(&o), 0);
+        assert!(
+            o.stderr.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+
+    std::fs::remove_file(dir.path().join("out/m.glb")).unwrap();
+    let o = faultline(&["build", "--check", "m.fault"], dir.path());
+    assert_eq!(code(&o), 1);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("up to date"));
+}
+
+#[test]
+fn timings_are_a_table_with_aligned_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.fault"), SMALL).unwrap();
+    let o = faultline(&["build", "--timings", "-q", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0);
+    let err = String::from_utf8_lossy(&o.stderr);
+    let rows: Vec<&str> = err.lines().filter(|l| l.ends_with(" ms")).collect();
+    assert!(rows.len() >= 5, "{err}");
+    assert!(
+        rows.iter().any(|r| r.starts_with("clip to bounds ")),
+        "{err}"
+    );
+    assert!(rows.last().unwrap().starts_with("total "), "{err}");
+    let point = |r: &str| r.find('.').expect("a decimal point");
+    for r in &rows {
+        assert_eq!(r.len(), rows[0].len(), "{err}");
+        assert_eq!(point(r), point(rows[0]), "{err}");
+    }
+}
+
+#[test]
+fn help_describes_every_argument_and_points_to_the_docs() {
+    use clap::CommandFactory;
+    let mut cmd = faultline::cli::Cli::command();
+    cmd.build();
+    let mut missing = Vec::new();
+    for sub in std::iter::once(&cmd).chain(cmd.get_subcommands()) {
+        for arg in sub.get_arguments() {
+            if arg.get_help().is_none() && arg.get_long_help().is_none() {
+                missing.push(format!("{} {}", sub.get_name(), arg.get_id()));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "arguments without a description: {missing:?}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let o = faultline(&["--help"], dir.path());
+    assert_eq!(code(&o), 0);
+    let help = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "Examples:",
+        "faultline build",
+        "docs/tutorial.md",
+        "docs/language.md",
+        "--quiet",
+    ] {
+        assert!(help.contains(want), "--help lacks {want}:\n{help}");
+    }
+    let o = faultline(&["build", "--help"], dir.path());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("The .fault file"));
+}

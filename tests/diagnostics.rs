@@ -122,15 +122,25 @@ fn a_file_that_is_not_utf8_is_one_located_error() {
         assert_eq!(bad.error.code, codes::NOT_UTF8);
         assert!(bad.error.is_error());
         let span = bad.error.primary_span().expect("located");
-        assert_eq!(span.start, first_bad, "{name}: the caret is on the first invalid byte");
+        assert_eq!(
+            span.start, first_bad,
+            "{name}: the caret is on the first invalid byte"
+        );
         assert_eq!(&bad.text[span.start..span.end], "\u{FFFD}");
         assert_eq!(bad.text.as_bytes()[..first_bad], bytes[..first_bad]);
         let (line, column) = faultline::diag::line_col(&bad.text, span.start);
         let before = &bytes[..first_bad];
         let want_line = before.iter().filter(|&&b| b == b'\n').count() + 1;
         assert_eq!(line, want_line, "{name}");
-        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let want_column = std::str::from_utf8(&before[line_start..]).unwrap().chars().count() + 1;
+        let line_start = before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |i| i + 1);
+        let want_column = std::str::from_utf8(&before[line_start..])
+            .unwrap()
+            .chars()
+            .count()
+            + 1;
         assert_eq!(column, want_column, "{name}");
 
         let file = format!("{name}.fault");
@@ -147,19 +157,28 @@ fn a_file_that_is_not_utf8_is_one_located_error() {
 #[test]
 fn utf8_text_decodes_unchanged() {
     let text = "fault f { label \"Montélimar\"; }\n";
-    assert_eq!(faultline::syntax::decode(text.as_bytes().to_vec()).unwrap(), text);
+    assert_eq!(
+        faultline::syntax::decode(text.as_bytes().to_vec()).unwrap(),
+        text
+    );
 }
 
 #[test]
 fn a_resolution_with_both_values_out_of_range_is_one_error_naming_both() {
     let (_, diags) = faultline::check("model { resolution 100000 x 100000; }\n");
-    let e0304: Vec<_> = diags.iter().filter(|d| d.code == codes::RESOLUTION_RANGE).collect();
+    let e0304: Vec<_> = diags
+        .iter()
+        .filter(|d| d.code == codes::RESOLUTION_RANGE)
+        .collect();
     assert_eq!(e0304.len(), 1, "{diags:#?}");
     assert_eq!(e0304[0].labels.len(), 2, "both values are marked");
     assert!(e0304[0].notes[0].contains("`100000` in u and `100000` in v"));
 
     let (_, diags) = faultline::check("model { resolution 160 x 5000; }\n");
-    let e0304: Vec<_> = diags.iter().filter(|d| d.code == codes::RESOLUTION_RANGE).collect();
+    let e0304: Vec<_> = diags
+        .iter()
+        .filter(|d| d.code == codes::RESOLUTION_RANGE)
+        .collect();
     assert_eq!(e0304.len(), 1);
     assert_eq!(e0304[0].labels.len(), 1, "only the value out of range");
     assert!(e0304[0].notes[0].contains("`5000` in v"));
@@ -170,7 +189,10 @@ fn a_resolution_with_both_values_out_of_range_is_one_error_naming_both() {
 fn the_degree_note_says_how_to_silence_it() {
     let net = "control { (0, 0, 10) (0, 10, 10) (0, 20, 10); (10, 0, 0) (10, 10, 0) (10, 20, 0); }";
     let (_, diags) = faultline::check(&format!("fault a {{ {net} }}\n"));
-    let notes: Vec<_> = diags.iter().filter(|d| d.code == codes::DEGREE_LOWERED).collect();
+    let notes: Vec<_> = diags
+        .iter()
+        .filter(|d| d.code == codes::DEGREE_LOWERED)
+        .collect();
     assert_eq!(notes.len(), 2, "{diags:#?}");
     let help = notes[0].help.as_deref().expect("a help");
     let line = help.split('`').nth(1).expect("a quoted line");
@@ -182,13 +204,26 @@ fn the_degree_note_says_how_to_silence_it() {
 
 #[test]
 fn a_unit_after_a_number_says_units_are_model_wide() {
-    for (statement, unit) in [("thickness 2 m;", "units m;"), ("thickness 2 ft;", "units ft;")] {
+    for (statement, unit) in [
+        ("thickness 2 m;", "units m;"),
+        ("thickness 2 ft;", "units ft;"),
+    ] {
         let (_, diags) = faultline::check(&format!("fault a {{ {statement} }}\n"));
         let help = diags[0].help.as_deref().unwrap_or_default();
-        assert!(help.contains(unit) && help.contains("model block"), "{diags:#?}");
+        assert!(
+            help.contains(unit) && help.contains("model block"),
+            "{diags:#?}"
+        );
     }
     let (_, diags) = faultline::check("fault a { slip (0, 0, 3 km); }\n");
-    assert!(diags[0].help.as_deref().unwrap_or_default().contains("model-wide"));
+    assert!(diags[0]
+        .help
+        .as_deref()
+        .unwrap_or_default()
+        .contains("model-wide"));
     let (_, diags) = faultline::check("fault a { thickness 2 q; }\n");
-    assert!(diags[0].help.is_none(), "not every word after a number is a unit");
+    assert!(
+        diags[0].help.is_none(),
+        "not every word after a number is a unit"
+    );
 }

@@ -301,9 +301,14 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             Some(built.network.parts.len()),
             &warned,
         );
-        let verb = if opts.check { "up to date" } else { "built" };
+        let done = if opts.check {
+            let dir = opts.out_dir.display();
+            format!("checked the outputs of {name} in {dir}: up to date;")
+        } else {
+            format!("built {name}:")
+        };
         let secs = started.elapsed().as_secs_f64();
-        r.progress(&format!("{verb} {name}: {what}, {secs:.2} s"));
+        r.progress(&format!("{done} {what}, {secs:.2} s"));
     }
     if opts.timings {
         let mut rows: Vec<(&str, f64)> = timings
@@ -320,7 +325,10 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
 /// `--timings`: stage names left-aligned, milliseconds right-aligned, each
 /// column as wide as its widest entry.
 fn timing_table(rows: &[(&str, f64)]) -> String {
-    let cells: Vec<(&str, String)> = rows.iter().map(|(s, ms)| (*s, format!("{ms:.3}"))).collect();
+    let cells: Vec<(&str, String)> = rows
+        .iter()
+        .map(|(s, ms)| (*s, format!("{ms:.3}")))
+        .collect();
     let name_w = cells.iter().map(|(s, _)| s.len()).max().unwrap_or(0);
     let ms_w = cells.iter().map(|(_, ms)| ms.len()).max().unwrap_or(0);
     cells

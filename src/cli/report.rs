@@ -106,7 +106,12 @@ fn counted(errors: usize, _: &str, warnings: usize) -> String {
 
 /// What a model holds, for the one-line summary of a success:
 /// "7 faults, 13 relations, 0 warnings".
-pub fn contents(faults: usize, relations: usize, parts: Option<usize>, diags: &[Diagnostic]) -> String {
+pub fn contents(
+    faults: usize,
+    relations: usize,
+    parts: Option<usize>,
+    diags: &[Diagnostic],
+) -> String {
     let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
     let warnings = diags
         .iter()
