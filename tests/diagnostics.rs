@@ -144,7 +144,7 @@ fn a_file_that_is_not_utf8_is_one_located_error() {
         assert_eq!(column, want_column, "{name}");
 
         let file = format!("{name}.fault");
-        let diags = [bad.error];
+        let diags = [*bad.error];
         let human = render_human(&diags, &file, &bad.text, false);
         let json = render_json(&diags, &file, &bad.text);
         common::snapshots("diagnostics", || {

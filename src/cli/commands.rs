@@ -75,7 +75,7 @@ fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
     crate::syntax::decode(bytes).map_err(|bad| {
         let name = path.display().to_string();
         r.diagnostics(&name, &bad.text, std::slice::from_ref(&bad.error));
-        Unread::NotUtf8(bad.error)
+        Unread::NotUtf8(*bad.error)
     })
 }
 

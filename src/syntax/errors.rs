@@ -442,7 +442,7 @@ fn suggestion(a: &Around, positives: &[Rule]) -> Option<&'static str> {
 #[derive(Clone, Debug)]
 pub struct NotUtf8 {
     pub text: String,
-    pub error: Diagnostic,
+    pub error: Box<Diagnostic>,
 }
 
 /// The text of a source file. A file that is not UTF-8 is a located error in
@@ -477,5 +477,8 @@ pub fn decode(bytes: Vec<u8>) -> Result<String, NotUtf8> {
             "at byte offset {at}; a .fault file is UTF-8 text (ASCII is UTF-8)"
         ))
         .with_help(help);
-    Err(NotUtf8 { text, error })
+    Err(NotUtf8 {
+        text,
+        error: Box::new(error),
+    })
 }
