@@ -29,7 +29,13 @@ Every diagnostic code: docs/diagnostics.md.";
 
 /// faultline: compile geological fault networks (.fault) into NURBS fault bodies.
 #[derive(Debug, Parser)]
-#[command(name = "faultline", version, about, after_long_help = EXAMPLES)]
+#[command(
+    name = "faultline",
+    version,
+    about,
+    after_help = "Examples and exit status: faultline --help. Docs: docs/tutorial.md, docs/language.md.",
+    after_long_help = EXAMPLES
+)]
 pub struct Cli {
     /// How diagnostics are printed.
     #[arg(long, value_enum, global = true, default_value_t = MessageFormat::Human)]
@@ -65,8 +71,10 @@ pub enum Color {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Check models and print their diagnostics, and for each model without
-    /// errors a one-line summary (faults, relations, warnings) to stderr.
+    /// Check models and print their diagnostics.
+    ///
+    /// For each model without errors, a one-line summary (faults, relations,
+    /// warnings) goes to stderr; `--quiet` and JSON mode leave it out.
     Check {
         /// The .fault files to check.
         #[arg(required = true)]
@@ -80,8 +88,11 @@ pub enum Command {
         #[arg(long)]
         dot: bool,
     },
-    /// Build every fault body and write the outputs (a .glb by default, an
-    /// SVG per profile, the manifest), then a one-line summary to stderr.
+    /// Build every fault body and write the outputs.
+    ///
+    /// The outputs are a .glb (or .gltf + .bin), one SVG per profile and the
+    /// manifest, written only when the whole build succeeded; then a one-line
+    /// summary (faults, relations, parts, warnings, time) goes to stderr.
     Build {
         /// The .fault file; the outputs are named after its stem.
         file: PathBuf,
@@ -99,9 +110,11 @@ pub enum Command {
         #[arg(long)]
         timings: bool,
     },
-    /// What changed from one model to another: faults, relations, order,
-    /// profiles, and each part's volume and area. Exit 0 when the models are
-    /// equivalent, 1 when they differ (or one has errors).
+    /// What changed from one model to another.
+    ///
+    /// Faults, relations, order, profiles, and each part's volume and area
+    /// (docs/diff.md). Exit 0 when the models are equivalent, 1 when they
+    /// differ (or one has errors).
     Diff {
         /// The model before.
         old: PathBuf,
