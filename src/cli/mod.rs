@@ -43,8 +43,8 @@ pub struct Cli {
     /// When to colour diagnostics.
     #[arg(long, value_enum, global = true, default_value_t = Color::Auto)]
     pub color: Color,
-    /// Print only diagnostics and errors: no summary line on success, no
-    /// "wrote" lines.
+    /// No summary line on success and no "wrote" lines: stderr carries only
+    /// diagnostics and errors.
     #[arg(short, long, global = true)]
     pub quiet: bool,
     #[command(subcommand)]

@@ -65,8 +65,8 @@ impl Reporter {
         self.quiet
     }
 
-    /// A line of progress for a human ("wrote ...", the summary of a success):
-    /// stderr, not with `--quiet` nor in JSON mode, where tools read stdout.
+    /// The one-line summary of a success, for a human: stderr, not with
+    /// `--quiet` nor in JSON mode (a tool reads the result, not a sentence).
     pub fn progress(&self, line: &str) {
         if !self.quiet && self.format == MessageFormat::Human {
             eprintln!("{line}");
