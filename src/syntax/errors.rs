@@ -123,9 +123,13 @@ fn expected(a: &Around, at: usize, positives: &[Rule]) -> Diagnostic {
     let caret_after_prev = Span::new(prev_end, prev_end);
     if positives.contains(&Rule::semi) && (unfinished || positives.len() == 1) {
         let ctx = context(a).map_or(String::new(), |c| format!(" after the {c}"));
-        return Diagnostic::error(codes::SYNTAX, format!("expected `;`{ctx}"))
+        let d = Diagnostic::error(codes::SYNTAX, format!("expected `;`{ctx}"))
             .primary(caret_after_prev, "expected `;`")
             .with_note("every statement ends with `;`");
+        return match unit_after_number(a) {
+            Some(help) => d.with_help(help),
+            None => d,
+        };
     }
     if positives.contains(&Rule::rbrace) && (found.is_none() || is_item_start(a, a.found)) {
         return unclosed_block(a, caret_after_prev);
@@ -143,10 +147,40 @@ fn expected(a: &Around, at: usize, positives: &[Rule]) -> Diagnostic {
         format!("expected {what}{ctx}, found {found_desc}"),
     )
     .primary(span, short(&words));
-    if let Some(s) = suggestion(a, positives) {
+    if let Some(help) = unit_after_number(a) {
+        d = d.with_help(help);
+    } else if let Some(s) = suggestion(a, positives) {
         d = d.with_help(format!("did you mean `{s}`?"));
     }
     d
+}
+
+/// `thickness 2 m;`: a unit written after a number, on the same line. A
+/// number never carries a unit; the model block sets one for the whole file.
+fn unit_after_number(a: &Around) -> Option<String> {
+    let found = a.found().filter(|t| t.kind == TokKind::Ident)?;
+    let prev = a.prev()?;
+    let number = &a.toks[prev];
+    if number.kind != TokKind::Number || a.on_later_line(prev, found) {
+        return None;
+    }
+    let word = found.text(a.source);
+    let unit = match word.to_ascii_lowercase().as_str() {
+        "m" | "meter" | "meters" | "metre" | "metres" => "m",
+        "ft" | "foot" | "feet" => "ft",
+        "km" | "cm" | "mm" | "in" | "inch" | "inches" | "yd" | "yard" | "yards" | "mi" => {
+            return Some(format!(
+                "a number carries no unit: units are model-wide (`units m;` or `units ft;` \
+                 in the model block); give the value in the model's units, without `{word}`"
+            ))
+        }
+        _ => return None,
+    };
+    Some(format!(
+        "a number carries no unit: units are model-wide (`units {unit};` in the model block), \
+         so write `{}` without `{word}`",
+        number.text(a.source)
+    ))
 }
 
 /// `(1, 2)` where `(x, y, z)` is needed, and `(1, 2, 3)` where `(x, y)` is.
@@ -400,4 +434,51 @@ fn suggestion(a: &Around, positives: &[Rule]) -> Option<&'static str> {
         .filter(|&(d, c)| d > 0 && d <= 2 && d < c.len())
         .min()
         .map(|(_, c)| c)
+}
+
+/// A source file whose bytes are not UTF-8: the text to show the user (each
+/// invalid sequence replaced by U+FFFD, so every byte before the first one is
+/// where it was) and the E0107 error at the first invalid byte.
+#[derive(Clone, Debug)]
+pub struct NotUtf8 {
+    pub text: String,
+    pub error: Box<Diagnostic>,
+}
+
+/// The text of a source file. A file that is not UTF-8 is a located error in
+/// the file, not an I/O failure: the user has a file to fix, at a place.
+pub fn decode(bytes: Vec<u8>) -> Result<String, NotUtf8> {
+    let e = match String::from_utf8(bytes) {
+        Ok(text) => return Ok(text),
+        Err(e) => e,
+    };
+    let at = e.utf8_error().valid_up_to();
+    let bytes = e.as_bytes();
+    let bad = match e.utf8_error().error_len() {
+        Some(n) => &bytes[at..at + n],
+        None => &bytes[at..],
+    };
+    let hex: Vec<String> = bad.iter().map(|b| format!("0x{b:02X}")).collect();
+    let (what, help) = match e.utf8_error().error_len() {
+        Some(_) => (
+            format!("byte {} is not UTF-8", hex.join(" ")),
+            "save the file as UTF-8, e.g. `iconv -f LATIN1 -t UTF-8 old.fault > new.fault`",
+        ),
+        None => (
+            format!("the file ends inside a character ({})", hex.join(" ")),
+            "the file looks cut short: restore its end, or remove the incomplete character",
+        ),
+    };
+    let text = String::from_utf8_lossy(bytes).into_owned();
+    let replacement = '\u{FFFD}'.len_utf8();
+    let error = Diagnostic::error(codes::NOT_UTF8, "the file is not valid UTF-8")
+        .primary(Span::new(at, at + replacement), what)
+        .with_note(format!(
+            "at byte offset {at}; a .fault file is UTF-8 text (ASCII is UTF-8)"
+        ))
+        .with_help(help);
+    Err(NotUtf8 {
+        text,
+        error: Box::new(error),
+    })
 }
