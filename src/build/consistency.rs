@@ -51,8 +51,8 @@ use crate::geometry::bvh::{Aabb as Box3, Bvh};
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
+use crate::model::CutMode;
 use crate::model::{Aabb, FaultId, Model, Relation, RelationKind, SourceMap};
-use crate::syntax::ast::CutMode;
 use crate::Checked;
 
 /// W0704: an explicit `small` cut whose |slip| exceeds the cutting fault's

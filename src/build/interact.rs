@@ -32,8 +32,8 @@ use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
 use crate::geometry::vec3::{add, dist, dot, norm, scale, sub, unit};
+use crate::model::CutMode;
 use crate::model::{FaultId, Model, RelationKind};
-use crate::syntax::ast::CutMode;
 
 use super::network::Measurement;
 

@@ -24,8 +24,8 @@ use crate::geometry::clip;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
+use crate::model::CutMode;
 use crate::model::{Aabb, FaultId, ProfileKind, RelationKind, Rgb};
-use crate::syntax::ast::CutMode;
 use crate::Checked;
 use network::{ModelInfo, Network, Part, RelationRecord};
 

@@ -9,8 +9,8 @@ use std::collections::BTreeMap;
 
 use super::fault::lower_fault;
 use super::{
-    Aabb, FaultId, Frame, Model, Profile, ProfileKind, Relation, RelationKind, SourceMap, Units,
-    MAX_COORDINATE, MAX_TOTAL_SAMPLES, RESOLUTION_RANGE,
+    Aabb, CutMode, FaultId, Frame, Model, Profile, ProfileKind, Relation, RelationKind, SourceMap,
+    Units, MAX_COORDINATE, MAX_TOTAL_SAMPLES, RESOLUTION_RANGE,
 };
 use crate::diag::{codes, Diagnostic, Span};
 use crate::syntax::ast;
@@ -379,7 +379,10 @@ impl Cx {
     fn relation_kind(&mut self, kind: &ast::RelationKind) -> RelationKind {
         match kind {
             ast::RelationKind::Cuts { mode, slip } => RelationKind::Cuts {
-                mode: mode.map(|(m, _)| m),
+                mode: mode.map(|(m, _)| match m {
+                    ast::CutMode::Small => CutMode::Small,
+                    ast::CutMode::Large => CutMode::Large,
+                }),
                 slip: slip.as_ref().map(|p| self.point(p)),
             },
             ast::RelationKind::Abuts => RelationKind::Abuts,

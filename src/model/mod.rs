@@ -8,9 +8,13 @@
 
 mod color;
 mod fault;
+mod ids;
 pub mod lower;
 
+/// The side of a fault zone a part lies on (hanging wall or footwall).
+pub use crate::geometry::cut::Side;
 pub use color::Rgb;
+pub use ids::{FaultId, PerFault, RelationId};
 pub use lower::lower;
 
 use crate::diag::Span;
@@ -37,16 +41,6 @@ pub const DEFAULT_TOLERANCE: f64 = 0.001;
 
 /// Default degree in each direction (bicubic, as the paper).
 pub const DEFAULT_DEGREE: usize = 3;
-
-/// Index of a fault in [`Model::faults`] (sorted by name).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct FaultId(pub u32);
-
-impl FaultId {
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-}
 
 /// Length units of the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -176,8 +170,24 @@ pub struct Fault {
     pub net: Net,
 }
 
-/// How a younger fault displaces an older one it cuts.
-pub use crate::syntax::ast::CutMode;
+/// How a younger fault displaces an older one it cuts (DSL.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CutMode {
+    /// The older fault is dragged across the cutting zone.
+    Small,
+    /// The hanging-wall part is moved rigidly by the slip.
+    Large,
+}
+
+impl CutMode {
+    /// The keyword as written in the DSL and in outputs.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            CutMode::Small => "small",
+            CutMode::Large => "large",
+        }
+    }
+}
 
 /// What a relation asserts beyond "younger than".
 #[derive(Clone, Debug, PartialEq)]
@@ -240,6 +250,23 @@ pub struct Model {
 impl Model {
     pub fn fault(&self, id: FaultId) -> &Fault {
         &self.faults[id.index()]
+    }
+
+    pub fn relation(&self, id: RelationId) -> &Relation {
+        &self.relations[id.index()]
+    }
+
+    /// Every fault with its id, in id (name) order.
+    pub fn fault_ids(&self) -> impl ExactSizeIterator<Item = FaultId> {
+        (0..self.faults.len() as u32).map(FaultId)
+    }
+
+    /// Every relation with its id, in (younger, older) order.
+    pub fn relations(&self) -> impl ExactSizeIterator<Item = (RelationId, &Relation)> {
+        self.relations
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (RelationId(k as u32), r))
     }
 
     /// The fault with this name, if any.
