@@ -18,21 +18,8 @@ pub mod geometry;
 pub mod model;
 pub mod syntax;
 
+pub use check::Checked;
 use diag::Diagnostic;
-use model::lower::Lowered;
-
-/// A model that passed the front end: checked and ordered.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Checked {
-    pub lowered: Lowered,
-    pub plan: check::Plan,
-}
-
-impl Checked {
-    pub fn model(&self) -> &model::Model {
-        &self.lowered.model
-    }
-}
 
 /// Parses, lowers and checks a source text. All diagnostics (warnings and notes
 /// too) come back sorted by position; the model only when there is no error.

@@ -7,8 +7,8 @@
 //! - W0702: `cuts` or `abuts` between faults whose bodies do not meet inside
 //!   the bounds: the gap and where.
 //! - W0703: a cut's slip has a component normal to the cutting fault.
-//! - W0704: an explicit `small` cut whose slip is far beyond the cutting
-//!   zone's thickness ([`SMALL_SLIP_FACTOR`]).
+//! - W0704 (no geometry: [`crate::check::small_cuts_with_large_slip`]) is
+//!   sorted in with these.
 //!
 //! # Cost
 //! One triangle BVH per fault (in parallel). Pairs of faults are found by
@@ -45,23 +45,14 @@ use std::collections::BTreeMap;
 use nalgebra::{Matrix3, SymmetricEigen};
 use rayon::prelude::*;
 
-use super::{point, round};
-use crate::diag::{self, codes, Diagnostic};
+use crate::check::Resolved;
+use crate::diag::{self, codes, point, round, Diagnostic};
 use crate::geometry::bvh::{Aabb as Box3, Bvh};
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
-use crate::model::CutMode;
-use crate::model::{Aabb, FaultId, Model, Relation, RelationKind, SourceMap};
+use crate::model::{Aabb, FaultId, Model, RelationKind, SourceMap};
 use crate::Checked;
-
-/// W0704: an explicit `small` cut whose |slip| exceeds the cutting fault's
-/// thickness by more than this factor. `small` drags the older fault across
-/// the zone for at most max(2 t, 2 |slip|) on each side (DSL.md); at four
-/// times the thickness the drag is dominated by the slip, not the zone, and
-/// the older fault would be stretched into a ramp longer than the zone is
-/// wide: that is a `large` cut.
-pub const SMALL_SLIP_FACTOR: f64 = 4.0;
 
 /// Triangles whose oriented normal makes more than this cosine with the
 /// contact's principal direction count toward the mean normal (about 37
@@ -227,6 +218,7 @@ pub(super) fn check<'m>(
         }
         let cx = Cx {
             model,
+            plan: &checked.plan,
             spans,
             faults: &live,
             rank: &rank,
@@ -250,7 +242,11 @@ pub(super) fn check<'m>(
     }
     found.sort_by_key(|(t, _)| *t);
     let mut out: Vec<Diagnostic> = found.into_iter().flat_map(|(_, d)| d).collect();
-    out.extend(small_slips(model, spans));
+    out.extend(crate::check::small_cuts_with_large_slip(
+        model,
+        &checked.plan.relations,
+        spans,
+    ));
     diag::sort(&mut out);
     out
 }
@@ -258,6 +254,7 @@ pub(super) fn check<'m>(
 /// What every check reads.
 struct Cx<'a> {
     model: &'a Model,
+    plan: &'a crate::check::Plan,
     spans: &'a SourceMap,
     /// By index in construction order: the faults the current group reads.
     faults: &'a [Option<Fault<'a>>],
@@ -405,7 +402,9 @@ impl Cx<'_> {
             // W0602 already says the fault is outside the bounds.
             return Vec::new();
         }
-        let slip = cut_slip(self.model, r).filter(|s| s.iter().any(|&c| c != 0.0));
+        let slip = self.plan.relations[k]
+            .slip()
+            .filter(|s| s.iter().any(|&c| c != 0.0));
         let mut out = Vec::new();
         let met = self.contact(y, o).is_some();
         if !met {
@@ -494,7 +493,13 @@ impl Cx<'_> {
             self.spans.relations[k],
             format!("{} {u} of the slip is normal to `{ny}`", round(along)),
         );
-        let explicit = matches!(r.kind, RelationKind::Cuts { slip: Some(_), .. });
+        let explicit = matches!(
+            self.plan.relations[k],
+            Resolved::Cut {
+                slip_given: true,
+                ..
+            }
+        );
         if !explicit {
             d = d.secondary(
                 self.spans.faults[r.younger.index()],
@@ -516,62 +521,6 @@ impl Cx<'_> {
             )),
         )
     }
-}
-
-/// A cut's slip: the relation's, else the younger fault's; `None` for
-/// `abuts` and `after`, or no slip at all.
-fn cut_slip(model: &Model, r: &Relation) -> Option<P> {
-    match &r.kind {
-        RelationKind::Cuts { slip, .. } => slip.or(model.fault(r.younger).slip),
-        _ => None,
-    }
-}
-
-/// W0704: explicit `small` cuts with a slip far beyond the zone's thickness.
-fn small_slips(model: &Model, spans: &SourceMap) -> Vec<Diagnostic> {
-    let mut out = Vec::new();
-    for (k, r) in model.relations.iter().enumerate() {
-        let RelationKind::Cuts {
-            mode: Some(CutMode::Small),
-            ..
-        } = r.kind
-        else {
-            continue;
-        };
-        let Some(slip) = cut_slip(model, r) else {
-            continue;
-        };
-        let y = model.fault(r.younger);
-        let length = dot(slip, slip).sqrt();
-        if length <= SMALL_SLIP_FACTOR * y.thickness {
-            continue;
-        }
-        let (ny, no) = (&y.name, &model.fault(r.older).name);
-        let u = model.frame.units.symbol();
-        out.push(
-            Diagnostic::warning(
-                codes::SMALL_CUT_LARGE_SLIP,
-                format!("`{ny} cuts {no} small` with a slip far larger than `{ny}` is thick"),
-            )
-            .primary(
-                spans.relations[k],
-                format!(
-                    "|slip| is {} {u}, more than {} times the thickness of `{ny}` ({} {u})",
-                    round(length),
-                    SMALL_SLIP_FACTOR,
-                    round(y.thickness)
-                ),
-            )
-            .with_note(
-                "a small cut drags the older fault across the cutting zone; with this slip the drag \
-                 would be a long ramp rather than a bend within the zone",
-            )
-            .with_help(format!(
-                "write `{ny} cuts {no} large`, or leave the mode out (it then follows from the slip)"
-            )),
-        );
-    }
-    out
 }
 
 /// The mean unit normal of `tris` of `mesh`, oriented per DSL.md (z >= 0;

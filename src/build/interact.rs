@@ -24,6 +24,7 @@
 
 use rayon::prelude::*;
 
+use crate::check::{Checked, Resolved};
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::cut::{self, Piece, Side, Zone};
 use crate::geometry::foot::Projector;
@@ -81,16 +82,13 @@ struct CutJob {
 /// in parallel: its abuts, then the cuts by its younger faults in
 /// construction order, which is the order the model asks for.
 pub fn interact(
-    model: &Model,
-    spans: &crate::model::SourceMap,
+    checked: &Checked,
     sources: Vec<Source<'_>>,
     snap: f64,
     bounds: Option<([f64; 3], [f64; 3])>,
 ) -> Result<Interacted, Vec<Diagnostic>> {
-    let mut rank = vec![usize::MAX; model.faults.len()];
-    for (r, s) in sources.iter().enumerate() {
-        rank[s.id.index()] = r;
-    }
+    let (model, spans, plan) = (checked.model(), checked.spans(), &checked.plan);
+    let rank = &plan.rank;
     let projectors: Vec<Projector> = sources
         .par_iter()
         .map(|s| Projector::new(s.surface, s.grid))
@@ -129,7 +127,7 @@ pub fn interact(
                     .iter()
                     .enumerate()
                     .filter(|(_, r)| r.younger == src.id && matches!(r.kind, RelationKind::Abuts))
-                    .map(|(k, r)| (rank[r.older.index()], k))
+                    .map(|(k, r)| (rank[r.older], k))
                     .collect(),
             );
             for (o, k) in abuts {
@@ -144,20 +142,13 @@ pub fn interact(
                     .iter()
                     .enumerate()
                     .filter(|(_, r)| r.older == src.id)
-                    .map(|(k, r)| (rank[r.younger.index()], k))
+                    .map(|(k, r)| (rank[r.younger], k))
                     .collect(),
             );
             for (y, k) in cuts {
-                let RelationKind::Cuts { mode, slip } = &model.relations[k].kind else {
+                let Resolved::Cut { mode, slip, .. } = plan.relations[k] else {
                     continue;
                 };
-                let younger = &model.faults[sources[y].id.index()];
-                let slip = slip.or(younger.slip).unwrap_or([0.0; 3]);
-                let mode = mode.unwrap_or(if norm(slip) <= younger.thickness {
-                    CutMode::Small
-                } else {
-                    CutMode::Large
-                });
                 let job = CutJob {
                     relation: k,
                     mode,

@@ -18,14 +18,14 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::diag::{codes, Diagnostic, Span};
+use crate::check::Resolved;
+use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{self, Body, Fold, Sheet};
 use crate::geometry::clip;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
-use crate::model::CutMode;
-use crate::model::{Aabb, FaultId, ProfileKind, RelationKind, Rgb};
+use crate::model::{Aabb, FaultId, ProfileKind, Rgb};
 use crate::Checked;
 use network::{ModelInfo, Network, Part, RelationRecord};
 
@@ -150,8 +150,8 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
     // move each fault's parts (so that a displaced part still fills the
     // bounds), and to the bounds themselves after the interactions; a body
     // the interactions leave as it is, to the bounds at once.
-    let margins = interaction_margins(model);
-    let touched = touched(model);
+    let margins = interaction_margins(checked);
+    let touched = touched(checked);
     if let Some(bounds) = model.frame.bounds {
         let clipped: Vec<Result<(), Diagnostic>> = timings.record("clip", || {
             geometry
@@ -236,7 +236,7 @@ pub fn build(checked: &Checked, timings: &mut Timings) -> Result<Built, Vec<Diag
                     mesh: if touched[g.id.index()] { mesh } else { &empty },
                 })
                 .collect();
-            let out = interact::interact(model, spans, sources, snap, bounds);
+            let out = interact::interact(checked, sources, snap, bounds);
             (out, start.elapsed())
         },
     );
@@ -339,13 +339,13 @@ fn grown(
 /// Per fault (by index): whether the interactions change its body (it is
 /// cut, or it abuts another). The others are clipped to the bounds once,
 /// before the consistency checks, which then see the body the output gets.
-fn touched(model: &crate::model::Model) -> Vec<bool> {
-    let mut touched = vec![false; model.faults.len()];
-    for r in &model.relations {
-        match r.kind {
-            RelationKind::Cuts { .. } => touched[r.older.index()] = true,
-            RelationKind::Abuts => touched[r.younger.index()] = true,
-            RelationKind::After => {}
+fn touched(checked: &Checked) -> Vec<bool> {
+    let mut touched = vec![false; checked.model().faults.len()];
+    for r in &checked.plan.relations {
+        match *r {
+            Resolved::Cut { older, .. } => touched[older.index()] = true,
+            Resolved::Abut { younger, .. } => touched[younger.index()] = true,
+            Resolved::After { .. } => {}
         }
     }
     touched
@@ -354,14 +354,14 @@ fn touched(model: &crate::model::Model) -> Vec<bool> {
 /// Per fault (by index): how far its parts can be moved by the cuts of
 /// younger faults (each moves a hanging wall by at most its slip, and the
 /// moves add up), plus the largest thickness.
-fn interaction_margins(model: &crate::model::Model) -> Vec<f64> {
+fn interaction_margins(checked: &Checked) -> Vec<f64> {
+    let model = checked.model();
     let norm = |s: [f64; 3]| (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
     let thick = model.faults.iter().map(|f| f.thickness).fold(0.0, f64::max);
     let mut margins = vec![thick; model.faults.len()];
-    for r in &model.relations {
-        if let RelationKind::Cuts { slip, .. } = &r.kind {
-            let slip = slip.or(model.faults[r.younger.index()].slip);
-            margins[r.older.index()] += norm(slip.unwrap_or([0.0; 3]));
+    for r in &checked.plan.relations {
+        if let Resolved::Cut { older, slip, .. } = *r {
+            margins[older.index()] += norm(slip);
         }
     }
     margins
@@ -468,7 +468,8 @@ fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<interact::Porti
             },
         })
         .collect();
-    let relations = model
+    let relations = checked
+        .plan
         .relations
         .iter()
         .map(|r| relation_record(model, r))
@@ -481,50 +482,25 @@ fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<interact::Porti
     }
 }
 
-/// A relation with DSL.md's defaults applied: slip from the relation, else the
-/// younger fault, else zero; mode as given, else small when |slip| <= t_Y.
-fn relation_record(model: &crate::model::Model, r: &crate::model::Relation) -> RelationRecord {
-    let younger = &model.faults[r.younger.index()];
-    let older = &model.faults[r.older.index()];
-    let (mode, slip) = match &r.kind {
-        RelationKind::Cuts { mode, slip } => {
-            let slip = slip.or(younger.slip).unwrap_or([0.0; 3]);
-            let length = slip.iter().map(|c| c * c).sum::<f64>().sqrt();
-            let mode = mode.unwrap_or(if length <= younger.thickness {
-                CutMode::Small
-            } else {
-                CutMode::Large
-            });
-            let mode = match mode {
-                CutMode::Small => "small",
-                CutMode::Large => "large",
-            };
-            (Some(mode), Some(slip))
-        }
+/// A relation as the outputs report it (the plan has applied DSL.md's
+/// defaults).
+fn relation_record(model: &crate::model::Model, r: &Resolved) -> RelationRecord {
+    let (mode, slip) = match *r {
+        Resolved::Cut { mode, slip, .. } => (Some(mode.keyword()), Some(slip)),
         _ => (None, None),
     };
+    let kind = match r {
+        Resolved::Cut { .. } => "cuts",
+        Resolved::Abut { .. } => "abuts",
+        Resolved::After { .. } => "after",
+    };
     RelationRecord {
-        younger: younger.name.clone(),
-        older: older.name.clone(),
-        kind: r.kind.verb(),
+        younger: model.fault(r.younger()).name.clone(),
+        older: model.fault(r.older()).name.clone(),
+        kind,
         mode,
         slip,
         measured: None,
-    }
-}
-
-fn point(p: [f64; 3]) -> String {
-    format!("({}, {}, {})", round(p[0]), round(p[1]), round(p[2]))
-}
-
-/// Rounds for a message: three decimals, no trailing zeros.
-fn round(x: f64) -> String {
-    let s = format!("{:.3}", x);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.into()
     }
 }
 

@@ -1,10 +1,13 @@
-//! The check stage: the precedence graph of a model, its cycles, and the
-//! construction order that the build follows.
+//! The check stage: the precedence graph of a model, its cycles, the
+//! construction order, and every relation resolved with DSL.md's defaults
+//! (the [`Plan`] the construction follows).
 
 mod cycles;
 mod dot;
+mod resolve;
 
 pub use dot::to_dot;
+pub use resolve::{resolve, small_cuts_with_large_slip, Resolved, SMALL_SLIP_FACTOR};
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -13,16 +16,55 @@ use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::Direction;
 
 use crate::diag::Diagnostic;
-use crate::model::{FaultId, Model, SourceMap};
+use crate::model::lower::Lowered;
+use crate::model::{FaultId, Model, PerFault, RelationId, SourceMap};
+
+/// A model that passed the front end: checked and ordered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checked {
+    pub lowered: Lowered,
+    pub plan: Plan,
+}
+
+impl Checked {
+    pub fn model(&self) -> &Model {
+        &self.lowered.model
+    }
+
+    /// Where the model's items were written, for diagnostics.
+    pub fn spans(&self) -> &SourceMap {
+        &self.lowered.spans
+    }
+}
 
 /// The precedence graph: a node per fault (node index == `FaultId`), an edge
 /// older -> younger per relation, weighted with the relation's index.
 pub type PrecedenceGraph = DiGraph<FaultId, usize>;
 
-/// What the build follows: the faults in construction order.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// What the construction follows: the faults in construction order and
+/// every relation resolved. It holds no spans, so reshuffling the source
+/// gives an equal plan.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
     pub order: Vec<FaultId>,
+    /// Each fault's place in `order`.
+    pub rank: PerFault<usize>,
+    /// Indexed by [`RelationId`], in the model's (younger, older) order.
+    pub relations: Vec<Resolved>,
+}
+
+impl Plan {
+    pub fn relation(&self, id: RelationId) -> &Resolved {
+        &self.relations[id.index()]
+    }
+
+    /// Every resolved relation with its id.
+    pub fn relations(&self) -> impl ExactSizeIterator<Item = (RelationId, &Resolved)> {
+        self.relations
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (RelationId(k as u32), r))
+    }
 }
 
 /// Builds the precedence graph of a model.
@@ -48,8 +90,15 @@ pub fn plan(model: &Model, spans: &SourceMap) -> Result<Plan, Vec<Diagnostic>> {
     if !cycles.is_empty() {
         return Err(cycles);
     }
+    let order = order(&g).expect("an acyclic graph has a topological order");
+    let mut rank = PerFault::filled(model.faults.len(), 0);
+    for (r, &id) in order.iter().enumerate() {
+        rank[id] = r;
+    }
     Ok(Plan {
-        order: order(&g).expect("an acyclic graph has a topological order"),
+        order,
+        rank,
+        relations: model.relations.iter().map(|r| resolve(model, r)).collect(),
     })
 }
 
