@@ -14,8 +14,8 @@ mod generate;
 fn build_glb(src: &str) -> usize {
     let (checked, _) = faultline::check(src);
     let checked = checked.expect("model checks");
-    let built = faultline::build::build(&checked, &mut faultline::build::Timings::default())
-        .expect("model builds");
+    let built =
+        faultline::construct::construct(&checked, &Default::default()).expect("model builds");
     faultline::emit::gltf::glb(&built.network)
         .expect("glb")
         .len()
@@ -25,7 +25,7 @@ fn build_glb(src: &str) -> usize {
 fn builds(src: &str) -> Result<(), String> {
     let (checked, _) = faultline::check(src);
     let checked = checked.ok_or("the model has errors")?;
-    faultline::build::build(&checked, &mut faultline::build::Timings::default())
+    faultline::construct::construct(&checked, &Default::default())
         .map(|_| ())
         .map_err(|d| d.first().map_or(String::new(), |d| d.message.clone()))
 }

@@ -282,6 +282,22 @@ pub fn render_json(diags: &[Diagnostic], file: &str, source: &str) -> String {
     out
 }
 
+/// A number for a message: three decimals, no trailing zeros, never `-0`.
+pub fn round(x: f64) -> String {
+    let s = format!("{:.3}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// A point for a message: `(x, y, z)`, each as [`round`] writes it.
+pub fn point(p: [f64; 3]) -> String {
+    format!("({}, {}, {})", round(p[0]), round(p[1]), round(p[2]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -303,20 +319,4 @@ mod tests {
         sort(&mut d);
         assert_eq!(d[0].message, "a");
     }
-}
-
-/// A number for a message: three decimals, no trailing zeros, never `-0`.
-pub fn round(x: f64) -> String {
-    let s = format!("{:.3}", x);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.into()
-    }
-}
-
-/// A point for a message: `(x, y, z)`, each as [`round`] writes it.
-pub fn point(p: [f64; 3]) -> String {
-    format!("({}, {}, {})", round(p[0]), round(p[1]), round(p[2]))
 }

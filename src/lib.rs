@@ -7,9 +7,13 @@
 //! Each stage owns its types and hands the next one its result or diagnostics;
 //! [`check`] runs the front end, the CLI is a thin layer over these functions.
 
-pub mod build;
 pub mod check;
 pub mod cli;
+pub mod construct;
+/// The construction stage's old name, kept only until the SVG back end
+/// (being split into `src/emit/svg/`) names `construct`.
+#[doc(hidden)]
+pub(crate) use construct as build;
 pub mod diag;
 pub mod diff;
 pub mod emit;

@@ -4,14 +4,15 @@
 mod common;
 use common::faultline;
 
-use faultline::build::{build, network::Network, Built, Timings};
+use faultline::construct::{construct, network::Network, Built, ConstructOptions};
 
 use common::generate;
 
 fn built(src: &str) -> Built {
     let (checked, diags) = faultline::check(src);
     let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
 /// The stems of every `.fault` file in `examples/`.
@@ -430,7 +431,7 @@ fn build_diagnostics_render_as_snapshots() {
         let src = std::fs::read_to_string(&path).unwrap();
         let (checked, front) = faultline::check(&src);
         assert!(checked.is_some(), "{name}: front end failed: {front:?}");
-        let diags = match build(&checked.unwrap(), &mut Timings::default()) {
+        let diags = match construct(&checked.unwrap(), &ConstructOptions::default()) {
             Ok(b) => b.warnings,
             Err(errors) => errors,
         };

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use faultline::build::{build, Built, Timings};
+use faultline::construct::{construct, Built, ConstructOptions};
 use faultline::diff::{self, Change, Value};
 use faultline::Checked;
 
@@ -25,7 +25,7 @@ fn checked(name: &str) -> Checked {
 }
 
 fn built(c: &Checked) -> Built {
-    build(c, &mut Timings::default()).expect("builds")
+    construct(c, &ConstructOptions::default()).expect("builds")
 }
 
 /// The whole diff of two inputs (models and builds).

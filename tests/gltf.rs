@@ -5,7 +5,7 @@
 mod common;
 use common::part;
 
-use faultline::build::network::{ModelInfo, Network};
+use faultline::construct::network::{ModelInfo, Network};
 use faultline::emit::gltf::{
     glb, gltf_separate, json_chunk, srgb_to_linear, GltfError, GENERATOR, ROUGHNESS,
 };

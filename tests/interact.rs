@@ -4,14 +4,15 @@
 
 mod common;
 
-use faultline::build::{build, network::Part, Built, Timings};
+use faultline::construct::{construct, network::Part, Built, ConstructOptions};
 use faultline::geometry::cut::{self, Feet, Zone};
 use faultline::geometry::foot::Projector;
 
 fn built(src: &str) -> Built {
     let (checked, diags) = faultline::check(src);
     let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
 fn example(name: &str) -> String {
@@ -83,7 +84,7 @@ fn x_plane(x0: f64) -> Plane {
     )
 }
 
-fn measured(b: &Built, younger: &str) -> faultline::build::network::Measurement {
+fn measured(b: &Built, younger: &str) -> faultline::construct::network::Measurement {
     b.relations
         .iter()
         .find(|r| r.younger == younger)
@@ -252,7 +253,7 @@ fn with_zero_slip_the_parts_and_the_zone_share_conserve_the_older_volume() {
         let v_parts: f64 = parts(&b, x).iter().map(|p| p.mesh.volume()).sum();
         let x_body = &parts(&whole, x)[0].mesh;
         let fault = model.faults.iter().find(|f| f.name == y).unwrap();
-        let surface = faultline::build::surface::surface(fault).unwrap();
+        let surface = faultline::construct::surface::surface(fault).unwrap();
         let grid = surface.grid(
             fault.resolution.0 as usize,
             fault.resolution.1 as usize,

@@ -117,7 +117,7 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
         if check_only {
             println!("{}", path.display());
             code = code.max(FAILED);
-        } else if let Err(e) = crate::build::output::write_atomic(path, formatted.as_bytes()) {
+        } else if let Err(e) = crate::construct::output::write_atomic(path, formatted.as_bytes()) {
             r.failure(&format!("cannot write {}: {e}", path.display()));
             code = USAGE;
         }
@@ -188,14 +188,15 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         return USAGE;
     };
     let name = path.display().to_string();
-    let mut timings = crate::build::Timings::default();
+    let mut timings = crate::construct::Timings::default();
     let (checked, diags) = timings.record("check", || crate::check(&source));
     r.diagnostics(&name, &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);
         return FAILED;
     };
-    let built = match crate::build::build(&checked, &mut timings) {
+    let built = match crate::construct::construct_timed(&checked, &Default::default(), &mut timings)
+    {
         Ok(b) => b,
         Err(errors) => {
             r.diagnostics(&name, &source, &errors);
@@ -222,7 +223,9 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             .iter()
             .map(|f| (opts.out_dir.join(&f.name), &f.bytes[..]))
             .collect();
-        match timings.record("write", || crate::build::output::write_all_atomic(&staged)) {
+        match timings.record("write", || {
+            crate::construct::output::write_all_atomic(&staged)
+        }) {
             Ok(()) => {
                 for (p, bytes) in &staged {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());

@@ -1,8 +1,8 @@
 //! The builds compared: relations as the build applies them, and parts.
 
 use super::{merge, Change, Lengths, Value, RELATIVE};
-use crate::build::network::{Part, RelationRecord};
-use crate::build::Built;
+use crate::construct::network::{Part, RelationRecord};
+use crate::construct::Built;
 
 pub(super) fn changes(old: &Built, new: &Built) -> Vec<Change> {
     let len = Lengths::new(old.network.info.tolerance, new.network.info.tolerance);

@@ -7,7 +7,7 @@
 //!   thickness, slip, label, colour), the construction order and the profiles;
 //! - [`builds`] compares two [`Built`] networks: the relations as the build
 //!   applies them (mode and slip after the defaults) and the parts, matched by
-//!   [`Part::name`](crate::build::network::Part::name), by volume and area.
+//!   [`Part::name`](crate::construct::network::Part::name), by volume and area.
 //!
 //! [`diff`] runs both (it builds the two models) and returns a [`Diff`]: a
 //! list of typed [`Change`]s in a fixed order (model, faults by name, relations
@@ -28,7 +28,7 @@ mod text;
 
 use serde::Serialize;
 
-use crate::build::{Built, Timings};
+use crate::construct::{construct, Built, ConstructOptions};
 use crate::diag::Diagnostic;
 use crate::emit::manifest::Rounder;
 use crate::Checked;
@@ -263,8 +263,8 @@ pub fn builds(old: &Built, new: &Built) -> Vec<Change> {
 pub fn diff(old: &Checked, new: &Checked) -> Result<Diff, BuildFailed> {
     let mut changes = models(old, new);
     if old.model() != new.model() {
-        let a = crate::build::build(old, &mut Timings::default());
-        let b = crate::build::build(new, &mut Timings::default());
+        let a = construct(old, &ConstructOptions::default());
+        let b = construct(new, &ConstructOptions::default());
         match (a, b) {
             (Ok(a), Ok(b)) => changes.extend(builds(&a, &b)),
             (a, b) => {

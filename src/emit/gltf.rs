@@ -50,7 +50,7 @@ use json::validation::{Checked::Valid, USize64};
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::build::network::{Network, Part};
+use crate::construct::network::{Network, Part};
 
 /// `asset.generator`.
 pub const GENERATOR: &str = concat!("faultline ", env!("CARGO_PKG_VERSION"));

@@ -9,7 +9,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use super::OutputFile;
-use crate::build::network::{Measurement, Network, RelationRecord};
+use crate::construct::network::{Measurement, Network, RelationRecord};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 #[derive(Serialize)]

@@ -1,12 +1,12 @@
-//! The back ends: a built [`Network`](crate::build::network::Network) written
+//! The back ends: a built [`Network`](crate::construct::network::Network) written
 //! out as files. Each back end only reads the network; none knows the syntax.
 
 pub mod gltf;
 pub mod manifest;
 pub mod svg;
 
-use crate::build::network::Network;
-use crate::build::Built;
+use crate::construct::network::Network;
+use crate::construct::Built;
 use crate::geometry::section::{section_mesh, Section, SectionPlane, Shape};
 
 /// Which 3-D container to write.

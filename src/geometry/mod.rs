@@ -8,6 +8,7 @@ pub mod clip;
 pub mod cut;
 pub mod foot;
 pub mod intersect;
+pub mod junction;
 pub mod mesh;
 pub mod nurbs;
 pub mod sampled;

@@ -44,8 +44,8 @@ pub fn part(
     color: [f64; 3],
     thickness: f64,
     mesh: faultline::geometry::mesh::TriMesh,
-) -> faultline::build::network::Part {
-    faultline::build::network::Part {
+) -> faultline::construct::network::Part {
+    faultline::construct::network::Part {
         name: name.to_string(),
         fault: fault.to_string(),
         sides: Vec::new(),

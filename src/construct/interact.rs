@@ -28,14 +28,16 @@ use crate::check::{Checked, Resolved};
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::cut::{self, Piece, Side, Zone};
 use crate::geometry::foot::Projector;
+use crate::geometry::junction::{distances, Displacement, Junction};
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, dist, dot, norm, scale, sub, unit};
+use crate::geometry::vec3::{add, norm, unit};
 use crate::model::CutMode;
-use crate::model::{FaultId, Model, RelationKind};
+use crate::model::{FaultId, Model, PerFault, RelationId, RelationKind};
 
+use super::bodies::FaultGeometry;
 use super::network::Measurement;
 
 /// One fault as the stage receives it, in construction order.
@@ -61,7 +63,7 @@ pub struct Portion {
 /// the measurements of each cut (by relation index) and warnings.
 pub struct Interacted {
     pub parts: Vec<Vec<Portion>>,
-    pub measured: Vec<(usize, Measurement)>,
+    pub measured: Vec<(RelationId, Measurement)>,
     pub warnings: Vec<Diagnostic>,
 }
 
@@ -72,8 +74,37 @@ struct CutJob {
     slip: [f64; 3],
 }
 
-/// Runs every relation of `model` on `sources` (in construction order).
-/// `snap` is how close to a face a vertex is moved onto it; `bounds` limits
+/// What the stage reads of each fault, in construction order: a body the
+/// interactions leave as it is gets an empty mesh (it goes to the output as
+/// it is).
+pub(super) fn sources<'a>(
+    checked: &Checked,
+    geometry: &'a [FaultGeometry],
+    surfaces: &'a [Surface],
+    meshes: &'a [TriMesh],
+    touched: &PerFault<bool>,
+) -> Vec<Source<'a>> {
+    static EMPTY: TriMesh = TriMesh {
+        positions: Vec::new(),
+        normals: Vec::new(),
+        triangles: Vec::new(),
+    };
+    geometry
+        .iter()
+        .zip(surfaces)
+        .zip(meshes)
+        .map(|((g, surface), mesh)| Source {
+            id: g.id,
+            surface,
+            grid: &g.grid,
+            thickness: checked.model().fault(g.id).thickness,
+            mesh: if touched[g.id] { mesh } else { &EMPTY },
+        })
+        .collect()
+}
+
+/// Runs every relation of the model on `sources` (in construction order).
+/// `snap` is how close to a face a vertex is moved onto it; the bounds limit
 /// the measured traces.
 ///
 /// A relation changes only the parts of one fault (the older one of a cut,
@@ -85,9 +116,9 @@ pub fn interact(
     checked: &Checked,
     sources: Vec<Source<'_>>,
     snap: f64,
-    bounds: Option<([f64; 3], [f64; 3])>,
 ) -> Result<Interacted, Vec<Diagnostic>> {
     let (model, spans, plan) = (checked.model(), checked.spans(), &checked.plan);
+    let bounds = model.frame.bounds.map(|b| (b.min, b.max));
     let rank = &plan.rank;
     let projectors: Vec<Projector> = sources
         .par_iter()
@@ -104,7 +135,7 @@ pub fn interact(
     // One fault's parts, measurements, warnings and errors.
     type Built = (
         Vec<Portion>,
-        Vec<(usize, Measurement)>,
+        Vec<(RelationId, Measurement)>,
         Vec<Keyed>,
         Vec<Keyed>,
     );
@@ -161,7 +192,7 @@ pub fn interact(
                             warnings.push(((y, 1, x), slit_warning(model, spans, &job)));
                         }
                         own = done.portions;
-                        measured.push((k, done.measurement));
+                        measured.push((RelationId(k as u32), done.measurement));
                     }
                     Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
                 }
@@ -245,8 +276,9 @@ fn cut_fault(
         CutMode::Large => y.half,
         CutMode::Small => y.half + reach + x_spacing,
     };
+    let junction = Junction { y, bounds };
     let d = distances(g.nu, g.nv, &g.positions, y, &[0.0, measured_at]);
-    let trace = level_trace(g.nu, g.nv, &g.positions, &d, 0.0, y, bounds);
+    let trace = junction.level_trace((g.nu, g.nv), &g.positions, &d, 0.0);
     // Crossing only Y's continuation past its edge: they do not meet (W0702
     // says so); X is left as it is. Crossing Y and its continuation: Y ends
     // inside X, a slit.
@@ -328,13 +360,14 @@ fn cut_fault(
     let (offset, expected) = if slit || apart {
         (None, None)
     } else {
-        offset(older, &d, y, mode, slip, reach, bounds, measured_at)
+        let moved = match mode {
+            CutMode::Large => Displacement::Rigid { slip },
+            CutMode::Small => Displacement::Drag { slip, reach },
+        };
+        junction.offset(g, &d, moved, measured_at)
     };
     let measurement = Measurement {
-        mode: match mode {
-            CutMode::Small => "small",
-            CutMode::Large => "large",
-        },
+        mode: mode.keyword(),
         projected_slip: slip,
         intersection_length: length + 0.0,
         on_surface_deviation: deviation,
@@ -346,165 +379,6 @@ fn cut_fault(
         measurement,
         slit,
     })
-}
-
-/// Signed distances to Y's mid-surface of a sampled surface (`nu` x `nv`
-/// samples), for its traces at `levels`: exact (from the foot) where a level
-/// may be within two sample spacings (the distance changes by at most about
-/// twice the distance moved, allowing for Y's tangent continuation past its
-/// edges), so both ends of every grid edge that crosses a level are exact.
-/// Elsewhere the value is only on the right side of every level: the quick
-/// distance from the nearest sample's tangent plane, or, where the last
-/// point valued is far enough from every level, that point's value.
-fn distances(nu: usize, nv: usize, positions: &[[f64; 3]], y: &Zone, levels: &[f64]) -> Vec<f64> {
-    let near = 2.0 * spacing(nu, nv, positions) + y.proj.margin();
-    let clear = |d: f64, by: f64| levels.iter().all(|&l| (d - l).abs() > by);
-    let mut hint = (0, 0);
-    // The last point valued, its value and the value's error bound.
-    let mut last: Option<([f64; 3], f64, f64)> = None;
-    positions
-        .iter()
-        .map(|&p| {
-            if let Some((q, dq, err)) = last {
-                if clear(dq, 2.0 * dist(p, q) + near + err) {
-                    return dq;
-                }
-            }
-            let quick = y.proj.side_hint(p, &mut hint);
-            let err = y.proj.hint_error(quick);
-            let (d, err) = if clear(quick, near.max(err)) {
-                (quick, err)
-            } else {
-                (y.proj.foot_near(p, &mut hint).distance, 0.0)
-            };
-            last = Some((p, d, err));
-            d
-        })
-        .collect()
-}
-
-/// The largest distance between neighbouring samples of a grid.
-fn spacing(nu: usize, nv: usize, positions: &[[f64; 3]]) -> f64 {
-    let at = |i: usize, j: usize| positions[i * nv + j];
-    let mut s: f64 = 0.0;
-    for i in 0..nu {
-        for j in 0..nv {
-            if i + 1 < nu {
-                s = s.max(dist(at(i, j), at(i + 1, j)));
-            }
-            if j + 1 < nv {
-                s = s.max(dist(at(i, j), at(i, j + 1)));
-            }
-        }
-    }
-    s
-}
-
-/// A segment of a trace on Y, inside the bounds.
-struct TracePiece {
-    segment: [[f64; 3]; 2],
-    /// Both ends project onto Y proper (not its continuation).
-    on_y: bool,
-    /// Y's normal at the first end's foot.
-    normal: [f64; 3],
-    /// The foot point on Y's mid-surface of each end.
-    feet: [[f64; 3]; 2],
-}
-
-/// Where a sampled surface crosses `d = level` of Y, inside the bounds.
-fn level_trace(
-    nu: usize,
-    nv: usize,
-    positions: &[[f64; 3]],
-    d: &[f64],
-    level: f64,
-    y: &Zone,
-    bounds: Option<([f64; 3], [f64; 3])>,
-) -> Vec<TracePiece> {
-    let values: Vec<f64> = d.iter().map(|x| x - level).collect();
-    let mut hint = (0, 0);
-    trace::zero_segments(nu, nv, positions, &values)
-        .into_iter()
-        .filter(|s| within(bounds, s[0]) && within(bounds, s[1]))
-        .map(|s| {
-            let f0 = y.proj.foot_near(s[0], &mut hint);
-            let f1 = y.proj.foot_near(s[1], &mut hint);
-            TracePiece {
-                segment: s,
-                on_y: f0.inside && f1.inside,
-                normal: f0.normal,
-                feet: [f0.point, f1.point],
-            }
-        })
-        .collect()
-}
-
-/// Vector-Link, measured: the hanging-wall side of X as the cut displaced it
-/// and X undisplaced, both crossing the same face of Y (the hanging-wall face
-/// for a large cut, the drag's reach for a small one); their traces, footed
-/// onto Y, differ by the displacement alone (the traces of one surface on
-/// two faces would also differ by the thickness over the angle between the
-/// faults). Returns the median distance of the displaced trace's points from
-/// the undisplaced trace, and the projected slip's component across that
-/// trace, which it should equal.
-#[allow(clippy::too_many_arguments)]
-fn offset(
-    x: &Source,
-    // Distances of X's samples, exact near `level`.
-    d: &[f64],
-    y: &Zone,
-    mode: CutMode,
-    slip: [f64; 3],
-    reach: f64,
-    bounds: Option<([f64; 3], [f64; 3])>,
-    level: f64,
-) -> (Option<f64>, Option<f64>) {
-    let g = x.grid;
-    let moved = match mode {
-        CutMode::Large => g
-            .positions
-            .iter()
-            .map(|&p| add(p, slip))
-            .collect::<Vec<_>>(),
-        CutMode::Small => {
-            let mut m = TriMesh {
-                positions: g.positions.clone(),
-                normals: g.normals.clone(),
-                triangles: Vec::new(),
-            };
-            cut::drag(&mut m, y, slip, reach, None);
-            m.positions
-        }
-    };
-    let dm = distances(g.nu, g.nv, &moved, y, &[level]);
-    let feet = |t: Vec<TracePiece>| -> Vec<[[f64; 3]; 2]> {
-        t.into_iter().filter(|t| t.on_y).map(|t| t.feet).collect()
-    };
-    let hw = feet(level_trace(g.nu, g.nv, &moved, &dm, level, y, bounds));
-    let fw = feet(level_trace(g.nu, g.nv, &g.positions, d, level, y, bounds));
-    if hw.is_empty() || fw.is_empty() {
-        return (None, None);
-    }
-    // Across the undisplaced trace: the slip without its component along it.
-    let along = fw.iter().map(|s| sub(s[1], s[0])).fold([0.0; 3], |acc, e| {
-        let e = if dot(acc, e) < 0.0 { scale(e, -1.0) } else { e };
-        add(acc, e)
-    });
-    let expected = unit(along).map(|t| norm(sub(slip, scale(t, dot(slip, t)))));
-    // The median: robust to the ends, where the bounds trim the two traces
-    // differently.
-    let mut ds: Vec<f64> = hw
-        .iter()
-        .map(|s| trace::distance_to(&fw, s[0]))
-        .filter(|d| d.is_finite())
-        .collect();
-    ds.sort_by(f64::total_cmp);
-    (ds.get(ds.len() / 2).copied(), expected)
-}
-
-/// Whether `p` lies in the closed box (everywhere without one).
-fn within(bounds: Option<([f64; 3], [f64; 3])>, p: [f64; 3]) -> bool {
-    bounds.is_none_or(|(lo, hi)| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]))
 }
 
 fn cut_failed(

@@ -45,14 +45,17 @@ use std::collections::BTreeMap;
 use nalgebra::{Matrix3, SymmetricEigen};
 use rayon::prelude::*;
 
+use super::bodies::FaultGeometry;
+use super::failure::{all_or_errors, AtFault, Failed};
+use crate::check::Checked;
 use crate::check::Resolved;
 use crate::diag::{self, codes, point, round, Diagnostic};
 use crate::geometry::bvh::{Aabb as Box3, Bvh};
+use crate::geometry::clip;
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
-use crate::model::{Aabb, FaultId, Model, RelationKind, SourceMap};
-use crate::Checked;
+use crate::model::{Aabb, FaultId, Model, PerFault, RelationKind, SourceMap};
 
 /// Triangles whose oriented normal makes more than this cosine with the
 /// contact's principal direction count toward the mean normal (about 37
@@ -140,11 +143,40 @@ const GROUP: usize = 256;
 /// reads it and dropped after the last. Each check's answer is its own, and
 /// the warnings are sorted at the end, so the grouping changes nothing in
 /// the output.
-pub(super) fn check<'m>(
+pub(super) fn check(
+    checked: &Checked,
+    geometry: &[FaultGeometry],
+    meshes: &[TriMesh],
+    touched: &PerFault<bool>,
+) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
+    let bodies: Vec<(FaultId, &TriMesh)> = geometry
+        .iter()
+        .zip(meshes)
+        .map(|(g, m)| (g.id, m))
+        .collect();
+    // On the bodies as the bounds clip them (before any interaction), each
+    // made when the checks first need it.
+    let exact = |i: usize| -> Result<Cow<'_, TriMesh>, Diagnostic> {
+        let (id, mesh) = bodies[i];
+        match checked.model().frame.bounds {
+            Some(b) if touched[id] => {
+                let closed = checked.model().fault(id).thickness > 0.0;
+                clip::clip_borrowed(mesh, b.min, b.max, closed).at_fault(checked, id, Failed::Clip)
+            }
+            // Not touched by the interactions: clipped to the bounds already.
+            _ => Ok(Cow::Borrowed(mesh)),
+        }
+    };
+    check_bodies(checked, &bodies, exact)
+}
+
+/// [`check`] on `bodies` in construction order, `exact(i)` making body `i`
+/// as the bounds clip it.
+fn check_bodies<'m>(
     checked: &Checked,
     bodies: &[(FaultId, &'m TriMesh)],
-    exact: impl Fn(usize) -> Cow<'m, TriMesh> + Sync,
-) -> Vec<Diagnostic> {
+    exact: impl Fn(usize) -> Result<Cow<'m, TriMesh>, Diagnostic> + Sync,
+) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
     let model = checked.model();
     let spans = &checked.lowered.spans;
     let mut rank = vec![usize::MAX; model.faults.len()];
@@ -209,11 +241,11 @@ pub(super) fn check<'m>(
             .collect();
         needed.sort_unstable();
         needed.dedup();
-        let made: Vec<(usize, Fault)> = needed
+        let made: Vec<Result<(usize, Fault), Diagnostic>> = needed
             .par_iter()
-            .map(|&i| (i, Fault::new(bodies[i].0, exact(i), bounds.as_ref())))
+            .map(|&i| Ok((i, Fault::new(bodies[i].0, exact(i)?, bounds.as_ref()))))
             .collect();
-        for (i, f) in made {
+        for (i, f) in all_or_errors(made)? {
             live[i] = Some(f);
         }
         let cx = Cx {
@@ -248,7 +280,7 @@ pub(super) fn check<'m>(
         spans,
     ));
     diag::sort(&mut out);
-    out
+    Ok(out)
 }
 
 /// What every check reads.

@@ -1,0 +1,135 @@
+//! The construction stage: the checked model turned into geometry, fault by
+//! fault in construction order, and handed to the back ends as a
+//! [`Network`](network::Network).
+//!
+//! Stages, one file each: the fault bodies ([`bodies`]: surface, sampled
+//! grid, body, clipped to the bounds), the consistency checks on those
+//! bodies ([`consistency`]) side by side with the interactions ([`interact`]:
+//! abuts and cuts), the parts clipped to the bounds, and the assembly
+//! ([`assemble`]: names, colours, warnings, relations).
+
+mod assemble;
+mod bodies;
+mod consistency;
+mod failure;
+pub mod interact;
+pub mod network;
+pub mod output;
+pub mod surface;
+mod timings;
+
+pub use timings::Timings;
+
+use crate::check::Checked;
+use crate::diag::Diagnostic;
+use crate::geometry::mesh::TriMesh;
+use crate::geometry::nurbs::Surface;
+use crate::geometry::section::ProfileSpec;
+use bodies::FaultGeometry;
+use network::{Network, RelationRecord};
+
+/// What the construction takes as fixed; `default()` is what the CLI uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstructOptions {
+    /// Vertices within this share of the model tolerance of a cutting
+    /// zone's face are moved onto it.
+    pub snap_fraction: f64,
+}
+
+impl Default for ConstructOptions {
+    fn default() -> Self {
+        ConstructOptions { snap_fraction: 0.1 }
+    }
+}
+
+/// A built network with the warnings the geometry raised.
+#[derive(Debug)]
+pub struct Built {
+    pub network: Network,
+    /// The sections to draw, sorted by name.
+    pub profiles: Vec<ProfileSpec>,
+    /// The relations, sorted by (younger, older).
+    pub relations: Vec<RelationRecord>,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Constructs every fault of a checked model. Errors (a surface that cannot
+/// be built) come back as diagnostics and nothing is built.
+pub fn construct(checked: &Checked, options: &ConstructOptions) -> Result<Built, Vec<Diagnostic>> {
+    construct_timed(checked, options, &mut Timings::default())
+}
+
+/// [`construct`], recording each stage's wall-clock time.
+pub fn construct_timed(
+    checked: &Checked,
+    options: &ConstructOptions,
+    timings: &mut Timings,
+) -> Result<Built, Vec<Diagnostic>> {
+    let bounds = checked.model().frame.bounds;
+    let surfaces = timings.record("surfaces", || bodies::surfaces(checked))?;
+    let mut geometry = timings.record("bodies", || bodies::bodies(checked, &surfaces))?;
+    if let Some(b) = &bounds {
+        timings.record("clip", || bodies::clip_bodies(checked, b, &mut geometry))?;
+    }
+    let meshes: Vec<TriMesh> = geometry
+        .iter_mut()
+        .map(|g| std::mem::take(&mut g.body.mesh))
+        .collect();
+    let (consistency, interacted) =
+        side_by_side(checked, options, &geometry, &surfaces, &meshes, timings);
+    let interacted = interacted?;
+    let consistency = consistency?;
+    let mut parts = interacted.parts;
+    // A body the interactions leave as it is goes to the output as it is
+    // (clipped to the bounds above).
+    let touched = bodies::touched(checked);
+    for ((portions, mesh), g) in parts.iter_mut().zip(meshes).zip(&geometry) {
+        if !touched[g.id] {
+            *portions = vec![interact::Portion {
+                sides: Vec::new(),
+                mesh,
+            }];
+        }
+    }
+    if let Some(b) = &bounds {
+        timings.record("clip to bounds", || {
+            bodies::clip_parts(checked, b, &geometry, &mut parts)
+        })?;
+    }
+    let geometry = geometry.into_iter().zip(parts).collect();
+    let mut built = timings.record("assemble", || assemble::assemble(checked, geometry));
+    built.warnings.extend(consistency);
+    built.warnings.extend(interacted.warnings);
+    assemble::attach_measurements(&mut built, interacted.measured);
+    Ok(built)
+}
+
+/// A stage's result, or the errors that stop the construction.
+type Staged<T> = Result<T, Vec<Diagnostic>>;
+
+/// The consistency checks and the interactions read the same bodies and
+/// write nothing the other reads: they run side by side, so that each fills
+/// the other's idle threads.
+fn side_by_side(
+    checked: &Checked,
+    options: &ConstructOptions,
+    geometry: &[FaultGeometry],
+    surfaces: &[Surface],
+    meshes: &[TriMesh],
+    timings: &mut Timings,
+) -> (Staged<Vec<Diagnostic>>, Staged<interact::Interacted>) {
+    let touched = bodies::touched(checked);
+    let ((consistency, consistency_time), (interacted, interact_time)) = rayon::join(
+        || timings::timed(|| consistency::check(checked, geometry, meshes, &touched)),
+        || {
+            timings::timed(|| {
+                let sources = interact::sources(checked, geometry, surfaces, meshes, &touched);
+                let snap = options.snap_fraction * checked.model().frame.tolerance;
+                interact::interact(checked, sources, snap)
+            })
+        },
+    );
+    timings.push("consistency", consistency_time);
+    timings.push("interact", interact_time);
+    (consistency, interacted)
+}
