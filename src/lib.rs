@@ -10,10 +10,14 @@
 pub mod check;
 pub mod cli;
 pub mod construct;
-/// The construction stage's old name, kept only until the SVG back end
-/// (being split into `src/emit/svg/`) names `construct`.
-#[doc(hidden)]
-pub(crate) use construct as build;
+/// Transitional (issue 11): what `src/emit/svg.rs` imports as
+/// `crate::build::network::Network`, until the SVG back end (being split
+/// into `src/emit/svg/`) reads the typed network; see [`emit::named`].
+pub(crate) mod build {
+    pub mod network {
+        pub use crate::emit::named::Network;
+    }
+}
 pub mod diag;
 pub mod diff;
 pub mod emit;

@@ -125,20 +125,27 @@ fn assert_inside_bounds(net: &Network) {
 #[test]
 fn paper_network_builds_closed_parts_in_order() {
     let b = built(&example("paper-network.fault"));
+    let n = &b.network;
     assert_eq!(
-        b.network.order,
+        n.order_names(),
         ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
     );
     // Parts in construction order of their faults, every fault with one at
     // least, each named after its fault and the sides of its cuts.
-    let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+    let mut faults: Vec<_> = n.parts.iter().map(|p| p.fault).collect();
     faults.dedup();
-    assert_eq!(faults, b.network.order);
-    for p in &b.network.parts {
+    assert_eq!(faults, n.order);
+    for p in &n.parts {
+        let fault = n.fault_name(p.fault);
         let expected = if p.sides.is_empty() {
-            p.fault.clone()
+            fault.to_string()
         } else {
-            format!("{}[{}]", p.fault, p.sides.join(","))
+            let sides: Vec<String> = p
+                .sides
+                .iter()
+                .map(|&(y, side)| format!("{}:{}", n.fault_name(y), side.short()))
+                .collect();
+            format!("{fault}[{}]", sides.join(","))
         };
         assert_eq!(p.name, expected);
     }
@@ -146,7 +153,7 @@ fn paper_network_builds_closed_parts_in_order() {
         .network
         .parts
         .iter()
-        .filter(|p| p.fault == "f304")
+        .filter(|p| n.fault_name(p.fault) == "f304")
         .map(|p| p.name.as_str())
         .collect();
     assert!(f304.len() >= 2, "f304 is cut into parts: {f304:?}");
@@ -196,7 +203,7 @@ fn generated_networks_give_closed_bodies() {
             relations: true,
         });
         let b = built(&src);
-        let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+        let mut faults: Vec<_> = b.network.parts.iter().map(|p| p.fault).collect();
         faults.dedup();
         assert_eq!(faults, b.network.order, "every fault has parts, in order");
         assert_closed_bodies(&b.network);
@@ -454,8 +461,9 @@ fn profile_svgs_of_every_example_are_reviewed() {
         let name = name.as_str();
         let b = built(&example(&format!("{name}.fault")));
         assert!(!b.profiles.is_empty());
+        let named = faultline::emit::named::Network::of(&b.network, true);
         for p in &b.profiles {
-            let svg = faultline::emit::svg::profile_svg(&b.network, p, &Default::default());
+            let svg = faultline::emit::svg::profile_svg(&named, p, &Default::default());
             assert!(
                 svg.starts_with("<?xml") || svg.starts_with("<svg"),
                 "{svg:.80}"

@@ -3,12 +3,13 @@
 //! glTF-Validator.
 
 mod common;
-use common::part;
+use common::{part, typed};
 
-use faultline::construct::network::{ModelInfo, Network};
+use faultline::construct::network::Network;
 use faultline::emit::gltf::{
     glb, gltf_separate, json_chunk, srgb_to_linear, GltfError, GENERATOR, ROUGHNESS,
 };
+use faultline::emit::named::{ModelInfo, Network as Named};
 use faultline::geometry::mesh::TriMesh;
 
 // ---- networks ----------------------------------------------------------------
@@ -101,7 +102,7 @@ const GREY: [f64; 3] = [0.5, 0.5, 0.5];
 
 /// A closed box body and an open quad, at small coordinates.
 fn two_faults() -> Network {
-    Network {
+    typed(Named {
         info: info(Some("two faults"), [0.0, 0.0, 0.0]),
         order: vec!["F1".into(), "F2".into()],
         parts: vec![
@@ -120,7 +121,7 @@ fn two_faults() -> Network {
                 quad_mesh([0.0, 0.0], [300.0, 150.0], -50.0, 1.0),
             ),
         ],
-    }
+    })
 }
 
 const UTM: [f64; 3] = [400_000.0, 2_500_000.0, -3_000.0];
@@ -129,16 +130,16 @@ const UTM: [f64; 3] = [400_000.0, 2_500_000.0, -3_000.0];
 fn utm_box() -> Network {
     let lo = [400_123.456_7, 2_500_321.987_6, -2_345.678_9];
     let hi = [400_987.654_3, 2_500_765.432_1, -1_234.567_8];
-    Network {
+    typed(Named {
         info: info(Some("utm"), UTM),
         order: vec!["Main".into()],
         parts: vec![part("Main", "Main", BLUE, 25.0, box_mesh(lo, hi))],
-    }
+    })
 }
 
 /// Two parts of the same fault (split by another), and that other fault.
 fn shared_fault() -> Network {
-    Network {
+    typed(Named {
         info: info(None, [0.0, 0.0, 0.0]),
         order: vec!["Cut".into(), "F1".into()],
         parts: vec![
@@ -164,34 +165,34 @@ fn shared_fault() -> Network {
                 box_mesh([0.0, 0.0, -5.0], [1.0, 5.0, 0.0]),
             ),
         ],
-    }
+    })
 }
 
 fn empty_network() -> Network {
-    Network {
+    typed(Named {
         info: info(Some("empty"), [0.0, 0.0, 0.0]),
         order: vec![],
         parts: vec![],
-    }
+    })
 }
 
 /// A part without triangles between two that have some.
 fn with_empty_part() -> Network {
-    let mut network = two_faults();
+    let mut network = Named::of(&two_faults(), true);
     network.order.insert(1, "Ghost".into());
     network
         .parts
         .insert(1, part("Ghost", "Ghost", BLUE, 3.0, TriMesh::default()));
-    network
+    typed(network)
 }
 
 /// More than 65 535 vertices: u32 indices.
 fn big_network() -> Network {
-    Network {
+    typed(Named {
         info: info(Some("big"), [0.0, 0.0, 0.0]),
         order: vec!["Tilted".into()],
         parts: vec![part("Tilted", "Tilted", BLUE, 0.0, tilted_mesh(260))],
-    }
+    })
 }
 
 // ---- reading back --------------------------------------------------------------
@@ -743,7 +744,7 @@ fn gltf_with_separate_bin_parses() {
 
 #[test]
 fn json_chunk_snapshot() {
-    let network = Network {
+    let network = typed(Named {
         info: ModelInfo {
             name: Some("snapshot".into()),
             units: "m".into(),
@@ -770,7 +771,7 @@ fn json_chunk_snapshot() {
             ),
             part("Main.south", "Main", RED, 2.0, TriMesh::default()),
         ],
-    };
+    });
     let json = json_chunk(&network)
         .unwrap()
         .replace(GENERATOR, "faultline <version>");

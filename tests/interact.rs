@@ -23,7 +23,7 @@ fn parts<'a>(b: &'a Built, fault: &str) -> Vec<&'a Part> {
     b.network
         .parts
         .iter()
-        .filter(|p| p.fault == fault)
+        .filter(|p| b.network.fault_name(p.fault) == fault)
         .collect()
 }
 
@@ -85,10 +85,11 @@ fn x_plane(x0: f64) -> Plane {
 }
 
 fn measured(b: &Built, younger: &str) -> faultline::construct::network::Measurement {
-    b.relations
+    b.network
+        .relations
         .iter()
-        .find(|r| r.younger == younger)
-        .and_then(|r| r.measured.clone())
+        .find(|r| b.network.fault_name(r.younger) == younger)
+        .and_then(|r| r.measured().cloned())
         .unwrap_or_else(|| panic!("no measurement for {younger}"))
 }
 
@@ -140,8 +141,8 @@ fn cut_parts_end_on_the_younger_faults_faces_and_never_enter_its_zone() {
             );
         }
     }
-    for r in &b.relations {
-        let m = r.measured.as_ref().unwrap();
+    for r in &b.network.relations {
+        let m = r.measured().unwrap();
         assert!(m.on_surface_deviation <= 1e-3, "{r:?}");
     }
 }
@@ -153,7 +154,7 @@ fn large_displacement_moves_the_hanging_wall_rigidly_by_the_projected_slip() {
     // older plane itself; and the measured offset equals the expected one.
     let b = built(&example("figure4.fault"));
     let m = measured(&b, "y_large");
-    assert_eq!(m.mode, "large");
+    assert_eq!(m.mode, faultline::model::CutMode::Large);
     let y = y_large();
     let s = [8.5546, 0.0, -23.4908];
     let sn: f64 = (0..3).map(|k| s[k] * y.n[k]).sum();
@@ -198,7 +199,7 @@ fn large_displacement_moves_the_hanging_wall_rigidly_by_the_projected_slip() {
 fn small_displacement_drags_the_older_fault_and_is_rigid_beyond_the_reach() {
     let b = built(&example("figure4.fault"));
     let m = measured(&b, "y_small");
-    assert_eq!(m.mode, "small");
+    assert_eq!(m.mode, faultline::model::CutMode::Small);
     let y = y_small();
     let sp = m.projected_slip;
     let slip_len = (sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]).sqrt();
@@ -280,14 +281,14 @@ fn with_zero_slip_the_parts_and_the_zone_share_conserve_the_older_volume() {
 fn every_cut_of_every_example_ends_on_its_face() {
     for path in common::fault_files("examples") {
         let b = built(&std::fs::read_to_string(&path).unwrap());
-        for r in &b.relations {
-            if let Some(m) = &r.measured {
+        for r in &b.network.relations {
+            if let Some(m) = r.measured() {
                 assert!(
                     m.on_surface_deviation <= b.network.info.tolerance,
                     "{}: {} cuts {}: deviation {}",
                     path.display(),
-                    r.younger,
-                    r.older,
+                    b.network.fault_name(r.younger),
+                    b.network.fault_name(r.older),
                     m.on_surface_deviation
                 );
             }

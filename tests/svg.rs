@@ -8,7 +8,7 @@
 mod common;
 use common::part;
 
-use faultline::construct::network::{ModelInfo, Network};
+use faultline::emit::named::{ModelInfo, Network};
 use faultline::emit::svg::{default_scale, profile_svg, text_width, SvgOptions};
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};

@@ -4,21 +4,20 @@
 
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
-use super::network::{Measurement, ModelInfo, Network, Part, RelationRecord};
+use super::network::{
+    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part,
+};
 use super::Built;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{Fold, Sheet};
 use crate::geometry::section::{ProfileSpec, SectionPlane};
-use crate::model::{Aabb, ProfileKind, RelationId, Rgb};
+use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb};
 
 /// The network in construction order, with the warnings about its geometry.
 pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Portion>)>) -> Built {
     let model = checked.model();
-    let spans = &checked.lowered.spans;
     let frame = &model.frame;
-    let mut warnings = Vec::new();
-
     let bounds = frame.bounds.or_else(|| {
         Aabb::around(
             geometry
@@ -30,78 +29,34 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         min: [0.0; 3],
         max: [0.0; 3],
     });
-
+    let faults = fault_infos(checked);
+    let mut warnings = Vec::new();
     let mut parts = Vec::with_capacity(geometry.len());
-    for (rank, (g, portions)) in geometry.into_iter().enumerate() {
-        let fault = &model.faults[g.id.index()];
-        let span = spans.faults[g.id.index()];
-        for (fold, centre) in g.body.folds.iter().zip(&g.fold_centres) {
-            warnings.push(fold_warning(
-                &fault.name,
-                fault.thickness,
-                span,
-                fold,
-                *centre,
-            ));
-        }
-        if frame.bounds.is_some() && portions.is_empty() {
-            warnings.push(
-                Diagnostic::warning(
-                    codes::FAULT_OUTSIDE,
-                    format!("fault `{}` lies entirely outside the bounds", fault.name),
-                )
-                .primary(span, "this fault")
-                .with_note(format!(
-                    "its extent is {} to {}; the bounds are {} to {}",
-                    point(g.body.stats.bbox.0),
-                    point(g.body.stats.bbox.1),
-                    point(bounds.min),
-                    point(bounds.max)
-                )),
-            );
-        }
-        let color = fault.color.unwrap_or_else(|| Rgb::palette(rank));
+    for (g, portions) in geometry {
+        warnings.extend(fault_warnings(checked, &g, portions.is_empty(), &bounds));
+        let fault = &faults[g.id];
         let mut named: Vec<Part> = portions
             .into_iter()
-            .map(|p| {
-                let sides: Vec<String> = p
-                    .sides
-                    .iter()
-                    .map(|(y, side)| format!("{}:{}", model.faults[y.index()].name, side.short()))
-                    .collect();
-                let name = if sides.is_empty() {
-                    fault.name.clone()
-                } else {
-                    format!("{}[{}]", fault.name, sides.join(","))
-                };
-                Part {
-                    name,
-                    fault: fault.name.clone(),
-                    sides,
-                    color: color.unit(),
-                    thickness: fault.thickness,
-                    mesh: p.mesh,
-                }
+            .map(|p| Part {
+                name: part_name(&faults, g.id, &p.sides),
+                fault: g.id,
+                sides: p.sides,
+                color: fault.color,
+                thickness: fault.thickness,
+                mesh: p.mesh,
             })
             .collect();
         named.sort_by(|a, b| a.name.cmp(&b.name));
         parts.extend(named);
     }
-
     let info = ModelInfo {
         name: frame.name.clone(),
-        units: frame.units.symbol().to_string(),
+        units: frame.units,
         crs: frame.crs.clone(),
         origin: frame.origin.unwrap_or(bounds.min),
         bounds: (bounds.min, bounds.max),
         tolerance: frame.tolerance,
     };
-    let order = checked
-        .plan
-        .order
-        .iter()
-        .map(|id| model.faults[id.index()].name.clone())
-        .collect();
     let profiles = model
         .profiles
         .iter()
@@ -113,39 +68,93 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
             },
         })
         .collect();
-    let relations = checked
-        .plan
-        .relations
-        .iter()
-        .map(|r| relation_record(model, r))
-        .collect();
+    let relations = checked.plan.relations.iter().map(applied).collect();
     Built {
-        network: Network { info, order, parts },
+        network: Network {
+            info,
+            faults,
+            order: checked.plan.order.clone(),
+            parts,
+            relations,
+        },
         profiles,
-        relations,
         warnings,
     }
 }
 
+/// Each fault's name, thickness and colour (its own, else the palette's for
+/// its rank in construction order).
+fn fault_infos(checked: &Checked) -> PerFault<FaultInfo> {
+    let model = checked.model();
+    model
+        .fault_ids()
+        .map(|id| {
+            let fault = model.fault(id);
+            let color = fault
+                .color
+                .unwrap_or_else(|| Rgb::palette(checked.plan.rank[id]));
+            FaultInfo {
+                name: fault.name.clone(),
+                thickness: fault.thickness,
+                color: color.unit(),
+            }
+        })
+        .collect()
+}
+
+/// W0601 for each fold of a fault's body, and W0602 if nothing of it is left
+/// inside the bounds.
+fn fault_warnings(
+    checked: &Checked,
+    g: &FaultGeometry,
+    gone: bool,
+    bounds: &Aabb,
+) -> Vec<Diagnostic> {
+    let model = checked.model();
+    let fault = model.fault(g.id);
+    let span = checked.spans().faults[g.id.index()];
+    let mut warnings: Vec<Diagnostic> = g
+        .body
+        .folds
+        .iter()
+        .zip(&g.fold_centres)
+        .map(|(fold, centre)| fold_warning(&fault.name, fault.thickness, span, fold, *centre))
+        .collect();
+    if model.frame.bounds.is_some() && gone {
+        warnings.push(
+            Diagnostic::warning(
+                codes::FAULT_OUTSIDE,
+                format!("fault `{}` lies entirely outside the bounds", fault.name),
+            )
+            .primary(span, "this fault")
+            .with_note(format!(
+                "its extent is {} to {}; the bounds are {} to {}",
+                point(g.body.stats.bbox.0),
+                point(g.body.stats.bbox.1),
+                point(bounds.min),
+                point(bounds.max)
+            )),
+        );
+    }
+    warnings
+}
+
 /// A relation as the outputs report it (the plan has applied DSL.md's
-/// defaults).
-fn relation_record(model: &crate::model::Model, r: &Resolved) -> RelationRecord {
-    let (mode, slip) = match *r {
-        Resolved::Cut { mode, slip, .. } => (Some(mode.keyword()), Some(slip)),
-        _ => (None, None),
+/// defaults); a cut's measurement joins it after the cut stage.
+fn applied(r: &Resolved) -> AppliedRelation {
+    let kind = match *r {
+        Resolved::Cut { mode, slip, .. } => Applied::Cuts {
+            mode,
+            slip,
+            measured: None,
+        },
+        Resolved::Abut { .. } => Applied::Abuts,
+        Resolved::After { .. } => Applied::After,
     };
-    let kind = match r {
-        Resolved::Cut { .. } => "cuts",
-        Resolved::Abut { .. } => "abuts",
-        Resolved::After { .. } => "after",
-    };
-    RelationRecord {
-        younger: model.fault(r.younger()).name.clone(),
-        older: model.fault(r.older()).name.clone(),
+    AppliedRelation {
+        younger: r.younger(),
+        older: r.older(),
         kind,
-        mode,
-        slip,
-        measured: None,
     }
 }
 
@@ -181,6 +190,8 @@ fn fold_warning(
 /// Joins each cut's measurement to its relation.
 pub(super) fn attach_measurements(built: &mut Built, measured: Vec<(RelationId, Measurement)>) {
     for (k, m) in measured {
-        built.relations[k.index()].measured = Some(m);
+        if let Applied::Cuts { measured, .. } = &mut built.network.relations[k.index()].kind {
+            *measured = Some(m);
+        }
     }
 }

@@ -367,7 +367,7 @@ fn cut_fault(
         junction.offset(g, &d, moved, measured_at)
     };
     let measurement = Measurement {
-        mode: mode.keyword(),
+        mode,
         projected_slip: slip,
         intersection_length: length + 0.0,
         on_surface_deviation: deviation,

@@ -26,7 +26,7 @@ use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::ProfileSpec;
 use bodies::FaultGeometry;
-use network::{Network, RelationRecord};
+use network::Network;
 
 /// What the construction takes as fixed; `default()` is what the CLI uses.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,8 +48,6 @@ pub struct Built {
     pub network: Network,
     /// The sections to draw, sorted by name.
     pub profiles: Vec<ProfileSpec>,
-    /// The relations, sorted by (younger, older).
-    pub relations: Vec<RelationRecord>,
     pub warnings: Vec<Diagnostic>,
 }
 

@@ -1,15 +1,49 @@
 //! The builds compared: relations as the build applies them, and parts.
 
 use super::{merge, Change, Lengths, Value, RELATIVE};
-use crate::construct::network::{Part, RelationRecord};
+use crate::construct::network::{Applied, Network, Part};
 use crate::construct::Built;
 
 pub(super) fn changes(old: &Built, new: &Built) -> Vec<Change> {
     let len = Lengths::new(old.network.info.tolerance, new.network.info.tolerance);
     let mut out = Vec::new();
-    relations(&len, &old.relations, &new.relations, &mut out);
-    parts(&len, &old.network.parts, &new.network.parts, &mut out);
+    let (ra, rb) = (
+        relation_records(&old.network),
+        relation_records(&new.network),
+    );
+    relations(&len, &ra, &rb, &mut out);
+    parts(&len, &old.network, &new.network, &mut out);
     out
+}
+
+/// A relation as applied, by fault name: two builds of different models are
+/// compared by name, their fault ids need not agree.
+struct RelationRecord<'a> {
+    younger: &'a str,
+    older: &'a str,
+    kind: &'static str,
+    mode: Option<&'static str>,
+    slip: Option<[f64; 3]>,
+}
+
+fn relation_records(network: &Network) -> Vec<RelationRecord<'_>> {
+    network
+        .relations
+        .iter()
+        .map(|r| {
+            let (mode, slip) = match &r.kind {
+                Applied::Cuts { mode, slip, .. } => (Some(mode.keyword()), Some(*slip)),
+                Applied::Abuts | Applied::After => (None, None),
+            };
+            RelationRecord {
+                younger: network.fault_name(r.younger),
+                older: network.fault_name(r.older),
+                kind: r.kind.verb(),
+                mode,
+                slip,
+            }
+        })
+        .collect()
 }
 
 fn sorted_by<T, K: Ord>(items: &[T], key: impl Fn(&T) -> K) -> Vec<&T> {
@@ -21,27 +55,29 @@ fn sorted_by<T, K: Ord>(items: &[T], key: impl Fn(&T) -> K) -> Vec<&T> {
 /// The relation as the DSL writes it, with the defaults applied.
 fn statement(r: &RelationRecord, len: &Lengths) -> String {
     let slip = r.slip.map(|s| len.point(s));
-    super::text::statement(&r.younger, r.kind, &r.older, r.mode, &slip)
+    super::text::statement(r.younger, r.kind, r.older, r.mode, &slip)
 }
 
 fn relations(len: &Lengths, a: &[RelationRecord], b: &[RelationRecord], out: &mut Vec<Change>) {
-    let key = |r: &RelationRecord| (r.younger.clone(), r.older.clone());
-    let (a, b) = (sorted_by(a, key), sorted_by(b, key));
+    fn key<'a>(r: &RelationRecord<'a>) -> (&'a str, &'a str) {
+        (r.younger, r.older)
+    }
+    let (a, b) = (sorted_by(a, |r| key(r)), sorted_by(b, |r| key(r)));
     merge(
         &a,
         &b,
         |x, y| key(x).cmp(&key(y)),
         |ra, rb| match (ra, rb) {
             (Some(r), None) => out.push(Change::RelationRemoved {
-                younger: r.younger.clone(),
-                older: r.older.clone(),
+                younger: r.younger.to_string(),
+                older: r.older.to_string(),
                 kind: r.kind,
                 mode: r.mode,
                 slip: r.slip.map(|s| len.point(s)),
             }),
             (None, Some(r)) => out.push(Change::RelationAdded {
-                younger: r.younger.clone(),
-                older: r.older.clone(),
+                younger: r.younger.to_string(),
+                older: r.older.to_string(),
                 kind: r.kind,
                 mode: r.mode,
                 slip: r.slip.map(|s| len.point(s)),
@@ -49,8 +85,8 @@ fn relations(len: &Lengths, a: &[RelationRecord], b: &[RelationRecord], out: &mu
             (Some(ra), Some(rb)) => {
                 let mut push = |property, old, new| {
                     out.push(Change::RelationChanged {
-                        younger: ra.younger.clone(),
-                        older: ra.older.clone(),
+                        younger: ra.younger.to_string(),
+                        older: ra.older.to_string(),
                         property,
                         old,
                         new,
@@ -84,10 +120,10 @@ fn measures(p: &Part) -> (f64, Option<f64>) {
     (area, (p.thickness > 0.0).then_some(volume))
 }
 
-fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
+fn parts(len: &Lengths, na: &Network, nb: &Network, out: &mut Vec<Change>) {
     let (a, b) = (
-        sorted_by(a, |p| p.name.clone()),
-        sorted_by(b, |p| p.name.clone()),
+        sorted_by(&na.parts, |p| p.name.clone()),
+        sorted_by(&nb.parts, |p| p.name.clone()),
     );
     merge(
         &a,
@@ -98,7 +134,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
                 let (area, volume) = measures(p);
                 out.push(Change::PartRemoved {
                     part: p.name.clone(),
-                    fault: p.fault.clone(),
+                    fault: na.fault_name(p.fault).to_string(),
                     area: len.round(area),
                     volume: volume.map(|v| len.round(v)),
                 });
@@ -107,7 +143,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
                 let (area, volume) = measures(p);
                 out.push(Change::PartAdded {
                     part: p.name.clone(),
-                    fault: p.fault.clone(),
+                    fault: nb.fault_name(p.fault).to_string(),
                     area: len.round(area),
                     volume: volume.map(|v| len.round(v)),
                 });
@@ -118,7 +154,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
                     ("volume", volume_a, volume_b),
                     ("area", Some(area_a), Some(area_b)),
                 ] {
-                    if let Some(c) = measure(len, pb, quantity, x, y) {
+                    if let Some(c) = measure(len, (nb, pb), quantity, x, y) {
                         out.push(c);
                     }
                 }
@@ -132,7 +168,7 @@ fn parts(len: &Lengths, a: &[Part], b: &[Part], out: &mut Vec<Change>) {
 /// rounds them) or differ by at most [`RELATIVE`].
 fn measure(
     len: &Lengths,
-    part: &Part,
+    (network, part): (&Network, &Part),
     quantity: &'static str,
     old: Option<f64>,
     new: Option<f64>,
@@ -153,7 +189,7 @@ fn measure(
         .map(|(x, d)| round_relative(d / x));
     Some(Change::PartChanged {
         part: part.name.clone(),
-        fault: part.fault.clone(),
+        fault: network.fault_name(part.fault).to_string(),
         quantity,
         old,
         new,

@@ -51,6 +51,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::construct::network::{Network, Part};
+use crate::model::FaultId;
 
 /// `asset.generator`.
 pub const GENERATOR: &str = concat!("faultline ", env!("CARGO_PKG_VERSION"));
@@ -284,7 +285,7 @@ fn relative_f32(p: &[f64; 3], origin: [f64; 3]) -> [f32; 3] {
 /// What makes a material: parts that agree on all of it share one.
 #[derive(PartialEq)]
 struct MaterialKey {
-    fault: String,
+    fault: FaultId,
     color: [u64; 3],
     double_sided: bool,
 }
@@ -322,7 +323,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     for (part, data) in network.parts.iter().zip(encoded) {
         let mesh = match data? {
             Some(data) => {
-                let material = material(&mut root, &mut materials, part)?;
+                let material = material(&mut root, &mut materials, network, part)?;
                 let (mesh, v) = mesh(&mut root, &mut bin, part, &data, material);
                 views.push(Some(v));
                 Some(mesh)
@@ -362,12 +363,12 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     let mut doc = serde_json::to_value(&root).map_err(|e| GltfError::Json(e.to_string()))?;
     doc["scenes"][0]["extras"] = serde_json::json!({
         "name": info.name,
-        "units": info.units,
+        "units": info.units.symbol(),
         "crs": info.crs,
         "origin": info.origin,
         "bounds": { "min": info.bounds.0, "max": info.bounds.1 },
         "tolerance": info.tolerance,
-        "order": network.order,
+        "order": network.order_names(),
     });
     if let Some(materials) = doc.get_mut("materials").and_then(Value::as_array_mut) {
         for material in materials {
@@ -376,7 +377,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     }
     for (i, part) in network.parts.iter().enumerate() {
         doc["nodes"][i + 1]["extras"] = serde_json::json!({
-            "fault": part.fault,
+            "fault": network.fault_name(part.fault),
             "thickness": part.thickness,
         });
     }
@@ -517,6 +518,7 @@ fn unit_f32_lanes(normals: &[[f64; 3]]) -> [[f32; 3]; UNIT_LANES] {
 fn material(
     root: &mut json::Root,
     materials: &mut Vec<(MaterialKey, json::Index<json::Material>)>,
+    network: &Network,
     part: &Part,
 ) -> Result<json::Index<json::Material>, GltfError> {
     if !part.color.iter().all(|c| (0.0..=1.0).contains(c)) {
@@ -526,7 +528,7 @@ fn material(
         });
     }
     let key = MaterialKey {
-        fault: part.fault.clone(),
+        fault: part.fault,
         color: part.color.map(f64::to_bits),
         double_sided: part.thickness == 0.0,
     };
@@ -535,7 +537,7 @@ fn material(
     }
     let [r, g, b] = part.color.map(|c| srgb_to_linear(c) as f32);
     let index = root.push(json::Material {
-        name: Some(part.fault.clone()),
+        name: Some(network.fault_name(part.fault).to_string()),
         double_sided: key.double_sided,
         pbr_metallic_roughness: json::material::PbrMetallicRoughness {
             base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),

@@ -9,7 +9,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use super::OutputFile;
-use crate::construct::network::{Measurement, Network, RelationRecord};
+use crate::construct::network::{Applied, AppliedRelation, Measurement, Network};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 #[derive(Serialize)]
@@ -19,9 +19,9 @@ struct Manifest<'a> {
     crs: Option<&'a str>,
     origin: [f64; 3],
     tool: &'static str,
-    order: &'a [String],
+    order: Vec<&'a str>,
     parts: Vec<PartEntry<'a>>,
-    relations: Vec<RelationRecord>,
+    relations: Vec<RelationEntry<'a>>,
     profiles: Vec<ProfileEntry>,
     files: Vec<FileEntry<'a>>,
 }
@@ -31,13 +31,38 @@ struct PartEntry<'a> {
     name: &'a str,
     fault: &'a str,
     /// The side of each fault that cut it, in construction order.
-    sides: &'a [String],
+    sides: Vec<String>,
     triangles: usize,
     vertices: usize,
     area: f64,
     /// `None` for an open surface (thickness 0).
     volume: Option<f64>,
     bbox: ([f64; 3], [f64; 3]),
+}
+
+/// A relation as applied: the mode and slip after the defaults of DSL.md,
+/// and the cut stage's measurements for a cut.
+#[derive(Serialize)]
+struct RelationEntry<'a> {
+    younger: &'a str,
+    older: &'a str,
+    /// `cuts`, `abuts` or `after`.
+    kind: &'static str,
+    /// `small` or `large` for a cut.
+    mode: Option<&'static str>,
+    slip: Option<[f64; 3]>,
+    measured: Option<MeasurementEntry>,
+}
+
+/// [`Measurement`], rounded, its mode as the keyword.
+#[derive(Serialize)]
+struct MeasurementEntry {
+    mode: &'static str,
+    projected_slip: [f64; 3],
+    intersection_length: f64,
+    on_surface_deviation: f64,
+    offset: Option<f64>,
+    expected_offset: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -65,7 +90,6 @@ struct FileEntry<'a> {
 /// per profile, the section of every part in part order.
 pub fn manifest(
     network: &Network,
-    relations: &[RelationRecord],
     profiles: &[ProfileSpec],
     sections: &[Vec<Section>],
     files: &[OutputFile],
@@ -78,8 +102,8 @@ pub fn manifest(
             let (lo, hi) = p.mesh.bounding_box().unwrap_or(([0.0; 3], [0.0; 3]));
             PartEntry {
                 name: &p.name,
-                fault: &p.fault,
-                sides: &p.sides,
+                fault: network.fault_name(p.fault),
+                sides: network.side_names(p),
                 triangles: p.mesh.triangles.len(),
                 vertices: p.mesh.positions.len(),
                 area: r.round(p.mesh.area()),
@@ -88,20 +112,10 @@ pub fn manifest(
             }
         })
         .collect();
-    let relations = relations
+    let relations = network
+        .relations
         .iter()
-        .map(|rel| RelationRecord {
-            slip: rel.slip.map(|s| r.point(s)),
-            measured: rel.measured.as_ref().map(|m| Measurement {
-                projected_slip: r.point(m.projected_slip),
-                intersection_length: r.round(m.intersection_length),
-                on_surface_deviation: r.round(m.on_surface_deviation),
-                offset: m.offset.map(|x| r.round(x)),
-                expected_offset: m.expected_offset.map(|x| r.round(x)),
-                ..m.clone()
-            }),
-            ..rel.clone()
-        })
+        .map(|rel| relation_entry(network, rel, &r))
         .collect();
     let profiles = profiles
         .iter()
@@ -119,11 +133,11 @@ pub fn manifest(
         .collect();
     let m = Manifest {
         model: network.info.name.as_deref(),
-        units: &network.info.units,
+        units: network.info.units.symbol(),
         crs: network.info.crs.as_deref(),
         origin: r.point(network.info.origin),
         tool: concat!("faultline ", env!("CARGO_PKG_VERSION")),
-        order: &network.order,
+        order: network.order_names(),
         parts,
         relations,
         profiles,
@@ -133,6 +147,44 @@ pub fn manifest(
     let mut text = ron::ser::to_string_pretty(&m, config).expect("a manifest always serialises");
     text.push('\n');
     text
+}
+
+fn relation_entry<'a>(
+    network: &'a Network,
+    rel: &AppliedRelation,
+    r: &Rounder,
+) -> RelationEntry<'a> {
+    let (mode, slip, measured) = match &rel.kind {
+        Applied::Cuts {
+            mode,
+            slip,
+            measured,
+        } => (
+            Some(mode.keyword()),
+            Some(r.point(*slip)),
+            measured.as_ref().map(|m| measurement_entry(m, r)),
+        ),
+        Applied::Abuts | Applied::After => (None, None, None),
+    };
+    RelationEntry {
+        younger: network.fault_name(rel.younger),
+        older: network.fault_name(rel.older),
+        kind: rel.kind.verb(),
+        mode,
+        slip,
+        measured,
+    }
+}
+
+fn measurement_entry(m: &Measurement, r: &Rounder) -> MeasurementEntry {
+    MeasurementEntry {
+        mode: m.mode.keyword(),
+        projected_slip: r.point(m.projected_slip),
+        intersection_length: r.round(m.intersection_length),
+        on_surface_deviation: r.round(m.on_surface_deviation),
+        offset: m.offset.map(|x| r.round(x)),
+        expected_offset: m.expected_offset.map(|x| r.round(x)),
+    }
 }
 
 fn profile_entry(
@@ -152,20 +204,20 @@ fn profile_entry(
         ),
     };
     let mut faults: Vec<ProfileFault> = Vec::new();
-    for fault in &network.order {
+    for &fault in &network.order {
         let (mut polygons, mut polylines) = (0, 0);
         for (_, s) in network
             .parts
             .iter()
             .zip(sections)
-            .filter(|(q, _)| &q.fault == fault)
+            .filter(|(q, _)| q.fault == fault)
         {
             polygons += s.polygons.len();
             polylines += s.polylines.len();
         }
         if polygons + polylines > 0 {
             faults.push(ProfileFault {
-                fault: fault.clone(),
+                fault: network.fault_name(fault).to_string(),
                 polygons,
                 polylines,
             });

@@ -3,9 +3,9 @@
 
 pub mod gltf;
 pub mod manifest;
+pub mod named;
 pub mod svg;
 
-use crate::construct::network::Network;
 use crate::construct::Built;
 use crate::geometry::section::{section_mesh, Section, SectionPlane, Shape};
 
@@ -59,20 +59,15 @@ pub fn outputs(
         .iter()
         .map(|p| part_sections(network, &p.kind))
         .collect();
+    let named = named::Network::of(network, false);
     for (profile, cut) in built.profiles.iter().zip(&sections) {
-        let svg = svg::profile_svg_of(network, profile, cut, &svg::SvgOptions::default());
+        let svg = svg::profile_svg_of(&named, profile, cut, &svg::SvgOptions::default());
         files.push(OutputFile {
             name: format!("{stem}.{}.svg", profile.name),
             bytes: svg.into_bytes(),
         });
     }
-    let manifest = manifest::manifest(
-        network,
-        &built.relations,
-        &built.profiles,
-        &sections,
-        &files,
-    );
+    let manifest = manifest::manifest(network, &built.profiles, &sections, &files);
     files.push(OutputFile {
         name: format!("{stem}.manifest.ron"),
         bytes: manifest.into_bytes(),
@@ -82,17 +77,20 @@ pub fn outputs(
 
 /// The section of every part of `network` by `plane`, in part order: closed
 /// polygons for bodies, traces for bare surfaces (thickness 0).
-pub fn part_sections(network: &Network, plane: &SectionPlane) -> Vec<Section> {
+pub fn part_sections<N: named::PartMeshes + ?Sized>(
+    network: &N,
+    plane: &SectionPlane,
+) -> Vec<Section> {
     network
-        .parts
-        .iter()
-        .map(|part| {
-            let shape = if part.thickness > 0.0 {
+        .part_meshes()
+        .into_iter()
+        .map(|(mesh, thickness)| {
+            let shape = if thickness > 0.0 {
                 Shape::Body
             } else {
                 Shape::Surface
             };
-            section_mesh(&part.mesh, plane, shape)
+            section_mesh(mesh, plane, shape)
         })
         .collect()
 }

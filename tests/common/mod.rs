@@ -37,15 +37,16 @@ pub fn fault_files(dir: &str) -> Vec<std::path::PathBuf> {
     paths
 }
 
-/// A part with no sides, for back-end tests that build networks by hand.
+/// A part with no sides, by fault name, for back-end tests that build
+/// networks by hand.
 pub fn part(
     name: &str,
     fault: &str,
     color: [f64; 3],
     thickness: f64,
     mesh: faultline::geometry::mesh::TriMesh,
-) -> faultline::construct::network::Part {
-    faultline::construct::network::Part {
+) -> faultline::emit::named::Part {
+    faultline::emit::named::Part {
         name: name.to_string(),
         fault: fault.to_string(),
         sides: Vec::new(),
@@ -53,6 +54,62 @@ pub fn part(
         thickness,
         mesh,
     }
+}
+
+/// The typed network of a network built by hand with faults by name: the
+/// faults of `order` in that order, then any other fault a part names;
+/// each fault's colour and thickness those of its first part. No relations.
+pub fn typed(n: faultline::emit::named::Network) -> faultline::construct::network::Network {
+    use faultline::construct::network::{FaultInfo, ModelInfo, Network, Part};
+    use faultline::model::{FaultId, Units};
+    let mut names = n.order.clone();
+    for p in &n.parts {
+        if !names.contains(&p.fault) {
+            names.push(p.fault.clone());
+        }
+    }
+    let id = |name: &str| FaultId(names.iter().position(|f| f == name).unwrap() as u32);
+    let faults = names
+        .iter()
+        .map(|name| {
+            let first = n.parts.iter().find(|p| &p.fault == name);
+            FaultInfo {
+                name: name.clone(),
+                thickness: first.map_or(0.0, |p| p.thickness),
+                color: first.map_or([0.5; 3], |p| p.color),
+            }
+        })
+        .collect();
+    let info = ModelInfo {
+        name: n.info.name,
+        units: if n.info.units == "ft" {
+            Units::Feet
+        } else {
+            Units::Metres
+        },
+        crs: n.info.crs,
+        origin: n.info.origin,
+        bounds: n.info.bounds,
+        tolerance: n.info.tolerance,
+    };
+    let order = n.order.iter().map(|f| id(f)).collect();
+    let mut network = Network::new(info, faults, order);
+    network.parts = n
+        .parts
+        .into_iter()
+        .map(|p| {
+            assert!(p.sides.is_empty(), "hand-built parts have no sides");
+            Part {
+                fault: id(&p.fault),
+                name: p.name,
+                sides: Vec::new(),
+                color: p.color,
+                thickness: p.thickness,
+                mesh: p.mesh,
+            }
+        })
+        .collect();
+    network
 }
 
 /// Runs the `faultline` binary with `args` in `dir` (without colour).
