@@ -1,11 +1,43 @@
 //! faultline: a compiler for geological fault networks.
 //!
 //! ```text
-//! .fault text --syntax--> AST --model--> Model --check--> Plan --build--> Network --emit--> files
+//! .fault text --syntax--> AST --model--> Model --check--> Checked (Plan)
+//!     --construct--> Network --emit--> files
 //! ```
-//! [`diff`] compares two checked models and their builds.
-//! Each stage owns its types and hands the next one its result or diagnostics;
-//! [`check`] runs the front end, the CLI is a thin layer over these functions.
+//! [`check()`] runs the front end (parse, lower, check); [`construct`] turns a
+//! [`Checked`] model into the typed [`Network`](construct::network::Network)
+//! that the back ends ([`emit`]) write; [`diff`] compares two checked models
+//! and their networks. Each stage owns its types and hands the next one its
+//! result or diagnostics; the CLI is a thin layer over these functions.
+//!
+//! ```
+//! use faultline::construct::{construct, ConstructOptions};
+//!
+//! let source = r#"
+//!     model "two" { bounds (0, 0, 0) to (100, 100, 100); resolution 8 x 8; }
+//!     fault old { degree 1 x 1; thickness 2;
+//!         control { (0, 50, 0) (0, 50, 100); (100, 50, 0) (100, 50, 100); } }
+//!     fault young { degree 1 x 1; thickness 2; slip (0, 0, -10);
+//!         control { (50, 0, 0) (50, 100, 0); (50, 0, 100) (50, 100, 100); } }
+//!     young cuts old;
+//! "#;
+//! let (checked, diagnostics) = faultline::check(source);
+//! let checked = checked.expect("the model checks");
+//! assert!(!faultline::diag::has_errors(&diagnostics));
+//!
+//! let built = construct(&checked, &ConstructOptions::default()).expect("it builds");
+//! let network = &built.network;
+//! assert_eq!(network.order_names(), ["old", "young"]);
+//! for part in &network.parts {
+//!     // Each part names its fault and the side of every fault that cut it.
+//!     let fault = network.fault_name(part.fault);
+//!     assert!(part.name.starts_with(fault));
+//!     assert!(!part.mesh.triangles.is_empty());
+//! }
+//! // `young` splits `old` into a hanging-wall and a footwall part.
+//! let old = network.parts.iter().filter(|p| network.fault_name(p.fault) == "old");
+//! assert_eq!(old.count(), 2);
+//! ```
 
 pub mod check;
 pub mod cli;

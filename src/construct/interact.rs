@@ -328,21 +328,7 @@ fn cut_fault(
     let portions = if apart {
         portions.to_vec()
     } else if slit {
-        // Not split: every part dragged, the slip tapering to zero at Y's
-        // edge over twice the reach (at least 4 |slip|), so that the taper's
-        // gradient times the slip stays below about a half and the drag
-        // cannot fold X, even where Y's curvature spreads its feet.
-        portions
-            .iter()
-            .map(|p| {
-                let mut m = p.mesh.clone();
-                cut::drag(&mut m, y, slip, reach, Some(2.0 * reach));
-                Portion {
-                    sides: p.sides.clone(),
-                    mesh: m,
-                }
-            })
-            .collect()
+        dragged_along_slit(portions, y, slip, reach)
     } else {
         pieces
             .into_iter()
@@ -379,6 +365,24 @@ fn cut_fault(
         measurement,
         slit,
     })
+}
+
+/// Not split: every part dragged, the slip tapering to zero at Y's edge
+/// over twice the reach (at least 4 |slip|), so that the taper's gradient
+/// times the slip stays below about a half and the drag cannot fold X, even
+/// where Y's curvature spreads its feet.
+fn dragged_along_slit(portions: &[Portion], y: &Zone, slip: [f64; 3], reach: f64) -> Vec<Portion> {
+    portions
+        .iter()
+        .map(|p| {
+            let mut m = p.mesh.clone();
+            cut::drag(&mut m, y, slip, reach, Some(2.0 * reach));
+            Portion {
+                sides: p.sides.clone(),
+                mesh: m,
+            }
+        })
+        .collect()
 }
 
 fn cut_failed(
