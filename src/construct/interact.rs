@@ -35,7 +35,7 @@ use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
 use crate::geometry::vec3::{add, norm, unit};
 use crate::model::CutMode;
-use crate::model::{FaultId, Model, PerFault, RelationId, RelationKind};
+use crate::model::{FaultId, Model, PerFault, RelationId};
 
 use super::bodies::FaultGeometry;
 use super::network::Measurement;
@@ -153,12 +153,13 @@ pub fn interact(
                 v
             };
             let abuts = by_rank(
-                model
-                    .relations
+                plan.relations
                     .iter()
                     .enumerate()
-                    .filter(|(_, r)| r.younger == src.id && matches!(r.kind, RelationKind::Abuts))
-                    .map(|(k, r)| (rank[r.older], k))
+                    .filter(
+                        |(_, r)| matches!(r, Resolved::Abut { younger, .. } if *younger == src.id),
+                    )
+                    .map(|(k, r)| (rank[r.older()], k))
                     .collect(),
             );
             for (o, k) in abuts {
@@ -168,12 +169,11 @@ pub fn interact(
                 }
             }
             let cuts = by_rank(
-                model
-                    .relations
+                plan.relations
                     .iter()
                     .enumerate()
-                    .filter(|(_, r)| r.older == src.id)
-                    .map(|(k, r)| (rank[r.younger], k))
+                    .filter(|(_, r)| r.older() == src.id)
+                    .map(|(k, r)| (rank[r.younger()], k))
                     .collect(),
             );
             for (y, k) in cuts {

@@ -2,11 +2,11 @@
 //! fault in construction order, and handed to the back ends as a
 //! [`Network`](network::Network).
 //!
-//! Stages, one file each: the fault bodies ([`bodies`]: surface, sampled
+//! Stages, one file each: the fault bodies (`bodies.rs`: surface, sampled
 //! grid, body, clipped to the bounds), the consistency checks on those
-//! bodies ([`consistency`]) side by side with the interactions ([`interact`]:
-//! abuts and cuts), the parts clipped to the bounds, and the assembly
-//! ([`assemble`]: names, colours, warnings, relations).
+//! bodies (`consistency.rs`) side by side with the interactions
+//! ([`interact`]: abuts and cuts), the parts clipped to the bounds, and the
+//! assembly (`assemble.rs`: names, colours, warnings, relations).
 
 mod assemble;
 mod bodies;
