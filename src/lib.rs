@@ -42,14 +42,6 @@
 pub mod check;
 pub mod cli;
 pub mod construct;
-/// Transitional (issue 11): what `src/emit/svg.rs` imports as
-/// `crate::build::network::Network`, until the SVG back end (being split
-/// into `src/emit/svg/`) reads the typed network; see [`emit::named`].
-pub(crate) mod build {
-    pub mod network {
-        pub use crate::emit::named::Network;
-    }
-}
 pub mod diag;
 pub mod diff;
 pub mod emit;

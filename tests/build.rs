@@ -461,9 +461,8 @@ fn profile_svgs_of_every_example_are_reviewed() {
         let name = name.as_str();
         let b = built(&example(&format!("{name}.fault")));
         assert!(!b.profiles.is_empty());
-        let named = faultline::emit::named::Network::of(&b.network, true);
         for p in &b.profiles {
-            let svg = faultline::emit::svg::profile_svg(&named, p, &Default::default());
+            let svg = faultline::emit::svg::profile_svg(&b.network, p, &Default::default());
             assert!(
                 svg.starts_with("<?xml") || svg.starts_with("<svg"),
                 "{svg:.80}"

@@ -5,11 +5,11 @@
 mod common;
 use common::{part, typed};
 
+use faultline::construct::named::{ModelInfo, Network as Named};
 use faultline::construct::network::Network;
 use faultline::emit::gltf::{
     glb, gltf_separate, json_chunk, srgb_to_linear, GltfError, GENERATOR, ROUGHNESS,
 };
-use faultline::emit::named::{ModelInfo, Network as Named};
 use faultline::geometry::mesh::TriMesh;
 
 // ---- networks ----------------------------------------------------------------
@@ -101,8 +101,8 @@ const BLUE: [f64; 3] = [0.122, 0.467, 0.706];
 const GREY: [f64; 3] = [0.5, 0.5, 0.5];
 
 /// A closed box body and an open quad, at small coordinates.
-fn two_faults() -> Network {
-    typed(Named {
+fn two_faults_by_name() -> Named {
+    Named {
         info: info(Some("two faults"), [0.0, 0.0, 0.0]),
         order: vec!["F1".into(), "F2".into()],
         parts: vec![
@@ -121,7 +121,11 @@ fn two_faults() -> Network {
                 quad_mesh([0.0, 0.0], [300.0, 150.0], -50.0, 1.0),
             ),
         ],
-    })
+    }
+}
+
+fn two_faults() -> Network {
+    typed(two_faults_by_name())
 }
 
 const UTM: [f64; 3] = [400_000.0, 2_500_000.0, -3_000.0];
@@ -178,7 +182,7 @@ fn empty_network() -> Network {
 
 /// A part without triangles between two that have some.
 fn with_empty_part() -> Network {
-    let mut network = Named::of(&two_faults(), true);
+    let mut network = two_faults_by_name();
     network.order.insert(1, "Ghost".into());
     network
         .parts

@@ -8,10 +8,15 @@
 mod common;
 use common::part;
 
-use faultline::emit::named::{ModelInfo, Network};
-use faultline::emit::svg::{default_scale, profile_svg, text_width, SvgOptions};
+use faultline::construct::named::{ModelInfo, Network};
+use faultline::emit::svg::{default_scale, text_width, SvgOptions};
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::section::{section_mesh, ProfileSpec, SectionPlane, Shape};
+
+/// The drawing of a network built by hand, by fault name.
+fn profile_svg(net: &Network, profile: &ProfileSpec, options: &SvgOptions) -> String {
+    faultline::emit::svg::profile_svg(&net.typed(), profile, options)
+}
 
 // ---- meshes and networks --------------------------------------------------------
 

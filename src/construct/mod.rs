@@ -13,6 +13,7 @@ mod bodies;
 mod consistency;
 mod failure;
 pub mod interact;
+pub mod named;
 pub mod network;
 pub mod output;
 pub mod surface;

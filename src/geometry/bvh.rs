@@ -21,8 +21,9 @@
 
 use std::sync::OnceLock;
 
-use super::intersect::{clip_to_box, triangle_distance};
+use super::aabb::Aabb;
 use super::mesh::TriMesh;
+use super::triangle::{part_in_box, triangle_distance};
 use super::vec3::{cross, dot, sub};
 
 /// Most triangles in one leaf.
@@ -30,60 +31,7 @@ pub const LEAF_SIZE: usize = 4;
 
 /// The box of triangle `t` of `mesh`.
 pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
-    Aabb::of_points(&mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]))
-}
-
-/// A closed axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    pub lo: [f64; 3],
-    pub hi: [f64; 3],
-}
-
-impl Aabb {
-    /// The box of no points (the identity of [`union`](Self::union)).
-    pub const EMPTY: Aabb = Aabb {
-        lo: [f64::INFINITY; 3],
-        hi: [f64::NEG_INFINITY; 3],
-    };
-
-    pub fn of_points(points: &[[f64; 3]]) -> Aabb {
-        points
-            .iter()
-            .fold(Aabb::EMPTY, |b, p| b.union(&Aabb { lo: *p, hi: *p }))
-    }
-
-    pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            lo: [0, 1, 2].map(|k| self.lo[k].min(o.lo[k])),
-            hi: [0, 1, 2].map(|k| self.hi[k].max(o.hi[k])),
-        }
-    }
-
-    /// The closed boxes share a point.
-    pub fn overlaps(&self, o: &Aabb) -> bool {
-        (0..3).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
-    }
-
-    /// Squared distance between the boxes (0 if they overlap): a lower bound
-    /// for the squared distance of anything inside them.
-    pub fn distance2(&self, o: &Aabb) -> f64 {
-        (0..3)
-            .map(|k| {
-                let g = (o.lo[k] - self.hi[k]).max(self.lo[k] - o.hi[k]).max(0.0);
-                g * g
-            })
-            .sum()
-    }
-
-    fn extent(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| self.hi[k] - self.lo[k])
-    }
-
-    fn half_area(&self) -> f64 {
-        let e = self.extent();
-        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
-    }
+    Aabb::of_points(&mesh.corners(t))
 }
 
 /// A triangle while the tree is built: its rank along each axis (by its box
@@ -204,7 +152,7 @@ impl Bvh {
                 continue;
             }
             let b = triangle_box(mesh, i as u32);
-            centroids.push([0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])));
+            centroids.push([0, 1, 2].map(|k| 0.5 * (b.min[k] + b.max[k])));
             boxes.push(b);
             order.push(i as u32);
         }
@@ -484,8 +432,6 @@ impl Bvh {
             return None;
         }
         let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
-        let corners =
-            |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
         let mut best: Option<Closest> = None;
         // The squared distance a pair must get below to be worth visiting.
         let mut best2 = f64::INFINITY;
@@ -496,7 +442,7 @@ impl Bvh {
         // world coordinates.
         let reach = [self.nodes[0].bbox, other.nodes[0].bbox]
             .iter()
-            .flat_map(|b| b.lo.iter().chain(&b.hi))
+            .flat_map(|b| b.min.iter().chain(&b.max))
             .fold(0.0f64, |m, x| m.max(x.abs()));
         let mut stack = vec![(
             0u32,
@@ -533,12 +479,12 @@ impl Bvh {
                         if !inside(&bx) {
                             continue;
                         }
-                        let cx = corners(mesh, x);
+                        let cx = mesh.corners(x);
                         for (by, &y) in boxes_b.iter().zip(tb) {
                             if !inside(by) || bx.distance2(by) > best2 {
                                 continue;
                             }
-                            let cy = corners(other_mesh, y);
+                            let cy = other_mesh.corners(y);
                             // A pair provably farther than the best cannot
                             // replace it: skipping it changes nothing.
                             if let Some(b) = &best {
@@ -552,7 +498,7 @@ impl Bvh {
                             let d = match &within {
                                 None => Some(triangle_distance(cx, cy)),
                                 Some(w) => {
-                                    pieces_distance(&clip_to_box(cx, w), &clip_to_box(cy, w))
+                                    pieces_distance(&part_in_box(cx, w), &part_in_box(cy, w))
                                 }
                             };
                             let Some((d, p, q)) = d else { continue };
@@ -635,7 +581,7 @@ impl Slab {
         } else {
             (a * other.hi, a * other.lo)
         };
-        for ((&rk, &l), &h) in r.iter().zip(&bbox.lo).zip(&bbox.hi) {
+        for ((&rk, &l), &h) in r.iter().zip(&bbox.min).zip(&bbox.max) {
             let (p, q) = (rk * l, rk * h);
             lo += p.min(q);
             hi += p.max(q);
@@ -657,7 +603,6 @@ impl Bvh {
     /// node's normal from its children's and its interval from their slabs
     /// and boxes.
     fn make_slabs(&self, mesh: &TriMesh) -> Vec<Slab> {
-        let corners = |t: u32| mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]);
         let aligned = |m: [f64; 3], n: [f64; 3]| {
             let s = if dot(m, n) < 0.0 { -1.0 } else { 1.0 };
             [0, 1, 2].map(|k| m[k] + s * n[k])
@@ -671,13 +616,13 @@ impl Bvh {
             out[i] = if node.is_leaf() {
                 let tris = self.leaf(node);
                 let m = tris.iter().fold([0.0; 3], |m, &t| {
-                    let c = corners(t);
+                    let c = mesh.corners(t);
                     aligned(m, cross(sub(c[1], c[0]), sub(c[2], c[0])))
                 });
                 normals[i] = m;
                 let mut s = Slab::with_normal(m);
                 for &t in tris {
-                    for p in corners(t) {
+                    for p in mesh.corners(t) {
                         let d = dot(s.n, p);
                         s.lo = s.lo.min(d);
                         s.hi = s.hi.max(d);

@@ -1,6 +1,7 @@
 //! The geometry core: NURBS, tessellation, fault bodies. It knows nothing about
 //! syntax or spans; the build stage feeds it plain numbers.
 
+pub mod aabb;
 pub mod body;
 pub mod bvh;
 mod cdt;
@@ -11,9 +12,11 @@ pub mod intersect;
 pub mod junction;
 pub mod mesh;
 pub mod nurbs;
+pub mod predicates;
 pub mod sampled;
 pub mod section;
 pub mod trace;
+pub mod triangle;
 pub mod vec3;
 pub mod zone;
 
