@@ -21,7 +21,7 @@
 
 use std::collections::BTreeSet;
 
-use faultline::build::{build, Timings};
+use faultline::construct::{construct, ConstructOptions};
 use faultline::emit::{outputs, SceneFormat};
 
 /// One ```` ```fault ```` block: where it starts (1-based line of the fence),
@@ -157,7 +157,7 @@ fn codes(text: &str, fragment: Option<Fragment>) -> Result<BTreeSet<String>, Str
     let Some(checked) = checked else {
         return Ok(codes);
     };
-    match build(&checked, &mut Timings::default()) {
+    match construct(&checked, &ConstructOptions::default()) {
         Err(diags) => codes.extend(diags.iter().map(|d| d.code.to_string())),
         Ok(built) => {
             codes.extend(built.warnings.iter().map(|d| d.code.to_string()));

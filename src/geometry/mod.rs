@@ -35,6 +35,7 @@ pub mod cut;
 pub mod foot;
 pub(crate) mod halfspace;
 pub mod intersect;
+pub mod junction;
 pub mod mesh;
 pub mod nurbs;
 pub mod predicates;

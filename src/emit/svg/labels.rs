@@ -3,7 +3,8 @@
 //! (see the module docs of [`super`] for the rules).
 
 use super::layout::{round2, PaperPart, Pt, Rect, FONT_LABEL};
-use crate::build::network::Network;
+use crate::construct::network::Network;
+use crate::model::FaultId;
 
 /// A conservative estimate of the width of `s` in sans-serif at font size
 /// `size` (per-character widths a little above DejaVu Sans', the widest common
@@ -100,8 +101,8 @@ impl<'p> Obstacles<'p> {
 }
 
 pub(super) fn place_labels<'a>(
-    network: &Network,
-    faults: &[&'a str],
+    network: &'a Network,
+    faults: &[FaultId],
     parts: &[PaperPart],
     frame: &Rect,
 ) -> Vec<Label<'a>> {
@@ -109,10 +110,11 @@ pub(super) fn place_labels<'a>(
     let inner = frame.grow(-0.8);
     let mut placed: Vec<Rect> = Vec::new();
     let mut labels = Vec::new();
-    for &fault in faults {
-        let Some((len, piece, color)) = longest_piece(network, fault, parts) else {
+    for &id in faults {
+        let Some((len, piece, color)) = longest_piece(network, id, parts) else {
             continue;
         };
+        let fault = network.fault_name(id);
         let w = text_width(fault, FONT_LABEL);
         let Some(c) = choose(&piece, len, w, &inner, &placed, &obstacles) else {
             continue;
@@ -139,7 +141,7 @@ pub(super) fn place_labels<'a>(
 /// point), its length, and the colour of the fault's first part.
 fn longest_piece(
     network: &Network,
-    fault: &str,
+    fault: FaultId,
     parts: &[PaperPart],
 ) -> Option<(f64, Vec<Pt>, Option<[f64; 3]>)> {
     let mut best: Option<(f64, Vec<Pt>)> = None;

@@ -4,8 +4,9 @@
 
 use super::writing::num_model;
 use super::{text_width, SvgOptions, DEFAULT_WIDTH_MM};
-use crate::build::network::ModelInfo;
+use crate::construct::network::ModelInfo;
 use crate::geometry::section::{Section, SectionPlane};
+use crate::model::Units;
 
 pub(super) const FONT_TICK: f64 = 2.5;
 pub(super) const FONT_LABEL: f64 = 2.8;
@@ -17,11 +18,11 @@ pub(super) const TICK: f64 = 1.5;
 
 pub(super) type Pt = [f64; 2];
 
-/// Millimetres of one model unit at 1:1 (`ft`, otherwise metres).
-pub fn mm_per_unit(units: &str) -> f64 {
+/// Millimetres of one model unit at 1:1.
+pub fn mm_per_unit(units: Units) -> f64 {
     match units {
-        "ft" => 304.8,
-        _ => 1000.0,
+        Units::Feet => 304.8,
+        Units::Metres => 1000.0,
     }
 }
 
@@ -152,8 +153,8 @@ impl<'a> Page<'a> {
                 (*a, *b) = (*a - 0.5, *a + 0.5);
             }
         }
-        let units = info.units.as_str();
-        let mpu = mm_per_unit(units);
+        let units = info.units.symbol();
+        let mpu = mm_per_unit(info.units);
         let width_mm = if options.width_mm > 0.0 && options.width_mm.is_finite() {
             options.width_mm
         } else {

@@ -7,7 +7,8 @@ use std::fmt::Write;
 use super::labels::text_width;
 use super::layout::{round2, Page, PaperPart, FONT_LEGEND};
 use super::writing::{darker, esc, hex, num};
-use crate::build::network::Network;
+use crate::construct::network::Network;
+use crate::model::FaultId;
 
 /// Where the legend sits and how much room it takes.
 pub(super) struct Legend {
@@ -38,7 +39,13 @@ impl Legend {
     }
 
     /// Writes the legend's group.
-    pub fn write(&self, w: &mut String, network: &Network, faults: &[&str], parts: &[PaperPart]) {
+    pub fn write(
+        &self,
+        w: &mut String,
+        network: &Network,
+        faults: &[FaultId],
+        parts: &[PaperPart],
+    ) {
         let rx = self.x;
         let _ = writeln!(w, r#"<g class="legend" font-size="{}">"#, num(FONT_LEGEND));
         let _ = writeln!(
@@ -60,7 +67,7 @@ impl Legend {
             let present = of_fault.iter().any(|&p| parts[p].is_drawn());
             let surface =
                 !of_fault.is_empty() && of_fault.iter().all(|&p| network.parts[p].thickness <= 0.0);
-            let fe = esc(fault);
+            let fe = esc(network.fault_name(fault));
             if surface {
                 let stroke = if present {
                     hex(color)

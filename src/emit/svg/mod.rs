@@ -50,8 +50,9 @@ mod layout;
 mod legend;
 mod writing;
 
-use crate::build::network::Network;
+use crate::construct::network::Network;
 use crate::geometry::section::{ProfileSpec, Section};
+use crate::model::{FaultId, PerFault};
 
 pub use labels::text_width;
 pub use layout::{default_scale, mm_per_unit};
@@ -93,9 +94,10 @@ pub fn profile_svg_of(
 ) -> String {
     let page = layout::Page::new(&network.info, profile.kind, options);
     let parts = layout::paper_parts(sections, &page.view);
-    let faults = fault_names(network);
+    let faults = faults(network);
+    let names: Vec<&str> = faults.iter().map(|&f| network.fault_name(f)).collect();
     let labels = labels::place_labels(network, &faults, &parts, &page.frame);
-    let legend = legend::Legend::new(&page, &faults);
+    let legend = legend::Legend::new(&page, &names);
     let below = page.frame.y1 + 24.0;
     let width = layout::round2(legend.x + legend.width + layout::MARGIN);
     let height = layout::round2(below.max(legend.bottom) + layout::MARGIN);
@@ -117,11 +119,16 @@ pub fn profile_svg_of(
 }
 
 /// The faults: the construction order, then any the order does not name.
-fn fault_names(network: &Network) -> Vec<&str> {
-    let mut faults: Vec<&str> = network.order.iter().map(String::as_str).collect();
+fn faults(network: &Network) -> Vec<FaultId> {
+    let mut faults = network.order.clone();
+    let mut listed = PerFault::filled(network.faults.len(), false);
+    for &f in &faults {
+        listed[f] = true;
+    }
     for p in &network.parts {
-        if !faults.contains(&p.fault.as_str()) {
-            faults.push(&p.fault);
+        if !listed[p.fault] {
+            listed[p.fault] = true;
+            faults.push(p.fault);
         }
     }
     faults

@@ -9,7 +9,7 @@ use super::layout::{
     nice_floor, round2, step_decimals, Page, PaperPart, Pt, FONT_LABEL, FONT_SUB, FONT_TICK,
     FONT_TITLE, MARGIN, TICK,
 };
-use crate::build::network::{ModelInfo, Network};
+use crate::construct::network::{ModelInfo, Network};
 use crate::geometry::section::SectionPlane;
 
 /// A number on paper: at most two decimals, no trailing zeros.
@@ -165,7 +165,7 @@ pub(super) fn sections(w: &mut String, network: &Network, parts: &[PaperPart]) {
     let _ = writeln!(w, r#"<g class="sections" clip-path="url(#frame-clip)">"#);
     for pp in parts {
         let part = &network.parts[pp.part];
-        let (name, fault) = (esc(&part.name), esc(&part.fault));
+        let (name, fault) = (esc(&part.name), esc(network.fault_name(part.fault)));
         for rings in &pp.polygons {
             let _ = writeln!(
                 w,

@@ -7,8 +7,8 @@
 //! - W0702: `cuts` or `abuts` between faults whose bodies do not meet inside
 //!   the bounds: the gap and where.
 //! - W0703: a cut's slip has a component normal to the cutting fault.
-//! - W0704: an explicit `small` cut whose slip is far beyond the cutting
-//!   zone's thickness ([`SMALL_SLIP_FACTOR`]).
+//! - W0704 (no geometry: [`crate::check::small_cuts_with_large_slip`]) is
+//!   sorted in with these.
 //!
 //! # Cost
 //! One triangle BVH per fault (in parallel). Pairs of faults are found by
@@ -45,24 +45,18 @@ use std::collections::BTreeMap;
 use nalgebra::{Matrix3, SymmetricEigen};
 use rayon::prelude::*;
 
-use super::{point, round};
-use crate::diag::{self, codes, Diagnostic};
+use super::bodies::FaultGeometry;
+use super::failure::{all_or_errors, AtFault, Failed};
+use crate::check::Checked;
+use crate::check::Resolved;
+use crate::diag::{self, codes, point, round, Diagnostic};
 use crate::geometry::aabb::Aabb as Box3;
 use crate::geometry::bvh::Bvh;
+use crate::geometry::clip;
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::vec3::{cross, dot, sub};
-use crate::model::{Aabb, FaultId, Model, Relation, RelationKind, SourceMap};
-use crate::syntax::ast::CutMode;
-use crate::Checked;
-
-/// W0704: an explicit `small` cut whose |slip| exceeds the cutting fault's
-/// thickness by more than this factor. `small` drags the older fault across
-/// the zone for at most max(2 t, 2 |slip|) on each side (DSL.md); at four
-/// times the thickness the drag is dominated by the slip, not the zone, and
-/// the older fault would be stretched into a ramp longer than the zone is
-/// wide: that is a `large` cut.
-pub const SMALL_SLIP_FACTOR: f64 = 4.0;
+use crate::model::{Aabb, FaultId, Model, PerFault, RelationKind, SourceMap};
 
 /// Triangles whose oriented normal makes more than this cosine with the
 /// contact's principal direction count toward the mean normal (about 37
@@ -150,11 +144,40 @@ const GROUP: usize = 256;
 /// reads it and dropped after the last. Each check's answer is its own, and
 /// the warnings are sorted at the end, so the grouping changes nothing in
 /// the output.
-pub(super) fn check<'m>(
+pub(super) fn check(
+    checked: &Checked,
+    geometry: &[FaultGeometry],
+    meshes: &[TriMesh],
+    touched: &PerFault<bool>,
+) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
+    let bodies: Vec<(FaultId, &TriMesh)> = geometry
+        .iter()
+        .zip(meshes)
+        .map(|(g, m)| (g.id, m))
+        .collect();
+    // On the bodies as the bounds clip them (before any interaction), each
+    // made when the checks first need it.
+    let exact = |i: usize| -> Result<Cow<'_, TriMesh>, Diagnostic> {
+        let (id, mesh) = bodies[i];
+        match checked.model().frame.bounds {
+            Some(b) if touched[id] => {
+                let closed = checked.model().fault(id).thickness > 0.0;
+                clip::clip_borrowed(mesh, b.min, b.max, closed).at_fault(checked, id, Failed::Clip)
+            }
+            // Not touched by the interactions: clipped to the bounds already.
+            _ => Ok(Cow::Borrowed(mesh)),
+        }
+    };
+    check_bodies(checked, &bodies, exact)
+}
+
+/// [`check`] on `bodies` in construction order, `exact(i)` making body `i`
+/// as the bounds clip it.
+fn check_bodies<'m>(
     checked: &Checked,
     bodies: &[(FaultId, &'m TriMesh)],
-    exact: impl Fn(usize) -> Cow<'m, TriMesh> + Sync,
-) -> Vec<Diagnostic> {
+    exact: impl Fn(usize) -> Result<Cow<'m, TriMesh>, Diagnostic> + Sync,
+) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
     let model = checked.model();
     let spans = &checked.lowered.spans;
     let mut rank = vec![usize::MAX; model.faults.len()];
@@ -224,15 +247,16 @@ pub(super) fn check<'m>(
             .collect();
         needed.sort_unstable();
         needed.dedup();
-        let made: Vec<(usize, Fault)> = needed
+        let made: Vec<Result<(usize, Fault), Diagnostic>> = needed
             .par_iter()
-            .map(|&i| (i, Fault::new(bodies[i].0, exact(i), bounds.as_ref())))
+            .map(|&i| Ok((i, Fault::new(bodies[i].0, exact(i)?, bounds.as_ref()))))
             .collect();
-        for (i, f) in made {
+        for (i, f) in all_or_errors(made)? {
             live[i] = Some(f);
         }
         let cx = Cx {
             model,
+            plan: &checked.plan,
             spans,
             faults: &live,
             rank: &rank,
@@ -256,14 +280,19 @@ pub(super) fn check<'m>(
     }
     found.sort_by_key(|(t, _)| *t);
     let mut out: Vec<Diagnostic> = found.into_iter().flat_map(|(_, d)| d).collect();
-    out.extend(small_slips(model, spans));
+    out.extend(crate::check::small_cuts_with_large_slip(
+        model,
+        &checked.plan.relations,
+        spans,
+    ));
     diag::sort(&mut out);
-    out
+    Ok(out)
 }
 
 /// What every check reads.
 struct Cx<'a> {
     model: &'a Model,
+    plan: &'a crate::check::Plan,
     spans: &'a SourceMap,
     /// By index in construction order: the faults the current group reads.
     faults: &'a [Option<Fault<'a>>],
@@ -411,7 +440,9 @@ impl Cx<'_> {
             // W0602 already says the fault is outside the bounds.
             return Vec::new();
         }
-        let slip = cut_slip(self.model, r).filter(|s| s.iter().any(|&c| c != 0.0));
+        let slip = self.plan.relations[k]
+            .slip()
+            .filter(|s| s.iter().any(|&c| c != 0.0));
         let mut out = Vec::new();
         let met = self.contact(y, o).is_some();
         if !met {
@@ -500,7 +531,13 @@ impl Cx<'_> {
             self.spans.relations[k],
             format!("{} {u} of the slip is normal to `{ny}`", round(along)),
         );
-        let explicit = matches!(r.kind, RelationKind::Cuts { slip: Some(_), .. });
+        let explicit = matches!(
+            self.plan.relations[k],
+            Resolved::Cut {
+                slip_given: true,
+                ..
+            }
+        );
         if !explicit {
             d = d.secondary(
                 self.spans.faults[r.younger.index()],
@@ -522,62 +559,6 @@ impl Cx<'_> {
             )),
         )
     }
-}
-
-/// A cut's slip: the relation's, else the younger fault's; `None` for
-/// `abuts` and `after`, or no slip at all.
-fn cut_slip(model: &Model, r: &Relation) -> Option<P> {
-    match &r.kind {
-        RelationKind::Cuts { slip, .. } => slip.or(model.fault(r.younger).slip),
-        _ => None,
-    }
-}
-
-/// W0704: explicit `small` cuts with a slip far beyond the zone's thickness.
-fn small_slips(model: &Model, spans: &SourceMap) -> Vec<Diagnostic> {
-    let mut out = Vec::new();
-    for (k, r) in model.relations.iter().enumerate() {
-        let RelationKind::Cuts {
-            mode: Some(CutMode::Small),
-            ..
-        } = r.kind
-        else {
-            continue;
-        };
-        let Some(slip) = cut_slip(model, r) else {
-            continue;
-        };
-        let y = model.fault(r.younger);
-        let length = dot(slip, slip).sqrt();
-        if length <= SMALL_SLIP_FACTOR * y.thickness {
-            continue;
-        }
-        let (ny, no) = (&y.name, &model.fault(r.older).name);
-        let u = model.frame.units.symbol();
-        out.push(
-            Diagnostic::warning(
-                codes::SMALL_CUT_LARGE_SLIP,
-                format!("`{ny} cuts {no} small` with a slip far larger than `{ny}` is thick"),
-            )
-            .primary(
-                spans.relations[k],
-                format!(
-                    "|slip| is {} {u}, more than {} times the thickness of `{ny}` ({} {u})",
-                    round(length),
-                    SMALL_SLIP_FACTOR,
-                    round(y.thickness)
-                ),
-            )
-            .with_note(
-                "a small cut drags the older fault across the cutting zone; with this slip the drag \
-                 would be a long ramp rather than a bend within the zone",
-            )
-            .with_help(format!(
-                "write `{ny} cuts {no} large`, or leave the mode out (it then follows from the slip)"
-            )),
-        );
-    }
-    out
 }
 
 /// The mean unit normal of `tris` of `mesh`, oriented per DSL.md (z >= 0;
