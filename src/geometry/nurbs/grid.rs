@@ -17,9 +17,10 @@
 use rayon::prelude::*;
 
 use super::basis::{basis_and_first, basis_funs, find_span, Basis};
-use super::surface::{axpy, cross, dot3, project, rational_first, tangents_give_normal, Surface};
+use super::surface::{axpy, project, rational_first, tangents_give_normal, Surface};
 use super::MAX_ORDER;
 use crate::geometry::sampled::SurfaceGrid;
+use crate::geometry::vec3::{cross, dot};
 
 /// Rows handed to one rayon task at least: a row costs ~1 µs for a bicubic
 /// net at 80 samples, so smaller tasks would be dominated by scheduling.
@@ -408,7 +409,7 @@ const ALL_GOOD: u32 = (1 << LANES) - 1;
 
 /// Per lane: the point, the unit normal and (bit `k` of the mask) whether the
 /// normal is defined: the operations of [`rational_first`], [`cross`],
-/// [`dot3`], [`tangents_give_normal`] and [`Surface::unit_cross`] in their
+/// [`dot`], [`tangents_give_normal`] and [`Surface::unit_cross`] in their
 /// order.
 #[inline(always)]
 fn lanes_normal(floors: (f64, f64), h: &[Hom; 3]) -> ([Lanes; 3], [Lanes; 3], u32) {
@@ -427,14 +428,9 @@ fn lanes_normal(floors: (f64, f64), h: &[Hom; 3]) -> ([Lanes; 3], [Lanes; 3], u3
             ]
         };
         let (du, dv) = (d(au), d(av));
-        let c = cross(&du, &dv);
-        let ln2 = dot3(&c, &c);
-        good |= u32::from(tangents_give_normal(
-            floors,
-            dot3(&du, &du),
-            dot3(&dv, &dv),
-            ln2,
-        )) << k;
+        let c = cross(du, dv);
+        let ln2 = dot(c, c);
+        good |= u32::from(tangents_give_normal(floors, dot(du, du), dot(dv, dv), ln2)) << k;
         let inv_len = 1.0 / ln2.sqrt();
         for i in 0..3 {
             p[i].0[k] = s[i];
@@ -536,7 +532,7 @@ mod avx2 {
                 })
             };
             let (du, dv) = (d(&au), d(&av));
-            // cross, dot3
+            // cross, dot
             let cross = [
                 _mm256_sub_pd(_mm256_mul_pd(du[1], dv[2]), _mm256_mul_pd(du[2], dv[1])),
                 _mm256_sub_pd(_mm256_mul_pd(du[2], dv[0]), _mm256_mul_pd(du[0], dv[2])),

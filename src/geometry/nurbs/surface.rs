@@ -7,6 +7,7 @@ use super::basis::{
 };
 use super::error::{Direction, NurbsError};
 use super::{MAX_DEGREE, MAX_ORDER};
+use crate::geometry::vec3::{cross, dot, norm};
 
 /// A derivative smaller than this fraction of the surface's typical derivative
 /// (model size / domain width) is treated as zero when forming the normal.
@@ -374,9 +375,9 @@ impl Surface {
     /// [`PARALLEL_TANGENTS`]).
     #[inline]
     pub(super) fn unit_cross(&self, su: &[f64; 3], sv: &[f64; 3]) -> Option<[f64; 3]> {
-        let n = cross(su, sv);
-        let ln2 = dot3(&n, &n);
-        if !tangents_give_normal(self.derivative_floors(), dot3(su, su), dot3(sv, sv), ln2) {
+        let n = cross(*su, *sv);
+        let ln2 = dot(n, n);
+        if !tangents_give_normal(self.derivative_floors(), dot(*su, *su), dot(*sv, *sv), ln2) {
             return None;
         }
         let inv = 1.0 / ln2.sqrt();
@@ -552,7 +553,7 @@ fn bbox_diagonal(points: &[[f64; 3]]) -> f64 {
         }
     }
     let d = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-    let size = norm(&d);
+    let size = norm(d);
     if size.is_finite() {
         size
     } else {
@@ -622,23 +623,6 @@ fn sub_scaled(v: &mut [f64; 3], b: f64, x: &[f64; 3]) {
     for c in 0..3 {
         v[c] -= b * x[c];
     }
-}
-
-pub(super) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(super) fn norm(a: &[f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
-#[inline(always)]
-pub(super) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Whether tangents with squared lengths `lu2`, `lv2` and a cross product of
