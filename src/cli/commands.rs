@@ -25,6 +25,7 @@ pub fn run(cli: &Cli) -> u8 {
             file,
             out_dir,
             gltf,
+            format: names,
             check,
             timings,
         } => build(
@@ -37,6 +38,7 @@ pub fn run(cli: &Cli) -> u8 {
                 } else {
                     SceneFormat::Glb
                 },
+                formats: names.iter().flat_map(|n| n.formats()).copied().collect(),
                 check: *check,
                 timings: *timings,
             },
@@ -175,6 +177,7 @@ fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
 struct BuildOptions<'a> {
     out_dir: &'a Path,
     format: SceneFormat,
+    formats: Vec<crate::emit::Format>,
     check: bool,
     timings: bool,
 }
@@ -208,7 +211,9 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "model".into());
-    let files = match timings.record("emit", || crate::emit::outputs(&built, &stem, opts.format)) {
+    let files = match timings.record("emit", || {
+        crate::emit::outputs_of(&built, &stem, opts.format, &opts.formats)
+    }) {
         Ok(f) => f,
         Err(e) => {
             r.failure(&format!("cannot write the outputs of {name}: {e}"));

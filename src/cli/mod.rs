@@ -40,6 +40,46 @@ pub enum Color {
     Never,
 }
 
+/// A name `build --format` accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// The 3-D scene (.glb, or .gltf + .bin with --gltf).
+    Glb,
+    /// One SVG per profile.
+    Svg,
+    /// The review document (.manifest.ron), hashing the other outputs.
+    Manifest,
+    /// GOCAD TSurf (.ts).
+    Ts,
+    /// Legacy VTK 3.0 (.vtk).
+    Vtk,
+    /// Wavefront OBJ (.obj + .mtl).
+    Obj,
+    /// AutoCAD DXF R12 (.dxf).
+    Dxf,
+    /// Every format above.
+    All,
+}
+
+impl FormatArg {
+    const DEFAULT: [FormatArg; 3] = [FormatArg::Glb, FormatArg::Svg, FormatArg::Manifest];
+
+    /// The back end's formats this name stands for.
+    fn formats(self) -> &'static [crate::emit::Format] {
+        use crate::emit::Format;
+        match self {
+            FormatArg::Glb => &[Format::Glb],
+            FormatArg::Svg => &[Format::Svg],
+            FormatArg::Manifest => &[Format::Manifest],
+            FormatArg::Ts => &[Format::Ts],
+            FormatArg::Vtk => &[Format::Vtk],
+            FormatArg::Obj => &[Format::Obj],
+            FormatArg::Dxf => &[Format::Dxf],
+            FormatArg::All => &Format::ALL,
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Check models and print their diagnostics.
@@ -63,6 +103,10 @@ pub enum Command {
         /// Write .gltf + .bin instead of .glb.
         #[arg(long)]
         gltf: bool,
+        /// The outputs to write, comma-separated (`all`: every one); docs/formats.md
+        /// describes the exchange formats.
+        #[arg(long, value_enum, value_delimiter = ',', default_values_t = FormatArg::DEFAULT)]
+        format: Vec<FormatArg>,
         /// Build in memory and compare with the files in the output directory:
         /// list those missing or different, exit 1 if any; write nothing.
         #[arg(long)]
