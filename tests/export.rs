@@ -68,7 +68,13 @@ fn network() -> Network {
         },
         order: vec!["Main".into(), "Seal".into()],
         parts: vec![
-            part("Main[Seal:hw]", "Main", [0.8, 0.2, 0.1], 2.5, box_mesh(AT, hi)),
+            part(
+                "Main[Seal:hw]",
+                "Main",
+                [0.8, 0.2, 0.1],
+                2.5,
+                box_mesh(AT, hi),
+            ),
             part("Seal", "Seal", [0.1, 0.4, 0.9], 0.0, quad),
         ],
     }
@@ -112,7 +118,11 @@ fn tsurf_vertex_ids_are_1_based_ascending_and_the_box_is_welded_and_closed() {
     let body = ts.split("GOCAD TSurf 1\n").nth(1).unwrap();
     let vrtx = records(body, "VRTX");
     let ids: Vec<u32> = vrtx.iter().map(|r| r[0].parse().unwrap()).collect();
-    assert_eq!(ids, (1..=8).collect::<Vec<_>>(), "24 corner copies welded to 8");
+    assert_eq!(
+        ids,
+        (1..=8).collect::<Vec<_>>(),
+        "24 corner copies welded to 8"
+    );
     let trgl = records(body, "TRGL");
     assert_eq!(trgl.len(), 12);
     let mesh = TriMesh {
@@ -268,10 +278,16 @@ fn build_format_writes_the_chosen_outputs_and_check_compares_them() {
     let o = faultline(&["build", "m.fault", "--format", "all"], dir.path());
     assert_eq!(code(&o), 0);
     assert_eq!(listing(dir.path()).len(), 8);
-    let o = faultline(&["build", "m.fault", "--format", "all", "--check"], dir.path());
+    let o = faultline(
+        &["build", "m.fault", "--format", "all", "--check"],
+        dir.path(),
+    );
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
     std::fs::write(dir.path().join("out/m.dxf"), "0\nEOF\n").unwrap();
-    let o = faultline(&["build", "m.fault", "--format", "dxf", "--check"], dir.path());
+    let o = faultline(
+        &["build", "m.fault", "--format", "dxf", "--check"],
+        dir.path(),
+    );
     assert_eq!(code(&o), 1);
     assert!(String::from_utf8_lossy(&o.stdout).contains("differs: out/m.dxf"));
 }
