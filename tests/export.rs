@@ -305,3 +305,11 @@ fn an_unknown_format_is_a_usage_error_that_lists_the_formats() {
     }
     assert!(!dir.path().join("out").exists(), "nothing written");
 }
+
+#[test]
+fn a_non_finite_position_is_an_error_that_names_the_part() {
+    let mut n = network();
+    n.parts[1].mesh.positions[2][1] = f64::NAN;
+    let err = view(&n).unwrap_err().to_string();
+    assert_eq!(err, "position 2 of part `Seal` is not finite");
+}

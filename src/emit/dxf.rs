@@ -15,9 +15,9 @@
 //! Coordinates are full model coordinates, z up, in the model's units (R12
 //! records no units: see the manifest's `units`).
 
-use std::fmt::Write;
+use rayon::prelude::*;
 
-use super::export::{push_num, ExportModel};
+use super::export::{push_num, ExportModel, ExportPart};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 /// The DXF file of `model` with the outlines of `profiles`; `sections[i]` is
@@ -28,13 +28,8 @@ pub fn dxf(model: &ExportModel, profiles: &[ProfileSpec], sections: &[Vec<Sectio
         let color = fault.color.map_or(7, nearest_aci);
         layers.push((fault.name.to_string(), color));
     }
-    let mut entities = String::new();
-    for part in &model.parts {
-        for t in &part.triangles {
-            let [a, b, c] = t.map(|v| part.positions[v as usize]);
-            face(&mut entities, part.fault, [a, b, c, c]);
-        }
-    }
+    let faces: Vec<String> = model.parts.par_iter().map(faces).collect();
+    let mut entities = faces.concat();
     for (profile, cut) in profiles.iter().zip(sections) {
         for fault in &model.faults {
             let layer = format!("{}-{}", fault.name, profile.name);
@@ -77,15 +72,29 @@ pub fn dxf(model: &ExportModel, profiles: &[ProfileSpec], sections: &[Vec<Sectio
 }
 
 /// One group: its code right-aligned in three columns, then its value.
+/// Written by hand: a DXF of a large network has millions of groups.
 fn pair(out: &mut String, code: u16, value: &str) {
-    let _ = writeln!(out, "{code:>3}\n{value}");
+    let mut digits = [b' '; 3];
+    let (mut c, mut i) = (code, 3);
+    while i > 0 {
+        i -= 1;
+        digits[i] = b'0' + (c % 10) as u8;
+        c /= 10;
+        if c == 0 {
+            break;
+        }
+    }
+    out.extend(digits.iter().map(|&b| b as char));
+    out.push('\n');
+    out.push_str(value);
+    out.push('\n');
 }
 
 /// A group whose value is a number.
 fn num(out: &mut String, code: u16, x: f64) {
-    let _ = writeln!(out, "{code:>3}");
-    push_num(out, x);
-    out.push('\n');
+    let mut value = String::new();
+    push_num(&mut value, x);
+    pair(out, code, &value);
 }
 
 /// A point as the groups `base`, `base + 10`, `base + 20` (x, y, z).
@@ -137,13 +146,34 @@ fn tables(out: &mut String, layers: &[(String, u8)]) {
     pair(out, 0, "ENDSEC");
 }
 
-/// A `3DFACE` with corners `c`.
-fn face(out: &mut String, layer: &str, c: [[f64; 3]; 4]) {
-    pair(out, 0, "3DFACE");
-    pair(out, 8, layer);
-    for (k, p) in c.into_iter().enumerate() {
-        point(out, 10 + k as u16, p);
+/// A part's triangles as `3DFACE`s on its fault's layer (the fourth corner
+/// repeats the third). Each vertex's coordinates are formatted once, not once
+/// per triangle that uses it.
+fn faces(part: &ExportPart) -> String {
+    let mut text = String::new();
+    let mut ends = Vec::with_capacity(part.positions.len() * 3);
+    for p in &part.positions {
+        for c in p {
+            push_num(&mut text, *c);
+            ends.push(text.len());
+        }
     }
+    let coord = |v: u32, k: usize| {
+        let i = v as usize * 3 + k;
+        let start = if i == 0 { 0 } else { ends[i - 1] };
+        &text[start..ends[i]]
+    };
+    let mut out = String::with_capacity(part.triangles.len() * 280);
+    for t in &part.triangles {
+        pair(&mut out, 0, "3DFACE");
+        pair(&mut out, 8, part.fault);
+        for (corner, v) in [t[0], t[1], t[2], t[2]].into_iter().enumerate() {
+            for k in 0..3 {
+                pair(&mut out, (10 + corner + 10 * k) as u16, coord(v, k));
+            }
+        }
+    }
+    out
 }
 
 /// A 3-D `POLYLINE` through the section points `ring` (in `plane`'s 2-D
