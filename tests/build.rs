@@ -4,14 +4,15 @@
 mod common;
 use common::faultline;
 
-use faultline::build::{build, network::Network, Built, Timings};
+use faultline::construct::{construct, network::Network, Built, ConstructOptions};
 
 use common::generate;
 
 fn built(src: &str) -> Built {
     let (checked, diags) = faultline::check(src);
     let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
 /// The stems of every `.fault` file in `examples/`.
@@ -124,20 +125,27 @@ fn assert_inside_bounds(net: &Network) {
 #[test]
 fn paper_network_builds_closed_parts_in_order() {
     let b = built(&example("paper-network.fault"));
+    let n = &b.network;
     assert_eq!(
-        b.network.order,
+        n.order_names(),
         ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
     );
     // Parts in construction order of their faults, every fault with one at
     // least, each named after its fault and the sides of its cuts.
-    let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+    let mut faults: Vec<_> = n.parts.iter().map(|p| p.fault).collect();
     faults.dedup();
-    assert_eq!(faults, b.network.order);
-    for p in &b.network.parts {
+    assert_eq!(faults, n.order);
+    for p in &n.parts {
+        let fault = n.fault_name(p.fault);
         let expected = if p.sides.is_empty() {
-            p.fault.clone()
+            fault.to_string()
         } else {
-            format!("{}[{}]", p.fault, p.sides.join(","))
+            let sides: Vec<String> = p
+                .sides
+                .iter()
+                .map(|&(y, side)| format!("{}:{}", n.fault_name(y), side.short()))
+                .collect();
+            format!("{fault}[{}]", sides.join(","))
         };
         assert_eq!(p.name, expected);
     }
@@ -145,7 +153,7 @@ fn paper_network_builds_closed_parts_in_order() {
         .network
         .parts
         .iter()
-        .filter(|p| p.fault == "f304")
+        .filter(|p| n.fault_name(p.fault) == "f304")
         .map(|p| p.name.as_str())
         .collect();
     assert!(f304.len() >= 2, "f304 is cut into parts: {f304:?}");
@@ -195,7 +203,7 @@ fn generated_networks_give_closed_bodies() {
             relations: true,
         });
         let b = built(&src);
-        let mut faults: Vec<&str> = b.network.parts.iter().map(|p| p.fault.as_str()).collect();
+        let mut faults: Vec<_> = b.network.parts.iter().map(|p| p.fault).collect();
         faults.dedup();
         assert_eq!(faults, b.network.order, "every fault has parts, in order");
         assert_closed_bodies(&b.network);
@@ -430,7 +438,7 @@ fn build_diagnostics_render_as_snapshots() {
         let src = std::fs::read_to_string(&path).unwrap();
         let (checked, front) = faultline::check(&src);
         assert!(checked.is_some(), "{name}: front end failed: {front:?}");
-        let diags = match build(&checked.unwrap(), &mut Timings::default()) {
+        let diags = match construct(&checked.unwrap(), &ConstructOptions::default()) {
             Ok(b) => b.warnings,
             Err(errors) => errors,
         };

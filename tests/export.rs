@@ -6,8 +6,8 @@
 mod common;
 use common::{code, faultline, part};
 
-use faultline::build::network::{ModelInfo, Network};
-use faultline::build::{build, Built, Timings};
+use faultline::construct::named::{ModelInfo, Network};
+use faultline::construct::{construct, Built, ConstructOptions};
 use faultline::emit::export::view;
 use faultline::emit::{dxf, obj, outputs_of, tsurf, vtk, Format, SceneFormat};
 use faultline::geometry::mesh::TriMesh;
@@ -45,7 +45,12 @@ fn box_mesh(lo: [f64; 3], hi: [f64; 3]) -> TriMesh {
 }
 
 /// A body (a box) of fault `Main` and an open surface (a quad) of fault `Seal`.
-fn network() -> Network {
+fn network() -> faultline::construct::network::Network {
+    named().typed()
+}
+
+/// [`network`], by fault name.
+fn named() -> Network {
     let hi = [AT[0] + 10.25, AT[1] + 20.5, AT[2] + 5.0];
     let quad = TriMesh {
         positions: vec![
@@ -101,7 +106,7 @@ fn tsurf_has_one_object_per_part_with_its_header_and_coordinate_system() {
     for (object, p) in objects.iter().zip(&n.parts) {
         assert!(object.starts_with(&format!("HEADER {{\nname: {}\n*solid*color: ", p.name)));
         assert!(object.contains("AXIS_UNIT \"ft\" \"ft\" \"ft\"\nZPOSITIVE Elevation\n"));
-        assert!(object.contains(&format!("GEOLOGICAL_FEATURE {}\n", p.fault)));
+        assert!(object.contains(&format!("GEOLOGICAL_FEATURE {}\n", n.fault_name(p.fault))));
         assert!(object.contains("GEOLOGICAL_TYPE fault\nTFACE\n"));
         assert_eq!(object.matches("TFACE").count(), 1);
         assert!(object.ends_with("END\n"));
@@ -221,7 +226,8 @@ fn dxf_has_a_layer_per_fault_and_a_3dface_per_triangle() {
 fn built(src: &str) -> Built {
     let (checked, diags) = faultline::check(src);
     let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    build(&checked, &mut Timings::default()).unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
 #[test]

@@ -16,7 +16,7 @@
 
 use std::fmt::{self, Write};
 
-use crate::build::network::Network;
+use crate::construct::network::Network;
 
 /// One part, as the exchange formats write it.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,7 +87,6 @@ impl std::error::Error for ExportError {}
 
 /// The one adapter from the built network to the exchange formats' view.
 pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
-    let fault_index = |name: &str| network.order.iter().position(|f| f == name);
     let mut parts = Vec::with_capacity(network.parts.len());
     for part in &network.parts {
         let mesh = &part.mesh;
@@ -115,8 +114,12 @@ pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
         let (positions, triangles) = weld(&mesh.positions, &mesh.triangles);
         parts.push(ExportPart {
             name: &part.name,
-            fault: &part.fault,
-            fault_index: fault_index(&part.fault).unwrap_or(network.order.len()),
+            fault: network.fault_name(part.fault),
+            fault_index: network
+                .order
+                .iter()
+                .position(|&f| f == part.fault)
+                .unwrap_or(network.order.len()),
             color: part.color,
             thickness: part.thickness,
             positions,
@@ -126,15 +129,19 @@ pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
     let faults = network
         .order
         .iter()
-        .map(|name| ExportFault {
-            name,
-            color: parts.iter().find(|p| p.fault == name).map(|p| p.color),
+        .map(|&id| ExportFault {
+            name: network.fault_name(id),
+            color: network
+                .parts
+                .iter()
+                .find(|p| p.fault == id)
+                .map(|p| p.color),
         })
         .collect();
     let info = &network.info;
     Ok(ExportModel {
         name: info.name.as_deref(),
-        units: &info.units,
+        units: info.units.symbol(),
         crs: info.crs.as_deref(),
         bounds: info.bounds,
         faults,

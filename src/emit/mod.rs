@@ -1,4 +1,4 @@
-//! The back ends: a built [`Network`](crate::build::network::Network) written
+//! The back ends: a built [`Network`](crate::construct::network::Network) written
 //! out as files. Each back end only reads the network; none knows the syntax.
 
 pub mod dxf;
@@ -10,8 +10,8 @@ pub mod svg;
 pub mod tsurf;
 pub mod vtk;
 
-use crate::build::network::Network;
-use crate::build::Built;
+use crate::construct::network::Network;
+use crate::construct::Built;
 use crate::geometry::section::{section_mesh, Section, SectionPlane, Shape};
 
 /// Which 3-D container to write.
@@ -161,13 +161,7 @@ pub fn outputs_of(
     }
     files.extend(exchange_files(built, stem, formats, &sections)?);
     if wants(Format::Manifest) {
-        let manifest = manifest::manifest(
-            network,
-            &built.relations,
-            &built.profiles,
-            &sections,
-            &files,
-        );
+        let manifest = manifest::manifest(network, &built.profiles, &sections, &files);
         files.push(OutputFile {
             name: format!("{stem}.manifest.ron"),
             bytes: manifest.into_bytes(),

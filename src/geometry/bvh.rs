@@ -21,8 +21,9 @@
 
 use std::sync::OnceLock;
 
-use super::intersect::{clip_to_box, triangle_distance};
+use super::aabb::Aabb;
 use super::mesh::TriMesh;
+use super::triangle::{part_in_box, triangle_distance};
 use super::vec3::{cross, dot, sub};
 
 /// Most triangles in one leaf.
@@ -30,60 +31,7 @@ pub const LEAF_SIZE: usize = 4;
 
 /// The box of triangle `t` of `mesh`.
 pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
-    Aabb::of_points(&mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]))
-}
-
-/// A closed axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    pub lo: [f64; 3],
-    pub hi: [f64; 3],
-}
-
-impl Aabb {
-    /// The box of no points (the identity of [`union`](Self::union)).
-    pub const EMPTY: Aabb = Aabb {
-        lo: [f64::INFINITY; 3],
-        hi: [f64::NEG_INFINITY; 3],
-    };
-
-    pub fn of_points(points: &[[f64; 3]]) -> Aabb {
-        points
-            .iter()
-            .fold(Aabb::EMPTY, |b, p| b.union(&Aabb { lo: *p, hi: *p }))
-    }
-
-    pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            lo: [0, 1, 2].map(|k| self.lo[k].min(o.lo[k])),
-            hi: [0, 1, 2].map(|k| self.hi[k].max(o.hi[k])),
-        }
-    }
-
-    /// The closed boxes share a point.
-    pub fn overlaps(&self, o: &Aabb) -> bool {
-        (0..3).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
-    }
-
-    /// Squared distance between the boxes (0 if they overlap): a lower bound
-    /// for the squared distance of anything inside them.
-    pub fn distance2(&self, o: &Aabb) -> f64 {
-        (0..3)
-            .map(|k| {
-                let g = (o.lo[k] - self.hi[k]).max(self.lo[k] - o.hi[k]).max(0.0);
-                g * g
-            })
-            .sum()
-    }
-
-    fn extent(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| self.hi[k] - self.lo[k])
-    }
-
-    fn half_area(&self) -> f64 {
-        let e = self.extent();
-        e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
-    }
+    Aabb::of_points(&mesh.corners(t))
 }
 
 /// A triangle while the tree is built: its rank along each axis (by its box
@@ -204,7 +152,7 @@ impl Bvh {
                 continue;
             }
             let b = triangle_box(mesh, i as u32);
-            centroids.push([0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k])));
+            centroids.push([0, 1, 2].map(|k| 0.5 * (b.min[k] + b.max[k])));
             boxes.push(b);
             order.push(i as u32);
         }
@@ -484,11 +432,12 @@ impl Bvh {
             return None;
         }
         let inside = |b: &Aabb| within.is_none_or(|w| w.overlaps(b));
-        let corners =
-            |m: &TriMesh, t: u32| m.triangles[t as usize].map(|v| m.positions[v as usize]);
-        let mut best: Option<Closest> = None;
-        // The squared distance a pair must get below to be worth visiting.
-        let mut best2 = f64::INFINITY;
+        let mut best = Best {
+            found: None,
+            bound2: f64::INFINITY,
+            slack,
+            relative,
+        };
         let sa = self.slabs.get_or_init(|| self.make_slabs(mesh));
         let sb = other.slabs.get_or_init(|| other.make_slabs(other_mesh));
         let (mut fa, mut fb) = (Frames::new(mesh), Frames::new(other_mesh));
@@ -496,7 +445,7 @@ impl Bvh {
         // world coordinates.
         let reach = [self.nodes[0].bbox, other.nodes[0].bbox]
             .iter()
-            .flat_map(|b| b.lo.iter().chain(&b.hi))
+            .flat_map(|b| b.min.iter().chain(&b.max))
             .fold(0.0f64, |m, x| m.max(x.abs()));
         let mut stack = vec![(
             0u32,
@@ -504,7 +453,7 @@ impl Bvh {
             self.nodes[0].bbox.distance2(&other.nodes[0].bbox),
         )];
         while let Some((i, j, lb)) = stack.pop() {
-            if lb > best2 {
+            if lb > best.bound2 {
                 continue;
             }
             let (na, nb) = (&self.nodes[i as usize], &other.nodes[j as usize]);
@@ -513,10 +462,10 @@ impl Bvh {
             }
             // Nothing in a pair provably farther than the best so far can
             // replace it: skipping the pair changes nothing.
-            if let Some(b) = &best {
+            if let Some(limit) = best.limit(reach) {
                 let (a, c) = (&sa[i as usize], &sb[j as usize]);
                 let sep = a.separation(c, &nb.bbox).max(c.separation(a, &na.bbox));
-                if sep > b.distance + 1e-9 * (b.distance + reach) {
+                if sep > limit {
                     continue;
                 }
             }
@@ -533,16 +482,15 @@ impl Bvh {
                         if !inside(&bx) {
                             continue;
                         }
-                        let cx = corners(mesh, x);
+                        let cx = mesh.corners(x);
                         for (by, &y) in boxes_b.iter().zip(tb) {
-                            if !inside(by) || bx.distance2(by) > best2 {
+                            if !inside(by) || bx.distance2(by) > best.bound2 {
                                 continue;
                             }
-                            let cy = corners(other_mesh, y);
+                            let cy = other_mesh.corners(y);
                             // A pair provably farther than the best cannot
                             // replace it: skipping it changes nothing.
-                            if let Some(b) = &best {
-                                let limit = b.distance + 1e-9 * (b.distance + reach);
+                            if let Some(limit) = best.limit(reach) {
                                 if fa.get(x).separation(&cy) > limit
                                     || fb.get(y).separation(&cx) > limit
                                 {
@@ -552,21 +500,17 @@ impl Bvh {
                             let d = match &within {
                                 None => Some(triangle_distance(cx, cy)),
                                 Some(w) => {
-                                    pieces_distance(&clip_to_box(cx, w), &clip_to_box(cy, w))
+                                    pieces_distance(&part_in_box(cx, w), &part_in_box(cy, w))
                                 }
                             };
                             let Some((d, p, q)) = d else { continue };
-                            let better = best.is_none_or(|b: Closest| d < b.distance);
-                            if better {
-                                best2 = (d - slack.max(relative * d)).max(0.0).powi(2);
-                                best = Some(Closest {
-                                    distance: d,
-                                    tri_a: x,
-                                    tri_b: y,
-                                    on_a: p,
-                                    on_b: q,
-                                });
-                            }
+                            best.offer(Closest {
+                                distance: d,
+                                tri_a: x,
+                                tri_b: y,
+                                on_a: p,
+                                on_b: q,
+                            });
                         }
                     }
                     continue;
@@ -580,22 +524,64 @@ impl Bvh {
             } else {
                 [(i, nb.first), (i, nb.first + 1)]
             };
-            let bound = |(x, y): (u32, u32)| {
-                self.nodes[x as usize]
-                    .bbox
-                    .distance2(&other.nodes[y as usize].bbox)
-            };
-            let (l0, l1) = (bound(kids[0]), bound(kids[1]));
-            // Nearer child popped first; on a tie, the first child.
-            if l1 < l0 {
-                stack.push((kids[0].0, kids[0].1, l0));
-                stack.push((kids[1].0, kids[1].1, l1));
-            } else {
-                stack.push((kids[1].0, kids[1].1, l1));
-                stack.push((kids[0].0, kids[0].1, l0));
-            }
+            self.push_nearer_last(other, kids, &mut stack);
         }
-        best
+        best.found
+    }
+
+    /// Pushes the two child pairs `kids` with their box distances, the nearer
+    /// last so that it is popped first (on a tie, the first child).
+    fn push_nearer_last(
+        &self,
+        other: &Bvh,
+        kids: [(u32, u32); 2],
+        stack: &mut Vec<(u32, u32, f64)>,
+    ) {
+        let bound = |(x, y): (u32, u32)| {
+            self.nodes[x as usize]
+                .bbox
+                .distance2(&other.nodes[y as usize].bbox)
+        };
+        let (l0, l1) = (bound(kids[0]), bound(kids[1]));
+        if l1 < l0 {
+            stack.push((kids[0].0, kids[0].1, l0));
+            stack.push((kids[1].0, kids[1].1, l1));
+        } else {
+            stack.push((kids[1].0, kids[1].1, l1));
+            stack.push((kids[0].0, kids[0].1, l0));
+        }
+    }
+}
+
+/// The best pair so far of [`Bvh::closest_pair_within`], and the squared
+/// distance a pair must get below to be worth visiting (the best's, less the
+/// slack the caller allows).
+struct Best {
+    found: Option<Closest>,
+    bound2: f64,
+    slack: f64,
+    relative: f64,
+}
+
+impl Best {
+    /// The distance beyond which a pair provably cannot replace the best,
+    /// with room for the rounding of projections in world coordinates
+    /// (`reach`, the largest coordinate magnitude); `None` before a first pair.
+    #[inline]
+    fn limit(&self, reach: f64) -> Option<f64> {
+        self.found
+            .as_ref()
+            .map(|b| b.distance + 1e-9 * (b.distance + reach))
+    }
+
+    /// Keeps `c` if it is strictly nearer than the best so far.
+    #[inline]
+    fn offer(&mut self, c: Closest) {
+        if self.found.is_none_or(|b| c.distance < b.distance) {
+            let d = c.distance;
+            self.bound2 = (d - self.slack.max(self.relative * d)).max(0.0).powi(2);
+            self.found = Some(c);
+        }
     }
 }
 
@@ -635,7 +621,7 @@ impl Slab {
         } else {
             (a * other.hi, a * other.lo)
         };
-        for ((&rk, &l), &h) in r.iter().zip(&bbox.lo).zip(&bbox.hi) {
+        for ((&rk, &l), &h) in r.iter().zip(&bbox.min).zip(&bbox.max) {
             let (p, q) = (rk * l, rk * h);
             lo += p.min(q);
             hi += p.max(q);
@@ -657,7 +643,6 @@ impl Bvh {
     /// node's normal from its children's and its interval from their slabs
     /// and boxes.
     fn make_slabs(&self, mesh: &TriMesh) -> Vec<Slab> {
-        let corners = |t: u32| mesh.triangles[t as usize].map(|v| mesh.positions[v as usize]);
         let aligned = |m: [f64; 3], n: [f64; 3]| {
             let s = if dot(m, n) < 0.0 { -1.0 } else { 1.0 };
             [0, 1, 2].map(|k| m[k] + s * n[k])
@@ -671,13 +656,13 @@ impl Bvh {
             out[i] = if node.is_leaf() {
                 let tris = self.leaf(node);
                 let m = tris.iter().fold([0.0; 3], |m, &t| {
-                    let c = corners(t);
+                    let c = mesh.corners(t);
                     aligned(m, cross(sub(c[1], c[0]), sub(c[2], c[0])))
                 });
                 normals[i] = m;
                 let mut s = Slab::with_normal(m);
                 for &t in tris {
-                    for p in corners(t) {
+                    for p in mesh.corners(t) {
                         let d = dot(s.n, p);
                         s.lo = s.lo.min(d);
                         s.hi = s.hi.max(d);
