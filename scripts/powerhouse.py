@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generates examples/powerhouse.fault: a synthetic fault network of the
 underground powerhouse area of the Huizhou pumped-storage hydroplant, after
-the NURBS fault-network paper (seeds/nurbs-fault-network-paper.md, section 5:
+the NURBS fault-network paper (section 5:
 "the trial heading exposes 67 faults in the powerhouse area ... five groups,
 NW, NNW, NE, NNE and nearly EW ... NW, NNW or NE in majority").
 

@@ -18,7 +18,7 @@
 //!   stays `2.50`, `+3` stays `+3`); strings are re-escaped (`\"`, `\\`).
 //! - **Blocks.** `name {` on the header line and `}` on its own line. A block with
 //!   nothing inside (no statements, no comments) is written `{}`. A profile with
-//!   one statement and no comment inside stays on one line, as DSL.md writes it:
+//!   one statement and no comment inside stays on one line, as docs/language.md writes it:
 //!   `profile EL135 { elevation 135; }`.
 //! - **Blank lines.** Exactly one blank line between top-level items when either
 //!   of them is a block; between two consecutive one-line items (relations,

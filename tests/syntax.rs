@@ -6,7 +6,7 @@ use faultline::diag::{render_human, render_json, Diagnostic};
 use faultline::syntax::ast::*;
 use faultline::syntax::parse;
 
-/// Every construct of DSL.md, with the elided rows filled in.
+/// Every construct of the language (docs/language.md), with the elided rows filled in.
 pub const DSL_SAMPLE: &str = r##"
 model "Huizhou powerhouse" {
     units m;                              // m | ft; default m

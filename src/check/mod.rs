@@ -1,5 +1,5 @@
 //! The check stage: the precedence graph of a model, its cycles, the
-//! construction order, and every relation resolved with DSL.md's defaults
+//! construction order, and every relation resolved with the language's defaults (docs/language.md)
 //! (the [`Plan`] the construction follows).
 
 mod cycles;

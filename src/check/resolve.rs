@@ -1,4 +1,4 @@
-//! Every relation resolved once, with DSL.md's defaults applied: what the
+//! Every relation resolved once, with the language's defaults (docs/language.md) applied: what the
 //! construction and the outputs read, so that no later stage works the rules
 //! out again.
 
@@ -7,7 +7,7 @@ use crate::model::{CutMode, FaultId, Model, Relation, RelationKind, SourceMap};
 
 /// W0704: an explicit `small` cut whose |slip| exceeds the cutting fault's
 /// thickness by more than this factor. `small` drags the older fault across
-/// the zone for at most max(2 t, 2 |slip|) on each side (DSL.md); at four
+/// the zone for at most max(2 t, 2 |slip|) on each side (docs/language.md); at four
 /// times the thickness the drag is dominated by the slip, not the zone, and
 /// the older fault would be stretched into a ramp longer than the zone is
 /// wide: that is a `large` cut.
@@ -60,7 +60,7 @@ impl Resolved {
     }
 }
 
-/// The one place DSL.md's relation defaults are applied: slip from the
+/// The one place the language's relation defaults (docs/language.md) are applied: slip from the
 /// relation, else the younger fault, else zero; mode as given, else small
 /// when |slip| <= the younger fault's thickness.
 pub fn resolve(model: &Model, r: &Relation) -> Resolved {

@@ -139,7 +139,7 @@ fn fault_warnings(
     warnings
 }
 
-/// A relation as the outputs report it (the plan has applied DSL.md's
+/// A relation as the outputs report it (the plan has applied the language's
 /// defaults); a cut's measurement joins it after the cut stage.
 fn applied(r: &Resolved) -> AppliedRelation {
     let kind = match *r {

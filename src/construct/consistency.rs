@@ -561,7 +561,7 @@ impl Cx<'_> {
     }
 }
 
-/// The mean unit normal of `tris` of `mesh`, oriented per DSL.md (z >= 0;
+/// The mean unit normal of `tris` of `mesh`, oriented per docs/language.md (z >= 0;
 /// vertical: east, then north). The triangles' normals are first oriented
 /// along their principal direction (so a nearly vertical fault's normals do
 /// not cancel), only those of the sheets count ([`SHEET_COSINE`]), and caps
@@ -614,7 +614,7 @@ fn on_bounds_face(c: &[P; 3], b: &Aabb) -> bool {
     })
 }
 
-/// DSL.md's orientation of a fault normal: non-negative z; for a vertical
+/// The language's orientation (docs/language.md) of a fault normal: non-negative z; for a vertical
 /// fault (|z| within rounding of 0), east, then north.
 fn orient(n: P) -> P {
     const VERTICAL: f64 = 1e-9;

@@ -1,5 +1,5 @@
 //! The interaction stage: the model's relations become geometry, fault by
-//! fault in construction order (DSL.md, the NURBS paper's section 3.2).
+//! fault in construction order (docs/language.md, the NURBS paper's section 3.2).
 //!
 //! When fault Y is built, first each `Y abuts X` trims Y at X's zone (the
 //! side of X holding the smaller share of Y's area is dropped), then each

@@ -65,7 +65,7 @@ impl AppliedRelation {
     }
 }
 
-/// What a relation did, after DSL.md's defaults.
+/// What a relation did, after the language's defaults (docs/language.md).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Applied {
     Cuts {

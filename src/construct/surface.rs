@@ -7,7 +7,7 @@ use crate::model::{Fault, Net};
 
 /// The mid-surface of `fault`. Weights left out in the source are 1; on a
 /// `through` grid a given weight is set on the matching control point after
-/// interpolation, as DSL.md says (so the surface no longer passes exactly
+/// interpolation, as docs/language.md says (so the surface no longer passes exactly
 /// through that point).
 pub fn surface(fault: &Fault) -> Result<Surface, NurbsError> {
     let (p, q) = fault.degree;

@@ -40,7 +40,7 @@ struct PartEntry<'a> {
     bbox: ([f64; 3], [f64; 3]),
 }
 
-/// A relation as applied: the mode and slip after the defaults of DSL.md,
+/// A relation as applied: the mode and slip after the defaults of docs/language.md,
 /// and the cut stage's measurements for a cut.
 #[derive(Serialize)]
 struct RelationEntry<'a> {

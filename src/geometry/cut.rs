@@ -28,7 +28,7 @@ pub use super::zone::Feet;
 /// The side of a fault zone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Side {
-    /// The side the oriented normal points to (DSL.md).
+    /// The side the oriented normal points to (docs/language.md).
     Hanging,
     Foot,
 }

@@ -23,7 +23,7 @@
 //! taken to the tangent plane there: Y continues as its own tangent plane,
 //! and [`Foot::inside`] says the foot is not on the surface proper.
 //!
-//! Orientation (DSL.md): the hanging wall is the side the normal points to,
+//! Orientation (docs/language.md): the hanging wall is the side the normal points to,
 //! the normal oriented with a non-negative z component; for a vertical fault
 //! east, then north. A curved fault is oriented once, by its area-weighted
 //! mean normal, so that "hanging wall" means one side of the whole fault.

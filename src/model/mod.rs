@@ -140,7 +140,7 @@ pub struct Fault {
     pub net: Net,
 }
 
-/// How a younger fault displaces an older one it cuts (DSL.md).
+/// How a younger fault displaces an older one it cuts (docs/language.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum CutMode {
     /// The older fault is dragged across the cutting zone.

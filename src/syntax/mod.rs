@@ -5,7 +5,7 @@
 //!
 //! # Lexical and layout decisions
 //!
-//! Where DSL.md is silent, the front end decides as follows.
+//! Where the language contract is silent (docs/language.md records it), the front end decides as follows.
 //!
 //! - **Comments.** `// ...` runs to the end of the line. `/* ... */` does **not**
 //!   nest: the first `*/` closes it. An unclosed block comment is an error at its
