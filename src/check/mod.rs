@@ -1,6 +1,7 @@
 //! The check stage: the precedence graph of a model, its cycles, and the
 //! construction order that the build follows.
 
+pub mod budget;
 mod cycles;
 mod dot;
 

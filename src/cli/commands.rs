@@ -27,6 +27,7 @@ pub fn run(cli: &Cli) -> u8 {
             gltf,
             check,
             timings,
+            max_memory,
         } => build(
             &r,
             file,
@@ -39,6 +40,7 @@ pub fn run(cli: &Cli) -> u8 {
                 },
                 check: *check,
                 timings: *timings,
+                max_memory: *max_memory,
             },
         ),
     }
@@ -233,6 +235,7 @@ struct BuildOptions<'a> {
     format: SceneFormat,
     check: bool,
     timings: bool,
+    max_memory: Option<u64>,
 }
 
 /// `build`: check, build, then write every output atomically or, with
@@ -252,6 +255,11 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         r.summary(&diags);
         return FAILED;
     };
+    if let Err(e) = within_budget(&checked, &source, opts.max_memory) {
+        r.diagnostics(&name, &source, std::slice::from_ref(&e));
+        r.summary(&[e]);
+        return FAILED;
+    }
     let built = match crate::build::build(&checked, &mut timings) {
         Ok(b) => b,
         Err(errors) => {
@@ -320,6 +328,28 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         eprint!("{}", timing_table(&rows));
     }
     code
+}
+
+/// The budget check before a build: E0313 when the estimated peak memory
+/// exceeds `--max-memory` or the memory available. The source is parsed again
+/// only to locate the error.
+fn within_budget(
+    checked: &crate::Checked,
+    source: &str,
+    max_memory: Option<u64>,
+) -> Result<(), Diagnostic> {
+    use crate::check::budget;
+    let Some(limit) = super::memory::limit(max_memory) else {
+        return Ok(());
+    };
+    let model = checked.model();
+    if budget::estimate(model).bytes <= limit.bytes {
+        return Ok(());
+    }
+    let file = crate::syntax::parse(source).ok();
+    budget::check(model, file.as_ref(), &checked.lowered.spans.faults, limit)
+        .map(|_| ())
+        .map_err(|d| *d)
 }
 
 /// `--timings`: stage names left-aligned, milliseconds right-aligned, each

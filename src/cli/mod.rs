@@ -4,6 +4,7 @@
 //! found a difference), 2 usage or I/O errors.
 
 mod commands;
+mod memory;
 mod report;
 
 use std::path::PathBuf;
@@ -109,6 +110,11 @@ pub enum Command {
         /// Print the time each stage took (to stderr).
         #[arg(long)]
         timings: bool,
+        /// Refuse (E0313) a model whose build is estimated to need more
+        /// memory than this (KB, MB, GB or K, M, G; e.g. 2GB). The memory
+        /// available is always a limit.
+        #[arg(long, value_name = "SIZE", value_parser = memory::parse_size)]
+        max_memory: Option<u64>,
     },
     /// What changed from one model to another.
     ///

@@ -54,6 +54,9 @@ pub const ZERO_SECTION: &str = "E0310";
 pub const PROFILE_KIND: &str = "E0311";
 /// A number out of the range that any model can use (coordinates beyond 1e9).
 pub const NUMBER_RANGE: &str = "E0312";
+/// The build's estimated peak memory exceeds the memory available or the
+/// `--max-memory` limit ([`crate::check::budget`]).
+pub const MEMORY_BUDGET: &str = "E0313";
 
 /// A fault with neither `control` nor `through`.
 pub const NO_NET: &str = "E0401";
@@ -134,6 +137,7 @@ pub const ALL: &[(&str, &str)] = &[
         "profile needs exactly one of elevation and section",
     ),
     (NUMBER_RANGE, "number out of range"),
+    (MEMORY_BUDGET, "the build would need too much memory"),
     (NO_NET, "fault without control or through"),
     (BOTH_NETS, "fault with both control and through"),
     (RAGGED_NET, "rows of different lengths"),

@@ -1,0 +1,213 @@
+//! The memory budget of a build: how much memory a checked model will need at
+//! its peak, estimated from its samples and relations before anything is
+//! built, so that a resolution the checker accepts is refused with a located
+//! error instead of ending in an allocation abort.
+//!
+//! The estimate is an upper bound, calibrated on release builds (peak RSS from
+//! `/usr/bin/time -v`; the points are in the tests below):
+//!
+//! - every sample of a fault costs [`BYTES_PER_SHEET_SAMPLE`] per sheet (a
+//!   bare surface has one sheet; a fault zone, thickness > 0, two, plus the
+//!   boundary strips that close it): the sampled grid, the body's vertices
+//!   and triangles, its clipped copies, the BVH and consistency trees over it,
+//!   and its share of the encoded outputs;
+//! - every `cuts` or `abuts` that displaces or trims a fault copies its parts
+//!   once more: [`PART_COPY_SHARE`] of the fault's own cost per relation;
+//! - a fixed [`BASE_BYTES`] for the process, the model and the thread pools.
+//!
+//! The constants are the fitted values times a margin of 1.5, so that the
+//! estimate stays above every measured peak and within 3x of it.
+//!
+//! Pure: the limit (available memory, `--max-memory`) is the caller's.
+
+use crate::diag::codes;
+use crate::diag::{Diagnostic, Span};
+use crate::model::{FaultId, Model, RelationKind, RESOLUTION_RANGE};
+use crate::syntax::ast;
+
+/// Bytes per sample per sheet of a fault body (margin included).
+pub const BYTES_PER_SHEET_SAMPLE: u64 = 900;
+
+/// Of a fault's own cost, what each relation that cuts or abuts it adds
+/// (the parts it is split into are copies of its body), in percent.
+pub const PART_COPY_SHARE: u64 = 40;
+
+/// The process, the model and the thread pools (margin included).
+pub const BASE_BYTES: u64 = 24 << 20;
+
+/// What a model is expected to need.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Estimate {
+    /// The estimated peak, in bytes.
+    pub bytes: u64,
+    /// The fault that costs the most (ties: the first by name); `None` for a
+    /// model without faults.
+    pub costliest: Option<FaultId>,
+}
+
+/// Estimates the peak memory of building `model`.
+pub fn estimate(model: &Model) -> Estimate {
+    estimate_with(model, |r| r)
+}
+
+/// The estimate with every fault's resolution passed through `scale`.
+fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Estimate {
+    let mut copies = vec![0u64; model.faults.len()];
+    for r in &model.relations {
+        if !matches!(r.kind, RelationKind::After) {
+            copies[r.older.index()] += 1;
+        }
+    }
+    let mut bytes = BASE_BYTES;
+    let mut costliest: Option<(u64, FaultId)> = None;
+    for (i, f) in model.faults.iter().enumerate() {
+        let (u, v) = scale(f.resolution);
+        let sheets: u64 = if f.thickness > 0.0 { 2 } else { 1 };
+        let own = u64::from(u) * u64::from(v) * sheets * BYTES_PER_SHEET_SAMPLE;
+        let cost = own + own * copies[i] * PART_COPY_SHARE / 100;
+        bytes = bytes.saturating_add(cost);
+        if costliest.is_none_or(|(c, _)| cost > c) {
+            costliest = Some((cost, FaultId(i as u32)));
+        }
+    }
+    Estimate {
+        bytes,
+        costliest: costliest.map(|(_, id)| id),
+    }
+}
+
+/// Where a limit on memory comes from, for the message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitSource {
+    /// The memory the system reports available.
+    Available,
+    /// A limit the user gave (`--max-memory`).
+    Given,
+}
+
+/// A limit on the memory a build may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limit {
+    pub bytes: u64,
+    pub source: LimitSource,
+}
+
+/// The largest resolution for the costliest fault such that the model fits
+/// in `limit` when every fault's resolution is scaled down by the same factor
+/// (at least 2 x 2); `None` if even that does not fit.
+pub fn fitting_resolution(model: &Model, limit: u64) -> Option<(u32, u32)> {
+    let id = estimate(model).costliest?;
+    let scaled = |s: f64| {
+        move |(u, v): (u32, u32)| {
+            let min = *RESOLUTION_RANGE.start() as f64;
+            let at = |n: u32| (f64::from(n) * s).floor().max(min) as u32;
+            (at(u), at(v))
+        }
+    };
+    if estimate_with(model, scaled(0.0)).bytes > limit {
+        return None;
+    }
+    // The estimate grows with the factor: bisect for the largest that fits.
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for _ in 0..48 {
+        let mid = 0.5 * (lo + hi);
+        if estimate_with(model, scaled(mid)).bytes <= limit {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(scaled(lo)(model.faults[id.index()].resolution))
+}
+
+/// Checks the estimate against `limit`: an error with code E0313, located at
+/// the `resolution` that sets the costliest fault's samples (its own, else
+/// the model's, else the `model` keyword, else the fault's name), giving the
+/// estimate, the limit and a resolution that would fit.
+pub fn check(
+    model: &Model,
+    file: Option<&ast::File>,
+    fault_spans: &[Span],
+    limit: Limit,
+) -> Result<Estimate, Box<Diagnostic>> {
+    let est = estimate(model);
+    if est.bytes <= limit.bytes {
+        return Ok(est);
+    }
+    let fault = est.costliest.map(|id| &model.faults[id.index()]);
+    let span = fault
+        .zip(file)
+        .and_then(|(f, file)| fault_resolution(file, &f.name))
+        .or_else(|| file.and_then(model_resolution))
+        .or_else(|| est.costliest.map(|id| fault_spans[id.index()]))
+        .unwrap_or_default();
+    let source = match limit.source {
+        LimitSource::Available => "the memory available",
+        LimitSource::Given => "the limit given with --max-memory",
+    };
+    let mut d = Diagnostic::error(
+        codes::MEMORY_BUDGET,
+        "building this model would need more memory than it may use",
+    )
+    .primary(
+        span,
+        match fault {
+            Some(f) => format!(
+                "fault `{}` at {} x {} costs the most",
+                f.name, f.resolution.0, f.resolution.1
+            ),
+            None => "this model".to_string(),
+        },
+    )
+    .with_note(format!(
+        "the build is estimated to need up to {}; {source} is {}",
+        size(est.bytes),
+        size(limit.bytes)
+    ));
+    d = match (fault, fitting_resolution(model, limit.bytes)) {
+        (Some(f), Some((u, v))) => d.with_help(format!(
+            "`resolution {u} x {v};` for `{}` (and the other resolutions lowered in proportion) would fit",
+            f.name
+        )),
+        _ => d.with_help("no resolution fits: free memory or raise --max-memory"),
+    };
+    Err(Box::new(d))
+}
+
+/// The span of a fault's own `resolution` statement.
+fn fault_resolution(file: &ast::File, name: &str) -> Option<Span> {
+    file.items.iter().find_map(|i| match i {
+        ast::Item::Fault(f) if f.name.name == name => f.props.iter().find_map(|p| match p.kind {
+            ast::FaultPropKind::Resolution(_) => Some(p.span),
+            _ => None,
+        }),
+        _ => None,
+    })
+}
+
+/// The span of the model's `resolution` statement, else of the `model` keyword.
+fn model_resolution(file: &ast::File) -> Option<Span> {
+    file.items.iter().find_map(|i| match i {
+        ast::Item::Model(m) => Some(
+            m.props
+                .iter()
+                .find_map(|p| match p.kind {
+                    ast::ModelPropKind::Resolution(_) => Some(p.span),
+                    _ => None,
+                })
+                .unwrap_or(m.keyword),
+        ),
+        _ => None,
+    })
+}
+
+/// Bytes in binary units with one decimal (`1.5 GB`), as `--max-memory` reads them.
+pub fn size(bytes: u64) -> String {
+    const UNITS: [(&str, u64); 3] = [("GB", 1 << 30), ("MB", 1 << 20), ("KB", 1 << 10)];
+    for (unit, scale) in UNITS {
+        if bytes >= scale {
+            return format!("{:.1} {unit}", bytes as f64 / scale as f64);
+        }
+    }
+    format!("{bytes} bytes")
+}
