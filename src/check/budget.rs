@@ -4,19 +4,25 @@
 //! error instead of ending in an allocation abort.
 //!
 //! The estimate is an upper bound, calibrated on release builds (peak RSS from
-//! `/usr/bin/time -v`; the points are in the tests below):
+//! `/usr/bin/time -v`; the measured points are in the tests below):
 //!
 //! - every sample of a fault costs [`BYTES_PER_SHEET_SAMPLE`] per sheet (a
 //!   bare surface has one sheet; a fault zone, thickness > 0, two, plus the
 //!   boundary strips that close it): the sampled grid, the body's vertices
 //!   and triangles, its clipped copies, the BVH and consistency trees over it,
-//!   and its share of the encoded outputs;
-//! - every `cuts` or `abuts` that displaces or trims a fault copies its parts
-//!   once more: [`PART_COPY_SHARE`] of the fault's own cost per relation;
-//! - a fixed [`BASE_BYTES`] for the process, the model and the thread pools.
+//!   and its share of the encoded outputs (fitted: 201 to 208 bytes);
+//! - every `cuts` or `abuts` of a fault copies its parts once more:
+//!   [`PART_COPY_SHARE`] percent of the fault's own cost per relation (fitted
+//!   so that the paper network, 11 such relations on 7 faults, and generated
+//!   networks, 0.9 per fault, give the same cost per sample);
+//! - every fault costs [`BYTES_PER_FAULT`] whatever its resolution (surface,
+//!   trees, the pairs the interactions test; fitted: 0.44 MB);
+//! - a fixed [`BASE_BYTES`] for the process and the thread pools (measured:
+//!   6 MB for examples/minimal.fault).
 //!
-//! The constants are the fitted values times a margin of 1.5, so that the
-//! estimate stays above every measured peak and within 3x of it.
+//! The per-sample and per-fault constants are the fitted values times a
+//! margin of 1.5, so that the estimate stays above every measured peak and
+//! within 3x of it.
 //!
 //! Pure: the limit (available memory, `--max-memory`) is the caller's.
 
@@ -26,14 +32,17 @@ use crate::model::{FaultId, Model, RelationKind, RESOLUTION_RANGE};
 use crate::syntax::ast;
 
 /// Bytes per sample per sheet of a fault body (margin included).
-pub const BYTES_PER_SHEET_SAMPLE: u64 = 900;
+pub const BYTES_PER_SHEET_SAMPLE: u64 = 315;
 
 /// Of a fault's own cost, what each relation that cuts or abuts it adds
 /// (the parts it is split into are copies of its body), in percent.
-pub const PART_COPY_SHARE: u64 = 40;
+pub const PART_COPY_SHARE: u64 = 50;
+
+/// Bytes per fault whatever its resolution (margin included).
+pub const BYTES_PER_FAULT: u64 = 680 << 10;
 
 /// The process, the model and the thread pools (margin included).
-pub const BASE_BYTES: u64 = 24 << 20;
+pub const BASE_BYTES: u64 = 16 << 20;
 
 /// What a model is expected to need.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -64,7 +73,8 @@ fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Est
         let (u, v) = scale(f.resolution);
         let sheets: u64 = if f.thickness > 0.0 { 2 } else { 1 };
         let own = u64::from(u) * u64::from(v) * sheets * BYTES_PER_SHEET_SAMPLE;
-        let cost = own + own * copies[i] * PART_COPY_SHARE / 100;
+        let parts = own.saturating_mul(copies[i]).saturating_mul(PART_COPY_SHARE) / 100;
+        let cost = BYTES_PER_FAULT.saturating_add(own).saturating_add(parts);
         bytes = bytes.saturating_add(cost);
         if costliest.is_none_or(|(c, _)| cost > c) {
             costliest = Some((cost, FaultId(i as u32)));
@@ -210,4 +220,108 @@ pub fn size(bytes: u64) -> String {
         }
     }
     format!("{bytes} bytes")
+}
+
+/// The generated networks of the benches, for the calibration points.
+#[cfg(test)]
+#[path = "../../benches/support/generate.rs"]
+mod generate;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../../examples/paper-network.fault");
+
+    fn model(source: &str) -> Model {
+        let (checked, diags) = crate::check(source);
+        checked.unwrap_or_else(|| panic!("{diags:#?}")).lowered.model
+    }
+
+    fn paper(u: u32, v: u32) -> Model {
+        let at = format!("resolution {u} x {v};");
+        model(&PAPER.replacen("resolution 160 x 80;", &at, 1))
+    }
+
+    fn generated(faults: usize, resolution: (u32, u32)) -> Model {
+        model(&generate::network(&generate::NetworkSpec {
+            faults,
+            resolution,
+            seed: 1,
+            relations: true,
+        }))
+    }
+
+    /// Peak RSS (`/usr/bin/time -v`, "Maximum resident set size", kB) of
+    /// `faultline build` in a release build on the 2-core, 24 GB machine of
+    /// 2026-12-18: examples/paper-network.fault with its model resolution
+    /// changed, and `gen_network 100 40x30` / `gen_network 100 160x80`
+    /// (seed 1, with relations).
+    #[test]
+    fn the_estimate_bounds_the_measured_peaks_within_3x() {
+        let points: [(&str, Model, u64); 5] = [
+            ("paper 160 x 80", paper(160, 80), 65_172),
+            ("paper 320 x 160", paper(320, 160), 261_244),
+            ("paper 640 x 320", paper(640, 320), 1_006_320),
+            ("gen_network 100 40x30", generated(100, (40, 30)), 112_872),
+            ("gen_network 100 160x80", generated(100, (160, 80)), 797_624),
+        ];
+        for (name, m, kb) in points {
+            let measured = kb * 1024;
+            let est = estimate(&m).bytes;
+            assert!(est >= measured, "{name}: {est} < {measured}");
+            assert!(est <= 3 * measured, "{name}: {est} > 3 x {measured}");
+        }
+    }
+
+    #[test]
+    fn a_fault_zone_and_its_cuts_cost_more_than_a_bare_surface() {
+        let bare = model("fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }");
+        let zone = model(
+            "fault a { thickness 1; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }",
+        );
+        assert!(estimate(&zone).bytes > estimate(&bare).bytes);
+        let cut = paper(160, 80);
+        let mut uncut = cut.clone();
+        uncut.relations.clear();
+        assert!(estimate(&cut).bytes > estimate(&uncut).bytes);
+    }
+
+    #[test]
+    fn the_fitting_resolution_fits_and_a_finer_one_does_not() {
+        let m = paper(1024, 1024);
+        let limit = 1 << 30;
+        assert!(estimate(&m).bytes > limit);
+        let (u, v) = fitting_resolution(&m, limit).expect("a resolution fits in 1 GB");
+        assert!(u < 1024 && u == v, "{u} x {v}");
+        let at = |n: u32| {
+            let mut m = m.clone();
+            m.faults.iter_mut().for_each(|f| f.resolution = (n, n));
+            estimate(&m).bytes
+        };
+        assert!(at(u) <= limit && at(u + 1) > limit, "{u}");
+        assert_eq!(fitting_resolution(&m, BASE_BYTES), None);
+    }
+
+    #[test]
+    fn the_error_is_located_at_the_costliest_resolution() {
+        let src = "model { resolution 16 x 16; }\n\
+                   fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n\
+                   fault b { resolution 4096 x 4096; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n";
+        let (checked, _) = crate::check(src);
+        let checked = checked.expect("checks");
+        let file = crate::syntax::parse(src).expect("parses");
+        let limit = Limit {
+            bytes: 1 << 30,
+            source: LimitSource::Given,
+        };
+        let d = check(checked.model(), Some(&file), &checked.lowered.spans.faults, limit)
+            .expect_err("4096 x 4096 needs more than 1 GB");
+        assert_eq!(d.code, codes::MEMORY_BUDGET);
+        let span = d.primary_span().expect("located");
+        assert_eq!(&src[span.start..span.end], "resolution 4096 x 4096;");
+        let help = d.help.as_deref().unwrap_or_default();
+        assert!(help.contains("for `b`"), "{help}");
+        assert!(check(checked.model(), Some(&file), &[], Limit { bytes: u64::MAX, ..limit }).is_ok());
+    }
 }
