@@ -319,3 +319,91 @@ fn help_describes_every_argument_and_points_to_the_docs() {
     let o = faultline(&["build", "--help"], dir.path());
     assert!(String::from_utf8_lossy(&o.stdout).contains("The .fault file"));
 }
+
+/// Three fault zones at `resolution 4096 x 4096`: under the sample cap of
+/// `check`, and about 17 GB and more at the peak of a build.
+const HUGE: &str = "model { bounds (0, 0, 0) to (10, 10, 10); resolution 4096 x 4096; }\n\
+    fault a { thickness 1; control { (1, 0, 10) (1, 10, 10); (3, 0, 0) (3, 10, 0); } }\n\
+    fault b { thickness 1; control { (4, 0, 10) (4, 10, 10); (6, 0, 0) (6, 10, 0); } }\n\
+    fault c { thickness 1; control { (7, 0, 10) (7, 10, 10); (9, 0, 0) (9, 10, 0); } }\n";
+
+#[test]
+fn a_build_that_would_exhaust_memory_is_refused_quickly_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("huge.fault"), HUGE).unwrap();
+    assert_eq!(code(&faultline(&["check", "huge.fault"], dir.path())), 0);
+
+    let started = std::time::Instant::now();
+    let o = faultline(&["build", "--max-memory", "16GB", "huge.fault"], dir.path());
+    let took = started.elapsed();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 1, "{err}");
+    assert!(took.as_secs_f64() < 2.0, "took {took:?}");
+    assert!(err.contains("error[E0313]"), "{err}");
+    assert!(
+        err.contains("huge.fault:1:"),
+        "located at the resolution: {err}"
+    );
+    assert!(err.contains("16.0 GB"), "the limit: {err}");
+    assert!(err.contains("would fit"), "a resolution that fits: {err}");
+    assert!(!dir.path().join("out").exists(), "wrote something");
+
+    // Without a limit, the memory available is one: the estimate (32 GB)
+    // exceeds it, except on a machine with more (where this part would build).
+    let available_kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|m| {
+        let line = m
+            .lines()
+            .find(|l| l.starts_with("MemAvailable:"))?
+            .to_owned();
+        line.split_whitespace().nth(1)?.parse::<u64>().ok()
+    });
+    if available_kb.is_none_or(|kb| kb > 30 << 20) {
+        return;
+    }
+    let started = std::time::Instant::now();
+    let o = faultline(&["build", "--check", "huge.fault"], dir.path());
+    assert_eq!(code(&o), 1, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("error[E0313]"));
+    assert!(started.elapsed().as_secs_f64() < 2.0);
+    assert!(!dir.path().join("out").exists(), "wrote something");
+}
+
+#[test]
+fn a_model_under_the_limit_builds() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.fault"), SMALL).unwrap();
+    let o = faultline(&["build", "--max-memory", "512MB", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.path().join("out/m.glb").exists());
+    // The paper network needs about 110 MB by the estimate: 64 MB is too little.
+    let o = faultline(&["build", "--max-memory", "64M", &example()], dir.path());
+    assert_eq!(code(&o), 1);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("error[E0313]"));
+}
+
+#[test]
+fn max_memory_takes_kb_mb_gb_and_refuses_anything_else() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.fault"), SMALL).unwrap();
+    for size in ["1GB", "2G", "300MB", "300m", "900000KB", "900000K", "1.5GB"] {
+        let o = faultline(
+            &["build", "--check", "--max-memory", size, "m.fault"],
+            dir.path(),
+        );
+        // Nothing built yet: exit 1 for the missing outputs, not 2.
+        assert_eq!(
+            code(&o),
+            1,
+            "{size}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    for size in ["2", "2TB", "GB", "-1GB", "0MB", "lots"] {
+        let flag = format!("--max-memory={size}");
+        let o = faultline(&["build", &flag, "m.fault"], dir.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 2, "{size}: {err}");
+        assert!(err.contains("--max-memory"), "{size}: {err}");
+    }
+    assert!(!dir.path().join("out").exists());
+}

@@ -22,7 +22,9 @@
 //!
 //! The per-sample and per-fault constants are the fitted values times a
 //! margin of 1.5, so that the estimate stays above every measured peak and
-//! within 3x of it.
+//! within 3x of it: from 1.6x (the paper network at 320 x 160 and 640 x 320)
+//! to 1.9x (the generated networks); the paper network at 1024 x 1024 peaked
+//! at 4.5 GB, estimated 7.7 GB.
 //!
 //! Pure: the limit (available memory, `--max-memory`) is the caller's.
 
@@ -73,7 +75,10 @@ fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Est
         let (u, v) = scale(f.resolution);
         let sheets: u64 = if f.thickness > 0.0 { 2 } else { 1 };
         let own = u64::from(u) * u64::from(v) * sheets * BYTES_PER_SHEET_SAMPLE;
-        let parts = own.saturating_mul(copies[i]).saturating_mul(PART_COPY_SHARE) / 100;
+        let parts = own
+            .saturating_mul(copies[i])
+            .saturating_mul(PART_COPY_SHARE)
+            / 100;
         let cost = BYTES_PER_FAULT.saturating_add(own).saturating_add(parts);
         bytes = bytes.saturating_add(cost);
         if costliest.is_none_or(|(c, _)| cost > c) {
@@ -145,9 +150,10 @@ pub fn check(
         return Ok(est);
     }
     let fault = est.costliest.map(|id| &model.faults[id.index()]);
-    let span = fault
+    let own = fault
         .zip(file)
-        .and_then(|(f, file)| fault_resolution(file, &f.name))
+        .and_then(|(f, file)| fault_resolution(file, &f.name));
+    let span = own
         .or_else(|| file.and_then(model_resolution))
         .or_else(|| est.costliest.map(|id| fault_spans[id.index()]))
         .unwrap_or_default();
@@ -176,8 +182,11 @@ pub fn check(
     ));
     d = match (fault, fitting_resolution(model, limit.bytes)) {
         (Some(f), Some((u, v))) => d.with_help(format!(
-            "`resolution {u} x {v};` for `{}` (and the other resolutions lowered in proportion) would fit",
-            f.name
+            "`resolution {u} x {v};` in {} (and the other resolutions lowered in proportion) would fit",
+            match own {
+                Some(_) => format!("fault `{}`", f.name),
+                None => "the model".to_string(),
+            }
         )),
         _ => d.with_help("no resolution fits: free memory or raise --max-memory"),
     };
@@ -235,7 +244,10 @@ mod tests {
 
     fn model(source: &str) -> Model {
         let (checked, diags) = crate::check(source);
-        checked.unwrap_or_else(|| panic!("{diags:#?}")).lowered.model
+        checked
+            .unwrap_or_else(|| panic!("{diags:#?}"))
+            .lowered
+            .model
     }
 
     fn paper(u: u32, v: u32) -> Model {
@@ -259,10 +271,11 @@ mod tests {
     /// (seed 1, with relations).
     #[test]
     fn the_estimate_bounds_the_measured_peaks_within_3x() {
-        let points: [(&str, Model, u64); 5] = [
+        let points: [(&str, Model, u64); 6] = [
             ("paper 160 x 80", paper(160, 80), 65_172),
             ("paper 320 x 160", paper(320, 160), 261_244),
             ("paper 640 x 320", paper(640, 320), 1_006_320),
+            ("paper 1024 x 1024", paper(1024, 1024), 4_713_956),
             ("gen_network 100 40x30", generated(100, (40, 30)), 112_872),
             ("gen_network 100 160x80", generated(100, (160, 80)), 797_624),
         ];
@@ -277,9 +290,8 @@ mod tests {
     #[test]
     fn a_fault_zone_and_its_cuts_cost_more_than_a_bare_surface() {
         let bare = model("fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }");
-        let zone = model(
-            "fault a { thickness 1; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }",
-        );
+        let zone =
+            model("fault a { thickness 1; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }");
         assert!(estimate(&zone).bytes > estimate(&bare).bytes);
         let cut = paper(160, 80);
         let mut uncut = cut.clone();
@@ -315,13 +327,27 @@ mod tests {
             bytes: 1 << 30,
             source: LimitSource::Given,
         };
-        let d = check(checked.model(), Some(&file), &checked.lowered.spans.faults, limit)
-            .expect_err("4096 x 4096 needs more than 1 GB");
+        let d = check(
+            checked.model(),
+            Some(&file),
+            &checked.lowered.spans.faults,
+            limit,
+        )
+        .expect_err("4096 x 4096 needs more than 1 GB");
         assert_eq!(d.code, codes::MEMORY_BUDGET);
         let span = d.primary_span().expect("located");
         assert_eq!(&src[span.start..span.end], "resolution 4096 x 4096;");
         let help = d.help.as_deref().unwrap_or_default();
-        assert!(help.contains("for `b`"), "{help}");
-        assert!(check(checked.model(), Some(&file), &[], Limit { bytes: u64::MAX, ..limit }).is_ok());
+        assert!(help.contains("in fault `b`"), "{help}");
+        assert!(check(
+            checked.model(),
+            Some(&file),
+            &[],
+            Limit {
+                bytes: u64::MAX,
+                ..limit
+            }
+        )
+        .is_ok());
     }
 }
