@@ -51,6 +51,11 @@ fn every_front_end_code_has_an_input() {
         if *code == codes::NOT_UTF8 {
             continue;
         }
+        // E0313 depends on the memory of the machine (or `--max-memory`),
+        // not on the text alone: tests/cli.rs and src/check/budget.rs cover it.
+        if *code == codes::MEMORY_BUDGET {
+            continue;
+        }
         assert!(named.contains(*code), "no input for {code}");
     }
 }
