@@ -155,7 +155,10 @@ pub fn check(
         .and_then(|(f, file)| fault_resolution(file, &f.name));
     let span = own
         .or_else(|| file.and_then(model_resolution))
-        .or_else(|| est.costliest.map(|id| fault_spans[id.index()]))
+        .or_else(|| {
+            est.costliest
+                .and_then(|id| fault_spans.get(id.index()).copied())
+        })
         .unwrap_or_default();
     let source = match limit.source {
         LimitSource::Available => "the memory available",
