@@ -2,6 +2,7 @@
 //! construction order, and every relation resolved with the language's defaults (docs/language.md)
 //! (the [`Plan`] the construction follows).
 
+pub mod budget;
 mod cycles;
 mod dot;
 mod resolve;

@@ -28,6 +28,7 @@ pub fn run(cli: &Cli) -> u8 {
             format: names,
             check,
             timings,
+            max_memory,
         } => build(
             &r,
             file,
@@ -41,6 +42,7 @@ pub fn run(cli: &Cli) -> u8 {
                 formats: names.iter().flat_map(|n| n.formats()).copied().collect(),
                 check: *check,
                 timings: *timings,
+                max_memory: *max_memory,
             },
         ),
     }
@@ -236,6 +238,7 @@ struct BuildOptions<'a> {
     formats: Vec<crate::emit::Format>,
     check: bool,
     timings: bool,
+    max_memory: Option<u64>,
 }
 
 /// `build`: check, build, then write every output atomically or, with
@@ -255,6 +258,11 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         r.summary(&diags);
         return FAILED;
     };
+    if let Err(e) = within_budget(&checked, &source, opts.max_memory) {
+        r.diagnostics(&name, &source, std::slice::from_ref(&e));
+        r.summary(&[e]);
+        return FAILED;
+    }
     let built = match crate::construct::construct_timed(&checked, &Default::default(), &mut timings)
     {
         Ok(b) => b,
@@ -328,6 +336,28 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         eprint!("{}", timing_table(&rows));
     }
     code
+}
+
+/// The budget check before a build: E0313 when the estimated peak memory
+/// exceeds `--max-memory` or the memory available. The source is parsed again
+/// only to locate the error.
+fn within_budget(
+    checked: &crate::Checked,
+    source: &str,
+    max_memory: Option<u64>,
+) -> Result<(), Diagnostic> {
+    use crate::check::budget;
+    let Some(limit) = super::memory::limit(max_memory) else {
+        return Ok(());
+    };
+    let model = checked.model();
+    if budget::estimate(model).bytes <= limit.bytes {
+        return Ok(());
+    }
+    let file = crate::syntax::parse(source).ok();
+    budget::check(model, file.as_ref(), &checked.lowered.spans.faults, limit)
+        .map(|_| ())
+        .map_err(|d| *d)
 }
 
 /// `--timings`: stage names left-aligned, milliseconds right-aligned, each
