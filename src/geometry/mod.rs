@@ -6,6 +6,7 @@ pub mod bvh;
 mod cdt;
 pub mod clip;
 pub mod cut;
+pub mod fit;
 pub mod foot;
 pub mod intersect;
 pub mod mesh;

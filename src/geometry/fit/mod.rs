@@ -1,0 +1,575 @@
+//! Least-squares B-spline surface fitting to unordered points: what turns
+//! scattered picks, fault sticks and triangulated surfaces into a control net.
+//!
+//! 1. The points are put in a canonical order (by coordinate bits), so the
+//!    result does not depend on the order they arrived in.
+//! 2. Parameters come from projecting onto the best-fit plane, its axes along
+//!    strike (u, horizontal) and up dip (v), so rows of the net run along
+//!    strike as in a hand-made net.
+//! 3. The control net minimises the weighted squared distances plus a
+//!    thin-plate penalty. The penalty weight follows the FITPACK rule: the
+//!    largest smoothing whose weighted squared residuals `sum w r^2 / sigma^2`
+//!    stay at about the number of points. Noise is then smoothed away, and
+//!    where the data have gaps the penalty keeps the system regular and the
+//!    surface from oscillating.
+//! 4. Each point's parameter moves to its closest point on the fitted surface
+//!    (Newton), and the net is fitted again; a few rounds.
+
+mod system;
+
+use nalgebra::{Matrix3, SymmetricEigen};
+
+use super::nurbs::{clamped_uniform_knots, NurbsError, Surface};
+use super::vec3::{cross, dot, scale, sub, unit};
+use system::{rows, weighted_residual, System};
+
+/// Smallest and largest per-point weight (the NURBS paper's range).
+pub const WEIGHT_RANGE: (f64, f64) = (0.1, 10.0);
+
+/// Most control points along one direction of a fitted net, and in all:
+/// enough for a 55 km fault at a few hundred metres, small enough that the
+/// smoothing search stays well under a second.
+pub const MAX_NET_SIDE: usize = 96;
+pub const MAX_NET_POINTS: usize = 4096;
+
+/// Most data points one fit takes (a dense TSurf of a large fault has ~1e5).
+pub const MAX_POINTS: usize = 2_000_000;
+
+/// Rounds of parameter correction after the first fit.
+const CORRECTIONS: usize = 4;
+
+/// The second-largest spread of the points below this fraction of the
+/// largest: they lie on a line and span no surface.
+const COLLINEAR: f64 = 1e-6;
+
+/// One observation: a point with its weight (importance, 0.1 to 10) and
+/// optionally its own uncertainty.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub point: [f64; 3],
+    pub weight: f64,
+    pub sigma: Option<f64>,
+}
+
+impl Sample {
+    pub fn at(point: [f64; 3]) -> Sample {
+        Sample {
+            point,
+            weight: 1.0,
+            sigma: None,
+        }
+    }
+}
+
+/// What to fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Control net size `nu x nv`; `None`: from the data's extent and density.
+    pub size: Option<(usize, usize)>,
+    /// Degree in u and v (lowered to `size - 1` where the net is small).
+    pub degree: (usize, usize),
+    /// Pick uncertainty in model units, for points without their own.
+    pub sigma: f64,
+    /// The fault's "up": v runs up dip, u along strike.
+    pub up: [f64; 3],
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            size: None,
+            degree: (3, 3),
+            sigma: 1.0,
+            up: [0.0, 0.0, 1.0],
+        }
+    }
+}
+
+/// How far the data lie from the fitted surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Residuals {
+    pub rms: f64,
+    pub largest: f64,
+    /// Index (in the caller's order) of the point with the largest residual.
+    pub at: usize,
+}
+
+/// A fitted surface and what was chosen for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fitted {
+    pub surface: Surface,
+    pub size: (usize, usize),
+    pub degree: (usize, usize),
+    /// The penalty weight used, relative to the data (0: none).
+    pub smoothing: f64,
+    pub residuals: Residuals,
+    /// The surface turns over somewhere (an overhang the plane projection
+    /// cannot parameterise): its normal points against the plane's.
+    pub folds: bool,
+    /// Final parameters of each point, in the caller's order.
+    pub params: Vec<[f64; 2]>,
+}
+
+/// Why points cannot be fitted.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FitError {
+    TooFewPoints {
+        count: usize,
+        needed: usize,
+    },
+    TooManyPoints {
+        count: usize,
+    },
+    NonFinite {
+        index: usize,
+    },
+    BadWeight {
+        index: usize,
+        weight: f64,
+    },
+    BadSigma {
+        index: usize,
+        sigma: f64,
+    },
+    /// Every point on one line (or all the same point).
+    Collinear,
+    NetTooLarge {
+        size: (usize, usize),
+    },
+    /// The system stayed singular (cannot happen with a positive penalty
+    /// short of rounding trouble; reported, not unwrapped).
+    Singular,
+    Nurbs(NurbsError),
+}
+
+impl std::fmt::Display for FitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitError::TooFewPoints { count, needed } => {
+                write!(f, "{count} points, a surface needs at least {needed}")
+            }
+            FitError::TooManyPoints { count } => {
+                write!(
+                    f,
+                    "{count} points, more than the {MAX_POINTS} one fit takes"
+                )
+            }
+            FitError::NonFinite { index } => write!(f, "point {index} is not finite"),
+            FitError::BadWeight { index, weight } => write!(
+                f,
+                "point {index} has weight {weight}, outside {} to {}",
+                WEIGHT_RANGE.0, WEIGHT_RANGE.1
+            ),
+            FitError::BadSigma { index, sigma } => {
+                write!(f, "point {index} has sigma {sigma}, not > 0")
+            }
+            FitError::Collinear => f.write_str("the points lie on a line"),
+            FitError::NetTooLarge { size } => write!(
+                f,
+                "a {} x {} net is beyond {MAX_NET_SIDE} per side or {MAX_NET_POINTS} in all",
+                size.0, size.1
+            ),
+            FitError::Singular => f.write_str("the fitting system is singular"),
+            FitError::Nurbs(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// Fits a B-spline surface to `samples` (see the module docs).
+pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError> {
+    validate(samples, options)?;
+    // Canonical order: by coordinate bits, then weight and sigma.
+    let mut order: Vec<usize> = (0..samples.len()).collect();
+    order.sort_by(|&a, &b| key(&samples[a]).cmp(&key(&samples[b])));
+    let sorted: Vec<Sample> = order.iter().map(|&k| samples[k]).collect();
+    let centroid = centroid(&sorted);
+    let rel: Vec<[f64; 3]> = sorted.iter().map(|s| sub(s.point, centroid)).collect();
+    let frame = PlaneFrame::new(&rel, options.up)?;
+    let (mut params, extent) = frame.project(&rel);
+    let size = match options.size {
+        Some(s) => s,
+        None => default_size(extent, rel.len(), options.degree),
+    };
+    if size.0 > MAX_NET_SIDE || size.1 > MAX_NET_SIDE || size.0 * size.1 > MAX_NET_POINTS {
+        return Err(FitError::NetTooLarge { size });
+    }
+    if size.0 < 2 || size.1 < 2 {
+        return Err(FitError::NetTooLarge { size });
+    }
+    let degree = (
+        options.degree.0.min(size.0 - 1),
+        options.degree.1.min(size.1 - 1),
+    );
+    let omega: Vec<f64> = sorted
+        .iter()
+        .map(|s| s.weight / s.sigma.unwrap_or(options.sigma).powi(2))
+        .collect();
+    let knots = [
+        clamped_uniform_knots(size.0, degree.0),
+        clamped_uniform_knots(size.1, degree.1),
+    ];
+    let mut net = Vec::new();
+    let mut smoothing = 0.0;
+    for round in 0..=CORRECTIONS {
+        let basis = rows(&params, degree, [&knots[0], &knots[1]]);
+        let sys = System::new(size, degree, [&knots[0], &knots[1]], &basis, &rel, &omega);
+        // FITPACK's rule: s = n, the expected chi-square of n residuals of
+        // the given sigma (its spread is +- sqrt(2 n)).
+        let target = rel.len() as f64;
+        let residual =
+            |ctrl: &[[f64; 3]]| weighted_residual(size.1, degree, ctrl, &basis, &rel, &omega);
+        let (mu, ctrl) = choose_smoothing(&sys, target, residual)?;
+        smoothing = mu;
+        net = ctrl;
+        if round < CORRECTIONS {
+            let surface = relative_surface(size, degree, &net)?;
+            correct(&surface, &rel, &mut params);
+        }
+    }
+    let surface = relative_surface(size, degree, &net)?;
+    let (residuals, folds) = assess(&surface, &rel, &params, frame.normal);
+    let world: Vec<[f64; 3]> = net.iter().map(|p| super::vec3::add(*p, centroid)).collect();
+    let surface = Surface::clamped_uniform(
+        degree.0,
+        degree.1,
+        size.0,
+        size.1,
+        world,
+        vec![1.0; net.len()],
+    )
+    .map_err(FitError::Nurbs)?;
+    let mut caller_params = vec![[0.0; 2]; params.len()];
+    for (k, &orig) in order.iter().enumerate() {
+        caller_params[orig] = params[k];
+    }
+    Ok(Fitted {
+        surface,
+        size,
+        degree,
+        smoothing,
+        residuals: Residuals {
+            at: order[residuals.at],
+            ..residuals
+        },
+        folds,
+        params: caller_params,
+    })
+}
+
+fn validate(samples: &[Sample], options: &FitOptions) -> Result<(), FitError> {
+    if samples.len() > MAX_POINTS {
+        return Err(FitError::TooManyPoints {
+            count: samples.len(),
+        });
+    }
+    if samples.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            count: samples.len(),
+            needed: 3,
+        });
+    }
+    for (index, s) in samples.iter().enumerate() {
+        if !s.point.iter().all(|c| c.is_finite()) {
+            return Err(FitError::NonFinite { index });
+        }
+        if !(WEIGHT_RANGE.0..=WEIGHT_RANGE.1).contains(&s.weight) {
+            return Err(FitError::BadWeight {
+                index,
+                weight: s.weight,
+            });
+        }
+        let sigma = s.sigma.unwrap_or(options.sigma);
+        if !(sigma > 0.0 && sigma.is_finite()) {
+            return Err(FitError::BadSigma { index, sigma });
+        }
+    }
+    Ok(())
+}
+
+fn key(s: &Sample) -> [u64; 5] {
+    let bits = |v: f64| {
+        // Order-preserving map of f64 bits to u64 (total order).
+        let b = v.to_bits();
+        if b >> 63 == 1 {
+            !b
+        } else {
+            b | (1 << 63)
+        }
+    };
+    [
+        bits(s.point[0]),
+        bits(s.point[1]),
+        bits(s.point[2]),
+        bits(s.weight),
+        bits(s.sigma.unwrap_or(0.0)),
+    ]
+}
+
+fn centroid(samples: &[Sample]) -> [f64; 3] {
+    let n = samples.len() as f64;
+    let mut c = [0.0; 3];
+    for s in samples {
+        for k in 0..3 {
+            c[k] += s.point[k];
+        }
+    }
+    scale(c, 1.0 / n)
+}
+
+/// The best-fit plane through the centroid: `u` along strike (horizontal),
+/// `v` up dip, `normal` = u x v.
+struct PlaneFrame {
+    u: [f64; 3],
+    v: [f64; 3],
+    normal: [f64; 3],
+}
+
+impl PlaneFrame {
+    fn new(rel: &[[f64; 3]], up: [f64; 3]) -> Result<PlaneFrame, FitError> {
+        let mut cov: Matrix3<f64> = Matrix3::zeros();
+        for p in rel {
+            for r in 0..3 {
+                for c in 0..3 {
+                    cov[(r, c)] += p[r] * p[c];
+                }
+            }
+        }
+        let eig: SymmetricEigen<f64, nalgebra::U3> = SymmetricEigen::new(cov);
+        let mut idx = [0usize, 1, 2];
+        idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+        let (small, mid, large) = (idx[0], idx[1], idx[2]);
+        let spread = |k: usize| eig.eigenvalues[k].max(0.0).sqrt();
+        if !(spread(mid) > COLLINEAR * spread(large)) {
+            return Err(FitError::Collinear);
+        }
+        let col = |k: usize| {
+            let c = eig.eigenvectors.column(k);
+            [c[0], c[1], c[2]]
+        };
+        let normal = unit(col(small)).ok_or(FitError::Collinear)?;
+        let up = unit(up).unwrap_or([0.0, 0.0, 1.0]);
+        // Up dip: "up" projected into the plane; for a (near) horizontal
+        // plane, the direction of largest spread.
+        let in_plane = sub(up, scale(normal, dot(up, normal)));
+        let v = match unit(in_plane).filter(|_| dot(up, normal).abs() < 0.999_999) {
+            Some(v) => v,
+            None => canonical_sign(unit(col(large)).ok_or(FitError::Collinear)?),
+        };
+        let u = unit(cross(v, normal)).ok_or(FitError::Collinear)?;
+        let normal = cross(u, v);
+        Ok(PlaneFrame { u, v, normal })
+    }
+
+    /// Parameters in [0, 1]^2 of each point's projection, and the extent of
+    /// the projections along u and v.
+    fn project(&self, rel: &[[f64; 3]]) -> (Vec<[f64; 2]>, [f64; 2]) {
+        let ab: Vec<[f64; 2]> = rel
+            .iter()
+            .map(|p| [dot(*p, self.u), dot(*p, self.v)])
+            .collect();
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for p in &ab {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let ext = [hi[0] - lo[0], hi[1] - lo[1]];
+        let params = ab
+            .iter()
+            .map(|p| [(p[0] - lo[0]) / ext[0], (p[1] - lo[1]) / ext[1]])
+            .collect();
+        (params, ext)
+    }
+}
+
+/// A direction with its largest component positive: eigenvectors come with
+/// an arbitrary sign.
+fn canonical_sign(d: [f64; 3]) -> [f64; 3] {
+    let mut k = 0;
+    for i in 1..3 {
+        if d[i].abs() > d[k].abs() {
+            k = i;
+        }
+    }
+    if d[k] < 0.0 {
+        scale(d, -1.0)
+    } else {
+        d
+    }
+}
+
+/// The net size that follows the data's density: a control point per two
+/// mean point spacings along each direction, within the degree's minimum
+/// and [`MAX_NET_SIDE`] / [`MAX_NET_POINTS`].
+pub fn default_size(extent: [f64; 2], count: usize, degree: (usize, usize)) -> (usize, usize) {
+    let spacing = (extent[0] * extent[1] / count as f64)
+        .sqrt()
+        .max(f64::MIN_POSITIVE);
+    let side = |e: f64, p: usize| {
+        let spans = (e / (2.0 * spacing)).round();
+        let spans = if spans.is_finite() { spans as usize } else { 1 };
+        (spans.max(1) + p).clamp(p + 1, MAX_NET_SIDE)
+    };
+    let (mut nu, mut nv) = (side(extent[0], degree.0), side(extent[1], degree.1));
+    while nu * nv > MAX_NET_POINTS {
+        if nu >= nv {
+            nu -= 1;
+        } else {
+            nv -= 1;
+        }
+    }
+    (nu, nv)
+}
+
+/// The smoothing weight by the FITPACK rule and the net it gives: bisection
+/// on `log mu` for weighted squared residuals equal to `target` (they grow
+/// with `mu`).
+fn choose_smoothing(
+    sys: &System,
+    target: f64,
+    residual: impl Fn(&[[f64; 3]]) -> f64,
+) -> Result<(f64, Vec<[f64; 3]>), FitError> {
+    let scale = sys.penalty_scale();
+    let (lo, hi) = (-8.0f64, 6.0f64);
+    let solve = |log_mu: f64| {
+        let mu = 10f64.powf(log_mu);
+        sys.solve(mu * scale).map(|c| (mu, c))
+    };
+    let eval = |log_mu: f64| -> Result<(f64, Vec<[f64; 3]>, f64), FitError> {
+        let (mu, c) = solve(log_mu).ok_or(FitError::Singular)?;
+        let f = residual(&c);
+        Ok((mu, c, f))
+    };
+    // Where data are sparse the weakest penalty may leave the system
+    // singular to working precision: start from the first that solves.
+    let mut lo = lo;
+    let first = loop {
+        match eval(lo) {
+            Ok(e) => break e,
+            Err(_) if lo < hi => lo += 2.0,
+            Err(e) => return Err(e),
+        }
+    };
+    if first.2 >= target {
+        return Ok((first.0, first.1));
+    }
+    let last = eval(hi)?;
+    if last.2 <= target {
+        return Ok((last.0, last.1));
+    }
+    let (mut a, mut b) = (lo, hi);
+    let mut best = first;
+    for _ in 0..40 {
+        let m = 0.5 * (a + b);
+        let e = eval(m)?;
+        let f = e.2;
+        if f <= target {
+            a = m;
+            best = e;
+        } else {
+            b = m;
+        }
+        if (f - target).abs() <= 0.1 * target.sqrt() || b - a < 1e-3 {
+            break;
+        }
+    }
+    Ok((best.0, best.1))
+}
+
+fn relative_surface(
+    size: (usize, usize),
+    degree: (usize, usize),
+    net: &[[f64; 3]],
+) -> Result<Surface, FitError> {
+    Surface::clamped_uniform(
+        degree.0,
+        degree.1,
+        size.0,
+        size.1,
+        net.to_vec(),
+        vec![1.0; net.len()],
+    )
+    .map_err(FitError::Nurbs)
+}
+
+/// Moves each parameter to the closest point of the surface (Gauss-Newton on
+/// the squared distance, clamped to the domain).
+fn correct(surface: &Surface, rel: &[[f64; 3]], params: &mut [[f64; 2]]) {
+    for (p, uv) in rel.iter().zip(params.iter_mut()) {
+        *uv = closest(surface, *p, *uv);
+    }
+}
+
+/// The parameter of the point of `surface` closest to `p`, from `start`.
+pub fn closest(surface: &Surface, p: [f64; 3], start: [f64; 2]) -> [f64; 2] {
+    let [mut u, mut v] = start;
+    for _ in 0..8 {
+        let (s, su, sv) = surface.first_derivatives(u, v);
+        let r = sub(s, p);
+        let (a, b, c) = (dot(su, su), dot(su, sv), dot(sv, sv));
+        let (g0, g1) = (dot(su, r), dot(sv, r));
+        let det = a * c - b * b;
+        if !(det > 0.0) {
+            break;
+        }
+        let du = (c * g0 - b * g1) / det;
+        let dv = (a * g1 - b * g0) / det;
+        let (nu, nv) = ((u - du).clamp(0.0, 1.0), (v - dv).clamp(0.0, 1.0));
+        let moved = (nu - u).abs() + (nv - v).abs();
+        (u, v) = (nu, nv);
+        if moved < 1e-12 {
+            break;
+        }
+    }
+    [u, v]
+}
+
+/// Residuals at the final parameters (in the sorted order) and whether the
+/// surface turns over against the plane's normal.
+fn assess(
+    surface: &Surface,
+    rel: &[[f64; 3]],
+    params: &[[f64; 2]],
+    normal: [f64; 3],
+) -> (Residuals, bool) {
+    let mut sum = 0.0;
+    let mut worst = (0.0, 0usize);
+    for (k, (p, uv)) in rel.iter().zip(params).enumerate() {
+        let d = super::vec3::dist(surface.point(uv[0], uv[1]), *p);
+        sum += d * d;
+        if d > worst.0 {
+            worst = (d, k);
+        }
+    }
+    let n = 24;
+    let folds = (0..=n).any(|i| {
+        (0..=n).any(|j| {
+            dot(
+                surface.normal(i as f64 / n as f64, j as f64 / n as f64),
+                normal,
+            ) <= 0.0
+        })
+    });
+    let residuals = Residuals {
+        rms: (sum / rel.len() as f64).sqrt(),
+        largest: worst.0,
+        at: worst.1,
+    };
+    (residuals, folds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_size_follows_density_and_stays_bounded() {
+        // 100 x 50 units, 5,000 points: spacing 1, a control point per 2.
+        assert_eq!(default_size([100.0, 50.0], 5000, (3, 3)), (53, 28));
+        let (nu, nv) = default_size([1e6, 1e6], 1_000_000, (3, 3));
+        assert!(nu <= MAX_NET_SIDE && nv <= MAX_NET_SIDE && nu * nv <= MAX_NET_POINTS);
+        assert_eq!(default_size([10.0, 10.0], 4, (3, 3)), (4, 4));
+    }
+}

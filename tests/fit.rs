@@ -1,0 +1,263 @@
+//! Least-squares surface fitting (geometry::fit) against known analytic
+//! surfaces: scattered picks with seeded Gaussian noise of a known sigma; the
+//! fitted surface must lie much closer to the *true* surface than sigma
+//! wherever there are data, and not depend on the order of the points.
+
+use faultline::geometry::fit::{closest, fit, FitError, FitOptions, Fitted, Sample};
+use faultline::geometry::vec3::dist;
+
+/// A fixed LCG with Box-Muller normals: the same noise on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+}
+
+/// `count` points of `surface(s, t)` at uniform random `(s, t)` in the unit
+/// square, each coordinate perturbed by N(0, sigma^2).
+fn noisy(
+    count: usize,
+    sigma: f64,
+    seed: u64,
+    surface: &dyn Fn(f64, f64) -> [f64; 3],
+) -> Vec<Sample> {
+    let mut rng = Rng(seed);
+    (0..count)
+        .map(|_| {
+            let p = surface(rng.uniform(), rng.uniform());
+            Sample::at([
+                p[0] + sigma * rng.normal(),
+                p[1] + sigma * rng.normal(),
+                p[2] + sigma * rng.normal(),
+            ])
+        })
+        .collect()
+}
+
+/// Distances from true points well inside the data (s, t in 0.1..0.9) to
+/// the fitted surface: (rms, largest).
+fn distance_to_truth(
+    fitted: &Fitted,
+    samples: &[Sample],
+    surface: &dyn Fn(f64, f64) -> [f64; 3],
+) -> (f64, f64) {
+    let n = 17;
+    let mut sum = 0.0;
+    let mut largest: f64 = 0.0;
+    for a in 0..n {
+        for b in 0..n {
+            let t = surface(
+                0.1 + 0.8 * a as f64 / (n - 1) as f64,
+                0.1 + 0.8 * b as f64 / (n - 1) as f64,
+            );
+            let nearest = (0..samples.len())
+                .min_by(|&i, &j| dist(samples[i].point, t).total_cmp(&dist(samples[j].point, t)))
+                .unwrap();
+            let uv = closest(&fitted.surface, t, fitted.params[nearest]);
+            let d = dist(fitted.surface.point(uv[0], uv[1]), t);
+            sum += d * d;
+            largest = largest.max(d);
+        }
+    }
+    ((sum / (n * n) as f64).sqrt(), largest)
+}
+
+fn check_surface(name: &str, sigma: f64, surface: &dyn Fn(f64, f64) -> [f64; 3]) -> Fitted {
+    let samples = noisy(2000, sigma, 7, surface);
+    let options = FitOptions {
+        sigma,
+        ..FitOptions::default()
+    };
+    let fitted = fit(&samples, &options).expect("fits");
+    let (rms, largest) = distance_to_truth(&fitted, &samples, surface);
+    println!(
+        "{name}: net {:?} rms {rms:.3} largest {largest:.3} residual rms {:.3}",
+        fitted.size, fitted.residuals.rms
+    );
+    assert!(
+        rms < 0.25 * sigma,
+        "{name}: rms to truth {rms} vs sigma {sigma}"
+    );
+    assert!(
+        largest < sigma,
+        "{name}: largest to truth {largest} vs sigma {sigma}"
+    );
+    // The residuals to the noisy points are those of the noise: about
+    // sigma * sqrt(3) for isotropic noise, of which the normal part is sigma.
+    assert!(
+        fitted.residuals.rms > 0.7 * sigma && fitted.residuals.rms < 1.3 * sigma,
+        "{name}: {:?}",
+        fitted.residuals
+    );
+    assert!(
+        !fitted.folds,
+        "{name}: a fault without overhang does not fold"
+    );
+    fitted
+}
+
+/// A plane dipping 35 degrees east, 2 km by 1.2 km, at UTM-sized coordinates.
+fn plane(s: f64, t: f64) -> [f64; 3] {
+    let (x, y) = (300_000.0 + 2000.0 * s, 3_800_000.0 + 1200.0 * t);
+    [x, y, -0.7 * (x - 300_000.0) - 500.0]
+}
+
+/// A quarter of a cylinder of radius 1.5 km about a horizontal axis.
+fn cylinder(s: f64, t: f64) -> [f64; 3] {
+    let angle = -0.6 + 1.2 * s;
+    [1500.0 * angle.sin(), 2000.0 * t, -1500.0 * angle.cos()]
+}
+
+fn cylinder_distance(p: [f64; 3]) -> f64 {
+    ((p[0] * p[0] + p[2] * p[2]).sqrt() - 1500.0).abs()
+}
+
+/// A listric fault: 73 degrees at the surface flattening to 37 at 3 km depth.
+fn listric(s: f64, t: f64) -> [f64; 3] {
+    let depth = 3000.0 * s;
+    [0.3 * depth + depth * depth / 6000.0, 2500.0 * t, -depth]
+}
+
+#[test]
+fn a_noisy_plane_is_recovered_well_under_sigma() {
+    let fitted = check_surface("plane", 2.0, &plane);
+    // A plane is in the penalty's null space: the heaviest smoothing wins.
+    assert!(fitted.smoothing > 1.0, "smoothing {}", fitted.smoothing);
+}
+
+#[test]
+fn a_noisy_cylinder_is_recovered_well_under_sigma() {
+    let samples = noisy(2000, 1.0, 11, &cylinder);
+    let fitted = check_surface("cylinder", 1.0, &cylinder);
+    // Check against the analytic distance as well (not only the sampled truth).
+    let n = 15;
+    for a in 1..n {
+        for b in 1..n {
+            let (u, v) = (a as f64 / n as f64, b as f64 / n as f64);
+            let p = fitted.surface.point(0.1 + 0.8 * u, 0.1 + 0.8 * v);
+            assert!(cylinder_distance(p) < 1.0, "{p:?} {}", cylinder_distance(p));
+        }
+    }
+    assert_eq!(samples.len(), 2000);
+}
+
+#[test]
+fn a_noisy_listric_fault_is_recovered_well_under_sigma() {
+    check_surface("listric", 3.0, &listric);
+}
+
+#[test]
+fn shuffled_points_give_the_same_bits() {
+    let samples = noisy(600, 1.5, 3, &listric);
+    let mut shuffled = samples.clone();
+    let mut rng = Rng(99);
+    for k in (1..shuffled.len()).rev() {
+        let m = (rng.uniform() * (k + 1) as f64) as usize;
+        shuffled.swap(k, m.min(k));
+    }
+    let options = FitOptions {
+        sigma: 1.5,
+        size: Some((8, 6)),
+        ..FitOptions::default()
+    };
+    let a = fit(&samples, &options).unwrap();
+    let b = fit(&shuffled, &options).unwrap();
+    assert_eq!(a.surface, b.surface);
+    assert_eq!(a.smoothing.to_bits(), b.smoothing.to_bits());
+    assert_eq!(a.residuals.rms.to_bits(), b.residuals.rms.to_bits());
+    assert_eq!(samples[a.residuals.at], shuffled[b.residuals.at]);
+}
+
+#[test]
+fn sparse_points_with_a_gap_give_a_smooth_surface_not_a_singular_system() {
+    // Two short sticks far apart on a plane, and a 12 x 10 net: most control
+    // points see no data; the penalty keeps the surface planar between them.
+    let on_plane = |x: f64, y: f64| [x, y, 0.5 * x - 0.25 * y];
+    let mut samples = Vec::new();
+    for k in 0..5 {
+        samples.push(Sample::at(on_plane(0.0, 100.0 * k as f64)));
+        samples.push(Sample::at(on_plane(1000.0, 100.0 * k as f64 + 30.0)));
+    }
+    let options = FitOptions {
+        size: Some((12, 10)),
+        sigma: 0.5,
+        ..FitOptions::default()
+    };
+    let fitted = fit(&samples, &options).unwrap();
+    for a in 0..=10 {
+        for b in 0..=10 {
+            let p = fitted.surface.point(a as f64 / 10.0, b as f64 / 10.0);
+            let off = p[2] - (0.5 * p[0] - 0.25 * p[1]);
+            assert!(off.abs() < 1e-3, "{p:?} is {off} off the plane");
+        }
+    }
+}
+
+#[test]
+fn bad_point_sets_are_errors_not_panics() {
+    let line: Vec<Sample> = (0..10)
+        .map(|k| Sample::at([k as f64, 2.0 * k as f64, 0.0]))
+        .collect();
+    assert_eq!(fit(&line, &FitOptions::default()), Err(FitError::Collinear));
+    let same = vec![Sample::at([1.0, 1.0, 1.0]); 10];
+    assert_eq!(fit(&same, &FitOptions::default()), Err(FitError::Collinear));
+    let two = vec![Sample::at([0.0; 3]), Sample::at([1.0, 0.0, 0.0])];
+    assert!(matches!(
+        fit(&two, &FitOptions::default()),
+        Err(FitError::TooFewPoints { .. })
+    ));
+    let mut nan = noisy(20, 1.0, 1, &plane);
+    nan[4].point[1] = f64::NAN;
+    assert_eq!(
+        fit(&nan, &FitOptions::default()),
+        Err(FitError::NonFinite { index: 4 })
+    );
+    let mut heavy = noisy(20, 1.0, 1, &plane);
+    heavy[2].weight = 50.0;
+    assert!(matches!(
+        fit(&heavy, &FitOptions::default()),
+        Err(FitError::BadWeight { index: 2, .. })
+    ));
+    let huge = FitOptions {
+        size: Some((500, 500)),
+        ..FitOptions::default()
+    };
+    assert!(matches!(
+        fit(&noisy(20, 1.0, 1, &plane), &huge),
+        Err(FitError::NetTooLarge { .. })
+    ));
+}
+
+#[test]
+fn a_heavier_point_pulls_the_surface_toward_it() {
+    let mut samples = noisy(400, 1.0, 5, &cylinder);
+    let options = FitOptions {
+        size: Some((8, 6)),
+        ..FitOptions::default()
+    };
+    samples.push(Sample::at([0.0, 1000.0, -1500.0 + 20.0]));
+    let light = fit(&samples, &options).unwrap();
+    samples.last_mut().unwrap().weight = 10.0;
+    let heavy = fit(&samples, &options).unwrap();
+    let at = samples.len() - 1;
+    let gap = |f: &Fitted| {
+        let uv = f.params[at];
+        dist(f.surface.point(uv[0], uv[1]), samples[at].point)
+    };
+    assert!(
+        gap(&heavy) < gap(&light),
+        "{} vs {}",
+        gap(&heavy),
+        gap(&light)
+    );
+}
