@@ -390,6 +390,33 @@ impl Writer<'_> {
             FaultPropKind::Control(n) => self.net("control", n),
             FaultPropKind::Through(n) => self.net("through", n),
             FaultPropKind::Knots(k) => self.knots(k, s),
+            FaultPropKind::Data(d) => self.data(d),
+            FaultPropKind::Fit(f) => self.simple("fit", s, |w| w.pair(f)),
+            FaultPropKind::Sigma(n) => self.simple("sigma", s, |w| w.number(n)),
+            FaultPropKind::Select(n) => self.simple("select", s, |w| w.string(n)),
+        }
+    }
+
+    /// `points { ... }` one point per line; a file as `points "f";`.
+    fn data(&mut self, d: &Data) {
+        let kw = d.format.keyword();
+        match &d.body {
+            DataBody::File(path) => self.simple(kw, d.span, |w| w.string(path)),
+            DataBody::Inline(points) => {
+                self.begin(d.keyword.start);
+                self.tok(kw, d.keyword);
+                self.block(d.keyword.end, d.span, points.is_empty(), |w| {
+                    for p in points {
+                        w.begin(p.span.start);
+                        w.point3(&p.point);
+                        if let Some(weight) = &p.weight {
+                            w.raw(" w ");
+                            w.number(weight);
+                        }
+                        w.end(p.span.end);
+                    }
+                });
+            }
         }
     }
 

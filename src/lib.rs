@@ -15,6 +15,7 @@ pub mod diff;
 pub mod emit;
 pub mod fmt;
 pub mod geometry;
+pub mod input;
 pub mod model;
 pub mod syntax;
 
@@ -26,6 +27,9 @@ use model::lower::Lowered;
 pub struct Checked {
     pub lowered: Lowered,
     pub plan: check::Plan,
+    /// Input data files (path, SHA-256) and each fitted fault's net and
+    /// residuals, for the manifest; empty for a model without data.
+    pub inputs: model::Inputs,
 }
 
 impl Checked {
@@ -36,9 +40,28 @@ impl Checked {
 
 /// Parses, lowers and checks a source text. All diagnostics (warnings and notes
 /// too) come back sorted by position; the model only when there is no error.
+///
+/// No file is read: a model naming a data file (`points "f.csv";`) gets a
+/// located error; [`check_in`] reads them.
 pub fn check(source: &str) -> (Option<Checked>, Vec<Diagnostic>) {
-    let (lowered, mut diags) = match syntax::parse(source) {
-        Ok(file) => model::lower(&file),
+    checked(source, None)
+}
+
+/// Like [`check`], reading the data files the model names relative to
+/// `base` (the model file's directory).
+pub fn check_in(source: &str, base: &std::path::Path) -> (Option<Checked>, Vec<Diagnostic>) {
+    checked(source, Some(base))
+}
+
+fn checked(source: &str, base: Option<&std::path::Path>) -> (Option<Checked>, Vec<Diagnostic>) {
+    let (lowered, inputs, mut diags) = match syntax::parse(source) {
+        Ok(file) => {
+            let sources = match base {
+                Some(base) => input::Sources::read(base, data_paths(&file)),
+                None => input::Sources::default(),
+            };
+            model::lower::lower_with(&file, sources)
+        }
         Err(diags) => return (None, sorted(diags)),
     };
     let plan = match check::plan(&lowered.model, &lowered.spans) {
@@ -51,8 +74,29 @@ pub fn check(source: &str) -> (Option<Checked>, Vec<Diagnostic>) {
     if diag::has_errors(&diags) {
         return (None, sorted(diags));
     }
-    let checked = plan.map(|plan| Checked { lowered, plan });
+    let checked = plan.map(|plan| Checked {
+        lowered,
+        plan,
+        inputs,
+    });
     (checked, sorted(diags))
+}
+
+/// Every data file a parsed model names, in order of appearance.
+fn data_paths(file: &syntax::ast::File) -> Vec<&str> {
+    use syntax::ast::{DataBody, FaultPropKind, Item};
+    let mut out = Vec::new();
+    for item in &file.items {
+        let Item::Fault(block) = item else { continue };
+        for prop in &block.props {
+            if let FaultPropKind::Data(d) = &prop.kind {
+                if let DataBody::File(path) = &d.body {
+                    out.push(path.value.as_str());
+                }
+            }
+        }
+    }
+    out
 }
 
 fn sorted(mut diags: Vec<Diagnostic>) -> Vec<Diagnostic> {

@@ -55,6 +55,17 @@ fn read(r: &Reporter, path: &Path) -> Option<String> {
     }
 }
 
+/// The front end on a model file: its data files are found beside it.
+fn check_file(source: &str, path: &Path) -> (Option<crate::Checked>, Vec<Diagnostic>) {
+    let base = path.parent().unwrap_or(Path::new(""));
+    let base = if base.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        base
+    };
+    crate::check_in(source, base)
+}
+
 fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
     let mut code = OK;
     let mut all: Vec<Diagnostic> = Vec::new();
@@ -63,7 +74,7 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
             code = USAGE;
             continue;
         };
-        let (_, diags) = crate::check(&source);
+        let (_, diags) = check_file(&source, path);
         r.diagnostics(&path.display().to_string(), &source, &diags);
         if diag::has_errors(&diags) && code == OK {
             code = FAILED;
@@ -78,7 +89,7 @@ fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
     let Some(source) = read(r, path) else {
         return USAGE;
     };
-    let (checked, diags) = crate::check(&source);
+    let (checked, diags) = check_file(&source, path);
     r.diagnostics(&path.display().to_string(), &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);
@@ -136,7 +147,7 @@ fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
     let mut checked = Vec::new();
     let mut errors: Vec<Diagnostic> = Vec::new();
     for (path, source) in sides {
-        let (c, diags) = crate::check(source);
+        let (c, diags) = check_file(source, path);
         if c.is_none() {
             r.diagnostics(&path.display().to_string(), source, &diags);
             errors.extend(diags);
@@ -189,7 +200,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     };
     let name = path.display().to_string();
     let mut timings = crate::build::Timings::default();
-    let (checked, diags) = timings.record("check", || crate::check(&source));
+    let (checked, diags) = timings.record("check", || check_file(&source, path));
     r.diagnostics(&name, &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);

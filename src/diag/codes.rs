@@ -2,7 +2,8 @@
 //!
 //! Ranges: E01xx syntax, E02xx names, E03xx values, E04xx control nets and knots,
 //! E05xx the precedence graph, W.. warnings in the same ranges, N.. notes,
-//! E06xx/W06xx geometry, W07xx fault interactions.
+//! E06xx/W06xx geometry, W07xx fault interactions, E08xx/W08xx interpretation
+//! data files and fitting.
 
 /// Syntax error: the text does not follow the grammar.
 pub const SYNTAX: &str = "E0101";
@@ -103,6 +104,39 @@ pub const CUT_ENDS_INSIDE: &str = "W0710";
 /// cutting zone crosses it).
 pub const CUT_FAILED: &str = "E0711";
 
+/// An input file named by the model cannot be read (missing, too large,
+/// not UTF-8), or the model has no base directory to find it from.
+pub const DATA_UNREADABLE: &str = "E0801";
+/// A row of a data file that does not parse (wrong field count, not a
+/// number, a header without x, y, z).
+pub const DATA_MALFORMED: &str = "E0802";
+/// A coordinate in a data file that is not finite or beyond ±1e9.
+pub const DATA_NOT_FINITE: &str = "E0803";
+/// Too few points for a surface (fewer than three, a stick of one point, a
+/// single stick, an empty file).
+pub const DATA_TOO_FEW: &str = "E0804";
+/// The points lie on a line (or coincide): they span no surface.
+pub const DATA_COLLINEAR: &str = "E0805";
+/// A TSurf triangle (or atom) names a vertex its object does not define.
+pub const DATA_MISSING_VERTEX: &str = "E0806";
+/// `select` names nothing in the file, or a file with several faults or
+/// objects is used without `select`.
+pub const DATA_SELECT: &str = "E0807";
+/// A weight or sigma in a data file, or `sigma` / `fit` in the model, out
+/// of range.
+pub const DATA_VALUE: &str = "E0808";
+/// A data file with more points than one fit takes.
+pub const DATA_TOO_LARGE: &str = "E0809";
+/// A fit that cannot be made (a net too large for the fitter, a singular
+/// system).
+pub const FIT_FAILED: &str = "E0810";
+/// The largest distance of a data point from its fitted surface exceeds
+/// three sigma.
+pub const FIT_RESIDUAL: &str = "W0801";
+/// The fitted surface turns over (an overhanging fault that the projection
+/// onto its best-fit plane cannot parameterise).
+pub const FIT_FOLDS: &str = "W0802";
+
 /// Every code with a one-line summary, for `faultline explain` and the docs.
 pub const ALL: &[(&str, &str)] = &[
     (SYNTAX, "syntax error"),
@@ -154,4 +188,16 @@ pub const ALL: &[(&str, &str)] = &[
         "a cutting fault ends inside the fault it cuts",
     ),
     (CUT_FAILED, "a cut cannot be built"),
+    (DATA_UNREADABLE, "input file cannot be read"),
+    (DATA_MALFORMED, "malformed row in a data file"),
+    (DATA_NOT_FINITE, "non-finite value in a data file"),
+    (DATA_TOO_FEW, "too few points for a surface"),
+    (DATA_COLLINEAR, "points on a line"),
+    (DATA_MISSING_VERTEX, "triangle names a missing vertex"),
+    (DATA_SELECT, "select matches nothing, or is needed"),
+    (DATA_VALUE, "data value out of range"),
+    (DATA_TOO_LARGE, "too many points in a data file"),
+    (FIT_FAILED, "surface fit failed"),
+    (FIT_RESIDUAL, "a data point far from its fitted surface"),
+    (FIT_FOLDS, "fitted surface folds over"),
 ];

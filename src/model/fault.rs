@@ -24,6 +24,10 @@ struct Props<'a> {
     through: Option<&'a ast::Net>,
     knots_u: Option<&'a ast::Knots>,
     knots_v: Option<&'a ast::Knots>,
+    data: Option<&'a ast::Data>,
+    fit: Option<&'a ast::Pair>,
+    sigma: Option<&'a ast::Number>,
+    select: Option<&'a ast::StrLit>,
 }
 
 /// Lowers a fault block. Invalid values are reported and defaulted.
@@ -64,6 +68,11 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Through(_) => "through",
             K::Knots(k) if k.direction == Direction::U => "knots u",
             K::Knots(_) => "knots v",
+            // One data source per fault, whichever format.
+            K::Data(_) => "data",
+            K::Fit(_) => "fit",
+            K::Sigma(_) => "sigma",
+            K::Select(_) => "select",
         };
         if !cx.first_time(&mut seen, key, prop.span) {
             continue;
@@ -79,6 +88,10 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Through(n) => p.through = Some(n),
             K::Knots(k) if k.direction == Direction::U => p.knots_u = Some(k),
             K::Knots(k) => p.knots_v = Some(k),
+            K::Data(d) => p.data = Some(d),
+            K::Fit(f) => p.fit = Some(f),
+            K::Sigma(n) => p.sigma = Some(n),
+            K::Select(s) => p.select = Some(s),
         }
     }
     p
@@ -121,6 +134,10 @@ fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
 
 /// The net (exactly one of control and through), its degree and knots.
 fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize)) {
+    if let Some(data) = p.data {
+        return fitted(cx, block, p, data);
+    }
+    fit_props_without_data(cx, p);
     let chosen = match (p.control, p.through) {
         (Some(c), Some(t)) => {
             let (first, second) = if c.span.start < t.span.start {
@@ -183,6 +200,65 @@ fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize))
         }
         coincident(cx, net, &grid);
         (Net::Through { grid }, degree)
+    }
+}
+
+/// A fault given by data: fitted (see [`super::data`]); a net beside the
+/// data, or knots, are errors.
+fn fitted(
+    cx: &mut Cx,
+    block: &ast::FaultBlock,
+    p: &Props,
+    data: &ast::Data,
+) -> (Net, (usize, usize)) {
+    if let Some(net) = p.control.or(p.through) {
+        cx.push(
+            Diagnostic::error(
+                codes::BOTH_NETS,
+                format!(
+                    "fault `{}` has both a net and `{}` data",
+                    block.name.name,
+                    data.format.keyword()
+                ),
+            )
+            .primary(net.keyword, "a net here")
+            .secondary(data.keyword, "data here")
+            .with_help("give the control net, the observed grid or the data to fit, one of them"),
+        );
+    }
+    for k in [p.knots_u, p.knots_v].into_iter().flatten() {
+        cx.push(
+            Diagnostic::error(codes::MISPLACED_PROPERTY, "`knots` with fitted data")
+                .primary(
+                    k.direction_span,
+                    "knots of a fitted net are clamped uniform",
+                )
+                .with_help("remove `knots`"),
+        );
+    }
+    let props = super::data::FitProps {
+        data,
+        fit: p.fit,
+        sigma: p.sigma,
+        select: p.select,
+        degree: p.degree,
+    };
+    super::data::fitted(cx, &block.name.name, &props)
+}
+
+/// `fit`, `sigma` and `select` only shape a fit to data.
+fn fit_props_without_data(cx: &mut Cx, p: &Props) {
+    let spans = [
+        p.fit.map(|x| (x.span, "fit")),
+        p.sigma.map(|x| (x.span, "sigma")),
+        p.select.map(|x| (x.span, "select")),
+    ];
+    for (span, key) in spans.into_iter().flatten() {
+        cx.push(
+            Diagnostic::error(codes::MISPLACED_PROPERTY, format!("`{key}` without data"))
+                .primary(span, "only a fault fitted to data takes this")
+                .with_help("add `points`, `sticks` or `tsurf`, or remove it"),
+        );
     }
 }
 

@@ -25,7 +25,20 @@ pub struct Lowered {
 /// Lowers a parsed file. The model is complete enough to check its graph even
 /// when the diagnostics hold errors.
 pub fn lower(file: &ast::File) -> (Lowered, Vec<Diagnostic>) {
-    let mut cx = Cx::default();
+    let (lowered, _, diags) = lower_with(file, crate::input::Sources::default());
+    (lowered, diags)
+}
+
+/// Like [`lower`], with the input files the model names already read (see
+/// [`crate::input::Sources`]); also returns what the data fits gave.
+pub fn lower_with(
+    file: &ast::File,
+    sources: crate::input::Sources,
+) -> (Lowered, super::Inputs, Vec<Diagnostic>) {
+    let mut cx = Cx {
+        sources,
+        ..Cx::default()
+    };
     let frame = cx.frame(file);
     let faults = cx.faults(file, &frame);
     let names: BTreeMap<&str, FaultId> = faults
@@ -48,7 +61,10 @@ pub fn lower(file: &ast::File) -> (Lowered, Vec<Diagnostic>) {
         relations: relations.into_iter().map(|(r, _)| r).collect(),
         profiles: profiles.into_iter().map(|(p, _)| p).collect(),
     };
-    (Lowered { model, spans }, cx.diags)
+    let mut inputs = std::mem::take(&mut cx.inputs);
+    inputs.files.sort_by(|a, b| a.path.cmp(&b.path));
+    inputs.fits.sort_by(|a, b| a.fault.cmp(&b.fault));
+    (Lowered { model, spans }, inputs, cx.diags)
 }
 
 /// The bounding box of every net point: the default clip box, and what profiles
@@ -65,6 +81,10 @@ fn net_bounds(faults: &[(super::Fault, Span)]) -> Option<Aabb> {
 #[derive(Default)]
 pub(super) struct Cx {
     pub(super) diags: Vec<Diagnostic>,
+    /// Input files named by the model, read beforehand.
+    pub(super) sources: crate::input::Sources,
+    /// Hashes and fits of the data, for [`crate::Checked`].
+    pub(super) inputs: super::Inputs,
 }
 
 impl Cx {

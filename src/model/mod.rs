@@ -7,10 +7,12 @@
 //! live beside the model in [`SourceMap`], which only diagnostics read.
 
 mod color;
+pub mod data;
 mod fault;
 pub mod lower;
 
 pub use color::Rgb;
+pub use data::Inputs;
 pub use lower::lower;
 
 use crate::diag::Span;

@@ -162,6 +162,52 @@ pub enum FaultPropKind {
     Through(Net),
     /// `knots u ...;` or `knots v ...;`
     Knots(Knots),
+    /// `points { ... }`, `points "f";`, `sticks "f";` or `tsurf "f";`:
+    /// interpretation data the surface is fitted to.
+    Data(Data),
+    /// `fit 8 x 6;`: the size of the fitted control net.
+    Fit(Pair),
+    /// `sigma 0.5;`: the pick uncertainty of the data, in model units.
+    Sigma(Number),
+    /// `select "F31";`: which fault or object of a data file.
+    Select(StrLit),
+}
+
+/// Which reader a data file goes through.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DataFormat {
+    Points,
+    Sticks,
+    Tsurf,
+}
+
+impl DataFormat {
+    /// The keyword as written.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            DataFormat::Points => "points",
+            DataFormat::Sticks => "sticks",
+            DataFormat::Tsurf => "tsurf",
+        }
+    }
+}
+
+/// Where the data are: inline points or a file (path relative to the model
+/// file).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DataBody {
+    Inline(Vec<NetPoint>),
+    File(StrLit),
+}
+
+/// A data statement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Data {
+    pub format: DataFormat,
+    pub body: DataBody,
+    pub keyword: Span,
+    /// The whole statement.
+    pub span: Span,
 }
 
 /// A grid of points, one row per `;`-terminated statement.

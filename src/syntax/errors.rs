@@ -21,6 +21,12 @@ const FAULT_PROPS: &[&str] = &[
     "control",
     "through",
     "knots",
+    "points",
+    "sticks",
+    "tsurf",
+    "fit",
+    "sigma",
+    "select",
 ];
 const MODEL_PROPS: &[&str] = &[
     "units",
@@ -325,6 +331,7 @@ fn rule_words(r: Rule) -> Vec<String> {
         Rule::point2 => "a point `(x, y)`".to_string(),
         Rule::pair => "a pair `n x m`".to_string(),
         Rule::net_row => "a row of points".to_string(),
+        Rule::point_set => "a block of points `{ (x, y, z) ... }`".to_string(),
         Rule::item | Rule::next_item => {
             "an item (`model`, `fault`, `profile`, or a relation such as `f2 cuts f1;`)".to_string()
         }

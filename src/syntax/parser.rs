@@ -278,6 +278,16 @@ impl Cx {
             Rule::control_stmt => FaultPropKind::Control(self.net(span, it)?),
             Rule::through_stmt => FaultPropKind::Through(self.net(span, it)?),
             Rule::knots_stmt => FaultPropKind::Knots(self.knots(span, it)?),
+            Rule::points_stmt => FaultPropKind::Data(self.data(DataFormat::Points, span, it)?),
+            Rule::sticks_stmt => FaultPropKind::Data(self.data(DataFormat::Sticks, span, it)?),
+            Rule::tsurf_stmt => FaultPropKind::Data(self.data(DataFormat::Tsurf, span, it)?),
+            Rule::fit_stmt => FaultPropKind::Fit(self.pair(take(&mut it, Rule::pair, span)?)?),
+            Rule::sigma_stmt => {
+                FaultPropKind::Sigma(self.number(take(&mut it, Rule::number, span)?))
+            }
+            Rule::select_stmt => {
+                FaultPropKind::Select(self.string(take(&mut it, Rule::string, span)?))
+            }
             _ => {
                 return Err(Bug {
                     span,
@@ -309,6 +319,34 @@ impl Cx {
         }
         Ok(Net {
             rows,
+            keyword,
+            span,
+        })
+    }
+
+    /// `points { ... }` or `<format> "file";`; `span` is the whole statement.
+    fn data(&mut self, format: DataFormat, span: Span, mut it: Pairs<'_, Rule>) -> R<Data> {
+        let keyword = self.span(&it.next().ok_or(Bug {
+            span,
+            what: "data keyword",
+        })?);
+        let next = it.next().ok_or(Bug {
+            span,
+            what: "data body",
+        })?;
+        let body = match next.as_rule() {
+            Rule::point_set => {
+                let mut points = Vec::new();
+                for np in next.into_inner().filter(|c| c.as_rule() == Rule::net_point) {
+                    points.push(self.net_point(np)?);
+                }
+                DataBody::Inline(points)
+            }
+            _ => DataBody::File(self.string(next)),
+        };
+        Ok(Data {
+            format,
+            body,
             keyword,
             span,
         })

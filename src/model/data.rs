@@ -1,0 +1,415 @@
+//! Lowering a fault given by interpretation data (`points`, `sticks`,
+//! `tsurf`): read the data (already loaded into [`Sources`]), fit a control
+//! net to it, and lower to an ordinary [`Net::Control`], so that everything
+//! after the front end sees a control net. The fit's residuals and the input
+//! files' SHA-256 go into [`Inputs`], which [`crate::Checked`] carries for
+//! the manifest.
+
+use super::lower::Cx;
+use super::{Grid, Net};
+use crate::diag::{codes, Diagnostic, Span};
+use crate::geometry::fit::{self, FitError, FitOptions, Sample, MAX_NET_SIDE};
+use crate::input::{self, DataError, PointSet};
+use crate::syntax::ast::{self, DataBody, DataFormat};
+
+/// Pick uncertainty when a fault gives no `sigma`: one model unit (a metre
+/// in most models), finer than any seismic pick.
+pub const DEFAULT_SIGMA: f64 = 1.0;
+
+/// A largest residual beyond this many sigma is reported (W0801).
+pub const RESIDUAL_SIGMAS: f64 = 3.0;
+
+/// What the model's data gave: every input file read, and every fit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Sorted by path, each once.
+    pub files: Vec<InputHash>,
+    /// Sorted by fault name.
+    pub fits: Vec<FitReport>,
+}
+
+/// An input file and the SHA-256 of its bytes (lower-case hex).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputHash {
+    pub path: String,
+    pub sha256: String,
+}
+
+/// How one fault's surface was fitted to its data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitReport {
+    pub fault: String,
+    /// The data file as written, or `None` for inline points.
+    pub file: Option<String>,
+    /// The object's name in the file (TSurf HEADER name, or `select`).
+    pub object: Option<String>,
+    pub points: usize,
+    /// The control net chosen (`fit`, or from the data's density).
+    pub net: (usize, usize),
+    pub degree: (usize, usize),
+    pub sigma: f64,
+    pub smoothing: f64,
+    pub rms: f64,
+    pub largest: f64,
+    /// Where the largest residual is: the data point.
+    pub largest_at: [f64; 3],
+    /// Its 1-based line in the data file (`None` for inline points).
+    pub largest_line: Option<usize>,
+}
+
+/// The statements of a fault block that shape its fit.
+pub(super) struct FitProps<'a> {
+    pub data: &'a ast::Data,
+    pub fit: Option<&'a ast::Pair>,
+    pub sigma: Option<&'a ast::Number>,
+    pub select: Option<&'a ast::StrLit>,
+    pub degree: Option<&'a ast::Pair>,
+}
+
+/// Where a data point came from, to locate diagnostics about it.
+enum Origin<'a> {
+    Inline(&'a [ast::NetPoint]),
+    File {
+        path: &'a ast::StrLit,
+        lines: Vec<usize>,
+    },
+}
+
+/// The fitted control net of a fault, or (after an error) an empty net that
+/// is never built.
+pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, usize)) {
+    let failed = || {
+        let grid = Grid {
+            rows: 0,
+            cols: 0,
+            points: Vec::new(),
+            weights: Vec::new(),
+        };
+        (Net::Through { grid }, (1, 1))
+    };
+    let sigma = p.sigma.map_or(Some(DEFAULT_SIGMA), |n| sigma(cx, n));
+    let size = p.fit.and_then(|pair| net_size(cx, pair));
+    let degree = p.degree.map(|d| (degree(cx, &d.u), degree(cx, &d.v)));
+    let Some((samples, origin, object)) = samples(cx, p) else {
+        return failed();
+    };
+    let (Some(sigma), Some(degree)) = (sigma, degree.unwrap_or((Some(3), Some(3))).zip_both())
+    else {
+        return failed();
+    };
+    if p.fit.is_some() && size.is_none() {
+        return failed();
+    }
+    let options = FitOptions {
+        size,
+        degree,
+        sigma,
+        up: [0.0, 0.0, 1.0],
+    };
+    let fitted = match fit::fit(&samples, &options) {
+        Ok(f) => f,
+        Err(e) => {
+            cx.push(fit_error(&e, p.data, &origin));
+            return failed();
+        }
+    };
+    let worst = fitted.residuals.at;
+    if fitted.residuals.largest > RESIDUAL_SIGMAS * sigma {
+        cx.push(
+            Diagnostic::warning(
+                codes::FIT_RESIDUAL,
+                format!(
+                    "fault `{fault}` passes {:.3} from one of its data points, more than {RESIDUAL_SIGMAS} sigma ({:.3})",
+                    fitted.residuals.largest,
+                    RESIDUAL_SIGMAS * sigma
+                ),
+            )
+            .primary(locate(p.data, &origin, worst), where_is(&origin, worst))
+            .with_help("a finer `fit` net or a larger `sigma`; or check the pick"),
+        );
+    }
+    if fitted.folds {
+        cx.push(
+            Diagnostic::warning(codes::FIT_FOLDS, format!("the surface fitted to fault `{fault}` folds over"))
+                .primary(p.data.keyword, "fitted from these data")
+                .with_note("the data overhang their best-fit plane (a listric or overturned fault); the projection onto that plane cannot parameterise them")
+                .with_help("split the fault, or give a `control` net"),
+        );
+    }
+    let (nu, nv) = fitted.size;
+    let mut points = Vec::with_capacity(nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            points.push(fitted.surface.control_point(i, j).unwrap_or([0.0; 3]));
+        }
+    }
+    let file = match &p.data.body {
+        DataBody::File(s) => Some(s.value.clone()),
+        DataBody::Inline(_) => None,
+    };
+    let largest_line = match &origin {
+        Origin::File { lines, .. } => lines.get(worst).copied(),
+        Origin::Inline(_) => None,
+    };
+    cx.inputs.fits.push(FitReport {
+        fault: fault.to_string(),
+        file,
+        object,
+        points: samples.len(),
+        net: fitted.size,
+        degree: fitted.degree,
+        sigma,
+        smoothing: fitted.smoothing,
+        rms: fitted.residuals.rms,
+        largest: fitted.residuals.largest,
+        largest_at: samples[worst].point,
+        largest_line,
+    });
+    let grid = Grid {
+        rows: nu,
+        cols: nv,
+        weights: vec![None; points.len()],
+        points,
+    };
+    let net = Net::Control {
+        grid,
+        knots_u: None,
+        knots_v: None,
+    };
+    (net, fitted.degree)
+}
+
+trait ZipBoth {
+    fn zip_both(self) -> Option<(usize, usize)>;
+}
+
+impl ZipBoth for (Option<usize>, Option<usize>) {
+    fn zip_both(self) -> Option<(usize, usize)> {
+        Some((self.0?, self.1?))
+    }
+}
+
+fn sigma(cx: &mut Cx, n: &ast::Number) -> Option<f64> {
+    let v = cx.number(n);
+    if v > 0.0 && v <= super::MAX_COORDINATE {
+        return Some(v);
+    }
+    cx.push(
+        Diagnostic::error(codes::DATA_VALUE, "sigma must be positive")
+            .primary(n.span, format!("`{}` is not > 0", n.text))
+            .with_help("sigma is the pick uncertainty in model units, e.g. `sigma 5;` for 5 m"),
+    );
+    None
+}
+
+fn net_size(cx: &mut Cx, pair: &ast::Pair) -> Option<(usize, usize)> {
+    let range = 2..=MAX_NET_SIDE as u64;
+    let u = cx.whole(&pair.u, range.clone(), codes::DATA_VALUE, "fitted net size");
+    let v = cx.whole(&pair.v, range, codes::DATA_VALUE, "fitted net size");
+    Some((u? as usize, v? as usize))
+}
+
+fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
+    cx.whole(
+        n,
+        1..=super::fault::MAX_DEGREE,
+        codes::DEGREE_RANGE,
+        "degree",
+    )
+    .map(|d| d as usize)
+}
+
+/// The data points, from inline points or the loaded file.
+fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>, Option<String>)> {
+    match &p.data.body {
+        DataBody::Inline(points) => {
+            if let Some(s) = p.select {
+                cx.push(
+                    Diagnostic::error(codes::MISPLACED_PROPERTY, "`select` with inline points")
+                        .primary(s.span, "there is no file to select from")
+                        .with_help("remove `select`"),
+                );
+            }
+            let mut out = Vec::with_capacity(points.len());
+            for np in points {
+                let point = cx.point(&np.point);
+                let weight = np
+                    .weight
+                    .as_ref()
+                    .map_or(Some(1.0), |w| fit_weight(cx, w))?;
+                out.push(Sample {
+                    point,
+                    weight,
+                    sigma: None,
+                });
+            }
+            Some((out, Origin::Inline(points), None))
+        }
+        DataBody::File(path) => {
+            let set = read(cx, p.data, path, p.select.map(|s| s.value.as_str()))?;
+            let object = set.name.clone();
+            Some((
+                set.samples,
+                Origin::File {
+                    path,
+                    lines: set.lines,
+                },
+                object,
+            ))
+        }
+    }
+}
+
+fn fit_weight(cx: &mut Cx, w: &ast::Number) -> Option<f64> {
+    let v = cx.number(w);
+    let (lo, hi) = fit::WEIGHT_RANGE;
+    if (lo..=hi).contains(&v) {
+        return Some(v);
+    }
+    cx.push(
+        Diagnostic::error(codes::DATA_VALUE, "weight of a data point out of range")
+            .primary(w.span, format!("`{}` is outside {lo} to {hi}", w.text))
+            .with_note("a data point's weight is its importance in the fit, from 0.1 to 10"),
+    );
+    None
+}
+
+/// Reads a data file from the loaded sources, recording its hash.
+fn read(
+    cx: &mut Cx,
+    data: &ast::Data,
+    path: &ast::StrLit,
+    select: Option<&str>,
+) -> Option<PointSet> {
+    if cx.sources.base.is_none() {
+        cx.push(
+            Diagnostic::error(codes::DATA_UNREADABLE, format!("`{}` names a file, but no files are read here", data.format.keyword()))
+                .primary(path.span, "this file")
+                .with_note("`faultline::check` takes a source text alone; files are found relative to the model file")
+                .with_help("run the model from a file (the CLI does), or use `faultline::check_in` with its directory"),
+        );
+        return None;
+    }
+    let file = match cx.sources.get(&path.value) {
+        Some(Ok(f)) => f.clone(),
+        Some(Err(why)) => {
+            cx.push(
+                Diagnostic::error(
+                    codes::DATA_UNREADABLE,
+                    format!("cannot read \"{}\"", path.value),
+                )
+                .primary(path.span, "this file")
+                .with_note(why.clone())
+                .with_help("paths are relative to the directory of the model file"),
+            );
+            return None;
+        }
+        None => {
+            cx.push(
+                Diagnostic::error(
+                    codes::DATA_UNREADABLE,
+                    format!("\"{}\" was not loaded", path.value),
+                )
+                .primary(path.span, "this file"),
+            );
+            return None;
+        }
+    };
+    if !cx.inputs.files.iter().any(|f| f.path == file.path) {
+        cx.inputs.files.push(InputHash {
+            path: file.path.clone(),
+            sha256: file.sha256.clone(),
+        });
+    }
+    let result = match data.format {
+        DataFormat::Points => input::points::read(&file.text, select),
+        DataFormat::Sticks => input::sticks::read(&file.text, select),
+        DataFormat::Tsurf => input::tsurf::read(&file.text, select),
+    };
+    match result {
+        Ok(set) => Some(set),
+        Err(e) => {
+            cx.push(data_error(&e, path));
+            None
+        }
+    }
+}
+
+/// A reader's error, located in the data file and pointing at the path.
+fn data_error(e: &DataError, path: &ast::StrLit) -> Diagnostic {
+    let place = if e.line > 0 {
+        format!("{}:{}:{}", path.value, e.line, e.column)
+    } else {
+        path.value.clone()
+    };
+    let d = Diagnostic::error(e.code, format!("{place}: {}", e.message))
+        .primary(path.span, "in this file");
+    if e.line > 0 {
+        d.with_note(format!("line {}: {}", e.line, truncate(&e.row)))
+    } else {
+        d
+    }
+}
+
+fn truncate(row: &str) -> String {
+    let t = row.trim_end();
+    if t.chars().count() <= 120 {
+        return t.to_string();
+    }
+    let mut s: String = t.chars().take(117).collect();
+    s.push_str("...");
+    s
+}
+
+fn fit_error(e: &FitError, data: &ast::Data, origin: &Origin) -> Diagnostic {
+    let (code, help) = match e {
+        FitError::TooFewPoints { .. } => (
+            codes::DATA_TOO_FEW,
+            "a surface needs at least three points not on a line",
+        ),
+        FitError::TooManyPoints { .. } => (codes::DATA_TOO_LARGE, "thin the data"),
+        FitError::NonFinite { .. } => (codes::DATA_NOT_FINITE, "coordinates must be finite"),
+        FitError::BadWeight { .. } | FitError::BadSigma { .. } => {
+            (codes::DATA_VALUE, "weights are 0.1 to 10, sigma > 0")
+        }
+        FitError::Collinear => (
+            codes::DATA_COLLINEAR,
+            "points on one line (or one stick) span no surface; add picks off the line",
+        ),
+        FitError::NetTooLarge { .. } | FitError::Singular | FitError::Nurbs(_) => {
+            (codes::FIT_FAILED, "give a smaller `fit` net")
+        }
+    };
+    let index = match e {
+        FitError::NonFinite { index }
+        | FitError::BadWeight { index, .. }
+        | FitError::BadSigma { index, .. } => Some(*index),
+        _ => None,
+    };
+    let span = index.map_or(data.keyword, |k| locate(data, origin, k));
+    let label = index.map_or_else(
+        || "fitted from these data".to_string(),
+        |k| where_is(origin, k),
+    );
+    Diagnostic::error(code, format!("cannot fit a surface: {e}"))
+        .primary(span, label)
+        .with_help(help)
+}
+
+/// The span of data point `k`: its inline point, or the file's path.
+fn locate(data: &ast::Data, origin: &Origin, k: usize) -> Span {
+    match origin {
+        Origin::Inline(points) => points.get(k).map_or(data.keyword, |p| p.span),
+        Origin::File { path, .. } => path.span,
+    }
+}
+
+fn where_is(origin: &Origin, k: usize) -> String {
+    match origin {
+        Origin::Inline(_) => "this point".to_string(),
+        Origin::File { path, lines } => match lines.get(k) {
+            Some(l) => format!("the point at {}:{l}", path.value),
+            None => "a point of this file".to_string(),
+        },
+    }
+}
