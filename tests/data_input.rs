@@ -1,0 +1,370 @@
+//! Faults from interpretation data: inline points, CSV picks, sticks and
+//! GOCAD TSurf files, read relative to the model file and fitted to control
+//! nets; errors located in the data file.
+
+use std::path::Path;
+
+use faultline::diag::{codes, Diagnostic};
+use faultline::geometry::fit::closest;
+use faultline::geometry::nurbs::Surface;
+use faultline::geometry::vec3::dist;
+use faultline::model::Net;
+
+fn write(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).expect("write data file");
+}
+
+fn codes_of(diags: &[Diagnostic]) -> Vec<&'static str> {
+    diags.iter().map(|d| d.code).collect()
+}
+
+/// Checks `source` with data files in `dir`; the model must pass.
+fn checked(source: &str, dir: &Path) -> faultline::Checked {
+    let (checked, diags) = faultline::check_in(source, dir);
+    assert!(
+        !faultline::diag::has_errors(&diags),
+        "{:#?}",
+        diags.iter().map(|d| &d.message).collect::<Vec<_>>()
+    );
+    checked.expect("checked")
+}
+
+/// Largest distance from `truth` points to the fitted surface of the only fault.
+fn worst_distance(c: &faultline::Checked, truth: &[[f64; 3]]) -> f64 {
+    // A fitted fault lowers to a plain control net with default knots.
+    let fault = &c.model().faults[0];
+    let Net::Control {
+        grid,
+        knots_u: None,
+        knots_v: None,
+    } = &fault.net
+    else {
+        panic!("a fitted fault has a control net");
+    };
+    let (p, q) = fault.degree;
+    let s = Surface::clamped_uniform(
+        p,
+        q,
+        grid.rows,
+        grid.cols,
+        grid.points.clone(),
+        vec![1.0; grid.points.len()],
+    )
+    .expect("surface");
+    let mut worst: f64 = 0.0;
+    for t in truth {
+        let mut best = f64::INFINITY;
+        for a in 0..=4 {
+            for b in 0..=4 {
+                let uv = closest(&s, *t, [a as f64 / 4.0, b as f64 / 4.0]);
+                best = best.min(dist(s.point(uv[0], uv[1]), *t));
+            }
+        }
+        worst = worst.max(best);
+    }
+    worst
+}
+
+fn plane(x: f64, y: f64) -> [f64; 3] {
+    [x, y, 100.0 - 0.8 * x + 0.3 * y]
+}
+
+#[test]
+fn inline_points_fit_to_a_control_net() {
+    let mut pts = String::new();
+    let mut truth = Vec::new();
+    for i in 0..6 {
+        for j in 0..5 {
+            let p = plane(40.0 * i as f64 + 3.0 * j as f64, 50.0 * j as f64);
+            pts.push_str(&format!("    ({}, {}, {})\n", p[0], p[1], p[2]));
+            truth.push(p);
+        }
+    }
+    let source = format!("fault F {{\n  points {{\n{pts}  }}\n  fit 5 x 4;\n  sigma 0.5;\n}}\n");
+    let c = faultline::check(&source)
+        .0
+        .expect("inline points need no files");
+    let fault = &c.model().faults[0];
+    assert!(matches!(&fault.net, Net::Control { grid, .. } if grid.rows == 5 && grid.cols == 4));
+    assert!(worst_distance(&c, &truth) < 1e-6);
+    let fit = &c.inputs.fits[0];
+    assert_eq!((fit.fault.as_str(), fit.points, fit.net), ("F", 30, (5, 4)));
+    assert!(fit.largest < 1e-6 && c.inputs.files.is_empty());
+}
+
+#[test]
+fn sticks_reproduce_a_known_plane_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("# three sticks on a plane\n");
+    let mut truth = Vec::new();
+    for s in 0..3 {
+        for k in 0..4 {
+            let p = plane(200.0 * s as f64 + 10.0 * k as f64, 90.0 * k as f64);
+            text.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
+            truth.push(p);
+        }
+        text.push('\n');
+    }
+    write(dir.path(), "f.sticks", &text);
+    let c = checked("fault F { sticks \"f.sticks\"; }", dir.path());
+    assert!(
+        worst_distance(&c, &truth) < 1e-6,
+        "{}",
+        worst_distance(&c, &truth)
+    );
+    assert_eq!(c.inputs.files[0].path, "f.sticks");
+    assert_eq!(c.inputs.files[0].sha256.len(), 64);
+}
+
+/// A TSurf of a quarter cylinder (radius 2 km), depth positive, beside a
+/// second object: `select` picks it and the fit is within a metre of the
+/// true cylinder inside the data.
+#[test]
+fn a_tsurf_written_from_a_cylinder_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    let (n, m) = (25, 15);
+    let at = |i: usize, j: usize| {
+        let a = -0.5 + i as f64 / (n - 1) as f64;
+        [
+            5000.0 + 2000.0 * a.sin(),
+            3000.0 * j as f64 / (m - 1) as f64,
+            2000.0 * a.cos() - 1000.0,
+        ]
+    };
+    let mut ts = String::from("GOCAD TSurf 1\nHEADER {\nname:other\n}\nTFACE\nVRTX 1 0 0 0\nVRTX 2 1 0 0\nVRTX 3 0 1 0\nTRGL 1 2 3\nEND\n");
+    ts.push_str("GOCAD TSurf 1\nHEADER {\nname:cylinder\n*solid*color:1 0 0 1\n}\nGOCAD_ORIGINAL_COORDINATE_SYSTEM\nZPOSITIVE Depth\nEND_ORIGINAL_COORDINATE_SYSTEM\nTFACE\n");
+    for i in 0..n {
+        for j in 0..m {
+            let p = at(i, j);
+            ts.push_str(&format!(
+                "PVRTX {} {:.5} {:.5} {:.5} 7.0\n",
+                i * m + j + 1,
+                p[0],
+                p[1],
+                p[2]
+            ));
+        }
+    }
+    ts.push_str("TFACE\n");
+    for i in 0..n - 1 {
+        for j in 0..m - 1 {
+            let k = i * m + j + 1;
+            ts.push_str(&format!(
+                "TRGL {} {} {}\nTRGL {} {} {}\n",
+                k,
+                k + m,
+                k + 1,
+                k + 1,
+                k + m,
+                k + m + 1
+            ));
+        }
+    }
+    ts.push_str("END\n");
+    write(dir.path(), "two.ts", &ts);
+    let c = checked(
+        "fault C { tsurf \"two.ts\"; select \"cylinder\"; sigma 0.2; }",
+        dir.path(),
+    );
+    let truth: Vec<[f64; 3]> = (2..n - 2)
+        .flat_map(|i| (2..m - 2).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let p = at(i, j);
+            [p[0], p[1], -p[2]]
+        })
+        .collect();
+    let worst = worst_distance(&c, &truth);
+    assert!(worst < 1.0, "{worst}");
+    let fit = &c.inputs.fits[0];
+    assert_eq!(fit.object.as_deref(), Some("cylinder"));
+    assert_eq!(fit.points, n * m);
+    // Depth positive: the file's z was flipped, so the fault lies below 0.
+    assert!(c.model().faults[0]
+        .net
+        .grid()
+        .points
+        .iter()
+        .all(|p| p[2] < 0.0));
+}
+
+#[test]
+fn csv_with_weights_and_a_fault_column_selects_rows_in_any_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rows = Vec::new();
+    for i in 0..8 {
+        for j in 0..6 {
+            let p = plane(30.0 * i as f64, 40.0 * j as f64);
+            rows.push(format!("{},{},{},1.5,F31", p[0], p[1], p[2]));
+            rows.push(format!("{},{},{},1,F32", p[0], p[1], p[2] + 50.0));
+        }
+    }
+    write(
+        dir.path(),
+        "a.csv",
+        &format!("x,y,z,w,fault\n{}\n", rows.join("\n")),
+    );
+    rows.reverse();
+    write(
+        dir.path(),
+        "b.csv",
+        &format!(
+            "fault,x,y,z,w\n{}\n",
+            rows.iter()
+                .map(|r| {
+                    let f: Vec<&str> = r.split(',').collect();
+                    format!("{},{},{},{},{}", f[4], f[0], f[1], f[2], f[3])
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        ),
+    );
+    let a = checked(
+        "fault F { points \"a.csv\"; select \"F31\"; fit 6 x 5; }",
+        dir.path(),
+    );
+    let b = checked(
+        "fault F { points \"b.csv\"; select \"F31\"; fit 6 x 5; }",
+        dir.path(),
+    );
+    assert_eq!(
+        a.model(),
+        b.model(),
+        "row order and column order do not matter"
+    );
+    assert_eq!(a.inputs.fits[0].points, 48);
+    let (_, diags) = faultline::check_in("fault F { points \"a.csv\"; }", dir.path());
+    assert_eq!(codes_of(&diags), [codes::DATA_SELECT]);
+}
+
+/// One error per bad file, with the file's line and column and the row.
+#[test]
+fn bad_data_files_are_located_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "malformed.csv", "x,y,z\n1,2,3\n4,five,6\n");
+    write(d, "nan.xyz", "1 2 3\n4 5 NaN\n7 8 9\n");
+    write(d, "line.xyz", "0 0 0\n1 1 1\n2 2 2\n3 3 3\n");
+    write(d, "two.xyz", "0 0 0\n1 0 0\n");
+    write(
+        d,
+        "tri.ts",
+        "GOCAD TSurf 1\nTFACE\nVRTX 1 0 0 0\nVRTX 2 1 0 0\nVRTX 3 0 1 0\nTRGL 1 2 9\nEND\n",
+    );
+    write(d, "good.ts", "GOCAD TSurf 1\nHEADER {name:a}\nTFACE\nVRTX 1 0 0 0\nVRTX 2 1 0 0\nVRTX 3 0 1 0\nTRGL 1 2 3\nEND\n");
+    write(d, "open.ts", "GOCAD TSurf 1\nTFACE\nVRTX 1 0 0 0\n");
+    write(d, "one.sticks", "0 0 0\n1 0 1\n");
+    let cases = [
+        (
+            "points \"missing.csv\";",
+            codes::DATA_UNREADABLE,
+            "missing.csv",
+        ),
+        (
+            "points \"malformed.csv\";",
+            codes::DATA_MALFORMED,
+            "malformed.csv:3:3",
+        ),
+        ("points \"nan.xyz\";", codes::DATA_NOT_FINITE, "nan.xyz:2:5"),
+        ("points \"line.xyz\";", codes::DATA_COLLINEAR, "line"),
+        ("points \"two.xyz\";", codes::DATA_TOO_FEW, "2 points"),
+        (
+            "tsurf \"tri.ts\";",
+            codes::DATA_MISSING_VERTEX,
+            "tri.ts:6:10",
+        ),
+        ("tsurf \"open.ts\";", codes::DATA_MALFORMED, "no `END`"),
+        (
+            "tsurf \"good.ts\"; select \"x\";",
+            codes::DATA_SELECT,
+            "no object \"x\" in the file (it holds a)",
+        ),
+        ("sticks \"one.sticks\";", codes::DATA_TOO_FEW, "stick"),
+    ];
+    for (stmt, code, text) in cases {
+        let source = format!("fault F {{ {stmt} }}\n");
+        let (checked, diags) = faultline::check_in(&source, d);
+        assert!(checked.is_none(), "{stmt}");
+        assert_eq!(codes_of(&diags), [code], "{stmt}: {diags:#?}");
+        assert!(
+            diags[0].message.contains(text),
+            "{stmt}: {}",
+            diags[0].message
+        );
+        // Located in the model too: on the file's path.
+        let label = &diags[0].labels[0];
+        assert!(
+            source[label.span.start..label.span.end].contains('"') || code != codes::DATA_MALFORMED
+        );
+    }
+    let (_, diags) = faultline::check_in("fault F { points \"malformed.csv\"; }", d);
+    assert!(
+        diags[0].notes.iter().any(|n| n.contains("4,five,6")),
+        "{:?}",
+        diags[0].notes
+    );
+}
+
+#[test]
+fn a_file_without_a_base_directory_is_a_located_error() {
+    let source = "fault F { tsurf \"f.ts\"; }";
+    let (checked, diags) = faultline::check(source);
+    assert!(checked.is_none());
+    assert_eq!(codes_of(&diags), [codes::DATA_UNREADABLE]);
+    let span = diags[0].labels[0].span;
+    assert_eq!(&source[span.start..span.end], "\"f.ts\"");
+}
+
+#[test]
+fn data_statements_misplaced_or_out_of_range_are_errors() {
+    let pts = "points { (0, 0, 0) (10, 0, 1) (0, 10, 2) (10, 10, 3) }";
+    let cases = [
+        (format!("fault F {{ {pts} sigma 0; }}"), codes::DATA_VALUE),
+        (format!("fault F {{ {pts} fit 1 x 4; }}"), codes::DATA_VALUE),
+        (
+            format!("fault F {{ {pts} select \"a\"; }}"),
+            codes::MISPLACED_PROPERTY,
+        ),
+        (
+            format!("fault F {{ {pts} knots u 0 0 1 1; }}"),
+            codes::MISPLACED_PROPERTY,
+        ),
+        (
+            "fault F { control { (0,0,0) (1,0,0); (0,1,0) (1,1,1); } sigma 2; }".to_string(),
+            codes::MISPLACED_PROPERTY,
+        ),
+        (
+            format!("fault F {{ {pts} through {{ (0,0,0) (1,0,0); (0,1,0) (1,1,1); }} }}"),
+            codes::BOTH_NETS,
+        ),
+        (
+            format!("fault F {{ {pts} tsurf \"a.ts\"; }}"),
+            codes::DUPLICATE_PROPERTY,
+        ),
+        (
+            "fault F { points { (0, 0, 0) w 20 (1, 0, 0) (0, 1, 0) } }".to_string(),
+            codes::DATA_VALUE,
+        ),
+    ];
+    for (source, code) in cases {
+        let (_, diags) = faultline::check(&source);
+        assert!(codes_of(&diags).contains(&code), "{source}: {diags:#?}");
+    }
+}
+
+#[test]
+fn fmt_of_data_statements_is_canonical_and_idempotent() {
+    let source = "fault F{points{(0,0,0)(10,0,1) w 2\n(0,10,2)}fit 4x4;sigma 0.5;}\nfault G { tsurf \"a b.ts\" ; select \"X\"; }\n";
+    let format = |s: &str| faultline::fmt::format(&faultline::syntax::parse(s).expect("parses"), s);
+    let once = format(source);
+    let twice = format(&once);
+    assert_eq!(once, twice);
+    assert!(
+        once.contains("    points {\n        (0, 0, 0)\n        (10, 0, 1) w 2\n        (0, 10, 2)\n    }\n"),
+        "{once}"
+    );
+    assert!(once.contains("    fit 4 x 4;\n    sigma 0.5;\n"), "{once}");
+    assert!(
+        once.contains("    tsurf \"a b.ts\";\n    select \"X\";\n"),
+        "{once}"
+    );
+}
