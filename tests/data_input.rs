@@ -359,7 +359,9 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
     let twice = format(&once);
     assert_eq!(once, twice);
     assert!(
-        once.contains("    points {\n        (0, 0, 0)\n        (10, 0, 1) w 2\n        (0, 10, 2)\n    }\n"),
+        once.contains(
+            "    points {\n        (0, 0, 0)\n        (10, 0, 1) w 2\n        (0, 10, 2)\n    }\n"
+        ),
         "{once}"
     );
     assert!(once.contains("    fit 4 x 4;\n    sigma 0.5;\n"), "{once}");

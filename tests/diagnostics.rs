@@ -26,7 +26,7 @@ fn each_input_reports_the_code_it_is_named_after() {
             continue;
         };
         let source = std::fs::read_to_string(&path).expect("read");
-        let (_, diags) = faultline::check(&source);
+        let (_, diags) = faultline::check_in(&source, path.parent().expect("dir"));
         assert!(
             diags.iter().any(|d| d.code == code),
             "{name}: expected {code}, got {:?}",
@@ -46,6 +46,11 @@ fn every_front_end_code_has_an_input() {
         if code[1..].starts_with("06") || code[1..].starts_with("07") {
             continue;
         }
+        // E0809 needs a file of two million points; src/input covers the
+        // limit with a unit test.
+        if *code == codes::DATA_TOO_LARGE {
+            continue;
+        }
         assert!(named.contains(*code), "no input for {code}");
     }
 }
@@ -55,7 +60,7 @@ fn diagnostics_render_as_snapshots() {
     for path in inputs() {
         let name = stem(&path);
         let source = std::fs::read_to_string(&path).expect("read");
-        let (_, diags) = faultline::check(&source);
+        let (_, diags) = faultline::check_in(&source, path.parent().expect("dir"));
         let file = format!("{name}.fault");
         let human = render_human(&diags, &file, &source, false);
         let json = render_json(&diags, &file, &source);
@@ -91,7 +96,7 @@ fn examples_check_without_errors() {
             continue;
         }
         let source = std::fs::read_to_string(&path).expect("read");
-        let (checked, diags) = faultline::check(&source);
+        let (checked, diags) = faultline::check_in(&source, path.parent().expect("dir"));
         assert!(checked.is_some(), "{}: {diags:#?}", path.display());
         assert!(
             diags

@@ -191,11 +191,11 @@ fn read_one(base: &Path, path: &str) -> Result<InputFile, String> {
     use std::io::Read;
     let full = base.join(path);
     let file =
-        std::fs::File::open(&full).map_err(|e| format!("cannot open {}: {e}", full.display()))?;
+        std::fs::File::open(&full).map_err(|e| format!("cannot open {path}: {}", io_reason(&e)))?;
     let mut bytes = Vec::new();
     file.take(MAX_FILE_BYTES + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot read {}: {e}", full.display()))?;
+        .map_err(|e| format!("cannot read {path}: {}", io_reason(&e)))?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(format!(
             "{} is larger than {} MiB",
@@ -219,4 +219,38 @@ fn read_one(base: &Path, path: &str) -> Result<InputFile, String> {
         text,
         sha256,
     })
+}
+
+/// The reason of an I/O error without the OS error number (which differs
+/// between systems).
+fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+        _ => e.kind().to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_with_too_many_points_is_refused_before_it_is_read_on() {
+        let line = Line {
+            number: 7,
+            text: "1 2 3",
+        };
+        assert!(check_count(MAX_POINTS - 1, &line).is_ok());
+        let e = check_count(MAX_POINTS, &line).unwrap_err();
+        assert_eq!((e.code, e.line), (crate::diag::codes::DATA_TOO_LARGE, 7));
+    }
+
+    #[test]
+    fn fields_split_on_commas_and_whitespace_with_columns() {
+        assert_eq!(
+            fields(" 1, 2\t3;x"),
+            vec![(2, "1"), (5, "2"), (7, "3"), (9, "x")]
+        );
+    }
 }

@@ -399,7 +399,7 @@ fn fit_error(e: &FitError, data: &ast::Data, origin: &Origin) -> Diagnostic {
 /// The span of data point `k`: its inline point, or the file's path.
 fn locate(data: &ast::Data, origin: &Origin, k: usize) -> Span {
     match origin {
-        Origin::Inline(points) => points.get(k).map_or(data.keyword, |p| p.span),
+        Origin::Inline(points) => points.get(k).map_or(data.keyword, |p| p.point.span),
         Origin::File { path, .. } => path.span,
     }
 }
