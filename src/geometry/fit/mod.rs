@@ -218,9 +218,18 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         let target = rel.len() as f64;
         let residual =
             |ctrl: &[[f64; 3]]| weighted_residual(size.1, degree, ctrl, &basis, &rel, &omega);
-        let (mu, ctrl) = choose_smoothing(&sys, target, residual)?;
-        smoothing = mu;
-        net = ctrl;
+        // The smoothing is searched on the first parameters and again on
+        // the final ones; the rounds between keep it (it barely moves while
+        // the parameters settle, and each search is some thirty solves).
+        if round == 0 || round == CORRECTIONS {
+            let (mu, ctrl) = choose_smoothing(&sys, target, residual)?;
+            smoothing = mu;
+            net = ctrl;
+        } else {
+            net = sys
+                .solve(smoothing * sys.penalty_scale())
+                .ok_or(FitError::Singular)?;
+        }
         if round < CORRECTIONS {
             let surface = relative_surface(size, degree, &net)?;
             correct(&surface, &rel, &mut params);
