@@ -370,3 +370,29 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
         "{once}"
     );
 }
+
+/// The public-data example (kept out of `examples/*.fault`, which every
+/// example test builds, because fitting its 27,600 vertices takes a minute
+/// in a debug build): every fault fitted within a few sigma in rms, the
+/// inputs hashed, and the only warnings those its header names.
+#[test]
+fn the_ventura_example_fits_its_eight_tsurf_files() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/ventura");
+    let source = std::fs::read_to_string(dir.join("ventura.fault")).unwrap();
+    let c = checked(&source, &dir);
+    assert_eq!(c.inputs.files.len(), 8);
+    assert_eq!(c.inputs.fits.len(), 8);
+    for fit in &c.inputs.fits {
+        assert!(fit.rms < 1.1 * fit.sigma, "{}: rms {}", fit.fault, fit.rms);
+        assert!(fit.points > 900, "{}", fit.fault);
+    }
+    let (_, diags) = faultline::check_in(&source, &dir);
+    for d in &diags {
+        assert!(
+            [codes::FIT_RESIDUAL, codes::FIT_FOLDS].contains(&d.code),
+            "{}: {}",
+            d.code,
+            d.message
+        );
+    }
+}
