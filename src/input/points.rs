@@ -224,7 +224,7 @@ fn sample(f: &[(usize, &str)], c: &Columns, line: &Line) -> Result<Sample, DataE
     let sigma = match c.sigma {
         Some(k) => {
             let s = number(f[k], line, "sigma")?;
-            if !(s > 0.0) {
+            if s <= 0.0 {
                 return Err(DataError::at(
                     codes::DATA_VALUE,
                     format!("sigma {s} is not > 0"),

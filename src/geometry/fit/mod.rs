@@ -318,8 +318,8 @@ fn centroid(samples: &[Sample]) -> [f64; 3] {
     let n = samples.len() as f64;
     let mut c = [0.0; 3];
     for s in samples {
-        for k in 0..3 {
-            c[k] += s.point[k];
+        for (ck, pk) in c.iter_mut().zip(s.point) {
+            *ck += pk;
         }
     }
     scale(c, 1.0 / n)
@@ -348,7 +348,7 @@ impl PlaneFrame {
         idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
         let (small, mid, large) = (idx[0], idx[1], idx[2]);
         let spread = |k: usize| eig.eigenvalues[k].max(0.0).sqrt();
-        if !(spread(mid) > COLLINEAR * spread(large)) {
+        if spread(mid).is_nan() || spread(mid) <= COLLINEAR * spread(large) {
             return Err(FitError::Collinear);
         }
         let col = |k: usize| {
@@ -520,7 +520,7 @@ pub fn closest(surface: &Surface, p: [f64; 3], start: [f64; 2]) -> [f64; 2] {
         let (a, b, c) = (dot(su, su), dot(su, sv), dot(sv, sv));
         let (g0, g1) = (dot(su, r), dot(sv, r));
         let det = a * c - b * b;
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             break;
         }
         let du = (c * g0 - b * g1) / det;

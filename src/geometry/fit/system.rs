@@ -89,7 +89,7 @@ impl Band {
             for m in lo..k {
                 d -= self.get(k, m).powi(2);
             }
-            if !(d > 0.0) || !d.is_finite() {
+            if d.is_nan() || d <= 0.0 || !d.is_finite() {
                 return None;
             }
             let d = d.sqrt();
@@ -109,16 +109,18 @@ impl Band {
     fn solve(&self, x: &mut [f64]) {
         let (n, b) = (self.n, self.b);
         for k in 0..n {
+            let lo = k.saturating_sub(b);
             let mut s = x[k];
-            for m in k.saturating_sub(b)..k {
-                s -= self.get(k, m) * x[m];
+            for (m, xm) in x.iter().enumerate().take(k).skip(lo) {
+                s -= self.get(k, m) * xm;
             }
             x[k] = s / self.get(k, k);
         }
         for k in (0..n).rev() {
             let mut s = x[k];
-            for r in k + 1..(k + b + 1).min(n) {
-                s -= self.get(r, k) * x[r];
+            let hi = (k + b + 1).min(n);
+            for (r, xr) in x.iter().enumerate().take(hi).skip(k + 1) {
+                s -= self.get(r, k) * xr;
             }
             x[k] = s / self.get(k, k);
         }
