@@ -480,7 +480,9 @@ fn choose_smoothing(
         } else {
             b = m;
         }
-        if (f - target).abs() <= 0.1 * target.sqrt() || b - a < 1e-3 {
+        // Within half the chi-square spread sqrt(2 n): FITPACK accepts
+        // anything within the whole spread.
+        if (f - target).abs() <= 0.5 * (2.0 * target).sqrt() || b - a < 1e-3 {
             break;
         }
     }
