@@ -25,6 +25,9 @@ use crate::model::{FaultId, Model, PerFault, RelationId, SourceMap};
 pub struct Checked {
     pub lowered: Lowered,
     pub plan: Plan,
+    /// Input data files (path, SHA-256) and each fitted fault's net and
+    /// residuals, for the manifest; empty for a model without data.
+    pub inputs: crate::model::Inputs,
 }
 
 impl Checked {

@@ -83,6 +83,17 @@ fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
     })
 }
 
+/// The front end on a model file: its data files are found beside it.
+fn check_file(source: &str, path: &Path) -> (Option<crate::Checked>, Vec<Diagnostic>) {
+    let base = path.parent().unwrap_or(Path::new(""));
+    let base = if base.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        base
+    };
+    crate::check_in(source, base)
+}
+
 fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
     let mut code = OK;
     let mut all: Vec<Diagnostic> = Vec::new();
@@ -99,7 +110,7 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
                 continue;
             }
         };
-        let (checked, diags) = crate::check(&source);
+        let (checked, diags) = check_file(&source, path);
         r.diagnostics(&path.display().to_string(), &source, &diags);
         if diag::has_errors(&diags) && code == OK {
             code = FAILED;
@@ -120,7 +131,7 @@ fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
         Ok(source) => source,
         Err(e) => return e.exit(r),
     };
-    let (checked, diags) = crate::check(&source);
+    let (checked, diags) = check_file(&source, path);
     r.diagnostics(&path.display().to_string(), &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);
@@ -182,7 +193,7 @@ fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
     let mut checked = Vec::new();
     let mut errors: Vec<Diagnostic> = Vec::new();
     for (path, source) in sides {
-        let (c, diags) = crate::check(source);
+        let (c, diags) = check_file(source, path);
         if c.is_none() {
             r.diagnostics(&path.display().to_string(), source, &diags);
             errors.extend(diags);
@@ -252,7 +263,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     };
     let name = path.display().to_string();
     let mut timings = crate::construct::Timings::default();
-    let (checked, diags) = timings.record("check", || crate::check(&source));
+    let (checked, diags) = timings.record("check", || check_file(&source, path));
     r.diagnostics(&name, &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);

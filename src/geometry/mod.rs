@@ -32,6 +32,7 @@ pub mod body;
 pub mod bvh;
 pub mod clip;
 pub mod cut;
+pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;
 pub mod intersect;

@@ -7,6 +7,7 @@
 //! live beside the model in [`SourceMap`], which only diagnostics read.
 
 mod color;
+pub mod data;
 mod fault;
 mod ids;
 pub mod lower;
@@ -14,6 +15,7 @@ pub mod lower;
 /// The side of a fault zone a part lies on (hanging wall or footwall).
 pub use crate::geometry::cut::Side;
 pub use color::Rgb;
+pub use data::Inputs;
 pub use ids::{FaultId, PerFault, RelationId};
 pub use lower::lower;
 
