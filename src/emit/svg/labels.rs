@@ -2,8 +2,9 @@
 //! placement in construction order over candidate positions along the piece
 //! (see the module docs of [`super`] for the rules).
 
+use super::grid::Grid;
 use super::layout::{round2, PaperPart, Pt, Rect, FONT_LABEL};
-use crate::build::network::Network;
+use super::Source;
 
 /// A conservative estimate of the width of `s` in sans-serif at font size
 /// `size` (per-character widths a little above DejaVu Sans', the widest common
@@ -43,14 +44,22 @@ struct Choice {
     leader: Option<Pt>,
 }
 
-/// What labels keep off: every section line and every filled polygon.
+/// What labels keep off, indexed on paper: every section line, every filled
+/// polygon, and the labels placed so far.
 struct Obstacles<'p> {
     segments: Vec<(Pt, Pt)>,
+    segment_grid: Grid,
     areas: Vec<&'p Vec<Vec<Pt>>>,
+    area_grid: Grid,
+    placed: Vec<Rect>,
+    placed_grid: Grid,
 }
 
+/// Cells of the fine grids (lines, labels), in mm: about a label's height.
+const FINE_CELL: f64 = 3.0;
+
 impl<'p> Obstacles<'p> {
-    fn of(parts: &'p [PaperPart]) -> Obstacles<'p> {
+    fn of(parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
         let mut segments: Vec<(Pt, Pt)> = Vec::new();
         for pp in parts {
             for rings in &pp.polygons {
@@ -69,22 +78,67 @@ impl<'p> Obstacles<'p> {
                 }
             }
         }
-        let areas = parts.iter().flat_map(|pp| &pp.polygons).collect();
-        Obstacles { segments, areas }
+        let mut segment_grid = Grid::new(frame, FINE_CELL);
+        for (i, &(a, b)) in segments.iter().enumerate() {
+            segment_grid.insert_segment(i as u32, a, b);
+        }
+        let areas: Vec<&Vec<Vec<Pt>>> = parts.iter().flat_map(|pp| &pp.polygons).collect();
+        // Polygons go in by their boxes: a coarser grid keeps a long body's
+        // box to a few cells.
+        let side = (frame.x1 - frame.x0).max(frame.y1 - frame.y0);
+        let mut area_grid = Grid::new(frame, (side / 32.0).max(FINE_CELL));
+        for (i, rings) in areas.iter().enumerate() {
+            if let Some(b) = bounding_box(rings.iter().flatten()) {
+                area_grid.insert_rect(i as u32, &b);
+            }
+        }
+        Obstacles {
+            segments,
+            segment_grid,
+            areas,
+            area_grid,
+            placed: Vec::new(),
+            placed_grid: Grid::new(frame, FINE_CELL),
+        }
     }
 
-    /// How many section lines the box crosses.
-    fn crossings(&self, b: &Rect) -> usize {
-        self.segments
-            .iter()
-            .filter(|(a, c)| b.meets(*a, *c))
-            .count()
+    /// Whether the box comes within half a millimetre of a placed label.
+    fn near_placed(&mut self, b: &Rect) -> bool {
+        let placed = &self.placed;
+        let mut near = false;
+        self.placed_grid.query(&b.grow(0.5), |i| {
+            near = placed[i as usize].grow(0.5).overlaps(b);
+            !near
+        });
+        near
     }
 
-    /// Points of a box inside a filled polygon: a label there hides the fill.
-    fn covered(&self, b: &Rect) -> usize {
+    fn place(&mut self, b: Rect) {
+        self.placed_grid.insert_rect(self.placed.len() as u32, &b);
+        self.placed.push(b);
+    }
+
+    /// How many section lines the box crosses, counting no further than
+    /// `limit`.
+    fn crossings(&mut self, b: &Rect, limit: usize) -> usize {
+        let segments = &self.segments;
+        let mut n = 0;
+        self.segment_grid.query(b, |i| {
+            let (a, c) = segments[i as usize];
+            if b.meets(a, c) {
+                n += 1;
+            }
+            n < limit
+        });
+        n
+    }
+
+    /// Points of a box inside a filled polygon: a label there hides the
+    /// fill. Counts no further than `limit`.
+    fn covered(&mut self, b: &Rect, limit: usize) -> usize {
         let (xm, ym) = ((b.x0 + b.x1) / 2.0, (b.y0 + b.y1) / 2.0);
-        [
+        let mut n = 0;
+        for p in [
             [b.x0, b.y0],
             [b.x1, b.y0],
             [b.x1, b.y1],
@@ -92,40 +146,55 @@ impl<'p> Obstacles<'p> {
             [xm, ym],
             [b.x0, ym],
             [b.x1, ym],
-        ]
-        .iter()
-        .filter(|&&p| self.areas.iter().any(|rings| in_rings(p, rings)))
-        .count()
+        ] {
+            if n >= limit {
+                break;
+            }
+            let areas = &self.areas;
+            let mut inside = false;
+            let at = Rect {
+                x0: p[0],
+                y0: p[1],
+                x1: p[0],
+                y1: p[1],
+            };
+            self.area_grid.query(&at, |i| {
+                inside = in_rings(p, areas[i as usize]);
+                !inside
+            });
+            n += inside as usize;
+        }
+        n
     }
 }
 
+/// One label per fault that has a piece on paper, in the source's order.
 pub(super) fn place_labels<'a>(
-    network: &Network,
-    faults: &[&'a str],
+    source: &Source<'a>,
     parts: &[PaperPart],
     frame: &Rect,
 ) -> Vec<Label<'a>> {
-    let obstacles = Obstacles::of(parts);
+    let mut obstacles = Obstacles::of(parts, frame);
     let inner = frame.grow(-0.8);
-    let mut placed: Vec<Rect> = Vec::new();
     let mut labels = Vec::new();
-    for &fault in faults {
-        let Some((len, piece, color)) = longest_piece(network, fault, parts) else {
+    for fault in &source.faults {
+        let Some((len, piece)) = longest_piece(&fault.parts, parts) else {
             continue;
         };
-        let w = text_width(fault, FONT_LABEL);
-        let Some(c) = choose(&piece, len, w, &inner, &placed, &obstacles) else {
+        let color = fault.parts.first().map(|&p| source.parts[p].color);
+        let w = text_width(fault.name, FONT_LABEL);
+        let Some(c) = choose(&piece, len, w, &inner, &mut obstacles) else {
             continue;
         };
         let b = c.rect;
-        placed.push(b);
+        obstacles.place(b);
         let leader = c.leader.map(|p| {
             // To the nearest point of the box.
             let q = [p[0].clamp(b.x0, b.x1), p[1].clamp(b.y0, b.y1)];
             [[round2(p[0]), round2(p[1])], [round2(q[0]), round2(q[1])]]
         });
         labels.push(Label {
-            fault,
+            fault: fault.name,
             color: color.unwrap_or([0.0; 3]),
             x: round2(c.x),
             y: round2(c.y),
@@ -135,20 +204,11 @@ pub(super) fn place_labels<'a>(
     labels
 }
 
-/// The fault's longest piece on paper (closed pieces with their closing
-/// point), its length, and the colour of the fault's first part.
-fn longest_piece(
-    network: &Network,
-    fault: &str,
-    parts: &[PaperPart],
-) -> Option<(f64, Vec<Pt>, Option<[f64; 3]>)> {
+/// The longest piece on paper of the parts `of_fault` (closed pieces with
+/// their closing point), and its length.
+fn longest_piece(of_fault: &[usize], parts: &[PaperPart]) -> Option<(f64, Vec<Pt>)> {
     let mut best: Option<(f64, Vec<Pt>)> = None;
-    let mut color = None;
-    for pp in parts
-        .iter()
-        .filter(|pp| network.parts[pp.part].fault == fault)
-    {
-        color.get_or_insert(network.parts[pp.part].color);
+    for pp in of_fault.iter().map(|&p| &parts[p]) {
         let pieces = pp
             .polygons
             .iter()
@@ -171,20 +231,20 @@ fn longest_piece(
             }
         }
     }
-    best.map(|(len, piece)| (len, piece, color))
+    best
 }
 
 /// The best free position for a label `w` wide beside `piece` (of length
-/// `len`): inside `inner`, off the `placed` labels, crossing the fewest
-/// section lines and covering the least fill. Near the trace first; farther
-/// out, with a leader line, at a cost.
+/// `len`): inside `inner`, off the labels placed, crossing the fewest section
+/// lines and covering the least fill. Near the trace first; farther out,
+/// with a leader line, at a cost. A candidate stops being scored as soon as
+/// it cannot beat the best so far.
 fn choose(
     piece: &[Pt],
     len: f64,
     w: f64,
     inner: &Rect,
-    placed: &[Rect],
-    obstacles: &Obstacles,
+    obstacles: &mut Obstacles,
 ) -> Option<Choice> {
     let h = 1.05 * FONT_LABEL;
     let mut choice: Option<Choice> = None;
@@ -211,7 +271,8 @@ fn choose(
                 (p[0] + g, p[1] - h / 2.0),
                 (p[0] - g - w, p[1] - h / 2.0),
             ] {
-                if choice.as_ref().is_some_and(|c| c.score <= cost) {
+                let best = choice.as_ref().map_or(usize::MAX, |c| c.score);
+                if best <= cost {
                     break 'search;
                 }
                 let b = Rect {
@@ -220,11 +281,18 @@ fn choose(
                     x1: x + w,
                     y1: top + h,
                 };
-                if !b.inside(inner) || placed.iter().any(|o| o.grow(0.5).overlaps(&b)) {
+                if !b.inside(inner) || obstacles.near_placed(&b) {
                     continue;
                 }
-                let score = cost + 3 * obstacles.crossings(&b) + 8 * obstacles.covered(&b);
-                if choice.as_ref().is_none_or(|c| score < c.score) {
+                // The most of each term that still leaves the score below the best.
+                let room = best - cost;
+                let crossings = obstacles.crossings(&b, room.div_ceil(3));
+                let score = cost + 3 * crossings;
+                if score >= best {
+                    continue;
+                }
+                let score = score + 8 * obstacles.covered(&b, (best - score).div_ceil(8));
+                if score < best {
                     choice = Some(Choice {
                         score,
                         rect: b,
@@ -237,6 +305,26 @@ fn choose(
         }
     }
     choice
+}
+
+/// The box around `pts`, if there are any.
+fn bounding_box<'q>(pts: impl Iterator<Item = &'q Pt>) -> Option<Rect> {
+    pts.fold(None, |r: Option<Rect>, p| {
+        Some(match r {
+            None => Rect {
+                x0: p[0],
+                y0: p[1],
+                x1: p[0],
+                y1: p[1],
+            },
+            Some(r) => Rect {
+                x0: r.x0.min(p[0]),
+                y0: r.y0.min(p[1]),
+                x1: r.x1.max(p[0]),
+                y1: r.y1.max(p[1]),
+            },
+        })
+    })
 }
 
 /// Even-odd inside test over a polygon's rings.

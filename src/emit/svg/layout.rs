@@ -3,8 +3,7 @@
 //! through that map (rounded and simplified).
 
 use super::writing::num_model;
-use super::{text_width, SvgOptions, DEFAULT_WIDTH_MM};
-use crate::build::network::ModelInfo;
+use super::{text_width, Source, SvgOptions, DEFAULT_WIDTH_MM};
 use crate::geometry::section::{Section, SectionPlane};
 
 pub(super) const FONT_TICK: f64 = 2.5;
@@ -139,8 +138,8 @@ pub(super) struct Page<'a> {
 
 impl<'a> Page<'a> {
     /// The frame of `plane` through the model's bounds, at the options' scale.
-    pub fn new(info: &'a ModelInfo, plane: SectionPlane, options: &SvgOptions) -> Page<'a> {
-        let (lo, hi) = info.bounds;
+    pub fn new(source: &Source<'a>, plane: SectionPlane, options: &SvgOptions) -> Page<'a> {
+        let (lo, hi) = source.bounds;
         let (mut umin, mut umax, mut vmin, mut vmax) = match plane {
             SectionPlane::Elevation(_) => (lo[0], hi[0], lo[1], hi[1]),
             SectionPlane::Vertical { .. } => (0.0, plane.length().unwrap_or(0.0), lo[2], hi[2]),
@@ -152,7 +151,7 @@ impl<'a> Page<'a> {
                 (*a, *b) = (*a - 0.5, *a + 0.5);
             }
         }
-        let units = info.units.as_str();
+        let units = source.units;
         let mpu = mm_per_unit(units);
         let width_mm = if options.width_mm > 0.0 && options.width_mm.is_finite() {
             options.width_mm
@@ -166,7 +165,7 @@ impl<'a> Page<'a> {
         let k = mpu / scale;
         let fw = round2((umax - umin) * k);
         let fh = round2((vmax - vmin) * k);
-        let tol = info.tolerance;
+        let tol = source.tolerance;
 
         // Ticks, and the left margin their labels need.
         let xdec = |s: f64| step_decimals(s);

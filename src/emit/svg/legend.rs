@@ -7,7 +7,7 @@ use std::fmt::Write;
 use super::labels::text_width;
 use super::layout::{round2, Page, PaperPart, FONT_LEGEND};
 use super::writing::{darker, esc, hex, num};
-use crate::build::network::Network;
+use super::Source;
 
 /// Where the legend sits and how much room it takes.
 pub(super) struct Legend {
@@ -21,11 +21,12 @@ pub(super) struct Legend {
 impl Legend {
     /// The legend of `faults` to the right of the page's frame, below the
     /// north arrow on a plan.
-    pub fn new(page: &Page, faults: &[&str]) -> Legend {
+    pub fn new(page: &Page, source: &Source) -> Legend {
+        let faults = &source.faults;
         let x = round2(page.frame.x1 + 10.0);
         let width = faults
             .iter()
-            .map(|f| 8.0 + text_width(f, FONT_LEGEND))
+            .map(|f| 8.0 + text_width(f.name, FONT_LEGEND))
             .fold(text_width("Faults", FONT_LEGEND + 0.5), f64::max);
         let top = page.oy + if page.is_plan() { 20.0 } else { 0.0 };
         let bottom = top + 7.0 + 5.0 * faults.len() as f64;
@@ -38,7 +39,7 @@ impl Legend {
     }
 
     /// Writes the legend's group.
-    pub fn write(&self, w: &mut String, network: &Network, faults: &[&str], parts: &[PaperPart]) {
+    pub fn write(&self, w: &mut String, source: &Source, parts: &[PaperPart]) {
         let rx = self.x;
         let _ = writeln!(w, r#"<g class="legend" font-size="{}">"#, num(FONT_LEGEND));
         let _ = writeln!(
@@ -48,19 +49,16 @@ impl Legend {
             num(self.top + 3.5),
             num(FONT_LEGEND + 0.5)
         );
-        for (i, &fault) in faults.iter().enumerate() {
+        for (i, fault) in source.faults.iter().enumerate() {
             let y = self.top + 7.0 + 5.0 * i as f64;
-            let of_fault: Vec<usize> = (0..network.parts.len())
-                .filter(|&p| network.parts[p].fault == fault)
-                .collect();
+            let of_fault = &fault.parts;
             let color = of_fault
                 .first()
-                .map(|&p| network.parts[p].color)
+                .map(|&p| source.parts[p].color)
                 .unwrap_or([0.6; 3]);
             let present = of_fault.iter().any(|&p| parts[p].is_drawn());
-            let surface =
-                !of_fault.is_empty() && of_fault.iter().all(|&p| network.parts[p].thickness <= 0.0);
-            let fe = esc(fault);
+            let surface = !of_fault.is_empty() && of_fault.iter().all(|&p| !source.parts[p].body);
+            let fe = esc(fault.name);
             if surface {
                 let stroke = if present {
                     hex(color)

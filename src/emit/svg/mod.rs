@@ -45,10 +45,13 @@
 //! [`labels`] (label placement), [`legend`], and [`writing`] (numbers, text
 //! and one function per group of elements).
 
+mod grid;
 mod labels;
 mod layout;
 mod legend;
 mod writing;
+
+use std::collections::BTreeMap;
 
 use crate::build::network::Network;
 use crate::geometry::section::{ProfileSpec, Section};
@@ -91,18 +94,18 @@ pub fn profile_svg_of(
     sections: &[Section],
     options: &SvgOptions,
 ) -> String {
-    let page = layout::Page::new(&network.info, profile.kind, options);
+    let source = Source::of(network);
+    let page = layout::Page::new(&source, profile.kind, options);
     let parts = layout::paper_parts(sections, &page.view);
-    let faults = fault_names(network);
-    let labels = labels::place_labels(network, &faults, &parts, &page.frame);
-    let legend = legend::Legend::new(&page, &faults);
+    let labels = labels::place_labels(&source, &parts, &page.frame);
+    let legend = legend::Legend::new(&page, &source);
     let below = page.frame.y1 + 24.0;
     let width = layout::round2(legend.x + legend.width + layout::MARGIN);
     let height = layout::round2(below.max(legend.bottom) + layout::MARGIN);
 
     let mut s = String::new();
     writing::header(&mut s, &page, &profile.name, width, height);
-    writing::sections(&mut s, network, &parts);
+    writing::sections(&mut s, &source, &parts);
     writing::frame(&mut s, &page);
     writing::axes(&mut s, &page);
     writing::labels(&mut s, &labels);
@@ -110,19 +113,78 @@ pub fn profile_svg_of(
     if page.is_plan() {
         writing::north_arrow(&mut s, &page, legend.x);
     }
-    legend.write(&mut s, network, &faults, &parts);
-    writing::title(&mut s, &page, &profile.name, &network.info);
+    legend.write(&mut s, &source, &parts);
+    writing::title(&mut s, &page, &profile.name, &source);
     s.push_str("</svg>\n");
     s
 }
 
-/// The faults: the construction order, then any the order does not name.
-fn fault_names(network: &Network) -> Vec<&str> {
-    let mut faults: Vec<&str> = network.order.iter().map(String::as_str).collect();
-    for p in &network.parts {
-        if !faults.contains(&p.fault.as_str()) {
-            faults.push(&p.fault);
+/// What a drawing reads of the network. [`Source::of`] is the only place
+/// that reads the network's fields, so a change of their types is made here.
+pub(crate) struct Source<'a> {
+    pub name: Option<&'a str>,
+    pub crs: Option<&'a str>,
+    /// `m` or `ft`, as the drawing writes it.
+    pub units: &'a str,
+    pub bounds: ([f64; 3], [f64; 3]),
+    pub tolerance: f64,
+    /// The construction order, then any fault of a part that it does not name.
+    pub faults: Vec<SourceFault<'a>>,
+    /// In the network's part order.
+    pub parts: Vec<SourcePart<'a>>,
+}
+
+/// A fault as drawn: its name and its parts, in part order.
+pub(crate) struct SourceFault<'a> {
+    pub name: &'a str,
+    pub parts: Vec<usize>,
+}
+
+/// A part as drawn: its name, the index of its fault in [`Source::faults`],
+/// its colour and whether it is a body (thickness above 0).
+pub(crate) struct SourcePart<'a> {
+    pub name: &'a str,
+    pub fault: usize,
+    pub color: [f64; 3],
+    pub body: bool,
+}
+
+impl<'a> Source<'a> {
+    pub fn of(network: &'a Network) -> Source<'a> {
+        let info = &network.info;
+        let mut index: BTreeMap<&str, usize> = BTreeMap::new();
+        let mut faults: Vec<SourceFault> = Vec::new();
+        let mut add = |name: &'a str, faults: &mut Vec<SourceFault<'a>>| {
+            *index.entry(name).or_insert_with(|| {
+                faults.push(SourceFault {
+                    name,
+                    parts: Vec::new(),
+                });
+                faults.len() - 1
+            })
+        };
+        for name in &network.order {
+            add(name, &mut faults);
+        }
+        let mut parts = Vec::with_capacity(network.parts.len());
+        for (i, p) in network.parts.iter().enumerate() {
+            let fault = add(&p.fault, &mut faults);
+            faults[fault].parts.push(i);
+            parts.push(SourcePart {
+                name: &p.name,
+                fault,
+                color: p.color,
+                body: p.thickness > 0.0,
+            });
+        }
+        Source {
+            name: info.name.as_deref(),
+            crs: info.crs.as_deref(),
+            units: &info.units,
+            bounds: info.bounds,
+            tolerance: info.tolerance,
+            faults,
+            parts,
         }
     }
-    faults
 }

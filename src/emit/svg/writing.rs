@@ -9,7 +9,7 @@ use super::layout::{
     nice_floor, round2, step_decimals, Page, PaperPart, Pt, FONT_LABEL, FONT_SUB, FONT_TICK,
     FONT_TITLE, MARGIN, TICK,
 };
-use crate::build::network::{ModelInfo, Network};
+use super::Source;
 use crate::geometry::section::SectionPlane;
 
 /// A number on paper: at most two decimals, no trailing zeros.
@@ -161,11 +161,11 @@ pub(super) fn header(w: &mut String, page: &Page, title: &str, width: f64, heigh
 }
 
 /// The sections, in construction order, clipped to the frame.
-pub(super) fn sections(w: &mut String, network: &Network, parts: &[PaperPart]) {
+pub(super) fn sections(w: &mut String, source: &Source, parts: &[PaperPart]) {
     let _ = writeln!(w, r#"<g class="sections" clip-path="url(#frame-clip)">"#);
     for pp in parts {
-        let part = &network.parts[pp.part];
-        let (name, fault) = (esc(&part.name), esc(&part.fault));
+        let part = &source.parts[pp.part];
+        let (name, fault) = (esc(part.name), esc(source.faults[part.fault].name));
         for rings in &pp.polygons {
             let _ = writeln!(
                 w,
@@ -418,7 +418,7 @@ pub(super) fn north_arrow(w: &mut String, page: &Page, rx: f64) {
 
 /// The title, the line saying the plane, scale, model and CRS, and on a
 /// vertical section the coordinates of its two ends above the frame.
-pub(super) fn title(w: &mut String, page: &Page, name: &str, info: &ModelInfo) {
+pub(super) fn title(w: &mut String, page: &Page, name: &str, source: &Source) {
     let units = page.units;
     let plane = page.plane;
     let _ = writeln!(
@@ -447,11 +447,11 @@ pub(super) fn title(w: &mut String, page: &Page, name: &str, info: &ModelInfo) {
         }
     }];
     sub.push(format!("scale 1:{}", scale_text(page.scale)));
-    if let Some(name) = &info.name {
+    if let Some(name) = source.name {
         sub.push(format!("model {name}"));
     }
-    if let Some(crs) = &info.crs {
-        sub.push(crs.clone());
+    if let Some(crs) = source.crs {
+        sub.push(crs.to_string());
     }
     let _ = writeln!(
         w,
