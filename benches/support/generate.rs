@@ -78,6 +78,19 @@ pub fn network(spec: &NetworkSpec) -> String {
     s
 }
 
+/// Profiles across a generated network, to follow [`network`]'s text: plans
+/// at 60 m and 135 m, which cut every fault (each spans the full depth), and
+/// a vertical section west to east through the middle of the map, which
+/// cuts the faults whose traces reach its line (about 1.3 sqrt(n) of n).
+pub fn profiles(spec: &NetworkSpec) -> String {
+    let side = SPACING * (spec.faults as f64).sqrt().max(1.0);
+    let end = side.ceil() + 1.0;
+    let mid = (end / 2.0).round();
+    format!(
+        "profile EL60 {{ elevation 60; }}\nprofile EL135 {{ elevation 135; }}\nprofile WE {{ section (0, {mid:.0}) to ({end:.0}, {mid:.0}); }}\n"
+    )
+}
+
 fn name(i: usize) -> String {
     format!("g{i:05}")
 }

@@ -49,11 +49,17 @@ struct Choice {
 struct Obstacles<'p> {
     segments: Vec<(Pt, Pt)>,
     segment_grid: Grid,
-    areas: Vec<&'p Vec<Vec<Pt>>>,
+    /// Filled polygons (their rings) and their boxes.
+    areas: Vec<(&'p Vec<Vec<Pt>>, Rect)>,
     area_grid: Grid,
     placed: Vec<Rect>,
     placed_grid: Grid,
 }
+
+/// A position whose box crosses more section lines than this is not used:
+/// a label there is not readable, and in a dense drawing the bound keeps the
+/// scoring of a position to a fixed amount of work.
+const MAX_CROSSINGS: usize = 10;
 
 /// Cells of the fine grids (lines, labels), in mm: about a label's height.
 const FINE_CELL: f64 = 3.0;
@@ -82,15 +88,17 @@ impl<'p> Obstacles<'p> {
         for (i, &(a, b)) in segments.iter().enumerate() {
             segment_grid.insert_segment(i as u32, a, b);
         }
-        let areas: Vec<&Vec<Vec<Pt>>> = parts.iter().flat_map(|pp| &pp.polygons).collect();
+        let areas: Vec<(&Vec<Vec<Pt>>, Rect)> = parts
+            .iter()
+            .flat_map(|pp| &pp.polygons)
+            .filter_map(|rings| Some((rings, bounding_box(rings.iter().flatten())?)))
+            .collect();
         // Polygons go in by their boxes: a coarser grid keeps a long body's
-        // box to a few cells.
+        // box to fewer cells.
         let side = (frame.x1 - frame.x0).max(frame.y1 - frame.y0);
-        let mut area_grid = Grid::new(frame, (side / 32.0).max(FINE_CELL));
-        for (i, rings) in areas.iter().enumerate() {
-            if let Some(b) = bounding_box(rings.iter().flatten()) {
-                area_grid.insert_rect(i as u32, &b);
-            }
+        let mut area_grid = Grid::new(frame, (side / 96.0).max(FINE_CELL));
+        for (i, (_, b)) in areas.iter().enumerate() {
+            area_grid.insert_rect(i as u32, b);
         }
         Obstacles {
             segments,
@@ -159,7 +167,9 @@ impl<'p> Obstacles<'p> {
                 y1: p[1],
             };
             self.area_grid.query(&at, |i| {
-                inside = in_rings(p, areas[i as usize]);
+                let (rings, b) = &areas[i as usize];
+                // Off the box (with a hair of slack for rounding) is outside.
+                inside = at.inside(&b.grow(1e-6)) && in_rings(p, rings);
                 !inside
             });
             n += inside as usize;
@@ -286,9 +296,9 @@ fn choose(
                 }
                 // The most of each term that still leaves the score below the best.
                 let room = best - cost;
-                let crossings = obstacles.crossings(&b, room.div_ceil(3));
+                let crossings = obstacles.crossings(&b, room.div_ceil(3).min(MAX_CROSSINGS + 1));
                 let score = cost + 3 * crossings;
-                if score >= best {
+                if crossings > MAX_CROSSINGS || score >= best {
                     continue;
                 }
                 let score = score + 8 * obstacles.covered(&b, (best - score).div_ceil(8));
