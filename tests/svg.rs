@@ -551,15 +551,9 @@ fn crowded_labels_never_overlap() {
     }
 }
 
-#[test]
-fn legend_lists_every_fault_in_construction_order() {
-    let mut net = network();
-    // Construction order differs from the parts' and the names' order.
-    net.order = ["F3", "F1", "F5", "F2", "F4"].map(String::from).to_vec();
-    let svg = draw("legend", &net, &plan(), &SvgOptions::default());
-    let els = parse_xml(&svg).unwrap();
-    let legend: Vec<&Element> = els
-        .iter()
+/// The legend's name texts, in document order.
+fn legend_texts(els: &[Element]) -> Vec<&Element> {
+    els.iter()
         .filter(|e| {
             e.name == "text"
                 && e.parents
@@ -567,14 +561,85 @@ fn legend_lists_every_fault_in_construction_order() {
                     .any(|p| p.iter().any(|(n, v)| n == "class" && v == "legend"))
                 && e.attr("data-fault").is_some()
         })
-        .collect();
-    let names: Vec<&str> = legend.iter().map(|e| e.text.as_str()).collect();
+        .collect()
+}
+
+#[test]
+fn legend_lists_the_faults_shown_in_construction_order() {
+    let mut net = network();
+    // Construction order differs from the parts' and the names' order.
+    net.order = ["F3", "F1", "F5", "F2", "F4"].map(String::from).to_vec();
+    let svg = draw("legend", &net, &plan(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let names: Vec<&str> = legend_texts(&els).iter().map(|e| e.text.as_str()).collect();
+    // F5 is not in the plan at z = 150: not listed.
+    assert_eq!(names, ["F3", "F1", "F2", "F4"]);
+    let svg = draw("legend", &net, &vertical(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let names: Vec<&str> = legend_texts(&els).iter().map(|e| e.text.as_str()).collect();
     assert_eq!(names, ["F3", "F1", "F5", "F2", "F4"]);
-    // F5 is not in the plan at z = 150: grey.
-    for e in &legend {
-        let grey = e.attr("fill") == Some("#999999");
-        assert_eq!(grey, e.text == "F5", "{e:?}");
+}
+
+#[test]
+fn a_long_legend_goes_in_columns_within_the_drawing() {
+    // Ninety thin zones across the plan: one column would be 450 mm tall.
+    let mut net = network();
+    net.order.clear();
+    net.parts.clear();
+    for i in 0..90 {
+        let name = format!("F{i:02}");
+        net.order.push(name.clone());
+        net.parts.push(part(
+            &name,
+            &name,
+            [0.01 * i as f64, 0.5, 0.5],
+            2.0,
+            dipping_ns(
+                100.0 + 9.0 * i as f64,
+                0.0,
+                2.0,
+                (50.0, 550.0),
+                (0.0, 300.0),
+            ),
+        ));
     }
+    let svg = draw("columns", &net, &plan(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let texts = legend_texts(&els);
+    let names: Vec<&str> = texts.iter().map(|e| e.text.as_str()).collect();
+    assert_eq!(names, net.order);
+    // Nothing of the legend below the scale bar's row, no entries overlapping.
+    let frame = with_class(&els, "frame")[0];
+    let bottom = frame.num("y") + frame.num("height") + 24.0;
+    let svg_el = els.iter().find(|e| e.name == "svg").unwrap();
+    let height: f64 = svg_el
+        .attr("viewBox")
+        .unwrap()
+        .split(' ')
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        height <= bottom + 8.0 + 1e-9,
+        "{height} > {bottom} + margin"
+    );
+    let boxes: Vec<[f64; 4]> = texts
+        .iter()
+        .map(|e| {
+            let (x, y) = (e.num("x"), e.num("y"));
+            [x - 7.0, y - 2.5, x + text_width(&e.text, 3.0), y + 2.3]
+        })
+        .collect();
+    for (i, a) in boxes.iter().enumerate() {
+        assert!(a[3] <= bottom, "{:?} below {bottom}", a);
+        for b in &boxes[..i] {
+            assert!(!(a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]));
+        }
+    }
+    let mut columns: Vec<i64> = boxes.iter().map(|b| (b[0] * 100.0) as i64).collect();
+    columns.dedup();
+    assert!(columns.len() >= 2, "{columns:?}");
 }
 
 #[test]

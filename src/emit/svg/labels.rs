@@ -48,6 +48,8 @@ struct Choice {
 /// polygon, and the labels placed so far.
 struct Obstacles<'p> {
     segments: Vec<(Pt, Pt)>,
+    /// The fault (index in the source) each segment belongs to.
+    owners: Vec<usize>,
     segment_grid: Grid,
     /// Filled polygons (their rings) and their boxes.
     areas: Vec<(&'p Vec<Vec<Pt>>, Rect)>,
@@ -61,12 +63,17 @@ struct Obstacles<'p> {
 /// scoring of a position to a fixed amount of work.
 const MAX_CROSSINGS: usize = 10;
 
+/// A label set right beside a trace (no leader) keeps this far (mm) from the
+/// lines of other faults, so that it reads as the label of its own.
+const NEAR: f64 = 1.5;
+
 /// Cells of the fine grids (lines, labels), in mm: about a label's height.
 const FINE_CELL: f64 = 3.0;
 
 impl<'p> Obstacles<'p> {
-    fn of(parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
+    fn of(source: &Source, parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
         let mut segments: Vec<(Pt, Pt)> = Vec::new();
+        let mut owners = Vec::new();
         for pp in parts {
             for rings in &pp.polygons {
                 for r in rings {
@@ -83,6 +90,7 @@ impl<'p> Obstacles<'p> {
                     segments.push((pts[pts.len() - 1], pts[0]));
                 }
             }
+            owners.resize(segments.len(), source.parts[pp.part].fault);
         }
         let mut segment_grid = Grid::new(frame, FINE_CELL);
         for (i, &(a, b)) in segments.iter().enumerate() {
@@ -102,6 +110,7 @@ impl<'p> Obstacles<'p> {
         }
         Obstacles {
             segments,
+            owners,
             segment_grid,
             areas,
             area_grid,
@@ -124,6 +133,18 @@ impl<'p> Obstacles<'p> {
     fn place(&mut self, b: Rect) {
         self.placed_grid.insert_rect(self.placed.len() as u32, &b);
         self.placed.push(b);
+    }
+
+    /// Whether a line of a fault other than `fault` meets the box.
+    fn near_other(&mut self, b: &Rect, fault: usize) -> bool {
+        let (segments, owners) = (&self.segments, &self.owners);
+        let mut near = false;
+        self.segment_grid.query(b, |i| {
+            let (a, c) = segments[i as usize];
+            near = owners[i as usize] != fault && b.meets(a, c);
+            !near
+        });
+        near
     }
 
     /// How many section lines the box crosses, counting no further than
@@ -184,16 +205,16 @@ pub(super) fn place_labels<'a>(
     parts: &[PaperPart],
     frame: &Rect,
 ) -> Vec<Label<'a>> {
-    let mut obstacles = Obstacles::of(parts, frame);
+    let mut obstacles = Obstacles::of(source, parts, frame);
     let inner = frame.grow(-0.8);
     let mut labels = Vec::new();
-    for fault in &source.faults {
+    for (f, fault) in source.faults.iter().enumerate() {
         let Some((len, piece)) = longest_piece(&fault.parts, parts) else {
             continue;
         };
         let color = fault.parts.first().map(|&p| source.parts[p].color);
         let w = text_width(fault.name, FONT_LABEL);
-        let Some(c) = choose(&piece, len, w, &inner, &mut obstacles) else {
+        let Some(c) = choose(&piece, len, w, f, &inner, &mut obstacles) else {
             continue;
         };
         let b = c.rect;
@@ -253,6 +274,7 @@ fn choose(
     piece: &[Pt],
     len: f64,
     w: f64,
+    fault: usize,
     inner: &Rect,
     obstacles: &mut Obstacles,
 ) -> Option<Choice> {
@@ -292,6 +314,10 @@ fn choose(
                     y1: top + h,
                 };
                 if !b.inside(inner) || obstacles.near_placed(&b) {
+                    continue;
+                }
+                // Beside a trace, a label must be nearer its own than any other.
+                if cost == 0 && obstacles.near_other(&b.grow(NEAR), fault) {
                     continue;
                 }
                 // The most of each term that still leaves the score below the best.

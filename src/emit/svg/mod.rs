@@ -23,16 +23,20 @@
 //!   greedy placement in construction order over candidate positions along the
 //!   piece, keeping to the frame and off the labels already placed (bounding
 //!   boxes from a conservative estimate of the text's width) and, among those,
-//!   crossing the fewest section lines and covering the least of the fills;
-//!   positions farther out, joined to the trace by a leader line, cost more.
-//!   A fault with no free position gets no label in the drawing (the legend
-//!   still names it). Since labels make way for each other and for the
-//!   sections, moving one fault can move a neighbour's label, and nothing
-//!   else of the neighbour.
-//! - **the legend** lists every fault of `network.order`, so that all profiles
-//!   of a network share it: a swatch in the fault's colour (a line for an open
-//!   surface) and its name; faults this profile does not cut are listed in
-//!   grey with a hollow swatch.
+//!   crossing the fewest section lines (never more than ten) and covering the
+//!   least of the fills; a label right beside its trace keeps 1.5 mm from the
+//!   lines of other faults, so that at an intersection it does not sit beside
+//!   the wrong band; positions farther out, joined to the trace by a leader
+//!   line, cost more. A fault with no free position gets no label in the
+//!   drawing (the legend still names it). Since labels make way for each other
+//!   and for the sections, moving one fault can move a neighbour's label, and
+//!   nothing else of the neighbour. Candidates, lines and fills are found
+//!   through a grid over the paper, so the time grows about linearly with
+//!   the faults a profile shows.
+//! - **the legend** lists the faults the profile shows, in construction
+//!   order: a swatch in the fault's colour (a line for an open surface) and
+//!   its name; when the list is longer than the drawing is tall, it continues
+//!   in further columns.
 //! - a **title** (the profile's name) and a line saying the plane (elevation,
 //!   or the line's ends, length and grid azimuth), the scale, the model's name
 //!   and CRS; a **scale bar**; a **north arrow** (grid north, +y) on plans.
@@ -98,7 +102,7 @@ pub fn profile_svg_of(
     let page = layout::Page::new(&source, profile.kind, options);
     let parts = layout::paper_parts(sections, &page.view);
     let labels = labels::place_labels(&source, &parts, &page.frame);
-    let legend = legend::Legend::new(&page, &source);
+    let legend = legend::Legend::new(&page, &source, &parts);
     let below = page.frame.y1 + 24.0;
     let width = layout::round2(legend.x + legend.width + layout::MARGIN);
     let height = layout::round2(below.max(legend.bottom) + layout::MARGIN);
@@ -113,7 +117,7 @@ pub fn profile_svg_of(
     if page.is_plan() {
         writing::north_arrow(&mut s, &page, legend.x);
     }
-    legend.write(&mut s, &source, &parts);
+    legend.write(&mut s, &source);
     writing::title(&mut s, &page, &profile.name, &source);
     s.push_str("</svg>\n");
     s
