@@ -642,6 +642,115 @@ fn a_long_legend_goes_in_columns_within_the_drawing() {
     assert!(columns.len() >= 2, "{columns:?}");
 }
 
+/// The segments of a path's data ("M x yL x y ... Z").
+fn path_segments(d: &str) -> Vec<([f64; 2], [f64; 2])> {
+    let mut out = Vec::new();
+    for piece in d.split('M').filter(|p| !p.is_empty()) {
+        let closed = piece.ends_with('Z');
+        let pts: Vec<[f64; 2]> = piece
+            .trim_end_matches('Z')
+            .split('L')
+            .map(|xy| {
+                let mut it = xy.split(' ').map(|v| v.parse::<f64>().unwrap());
+                [it.next().unwrap(), it.next().unwrap()]
+            })
+            .collect();
+        for w in pts.windows(2) {
+            out.push((w[0], w[1]));
+        }
+        if closed && pts.len() > 2 {
+            out.push((pts[pts.len() - 1], pts[0]));
+        }
+    }
+    out
+}
+
+/// Whether segment a-b comes into the box (x0, y0, x1, y1), sampled every
+/// 0.05 mm.
+fn segment_meets_box(a: [f64; 2], b: [f64; 2], r: [f64; 4]) -> bool {
+    let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / 0.05).ceil().max(1.0) as usize;
+    (0..=n).any(|i| {
+        let t = i as f64 / n as f64;
+        let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        p[0] >= r[0] && p[0] <= r[2] && p[1] >= r[1] && p[1] <= r[3]
+    })
+}
+
+#[test]
+fn a_label_beside_its_trace_is_clear_of_other_faults_lines() {
+    // A north-south trace crossing an east-west zone at the trace's middle,
+    // where its label is tried first; and the demo network's crossings.
+    let mut cross = network();
+    cross.order = vec!["NS".to_string(), "EW".to_string()];
+    cross.parts = vec![
+        // A trace through (500, 300) at z = 150, the middle of its length.
+        part(
+            "NS",
+            "NS",
+            [0.8, 0.2, 0.2],
+            0.0,
+            sheet(
+                500.0 - 45.0 - 20.0 * 2.5f64.sin(),
+                (0.0, 600.0),
+                (0.0, 300.0),
+            ),
+        ),
+        part(
+            "EW",
+            "EW",
+            [0.2, 0.2, 0.8],
+            4.0,
+            dipping_ew(300.0, 0.0, 4.0, (0.0, 1000.0), (0.0, 300.0)),
+        ),
+    ];
+    let demo = network();
+    for (tag, net, profile) in [
+        ("own-band-cross", &cross, plan()),
+        ("own-band", &demo, plan()),
+        ("own-band", &demo, vertical()),
+    ] {
+        let svg = draw(tag, net, &profile, &SvgOptions::default());
+        let els = parse_xml(&svg).unwrap();
+        let lines: Vec<(&str, ([f64; 2], [f64; 2]))> = els
+            .iter()
+            .filter(|e| matches!(e.attr("class"), Some("body" | "trace")))
+            .flat_map(|e| {
+                let f = e.attr("data-fault").unwrap();
+                path_segments(e.attr("d").unwrap())
+                    .into_iter()
+                    .map(move |s| (f, s))
+            })
+            .collect();
+        let leaders: Vec<&str> = els
+            .iter()
+            .filter(|e| {
+                e.name == "path"
+                    && e.parents
+                        .iter()
+                        .any(|p| p.iter().any(|(n, v)| n == "class" && v == "leaders"))
+            })
+            .filter_map(|e| e.attr("data-fault"))
+            .collect();
+        let labels = with_class(&els, "label");
+        assert!(!labels.is_empty());
+        for l in labels {
+            let fault = l.attr("data-fault").unwrap();
+            if leaders.contains(&fault) {
+                continue;
+            }
+            let b = label_box(l);
+            let near = [b[0] - 1.4, b[1] - 1.4, b[2] + 1.4, b[3] + 1.4];
+            for (f, (p, q)) in &lines {
+                assert!(
+                    *f == fault || !segment_meets_box(*p, *q, near),
+                    "{}: the label of {fault} is by a line of {f}",
+                    profile.name
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn drawings_are_deterministic() {
     let net = network();
