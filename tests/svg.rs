@@ -642,8 +642,11 @@ fn a_long_legend_goes_in_columns_within_the_drawing() {
     assert!(columns.len() >= 2, "{columns:?}");
 }
 
+/// A segment on paper.
+type Segment = ([f64; 2], [f64; 2]);
+
 /// The segments of a path's data ("M x yL x y ... Z").
-fn path_segments(d: &str) -> Vec<([f64; 2], [f64; 2])> {
+fn path_segments(d: &str) -> Vec<Segment> {
     let mut out = Vec::new();
     for piece in d.split('M').filter(|p| !p.is_empty()) {
         let closed = piece.ends_with('Z');
@@ -711,7 +714,7 @@ fn a_label_beside_its_trace_is_clear_of_other_faults_lines() {
     ] {
         let svg = draw(tag, net, &profile, &SvgOptions::default());
         let els = parse_xml(&svg).unwrap();
-        let lines: Vec<(&str, ([f64; 2], [f64; 2]))> = els
+        let lines: Vec<(&str, Segment)> = els
             .iter()
             .filter(|e| matches!(e.attr("class"), Some("body" | "trace")))
             .flat_map(|e| {
