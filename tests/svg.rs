@@ -556,15 +556,9 @@ fn crowded_labels_never_overlap() {
     }
 }
 
-#[test]
-fn legend_lists_every_fault_in_construction_order() {
-    let mut net = network();
-    // Construction order differs from the parts' and the names' order.
-    net.order = ["F3", "F1", "F5", "F2", "F4"].map(String::from).to_vec();
-    let svg = draw("legend", &net, &plan(), &SvgOptions::default());
-    let els = parse_xml(&svg).unwrap();
-    let legend: Vec<&Element> = els
-        .iter()
+/// The legend's name texts, in document order.
+fn legend_texts(els: &[Element]) -> Vec<&Element> {
+    els.iter()
         .filter(|e| {
             e.name == "text"
                 && e.parents
@@ -572,13 +566,196 @@ fn legend_lists_every_fault_in_construction_order() {
                     .any(|p| p.iter().any(|(n, v)| n == "class" && v == "legend"))
                 && e.attr("data-fault").is_some()
         })
-        .collect();
-    let names: Vec<&str> = legend.iter().map(|e| e.text.as_str()).collect();
+        .collect()
+}
+
+#[test]
+fn legend_lists_the_faults_shown_in_construction_order() {
+    let mut net = network();
+    // Construction order differs from the parts' and the names' order.
+    net.order = ["F3", "F1", "F5", "F2", "F4"].map(String::from).to_vec();
+    let svg = draw("legend", &net, &plan(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let names: Vec<&str> = legend_texts(&els).iter().map(|e| e.text.as_str()).collect();
+    // F5 is not in the plan at z = 150: not listed.
+    assert_eq!(names, ["F3", "F1", "F2", "F4"]);
+    let svg = draw("legend", &net, &vertical(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let names: Vec<&str> = legend_texts(&els).iter().map(|e| e.text.as_str()).collect();
     assert_eq!(names, ["F3", "F1", "F5", "F2", "F4"]);
-    // F5 is not in the plan at z = 150: grey.
-    for e in &legend {
-        let grey = e.attr("fill") == Some("#999999");
-        assert_eq!(grey, e.text == "F5", "{e:?}");
+}
+
+#[test]
+fn a_long_legend_goes_in_columns_within_the_drawing() {
+    // Ninety thin zones across the plan: one column would be 450 mm tall.
+    let mut net = network();
+    net.order.clear();
+    net.parts.clear();
+    for i in 0..90 {
+        let name = format!("F{i:02}");
+        net.order.push(name.clone());
+        net.parts.push(part(
+            &name,
+            &name,
+            [0.01 * i as f64, 0.5, 0.5],
+            2.0,
+            dipping_ns(
+                100.0 + 9.0 * i as f64,
+                0.0,
+                2.0,
+                (50.0, 550.0),
+                (0.0, 300.0),
+            ),
+        ));
+    }
+    let svg = draw("columns", &net, &plan(), &SvgOptions::default());
+    let els = parse_xml(&svg).unwrap();
+    let texts = legend_texts(&els);
+    let names: Vec<&str> = texts.iter().map(|e| e.text.as_str()).collect();
+    assert_eq!(names, net.order);
+    // Nothing of the legend below the scale bar's row, no entries overlapping.
+    let frame = with_class(&els, "frame")[0];
+    let bottom = frame.num("y") + frame.num("height") + 24.0;
+    let svg_el = els.iter().find(|e| e.name == "svg").unwrap();
+    let height: f64 = svg_el
+        .attr("viewBox")
+        .unwrap()
+        .split(' ')
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        height <= bottom + 8.0 + 1e-9,
+        "{height} > {bottom} + margin"
+    );
+    let boxes: Vec<[f64; 4]> = texts
+        .iter()
+        .map(|e| {
+            let (x, y) = (e.num("x"), e.num("y"));
+            [x - 7.0, y - 2.5, x + text_width(&e.text, 3.0), y + 2.3]
+        })
+        .collect();
+    for (i, a) in boxes.iter().enumerate() {
+        assert!(a[3] <= bottom, "{:?} below {bottom}", a);
+        for b in &boxes[..i] {
+            assert!(!(a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]));
+        }
+    }
+    let mut columns: Vec<i64> = boxes.iter().map(|b| (b[0] * 100.0) as i64).collect();
+    columns.dedup();
+    assert!(columns.len() >= 2, "{columns:?}");
+}
+
+/// A segment on paper.
+type Segment = ([f64; 2], [f64; 2]);
+
+/// The segments of a path's data ("M x yL x y ... Z").
+fn path_segments(d: &str) -> Vec<Segment> {
+    let mut out = Vec::new();
+    for piece in d.split('M').filter(|p| !p.is_empty()) {
+        let closed = piece.ends_with('Z');
+        let pts: Vec<[f64; 2]> = piece
+            .trim_end_matches('Z')
+            .split('L')
+            .map(|xy| {
+                let mut it = xy.split(' ').map(|v| v.parse::<f64>().unwrap());
+                [it.next().unwrap(), it.next().unwrap()]
+            })
+            .collect();
+        for w in pts.windows(2) {
+            out.push((w[0], w[1]));
+        }
+        if closed && pts.len() > 2 {
+            out.push((pts[pts.len() - 1], pts[0]));
+        }
+    }
+    out
+}
+
+/// Whether segment a-b comes into the box (x0, y0, x1, y1), sampled every
+/// 0.05 mm.
+fn segment_meets_box(a: [f64; 2], b: [f64; 2], r: [f64; 4]) -> bool {
+    let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / 0.05).ceil().max(1.0) as usize;
+    (0..=n).any(|i| {
+        let t = i as f64 / n as f64;
+        let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        p[0] >= r[0] && p[0] <= r[2] && p[1] >= r[1] && p[1] <= r[3]
+    })
+}
+
+#[test]
+fn a_label_beside_its_trace_is_clear_of_other_faults_lines() {
+    // A north-south trace crossing an east-west zone at the trace's middle,
+    // where its label is tried first; and the demo network's crossings.
+    let mut cross = network();
+    cross.order = vec!["NS".to_string(), "EW".to_string()];
+    cross.parts = vec![
+        // A trace through (500, 300) at z = 150, the middle of its length.
+        part(
+            "NS",
+            "NS",
+            [0.8, 0.2, 0.2],
+            0.0,
+            sheet(
+                500.0 - 45.0 - 20.0 * 2.5f64.sin(),
+                (0.0, 600.0),
+                (0.0, 300.0),
+            ),
+        ),
+        part(
+            "EW",
+            "EW",
+            [0.2, 0.2, 0.8],
+            4.0,
+            dipping_ew(300.0, 0.0, 4.0, (0.0, 1000.0), (0.0, 300.0)),
+        ),
+    ];
+    let demo = network();
+    for (tag, net, profile) in [
+        ("own-band-cross", &cross, plan()),
+        ("own-band", &demo, plan()),
+        ("own-band", &demo, vertical()),
+    ] {
+        let svg = draw(tag, net, &profile, &SvgOptions::default());
+        let els = parse_xml(&svg).unwrap();
+        let lines: Vec<(&str, Segment)> = els
+            .iter()
+            .filter(|e| matches!(e.attr("class"), Some("body" | "trace")))
+            .flat_map(|e| {
+                let f = e.attr("data-fault").unwrap();
+                path_segments(e.attr("d").unwrap())
+                    .into_iter()
+                    .map(move |s| (f, s))
+            })
+            .collect();
+        let leaders: Vec<&str> = els
+            .iter()
+            .filter(|e| {
+                e.name == "path"
+                    && e.parents
+                        .iter()
+                        .any(|p| p.iter().any(|(n, v)| n == "class" && v == "leaders"))
+            })
+            .filter_map(|e| e.attr("data-fault"))
+            .collect();
+        let labels = with_class(&els, "label");
+        assert!(!labels.is_empty());
+        for l in labels {
+            let fault = l.attr("data-fault").unwrap();
+            if leaders.contains(&fault) {
+                continue;
+            }
+            let b = label_box(l);
+            let near = [b[0] - 1.4, b[1] - 1.4, b[2] + 1.4, b[3] + 1.4];
+            for (f, (p, q)) in &lines {
+                assert!(
+                    *f == fault || !segment_meets_box(*p, *q, near),
+                    "{}: the label of {fault} is by a line of {f}",
+                    profile.name
+                );
+            }
+        }
     }
 }
 

@@ -2,9 +2,9 @@
 //! placement in construction order over candidate positions along the piece
 //! (see the module docs of [`super`] for the rules).
 
+use super::grid::Grid;
 use super::layout::{round2, PaperPart, Pt, Rect, FONT_LABEL};
-use crate::construct::network::Network;
-use crate::model::FaultId;
+use super::Source;
 
 /// A conservative estimate of the width of `s` in sans-serif at font size
 /// `size` (per-character widths a little above DejaVu Sans', the widest common
@@ -44,15 +44,36 @@ struct Choice {
     leader: Option<Pt>,
 }
 
-/// What labels keep off: every section line and every filled polygon.
+/// What labels keep off, indexed on paper: every section line, every filled
+/// polygon, and the labels placed so far.
 struct Obstacles<'p> {
     segments: Vec<(Pt, Pt)>,
-    areas: Vec<&'p Vec<Vec<Pt>>>,
+    /// The fault (index in the source) each segment belongs to.
+    owners: Vec<usize>,
+    segment_grid: Grid,
+    /// Filled polygons (their rings) and their boxes.
+    areas: Vec<(&'p Vec<Vec<Pt>>, Rect)>,
+    area_grid: Grid,
+    placed: Vec<Rect>,
+    placed_grid: Grid,
 }
 
+/// A position whose box crosses more section lines than this is not used:
+/// a label there is not readable, and in a dense drawing the bound keeps the
+/// scoring of a position to a fixed amount of work.
+const MAX_CROSSINGS: usize = 10;
+
+/// A label set right beside a trace (no leader) keeps this far (mm) from the
+/// lines of other faults, so that it reads as the label of its own.
+const NEAR: f64 = 1.5;
+
+/// Cells of the fine grids (lines, labels), in mm: about a label's height.
+const FINE_CELL: f64 = 3.0;
+
 impl<'p> Obstacles<'p> {
-    fn of(parts: &'p [PaperPart]) -> Obstacles<'p> {
+    fn of(source: &Source, parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
         let mut segments: Vec<(Pt, Pt)> = Vec::new();
+        let mut owners = Vec::new();
         for pp in parts {
             for rings in &pp.polygons {
                 for r in rings {
@@ -69,23 +90,84 @@ impl<'p> Obstacles<'p> {
                     segments.push((pts[pts.len() - 1], pts[0]));
                 }
             }
+            owners.resize(segments.len(), source.parts[pp.part].fault);
         }
-        let areas = parts.iter().flat_map(|pp| &pp.polygons).collect();
-        Obstacles { segments, areas }
-    }
-
-    /// How many section lines the box crosses.
-    fn crossings(&self, b: &Rect) -> usize {
-        self.segments
+        let mut segment_grid = Grid::new(frame, FINE_CELL);
+        for (i, &(a, b)) in segments.iter().enumerate() {
+            segment_grid.insert_segment(i as u32, a, b);
+        }
+        let areas: Vec<(&Vec<Vec<Pt>>, Rect)> = parts
             .iter()
-            .filter(|(a, c)| b.meets(*a, *c))
-            .count()
+            .flat_map(|pp| &pp.polygons)
+            .filter_map(|rings| Some((rings, bounding_box(rings.iter().flatten())?)))
+            .collect();
+        // Polygons go in by their boxes: a coarser grid keeps a long body's
+        // box to fewer cells.
+        let side = (frame.x1 - frame.x0).max(frame.y1 - frame.y0);
+        let mut area_grid = Grid::new(frame, (side / 96.0).max(FINE_CELL));
+        for (i, (_, b)) in areas.iter().enumerate() {
+            area_grid.insert_rect(i as u32, b);
+        }
+        Obstacles {
+            segments,
+            owners,
+            segment_grid,
+            areas,
+            area_grid,
+            placed: Vec::new(),
+            placed_grid: Grid::new(frame, FINE_CELL),
+        }
     }
 
-    /// Points of a box inside a filled polygon: a label there hides the fill.
-    fn covered(&self, b: &Rect) -> usize {
+    /// Whether the box comes within half a millimetre of a placed label.
+    fn near_placed(&mut self, b: &Rect) -> bool {
+        let placed = &self.placed;
+        let mut near = false;
+        self.placed_grid.query(&b.grow(0.5), |i| {
+            near = placed[i as usize].grow(0.5).overlaps(b);
+            !near
+        });
+        near
+    }
+
+    fn place(&mut self, b: Rect) {
+        self.placed_grid.insert_rect(self.placed.len() as u32, &b);
+        self.placed.push(b);
+    }
+
+    /// Whether a line of a fault other than `fault` meets the box.
+    fn near_other(&mut self, b: &Rect, fault: usize) -> bool {
+        let (segments, owners) = (&self.segments, &self.owners);
+        let mut near = false;
+        self.segment_grid.query(b, |i| {
+            let (a, c) = segments[i as usize];
+            near = owners[i as usize] != fault && b.meets(a, c);
+            !near
+        });
+        near
+    }
+
+    /// How many section lines the box crosses, counting no further than
+    /// `limit`.
+    fn crossings(&mut self, b: &Rect, limit: usize) -> usize {
+        let segments = &self.segments;
+        let mut n = 0;
+        self.segment_grid.query(b, |i| {
+            let (a, c) = segments[i as usize];
+            if b.meets(a, c) {
+                n += 1;
+            }
+            n < limit
+        });
+        n
+    }
+
+    /// Points of a box inside a filled polygon: a label there hides the
+    /// fill. Counts no further than `limit`.
+    fn covered(&mut self, b: &Rect, limit: usize) -> usize {
         let (xm, ym) = ((b.x0 + b.x1) / 2.0, (b.y0 + b.y1) / 2.0);
-        [
+        let mut n = 0;
+        for p in [
             [b.x0, b.y0],
             [b.x1, b.y0],
             [b.x1, b.y1],
@@ -93,41 +175,57 @@ impl<'p> Obstacles<'p> {
             [xm, ym],
             [b.x0, ym],
             [b.x1, ym],
-        ]
-        .iter()
-        .filter(|&&p| self.areas.iter().any(|rings| in_rings(p, rings)))
-        .count()
+        ] {
+            if n >= limit {
+                break;
+            }
+            let areas = &self.areas;
+            let mut inside = false;
+            let at = Rect {
+                x0: p[0],
+                y0: p[1],
+                x1: p[0],
+                y1: p[1],
+            };
+            self.area_grid.query(&at, |i| {
+                let (rings, b) = &areas[i as usize];
+                // Off the box (with a hair of slack for rounding) is outside.
+                inside = at.inside(&b.grow(1e-6)) && in_rings(p, rings);
+                !inside
+            });
+            n += inside as usize;
+        }
+        n
     }
 }
 
+/// One label per fault that has a piece on paper, in the source's order.
 pub(super) fn place_labels<'a>(
-    network: &'a Network,
-    faults: &[FaultId],
+    source: &Source<'a>,
     parts: &[PaperPart],
     frame: &Rect,
 ) -> Vec<Label<'a>> {
-    let obstacles = Obstacles::of(parts);
+    let mut obstacles = Obstacles::of(source, parts, frame);
     let inner = frame.grow(-0.8);
-    let mut placed: Vec<Rect> = Vec::new();
     let mut labels = Vec::new();
-    for &id in faults {
-        let Some((len, piece, color)) = longest_piece(network, id, parts) else {
+    for (f, fault) in source.faults.iter().enumerate() {
+        let Some((len, piece)) = longest_piece(&fault.parts, parts) else {
             continue;
         };
-        let fault = network.fault_name(id);
-        let w = text_width(fault, FONT_LABEL);
-        let Some(c) = choose(&piece, len, w, &inner, &placed, &obstacles) else {
+        let color = fault.parts.first().map(|&p| source.parts[p].color);
+        let w = text_width(fault.name, FONT_LABEL);
+        let Some(c) = choose(&piece, len, w, f, &inner, &mut obstacles) else {
             continue;
         };
         let b = c.rect;
-        placed.push(b);
+        obstacles.place(b);
         let leader = c.leader.map(|p| {
             // To the nearest point of the box.
             let q = [p[0].clamp(b.x0, b.x1), p[1].clamp(b.y0, b.y1)];
             [[round2(p[0]), round2(p[1])], [round2(q[0]), round2(q[1])]]
         });
         labels.push(Label {
-            fault,
+            fault: fault.name,
             color: color.unwrap_or([0.0; 3]),
             x: round2(c.x),
             y: round2(c.y),
@@ -137,20 +235,11 @@ pub(super) fn place_labels<'a>(
     labels
 }
 
-/// The fault's longest piece on paper (closed pieces with their closing
-/// point), its length, and the colour of the fault's first part.
-fn longest_piece(
-    network: &Network,
-    fault: FaultId,
-    parts: &[PaperPart],
-) -> Option<(f64, Vec<Pt>, Option<[f64; 3]>)> {
+/// The longest piece on paper of the parts `of_fault` (closed pieces with
+/// their closing point), and its length.
+fn longest_piece(of_fault: &[usize], parts: &[PaperPart]) -> Option<(f64, Vec<Pt>)> {
     let mut best: Option<(f64, Vec<Pt>)> = None;
-    let mut color = None;
-    for pp in parts
-        .iter()
-        .filter(|pp| network.parts[pp.part].fault == fault)
-    {
-        color.get_or_insert(network.parts[pp.part].color);
+    for pp in of_fault.iter().map(|&p| &parts[p]) {
         let pieces = pp
             .polygons
             .iter()
@@ -173,20 +262,21 @@ fn longest_piece(
             }
         }
     }
-    best.map(|(len, piece)| (len, piece, color))
+    best
 }
 
 /// The best free position for a label `w` wide beside `piece` (of length
-/// `len`): inside `inner`, off the `placed` labels, crossing the fewest
-/// section lines and covering the least fill. Near the trace first; farther
-/// out, with a leader line, at a cost.
+/// `len`): inside `inner`, off the labels placed, crossing the fewest section
+/// lines and covering the least fill. Near the trace first; farther out,
+/// with a leader line, at a cost. A candidate stops being scored as soon as
+/// it cannot beat the best so far.
 fn choose(
     piece: &[Pt],
     len: f64,
     w: f64,
+    fault: usize,
     inner: &Rect,
-    placed: &[Rect],
-    obstacles: &Obstacles,
+    obstacles: &mut Obstacles,
 ) -> Option<Choice> {
     let h = 1.05 * FONT_LABEL;
     let mut choice: Option<Choice> = None;
@@ -213,7 +303,8 @@ fn choose(
                 (p[0] + g, p[1] - h / 2.0),
                 (p[0] - g - w, p[1] - h / 2.0),
             ] {
-                if choice.as_ref().is_some_and(|c| c.score <= cost) {
+                let best = choice.as_ref().map_or(usize::MAX, |c| c.score);
+                if best <= cost {
                     break 'search;
                 }
                 let b = Rect {
@@ -222,11 +313,22 @@ fn choose(
                     x1: x + w,
                     y1: top + h,
                 };
-                if !b.inside(inner) || placed.iter().any(|o| o.grow(0.5).overlaps(&b)) {
+                if !b.inside(inner) || obstacles.near_placed(&b) {
                     continue;
                 }
-                let score = cost + 3 * obstacles.crossings(&b) + 8 * obstacles.covered(&b);
-                if choice.as_ref().is_none_or(|c| score < c.score) {
+                // Beside a trace, a label must be nearer its own than any other.
+                if cost == 0 && obstacles.near_other(&b.grow(NEAR), fault) {
+                    continue;
+                }
+                // The most of each term that still leaves the score below the best.
+                let room = best - cost;
+                let crossings = obstacles.crossings(&b, room.div_ceil(3).min(MAX_CROSSINGS + 1));
+                let score = cost + 3 * crossings;
+                if crossings > MAX_CROSSINGS || score >= best {
+                    continue;
+                }
+                let score = score + 8 * obstacles.covered(&b, (best - score).div_ceil(8));
+                if score < best {
                     choice = Some(Choice {
                         score,
                         rect: b,
@@ -239,6 +341,26 @@ fn choose(
         }
     }
     choice
+}
+
+/// The box around `pts`, if there are any.
+fn bounding_box<'q>(pts: impl Iterator<Item = &'q Pt>) -> Option<Rect> {
+    pts.fold(None, |r: Option<Rect>, p| {
+        Some(match r {
+            None => Rect {
+                x0: p[0],
+                y0: p[1],
+                x1: p[0],
+                y1: p[1],
+            },
+            Some(r) => Rect {
+                x0: r.x0.min(p[0]),
+                y0: r.y0.min(p[1]),
+                x1: r.x1.max(p[0]),
+                y1: r.y1.max(p[1]),
+            },
+        })
+    })
 }
 
 /// Even-odd inside test over a polygon's rings.

@@ -23,16 +23,20 @@
 //!   greedy placement in construction order over candidate positions along the
 //!   piece, keeping to the frame and off the labels already placed (bounding
 //!   boxes from a conservative estimate of the text's width) and, among those,
-//!   crossing the fewest section lines and covering the least of the fills;
-//!   positions farther out, joined to the trace by a leader line, cost more.
-//!   A fault with no free position gets no label in the drawing (the legend
-//!   still names it). Since labels make way for each other and for the
-//!   sections, moving one fault can move a neighbour's label, and nothing
-//!   else of the neighbour.
-//! - **the legend** lists every fault of `network.order`, so that all profiles
-//!   of a network share it: a swatch in the fault's colour (a line for an open
-//!   surface) and its name; faults this profile does not cut are listed in
-//!   grey with a hollow swatch.
+//!   crossing the fewest section lines (never more than ten) and covering the
+//!   least of the fills; a label right beside its trace keeps 1.5 mm from the
+//!   lines of other faults, so that at an intersection it does not sit beside
+//!   the wrong band; positions farther out, joined to the trace by a leader
+//!   line, cost more. A fault with no free position gets no label in the
+//!   drawing (the legend still names it). Since labels make way for each other
+//!   and for the sections, moving one fault can move a neighbour's label, and
+//!   nothing else of the neighbour. Candidates, lines and fills are found
+//!   through a grid over the paper, so the time grows about linearly with
+//!   the faults a profile shows.
+//! - **the legend** lists the faults the profile shows, in construction
+//!   order: a swatch in the fault's colour (a line for an open surface) and
+//!   its name; when the list is longer than the drawing is tall, it continues
+//!   in further columns.
 //! - a **title** (the profile's name) and a line saying the plane (elevation,
 //!   or the line's ends, length and grid azimuth), the scale, the model's name
 //!   and CRS; a **scale bar**; a **north arrow** (grid north, +y) on plans.
@@ -45,6 +49,7 @@
 //! [`labels`] (label placement), [`legend`], and [`writing`] (numbers, text
 //! and one function per group of elements).
 
+mod grid;
 mod labels;
 mod layout;
 mod legend;
@@ -52,7 +57,7 @@ mod writing;
 
 use crate::construct::network::Network;
 use crate::geometry::section::{ProfileSpec, Section};
-use crate::model::{FaultId, PerFault};
+use crate::model::{FaultId, PerFault, Units};
 
 pub use labels::text_width;
 pub use layout::{default_scale, mm_per_unit};
@@ -92,19 +97,18 @@ pub fn profile_svg_of(
     sections: &[Section],
     options: &SvgOptions,
 ) -> String {
-    let page = layout::Page::new(&network.info, profile.kind, options);
+    let source = Source::of(network);
+    let page = layout::Page::new(&source, profile.kind, options);
     let parts = layout::paper_parts(sections, &page.view);
-    let faults = faults(network);
-    let names: Vec<&str> = faults.iter().map(|&f| network.fault_name(f)).collect();
-    let labels = labels::place_labels(network, &faults, &parts, &page.frame);
-    let legend = legend::Legend::new(&page, &names);
+    let labels = labels::place_labels(&source, &parts, &page.frame);
+    let legend = legend::Legend::new(&page, &source, &parts);
     let below = page.frame.y1 + 24.0;
     let width = layout::round2(legend.x + legend.width + layout::MARGIN);
     let height = layout::round2(below.max(legend.bottom) + layout::MARGIN);
 
     let mut s = String::new();
     writing::header(&mut s, &page, &profile.name, width, height);
-    writing::sections(&mut s, network, &parts);
+    writing::sections(&mut s, &source, &parts);
     writing::frame(&mut s, &page);
     writing::axes(&mut s, &page);
     writing::labels(&mut s, &labels);
@@ -112,24 +116,78 @@ pub fn profile_svg_of(
     if page.is_plan() {
         writing::north_arrow(&mut s, &page, legend.x);
     }
-    legend.write(&mut s, network, &faults, &parts);
-    writing::title(&mut s, &page, &profile.name, &network.info);
+    legend.write(&mut s, &source);
+    writing::title(&mut s, &page, &profile.name, &source);
     s.push_str("</svg>\n");
     s
 }
 
-/// The faults: the construction order, then any the order does not name.
-fn faults(network: &Network) -> Vec<FaultId> {
-    let mut faults = network.order.clone();
-    let mut listed = PerFault::filled(network.faults.len(), false);
-    for &f in &faults {
-        listed[f] = true;
-    }
-    for p in &network.parts {
-        if !listed[p.fault] {
-            listed[p.fault] = true;
-            faults.push(p.fault);
+/// What a drawing reads of the network. [`Source::of`] is the only place
+/// that reads the network's fields, so a change of their types is made here.
+pub(crate) struct Source<'a> {
+    pub name: Option<&'a str>,
+    pub crs: Option<&'a str>,
+    /// The model's length units.
+    pub units: Units,
+    pub bounds: ([f64; 3], [f64; 3]),
+    pub tolerance: f64,
+    /// The construction order, then any fault of a part that it does not name.
+    pub faults: Vec<SourceFault<'a>>,
+    /// In the network's part order.
+    pub parts: Vec<SourcePart<'a>>,
+}
+
+/// A fault as drawn: its name and its parts, in part order.
+pub(crate) struct SourceFault<'a> {
+    pub name: &'a str,
+    pub parts: Vec<usize>,
+}
+
+/// A part as drawn: its name, the index of its fault in [`Source::faults`],
+/// its colour and whether it is a body (thickness above 0).
+pub(crate) struct SourcePart<'a> {
+    pub name: &'a str,
+    pub fault: usize,
+    pub color: [f64; 3],
+    pub body: bool,
+}
+
+impl<'a> Source<'a> {
+    pub fn of(network: &'a Network) -> Source<'a> {
+        let info = &network.info;
+        let mut index: PerFault<Option<usize>> = PerFault::filled(network.faults.len(), None);
+        let mut faults: Vec<SourceFault> = Vec::new();
+        let mut add = |id: FaultId, faults: &mut Vec<SourceFault<'a>>| {
+            *index[id].get_or_insert_with(|| {
+                faults.push(SourceFault {
+                    name: network.fault_name(id),
+                    parts: Vec::new(),
+                });
+                faults.len() - 1
+            })
+        };
+        for &id in &network.order {
+            add(id, &mut faults);
+        }
+        let mut parts = Vec::with_capacity(network.parts.len());
+        for (i, p) in network.parts.iter().enumerate() {
+            let fault = add(p.fault, &mut faults);
+            faults[fault].parts.push(i);
+            parts.push(SourcePart {
+                name: &p.name,
+                fault,
+                color: p.color,
+                body: p.thickness > 0.0,
+            });
+        }
+        Source {
+            name: info.name.as_deref(),
+            crs: info.crs.as_deref(),
+            units: info.units,
+            bounds: info.bounds,
+            tolerance: info.tolerance,
+            faults,
+            parts,
         }
     }
-    faults
 }
