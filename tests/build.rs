@@ -91,10 +91,9 @@ fn assert_closed_bodies(net: &Network) {
                 "{} is not closed: {topo:?}",
                 part.name
             );
-            assert_eq!(
-                topo.euler_characteristic() % 2,
-                0,
-                "{}: {topo:?}",
+            assert!(
+                spheres(&part.mesh),
+                "{}: not a sphere per piece: {topo:?}",
                 part.name
             );
             let v = part.mesh.volume();
@@ -103,6 +102,25 @@ fn assert_closed_bodies(net: &Network) {
             assert!(topo.boundary_edges > 0, "an open surface has a rim");
         }
     }
+}
+
+/// Each connected piece of a closed mesh (welded by exact position) is a
+/// sphere: Euler characteristic 2 per piece. A fault's slab, clipped and
+/// cut, stays a ball; a handle (a torus has 0) or a hole is a defect. An even
+/// characteristic alone, the old check, lets a torus through.
+fn spheres(m: &faultline::geometry::mesh::TriMesh) -> bool {
+    let pieces = common::measure::pieces(&m.positions, &m.triangles);
+    m.topology_welded().euler_characteristic() == 2 * pieces as i64
+}
+
+#[test]
+fn the_sphere_check_rejects_a_torus_that_an_even_euler_check_passes() {
+    let torus = common::measure::torus(12, 8, 10.0, 3.0);
+    let topo = torus.topology_welded();
+    assert_eq!(topo.boundary_edges, 0, "closed");
+    assert!(topo.is_oriented_manifold());
+    assert_eq!(topo.euler_characteristic() % 2, 0, "the old check passes it");
+    assert!(!spheres(&torus), "a torus is not a fault body");
 }
 
 /// Every vertex of every part inside the model's bounds.

@@ -257,19 +257,46 @@ fn check_closed(m: &TriMesh) -> Result<(), String> {
     Ok(())
 }
 
-/// No triangle whose area rounds to zero. (Not asked of every clip: a plane
-/// that passes within rounding of where two edges meet can leave a genuine
-/// sliver, but planes through vertices or along faces must not.)
+/// No sliver: no triangle narrower than 1e-9 of its longest edge (a cut
+/// within rounding of a vertex makes one; exactly zero area is only the
+/// extreme case). Not asked of every clip: a plane that passes within
+/// rounding of where two edges meet can leave a genuine sliver, but planes
+/// through vertices or along faces must not.
 fn check_no_slivers(m: &TriMesh) -> Result<(), String> {
     for (k, t) in m.triangles.iter().enumerate() {
         let [p, q, r] = t.map(|i| m.positions[i as usize]);
-        if cross(sub(q, p), sub(r, p)) == [0.0; 3] {
+        let n = cross(sub(q, p), sub(r, p));
+        let twice_area = dot(n, n).sqrt();
+        let longest = [sub(q, p), sub(r, q), sub(p, r)]
+            .iter()
+            .map(|e| dot(*e, *e))
+            .fold(0.0, f64::max);
+        if twice_area <= 1e-9 * longest {
             return Err(format!(
-                "triangle {k} {t:?} has zero area: {p:?} {q:?} {r:?}"
+                "triangle {k} {t:?} is a sliver (twice its area {twice_area:e}, longest edge squared {longest:e}): {p:?} {q:?} {r:?}"
             ));
         }
     }
     Ok(())
+}
+
+#[test]
+fn the_sliver_check_rejects_a_thin_triangle_of_nonzero_area() {
+    // A 10 m triangle 1e-12 m high: its area is not zero, so the old check
+    // (exactly zero area) let it through.
+    let m = TriMesh {
+        positions: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [5.0, 1e-12, 0.0]],
+        normals: vec![[0.0, 0.0, 1.0]; 3],
+        triangles: vec![[0, 1, 2]],
+    };
+    let [p, q, r] = [0, 1, 2].map(|i| m.positions[i]);
+    assert_ne!(cross(sub(q, p), sub(r, p)), [0.0; 3], "the old check passes");
+    assert!(check_no_slivers(&m).is_err());
+    let fat = TriMesh {
+        positions: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [5.0, 1e-6, 0.0]],
+        ..m
+    };
+    assert!(check_no_slivers(&fat).is_ok(), "1e-7 of its length is thin, not a sliver");
 }
 
 fn first(w: &[u32], id: u32) -> usize {

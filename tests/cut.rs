@@ -210,14 +210,9 @@ fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
     let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
         closed_with_positive_volume(&p.mesh, side.short());
-        let radii: Vec<f64> = p.border.iter().map(|(b, _)| b[0].hypot(b[1])).collect();
         let target = if side == Side::Hanging { r + h } else { r - h };
-        for rho in &radii {
-            assert!(
-                (rho - target).abs() <= 1e-9 * r,
-                "{side:?}: radius {rho}, expected {target}"
-            );
-        }
+        border_on(&p.border, |b| (b[0].hypot(b[1]) - target).abs() <= 1e-9 * r)
+            .unwrap_or_else(|e| panic!("{side:?}: {e}, expected radius {target}"));
     }
 }
 
@@ -231,8 +226,8 @@ fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
     let (hw, fw) = cut::sides(&x, &x, &zone, false).unwrap();
     let area = hw.mesh.area() + fw.mesh.area();
     assert!((area - x.area()).abs() <= 1e-9 * x.area());
-    for (b, _) in hw.border.iter().chain(&fw.border) {
-        assert!((b[0] - 50.0).abs() <= 1e-9);
+    for p in [&hw, &fw] {
+        border_on(&p.border, |b| (b[0] - 50.0).abs() <= 1e-9).unwrap();
     }
 }
 
@@ -371,4 +366,25 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
         ),
         "{e:?}"
     );
+}
+
+/// Every border point passes `on`, and there is a border: a loop over an
+/// empty border would pass whatever the cut did.
+fn border_on<T>(border: &[([f64; 3], T)], on: impl Fn([f64; 3]) -> bool) -> Result<(), String> {
+    if border.is_empty() {
+        return Err("the cut left no border".into());
+    }
+    match border.iter().find(|(b, _)| !on(*b)) {
+        Some((b, _)) => Err(format!("border point {b:?} is off the face")),
+        None => Ok(()),
+    }
+}
+
+#[test]
+fn the_border_check_fails_on_an_empty_border() {
+    let empty: Vec<([f64; 3], ())> = Vec::new();
+    // The old loop, `for b in border { assert!(on(b)) }`, passed this.
+    assert!(border_on(&empty, |_| true).is_err());
+    assert!(border_on(&[([50.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_ok());
+    assert!(border_on(&[([51.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_err());
 }

@@ -782,20 +782,13 @@ fn json_chunk_snapshot() {
 // ---- the Khronos validator ----------------------------------------------------------
 
 /// Writes every test network as .glb (and one as .gltf + .bin) and runs
-/// scripts/validate-gltf.sh on them: zero errors and zero warnings. Runs only
-/// with FAULTLINE_VALIDATE=1 and `node` on the PATH (CI sets the variable).
+/// scripts/validate-gltf.sh on them: zero errors and zero warnings. Runs
+/// whenever `node` and the validator are there; fails when CI asks for it
+/// (FAULTLINE_VALIDATE=1) and they are not. tests/measure.rs validates every
+/// example's glb the same way.
 #[test]
 fn khronos_validator_accepts_the_files() {
-    if std::env::var("FAULTLINE_VALIDATE").as_deref() != Ok("1") {
-        println!("skipped: set FAULTLINE_VALIDATE=1 to run the Khronos glTF-Validator");
-        return;
-    }
-    let has_node = std::process::Command::new("node")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has_node {
-        println!("skipped: FAULTLINE_VALIDATE=1 but `node` is not on the PATH");
+    if !common::validator_available() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -817,19 +810,24 @@ fn khronos_validator_accepts_the_files() {
     let path = dir.path().join("separate.gltf");
     std::fs::write(&path, json).unwrap();
     files.push(path);
+    common::validate_gltf(&files);
+}
 
-    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/validate-gltf.sh");
-    let output = std::process::Command::new("bash")
-        .arg(script)
-        .args(&files)
+/// CI cannot pass without validating: with FAULTLINE_VALIDATE=1 and no
+/// `node` on the PATH, the validator test (run again in a child process of
+/// this test binary) fails, and says why.
+#[test]
+fn the_validator_test_fails_in_ci_without_node() {
+    let o = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "khronos_validator_accepts_the_files", "--test-threads", "1"])
+        .env("FAULTLINE_VALIDATE", "1")
+        .env("PATH", "/nonexistent")
         .output()
-        .expect("runs scripts/validate-gltf.sh");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    println!("{stdout}");
-    eprintln!("{}", String::from_utf8_lossy(&output.stderr));
+        .expect("the test binary runs");
+    let out = String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "passed without node:\n{out}");
     assert!(
-        output.status.success(),
-        "the validator found errors or warnings:\n{stdout}"
+        out.contains("FAULTLINE_VALIDATE=1 but `node` is not on the PATH"),
+        "{out}"
     );
-    assert_eq!(stdout.matches("\nok ").count(), files.len(), "{stdout}");
 }

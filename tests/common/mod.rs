@@ -3,6 +3,7 @@
 
 #[path = "../../benches/support/generate.rs"]
 pub mod generate;
+pub mod measure;
 pub mod mutate;
 pub mod vec3;
 pub mod xorshift;
@@ -22,13 +23,13 @@ pub fn example(name: &str) -> std::path::PathBuf {
         .join(name)
 }
 
-/// The `.fault` files of a directory of the repository, sorted by path; none
-/// if it does not exist.
+/// The `.fault` files of a directory of the repository, sorted by path. A
+/// missing or unreadable directory is a test failure, not an empty list: a
+/// test that iterates over nothing would pass without checking anything.
 pub fn fault_files(dir: &str) -> Vec<std::path::PathBuf> {
-    let Ok(entries) = std::fs::read_dir(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
-    else {
-        return Vec::new();
-    };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    let entries = std::fs::read_dir(&path)
+        .unwrap_or_else(|e| panic!("cannot read the test inputs in {}: {e}", path.display()));
     let mut paths: Vec<_> = entries
         .map(|e| e.expect("directory entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "fault"))
@@ -68,4 +69,48 @@ pub fn faultline(args: &[&str], dir: &std::path::Path) -> std::process::Output {
 /// The exit code of a finished command.
 pub fn code(o: &std::process::Output) -> i32 {
     o.status.code().expect("exited")
+}
+
+/// Whether the Khronos glTF-Validator can run here: `node` on the PATH and
+/// the npm package installed (`npm ci --prefix scripts`). When CI asks for it
+/// (`FAULTLINE_VALIDATE=1`) and it cannot run, this fails the test instead of
+/// letting it pass without validating anything; elsewhere it says on stderr
+/// why the validation is skipped.
+pub fn validator_available() -> bool {
+    let has_node = std::process::Command::new("node")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    let scripts = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");
+    let installed = scripts.join("node_modules/gltf-validator").is_dir();
+    let missing = match (has_node, installed) {
+        (true, true) => return true,
+        (false, _) => "`node` is not on the PATH",
+        (true, false) => "the validator is not installed (run `npm ci --prefix scripts`)",
+    };
+    assert!(
+        std::env::var("FAULTLINE_VALIDATE").as_deref() != Ok("1"),
+        "FAULTLINE_VALIDATE=1 but {missing}: the glTF files were not validated"
+    );
+    eprintln!("skipped: {missing}; the Khronos glTF-Validator did not run");
+    false
+}
+
+/// Runs scripts/validate-gltf.sh on `files`: zero errors and zero warnings,
+/// one `ok` line per file.
+pub fn validate_gltf(files: &[std::path::PathBuf]) {
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/validate-gltf.sh");
+    let output = std::process::Command::new("bash")
+        .arg(script)
+        .args(files)
+        .output()
+        .expect("runs scripts/validate-gltf.sh");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    println!("{stdout}");
+    eprintln!("{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "the validator found errors or warnings:\n{stdout}"
+    );
+    assert_eq!(stdout.matches("\nok ").count(), files.len(), "{stdout}");
 }
