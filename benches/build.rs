@@ -76,11 +76,10 @@ fn bench_interactions(c: &mut Criterion) {
             relations: true,
         });
         let id = format!("{faults}@{}x{}", resolution.0, resolution.1);
-        // Should a random network hold a relation the build cannot make
-        // (none of seeds 11 to 15 does), say so and go on.
+        // A network the build cannot make is a bug to look at, not a
+        // number to leave out of the table: fail loudly.
         if let Err(e) = builds(&src) {
-            eprintln!("build_with_relations/{id}: skipped, the network does not build: {e}");
-            continue;
+            panic!("build_with_relations/{id}: the generated network does not build: {e}");
         }
         g.bench_with_input(BenchmarkId::from_parameter(id), &src, |b, s| {
             b.iter(|| black_box(build_glb(s)))

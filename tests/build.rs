@@ -26,6 +26,34 @@ fn example(name: &str) -> String {
     std::fs::read_to_string(common::example(name)).unwrap()
 }
 
+/// Every example built once for all the tests of this file (in parallel,
+/// each build deterministic on its own), by stem.
+fn built_examples() -> &'static [(String, Built)] {
+    static ALL: std::sync::OnceLock<Vec<(String, Built)>> = std::sync::OnceLock::new();
+    ALL.get_or_init(|| {
+        let names = example_names();
+        std::thread::scope(|s| {
+            let handles: Vec<_> = names
+                .iter()
+                .map(|name| s.spawn(move || built(&example(&format!("{name}.fault")))))
+                .collect();
+            names
+                .iter()
+                .cloned()
+                .zip(handles.into_iter().map(|h| h.join().unwrap()))
+                .collect()
+        })
+    })
+}
+
+fn built_example(stem: &str) -> &'static Built {
+    &built_examples()
+        .iter()
+        .find(|(n, _)| n == stem)
+        .unwrap_or_else(|| panic!("no example {stem}"))
+        .1
+}
+
 /// Every body closed and consistently oriented (after welding the rim copies
 /// by exact position), outward with positive volume; open surfaces oriented
 /// with a rim. Clipping to the bounds may leave genuinely thin triangles where
@@ -141,7 +169,7 @@ fn assert_inside_bounds(net: &Network) {
 
 #[test]
 fn paper_network_builds_closed_parts_in_order() {
-    let b = built(&example("paper-network.fault"));
+    let b = built_example("paper-network");
     assert_eq!(
         b.network.order,
         ["f304", "f45", "f48", "f31", "f49", "f33", "f47"]
@@ -176,8 +204,7 @@ fn paper_network_builds_closed_parts_in_order() {
 
 #[test]
 fn every_example_builds_closed_parts_inside_the_bounds() {
-    for name in example_names() {
-        let b = built(&example(&format!("{name}.fault")));
+    for (_, b) in built_examples() {
         assert_closed_bodies(&b.network);
         assert_inside_bounds(&b.network);
     }
@@ -189,7 +216,7 @@ fn clipped_body_volume_matches_the_closed_form() {
     // 100 m cube. The zone's ends are square to the fault, so clipping at
     // z = 0 and z = 100 cuts off one wedge at each end: legs t/2 along the
     // normal and (t/2) |n_z / d_z| down the dip.
-    let b = built(&example("minimal.fault"));
+    let b = built_example("minimal");
     let part = &b.network.parts[0];
     let (run, drop, t, width) = (40.0f64, 100.0f64, 2.0, 100.0);
     let along_dip = (run * run + drop * drop).sqrt();
@@ -225,64 +252,8 @@ fn glb(src: &str) -> Vec<u8> {
     faultline::emit::gltf::glb(&built(src).network).unwrap()
 }
 
-/// Every output file of a build, as `build` writes them.
-fn outputs(src: &str) -> Vec<faultline::emit::OutputFile> {
-    let b = built(src);
-    faultline::emit::outputs(&b, "m", faultline::emit::SceneFormat::Glb).unwrap()
-}
-
-#[test]
-fn same_bytes_for_any_thread_count() {
-    let src = example("paper-network.fault");
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let three = rayon::ThreadPoolBuilder::new()
-        .num_threads(3)
-        .build()
-        .unwrap();
-    let a = one.install(|| outputs(&src));
-    let b = three.install(|| outputs(&src));
-    assert_eq!(a.len(), 4, "a glb, two profiles and the manifest");
-    assert_eq!(a, b);
-}
-
-/// The items of a file, split at top-level boundaries (the examples keep one
-/// item per block of lines starting at column 0).
-fn shuffled_items(src: &str, seed: u64) -> String {
-    let mut items: Vec<String> = Vec::new();
-    for line in src.lines() {
-        let starts = !line.starts_with(' ') && !line.starts_with('}') && !line.trim().is_empty();
-        if starts || items.is_empty() {
-            items.push(String::new());
-        }
-        let last = items.last_mut().unwrap();
-        last.push_str(line);
-        last.push('\n');
-    }
-    let mut rng = generate::Rng::new(seed);
-    for i in (1..items.len()).rev() {
-        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-        items.swap(i, j);
-    }
-    items.concat()
-}
-
-#[test]
-fn same_bytes_for_any_declaration_order() {
-    let src = example("paper-network.fault");
-    let reference = glb(&src);
-    for seed in 0..5 {
-        let shuffled = shuffled_items(&src, seed);
-        assert_ne!(shuffled, src);
-        assert_eq!(
-            glb(&shuffled),
-            reference,
-            "declaration order changed the output (seed {seed})"
-        );
-    }
-}
+// Same bytes for any thread count and declaration order, for every output
+// of every example and of a generated network: tests/measure.rs.
 
 #[test]
 fn world_coordinates_keep_millimetres() {
@@ -311,11 +282,7 @@ fn world_coordinates_keep_millimetres() {
     let world = shift(&local);
     assert_ne!(world, local);
     let read = |bytes: Vec<u8>| -> Vec<[f32; 3]> {
-        let (doc, buffers, _) = gltf::import_slice(&bytes).unwrap();
-        let mesh = doc.meshes().next().unwrap();
-        let prim = mesh.primitives().next().unwrap();
-        let reader = prim.reader(|b| Some(&buffers[b.index()]));
-        reader.read_positions().unwrap().collect()
+        common::measure::read_glb(&bytes).parts[0].local.clone()
     };
     let a = read(glb(&local));
     let b = read(glb(&world));
@@ -419,15 +386,21 @@ fn gltf_flag_writes_json_and_bin() {
     std::fs::copy(common::example("minimal.fault"), dir.path().join("m.fault")).unwrap();
     let o = faultline(&["build", "m.fault", "--gltf", "-o", "models"], dir.path());
     assert_eq!(o.status.code(), Some(0));
-    let (doc, _, _) = gltf::import(dir.path().join("models/m.gltf")).expect("gltf + bin import");
+    let json = std::fs::read(dir.path().join("models/m.gltf")).unwrap();
+    let doc = gltf::Gltf::from_slice(&json).expect("the .gltf parses");
     assert_eq!(doc.meshes().count(), 1);
+    let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    let bin = std::fs::read(dir.path().join("models/m.bin")).expect("the .bin beside it");
+    assert_eq!(value["buffers"][0]["uri"], "m.bin");
+    let scene = common::measure::scene_of(&value, &bin);
+    assert_eq!(scene.parts.len(), 1);
+    assert!(!scene.parts[0].triangles.is_empty());
 }
 
 #[test]
 fn gltf_json_of_every_example_is_reviewed() {
-    for name in example_names() {
+    for (name, b) in built_examples() {
         let name = name.as_str();
-        let b = built(&example(&format!("{name}.fault")));
         let json = faultline::emit::gltf::json_chunk(&b.network).unwrap();
         let json = json.replace(faultline::emit::gltf::GENERATOR, "faultline <version>");
         common::snapshots("gltf", || {
@@ -467,9 +440,8 @@ fn build_diagnostics_render_as_snapshots() {
 
 #[test]
 fn profile_svgs_of_every_example_are_reviewed() {
-    for name in example_names() {
+    for (name, b) in built_examples() {
         let name = name.as_str();
-        let b = built(&example(&format!("{name}.fault")));
         assert!(!b.profiles.is_empty());
         for p in &b.profiles {
             let svg = faultline::emit::svg::profile_svg(&b.network, p, &Default::default());
@@ -486,18 +458,23 @@ fn profile_svgs_of_every_example_are_reviewed() {
 
 #[test]
 fn manifests_of_every_example_are_reviewed() {
-    for name in example_names() {
+    for (name, b) in built_examples() {
         let name = name.as_str();
-        let b = built(&example(&format!("{name}.fault")));
-        let files = faultline::emit::outputs(&b, name, faultline::emit::SceneFormat::Glb).unwrap();
+        let files = faultline::emit::outputs(b, name, faultline::emit::SceneFormat::Glb).unwrap();
         let manifest = files.last().unwrap();
         assert_eq!(manifest.name, format!("{name}.manifest.ron"));
         let text = String::from_utf8(manifest.bytes.clone()).unwrap();
-        // Every other output is listed with its hash.
+        // Every other output is listed with its hash (tests/measure.rs
+        // reads the manifest generically and checks the same).
         for f in &files[..files.len() - 1] {
+            let entry = format!(
+                "name: \"{}\",\n            sha256: \"{}\",",
+                f.name,
+                common::measure::sha256(&f.bytes)
+            );
             assert!(
-                text.contains(&format!("name: \"{}\"", f.name)),
-                "{} not in the manifest",
+                text.contains(&entry),
+                "{} not in the manifest with its hash",
                 f.name
             );
         }
@@ -512,11 +489,8 @@ fn manifests_of_every_example_are_reviewed() {
 /// consistency (W07xx) warning.
 #[test]
 fn examples_are_consistent() {
-    let paths = common::fault_files("examples");
-    assert!(!paths.is_empty());
-    for path in paths {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let b = built(&std::fs::read_to_string(&path).unwrap());
+    assert!(!built_examples().is_empty());
+    for (name, b) in built_examples() {
         let w07: Vec<String> = b
             .warnings
             .iter()
@@ -534,7 +508,10 @@ fn every_build_code_has_an_input() {
         .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
     // E0711 (a cut cannot be capped) needs a part that is not a closed
-    // surface, which no model can produce; tests/cut.rs covers it on a mesh.
+    // surface where a zone crosses it. tests/inputs/interact/abut-near-edge
+    // once produced it and no longer does; no model input is known to now,
+    // so tests/cut.rs makes the cut error on a mesh with a hole and renders
+    // the diagnostic (a_cut_that_cannot_be_capped_reports_e0711_at_the_relation).
     for (code, _) in faultline::diag::codes::ALL {
         if *code == faultline::diag::codes::CUT_FAILED {
             continue;

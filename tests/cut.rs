@@ -388,3 +388,45 @@ fn the_border_check_fails_on_an_empty_border() {
     assert!(border_on(&[([50.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_ok());
     assert!(border_on(&[([51.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_err());
 }
+
+/// E0711, which no model input is known to produce now (the model
+/// tests/inputs/interact/abut-near-edge.fault once did), rendered the way
+/// the build reports it (src/build/interact.rs `cut_failed`): an error at
+/// the relation, the cut's own error as its label, and a non-zero exit's
+/// worth of severity.
+#[test]
+fn a_cut_that_cannot_be_capped_reports_e0711_at_the_relation() {
+    use faultline::diag::{self, codes, Diagnostic, Span};
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = zone(&proj, 1.0);
+    let mut x = dipping_body(2.0);
+    let k = x
+        .triangles
+        .iter()
+        .position(|t| {
+            let xs = t.map(|v| x.positions[v as usize][0]);
+            xs.iter().any(|&c| c < 51.0) && xs.iter().any(|&c| c > 51.0)
+        })
+        .unwrap();
+    x.triangles.remove(k);
+    let Err(e) = cut::sides(&x, &x, &zone, true) else {
+        panic!("an open mesh cannot be capped");
+    };
+    let src = "fault x { thickness 2; }\nfault y { thickness 2; }\ny cuts x small;\n";
+    let at = src.find("y cuts x").unwrap();
+    let span = Span {
+        start: at,
+        end: at + "y cuts x small".len(),
+    };
+    let d = Diagnostic::error(codes::CUT_FAILED, "`y cuts x` cannot be built")
+        .primary(span, e.to_string());
+    assert!(diag::has_errors(std::slice::from_ref(&d)));
+    let human = diag::render_human(std::slice::from_ref(&d), "m.fault", src, false);
+    assert!(human.contains("error[E0711]: `y cuts x` cannot be built"), "{human}");
+    assert!(human.contains("m.fault:3:1"), "located at the relation:\n{human}");
+    assert!(human.contains(&e.to_string()), "{human}");
+    let json = diag::render_json(std::slice::from_ref(&d), "m.fault", src);
+    assert!(json.contains("\"E0711\""), "{json}");
+}

@@ -198,15 +198,60 @@ fn big_network() -> Network {
 
 struct Read {
     doc: gltf::Document,
-    buffers: Vec<gltf::buffer::Data>,
+    buffers: Vec<Vec<u8>>,
     json: serde_json::Value,
 }
 
+/// A glb read with the `gltf` crate (without its `import` feature: the one
+/// buffer is the glb's BIN chunk).
 fn read_glb(bytes: &[u8]) -> Read {
-    let (doc, buffers, _) = gltf::import_slice(bytes).expect("the glb parses");
+    let gltf = gltf::Gltf::from_slice(bytes).expect("the glb parses");
     let glb = gltf::Glb::from_slice(bytes).expect("a glb container");
     let json = serde_json::from_slice(&glb.json).expect("JSON chunk");
-    Read { doc, buffers, json }
+    let buffers = gltf.blob.clone().into_iter().collect();
+    Read {
+        doc: gltf.document,
+        buffers,
+        json,
+    }
+}
+
+/// A `.gltf` read with the `gltf` crate, its buffers loaded from their
+/// (percent-encoded) URIs next to it.
+fn read_gltf(path: &std::path::Path) -> Read {
+    let text = std::fs::read(path).unwrap();
+    let gltf = gltf::Gltf::from_slice(&text).expect("the .gltf parses");
+    let buffers = gltf
+        .buffers()
+        .map(|b| match b.source() {
+            gltf::buffer::Source::Uri(uri) => {
+                std::fs::read(path.parent().unwrap().join(percent_decoded(uri))).unwrap()
+            }
+            gltf::buffer::Source::Bin => panic!("a .gltf has no BIN chunk"),
+        })
+        .collect();
+    Read {
+        doc: gltf.document,
+        buffers,
+        json: serde_json::from_slice(&text).unwrap(),
+    }
+}
+
+fn percent_decoded(uri: &str) -> String {
+    let b = uri.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' && i + 2 < b.len() {
+            let hex = std::str::from_utf8(&b[i + 1..i + 3]).unwrap();
+            out.push(u8::from_str_radix(hex, 16).expect("a percent escape"));
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).unwrap()
 }
 
 fn glb_of(network: &Network) -> Vec<u8> {
@@ -220,7 +265,7 @@ fn meshes(read: &Read) -> Vec<(String, Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<u32>)> 
     for node in read.doc.nodes() {
         let Some(mesh) = node.mesh() else { continue };
         let primitive = mesh.primitives().next().unwrap();
-        let reader = primitive.reader(|b| Some(&read.buffers[b.index()]));
+        let reader = primitive.reader(|b| Some(&read.buffers[b.index()][..]));
         out.push((
             node.name().unwrap().to_string(),
             reader.read_positions().unwrap().collect(),
@@ -323,7 +368,7 @@ fn position_min_max_are_those_of_the_data() {
         for mesh in read.doc.meshes() {
             let primitive = mesh.primitives().next().unwrap();
             let accessor = primitive.get(&gltf::Semantic::Positions).unwrap();
-            let reader = primitive.reader(|b| Some(&read.buffers[b.index()]));
+            let reader = primitive.reader(|b| Some(&read.buffers[b.index()][..]));
             let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
             let mut lo = [f32::INFINITY; 3];
             let mut hi = [f32::NEG_INFINITY; 3];
@@ -723,14 +768,9 @@ fn gltf_with_separate_bin_parses() {
     assert!(json.contains(r#""uri": "shared%20fault.bin""#), "{json}");
     std::fs::write(dir.path().join("shared.gltf"), &json).unwrap();
     std::fs::write(dir.path().join("shared fault.bin"), &bin).unwrap();
-    let (doc, buffers, _) = gltf::import(dir.path().join("shared.gltf")).expect(".gltf + .bin");
-    assert_eq!(buffers.len(), 1);
-    assert_eq!(buffers[0].len(), bin.len());
-    let read = Read {
-        doc,
-        buffers,
-        json: serde_json::from_str(&json).unwrap(),
-    };
+    let read = read_gltf(&dir.path().join("shared.gltf"));
+    assert_eq!(read.buffers.len(), 1);
+    assert_eq!(read.buffers[0], bin);
     let from_glb = read_glb(&glb_of(&network));
     assert_eq!(meshes(&read), meshes(&from_glb));
     // Same document but for the buffer's uri.

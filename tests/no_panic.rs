@@ -52,13 +52,35 @@ fn front_end(src: &str) {
     }
 }
 
+/// Every input as it is, the crash inputs above all: a mutant of a crash
+/// input need not crash, the input itself must not.
+#[test]
+fn every_input_as_it_is_never_panics() {
+    let corpus = corpus();
+    for (name, src) in &corpus {
+        if std::panic::catch_unwind(|| front_end(src)).is_err() {
+            panic!("front end panicked on {name}");
+        }
+    }
+    let crashes = corpus
+        .iter()
+        .filter(|(n, _)| n.contains("tests/inputs/crashes/"))
+        .count();
+    println!("{} inputs replayed, {crashes} of them crash inputs", corpus.len());
+}
+
 #[test]
 fn mutants_of_every_input_never_panic() {
     let corpus = corpus();
     assert!(corpus.len() >= 4);
     let mut total = 0;
     for (i, (name, src)) in corpus.iter().enumerate() {
-        for m in mutants(src, 0xfa17 + i as u64, 1500) {
+        // The cost of a mutant is the size of its file: powerhouse.fault is
+        // 85% of the corpus's bytes and holds no construct the smaller
+        // inputs lack (they get 1500 mutants each), so a tenth of the
+        // mutants covers it; the test takes a fifth of the time.
+        let count = if src.len() > 8192 { 150 } else { 1500 };
+        for m in mutants(src, 0xfa17 + i as u64, count) {
             let text = String::from_utf8_lossy(&m);
             let result = std::panic::catch_unwind(|| front_end(&text));
             if result.is_err() {
