@@ -893,8 +893,34 @@ fn errors_say_what_is_wrong() {
     assert!(msg(e).contains("too thin"));
 }
 
-/// A grid with arbitrary sizes, lengths and numbers, special values included.
+/// Half arbitrary grids ([`garbage_grid`]), half planes with unit normals
+/// and a positive thickness, which build: both paths are exercised.
 fn arbitrary_grid() -> impl Strategy<Value = (SurfaceGrid, f64)> {
+    let plane = (2usize..6, 2usize..6, -1.0..1.0f64, -1.0..1.0f64, 0.01..5.0f64).prop_map(
+        |(nu, nv, a, b, t)| {
+            let l = (a * a + b * b + 1.0).sqrt();
+            let n = [-a / l, -b / l, 1.0 / l];
+            let mut positions = Vec::new();
+            for i in 0..nu {
+                for j in 0..nv {
+                    let (x, y) = (10.0 * i as f64, 10.0 * j as f64);
+                    positions.push([x, y, a * x + b * y]);
+                }
+            }
+            let g = SurfaceGrid {
+                nu,
+                nv,
+                normals: vec![n; positions.len()],
+                positions,
+            };
+            (g, t)
+        },
+    );
+    prop_oneof![garbage_grid(), plane]
+}
+
+/// A grid with arbitrary sizes, lengths and numbers, special values included.
+fn garbage_grid() -> impl Strategy<Value = (SurfaceGrid, f64)> {
     let number = prop_oneof![
         4 => -1e3..1e3f64,
         1 => Just(0.0),
@@ -946,20 +972,37 @@ fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-proptest! {
-    #![proptest_config(config(2000))]
-
-    #[test]
-    fn arbitrary_input_is_a_body_or_an_error_never_a_panic((g, t) in arbitrary_grid()) {
-        if let Ok(b) = body(&g, t) {
+/// Arbitrary grids and thicknesses give a body or an error, never a panic,
+/// and every body is finite and indexes its own vertices. Counted: a
+/// strategy that almost never builds a body would check the error path
+/// only, so both outcomes must be common.
+#[test]
+fn arbitrary_input_is_a_body_or_an_error_never_a_panic() {
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    let (bodies, errors) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let mut runner = proptest::test_runner::TestRunner::new(config(2000));
+    runner
+        .run(&arbitrary_grid(), |(g, t)| {
+            let Ok(b) = body(&g, t) else {
+                errors.fetch_add(1, Relaxed);
+                return Ok(());
+            };
+            bodies.fetch_add(1, Relaxed);
             let m = &b.mesh;
             let finite = |p: &[f64; 3]| p.iter().all(|x| x.is_finite());
             prop_assert!(m.positions.iter().all(finite) && m.normals.iter().all(finite));
             prop_assert!(m.triangles.iter().flatten().all(|&v| (v as usize) < m.positions.len()));
             prop_assert!(b.stats.area.is_finite());
             prop_assert!(b.stats.volume.is_none_or(f64::is_finite));
-        }
-    }
+            Ok(())
+        })
+        .unwrap();
+    let (bodies, errors) = (bodies.into_inner(), errors.into_inner());
+    println!("{bodies} bodies, {errors} errors");
+    assert!(
+        bodies >= 100 && errors >= 100,
+        "{bodies} bodies and {errors} errors of 2000 arbitrary inputs"
+    );
 }
 
 proptest! {

@@ -139,6 +139,8 @@ fn cut_parts_end_on_the_younger_faults_faces_and_never_enter_its_zone() {
             );
         }
     }
+    // The build's own number (the same Projector placed the border); the
+    // emitted borders are measured independently in tests/measure.rs.
     for r in &b.relations {
         let m = r.measured.as_ref().unwrap();
         assert!(m.on_surface_deviation <= 1e-3, "{r:?}");
@@ -182,6 +184,8 @@ fn large_displacement_moves_the_hanging_wall_rigidly_by_the_projected_slip() {
             );
         }
     }
+    // Both computed by the build from its grids; tests/measure.rs measures
+    // the offset on the emitted parts and compares it with both.
     let (offset, expected) = (m.offset.unwrap(), m.expected_offset.unwrap());
     assert!(
         (offset - expected).abs() <= 1e-3,
@@ -221,17 +225,42 @@ fn small_displacement_drags_the_older_fault_and_is_rigid_beyond_the_reach() {
                 assert!(dd.abs() <= 0.75 + 1e-6, "{p:?} on the footwall is {dd} off");
             } else {
                 // Inside the drag: between the two planes.
-                let (lo, hi) = (x.moved(sp).distance(p), x.distance(p));
-                assert!(lo.min(hi) <= 0.75 + 1e-6, "{p:?} outside the drag");
+                let (moved, fixed) = (x.moved(sp).distance(p), x.distance(p));
+                assert!(
+                    between_the_planes(fixed, moved, 0.75 + 1e-6),
+                    "{p:?} outside the drag: {fixed} from the older plane, {moved} from it moved"
+                );
             }
         }
     }
+    // Both computed by the build from its grids; tests/measure.rs measures
+    // the offset on the emitted parts and compares it with both.
     let (offset, expected) = (m.offset.unwrap(), m.expected_offset.unwrap());
     assert!(
         (offset - expected).abs() <= 1e-3,
         "offset {offset}, expected {expected}"
     );
     assert!(expected <= slip_len + 1e-9);
+}
+
+/// Whether a point `fixed` from a plane and `moved` from the same plane
+/// displaced (along its normal by `fixed - moved`) lies in the slab between
+/// the two, grown by `half` on both sides.
+fn between_the_planes(fixed: f64, moved: f64, half: f64) -> bool {
+    let shift = fixed - moved;
+    fixed >= shift.min(0.0) - half && fixed <= shift.max(0.0) + half
+}
+
+#[test]
+fn the_drag_envelope_check_is_two_sided() {
+    // Planes 3 m apart, a body 1.5 m thick. 10 m below both: the old check
+    // (`moved.min(fixed) <= half`) let it through.
+    let (fixed, moved) = (-10.0, -13.0);
+    assert!(moved.min(fixed) <= 0.75, "the old check passes");
+    assert!(!between_the_planes(fixed, moved, 0.75));
+    assert!(!between_the_planes(13.8, 10.8, 0.75), "above both");
+    assert!(between_the_planes(1.5, -1.5, 0.75), "between");
+    assert!(between_the_planes(-0.7, -3.7, 0.75), "on the fixed plane's sheet");
 }
 
 #[test]

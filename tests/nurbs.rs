@@ -656,8 +656,30 @@ fn random_pole_surface(rng: &mut Rng) -> Surface {
     Surface::new(s.degree_u(), s.degree_v(), ku, kv, nu, nv, pts, w).expect("valid pole surface")
 }
 
+/// Which grid kernel `Surface::grid` runs here: the AVX2 one where the CPU
+/// has it (src/geometry/nurbs/grid.rs decides the same way), else the
+/// portable one, and then `grid` against `grid_portable` compares a path with
+/// itself: said on stderr, and a failure in CI (FAULTLINE_VALIDATE=1), whose
+/// machines have AVX2.
+fn grid_kernel() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        return "avx2";
+    }
+    "portable"
+}
+
 #[test]
 fn grid_kernels_are_bit_identical_to_pointwise() {
+    let kernel = grid_kernel();
+    eprintln!("grid kernel: {kernel}");
+    if kernel == "portable" {
+        eprintln!("no AVX2 here: grid() is grid_portable(), that comparison checks nothing");
+        assert!(
+            std::env::var("FAULTLINE_VALIDATE").as_deref() != Ok("1"),
+            "CI expects the AVX2 grid kernel to be compared with the portable one"
+        );
+    }
     let mut rng = Rng(42);
     for round in 0..80 {
         let s = if round % 5 == 4 {
