@@ -265,8 +265,9 @@ fn parts_of<'a>(scene: &'a Scene, fault: &str) -> Vec<&'a Part> {
 /// Why they can differ: the manifest measures the border when the cut is
 /// made, against the exact face (the level set of the younger fault's
 /// mid-surface), rounded to the tolerance; the glb holds that face as
-/// triangles between samples offset by ±t/2 (a chord of it) in f32, after
-/// every later relation. A later cut of only one of the two faults moves
+/// triangles between samples offset by ±t/2 (a chord of it, up to its
+/// sagitta off a curved face, taken off each distance) in f32, after every
+/// later relation. A later cut of only one of the two faults moves
 /// that one by up to its slip and not the other (paper network: `f33 cuts
 /// f45 small` moves f45 by 0.5 m after f45 cut f304, and f33 only abuts
 /// f304, so f304's border ends 15 cm off f45's emitted faces while the

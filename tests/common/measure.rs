@@ -332,6 +332,10 @@ pub fn closest_on_triangle(p: P, a: P, b: P, c: P) -> P {
 pub struct Surface {
     triangles: Vec<[P; 3]>,
     normals: Vec<P>,
+    /// How far each triangle may lie from the curved face it is a chord of:
+    /// L θ / 8 for its longest edge L and the largest angle θ between its
+    /// vertices' emitted normals (a circle's sagitta, L² / 8R, with θ = L/R).
+    sagittas: Vec<f64>,
     cell: f64,
     lo: P,
     // Only looked up, never iterated: a hash map is fine here.
@@ -343,9 +347,19 @@ impl Surface {
     /// origin, to keep f64 precision), in cells of `cell`.
     pub fn new<'a>(parts: impl IntoIterator<Item = &'a Part>, cell: f64) -> Self {
         let mut triangles = Vec::new();
+        let mut sagittas = Vec::new();
         for p in parts {
             for t in &p.triangles {
-                triangles.push(t.map(|v| p.local[v as usize].map(f64::from)));
+                let c = t.map(|v| p.local[v as usize].map(f64::from));
+                let n = t.map(|v| p.normals[v as usize].map(f64::from));
+                let longest = (0..3)
+                    .map(|k| dot(sub(c[k], c[(k + 1) % 3]), sub(c[k], c[(k + 1) % 3])).sqrt())
+                    .fold(0.0, f64::max);
+                let angle = (0..3)
+                    .map(|k| dot(n[k], n[(k + 1) % 3]).clamp(-1.0, 1.0).acos())
+                    .fold(0.0, f64::max);
+                sagittas.push(longest * angle / 8.0);
+                triangles.push(c);
             }
         }
         let lo = triangles
@@ -366,6 +380,7 @@ impl Surface {
                 })
                 .collect(),
             triangles,
+            sagittas,
             cell,
             lo,
             cells: Default::default(),
@@ -388,10 +403,11 @@ impl Surface {
     }
 
     /// The distance from `p` (relative to the origin) to the nearest
-    /// triangle within one cell, with that triangle's unit normal.
-    pub fn nearest(&self, p: P) -> Option<(f64, P)> {
+    /// triangle within one cell, with that triangle's unit normal and its
+    /// sagitta.
+    pub fn nearest(&self, p: P) -> Option<(f64, P, f64)> {
         let k = self.key(p);
-        let mut best: Option<(f64, P)> = None;
+        let mut best: Option<(f64, P, f64)> = None;
         for x in k[0] - 1..=k[0] + 1 {
             for y in k[1] - 1..=k[1] + 1 {
                 for z in k[2] - 1..=k[2] + 1 {
@@ -399,8 +415,9 @@ impl Surface {
                         let [a, b, c] = self.triangles[i as usize];
                         let q = closest_on_triangle(p, a, b, c);
                         let d = dot(sub(p, q), sub(p, q)).sqrt();
-                        if d <= self.cell && best.is_none_or(|(bd, _)| d < bd) {
-                            best = Some((d, self.normals[i as usize]));
+                        if d <= self.cell && best.is_none_or(|(bd, _, _)| d < bd) {
+                            let i = i as usize;
+                            best = Some((d, self.normals[i], self.sagittas[i]));
                         }
                     }
                 }
@@ -425,20 +442,47 @@ fn bbox_hi(t: &[P; 3]) -> P {
 /// either way: the cap faces out of the cut part, the younger fault's face
 /// out of the younger fault; a later drag turns both a little), which the
 /// older fault's own sheets and sides, crossing at an angle, are not.
-/// Returns each border vertex's distance to the younger fault's faces.
+/// Returns each border vertex's distance to the younger fault's faces, less
+/// the sagitta of the nearest face triangle (the distance the emitted chord
+/// can add to a point on the exact face), not below zero.
+///
+/// An open surface (thickness 0) has no cap: its border is its rim where it
+/// meets the younger fault, the vertices on edges of one triangle only.
 pub fn border_distances(part: &Part, younger: &Surface, near: f64) -> Vec<f64> {
+    let rim = (part.thickness == 0.0).then(|| rim_vertices(part));
     let mut out = Vec::new();
     for (v, p) in part.local.iter().enumerate() {
         let p = p.map(f64::from);
-        let Some((d, n)) = younger.nearest(p) else {
+        let Some((d, n, sagitta)) = younger.nearest(p) else {
             continue;
         };
         let m = part.normals[v].map(f64::from);
-        if d <= near && dot(m, n).abs() >= 3f64.to_radians().cos() {
-            out.push(d);
+        let candidate = match &rim {
+            Some(rim) => rim.contains(&part.local[v].map(f32::to_bits)),
+            None => dot(m, n).abs() >= 3f64.to_radians().cos(),
+        };
+        if d <= near && candidate {
+            out.push((d - sagitta).max(0.0));
         }
     }
     out
+}
+
+/// The positions (as f32 bits) on edges used by one triangle only.
+fn rim_vertices(part: &Part) -> std::collections::BTreeSet<[u32; 3]> {
+    let key = |v: u32| part.local[v as usize].map(f32::to_bits);
+    let mut edges: std::collections::BTreeMap<([u32; 3], [u32; 3]), u32> = Default::default();
+    for t in &part.triangles {
+        for k in 0..3 {
+            let (a, b) = (key(t[k]), key(t[(k + 1) % 3]));
+            *edges.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    edges
+        .into_iter()
+        .filter(|&(_, n)| n == 1)
+        .flat_map(|((a, b), _)| [a, b])
+        .collect()
 }
 
 // ---- the manifest as a generic RON value ------------------------------------------
