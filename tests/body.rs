@@ -896,8 +896,14 @@ fn errors_say_what_is_wrong() {
 /// Half arbitrary grids ([`garbage_grid`]), half planes with unit normals
 /// and a positive thickness, which build: both paths are exercised.
 fn arbitrary_grid() -> impl Strategy<Value = (SurfaceGrid, f64)> {
-    let plane = (2usize..6, 2usize..6, -1.0..1.0f64, -1.0..1.0f64, 0.01..5.0f64).prop_map(
-        |(nu, nv, a, b, t)| {
+    let plane = (
+        2usize..6,
+        2usize..6,
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        0.01..5.0f64,
+    )
+        .prop_map(|(nu, nv, a, b, t)| {
             let l = (a * a + b * b + 1.0).sqrt();
             let n = [-a / l, -b / l, 1.0 / l];
             let mut positions = Vec::new();
@@ -914,8 +920,7 @@ fn arbitrary_grid() -> impl Strategy<Value = (SurfaceGrid, f64)> {
                 positions,
             };
             (g, t)
-        },
-    );
+        });
     prop_oneof![garbage_grid(), plane]
 }
 
@@ -991,7 +996,11 @@ fn arbitrary_input_is_a_body_or_an_error_never_a_panic() {
             let m = &b.mesh;
             let finite = |p: &[f64; 3]| p.iter().all(|x| x.is_finite());
             prop_assert!(m.positions.iter().all(finite) && m.normals.iter().all(finite));
-            prop_assert!(m.triangles.iter().flatten().all(|&v| (v as usize) < m.positions.len()));
+            prop_assert!(m
+                .triangles
+                .iter()
+                .flatten()
+                .all(|&v| (v as usize) < m.positions.len()));
             prop_assert!(b.stats.area.is_finite());
             prop_assert!(b.stats.volume.is_none_or(f64::is_finite));
             Ok(())

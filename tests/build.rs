@@ -147,7 +147,11 @@ fn the_sphere_check_rejects_a_torus_that_an_even_euler_check_passes() {
     let topo = torus.topology_welded();
     assert_eq!(topo.boundary_edges, 0, "closed");
     assert!(topo.is_oriented_manifold());
-    assert_eq!(topo.euler_characteristic() % 2, 0, "the old check passes it");
+    assert_eq!(
+        topo.euler_characteristic() % 2,
+        0,
+        "the old check passes it"
+    );
     assert!(!spheres(&torus), "a torus is not a fault body");
 }
 

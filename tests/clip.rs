@@ -290,13 +290,20 @@ fn the_sliver_check_rejects_a_thin_triangle_of_nonzero_area() {
         triangles: vec![[0, 1, 2]],
     };
     let [p, q, r] = [0, 1, 2].map(|i| m.positions[i]);
-    assert_ne!(cross(sub(q, p), sub(r, p)), [0.0; 3], "the old check passes");
+    assert_ne!(
+        cross(sub(q, p), sub(r, p)),
+        [0.0; 3],
+        "the old check passes"
+    );
     assert!(check_no_slivers(&m).is_err());
     let fat = TriMesh {
         positions: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [5.0, 1e-6, 0.0]],
         ..m
     };
-    assert!(check_no_slivers(&fat).is_ok(), "1e-7 of its length is thin, not a sliver");
+    assert!(
+        check_no_slivers(&fat).is_ok(),
+        "1e-7 of its length is thin, not a sliver"
+    );
 }
 
 fn first(w: &[u32], id: u32) -> usize {

@@ -424,8 +424,14 @@ fn a_cut_that_cannot_be_capped_reports_e0711_at_the_relation() {
         .primary(span, e.to_string());
     assert!(diag::has_errors(std::slice::from_ref(&d)));
     let human = diag::render_human(std::slice::from_ref(&d), "m.fault", src, false);
-    assert!(human.contains("error[E0711]: `y cuts x` cannot be built"), "{human}");
-    assert!(human.contains("m.fault:3:1"), "located at the relation:\n{human}");
+    assert!(
+        human.contains("error[E0711]: `y cuts x` cannot be built"),
+        "{human}"
+    );
+    assert!(
+        human.contains("m.fault:3:1"),
+        "located at the relation:\n{human}"
+    );
     assert!(human.contains(&e.to_string()), "{human}");
     let json = diag::render_json(std::slice::from_ref(&d), "m.fault", src);
     assert!(json.contains("\"E0711\""), "{json}");

@@ -859,7 +859,12 @@ fn khronos_validator_accepts_the_files() {
 #[test]
 fn the_validator_test_fails_in_ci_without_node() {
     let o = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "khronos_validator_accepts_the_files", "--test-threads", "1"])
+        .args([
+            "--exact",
+            "khronos_validator_accepts_the_files",
+            "--test-threads",
+            "1",
+        ])
         .env("FAULTLINE_VALIDATE", "1")
         .env("PATH", "/nonexistent")
         .output()

@@ -255,12 +255,15 @@ fn between_the_planes(fixed: f64, moved: f64, half: f64) -> bool {
 fn the_drag_envelope_check_is_two_sided() {
     // Planes 3 m apart, a body 1.5 m thick. 10 m below both: the old check
     // (`moved.min(fixed) <= half`) let it through.
-    let (fixed, moved) = (-10.0, -13.0);
+    let (fixed, moved): (f64, f64) = (-10.0, -13.0);
     assert!(moved.min(fixed) <= 0.75, "the old check passes");
     assert!(!between_the_planes(fixed, moved, 0.75));
     assert!(!between_the_planes(13.8, 10.8, 0.75), "above both");
     assert!(between_the_planes(1.5, -1.5, 0.75), "between");
-    assert!(between_the_planes(-0.7, -3.7, 0.75), "on the fixed plane's sheet");
+    assert!(
+        between_the_planes(-0.7, -3.7, 0.75),
+        "on the fixed plane's sheet"
+    );
 }
 
 #[test]

@@ -66,7 +66,10 @@ fn every_input_as_it_is_never_panics() {
         .iter()
         .filter(|(n, _)| n.contains("tests/inputs/crashes/"))
         .count();
-    println!("{} inputs replayed, {crashes} of them crash inputs", corpus.len());
+    println!(
+        "{} inputs replayed, {crashes} of them crash inputs",
+        corpus.len()
+    );
 }
 
 #[test]

@@ -67,7 +67,11 @@ pub fn read_glb(bytes: &[u8]) -> Scene {
     assert!(bytes.len() >= 20, "a glb has a header and a chunk");
     assert_eq!(&bytes[0..4], b"glTF", "magic");
     assert_eq!(u32_at(bytes, 4), 2, "container version");
-    assert_eq!(u32_at(bytes, 8) as usize, bytes.len(), "length in the header");
+    assert_eq!(
+        u32_at(bytes, 8) as usize,
+        bytes.len(),
+        "length in the header"
+    );
     let json_len = u32_at(bytes, 12) as usize;
     assert_eq!(&bytes[16..20], b"JSON", "first chunk is JSON");
     assert_eq!(json_len % 4, 0, "chunks are 4-byte aligned");
@@ -622,7 +626,13 @@ pub fn mid_plane(part: &Part, keep: impl Fn(P) -> bool) -> Option<Plane> {
 /// `window` further); their traces on `y` are parallel lines, whose distance
 /// is the displacement normal to the older fault over the sine of the angle
 /// between the faults. Returns the offset and the fits' largest residual.
-pub fn planar_offset(hw: &Part, fw: &Part, y: &Plane, beyond: f64, window: f64) -> Option<(f64, f64)> {
+pub fn planar_offset(
+    hw: &Part,
+    fw: &Part,
+    y: &Plane,
+    beyond: f64,
+    window: f64,
+) -> Option<(f64, f64)> {
     let band = |p: P| {
         let d = dot(sub(p, y.point), y.normal).abs();
         d >= beyond && d <= beyond + window
@@ -681,8 +691,10 @@ pub fn torus(nu: usize, nv: usize, big: f64, small: f64) -> faultline::geometry:
                 std::f64::consts::TAU * j as f64 / nv as f64,
             );
             let r = big + small * b.cos();
-            m.positions.push([r * a.cos(), r * a.sin(), small * b.sin()]);
-            m.normals.push([b.cos() * a.cos(), b.cos() * a.sin(), b.sin()]);
+            m.positions
+                .push([r * a.cos(), r * a.sin(), small * b.sin()]);
+            m.normals
+                .push([b.cos() * a.cos(), b.cos() * a.sin(), b.sin()]);
         }
     }
     let at = |i: usize, j: usize| ((i % nu) * nv + j % nv) as u32;
