@@ -180,7 +180,7 @@ fn every_part_is_closed_and_its_area_and_volume_are_the_manifests() {
                 let bbox = seq(field(entry, "bbox"));
                 for (k, corner) in bbox.iter().enumerate() {
                     let c: Vec<f64> = seq(corner).iter().map(num).collect();
-                    for axis in 0..3 {
+                    for (axis, reported) in c.iter().enumerate() {
                         let xs = (0..part.local.len()).map(|v| part.position(v as u32)[axis]);
                         let x = if k == 0 {
                             xs.fold(f64::INFINITY, f64::min)
@@ -188,7 +188,7 @@ fn every_part_is_closed_and_its_area_and_volume_are_the_manifests() {
                             xs.fold(f64::NEG_INFINITY, f64::max)
                         };
                         assert!(
-                            (x - c[axis]).abs() <= tol / 2.0 + delta + 1e-12,
+                            (x - reported).abs() <= tol / 2.0 + delta + 1e-12,
                             "{what}: bbox {bbox:?}, measured {x} on axis {axis}"
                         );
                     }
