@@ -210,14 +210,9 @@ fn a_cut_by_a_cylinder_ends_exactly_on_its_radius() {
     let (hw, fw) = cut::sides(&x, &x, &zone, true).unwrap();
     for (side, p) in [(Side::Hanging, hw), (Side::Foot, fw)] {
         closed_with_positive_volume(&p.mesh, side.short());
-        let radii: Vec<f64> = p.border.iter().map(|(b, _)| b[0].hypot(b[1])).collect();
         let target = if side == Side::Hanging { r + h } else { r - h };
-        for rho in &radii {
-            assert!(
-                (rho - target).abs() <= 1e-9 * r,
-                "{side:?}: radius {rho}, expected {target}"
-            );
-        }
+        border_on(&p.border, |b| (b[0].hypot(b[1]) - target).abs() <= 1e-9 * r)
+            .unwrap_or_else(|e| panic!("{side:?}: {e}, expected radius {target}"));
     }
 }
 
@@ -231,8 +226,8 @@ fn zero_thickness_cut_of_an_open_surface_keeps_it_open_on_the_plane() {
     let (hw, fw) = cut::sides(&x, &x, &zone, false).unwrap();
     let area = hw.mesh.area() + fw.mesh.area();
     assert!((area - x.area()).abs() <= 1e-9 * x.area());
-    for (b, _) in hw.border.iter().chain(&fw.border) {
-        assert!((b[0] - 50.0).abs() <= 1e-9);
+    for p in [&hw, &fw] {
+        border_on(&p.border, |b| (b[0] - 50.0).abs() <= 1e-9).unwrap();
     }
 }
 
@@ -373,4 +368,73 @@ fn a_mesh_that_is_not_closed_cannot_be_capped() {
         ),
         "{e:?}"
     );
+}
+
+/// Every border point passes `on`, and there is a border: a loop over an
+/// empty border would pass whatever the cut did.
+fn border_on<T>(border: &[([f64; 3], T)], on: impl Fn([f64; 3]) -> bool) -> Result<(), String> {
+    if border.is_empty() {
+        return Err("the cut left no border".into());
+    }
+    match border.iter().find(|(b, _)| !on(*b)) {
+        Some((b, _)) => Err(format!("border point {b:?} is off the face")),
+        None => Ok(()),
+    }
+}
+
+#[test]
+fn the_border_check_fails_on_an_empty_border() {
+    let empty: Vec<([f64; 3], ())> = Vec::new();
+    // The old loop, `for b in border { assert!(on(b)) }`, passed this.
+    assert!(border_on(&empty, |_| true).is_err());
+    assert!(border_on(&[([50.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_ok());
+    assert!(border_on(&[([51.0, 0.0, 0.0], ())], |b| b[0] == 50.0).is_err());
+}
+
+/// E0711, which no model input is known to produce now (the model
+/// tests/inputs/interact/abut-near-edge.fault once did), rendered the way
+/// the build reports it (src/build/interact.rs `cut_failed`): an error at
+/// the relation, the cut's own error as its label, and a non-zero exit's
+/// worth of severity.
+#[test]
+fn a_cut_that_cannot_be_capped_reports_e0711_at_the_relation() {
+    use faultline::diag::{self, codes, Diagnostic, Span};
+    let y = wall();
+    let grid = y.grid(8, 8, true);
+    let proj = Projector::new(&y, &grid);
+    let zone = zone(&proj, 1.0);
+    let mut x = dipping_body(2.0);
+    let k = x
+        .triangles
+        .iter()
+        .position(|t| {
+            let xs = t.map(|v| x.positions[v as usize][0]);
+            xs.iter().any(|&c| c < 51.0) && xs.iter().any(|&c| c > 51.0)
+        })
+        .unwrap();
+    x.triangles.remove(k);
+    let Err(e) = cut::sides(&x, &x, &zone, true) else {
+        panic!("an open mesh cannot be capped");
+    };
+    let src = "fault x { thickness 2; }\nfault y { thickness 2; }\ny cuts x small;\n";
+    let at = src.find("y cuts x").unwrap();
+    let span = Span {
+        start: at,
+        end: at + "y cuts x small".len(),
+    };
+    let d = Diagnostic::error(codes::CUT_FAILED, "`y cuts x` cannot be built")
+        .primary(span, e.to_string());
+    assert!(diag::has_errors(std::slice::from_ref(&d)));
+    let human = diag::render_human(std::slice::from_ref(&d), "m.fault", src, false);
+    assert!(
+        human.contains("error[E0711]: `y cuts x` cannot be built"),
+        "{human}"
+    );
+    assert!(
+        human.contains("m.fault:3:1"),
+        "located at the relation:\n{human}"
+    );
+    assert!(human.contains(&e.to_string()), "{human}");
+    let json = diag::render_json(std::slice::from_ref(&d), "m.fault", src);
+    assert!(json.contains("\"E0711\""), "{json}");
 }
