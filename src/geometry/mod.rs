@@ -7,13 +7,16 @@ mod cdt;
 pub mod clip;
 pub mod cut;
 pub mod foot;
+pub mod inside;
 pub mod intersect;
 pub mod mesh;
 pub mod nurbs;
+pub mod overlap;
 pub mod sampled;
 pub mod section;
 pub mod trace;
 pub mod vec3;
+pub mod weld;
 pub mod zone;
 
 /// Hash maps and sets keyed by vertex ids and position bits, on the hot paths

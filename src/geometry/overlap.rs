@@ -1,0 +1,489 @@
+//! How far two closed parts run into each other: the volume they share, how
+//! deep one's surface reaches into the other, the area where they meet, and
+//! a representative place. The final validity check of a network
+//! ([`overlapping_parts`]) measures every pair of parts of different faults
+//! whose boxes meet; see docs/validity.md.
+//!
+//! # The measure
+//! The boundary of A ∩ B is A's surface inside B plus B's surface inside A,
+//! so by the divergence theorem V(A ∩ B) = 1/3 of the flux of (x - c) through
+//! those pieces. Each triangle of A whose box meets a triangle of B is cut
+//! into convex cells by the planes of the triangles of B it actually meets
+//! ([`triangles_intersect`], exact): every intersection segment lies on a
+//! cell boundary, so each cell is wholly inside, outside or on B, decided at
+//! its centre by ray parity ([`contains`]). Triangles no box of B meets are
+//! classified a connected group at a time (their shared edges cannot cross
+//! B). The volume is therefore exact for polyhedra (convex or not) up to
+//! rounding, except for cells thinner than the offset used to tell a cell on
+//! B's surface from one beside it (about 1e-9 of the pair's size).
+//!
+//! A face of A lying on a face of B (a junction) is in A ∩ B's boundary only
+//! when both face the same way, and then once: A's copy counts, B's does not.
+//! Such faces count towards the contact area, which is the mean of the area
+//! of A's surface in or on B and of B's in or on A (the area of the
+//! interface: for two slabs overlapping by a thin sheet, its face).
+//!
+//! The depth is the largest distance to B's surface of a point of A's
+//! surface inside B (and the other way round), sampled at the corners and
+//! centres of the inside cells: exact when it is reached at a corner (boxes,
+//! any convex pair), a lower bound otherwise.
+
+use rayon::prelude::*;
+
+use super::bvh::{Aabb, Bvh};
+use super::inside::{contains, distance_to_surface};
+use super::intersect::triangles_intersect;
+use super::mesh::TriMesh;
+use super::vec3::{add, cross, dot, norm, scale, sub, unit};
+
+type P = [f64; 3];
+
+/// Most cells one triangle is cut into; past it the remaining planes are
+/// ignored (a triangle meeting that many others is a tangle, not a junction,
+/// and its error is at most its own area times its size).
+const MAX_CELLS: usize = 4096;
+
+/// What [`measure`] finds for a pair of parts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Overlap {
+    /// Volume of A ∩ B.
+    pub volume: f64,
+    /// Largest distance from a point of one surface inside the other part
+    /// to that part's surface.
+    pub depth: f64,
+    /// Area of the interface: the mean of A's surface area in or on B and
+    /// B's in or on A.
+    pub contact_area: f64,
+    /// The deepest point found (on the surface of the part it belongs to);
+    /// the centre of the contact if nothing lies inside.
+    pub at: P,
+}
+
+impl Overlap {
+    /// Whether the parts overlap by more than coincident faces within
+    /// `tolerance` would: volume above `tolerance` times the contact area and
+    /// depth above `tolerance`.
+    pub fn exceeds(&self, tolerance: f64) -> bool {
+        self.depth > tolerance && self.volume > tolerance * self.contact_area
+    }
+}
+
+/// A mesh that is not a closed surface cannot be measured (it has no inside).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotClosed {
+    /// Edges (welded by exact position) used by one triangle.
+    pub boundary_edges: usize,
+    /// Edges used by three or more.
+    pub non_manifold_edges: usize,
+}
+
+impl std::fmt::Display for NotClosed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "not a closed surface: {} open edges, {} edges shared by more than two triangles",
+            self.boundary_edges, self.non_manifold_edges
+        )
+    }
+}
+
+/// A closed mesh ready to be measured: its tree and which triangle lies
+/// across each edge.
+#[derive(Debug)]
+pub struct Solid<'a> {
+    pub mesh: &'a TriMesh,
+    pub bvh: Bvh,
+    /// For triangle t, the triangles across its edges (v0 v1, v1 v2, v2 v0).
+    across: Vec<[u32; 3]>,
+}
+
+impl<'a> Solid<'a> {
+    /// The solid of a closed mesh (vertices welded by exact position, as
+    /// rim copies are), or why it is not one.
+    pub fn new(mesh: &'a TriMesh) -> Result<Solid<'a>, NotClosed> {
+        let across = neighbours(mesh)?;
+        Ok(Solid {
+            mesh,
+            bvh: Bvh::new(mesh),
+            across,
+        })
+    }
+
+    fn corners(&self, t: u32) -> [P; 3] {
+        self.mesh.triangles[t as usize].map(|v| self.mesh.positions[v as usize])
+    }
+}
+
+/// Triangles across each edge, edges welded by exact position bits.
+fn neighbours(mesh: &TriMesh) -> Result<Vec<[u32; 3]>, NotClosed> {
+    let n = mesh.positions.len();
+    let mut bad = NotClosed {
+        boundary_edges: 0,
+        non_manifold_edges: 0,
+    };
+    if mesh.triangles.is_empty() || mesh.triangles.iter().flatten().any(|&v| v as usize >= n) {
+        bad.boundary_edges = mesh.triangles.len().max(1);
+        return Err(bad);
+    }
+    let key = |v: u32| mesh.positions[v as usize].map(|x| (x + 0.0).to_bits());
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    order.sort_unstable_by_key(|&v| (key(v), v));
+    let mut id = vec![0u32; n];
+    for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
+        for &v in run {
+            id[v as usize] = run[0];
+        }
+    }
+    // (lo, hi, triangle, which edge of it)
+    let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(mesh.triangles.len() * 3);
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let w = tri.map(|v| id[v as usize]);
+        for e in 0..3 {
+            let (a, b) = (w[e], w[(e + 1) % 3]);
+            if a != b {
+                edges.push((a.min(b), a.max(b), t as u32, e as u8));
+            }
+        }
+    }
+    edges.sort_unstable();
+    let mut across = vec![[u32::MAX; 3]; mesh.triangles.len()];
+    for uses in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        match uses {
+            [x, y] => {
+                across[x.2 as usize][x.3 as usize] = y.2;
+                across[y.2 as usize][y.3 as usize] = x.2;
+            }
+            [_] => bad.boundary_edges += 1,
+            _ => bad.non_manifold_edges += 1,
+        }
+    }
+    if bad.boundary_edges + bad.non_manifold_edges > 0 {
+        return Err(bad);
+    }
+    Ok(across)
+}
+
+/// What one surface contributes: its pieces inside the other solid.
+#[derive(Default)]
+struct Side {
+    six_volume: f64,
+    area_in_or_on: f64,
+    depth: f64,
+    at: Option<P>,
+}
+
+impl Side {
+    /// Adds a piece (corners relative to `centre`) lying inside or on the other.
+    fn add_piece(&mut self, poly: &[P], counts: bool) {
+        for i in 1..poly.len().saturating_sub(1) {
+            let g = cross(sub(poly[i], poly[0]), sub(poly[i + 1], poly[0]));
+            self.area_in_or_on += norm(g) / 2.0;
+            if counts {
+                self.six_volume += dot(poly[0], g);
+            }
+        }
+    }
+
+    fn sample(&mut self, other: &Solid, p: P) {
+        if let Some((d, _)) = distance_to_surface(other.mesh, &other.bvh, p) {
+            if d > self.depth || self.at.is_none() {
+                self.depth = d;
+                self.at = Some(p);
+            }
+        }
+    }
+}
+
+/// Where a cell lies relative to the other solid.
+#[derive(PartialEq)]
+enum Place {
+    Inside,
+    Outside,
+    /// On its surface, facing the same way.
+    OnSame,
+    /// On its surface, facing the other way.
+    OnOpposite,
+}
+
+/// Classifies a point of a surface with unit normal `n` by the two points
+/// `eps` to either side of it.
+fn place(other: &Solid, p: P, n: P, eps: f64) -> Place {
+    let behind = contains(other.mesh, &other.bvh, sub(p, scale(n, eps)));
+    let ahead = contains(other.mesh, &other.bvh, add(p, scale(n, eps)));
+    match (behind, ahead) {
+        (true, true) => Place::Inside,
+        (false, false) => Place::Outside,
+        (true, false) => Place::OnSame,
+        (false, true) => Place::OnOpposite,
+    }
+}
+
+/// Splits convex polygon `poly` by the plane through `o` with normal `n`.
+fn split(poly: &[P], o: P, n: P, eps: f64) -> Option<(Vec<P>, Vec<P>)> {
+    let s: Vec<f64> = poly.iter().map(|&p| dot(sub(p, o), n)).collect();
+    let s: Vec<f64> = s.iter().map(|&x| if x.abs() <= eps { 0.0 } else { x }).collect();
+    if s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0) {
+        return None;
+    }
+    let (mut neg, mut pos) = (Vec::new(), Vec::new());
+    for i in 0..poly.len() {
+        let j = (i + 1) % poly.len();
+        let (p, q, sp, sq) = (poly[i], poly[j], s[i], s[j]);
+        if sp <= 0.0 {
+            neg.push(p);
+        }
+        if sp >= 0.0 {
+            pos.push(p);
+        }
+        if (sp < 0.0 && sq > 0.0) || (sp > 0.0 && sq < 0.0) {
+            let x = add(p, scale(sub(q, p), sp / (sp - sq)));
+            neg.push(x);
+            pos.push(x);
+        }
+    }
+    Some((neg, pos))
+}
+
+/// The cells of triangle `tri` (relative to `centre`) cut by the planes of
+/// the other's triangles `hits` (which meet it).
+fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Vec<Vec<P>> {
+    let mut out = vec![tri.to_vec()];
+    let tn = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+    for &h in hits {
+        let c = other.corners(h).map(|p| sub(p, centre));
+        let Some(n) = unit(cross(sub(c[1], c[0]), sub(c[2], c[0]))) else {
+            continue;
+        };
+        if unit(tn).is_some_and(|u| norm(cross(u, n)) < 1e-12) || out.len() >= MAX_CELLS {
+            continue; // coplanar: no line to cut along
+        }
+        let mut next = Vec::with_capacity(out.len() + 2);
+        for poly in out {
+            match split(&poly, c[0], n, eps) {
+                Some((a, b)) => {
+                    next.push(a);
+                    next.push(b);
+                }
+                None => next.push(poly),
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+fn centroid(poly: &[P]) -> P {
+    let s = poly.iter().fold([0.0; 3], |s, &p| add(s, p));
+    scale(s, 1.0 / poly.len() as f64)
+}
+
+/// The pieces of `x`'s surface inside or on `y`. `keep_same`: whether a face
+/// of `x` on a face of `y` facing the same way is part of the intersection's
+/// boundary (true for exactly one of the two sides).
+fn side(x: &Solid, y: &Solid, keep_same: bool, centre: P, eps: f64) -> Side {
+    let mut out = Side::default();
+    let Some(yroot) = y.bvh.root() else {
+        return out;
+    };
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    x.bvh
+        .overlapping_pairs(x.mesh, &y.bvh, y.mesh, |i, j| pairs.push((i, j)));
+    pairs.sort_unstable();
+    let nt = x.mesh.triangles.len();
+    let mut crossed = vec![false; nt];
+    for &(i, _) in &pairs {
+        crossed[i as usize] = true;
+    }
+    let rel = |t: u32| x.corners(t).map(|p| sub(p, centre));
+    // Triangles some box of y meets: cut into cells.
+    for run in pairs.chunk_by(|a, b| a.0 == b.0) {
+        let t = run[0].0;
+        let tri = x.corners(t);
+        let hits: Vec<u32> = run
+            .iter()
+            .map(|&(_, j)| j)
+            .filter(|&j| triangles_intersect(tri, y.corners(j)))
+            .collect();
+        let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
+            continue;
+        };
+        for cell in cells(rel(t), y, &hits, centre, eps) {
+            let c = add(centroid(&cell), centre);
+            let place = place(y, c, n, eps);
+            if place == Place::Outside {
+                continue;
+            }
+            out.add_piece(&cell, place == Place::Inside || (place == Place::OnSame && keep_same));
+            if place == Place::Inside {
+                out.sample(y, c);
+                for &p in &cell {
+                    out.sample(y, add(p, centre));
+                }
+            }
+        }
+    }
+    // The other triangles, a connected group at a time.
+    let mut group = vec![u32::MAX; nt];
+    let mut stack = Vec::new();
+    for start in 0..nt {
+        if crossed[start] || group[start] != u32::MAX {
+            continue;
+        }
+        let mut members = vec![start as u32];
+        group[start] = start as u32;
+        stack.push(start as u32);
+        let mut may_be_inside = true;
+        while let Some(t) = stack.pop() {
+            let tb = Aabb::of_points(&x.corners(t));
+            // A triangle reaching out of y's box is outside y, and so is
+            // its whole group (no shared edge of it crosses y).
+            may_be_inside &= (0..3).all(|k| tb.lo[k] >= yroot.lo[k] && tb.hi[k] <= yroot.hi[k]);
+            for &u in &x.across[t as usize] {
+                if !crossed[u as usize] && group[u as usize] == u32::MAX {
+                    group[u as usize] = start as u32;
+                    members.push(u);
+                    stack.push(u);
+                }
+            }
+        }
+        if !may_be_inside || !contains(y.mesh, &y.bvh, centroid(&x.corners(start as u32))) {
+            continue;
+        }
+        members.sort_unstable();
+        let mut vertices: Vec<u32> = Vec::with_capacity(members.len() * 3);
+        for &t in &members {
+            out.add_piece(&rel(t), true);
+            vertices.extend(x.mesh.triangles[t as usize]);
+        }
+        vertices.sort_unstable();
+        vertices.dedup();
+        for v in vertices {
+            out.sample(y, x.mesh.positions[v as usize]);
+        }
+    }
+    out
+}
+
+/// The overlap of two closed solids (parts of different faults).
+pub fn measure(a: &Solid, b: &Solid) -> Overlap {
+    let (Some(ra), Some(rb)) = (a.bvh.root(), b.bvh.root()) else {
+        return Overlap::default();
+    };
+    if !ra.overlaps(&rb) {
+        return Overlap::default();
+    }
+    let lo = [0, 1, 2].map(|k| ra.lo[k].max(rb.lo[k]));
+    let hi = [0, 1, 2].map(|k| ra.hi[k].min(rb.hi[k]));
+    let centre = [0, 1, 2].map(|k| (lo[k] + hi[k]) / 2.0);
+    let size = (0..3)
+        .map(|k| (ra.hi[k] - ra.lo[k]).max(rb.hi[k] - rb.lo[k]))
+        .fold(0.0, f64::max);
+    let far = ra.lo.iter().chain(&ra.hi).fold(0.0f64, |m, x| m.max(x.abs()));
+    let eps = (1e-9 * size).max(1e-12 * far);
+    let sa = side(a, b, true, centre, eps);
+    let sb = side(b, a, false, centre, eps);
+    let (da, db) = (sa.depth, sb.depth);
+    let at = if da >= db { sa.at } else { sb.at }.unwrap_or(centre);
+    Overlap {
+        volume: ((sa.six_volume + sb.six_volume) / 6.0).max(0.0),
+        depth: da.max(db),
+        contact_area: (sa.area_in_or_on + sb.area_in_or_on) / 2.0,
+        at,
+    }
+}
+
+/// One pair found by [`overlapping_parts`]: indices into its `parts`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PartOverlap {
+    pub a: usize,
+    pub b: usize,
+    pub overlap: Overlap,
+}
+
+/// The result of [`overlapping_parts`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NetworkOverlaps {
+    /// Pairs whose overlap [`exceeds`](Overlap::exceeds) the tolerance,
+    /// largest volume first (ties by indices).
+    pub overlaps: Vec<PartOverlap>,
+    /// Parts that are not closed and so were not measured, by index.
+    pub not_closed: Vec<(usize, NotClosed)>,
+    /// Pairs of parts of different faults whose boxes meet: those measured.
+    pub candidate_pairs: usize,
+}
+
+/// Every pair of parts of different faults (`(fault, mesh)`; the fault is
+/// any id) whose overlap exceeds `tolerance` (see [`Overlap::exceeds`]).
+/// Pairs whose boxes do not meet cost a box test; the rest are measured in
+/// parallel, each on one thread, so the result is the same on any number.
+pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> NetworkOverlaps {
+    let boxes: Vec<Option<Aabb>> = parts
+        .iter()
+        .map(|(_, m)| m.bounding_box().map(|(lo, hi)| Aabb { lo, hi }))
+        .collect();
+    let pairs = candidate_pairs(parts, &boxes);
+    let mut wanted = vec![false; parts.len()];
+    for &(i, j) in &pairs {
+        wanted[i] = true;
+        wanted[j] = true;
+    }
+    let solids: Vec<Option<Result<Solid, NotClosed>>> = parts
+        .par_iter()
+        .zip(&wanted)
+        .map(|((_, m), &w)| w.then(|| Solid::new(m)))
+        .collect();
+    let not_closed = solids
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| match s {
+            Some(Err(e)) => Some((i, *e)),
+            _ => None,
+        })
+        .collect();
+    let mut overlaps: Vec<PartOverlap> = pairs
+        .par_iter()
+        .filter_map(|&(i, j)| {
+            let (Some(Ok(a)), Some(Ok(b))) = (&solids[i], &solids[j]) else {
+                return None;
+            };
+            let overlap = measure(a, b);
+            overlap
+                .exceeds(tolerance)
+                .then_some(PartOverlap { a: i, b: j, overlap })
+        })
+        .collect();
+    overlaps.sort_by(|x, y| {
+        y.overlap
+            .volume
+            .total_cmp(&x.overlap.volume)
+            .then((x.a, x.b).cmp(&(y.a, y.b)))
+    });
+    NetworkOverlaps {
+        overlaps,
+        not_closed,
+        candidate_pairs: pairs.len(),
+    }
+}
+
+/// Pairs `(i, j)`, `i < j`, of parts of different faults whose boxes meet,
+/// sorted: a sweep along x.
+fn candidate_pairs(parts: &[(usize, &TriMesh)], boxes: &[Option<Aabb>]) -> Vec<(usize, usize)> {
+    let mut order: Vec<usize> = (0..parts.len()).filter(|&i| boxes[i].is_some()).collect();
+    let lo_x = |i: usize| boxes[i].map_or(0.0, |b| b.lo[0]);
+    order.sort_by(|&i, &j| lo_x(i).total_cmp(&lo_x(j)).then(i.cmp(&j)));
+    let mut pairs = Vec::new();
+    for (k, &i) in order.iter().enumerate() {
+        let Some(bi) = boxes[i] else { continue };
+        for &j in &order[k + 1..] {
+            let Some(bj) = boxes[j] else { continue };
+            if bj.lo[0] > bi.hi[0] {
+                break;
+            }
+            if parts[i].0 != parts[j].0 && bi.overlaps(&bj) {
+                pairs.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
