@@ -11,12 +11,17 @@ use faultline::geometry::overlap::overlapping_parts;
 #[path = "support/generate.rs"]
 mod generate;
 
-fn network(src: &str) -> Network {
+/// The built network; prints how long the build took, to set the check's
+/// cost against (the issue asks for at most about a fifth).
+fn network(label: &str, src: &str) -> Network {
+    let start = std::time::Instant::now();
     let (checked, _) = faultline::check(src);
     let checked = checked.expect("model checks");
-    faultline::build::build(&checked, &mut faultline::build::Timings::default())
+    let net = faultline::build::build(&checked, &mut faultline::build::Timings::default())
         .expect("model builds")
-        .network
+        .network;
+    eprintln!("{label}: built in {:.3} s", start.elapsed().as_secs_f64());
+    net
 }
 
 fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
@@ -32,7 +37,7 @@ fn bench_check(c: &mut Criterion) {
     g.sample_size(10);
     for name in ["paper-network", "powerhouse"] {
         let path = format!("{}/examples/{name}.fault", env!("CARGO_MANIFEST_DIR"));
-        let net = network(&std::fs::read_to_string(path).expect("example"));
+        let net = network(name, &std::fs::read_to_string(path).expect("example"));
         let parts = solid_parts(&net);
         g.bench_with_input(BenchmarkId::from_parameter(name), &parts, |b, p| {
             b.iter(|| black_box(overlapping_parts(p, net.info.tolerance).overlaps.len()))
@@ -44,7 +49,7 @@ fn bench_check(c: &mut Criterion) {
         seed: 11,
         relations: true,
     });
-    let net = network(&src);
+    let net = network("generated-1000", &src);
     let parts = solid_parts(&net);
     g.bench_with_input(BenchmarkId::from_parameter("generated-1000"), &parts, |b, p| {
         b.iter(|| black_box(overlapping_parts(p, net.info.tolerance).overlaps.len()))
