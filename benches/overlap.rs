@@ -28,7 +28,12 @@ fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
     net.parts
         .iter()
         .filter(|p| p.thickness > 0.0)
-        .map(|p| (net.order.iter().position(|f| *f == p.fault).unwrap_or(0), &p.mesh))
+        .map(|p| {
+            (
+                net.order.iter().position(|f| *f == p.fault).unwrap_or(0),
+                &p.mesh,
+            )
+        })
         .collect()
 }
 
@@ -51,9 +56,11 @@ fn bench_check(c: &mut Criterion) {
     });
     let net = network("generated-1000", &src);
     let parts = solid_parts(&net);
-    g.bench_with_input(BenchmarkId::from_parameter("generated-1000"), &parts, |b, p| {
-        b.iter(|| black_box(overlapping_parts(p, net.info.tolerance).overlaps.len()))
-    });
+    g.bench_with_input(
+        BenchmarkId::from_parameter("generated-1000"),
+        &parts,
+        |b, p| b.iter(|| black_box(overlapping_parts(p, net.info.tolerance).overlaps.len())),
+    );
     g.finish();
 }
 

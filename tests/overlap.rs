@@ -84,9 +84,17 @@ fn the_hexahedra_are_closed_and_outward() {
 /// its surface; at world coordinates too, and with different grids.
 #[test]
 fn boxes_overlapping_by_a_known_box() {
-    for (offset, na, nb) in [([0.0; 3], 1, 1), ([0.0; 3], 3, 2), ([4.0e5, 2.5e6, 120.0], 2, 5)] {
+    for (offset, na, nb) in [
+        ([0.0; 3], 1, 1),
+        ([0.0; 3], 3, 2),
+        ([4.0e5, 2.5e6, 120.0], 2, 5),
+    ] {
         let a = cuboid(offset, shifted([2.0; 3], offset), na);
-        let b = cuboid(shifted([1.5, 1.0, 0.5], offset), shifted([4.0; 3], offset), nb);
+        let b = cuboid(
+            shifted([1.5, 1.0, 0.5], offset),
+            shifted([4.0; 3], offset),
+            nb,
+        );
         let (sa, sb) = (Solid::new(&a).unwrap(), Solid::new(&b).unwrap());
         for o in [measure(&sa, &sb), measure(&sb, &sa)] {
             assert!(close(o.volume, 0.75, 1e-9), "{offset:?} {na} {nb}: {o:?}");
@@ -158,7 +166,13 @@ fn slabs_crossing_at_an_angle() {
 }
 
 fn tetrahedron(o: P, size: f64) -> TriMesh {
-    let p = [[0.0; 3], [size, 0.0, 0.0], [0.0, size, 0.0], [0.0, 0.0, size]].map(|q| shifted(q, o));
+    let p = [
+        [0.0; 3],
+        [size, 0.0, 0.0],
+        [0.0, size, 0.0],
+        [0.0, 0.0, size],
+    ]
+    .map(|q| shifted(q, o));
     TriMesh {
         positions: p.to_vec(),
         normals: vec![[0.0, 0.0, 1.0]; 4],
@@ -177,7 +191,10 @@ fn a_tetrahedron_pair() {
     let o = measure(&Solid::new(&a).unwrap(), &Solid::new(&b).unwrap());
     assert!(close(o.volume, 0.125 / 6.0, 1e-12), "{o:?}");
     assert!(close(o.depth, 0.5 / 3f64.sqrt(), 1e-12), "{o:?}");
-    assert!(close(o.at[0], 0.5, 1e-12) && close(o.at[2], 0.5, 1e-12), "{o:?}");
+    assert!(
+        close(o.at[0], 0.5, 1e-12) && close(o.at[2], 0.5, 1e-12),
+        "{o:?}"
+    );
 }
 
 /// A mesh with a hole has no inside: it is refused, and the network check
@@ -187,13 +204,20 @@ fn a_mesh_with_a_hole_is_refused() {
     let mut open = cuboid([0.0; 3], [1.0; 3], 2);
     open.triangles.pop();
     let err = Solid::new(&open).unwrap_err();
-    assert_eq!(err.boundary_edges, open.topology().boundary_edges, "{err:?}");
+    assert_eq!(
+        err.boundary_edges,
+        open.topology().boundary_edges,
+        "{err:?}"
+    );
     assert_eq!(err.boundary_edges, 3);
     let (a, b) = (cuboid([0.5; 3], [2.0; 3], 1), cuboid([1.5; 3], [3.0; 3], 1));
     let found = overlapping_parts(&[(0, &open), (1, &a), (2, &b)], 1e-3);
     assert_eq!(found.not_closed.len(), 1);
     assert_eq!(found.not_closed[0].0, 0);
-    assert_eq!(found.candidate_pairs, 2, "the open box does not reach the third");
+    assert_eq!(
+        found.candidate_pairs, 2,
+        "the open box does not reach the third"
+    );
     assert_eq!(found.overlaps.len(), 1);
     assert_eq!((found.overlaps[0].a, found.overlaps[0].b), (1, 2));
     assert!(close(found.overlaps[0].overlap.volume, 0.125, 1e-12));
@@ -211,8 +235,11 @@ fn the_network_check_compares_different_faults_only_and_sorts() {
     ];
     let parts: Vec<(usize, &TriMesh)> = vec![(7, &m[0]), (7, &m[1]), (8, &m[2]), (9, &m[3])];
     let found = overlapping_parts(&parts, 1e-3);
-    let pairs: Vec<(usize, usize, f64)> =
-        found.overlaps.iter().map(|o| (o.a, o.b, o.overlap.volume)).collect();
+    let pairs: Vec<(usize, usize, f64)> = found
+        .overlaps
+        .iter()
+        .map(|o| (o.a, o.b, o.overlap.volume))
+        .collect();
     assert_eq!(pairs.len(), 2, "{pairs:?}");
     assert_eq!((pairs[0].0, pairs[0].1), (1, 2));
     assert!(close(pairs[0].2, 1.5f64.powi(3), 1e-12));
@@ -220,8 +247,7 @@ fn the_network_check_compares_different_faults_only_and_sorts() {
     assert!(close(pairs[1].2, 0.125, 1e-12));
     let reversed: Vec<(usize, &TriMesh)> = parts.iter().rev().copied().collect();
     let again = overlapping_parts(&reversed, 1e-3);
-    let back: Vec<(usize, usize)> =
-        again.overlaps.iter().map(|o| (3 - o.b, 3 - o.a)).collect();
+    let back: Vec<(usize, usize)> = again.overlaps.iter().map(|o| (3 - o.b, 3 - o.a)).collect();
     assert_eq!(back, vec![(1, 2), (0, 2)]);
 }
 
@@ -233,7 +259,12 @@ fn the_f32_weld_report_and_its_repair() {
     let o = [4.0e5, 2.5e6, 100.0];
     for (m_off, bad_edges, zero) in [([1e-9, 1e-9, 1.0], 2, 2), ([0.5, 1e-9, 1.0], 0, 1)] {
         let mut mesh = cuboid(o, shifted([1.0; 3], o), 1);
-        let corner = |p: P| mesh.positions.iter().position(|q| *q == shifted(p, o)).unwrap() as u32;
+        let corner = |p: P| {
+            mesh.positions
+                .iter()
+                .position(|q| *q == shifted(p, o))
+                .unwrap() as u32
+        };
         let (v4, v5, v6, v7) = (
             corner([0.0, 0.0, 1.0]),
             corner([1.0, 0.0, 1.0]),
@@ -248,10 +279,12 @@ fn the_f32_weld_report_and_its_repair() {
         let m = (mesh.positions.len() - 1) as u32;
         if m_off[0] < 0.1 {
             // m inside the top face next to corner 4: a fan around it.
-            mesh.triangles.extend([[m, v4, v5], [m, v5, v7], [m, v7, v6], [m, v6, v4]]);
+            mesh.triangles
+                .extend([[m, v4, v5], [m, v5, v7], [m, v7, v6], [m, v6, v4]]);
         } else {
             // m just inside the top face off edge 4-5, and the sliver 4 5 m.
-            mesh.triangles.extend([[v4, m, v6], [m, v5, v7], [m, v7, v6], [v4, v5, m]]);
+            mesh.triangles
+                .extend([[v4, m, v6], [m, v5, v7], [m, v7, v6], [v4, v5, m]]);
         }
         assert!(mesh.topology_welded().boundary_edges == 0, "closed in f64");
         assert!(mesh.topology_welded().non_manifold_edges == 0);
@@ -261,7 +294,10 @@ fn the_f32_weld_report_and_its_repair() {
         assert_eq!(report.zero_area.len(), zero, "{report:?}");
         assert!(!report.is_closed_manifold());
         for z in &report.zero_area {
-            assert!((0..3).all(|k| (z.at[k] - o[k]).abs() <= 1.0 + 1e-6), "located: {z:?}");
+            assert!(
+                (0..3).all(|k| (z.at[k] - o[k]).abs() <= 1.0 + 1e-6),
+                "located: {z:?}"
+            );
         }
         // Close to the origin f32 has the digits: the same mesh is fine.
         let local = f32_report(&mesh, o);
@@ -288,7 +324,10 @@ fn built(name: &str) -> Network {
 /// manifold3d, exact mesh booleans on the glb's f32 positions) reported on
 /// an example as built by main on 2026-12-17: tests/data/part-overlaps/.
 fn reported_overlaps(name: &str) -> Vec<(String, String, f64)> {
-    let path = format!("{}/tests/data/part-overlaps/{name}.txt", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/tests/data/part-overlaps/{name}.txt",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
@@ -307,7 +346,12 @@ fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
     net.parts
         .iter()
         .filter(|p| p.thickness > 0.0)
-        .map(|p| (net.order.iter().position(|f| *f == p.fault).unwrap(), &p.mesh))
+        .map(|p| {
+            (
+                net.order.iter().position(|f| *f == p.fault).unwrap(),
+                &p.mesh,
+            )
+        })
         .collect()
 }
 
@@ -326,7 +370,11 @@ fn the_check_agrees_with_an_exact_boolean_on_the_examples() {
         let solid: Vec<&faultline::build::network::Part> =
             net.parts.iter().filter(|p| p.thickness > 0.0).collect();
         let found = overlapping_parts(&solid_parts(&net), tolerance);
-        assert!(found.not_closed.is_empty(), "{name}: {:?}", found.not_closed);
+        assert!(
+            found.not_closed.is_empty(),
+            "{name}: {:?}",
+            found.not_closed
+        );
         let reported = reported_overlaps(name);
         assert_eq!(reported.len(), expected, "{name}");
         let mut hits = 0;

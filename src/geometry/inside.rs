@@ -4,8 +4,8 @@
 //! another.
 
 use super::bvh::{Aabb, Bvh};
-use super::intersect::triangle_distance;
 use super::mesh::TriMesh;
+use super::vec3::{add, dist, dot, scale, sub};
 use robust::{orient3d, Coord3D};
 
 type P = [f64; 3];
@@ -107,26 +107,34 @@ fn parity(mesh: &TriMesh, bvh: &Bvh, p: P, q: P, pad: f64) -> Option<bool> {
 }
 
 /// Whether `p` lies inside the closed mesh (`bvh` built from it). A ray that
-/// grazes an edge, a corner or a face is discarded and the next direction
-/// tried; a point on the surface itself is undecided in every direction and
-/// counts as outside. Exact for the f64 coordinates given otherwise.
-pub fn contains(mesh: &TriMesh, bvh: &Bvh, p: P) -> bool {
-    let Some(root) = bvh.root() else {
-        return false;
-    };
+/// grazes an edge, a corner or a face plane is discarded and the next
+/// direction tried; `None` if every direction was, which (the tests being
+/// exact) means `p` lies on the surface, or on a face plane along every ray.
+pub fn classify(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<bool> {
+    let root = bvh.root()?;
     if !root.overlaps(&Aabb { lo: p, hi: p }) {
-        return false;
+        return Some(false);
     }
     let size = (0..3).map(|k| root.hi[k] - root.lo[k]).fold(0.0, f64::max);
-    let far = size * 2.0 + (0..3).map(|k| (p[k] - root.lo[k]).abs()).fold(0.0, f64::max);
-    let pad = 1e-9 * (size + root.hi.iter().chain(&root.lo).fold(0.0f64, |m, x| m.max(x.abs())));
-    for d in DIRECTIONS {
+    let far = size * 2.0
+        + (0..3)
+            .map(|k| (p[k] - root.lo[k]).abs())
+            .fold(0.0, f64::max);
+    let largest = root
+        .hi
+        .iter()
+        .chain(&root.lo)
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let pad = 1e-9 * (size + largest);
+    DIRECTIONS.iter().find_map(|d| {
         let q = [0, 1, 2].map(|k| p[k] + d[k] * far);
-        if let Some(odd) = parity(mesh, bvh, p, q, pad) {
-            return odd;
-        }
-    }
-    false
+        parity(mesh, bvh, p, q, pad)
+    })
+}
+
+/// [`classify`], a point on the surface counting as outside.
+pub fn contains(mesh: &TriMesh, bvh: &Bvh, p: P) -> bool {
+    classify(mesh, bvh, p).unwrap_or(false)
 }
 
 /// Distance from `p` to the mesh's surface and the closest point there, by
@@ -143,7 +151,8 @@ pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> 
         }
         if n.is_leaf() {
             for &t in &bvh.order[n.first as usize..(n.first + n.count) as usize] {
-                let (d, _, on) = triangle_distance([p, p, p], corners(mesh, t));
+                let on = closest_on_triangle(p, corners(mesh, t));
+                let d = dist(p, on);
                 if d < best.0 {
                     best = (d, on);
                 }
@@ -165,4 +174,48 @@ pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> 
         }
     }
     Some(best)
+}
+
+/// The point of triangle `t` closest to `p` (Ericson, Real-Time Collision
+/// Detection 5.1.5: by the Voronoi region of `p`), computed relative to
+/// `t[0]` so that world coordinates keep their digits.
+fn closest_on_triangle(p: P, t: [P; 3]) -> P {
+    let (a, b, c) = (t[0], t[1], t[2]);
+    let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
+    let (d1, d2) = (dot(ab, ap), dot(ac, ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = sub(p, b);
+    let (d3, d4) = (dot(ab, bp), dot(ac, bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return add(a, scale(ab, d1 / (d1 - d3)));
+    }
+    let cp = sub(p, c);
+    let (d5, d6) = (dot(ab, cp), dot(ac, cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return add(a, scale(ac, d2 / (d2 - d6)));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    }
+    let denom = va + vb + vc;
+    if denom == 0.0 || !denom.is_finite() {
+        // Degenerate (zero-area) triangle: the nearest of its corners.
+        return [a, b, c]
+            .into_iter()
+            .min_by(|x, y| dist(p, *x).total_cmp(&dist(p, *y)))
+            .unwrap_or(a);
+    }
+    let (v, w) = (vb / denom, vc / denom);
+    add(a, add(scale(ab, v), scale(ac, w)))
 }

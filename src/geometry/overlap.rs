@@ -31,7 +31,7 @@
 use rayon::prelude::*;
 
 use super::bvh::{Aabb, Bvh};
-use super::inside::{contains, distance_to_surface};
+use super::inside::{classify, contains, distance_to_surface};
 use super::intersect::triangles_intersect;
 use super::mesh::TriMesh;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit};
@@ -206,7 +206,8 @@ enum Place {
 }
 
 /// Classifies a point of a surface with unit normal `n` by the two points
-/// `eps` to either side of it.
+/// `eps` to either side of it (the point itself may be rounded off a face it
+/// lies on).
 fn place(other: &Solid, p: P, n: P, eps: f64) -> Place {
     let behind = contains(other.mesh, &other.bvh, sub(p, scale(n, eps)));
     let ahead = contains(other.mesh, &other.bvh, add(p, scale(n, eps)));
@@ -221,7 +222,10 @@ fn place(other: &Solid, p: P, n: P, eps: f64) -> Place {
 /// Splits convex polygon `poly` by the plane through `o` with normal `n`.
 fn split(poly: &[P], o: P, n: P, eps: f64) -> Option<(Vec<P>, Vec<P>)> {
     let s: Vec<f64> = poly.iter().map(|&p| dot(sub(p, o), n)).collect();
-    let s: Vec<f64> = s.iter().map(|&x| if x.abs() <= eps { 0.0 } else { x }).collect();
+    let s: Vec<f64> = s
+        .iter()
+        .map(|&x| if x.abs() <= eps { 0.0 } else { x })
+        .collect();
     if s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0) {
         return None;
     }
@@ -245,17 +249,24 @@ fn split(poly: &[P], o: P, n: P, eps: f64) -> Option<(Vec<P>, Vec<P>)> {
 }
 
 /// The cells of triangle `tri` (relative to `centre`) cut by the planes of
-/// the other's triangles `hits` (which meet it).
-fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Vec<Vec<P>> {
+/// the other's triangles `hits` (which meet it), and whether one of those
+/// lies in its plane (within `eps`): only then can a cell lie on the other's
+/// surface rather than beside it.
+fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> (Vec<Vec<P>>, bool) {
     let mut out = vec![tri.to_vec()];
-    let tn = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+    let mut on_face = false;
     for &h in hits {
         let c = other.corners(h).map(|p| sub(p, centre));
         let Some(n) = unit(cross(sub(c[1], c[0]), sub(c[2], c[0]))) else {
             continue;
         };
-        if unit(tn).is_some_and(|u| norm(cross(u, n)) < 1e-12) || out.len() >= MAX_CELLS {
-            continue; // coplanar: no line to cut along
+        if tri.iter().all(|&p| dot(sub(p, c[0]), n).abs() <= eps) {
+            on_face = true; // coplanar: no line to cut along
+            continue;
+        }
+        if out.len() >= MAX_CELLS {
+            on_face = true;
+            continue;
         }
         let mut next = Vec::with_capacity(out.len() + 2);
         for poly in out {
@@ -269,7 +280,7 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Vec<V
         }
         out = next;
     }
-    out
+    (out, on_face)
 }
 
 fn centroid(poly: &[P]) -> P {
@@ -307,16 +318,29 @@ fn side(x: &Solid, y: &Solid, keep_same: bool, centre: P, eps: f64) -> Side {
         let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
             continue;
         };
-        for cell in cells(rel(t), y, &hits, centre, eps) {
+        let corners = rel(t);
+        let (cells, on_face) = cells(corners, y, &hits, centre, eps);
+        for cell in cells {
             let c = add(centroid(&cell), centre);
-            let place = place(y, c, n, eps);
+            // A cell no face of y lies on meets y's surface only along its
+            // boundary: its centre alone decides.
+            let place = match (on_face, classify(y.mesh, &y.bvh, c)) {
+                (false, Some(true)) => Place::Inside,
+                (false, Some(false)) => Place::Outside,
+                _ => place(y, c, n, eps),
+            };
             if place == Place::Outside {
                 continue;
             }
-            out.add_piece(&cell, place == Place::Inside || (place == Place::OnSame && keep_same));
+            out.add_piece(
+                &cell,
+                place == Place::Inside || (place == Place::OnSame && keep_same),
+            );
             if place == Place::Inside {
+                // Cut corners lie on y's surface: only the centre and the
+                // triangle's own corners can be deepest.
                 out.sample(y, c);
-                for &p in &cell {
+                for &p in cell.iter().filter(|p| corners.contains(p)) {
                     out.sample(y, add(p, centre));
                 }
             }
@@ -378,7 +402,11 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     let size = (0..3)
         .map(|k| (ra.hi[k] - ra.lo[k]).max(rb.hi[k] - rb.lo[k]))
         .fold(0.0, f64::max);
-    let far = ra.lo.iter().chain(&ra.hi).fold(0.0f64, |m, x| m.max(x.abs()));
+    let far = ra
+        .lo
+        .iter()
+        .chain(&ra.hi)
+        .fold(0.0f64, |m, x| m.max(x.abs()));
     let eps = (1e-9 * size).max(1e-12 * far);
     let sa = side(a, b, true, centre, eps);
     let sb = side(b, a, false, centre, eps);
@@ -447,9 +475,11 @@ pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> Network
                 return None;
             };
             let overlap = measure(a, b);
-            overlap
-                .exceeds(tolerance)
-                .then_some(PartOverlap { a: i, b: j, overlap })
+            overlap.exceeds(tolerance).then_some(PartOverlap {
+                a: i,
+                b: j,
+                overlap,
+            })
         })
         .collect();
     overlaps.sort_by(|x, y| {

@@ -112,13 +112,19 @@ pub fn f32_report(mesh: &TriMesh, origin: [f64; 3]) -> WeldReport {
     for (i, t) in mesh.triangles.iter().enumerate() {
         if !valid(t) {
             let at = mesh.positions.first().copied().unwrap_or_default();
-            report.zero_area.push(ZeroArea { triangle: i as u32, at });
+            report.zero_area.push(ZeroArea {
+                triangle: i as u32,
+                at,
+            });
             continue;
         }
         used.extend(t.map(|v| class[v as usize]));
         if is_zero_area(mesh, origin, &class, *t) {
             let at = mesh.positions[t[0] as usize];
-            report.zero_area.push(ZeroArea { triangle: i as u32, at });
+            report.zero_area.push(ZeroArea {
+                triangle: i as u32,
+                at,
+            });
         }
     }
     used.sort_unstable();
@@ -153,7 +159,8 @@ const REPAIR_ROUNDS: usize = 8;
 pub fn repair_for_f32(mesh: &TriMesh, origin: [f64; 3]) -> TriMesh {
     let n = mesh.positions.len();
     let mut out = mesh.clone();
-    out.triangles.retain(|t| t.iter().all(|&v| (v as usize) < n));
+    out.triangles
+        .retain(|t| t.iter().all(|&v| (v as usize) < n));
     let class = weld_classes(mesh, origin);
     for v in 0..n {
         out.positions[v] = mesh.positions[class[v] as usize];
@@ -192,7 +199,10 @@ fn split_needles(mesh: &mut TriMesh, origin: [f64; 3], class: &[u32]) -> bool {
         // The corner opposite the longest edge lies between its ends.
         let m = (0..3)
             .max_by(|&x, &y| {
-                let (ex, ey) = (len2((x + 1) % 3, (x + 2) % 3), len2((y + 1) % 3, (y + 2) % 3));
+                let (ex, ey) = (
+                    len2((x + 1) % 3, (x + 2) % 3),
+                    len2((y + 1) % 3, (y + 2) % 3),
+                );
                 ex.total_cmp(&ey)
             })
             .unwrap_or(0);
@@ -208,9 +218,9 @@ fn split_needles(mesh: &mut TriMesh, origin: [f64; 3], class: &[u32]) -> bool {
         let Some(j) = across else { continue };
         let o = mesh.triangles[j];
         // The neighbour runs c -> a; its third corner x.
-        let Some(k) = (0..3).find(|&k| {
-            class[o[k] as usize] == wc && class[o[(k + 1) % 3] as usize] == wa
-        }) else {
+        let Some(k) =
+            (0..3).find(|&k| class[o[k] as usize] == wc && class[o[(k + 1) % 3] as usize] == wa)
+        else {
             continue;
         };
         let (oc, oa, x) = (o[k], o[(k + 1) % 3], o[(k + 2) % 3]);
