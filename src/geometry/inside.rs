@@ -47,7 +47,7 @@ fn crosses(p: P, q: P, t: [P; 3]) -> Option<bool> {
     if pos && neg {
         return Some(false);
     }
-    if e.iter().any(|&x| x == 0.0) || sp == 0.0 || sq == 0.0 {
+    if e.contains(&0.0) || sp == 0.0 || sq == 0.0 {
         // Through an edge or a corner, or an end on the triangle itself.
         return None;
     }

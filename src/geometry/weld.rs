@@ -162,8 +162,8 @@ pub fn repair_for_f32(mesh: &TriMesh, origin: [f64; 3]) -> TriMesh {
     out.triangles
         .retain(|t| t.iter().all(|&v| (v as usize) < n));
     let class = weld_classes(mesh, origin);
-    for v in 0..n {
-        out.positions[v] = mesh.positions[class[v] as usize];
+    for (p, &c) in out.positions.iter_mut().zip(&class) {
+        *p = mesh.positions[c as usize];
     }
     let same = |t: &[u32; 3]| {
         let w = t.map(|v| class[v as usize]);
