@@ -291,18 +291,23 @@ fn centroid(poly: &[P]) -> P {
 /// The pieces of `x`'s surface inside or on `y`. `keep_same`: whether a face
 /// of `x` on a face of `y` facing the same way is part of the intersection's
 /// boundary (true for exactly one of the two sides).
-fn side(x: &Solid, y: &Solid, keep_same: bool, centre: P, eps: f64) -> Side {
+/// `pairs`: (triangle of x, triangle of y, whether they meet) for every pair
+/// whose boxes overlap, sorted.
+fn side(
+    x: &Solid,
+    y: &Solid,
+    pairs: &[(u32, u32, bool)],
+    keep_same: bool,
+    centre: P,
+    eps: f64,
+) -> Side {
     let mut out = Side::default();
     let Some(yroot) = y.bvh.root() else {
         return out;
     };
-    let mut pairs: Vec<(u32, u32)> = Vec::new();
-    x.bvh
-        .overlapping_pairs(x.mesh, &y.bvh, y.mesh, |i, j| pairs.push((i, j)));
-    pairs.sort_unstable();
     let nt = x.mesh.triangles.len();
     let mut crossed = vec![false; nt];
-    for &(i, _) in &pairs {
+    for &(i, _, _) in pairs {
         crossed[i as usize] = true;
     }
     let rel = |t: u32| x.corners(t).map(|p| sub(p, centre));
@@ -310,11 +315,7 @@ fn side(x: &Solid, y: &Solid, keep_same: bool, centre: P, eps: f64) -> Side {
     for run in pairs.chunk_by(|a, b| a.0 == b.0) {
         let t = run[0].0;
         let tri = x.corners(t);
-        let hits: Vec<u32> = run
-            .iter()
-            .map(|&(_, j)| j)
-            .filter(|&j| triangles_intersect(tri, y.corners(j)))
-            .collect();
+        let hits: Vec<u32> = run.iter().filter(|p| p.2).map(|p| p.1).collect();
         let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
             continue;
         };
@@ -408,8 +409,17 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
         .chain(&ra.hi)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let eps = (1e-9 * size).max(1e-12 * far);
-    let sa = side(a, b, true, centre, eps);
-    let sb = side(b, a, false, centre, eps);
+    // Which triangles' boxes overlap, and which of those meet, once for
+    // both sides.
+    let mut ab: Vec<(u32, u32, bool)> = Vec::new();
+    a.bvh.overlapping_pairs(a.mesh, &b.bvh, b.mesh, |i, j| {
+        ab.push((i, j, triangles_intersect(a.corners(i), b.corners(j))))
+    });
+    ab.sort_unstable();
+    let mut ba: Vec<(u32, u32, bool)> = ab.iter().map(|&(i, j, m)| (j, i, m)).collect();
+    ba.sort_unstable();
+    let sa = side(a, b, &ab, true, centre, eps);
+    let sb = side(b, a, &ba, false, centre, eps);
     let (da, db) = (sa.depth, sb.depth);
     let at = if da >= db { sa.at } else { sb.at }.unwrap_or(centre);
     Overlap {
