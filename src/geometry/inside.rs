@@ -111,6 +111,13 @@ fn parity(mesh: &TriMesh, bvh: &Bvh, p: P, q: P, pad: f64) -> Option<bool> {
 /// direction tried; `None` if every direction was, which (the tests being
 /// exact) means `p` lies on the surface, or on a face plane along every ray.
 pub fn classify(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<bool> {
+    classify_along(mesh, bvh, p, None)
+}
+
+/// [`classify`] trying direction `first` (need not be unit) before the
+/// fixed ones: a ray across a sheet-like mesh, along its normal, meets far
+/// fewer of its tree's boxes than one at a grazing angle.
+pub fn classify_along(mesh: &TriMesh, bvh: &Bvh, p: P, first: Option<P>) -> Option<bool> {
     let root = bvh.root()?;
     if !root.overlaps(&Aabb { lo: p, hi: p }) {
         return Some(false);
@@ -126,7 +133,11 @@ pub fn classify(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<bool> {
         .chain(&root.lo)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let pad = 1e-9 * (size + largest);
-    DIRECTIONS.iter().find_map(|d| {
+    let first = first.and_then(|d| {
+        let l = dot(d, d).sqrt();
+        (l > 0.0 && l.is_finite()).then(|| scale(d, 1.0 / l))
+    });
+    first.iter().chain(&DIRECTIONS).find_map(|d| {
         let q = [0, 1, 2].map(|k| p[k] + d[k] * far);
         parity(mesh, bvh, p, q, pad)
     })

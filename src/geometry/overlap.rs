@@ -31,7 +31,7 @@
 use rayon::prelude::*;
 
 use super::bvh::{Aabb, Bvh};
-use super::inside::{classify, contains, distance_to_surface};
+use super::inside::{classify_along, distance_to_surface};
 use super::intersect::triangles_intersect;
 use super::mesh::TriMesh;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit};
@@ -205,12 +205,19 @@ enum Place {
     OnOpposite,
 }
 
+/// A ray direction near `n` but off any axis or diagonal a mesh's edges may
+/// follow (a part's normal crosses the other part's sheet most directly).
+fn skew(n: P) -> P {
+    let l = norm(n);
+    add(n, scale([0.031_415_9, -0.027_182_8, 0.016_180_3], l))
+}
+
 /// Classifies a point of a surface with unit normal `n` by the two points
 /// `eps` to either side of it (the point itself may be rounded off a face it
 /// lies on).
 fn place(other: &Solid, p: P, n: P, eps: f64) -> Place {
-    let behind = contains(other.mesh, &other.bvh, sub(p, scale(n, eps)));
-    let ahead = contains(other.mesh, &other.bvh, add(p, scale(n, eps)));
+    let test = |q: P| classify_along(other.mesh, &other.bvh, q, Some(skew(n))) == Some(true);
+    let (behind, ahead) = (test(sub(p, scale(n, eps))), test(add(p, scale(n, eps))));
     match (behind, ahead) {
         (true, true) => Place::Inside,
         (false, false) => Place::Outside,
@@ -325,7 +332,7 @@ fn side(
             let c = add(centroid(&cell), centre);
             // A cell no face of y lies on meets y's surface only along its
             // boundary: its centre alone decides.
-            let place = match (on_face, classify(y.mesh, &y.bvh, c)) {
+            let place = match (on_face, classify_along(y.mesh, &y.bvh, c, Some(skew(n)))) {
                 (false, Some(true)) => Place::Inside,
                 (false, Some(false)) => Place::Outside,
                 _ => place(y, c, n, eps),
@@ -371,7 +378,10 @@ fn side(
                 }
             }
         }
-        if !may_be_inside || !contains(y.mesh, &y.bvh, centroid(&x.corners(start as u32))) {
+        let first = x.corners(start as u32);
+        let normal = cross(sub(first[1], first[0]), sub(first[2], first[0]));
+        let inside = classify_along(y.mesh, &y.bvh, centroid(&first), Some(skew(normal)));
+        if !may_be_inside || inside != Some(true) {
             continue;
         }
         members.sort_unstable();
