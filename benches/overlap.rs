@@ -4,7 +4,7 @@
 //! not timed.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use faultline::build::network::Network;
+use faultline::construct::network::Network;
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::overlap::overlapping_parts;
 
@@ -17,9 +17,12 @@ fn network(label: &str, src: &str) -> Network {
     let start = std::time::Instant::now();
     let (checked, _) = faultline::check(src);
     let checked = checked.expect("model checks");
-    let net = faultline::build::build(&checked, &mut faultline::build::Timings::default())
-        .expect("model builds")
-        .network;
+    let net = faultline::construct::construct(
+        &checked,
+        &faultline::construct::ConstructOptions::default(),
+    )
+    .expect("model builds")
+    .network;
     eprintln!("{label}: built in {:.3} s", start.elapsed().as_secs_f64());
     net
 }

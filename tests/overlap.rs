@@ -5,7 +5,7 @@
 
 mod common;
 
-use faultline::build::{build, network::Network, Timings};
+use faultline::construct::{construct, network::Network, ConstructOptions};
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::overlap::{measure, overlapping_parts, Solid};
 use faultline::geometry::weld::{f32_report, repair_for_f32};
@@ -315,7 +315,7 @@ fn built(name: &str) -> Network {
     let src = std::fs::read_to_string(common::example(&format!("{name}.fault"))).unwrap();
     let (checked, diags) = faultline::check(&src);
     let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    build(&checked, &mut Timings::default())
+    construct(&checked, &ConstructOptions::default())
         .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
         .network
 }
@@ -362,44 +362,53 @@ fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
 /// one agree within 1 %), and the check names it unless it is within the
 /// tolerance (volume at most the tolerance times the contact area: the
 /// boolean counts anything over 1e-4 of the smaller part).
-#[test]
-fn the_check_agrees_with_an_exact_boolean_on_the_examples() {
-    for (name, expected, named) in [("paper-network", 4, 4), ("powerhouse", 58, 50)] {
-        let net = built(name);
-        let tolerance = net.info.tolerance;
-        let solid: Vec<&faultline::build::network::Part> =
-            net.parts.iter().filter(|p| p.thickness > 0.0).collect();
-        let found = overlapping_parts(&solid_parts(&net), tolerance);
-        assert!(
-            found.not_closed.is_empty(),
-            "{name}: {:?}",
-            found.not_closed
+fn agrees_with_the_boolean(name: &str, expected: usize, named: usize) {
+    let net = built(name);
+    let tolerance = net.info.tolerance;
+    let solid: Vec<&faultline::construct::network::Part> =
+        net.parts.iter().filter(|p| p.thickness > 0.0).collect();
+    let found = overlapping_parts(&solid_parts(&net), tolerance);
+    assert!(
+        found.not_closed.is_empty(),
+        "{name}: {:?}",
+        found.not_closed
+    );
+    let reported = reported_overlaps(name);
+    assert_eq!(reported.len(), expected, "{name}");
+    let mut hits = 0;
+    for (a, b, volume) in reported {
+        let at = |n: &str| solid.iter().position(|p| p.name == n).unwrap();
+        let (ia, ib) = (at(&a).min(at(&b)), at(&a).max(at(&b)));
+        let o = measure(
+            &Solid::new(&solid[ia].mesh).unwrap(),
+            &Solid::new(&solid[ib].mesh).unwrap(),
         );
-        let reported = reported_overlaps(name);
-        assert_eq!(reported.len(), expected, "{name}");
-        let mut hits = 0;
-        for (a, b, volume) in reported {
-            let at = |n: &str| solid.iter().position(|p| p.name == n).unwrap();
-            let (ia, ib) = (at(&a).min(at(&b)), at(&a).max(at(&b)));
-            let o = measure(
-                &Solid::new(&solid[ia].mesh).unwrap(),
-                &Solid::new(&solid[ib].mesh).unwrap(),
-            );
-            assert!(
-                (o.volume - volume).abs() <= 0.05 * volume + 0.01,
-                "{name}: {a} and {b}: {o:?} here, {volume} by the boolean"
-            );
-            let hit = found.overlaps.iter().find(|x| (x.a, x.b) == (ia, ib));
-            match hit {
-                Some(h) => {
-                    assert_eq!(h.overlap, o);
-                    hits += 1;
-                }
-                None => assert!(!o.exceeds(tolerance), "{name}: {a} and {b}: {o:?}"),
+        assert!(
+            (o.volume - volume).abs() <= 0.05 * volume + 0.01,
+            "{name}: {a} and {b}: {o:?} here, {volume} by the boolean"
+        );
+        let hit = found.overlaps.iter().find(|x| (x.a, x.b) == (ia, ib));
+        match hit {
+            Some(h) => {
+                assert_eq!(h.overlap, o);
+                hits += 1;
             }
+            None => assert!(!o.exceeds(tolerance), "{name}: {a} and {b}: {o:?}"),
         }
-        assert!(hits >= named, "{name}: {hits} of the boolean's pairs named");
     }
+    assert!(hits >= named, "{name}: {hits} of the boolean's pairs named");
+}
+
+#[test]
+fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
+    agrees_with_the_boolean("paper-network", 4, 4);
+}
+
+/// About a minute in a debug build (the check over its 200-odd parts).
+#[test]
+#[ignore = "slow in debug: run with --release --ignored"]
+fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
+    agrees_with_the_boolean("powerhouse", 58, 50);
 }
 
 /// The one part of the examples that is not closed once f32 (part-overlaps:

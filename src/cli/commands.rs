@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::report::Reporter;
+use super::report::{contents, Reporter};
 use super::{Cli, Command};
 use crate::diag::{self, Diagnostic};
 use crate::emit::SceneFormat;
@@ -25,6 +25,7 @@ pub fn run(cli: &Cli) -> u8 {
             file,
             out_dir,
             gltf,
+            format: names,
             check,
             timings,
         } => build(
@@ -37,6 +38,7 @@ pub fn run(cli: &Cli) -> u8 {
                 } else {
                     SceneFormat::Glb
                 },
+                formats: names.iter().flat_map(|n| n.formats()).copied().collect(),
                 check: *check,
                 timings: *timings,
             },
@@ -44,29 +46,66 @@ pub fn run(cli: &Cli) -> u8 {
     }
 }
 
-/// Reads a source file, reporting I/O problems as usage errors.
-fn read(r: &Reporter, path: &Path) -> Option<String> {
-    match std::fs::read_to_string(path) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            r.failure(&format!("cannot read {}: {e}", path.display()));
-            None
+/// Why a source file gave no text; either way it has been reported.
+enum Unread {
+    /// An I/O failure: a usage error (exit 2).
+    Io,
+    /// Bytes that are not UTF-8: an error in the file (E0107, exit 1).
+    NotUtf8(Diagnostic),
+}
+
+impl Unread {
+    /// The exit code, after the closing summary of an error in the file.
+    fn exit(self, r: &Reporter) -> u8 {
+        match self {
+            Unread::Io => USAGE,
+            Unread::NotUtf8(d) => {
+                r.summary(&[d]);
+                FAILED
+            }
         }
     }
+}
+
+/// Reads a source file: I/O problems are usage errors, text that is not
+/// UTF-8 is reported as a located error in the file.
+fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        r.failure(&format!("cannot read {}: {e}", path.display()));
+        Unread::Io
+    })?;
+    crate::syntax::decode(bytes).map_err(|bad| {
+        let name = path.display().to_string();
+        r.diagnostics(&name, &bad.text, std::slice::from_ref(&bad.error));
+        Unread::NotUtf8(*bad.error)
+    })
 }
 
 fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
     let mut code = OK;
     let mut all: Vec<Diagnostic> = Vec::new();
     for path in files {
-        let Some(source) = read(r, path) else {
-            code = USAGE;
-            continue;
+        let source = match read(r, path) {
+            Ok(source) => source,
+            Err(Unread::Io) => {
+                code = USAGE;
+                continue;
+            }
+            Err(Unread::NotUtf8(d)) => {
+                code = code.max(FAILED);
+                all.push(d);
+                continue;
+            }
         };
-        let (_, diags) = crate::check(&source);
+        let (checked, diags) = crate::check(&source);
         r.diagnostics(&path.display().to_string(), &source, &diags);
         if diag::has_errors(&diags) && code == OK {
             code = FAILED;
+        }
+        if let Some(c) = checked {
+            let m = c.model();
+            let what = contents(m.faults.len(), m.relations.len(), None, &diags);
+            r.progress(&format!("checked {}: {what}", path.display()));
         }
         all.extend(diags);
     }
@@ -75,8 +114,9 @@ fn check(r: &Reporter, files: &[std::path::PathBuf]) -> u8 {
 }
 
 fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
-    let Some(source) = read(r, path) else {
-        return USAGE;
+    let source = match read(r, path) {
+        Ok(source) => source,
+        Err(e) => return e.exit(r),
     };
     let (checked, diags) = crate::check(&source);
     r.diagnostics(&path.display().to_string(), &source, &diags);
@@ -98,9 +138,12 @@ fn order(r: &Reporter, path: &Path, dot: bool) -> u8 {
 fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
     let mut code = OK;
     for path in files {
-        let Some(source) = read(r, path) else {
-            code = USAGE;
-            continue;
+        let source = match read(r, path) {
+            Ok(source) => source,
+            Err(e) => {
+                code = code.max(e.exit(r));
+                continue;
+            }
         };
         let file = match crate::syntax::parse(&source) {
             Ok(file) => file,
@@ -117,7 +160,7 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
         if check_only {
             println!("{}", path.display());
             code = code.max(FAILED);
-        } else if let Err(e) = crate::build::output::write_atomic(path, formatted.as_bytes()) {
+        } else if let Err(e) = crate::construct::output::write_atomic(path, formatted.as_bytes()) {
             r.failure(&format!("cannot write {}: {e}", path.display()));
             code = USAGE;
         }
@@ -129,8 +172,9 @@ fn fmt(r: &Reporter, files: &[std::path::PathBuf], check_only: bool) -> u8 {
 /// `check` does, and nothing is compared), build both, print the changes.
 /// Warnings of the two models are not printed: `check` shows them.
 fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
-    let (Some(old_source), Some(new_source)) = (read(r, old), read(r, new)) else {
-        return USAGE;
+    let (old_source, new_source) = match (read(r, old), read(r, new)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (a, b) => return unread_pair(r, a.err(), b.err()),
     };
     let sides = [(old, &old_source), (new, &new_source)];
     let mut checked = Vec::new();
@@ -172,9 +216,24 @@ fn diff(r: &Reporter, old: &Path, new: &Path) -> u8 {
     }
 }
 
+/// The exit code of `diff` when one of its files gave no text: a usage
+/// error if either could not be read, else the errors of both in one summary.
+fn unread_pair(r: &Reporter, old: Option<Unread>, new: Option<Unread>) -> u8 {
+    let mut errors = Vec::new();
+    for e in [old, new].into_iter().flatten() {
+        match e {
+            Unread::Io => return USAGE,
+            Unread::NotUtf8(d) => errors.push(d),
+        }
+    }
+    r.summary(&errors);
+    FAILED
+}
+
 struct BuildOptions<'a> {
     out_dir: &'a Path,
     format: SceneFormat,
+    formats: Vec<crate::emit::Format>,
     check: bool,
     timings: bool,
 }
@@ -184,18 +243,20 @@ struct BuildOptions<'a> {
 /// the whole build succeeded.
 fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     let started = std::time::Instant::now();
-    let Some(source) = read(r, path) else {
-        return USAGE;
+    let source = match read(r, path) {
+        Ok(source) => source,
+        Err(e) => return e.exit(r),
     };
     let name = path.display().to_string();
-    let mut timings = crate::build::Timings::default();
+    let mut timings = crate::construct::Timings::default();
     let (checked, diags) = timings.record("check", || crate::check(&source));
     r.diagnostics(&name, &source, &diags);
     let Some(checked) = checked else {
         r.summary(&diags);
         return FAILED;
     };
-    let built = match crate::build::build(&checked, &mut timings) {
+    let built = match crate::construct::construct_timed(&checked, &Default::default(), &mut timings)
+    {
         Ok(b) => b,
         Err(errors) => {
             r.diagnostics(&name, &source, &errors);
@@ -208,7 +269,9 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "model".into());
-    let files = match timings.record("emit", || crate::emit::outputs(&built, &stem, opts.format)) {
+    let files = match timings.record("emit", || {
+        crate::emit::outputs_of(&built, &stem, opts.format, &opts.formats)
+    }) {
         Ok(f) => f,
         Err(e) => {
             r.failure(&format!("cannot write the outputs of {name}: {e}"));
@@ -222,9 +285,11 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             .iter()
             .map(|f| (opts.out_dir.join(&f.name), &f.bytes[..]))
             .collect();
-        match timings.record("write", || crate::build::output::write_all_atomic(&staged)) {
+        match timings.record("write", || {
+            crate::construct::output::write_all_atomic(&staged)
+        }) {
             Ok(()) => {
-                for (p, bytes) in &staged {
+                for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
                 }
                 OK
@@ -235,17 +300,49 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             }
         }
     };
-    if opts.timings {
-        for (stage, d) in &timings.stages {
-            eprintln!("{stage:>10} {:>9.3} ms", d.as_secs_f64() * 1e3);
-        }
-        eprintln!(
-            "{:>10} {:>9.3} ms",
-            "total",
-            started.elapsed().as_secs_f64() * 1e3
+    if code == OK {
+        let m = checked.model();
+        let warned: Vec<Diagnostic> = diags.into_iter().chain(built.warnings).collect();
+        let what = contents(
+            m.faults.len(),
+            m.relations.len(),
+            Some(built.network.parts.len()),
+            &warned,
         );
+        let done = if opts.check {
+            let dir = opts.out_dir.display();
+            format!("checked the outputs of {name} in {dir}: up to date;")
+        } else {
+            format!("built {name}:")
+        };
+        let secs = started.elapsed().as_secs_f64();
+        r.progress(&format!("{done} {what}, {secs:.2} s"));
+    }
+    if opts.timings {
+        let mut rows: Vec<(&str, f64)> = timings
+            .stages
+            .iter()
+            .map(|(stage, d)| (*stage, d.as_secs_f64() * 1e3))
+            .collect();
+        rows.push(("total", started.elapsed().as_secs_f64() * 1e3));
+        eprint!("{}", timing_table(&rows));
     }
     code
+}
+
+/// `--timings`: stage names left-aligned, milliseconds right-aligned, each
+/// column as wide as its widest entry.
+fn timing_table(rows: &[(&str, f64)]) -> String {
+    let cells: Vec<(&str, String)> = rows
+        .iter()
+        .map(|(s, ms)| (*s, format!("{ms:.3}")))
+        .collect();
+    let name_w = cells.iter().map(|(s, _)| s.len()).max().unwrap_or(0);
+    let ms_w = cells.iter().map(|(_, ms)| ms.len()).max().unwrap_or(0);
+    cells
+        .iter()
+        .map(|(s, ms)| format!("{s:<name_w$}  {ms:>ms_w$} ms\n"))
+        .collect()
 }
 
 /// `build --check`: which outputs are missing or differ from what is on disk.

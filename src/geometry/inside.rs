@@ -3,7 +3,8 @@
 //! surface. The overlap measure asks these for points of one part against
 //! another.
 
-use super::bvh::{Aabb, Bvh};
+use super::aabb::Aabb;
+use super::bvh::Bvh;
 use super::mesh::TriMesh;
 use super::vec3::{add, dist, dot, scale, sub};
 use robust::{orient3d, Coord3D};
@@ -59,7 +60,7 @@ fn crosses(p: P, q: P, t: [P; 3]) -> Option<bool> {
 fn segment_meets_box(p: P, q: P, b: &Aabb, pad: f64) -> bool {
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for k in 0..3 {
-        let (lo, hi) = (b.lo[k] - pad, b.hi[k] + pad);
+        let (lo, hi) = (b.min[k] - pad, b.max[k] + pad);
         let d = q[k] - p[k];
         if d == 0.0 {
             if p[k] < lo || p[k] > hi {
@@ -119,18 +120,20 @@ pub fn classify(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<bool> {
 /// fewer of its tree's boxes than one at a grazing angle.
 pub fn classify_along(mesh: &TriMesh, bvh: &Bvh, p: P, first: Option<P>) -> Option<bool> {
     let root = bvh.root()?;
-    if !root.overlaps(&Aabb { lo: p, hi: p }) {
+    if !root.overlaps(&Aabb { min: p, max: p }) {
         return Some(false);
     }
-    let size = (0..3).map(|k| root.hi[k] - root.lo[k]).fold(0.0, f64::max);
+    let size = (0..3)
+        .map(|k| root.max[k] - root.min[k])
+        .fold(0.0, f64::max);
     let far = size * 2.0
         + (0..3)
-            .map(|k| (p[k] - root.lo[k]).abs())
+            .map(|k| (p[k] - root.min[k]).abs())
             .fold(0.0, f64::max);
     let largest = root
-        .hi
+        .max
         .iter()
-        .chain(&root.lo)
+        .chain(&root.min)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let pad = 1e-9 * (size + largest);
     let first = first.and_then(|d| {
@@ -152,7 +155,7 @@ pub fn contains(mesh: &TriMesh, bvh: &Bvh, p: P) -> bool {
 /// branch and bound over the tree (`None` for an empty tree).
 pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> {
     bvh.root()?;
-    let point = Aabb { lo: p, hi: p };
+    let point = Aabb { min: p, max: p };
     let mut best = (f64::INFINITY, p);
     let mut stack = vec![0usize];
     while let Some(i) = stack.pop() {

@@ -30,10 +30,11 @@
 
 use rayon::prelude::*;
 
-use super::bvh::{Aabb, Bvh};
+use super::aabb::Aabb;
+use super::bvh::Bvh;
 use super::inside::{classify_along, distance_to_surface};
-use super::intersect::triangles_intersect;
 use super::mesh::TriMesh;
+use super::triangle::triangles_intersect;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit};
 
 type P = [f64; 3];
@@ -369,7 +370,7 @@ fn side(
             let tb = Aabb::of_points(&x.corners(t));
             // A triangle reaching out of y's box is outside y, and so is
             // its whole group (no shared edge of it crosses y).
-            may_be_inside &= (0..3).all(|k| tb.lo[k] >= yroot.lo[k] && tb.hi[k] <= yroot.hi[k]);
+            may_be_inside &= (0..3).all(|k| tb.min[k] >= yroot.min[k] && tb.max[k] <= yroot.max[k]);
             for &u in &x.across[t as usize] {
                 if !crossed[u as usize] && group[u as usize] == u32::MAX {
                     group[u as usize] = start as u32;
@@ -407,16 +408,16 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     if !ra.overlaps(&rb) {
         return Overlap::default();
     }
-    let lo = [0, 1, 2].map(|k| ra.lo[k].max(rb.lo[k]));
-    let hi = [0, 1, 2].map(|k| ra.hi[k].min(rb.hi[k]));
+    let lo = [0, 1, 2].map(|k| ra.min[k].max(rb.min[k]));
+    let hi = [0, 1, 2].map(|k| ra.max[k].min(rb.max[k]));
     let centre = [0, 1, 2].map(|k| (lo[k] + hi[k]) / 2.0);
     let size = (0..3)
-        .map(|k| (ra.hi[k] - ra.lo[k]).max(rb.hi[k] - rb.lo[k]))
+        .map(|k| (ra.max[k] - ra.min[k]).max(rb.max[k] - rb.min[k]))
         .fold(0.0, f64::max);
     let far = ra
-        .lo
+        .min
         .iter()
-        .chain(&ra.hi)
+        .chain(&ra.max)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let eps = (1e-9 * size).max(1e-12 * far);
     // Which triangles' boxes overlap, and which of those meet, once for
@@ -467,7 +468,7 @@ pub struct NetworkOverlaps {
 pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> NetworkOverlaps {
     let boxes: Vec<Option<Aabb>> = parts
         .iter()
-        .map(|(_, m)| m.bounding_box().map(|(lo, hi)| Aabb { lo, hi }))
+        .map(|(_, m)| m.bounding_box().map(|(lo, hi)| Aabb { min: lo, max: hi }))
         .collect();
     let pairs = candidate_pairs(parts, &boxes);
     let mut wanted = vec![false; parts.len()];
@@ -519,14 +520,14 @@ pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> Network
 /// sorted: a sweep along x.
 fn candidate_pairs(parts: &[(usize, &TriMesh)], boxes: &[Option<Aabb>]) -> Vec<(usize, usize)> {
     let mut order: Vec<usize> = (0..parts.len()).filter(|&i| boxes[i].is_some()).collect();
-    let lo_x = |i: usize| boxes[i].map_or(0.0, |b| b.lo[0]);
+    let lo_x = |i: usize| boxes[i].map_or(0.0, |b| b.min[0]);
     order.sort_by(|&i, &j| lo_x(i).total_cmp(&lo_x(j)).then(i.cmp(&j)));
     let mut pairs = Vec::new();
     for (k, &i) in order.iter().enumerate() {
         let Some(bi) = boxes[i] else { continue };
         for &j in &order[k + 1..] {
             let Some(bj) = boxes[j] else { continue };
-            if bj.lo[0] > bi.hi[0] {
+            if bj.min[0] > bi.max[0] {
                 break;
             }
             if parts[i].0 != parts[j].0 && bi.overlaps(&bj) {

@@ -37,15 +37,16 @@ pub fn fault_files(dir: &str) -> Vec<std::path::PathBuf> {
     paths
 }
 
-/// A part with no sides, for back-end tests that build networks by hand.
+/// A part with no sides, by fault name, for back-end tests that build
+/// networks by hand.
 pub fn part(
     name: &str,
     fault: &str,
     color: [f64; 3],
     thickness: f64,
     mesh: faultline::geometry::mesh::TriMesh,
-) -> faultline::build::network::Part {
-    faultline::build::network::Part {
+) -> faultline::construct::named::Part {
+    faultline::construct::named::Part {
         name: name.to_string(),
         fault: fault.to_string(),
         sides: Vec::new(),
@@ -53,6 +54,11 @@ pub fn part(
         thickness,
         mesh,
     }
+}
+
+/// The typed network of a network built by hand, by fault name.
+pub fn typed(n: faultline::construct::named::Network) -> faultline::construct::network::Network {
+    n.typed()
 }
 
 /// Runs the `faultline` binary with `args` in `dir` (without colour).
