@@ -25,7 +25,9 @@
 //! zone face as a curved `halfspace` cutter) and `cut` (a part cut by a
 //! younger fault's zone, dragged or displaced); `section` (plane sections for
 //! the profiles); `trace` (where a mid-surface crosses a level of another
-//! fault's distance).
+//! fault's distance); `inside` (point in a closed mesh, distance to it),
+//! `overlap` (how far two closed parts run into each other: the final
+//! validity check) and `weld` (a mesh as an f32 reader welds it).
 
 pub mod aabb;
 pub mod body;
@@ -35,10 +37,12 @@ pub mod cut;
 pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;
+pub mod inside;
 pub mod intersect;
 pub mod junction;
 pub mod mesh;
 pub mod nurbs;
+pub mod overlap;
 pub mod predicates;
 pub mod sampled;
 pub mod section;
@@ -46,6 +50,7 @@ pub mod trace;
 pub mod triangle;
 pub mod triangulate;
 pub mod vec3;
+pub mod weld;
 pub mod zone;
 
 /// Hash maps and sets keyed by vertex ids and position bits, on the hot paths
