@@ -6,8 +6,8 @@
 use super::aabb::Aabb;
 use super::bvh::Bvh;
 use super::mesh::TriMesh;
+use super::predicates::orient3d;
 use super::vec3::{add, dist, dot, scale, sub};
-use robust::{orient3d, Coord3D};
 
 type P = [f64; 3];
 
@@ -20,20 +20,12 @@ const DIRECTIONS: [P; 4] = [
     [-0.251_904_1, -0.616_853_2, 0.745_612_9],
 ];
 
-fn c3(p: P) -> Coord3D<f64> {
-    Coord3D {
-        x: p[0],
-        y: p[1],
-        z: p[2],
-    }
-}
-
 /// Whether the segment `p..q` crosses triangle `t`: `Some(crosses)`, or
 /// `None` if the segment touches an edge, a corner or the plane of `t`
 /// (undecided; the caller takes another ray). Exact.
 fn crosses(p: P, q: P, t: [P; 3]) -> Option<bool> {
-    let sp = orient3d(c3(t[0]), c3(t[1]), c3(t[2]), c3(p));
-    let sq = orient3d(c3(t[0]), c3(t[1]), c3(t[2]), c3(q));
+    let sp = orient3d(t[0], t[1], t[2], p);
+    let sq = orient3d(t[0], t[1], t[2], q);
     if sp == 0.0 && sq == 0.0 {
         // The segment lies in the triangle's plane: take another ray.
         return None;
@@ -43,7 +35,7 @@ fn crosses(p: P, q: P, t: [P; 3]) -> Option<bool> {
     }
     // The line through p and q meets the plane once; inside the triangle iff
     // it passes every edge on the same side.
-    let e = [0, 1, 2].map(|i| orient3d(c3(p), c3(q), c3(t[i]), c3(t[(i + 1) % 3])));
+    let e = [0, 1, 2].map(|i| orient3d(p, q, t[i], t[(i + 1) % 3]));
     let (pos, neg) = (e.iter().any(|&x| x > 0.0), e.iter().any(|&x| x < 0.0));
     if pos && neg {
         return Some(false);

@@ -13,6 +13,20 @@ struct HalfPlane {
 }
 
 impl HalfPlane {
+    /// The two half-planes that keep `0 <= u <= len`, the section's extent.
+    fn span(len: f64) -> [HalfPlane; 2] {
+        [
+            HalfPlane {
+                at: 0.0,
+                keep_above: true,
+            },
+            HalfPlane {
+                at: len,
+                keep_above: false,
+            },
+        ]
+    }
+
     /// Signed distance, >= 0 inside; a point exactly on the line is inside
     /// (the line is moved out by an infinitesimal).
     fn s(&self, p: [f64; 2]) -> f64 {
@@ -63,16 +77,7 @@ pub(super) fn clip_polygons(polygons: Vec<Polygon>, len: f64) -> Vec<Polygon> {
         rings.push(p.outer);
         rings.extend(p.holes);
     }
-    for h in [
-        HalfPlane {
-            at: 0.0,
-            keep_above: true,
-        },
-        HalfPlane {
-            at: len,
-            keep_above: false,
-        },
-    ] {
+    for h in HalfPlane::span(len) {
         rings = clip_rings(rings, h);
     }
     nest(rings)
@@ -195,16 +200,7 @@ fn clip_rings(rings: Vec<Vec<[f64; 2]>>, h: HalfPlane) -> Vec<Vec<[f64; 2]>> {
 /// Clips a trace to `0 <= u <= len`: the pieces inside.
 pub(super) fn clip_polyline(line: Polyline, len: f64) -> Vec<Polyline> {
     let mut lines = vec![line];
-    for h in [
-        HalfPlane {
-            at: 0.0,
-            keep_above: true,
-        },
-        HalfPlane {
-            at: len,
-            keep_above: false,
-        },
-    ] {
+    for h in HalfPlane::span(len) {
         lines = lines
             .into_iter()
             .flat_map(|l| clip_polyline_half(l, h))
