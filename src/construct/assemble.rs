@@ -5,7 +5,7 @@
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
-    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part,
+    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part, Seal,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
@@ -155,6 +155,7 @@ fn applied(r: &Resolved) -> AppliedRelation {
         younger: r.younger(),
         older: r.older(),
         kind,
+        seal: None,
     }
 }
 
@@ -193,5 +194,12 @@ pub(super) fn attach_measurements(built: &mut Built, measured: Vec<(RelationId, 
         if let Applied::Cuts { measured, .. } = &mut built.network.relations[k.index()].kind {
             *measured = Some(m);
         }
+    }
+}
+
+/// Joins each relation's seal to it.
+pub(super) fn attach_seals(built: &mut Built, seals: Vec<(RelationId, Seal)>) {
+    for (k, s) in seals {
+        built.network.relations[k.index()].seal = Some(s);
     }
 }

@@ -33,12 +33,14 @@ use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, norm, unit};
+use crate::geometry::vec3::{neg, norm};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
 use super::bodies::FaultGeometry;
-use super::network::Measurement;
+use super::kinematics::{self, EarlierCut, Keyed};
+use super::network::{Measurement, Seal};
+use super::seal::{self, Joint};
 
 /// One fault as the stage receives it, in construction order.
 pub struct Source<'a> {
@@ -47,36 +49,42 @@ pub struct Source<'a> {
     /// The mid-surface samples the body was built from.
     pub grid: &'a SurfaceGrid,
     pub thickness: f64,
-    /// The body (clipped to the bounds grown by the slips that move it).
+    /// The body: clipped to the bounds grown by the slips that move it if
+    /// `touched`, else to the bounds (it goes to the output as it is).
     pub mesh: &'a TriMesh,
+    /// Some relation changes it (it is cut, or abuts).
+    pub touched: bool,
 }
 
 /// A part of a fault: the side it lies on of each fault that cut it, in
-/// construction order, and its mesh.
-#[derive(Clone, Debug)]
+/// construction order, its mesh, and the junctions its cuts and abuts made
+/// (moved with it since).
+#[derive(Clone, Debug, Default)]
 pub struct Portion {
     pub sides: Vec<(FaultId, Side)>,
     pub mesh: TriMesh,
+    pub joints: Vec<Joint>,
 }
 
 /// What the stage returns: the parts of each fault (in construction order),
-/// the measurements of each cut (by relation index) and warnings.
+/// the measurements of each cut and the seal of each cut and abut (by
+/// relation index), and warnings.
 pub struct Interacted {
     pub parts: Vec<Vec<Portion>>,
     pub measured: Vec<(RelationId, Measurement)>,
+    pub seals: Vec<(RelationId, Seal)>,
     pub warnings: Vec<Diagnostic>,
 }
 
-/// A cut to apply: relation index, mode and slip.
+/// A cut to apply: relation index, mode and the applied slip (projected
+/// onto the cutting fault: its block's displacement).
 struct CutJob {
     relation: usize,
     mode: CutMode,
     slip: [f64; 3],
 }
 
-/// What the stage reads of each fault, in construction order: a body the
-/// interactions leave as it is gets an empty mesh (it goes to the output as
-/// it is).
+/// What the stage reads of each fault, in construction order.
 pub(super) fn sources<'a>(
     checked: &Checked,
     geometry: &'a [FaultGeometry],
@@ -84,11 +92,6 @@ pub(super) fn sources<'a>(
     meshes: &'a [TriMesh],
     touched: &PerFault<bool>,
 ) -> Vec<Source<'a>> {
-    static EMPTY: TriMesh = TriMesh {
-        positions: Vec::new(),
-        normals: Vec::new(),
-        triangles: Vec::new(),
-    };
     geometry
         .iter()
         .zip(surfaces)
@@ -98,7 +101,8 @@ pub(super) fn sources<'a>(
             surface,
             grid: &g.grid,
             thickness: checked.model().fault(g.id).thickness,
-            mesh: if touched[g.id] { mesh } else { &EMPTY },
+            mesh,
+            touched: touched[g.id],
         })
         .collect()
 }
@@ -129,10 +133,11 @@ pub fn interact(
         half: sources[r].thickness / 2.0,
         snap,
     };
-    // Diagnostics in the order of the relations' faults in construction
-    // order: (younger, abut before cut, older).
-    type Keyed = ((usize, u8, usize), Diagnostic);
-    // One fault's parts, measurements, warnings and errors.
+    // Each cut's slip, projected once onto its younger fault.
+    let (slips, slip_warnings) = kinematics::block_slips(checked, &projectors);
+    // One fault's parts, measurements, warnings and errors (diagnostics in
+    // the order of the relations' faults in construction order: (younger,
+    // abut before cut, older)).
     type Built = (
         Vec<Portion>,
         Vec<(RelationId, Measurement)>,
@@ -144,9 +149,14 @@ pub fn interact(
         .enumerate()
         .map(|(x, src)| {
             let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
+            if !src.touched {
+                // Goes to the output as it is (the construction puts it back).
+                return (vec![Portion::default()], measured, warnings, errors);
+            }
             let mut own = vec![Portion {
                 sides: Vec::new(),
                 mesh: TriMesh::clone(src.mesh),
+                joints: Vec::new(),
             }];
             let by_rank = |mut v: Vec<(usize, usize)>| {
                 v.sort_unstable();
@@ -163,7 +173,36 @@ pub fn interact(
                     .collect(),
             );
             for (o, k) in abuts {
-                match abut(&own, &zone(o), src.thickness > 0.0) {
+                // X as placed now: moved by its cuts by the faults built
+                // between X and Y, where Y meets it.
+                let earlier: Vec<EarlierCut> = by_rank(
+                    plan.relations
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, r)| r.older() == sources[o].id && rank[r.younger()] < x)
+                        .map(|(j, r)| (rank[r.younger()], j))
+                        .collect(),
+                )
+                .into_iter()
+                .filter_map(|(w, j)| {
+                    let Resolved::Cut { mode, .. } = plan.relations[j] else {
+                        return None;
+                    };
+                    Some(EarlierCut {
+                        zone: zone(w),
+                        mode,
+                        slip: slips[j]?,
+                    })
+                })
+                .collect();
+                let shift = kinematics::abut_shift(src.grid, &zone(o), &earlier, bounds);
+                let against = Against {
+                    zone: zone(o),
+                    fault: sources[o].id,
+                    relation: k,
+                    shift,
+                };
+                match abut(&own, &against, src.thickness > 0.0) {
                     Ok(trimmed) => own = trimmed,
                     Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
                 }
@@ -177,9 +216,11 @@ pub fn interact(
                     .collect(),
             );
             for (y, k) in cuts {
-                let Resolved::Cut { mode, slip, .. } = plan.relations[k] else {
+                let (Resolved::Cut { mode, .. }, Some(slip)) = (&plan.relations[k], slips[k])
+                else {
                     continue;
                 };
+                let mode = *mode;
                 let job = CutJob {
                     relation: k,
                     mode,
@@ -201,7 +242,7 @@ pub fn interact(
         })
         .collect();
     let mut parts = Vec::with_capacity(built.len());
-    let (mut measured, mut warnings, mut errors) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut measured, mut warnings, mut errors) = (Vec::new(), slip_warnings, Vec::new());
     for (own, m, w, e) in built {
         parts.push(own);
         measured.extend(m);
@@ -216,28 +257,78 @@ pub fn interact(
         return Err(unkey(errors));
     }
     measured.sort_by_key(|m| m.0);
+    let (seals, opened) = seal::measure(&seal::Network {
+        checked,
+        parts: &parts,
+        untouched: sources
+            .iter()
+            .map(|s| (!s.touched).then_some(s.mesh))
+            .collect(),
+        projectors: &projectors,
+        slips: &slips,
+        bounds,
+    });
+    warnings.extend(opened);
     Ok(Interacted {
         parts,
         measured,
+        seals,
         warnings: unkey(warnings),
     })
 }
 
-/// Y trimmed at X's zone: each portion's two sides, the side with the
-/// smaller total area dropped (and what lies inside the zone).
-fn abut(own: &[Portion], x: &Zone, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
+/// The older fault of an abut as the younger meets it.
+struct Against<'a> {
+    zone: Zone<'a>,
+    fault: FaultId,
+    relation: usize,
+    /// X's displacement where Y meets it (see [`kinematics::abut_shift`]).
+    shift: [f64; 3],
+}
+
+/// Y trimmed at X's zone as X is placed: each portion's two sides, the side
+/// with the smaller total area dropped (and what lies inside the zone).
+/// Cut in X's frame (Y moved back by X's displacement, then forward again),
+/// which is exact for a rigid displacement; an undisplaced X is cut in place.
+fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
+    let moved = x.shift != [0.0; 3];
     let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
     let mut area = [0.0; 2];
     for p in own {
-        let (hw, fw) = cut::sides(&p.mesh, &p.mesh, x, closed)?;
-        for (k, piece) in [hw, fw].into_iter().enumerate() {
+        let back;
+        let (mesh, joints) = if moved {
+            back = (
+                cut::translate(&p.mesh, neg(x.shift)),
+                seal::translated(&p.joints, neg(x.shift)),
+            );
+            (&back.0, &back.1[..])
+        } else {
+            (&p.mesh, &p.joints[..])
+        };
+        let (hw, fw) = cut::sides(mesh, mesh, &x.zone, closed)?;
+        for (k, (side, piece)) in [(Side::Hanging, hw), (Side::Foot, fw)]
+            .into_iter()
+            .enumerate()
+        {
             if piece.mesh.triangles.is_empty() {
                 continue;
             }
             area[k] += piece.mesh.area();
+            let mut kept = seal::kept(joints, &x.zone, side);
+            let since = p.sides.len();
+            kept.extend(Joint::of_border(x.relation, x.fault, since, &piece.border));
+            let (mesh, joints) = if moved {
+                (
+                    cut::translate(&piece.mesh, x.shift),
+                    seal::translated(&kept, x.shift),
+                )
+            } else {
+                (piece.mesh, kept)
+            };
             sides[k].push(Portion {
                 sides: p.sides.clone(),
-                mesh: piece.mesh,
+                mesh,
+                joints,
             });
         }
     }
@@ -267,8 +358,7 @@ fn cut_fault(
     let reach = (2.0 * 2.0 * y.half).max(2.0 * norm(job.slip));
     let g = older.grid;
     // X's mid-surface against Y's: the trace, whether Y divides X inside the
-    // bounds (every trace point has its foot on Y proper), Y's mean normal
-    // where they meet. The distances also serve the offset measurement, at
+    // bounds (every trace point has its foot on Y proper). The distances also serve the offset measurement, at
     // Y's hanging-wall face (large) or past the drag's reach by a sample
     // spacing, so that both samples on either side of the trace moved
     // rigidly (small).
@@ -286,40 +376,52 @@ fn cut_fault(
     let meets = trace.iter().any(|t| t.on_y);
     let apart = beyond && !meets;
     let slit = beyond && meets;
-    let normal = trace
-        .iter()
-        .filter(|t| t.on_y)
-        .fold([0.0; 3], |acc, t| add(acc, t.normal));
-    let normal = unit(normal).unwrap_or(y.proj.mean_normal());
-    let slip = Zone::project_slip(job.slip, normal);
+    let slip = job.slip;
 
-    let mut pieces: Vec<(&Portion, Side, Piece)> = Vec::new();
+    let mut pieces: Vec<(&Portion, Side, Piece, Vec<Joint>)> = Vec::new();
     let mut deviation: f64 = 0.0;
     if !slit && !apart {
-        // The parts of X are cut in parallel, collected in order.
-        let cut: Vec<Result<(Piece, Piece), cut::CutError>> = portions
+        // The parts of X are cut in parallel, collected in order; each
+        // part's junctions move with it, and each piece keeps those on its
+        // side.
+        type Cut = Result<((Piece, Vec<Joint>), (Piece, Vec<Joint>)), cut::CutError>;
+        let cut: Vec<Cut> = portions
             .par_iter()
-            .map(|p| match job.mode {
-                CutMode::Large => {
-                    let moved = cut::translate(&p.mesh, slip);
-                    cut::sides(&moved, &p.mesh, y, closed)
-                }
-                CutMode::Small => {
-                    let mut m = p.mesh.clone();
-                    cut::drag(&mut m, y, slip, reach, None);
-                    cut::sides(&m, &m, y, closed)
-                }
+            .map(|p| {
+                let (hw_joints, fw_joints, (hw, fw)) = match job.mode {
+                    CutMode::Large => {
+                        let moved = cut::translate(&p.mesh, slip);
+                        let joints = seal::translated(&p.joints, slip);
+                        (
+                            joints,
+                            p.joints.clone(),
+                            cut::sides(&moved, &p.mesh, y, closed)?,
+                        )
+                    }
+                    CutMode::Small => {
+                        let mut m = p.mesh.clone();
+                        cut::drag(&mut m, y, slip, reach, None);
+                        let joints = seal::dragged(&p.joints, y, slip, reach, None);
+                        (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
+                    }
+                };
+                let since = p.sides.len() + 1;
+                let mut hw_joints = seal::kept(&hw_joints, y, Side::Hanging);
+                hw_joints.extend(Joint::of_border(job.relation, yid, since, &hw.border));
+                let mut fw_joints = seal::kept(&fw_joints, y, Side::Foot);
+                fw_joints.extend(Joint::of_border(job.relation, yid, since, &fw.border));
+                Ok(((hw, hw_joints), (fw, fw_joints)))
             })
             .collect();
         for (p, c) in portions.iter().zip(cut) {
             let (hw, fw) = c?;
-            for (side, pc) in [(Side::Hanging, hw), (Side::Foot, fw)] {
+            for (side, (pc, joints)) in [(Side::Hanging, hw), (Side::Foot, fw)] {
                 // Measured from scratch, not with the feet the cut used.
                 for &(b, _) in &pc.border {
                     deviation = deviation.max((y.proj.foot(b).distance - y.level(side)).abs());
                 }
                 if !pc.mesh.triangles.is_empty() {
-                    pieces.push((p, side, pc));
+                    pieces.push((p, side, pc, joints));
                 }
             }
         }
@@ -332,12 +434,13 @@ fn cut_fault(
     } else {
         pieces
             .into_iter()
-            .map(|(p, side, pc)| {
+            .map(|(p, side, pc, joints)| {
                 let mut sides = p.sides.clone();
                 sides.push((yid, side));
                 Portion {
                     sides,
                     mesh: pc.mesh,
+                    joints,
                 }
             })
             .collect()
@@ -380,6 +483,7 @@ fn dragged_along_slit(portions: &[Portion], y: &Zone, slip: [f64; 3], reach: f64
             Portion {
                 sides: p.sides.clone(),
                 mesh: m,
+                joints: seal::dragged(&p.joints, y, slip, reach, Some(2.0 * reach)),
             }
         })
         .collect()

@@ -13,9 +13,11 @@ mod bodies;
 mod consistency;
 mod failure;
 pub mod interact;
+mod kinematics;
 pub mod named;
 pub mod network;
 pub mod output;
+mod seal;
 pub mod surface;
 mod timings;
 
@@ -77,7 +79,10 @@ pub fn construct_timed(
     let (consistency, interacted) =
         side_by_side(checked, options, &geometry, &surfaces, &meshes, timings);
     let interacted = interacted?;
-    let consistency = consistency?;
+    // W0703 is judged by the interactions, against the normal that projects
+    // the slip (construct::kinematics); the bodies' check still makes one.
+    let mut consistency = consistency?;
+    consistency.retain(|d| d.code != crate::diag::codes::SLIP_OFF_FAULT);
     let mut parts = interacted.parts;
     // A body the interactions leave as it is goes to the output as it is
     // (clipped to the bounds above).
@@ -87,6 +92,7 @@ pub fn construct_timed(
             *portions = vec![interact::Portion {
                 sides: Vec::new(),
                 mesh,
+                joints: Vec::new(),
             }];
         }
     }
@@ -100,6 +106,7 @@ pub fn construct_timed(
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
     assemble::attach_measurements(&mut built, interacted.measured);
+    assemble::attach_seals(&mut built, interacted.seals);
     Ok(built)
 }
 

@@ -53,6 +53,25 @@ pub struct AppliedRelation {
     pub younger: FaultId,
     pub older: FaultId,
     pub kind: Applied,
+    /// How well the faces this cut or abut made still lie on the fault they
+    /// end on once the whole network is built; `None` for `after`, or when
+    /// the relation left no face inside the bounds.
+    pub seal: Option<Seal>,
+}
+
+/// The junction a cut or abut made, measured on the finished network: its
+/// border points (moved with their part by every later cut) against the
+/// final parts of the fault they end on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Seal {
+    /// The largest distance of a border point from those parts (a sealed
+    /// junction measures the meshes' sag, an opened one the displacement
+    /// that opened it).
+    pub gap: f64,
+    /// Where the gap is largest.
+    pub at: [f64; 3],
+    /// Border points measured (those inside the bounds).
+    pub points: usize,
 }
 
 impl AppliedRelation {
@@ -97,8 +116,8 @@ pub struct Measurement {
     /// The mode applied: as the relation says, except that a cut by a fault
     /// that ends inside the older one is small (a slit).
     pub mode: CutMode,
-    /// The slip without its component normal to the cutting fault (its mean
-    /// normal where the two meet).
+    /// The slip without its component normal to the cutting fault (its
+    /// area-weighted mean normal): the displacement of its hanging-wall block.
     pub projected_slip: [f64; 3],
     /// Length of the older fault's mid-surface trace on the younger's, inside
     /// the bounds.

@@ -102,6 +102,12 @@ pub const RELATION_GAP: &str = "W0702";
 pub const SLIP_OFF_FAULT: &str = "W0703";
 /// An explicit `small` cut whose slip exceeds the cutting fault's thickness by far.
 pub const SMALL_CUT_LARGE_SLIP: &str = "W0704";
+/// Two cuts by the same younger fault apply different slips: its
+/// hanging-wall block would move two ways and their junction opens.
+pub const SLIPS_DIFFER: &str = "W0705";
+/// A junction a cut or abut made is opened by a later fault that moved one
+/// side of it and not the other (it cuts one of the two faults only).
+pub const JUNCTION_OPEN: &str = "W0706";
 /// A cutting fault ends inside the fault it cuts: the older fault is
 /// dragged along a slit instead of split.
 pub const CUT_ENDS_INSIDE: &str = "W0710";
@@ -190,6 +196,8 @@ pub const ALL: &[(&str, &str)] = &[
     (RELATION_GAP, "related faults do not meet"),
     (SLIP_OFF_FAULT, "slip not in the cutting fault's plane"),
     (SMALL_CUT_LARGE_SLIP, "small cut with a large slip"),
+    (SLIPS_DIFFER, "two cuts of one fault with different slips"),
+    (JUNCTION_OPEN, "a later fault opens a junction"),
     (
         CUT_ENDS_INSIDE,
         "a cutting fault ends inside the fault it cuts",

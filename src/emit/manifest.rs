@@ -52,6 +52,16 @@ struct RelationEntry<'a> {
     mode: Option<&'static str>,
     slip: Option<[f64; 3]>,
     measured: Option<MeasurementEntry>,
+    /// The junction the cut or abut made, on the finished network.
+    seal: Option<SealEntry>,
+}
+
+/// [`Seal`](crate::construct::network::Seal), rounded.
+#[derive(Serialize)]
+struct SealEntry {
+    gap: f64,
+    at: [f64; 3],
+    points: usize,
 }
 
 /// [`Measurement`], rounded, its mode as the keyword.
@@ -173,6 +183,11 @@ fn relation_entry<'a>(
         mode,
         slip,
         measured,
+        seal: rel.seal.as_ref().map(|s| SealEntry {
+            gap: r.round(s.gap),
+            at: r.point(s.at),
+            points: s.points,
+        }),
     }
 }
 

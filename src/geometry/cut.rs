@@ -244,6 +244,34 @@ pub fn drag(mesh: &mut TriMesh, zone: &Zone, slip: [f64; 3], reach: f64, taper: 
     }
 }
 
+/// The share of the slip [`drag`] moves a point at signed distance `d` from
+/// the zone's mid-surface by (without a taper): 0 on the footwall beyond the
+/// reach, 1 on the hanging wall beyond it.
+pub fn drag_weight(zone: &Zone, d: f64, reach: f64) -> f64 {
+    let edge = zone.half + reach;
+    if edge.is_nan() || edge <= 0.0 {
+        return if d > 0.0 { 1.0 } else { 0.0 };
+    }
+    smoothstep(((d + edge) / (2.0 * edge)).clamp(0.0, 1.0))
+}
+
+/// `points` moved as [`drag`] moves the vertices of a mesh.
+pub fn drag_points(
+    points: &[[f64; 3]],
+    zone: &Zone,
+    slip: [f64; 3],
+    reach: f64,
+    taper: Option<f64>,
+) -> Vec<[f64; 3]> {
+    let mut m = TriMesh {
+        positions: points.to_vec(),
+        normals: vec![[0.0, 0.0, 1.0]; points.len()],
+        triangles: Vec::new(),
+    };
+    drag(&mut m, zone, slip, reach, taper);
+    m.positions
+}
+
 /// C2 smoothstep on [0, 1]: 6x^5 - 15x^4 + 10x^3.
 fn smoothstep(x: f64) -> f64 {
     x * x * x * (x * (x * 6.0 - 15.0) + 10.0)

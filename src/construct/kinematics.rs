@@ -1,0 +1,276 @@
+//! Block kinematics: the slip of a cut belongs to the cutting fault.
+//!
+//! A younger fault Y moves its hanging-wall block once: every relation
+//! `Y cuts X` applies Y's slip projected onto Y's own area-weighted mean
+//! normal (the normal that orients Y's hanging wall), so that every part of
+//! every fault Y cuts moves by the same vector (`large`) or the same drag
+//! field (`small`), and a junction between two of them inside Y's hanging
+//! wall moves with the block. Two relations of one Y with different slips
+//! would move two faults of one block apart: W0705 says so. W0703 judges
+//! the slip against the same normal, relative to the slip.
+//!
+//! `Y abuts X` trims Y at X as X is placed when Y is built: X moved by the
+//! cuts of the faults between them in construction order, taken where Y
+//! meets X ([`abut_shift`]).
+
+use crate::check::{Checked, Resolved};
+use crate::diag::{codes, point, round, Diagnostic};
+use crate::geometry::cut::{self, Zone};
+use crate::geometry::foot::Projector;
+use crate::geometry::junction::{distances, Bounds, Junction};
+use crate::geometry::sampled::SurfaceGrid;
+use crate::geometry::vec3::{add, dist, dot, norm, scale, sub};
+use crate::model::{CutMode, FaultId};
+
+/// W0703 fires when the slip's component normal to the cutting fault
+/// exceeds this share of |slip| (and the model tolerance): picks with 1 m of
+/// noise on a fault a few hundred metres across tilt its mean plane by a few
+/// tenths of a degree, about 0.5 % of the slip; a slip drawn off the fault
+/// on purpose is off by far more.
+pub const SLIP_NORMAL_SHARE: f64 = 0.02;
+
+/// Diagnostics keyed for the stage's order: (younger's rank, abut 0 / cut 1,
+/// older's rank).
+pub(super) type Keyed = ((usize, u8, usize), Diagnostic);
+
+/// Each relation's applied slip: a cut's slip projected onto its younger
+/// fault's mean normal (`None` for abuts and `after`), with W0703 and W0705.
+pub(super) fn block_slips(
+    checked: &Checked,
+    projectors: &[Projector],
+) -> (Vec<Option<[f64; 3]>>, Vec<Keyed>) {
+    let (model, plan) = (checked.model(), &checked.plan);
+    let rank = &plan.rank;
+    let tolerance = model.frame.tolerance;
+    let mut warnings = Vec::new();
+    let slips: Vec<Option<[f64; 3]>> = plan
+        .relations
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let Resolved::Cut {
+                younger,
+                older,
+                slip,
+                ..
+            } = *r
+            else {
+                return None;
+            };
+            let n = projectors[rank[younger]].mean_normal();
+            let along = dot(slip, n);
+            if along.abs() > tolerance.max(SLIP_NORMAL_SHARE * norm(slip)) {
+                let key = (rank[younger], 1, rank[older]);
+                warnings.push((key, slip_off_fault(checked, k, n)));
+            }
+            Some(Zone::project_slip(slip, n))
+        })
+        .collect();
+    // Per younger fault, its cuts by the older's rank: each slip that differs
+    // from the first one's.
+    let mut cuts: Vec<(usize, usize, usize)> = plan
+        .relations
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| slips[*k].is_some())
+        .map(|(k, r)| (rank[r.younger()], rank[r.older()], k))
+        .collect();
+    cuts.sort_unstable();
+    for pair in cuts.chunk_by(|a, b| a.0 == b.0) {
+        let (y, _, first) = pair[0];
+        let s0 = slips[first].unwrap_or_default();
+        for &(_, o, k) in &pair[1..] {
+            let s = slips[k].unwrap_or_default();
+            if dist(s, s0) > tolerance {
+                warnings.push(((y, 1, o), slips_differ(checked, first, k, s0, s)));
+            }
+        }
+    }
+    (slips, warnings)
+}
+
+/// W0703: the slip has a component along the cutting fault's mean normal.
+fn slip_off_fault(checked: &Checked, k: usize, n: [f64; 3]) -> Diagnostic {
+    let (model, spans) = (checked.model(), checked.spans());
+    let r = &model.relations[k];
+    let Resolved::Cut {
+        slip, slip_given, ..
+    } = checked.plan.relations[k]
+    else {
+        unreachable!("W0703 is for cuts")
+    };
+    let (ny, no) = (
+        &model.faults[r.younger.index()].name,
+        &model.faults[r.older.index()].name,
+    );
+    let u = model.frame.units.symbol();
+    let along = dot(slip, n);
+    let projected = Zone::project_slip(slip, n);
+    let mut d = Diagnostic::warning(
+        codes::SLIP_OFF_FAULT,
+        format!("the slip of `{ny} cuts {no}` is not in the plane of `{ny}`"),
+    )
+    .primary(
+        spans.relations[k],
+        format!("{} {u} of the slip is normal to `{ny}`", round(along)),
+    );
+    if !slip_given {
+        d = d.secondary(
+            spans.faults[r.younger.index()],
+            format!("the slip is `{ny}`'s"),
+        );
+    }
+    d.with_note(format!(
+        "slip {} has a component of {} {u} along the mean normal {} of `{ny}` \
+         (more than {} % of |slip|); in the fault's plane it is {}",
+        point(slip),
+        round(along),
+        unit_point(n),
+        SLIP_NORMAL_SHARE * 100.0,
+        point(projected)
+    ))
+    .with_help(format!(
+        "the cut moves `{no}` by the projected slip; give a slip along `{ny}`, e.g. `slip {}`",
+        point(projected)
+    ))
+}
+
+/// W0705: two cuts of one fault move its hanging-wall block differently.
+fn slips_differ(
+    checked: &Checked,
+    first: usize,
+    k: usize,
+    s0: [f64; 3],
+    s: [f64; 3],
+) -> Diagnostic {
+    let (model, spans) = (checked.model(), checked.spans());
+    let name = |id: FaultId| &model.faults[id.index()].name;
+    let (a, b) = (&model.relations[first], &model.relations[k]);
+    let y = name(a.younger);
+    let (x0, x1) = (name(a.older), name(b.older));
+    Diagnostic::warning(
+        codes::SLIPS_DIFFER,
+        format!("`{y} cuts {x0}` and `{y} cuts {x1}` move the hanging wall of `{y}` differently"),
+    )
+    .primary(
+        spans.relations[k],
+        format!("moves `{x1}` by {}", point(s)),
+    )
+    .secondary(
+        spans.relations[first],
+        format!("moves `{x0}` by {}", point(s0)),
+    )
+    .with_note(format!(
+        "a fault's slip moves its whole hanging-wall block; with two slips the junction of `{x0}` and `{x1}` on `{y}`'s hanging wall opens"
+    ))
+    .with_help(format!(
+        "give the slip once, on `{y}` (`slip {}` in `fault {y}`), and drop it from the relations",
+        point(s0)
+    ))
+}
+
+/// A unit vector for a message: four decimals.
+fn unit_point(n: [f64; 3]) -> String {
+    let f = |x: f64| {
+        let s = format!("{x:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    format!("({}, {}, {})", f(n[0]), f(n[1]), f(n[2]))
+}
+
+/// A cut of the older fault of an abut, made before the younger is built.
+pub(super) struct EarlierCut<'a> {
+    pub zone: Zone<'a>,
+    pub mode: CutMode,
+    /// The applied (projected) slip.
+    pub slip: [f64; 3],
+}
+
+impl EarlierCut<'_> {
+    /// The share of the slip this cut moved the point of X that now lies at
+    /// `q` (on X's side of the cutting zone as X is placed).
+    fn weight(&self, q: [f64; 3]) -> f64 {
+        let d = self.zone.proj.foot(q).distance;
+        match self.mode {
+            CutMode::Large => {
+                if d > 0.0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            CutMode::Small => {
+                let reach = (2.0 * 2.0 * self.zone.half).max(2.0 * norm(self.slip));
+                cut::drag_weight(&self.zone, d, reach)
+            }
+        }
+    }
+}
+
+/// Where Y (sampled as `y`) meets X (`x`) as displaced by `earlier` (its
+/// cuts by the faults built between X and Y, oldest first): the
+/// displacement of X there. Found by a fixed point: Y's trace on X shifted
+/// by the displacement so far gives the place, and the place (walked back
+/// through the cuts, youngest first) the displacement. A small cut's share
+/// is its drag at the place; a slit's taper is not applied. Zero where Y
+/// does not meet X.
+pub(super) fn abut_shift(
+    y: &SurfaceGrid,
+    x: &Zone,
+    earlier: &[EarlierCut],
+    bounds: Option<Bounds>,
+) -> [f64; 3] {
+    let mut shift = [0.0; 3];
+    if earlier.is_empty() {
+        return shift;
+    }
+    for _ in 0..4 {
+        let Some(q) = meeting_point(y, x, shift, bounds) else {
+            break;
+        };
+        let (mut next, mut back) = ([0.0; 3], q);
+        for w in earlier.iter().rev() {
+            let moved = scale(w.slip, w.weight(back));
+            next = add(next, moved);
+            back = sub(back, moved);
+        }
+        if next == shift {
+            break;
+        }
+        shift = next;
+    }
+    shift
+}
+
+/// The middle of Y's trace on X's mid-surface moved by `shift`: the trace
+/// segment nearest the centroid of all, inside the bounds if any is.
+fn meeting_point(
+    y: &SurfaceGrid,
+    x: &Zone,
+    shift: [f64; 3],
+    bounds: Option<Bounds>,
+) -> Option<[f64; 3]> {
+    let positions: Vec<[f64; 3]> = y.positions.iter().map(|&p| sub(p, shift)).collect();
+    let d = distances(y.nu, y.nv, &positions, x, &[0.0]);
+    let back = bounds.map(|(lo, hi)| (sub(lo, shift), sub(hi, shift)));
+    let trace = |b| Junction { y: x, bounds: b }.level_trace((y.nu, y.nv), &positions, &d, 0.0);
+    let mut pieces = trace(back);
+    if pieces.is_empty() {
+        pieces = trace(None);
+    }
+    let mids: Vec<[f64; 3]> = pieces
+        .iter()
+        .map(|t| scale(add(t.segment[0], t.segment[1]), 0.5))
+        .collect();
+    let n = mids.len() as f64;
+    let centroid = scale(mids.iter().fold([0.0; 3], |a, &m| add(a, m)), 1.0 / n);
+    let nearest = mids
+        .iter()
+        .min_by(|a, b| dist(**a, centroid).total_cmp(&dist(**b, centroid)))?;
+    Some(add(*nearest, shift))
+}

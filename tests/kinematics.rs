@@ -1,0 +1,270 @@
+//! Block kinematics and sealed junctions, on planar faults against closed
+//! forms (plane equations written here, not the build's own measures): one
+//! displacement per cutting fault, W0703 relative to the slip, W0705 for two
+//! slips of one fault, a junction that moves with the block and stays sealed,
+//! one that a later fault opens (W0706, naming the relation that seals it),
+//! and an abut against a fault as its earlier cuts displaced it.
+
+use faultline::construct::network::Part;
+use faultline::construct::{construct, Built, ConstructOptions};
+
+fn built(src: &str) -> Built {
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+}
+
+fn part<'a>(b: &'a Built, name: &str) -> &'a Part {
+    b.network
+        .parts
+        .iter()
+        .find(|p| p.name == name)
+        .unwrap_or_else(|| {
+            let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
+            panic!("no part {name} among {names:?}")
+        })
+}
+
+fn codes(b: &Built) -> Vec<&'static str> {
+    b.warnings.iter().map(|d| d.code).collect()
+}
+
+/// The range of one coordinate over a part's vertices.
+fn range(p: &Part, axis: usize) -> (f64, f64) {
+    p.mesh
+        .positions
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q[axis]), hi.max(q[axis]))
+        })
+}
+
+const MODEL: &str = "model { bounds (0, 0, 0) to (100, 100, 100); resolution 20 x 20; }\n";
+
+/// A horizontal zone at `z`, 2 thick, over x in `x0..x1`.
+fn flat(name: &str, z: f64, x0: f64, x1: f64) -> String {
+    format!(
+        "fault {name} {{ degree 1 x 1; thickness 2; control {{ ({x0}, -20, {z}) ({x0}, 120, {z}); ({x1}, -20, {z}) ({x1}, 120, {z}); }} }}\n"
+    )
+}
+
+/// A vertical north-south zone at `x` (normal east: its hanging wall is
+/// east), 2 thick, from z = `z0` up.
+fn north_south(name: &str, x: f64, z0: f64, slip: &str) -> String {
+    format!(
+        "fault {name} {{ degree 1 x 1; thickness 2; {slip} control {{ ({x}, -20, {z0}) ({x}, 120, {z0}); ({x}, -20, 120) ({x}, 120, 120); }} }}\n"
+    )
+}
+
+/// A vertical east-west zone at `y` (normal north), 2 thick.
+fn east_west(name: &str, y: f64, slip: &str) -> String {
+    format!(
+        "fault {name} {{ degree 1 x 1; thickness 2; {slip} control {{ (-20, {y}, -20) (-20, {y}, 120); (120, {y}, -20) (120, {y}, 120); }} }}\n"
+    )
+}
+
+#[test]
+fn every_cut_of_one_fault_applies_the_same_block_displacement() {
+    // `y` is a vertical wall bent in plan at x = 50 (two panels of equal
+    // area, normals (-1, 7, 0)/sqrt 50 and (1, 7, 0)/sqrt 50): its
+    // area-weighted mean normal is (0, 1, 0), in which the slip (5, 0, -8)
+    // lies. `a` meets only the west panel, `b` only the east one; both move
+    // by the slip itself, not each by its projection on its own panel.
+    let src = format!(
+        "{MODEL}{}{}fault y {{ degree 1 x 1; thickness 2; slip (5, 0, -8); control {{ (-20, 40, -20) (-20, 40, 120); (50, 50, -20) (50, 50, 120); (120, 40, -20) (120, 40, 120); }} }}\ny cuts a large;\ny cuts b large;\n",
+        flat("a", 60.0, -20.0, 40.0),
+        flat("b", 30.0, 60.0, 120.0),
+    );
+    let b = built(&src);
+    for r in &b.network.relations {
+        let m = r.measured().expect("a cut is measured");
+        let s = m.projected_slip;
+        assert!(
+            (s[0] - 5.0).abs() < 1e-9 && s[1].abs() < 1e-9 && (s[2] + 8.0).abs() < 1e-9,
+            "{}: {s:?}",
+            b.network.fault_name(r.older)
+        );
+    }
+    assert!(!codes(&b).contains(&"W0703"), "{:#?}", b.warnings);
+}
+
+#[test]
+fn slip_off_the_fault_is_judged_relative_to_the_slip() {
+    // `w` is the plane x = 50 (normal east). 0.013 m of a 10 m slip normal
+    // to it is picking noise (0.13 %): no warning; 0.5 m (5 %) is a slip
+    // drawn off the fault.
+    for (slip, warns) in [("(0.013, 0, -10)", false), ("(0.5, 0, -10)", true)] {
+        let src = format!(
+            "{MODEL}{}{}w cuts x;\n",
+            flat("x", 50.0, -20.0, 120.0),
+            north_south("w", 50.0, -20.0, &format!("slip {slip};"))
+        );
+        let b = built(&src);
+        assert_eq!(
+            codes(&b).contains(&"W0703"),
+            warns,
+            "{slip}: {:#?}",
+            b.warnings
+        );
+        // The applied slip is the projection either way.
+        let m = b.network.relations[0].measured().unwrap();
+        assert!(m.projected_slip[0].abs() < 1e-9, "{:?}", m.projected_slip);
+    }
+}
+
+#[test]
+fn two_slips_of_one_cutting_fault_are_reported() {
+    let src = format!(
+        "{MODEL}{}{}{}y cuts a large slip (0, 0, -5);\ny cuts b large slip (0, 0, -8);\n",
+        flat("a", 70.0, -20.0, 120.0),
+        flat("b", 30.0, -20.0, 120.0),
+        east_west("y", 50.0, "")
+    );
+    let b = built(&src);
+    let d = b
+        .warnings
+        .iter()
+        .find(|d| d.code == "W0705")
+        .unwrap_or_else(|| panic!("no W0705: {:#?}", b.warnings));
+    assert!(
+        d.message.contains("`y cuts a`") && d.message.contains("`y cuts b`"),
+        "{}",
+        d.message
+    );
+}
+
+/// `x` (z = 50) cut by `z` (x = 40, hanging wall east, 10 m down), both cut
+/// by `y` (y = 50, hanging wall north, moved (6, 0, -8)) or only `x` (`y`
+/// still younger than `z`).
+fn junction_model(y_cuts_z: bool) -> String {
+    format!(
+        "{MODEL}{}{}{}z cuts x large;\ny cuts x large;\n{}",
+        flat("x", 50.0, -20.0, 120.0),
+        north_south("z", 40.0, -20.0, "slip (0, 0, -10);"),
+        east_west("y", 50.0, "slip (6, 0, -8);"),
+        if y_cuts_z {
+            "y cuts z large;\n"
+        } else {
+            "y after z;\n"
+        }
+    )
+}
+
+#[test]
+fn a_junction_in_the_hanging_wall_moves_with_the_block_and_stays_sealed() {
+    let b = built(&junction_model(true));
+    let tol = b.network.info.tolerance;
+    // North of `y` everything moved by (6, 0, -8): `z`'s zone spans
+    // x = 45..47, and `x`'s parts end on its faces there.
+    let z = part(&b, "z[y:hw]");
+    let (lo, hi) = range(z, 0);
+    assert!(
+        (lo - 45.0).abs() < 1e-6 && (hi - 47.0).abs() < 1e-6,
+        "{lo} {hi}"
+    );
+    let west = part(&b, "x[z:fw,y:hw]");
+    let east = part(&b, "x[z:hw,y:hw]");
+    assert!(
+        (range(west, 0).1 - 45.0).abs() <= tol,
+        "{:?}",
+        range(west, 0)
+    );
+    assert!(
+        (range(east, 0).0 - 47.0).abs() <= tol,
+        "{:?}",
+        range(east, 0)
+    );
+    // Their faces on z: the vertices at the junction lie on the moved
+    // face planes x = 45 and x = 47, at the moved heights.
+    let on = |p: &Part, x: f64| {
+        p.mesh
+            .positions
+            .iter()
+            .filter(|q| (q[0] - x).abs() <= tol)
+            .count()
+    };
+    assert!(on(west, 45.0) >= 4 && on(east, 47.0) >= 4);
+    assert!(
+        (range(west, 2).0 - 41.0).abs() < 1e-6,
+        "{:?}",
+        range(west, 2)
+    );
+    assert!(
+        (range(east, 2).1 - 33.0).abs() < 1e-6,
+        "{:?}",
+        range(east, 2)
+    );
+    // South of `y` nothing moved but `z`'s own cut.
+    assert!((range(part(&b, "x[z:fw,y:fw]"), 0).1 - 39.0).abs() <= tol);
+    // The build's seal of `z cuts x` agrees, and nothing warns of it.
+    let seal =
+        b.network.relations.iter().find(|r| {
+            b.network.fault_name(r.younger) == "z" && b.network.fault_name(r.older) == "x"
+        });
+    let seal = seal
+        .and_then(|r| r.seal.clone())
+        .expect("z cuts x is sealed");
+    assert!(seal.gap <= tol, "{seal:?}");
+    assert!(seal.points > 0);
+    assert!(!codes(&b).contains(&"W0706"), "{:#?}", b.warnings);
+}
+
+#[test]
+fn a_junction_a_later_fault_opens_is_reported_with_the_relation_that_seals_it() {
+    let b = built(&junction_model(false));
+    // `y` moved `x`'s parts north of it by (6, 0, -8), `z` stayed at
+    // x = 39..41: the junction is open by the move's 6 m across `z` (and
+    // more to the nearest point of `z` left).
+    let d = b
+        .warnings
+        .iter()
+        .find(|d| d.code == "W0706")
+        .unwrap_or_else(|| panic!("no W0706: {:#?}", b.warnings));
+    assert!(d.message.contains("`z cuts x`"), "{}", d.message);
+    assert_eq!(
+        d.help.as_deref(),
+        Some("add `y cuts z;` so that `z` moves with the block too")
+    );
+    let seal =
+        b.network.relations.iter().find(|r| {
+            b.network.fault_name(r.younger) == "z" && b.network.fault_name(r.older) == "x"
+        });
+    let seal = seal.and_then(|r| r.seal.clone()).unwrap();
+    assert!(seal.gap >= 4.0, "{seal:?}");
+    assert!(seal.at[1] >= 51.0, "the open end is north of y: {seal:?}");
+}
+
+#[test]
+fn an_abut_trims_against_the_older_fault_as_displaced() {
+    // `x` (z = 50) is cut by `w` (x = 40), its east part moved 10 m down
+    // (z = 39..41); `y` (x = 70, from z = 20 up) is built after `w` and
+    // abuts `x` east of `w`: it ends on `x`'s displaced upper face z = 41,
+    // not on z = 51 where `x` was drawn.
+    let src = format!(
+        "{MODEL}{}{}{}w cuts x large;\ny abuts x;\n",
+        flat("x", 50.0, -20.0, 120.0),
+        north_south("w", 40.0, -20.0, "slip (0, 0, -10);"),
+        north_south("y", 70.0, 20.0, ""),
+    );
+    let b = built(&src);
+    let y = part(&b, "y");
+    let (lo, hi) = range(y, 2);
+    assert!((lo - 41.0).abs() <= 1e-6, "y ends at z = {lo}");
+    assert!((hi - 100.0).abs() <= 1e-6, "{hi}");
+    let end = y
+        .mesh
+        .positions
+        .iter()
+        .filter(|q| (q[2] - 41.0).abs() <= 1e-6);
+    assert!(end.count() >= 4);
+    let seal = b
+        .network
+        .relations
+        .iter()
+        .find(|r| b.network.fault_name(r.younger) == "y");
+    let seal = seal
+        .and_then(|r| r.seal.clone())
+        .expect("y abuts x is sealed");
+    assert!(seal.gap <= b.network.info.tolerance, "{seal:?}");
+}
