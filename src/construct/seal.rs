@@ -236,8 +236,8 @@ fn opened(n: &Network, measured: &[Measured]) -> Vec<Keyed> {
     let rank = &plan.rank;
     let tolerance = model.frame.tolerance;
     // (relation, V, the fault V did not move, the fault it moved) -> gap, at.
-    let mut found: std::collections::BTreeMap<(usize, usize, FaultId, FaultId), (f64, [f64; 3])> =
-        Default::default();
+    type Opening = (usize, usize, FaultId, FaultId);
+    let mut found: std::collections::BTreeMap<Opening, (f64, [f64; 3])> = Default::default();
     let cutters_of = |x: FaultId| -> Vec<(usize, usize)> {
         plan.relations
             .iter()
@@ -309,6 +309,13 @@ fn junction_open(
     let r = &model.relations[k];
     let (y, x) = (name(r.younger), name(r.older));
     let verb = r.kind.verb();
+    // A pair has at most one relation (E0205): one already between V and
+    // the fault it left is replaced, not added to.
+    let existing = model
+        .relations
+        .iter()
+        .find(|q| (q.younger, q.older) == (v, still) || (q.younger, q.older) == (still, v))
+        .map(|q| format!("{} {} {}", name(q.younger), q.kind.verb(), name(q.older)));
     let (v, still, moved) = (name(v), name(still), name(moved));
     let u = model.frame.units.symbol();
     Diagnostic::warning(
@@ -323,7 +330,10 @@ fn junction_open(
         "at {}, on the hanging wall of `{v}`, the part of `{moved}` moved with `{v}`'s block and `{still}` stayed",
         point(at)
     ))
-    .with_help(format!(
-        "add `{v} cuts {still};` so that `{still}` moves with the block too"
-    ))
+    .with_help(match existing {
+        Some(e) => format!(
+            "`{e}` keeps `{still}` out of `{v}`'s block: `{v} cuts {still};` instead would move it too"
+        ),
+        None => format!("add `{v} cuts {still};` so that `{still}` moves with the block too"),
+    })
 }
