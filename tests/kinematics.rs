@@ -3,7 +3,8 @@
 //! displacement per cutting fault, W0703 relative to the slip, W0705 for two
 //! slips of one fault, a junction that moves with the block and stays sealed,
 //! one that a later fault opens (W0706, naming the relation that seals it),
-//! and an abut against a fault as its earlier cuts displaced it.
+//! an abut against a fault as its earlier cuts displaced it, and a slit cut
+//! out of the fault it ends in.
 
 use faultline::construct::network::Part;
 use faultline::construct::{construct, Built, ConstructOptions};
@@ -222,9 +223,10 @@ fn a_junction_a_later_fault_opens_is_reported_with_the_relation_that_seals_it() 
         .find(|d| d.code == "W0706")
         .unwrap_or_else(|| panic!("no W0706: {:#?}", b.warnings));
     assert!(d.message.contains("`z cuts x`"), "{}", d.message);
+    // `y after z` joins them already: the help says to make it a cut.
     assert_eq!(
         d.help.as_deref(),
-        Some("add `y cuts z;` so that `z` moves with the block too")
+        Some("`y after z` keeps `z` out of `y`'s block: `y cuts z;` instead would move it too")
     );
     let seal =
         b.network.relations.iter().find(|r| {
@@ -267,4 +269,41 @@ fn an_abut_trims_against_the_older_fault_as_displaced() {
         .and_then(|r| r.seal.clone())
         .expect("y abuts x is sealed");
     assert!(seal.gap <= b.network.info.tolerance, "{seal:?}");
+}
+
+#[test]
+fn a_slit_is_cut_out_of_the_older_fault_where_the_younger_exists() {
+    // `w` (x = 50, 2 thick) ends at y = 60 inside `x` (z = 50, 2 thick):
+    // `x` keeps one closed part with a notch x = 49..51, z = 49..51,
+    // y = 0..60 (from the bounds to `w`'s edge): 2 * 2 * 60 = 240 removed.
+    for slip in ["", "slip (0, 0, -1);"] {
+        let src = format!(
+            "{MODEL}{}fault w {{ degree 1 x 1; thickness 2; {slip} control {{ (50, -20, -20) (50, 60, -20); (50, -20, 120) (50, 60, 120); }} }}\nw cuts x;\n",
+            flat("x", 50.0, -20.0, 120.0),
+        );
+        let b = built(&src);
+        assert!(codes(&b).contains(&"W0710"), "{:#?}", b.warnings);
+        let x = part(&b, "x");
+        // Closed once welded by position (the cut's seams are bit-identical
+        // copies, as the body's rims are).
+        assert!(
+            x.mesh.topology_welded().is_closed_manifold(),
+            "{slip}: not closed"
+        );
+        if slip.is_empty() {
+            let removed = 100.0 * 100.0 * 2.0 - x.mesh.volume();
+            assert!((removed - 240.0).abs() < 1e-6, "removed {removed}");
+        }
+        // No triangle of `x` lies inside the notch: its centroids are all
+        // outside the box x = 49..51, y < 60, z = 49..51 (up to the drag).
+        for t in 0..x.mesh.triangles.len() as u32 {
+            let c = x.mesh.corners(t);
+            let m = [0, 1, 2].map(|k| (c[0][k] + c[1][k] + c[2][k]) / 3.0);
+            let inside = (m[0] - 50.0).abs() < 1.0 - 1e-6 && m[1] < 60.0 - 1e-6 && m[1] > 1e-6;
+            assert!(
+                !inside || (m[2] - 50.0).abs() > 1.5,
+                "{slip}: a triangle at {m:?}"
+            );
+        }
+    }
 }

@@ -14,7 +14,11 @@
 //!   reaching max(2 t_Y, 2 |slip|) beyond Y's faces, then Y's zone is cut out.
 //! - Where Y ends inside a part of X (the cut would run along Y's tangent
 //!   continuation), X is not split: it is dragged with the slip tapering to
-//!   zero at Y's edge, and a warning says so (large falls back to small).
+//!   zero at Y's edge, Y's zone is cut out of it where Y exists (a notch,
+//!   [`notch::cut_out`]), and a warning says so (large falls back to small).
+//! - The slip is the cutting fault's, projected once onto its mean normal
+//!   (`kinematics`), so every fault it cuts moves with one block; every face
+//!   a cut or abut makes keeps its border points with its part (`seal`).
 //!
 //! Each fault's parts depend only on its own relations (the other fault of
 //! each is read through its mid-surface), so the faults are built in
@@ -28,8 +32,9 @@ use crate::check::{Checked, Resolved};
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::cut::{self, Piece, Side, Zone};
 use crate::geometry::foot::Projector;
-use crate::geometry::junction::{distances, Displacement, Junction};
+use crate::geometry::junction::{distances, Displacement, Junction, TracePiece};
 use crate::geometry::mesh::TriMesh;
+use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
@@ -229,8 +234,9 @@ pub fn interact(
                 let spacing = projectors[x].margin();
                 match cut_fault(&own, src, &zone(y), sources[y].id, &job, bounds, spacing) {
                     Ok(done) => {
-                        if done.slit {
-                            warnings.push(((y, 1, x), slit_warning(model, spans, &job)));
+                        if let Some(notched) = done.slit {
+                            let w = slit_warning(model, spans, &job, notched);
+                            warnings.push(((y, 1, x), w));
                         }
                         own = done.portions;
                         measured.push((RelationId(k as u32), done.measurement));
@@ -341,7 +347,8 @@ struct CutDone {
     portions: Vec<Portion>,
     measurement: Measurement,
     /// Y ends inside X: not split, dragged with a taper.
-    slit: bool,
+    /// Whether Y's zone was cut out of every part.
+    slit: Option<bool>,
 }
 
 fn cut_fault(
@@ -427,10 +434,19 @@ fn cut_fault(
         }
     }
     let mode = if slit { CutMode::Small } else { job.mode };
+    let mut notched = false;
     let portions = if apart {
         portions.to_vec()
     } else if slit {
-        dragged_along_slit(portions, y, slip, reach)
+        let dragged = dragged_along_slit(portions, y, slip, reach);
+        match slit_edge(&trace, y) {
+            Some(edge) => {
+                let (parts, all) = cut_out_slit(dragged, y, edge, closed, job.relation, yid)?;
+                notched = all;
+                parts
+            }
+            None => dragged,
+        }
     } else {
         pieces
             .into_iter()
@@ -466,8 +482,61 @@ fn cut_fault(
     Ok(CutDone {
         portions,
         measurement,
-        slit,
+        slit: slit.then_some(notched),
     })
+}
+
+/// The edge of Y that X's trace leaves Y by, if it is one edge (a notch
+/// bounded by one end); `None` where it leaves by several (Y's continuation
+/// past another edge would be cut out too).
+fn slit_edge(trace: &[TracePiece], y: &Zone) -> Option<notch::Edge> {
+    let mut edges = trace
+        .iter()
+        .filter(|t| !t.on_y)
+        .flat_map(|t| t.segment)
+        .map(|p| y.proj.foot(p))
+        .filter(|f| !f.inside)
+        .map(|f| notch::Edge::of(&f));
+    let first = edges.next()?;
+    edges.all(|e| e == first).then_some(first)
+}
+
+/// Y's zone cut out of each dragged part where Y exists, the notch's faces
+/// kept as the part's junction on Y. A part the notch would not leave a
+/// closed surface turned the way its normals point is kept as dragged (the
+/// notch's chart unfolds one end plane; a Y curving away from it inside X
+/// can fold the cap).
+fn cut_out_slit(
+    dragged: Vec<Portion>,
+    y: &Zone,
+    edge: notch::Edge,
+    closed: bool,
+    relation: usize,
+    yid: FaultId,
+) -> Result<(Vec<Portion>, bool), cut::CutError> {
+    let parts: Vec<(Portion, bool)> = dragged
+        .into_par_iter()
+        .map(|p| {
+            let piece = notch::cut_out(&p.mesh, y, edge, closed)?;
+            let closed_ok = !closed || piece.mesh.topology_welded().is_closed_manifold();
+            if !closed_ok || !notch::follows_normals(&piece.mesh) {
+                return Ok((p, false));
+            }
+            let mut joints = p.joints;
+            let since = p.sides.len();
+            joints.extend(Joint::of_border(relation, yid, since, &piece.border));
+            Ok((
+                Portion {
+                    sides: p.sides,
+                    mesh: piece.mesh,
+                    joints,
+                },
+                true,
+            ))
+        })
+        .collect::<Result<_, cut::CutError>>()?;
+    let all = parts.iter().all(|p| p.1);
+    Ok((parts.into_iter().map(|p| p.0).collect(), all))
 }
 
 /// Not split: every part dragged, the slip tapering to zero at Y's edge
@@ -508,7 +577,12 @@ fn cut_failed(
     .primary(spans.relations[k], e.to_string())
 }
 
-fn slit_warning(model: &Model, spans: &crate::model::SourceMap, job: &CutJob) -> Diagnostic {
+fn slit_warning(
+    model: &Model,
+    spans: &crate::model::SourceMap,
+    job: &CutJob,
+    notched: bool,
+) -> Diagnostic {
     let r = &model.relations[job.relation];
     let (y, x) = (
         &model.faults[r.younger.index()].name,
@@ -522,6 +596,13 @@ fn slit_warning(model: &Model, spans: &crate::model::SourceMap, job: &CutJob) ->
     .with_note(format!(
         "`{y}` does not divide `{x}` within the bounds; the slip tapers to zero at `{y}`'s edge and `{x}` keeps one part"
     ));
+    d = d.with_note(if notched {
+        format!("`{y}`'s zone is cut out of `{x}` up to `{y}`'s edge (a notch)")
+    } else {
+        format!(
+            "`{y}`'s zone is not cut out of `{x}`: `{x}`'s trace leaves `{y}` by more than one edge, or the notch would not leave a closed surface"
+        )
+    });
     if job.mode == CutMode::Large {
         d = d.with_note(
             "large displacement needs two separate parts, so this cut falls back to small",

@@ -163,6 +163,21 @@ impl<'a> Projector<'a> {
         ((u - u0).min(u1 - u) * lu).min((v - v0).min(v1 - v) * lv)
     }
 
+    /// The unit tangents `S_u / |S_u|` and `S_v / |S_v|` at `(u, v)` (the
+    /// axes of [`Foot::beyond`]).
+    pub fn tangents(&self, u: f64, v: f64) -> [[f64; 3]; 2] {
+        let d = self.surface.derivatives(u, v);
+        [
+            unit(d.du).unwrap_or([1.0, 0.0, 0.0]),
+            unit(d.dv).unwrap_or([0.0, 1.0, 0.0]),
+        ]
+    }
+
+    /// The domain of the surface: `((u0, u1), (v0, v1))`.
+    pub fn domain(&self) -> ((f64, f64), (f64, f64)) {
+        (self.surface.domain_u(), self.surface.domain_v())
+    }
+
     /// A sample spacing: the distance within which the quick distance of
     /// [`Projector::side_hint`] is taken as possibly inexact by callers that
     /// want exact distances near a level.

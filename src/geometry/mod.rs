@@ -41,6 +41,7 @@ pub mod inside;
 pub mod intersect;
 pub mod junction;
 pub mod mesh;
+pub mod notch;
 pub mod nurbs;
 pub mod overlap;
 pub mod predicates;
