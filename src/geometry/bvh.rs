@@ -299,6 +299,40 @@ impl Bvh {
         });
     }
 
+    /// The triangles of `mesh` (which `self` was built from) whose boxes lie
+    /// wholly in `region`, in increasing order: what of a part can lie
+    /// inside another part whose box is `region`.
+    pub fn triangles_within(&self, mesh: &TriMesh, region: &Aabb) -> Vec<u32> {
+        let mut out = Vec::new();
+        if self.nodes.is_empty() {
+            return out;
+        }
+        let mut stack = vec![0u32];
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i as usize];
+            if !region.overlaps(&n.bbox) {
+                continue;
+            }
+            if n.is_leaf() {
+                let leaf = self.leaf(n);
+                if region.contains(&n.bbox) {
+                    out.extend_from_slice(leaf);
+                } else {
+                    out.extend(
+                        leaf.iter()
+                            .copied()
+                            .filter(|&t| region.contains(&triangle_box(mesh, t))),
+                    );
+                }
+            } else {
+                stack.push(n.first + 1);
+                stack.push(n.first);
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
     /// Every pair of leaves (of `self`, of `other`) whose boxes overlap, as
     /// their triangles, each once, in a fixed order: the neighbourhood of a
     /// contact without a test per triangle pair.

@@ -313,82 +313,59 @@ fn side(
     let Some(yroot) = y.bvh.root() else {
         return out;
     };
-    let nt = x.mesh.triangles.len();
-    let mut crossed = vec![false; nt];
-    for &(i, _, _) in pairs {
-        crossed[i as usize] = true;
-    }
-    let rel = |t: u32| x.corners(t).map(|p| sub(p, centre));
-    // Triangles some box of y meets: cut into cells.
+    // Triangles that meet y's surface: cut into cells.
+    let mut hit: Vec<u32> = Vec::new();
     for run in pairs.chunk_by(|a, b| a.0 == b.0) {
-        let t = run[0].0;
-        let tri = x.corners(t);
         let hits: Vec<u32> = run.iter().filter(|p| p.2).map(|p| p.1).collect();
-        let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
-            continue;
-        };
-        let corners = rel(t);
-        let (cells, on_face) = cells(corners, y, &hits, centre, eps);
-        for cell in cells {
-            let c = add(centroid(&cell), centre);
-            // A cell no face of y lies on meets y's surface only along its
-            // boundary: its centre alone decides.
-            let place = match (on_face, classify_along(y.mesh, &y.bvh, c, Some(skew(n)))) {
-                (false, Some(true)) => Place::Inside,
-                (false, Some(false)) => Place::Outside,
-                _ => place(y, c, n, eps),
-            };
-            if place == Place::Outside {
-                continue;
-            }
-            out.add_piece(
-                &cell,
-                place == Place::Inside || (place == Place::OnSame && keep_same),
-            );
-            if place == Place::Inside {
-                // Cut corners lie on y's surface: only the centre and the
-                // triangle's own corners can be deepest.
-                out.sample(y, c);
-                for &p in cell.iter().filter(|p| corners.contains(p)) {
-                    out.sample(y, add(p, centre));
-                }
-            }
+        if !hits.is_empty() {
+            hit.push(run[0].0);
+            cut_triangle(x, y, run[0].0, &hits, keep_same, centre, eps, &mut out);
         }
     }
-    // The other triangles, a connected group at a time.
-    let mut group = vec![u32::MAX; nt];
+    // A triangle meeting no triangle of y (the test is exact and closed)
+    // lies wholly inside or outside y, and so does each connected group of
+    // them (a shared edge of two cannot cross y's surface). Only those whose
+    // boxes lie in y's box can be inside: a group reaching out of it is out.
+    let near = x.bvh.triangles_within(x.mesh, &yroot);
+    let mut seen = vec![false; near.len()];
     let mut stack = Vec::new();
-    for start in 0..nt {
-        if crossed[start] || group[start] != u32::MAX {
+    for start in 0..near.len() {
+        if seen[start] || hit.binary_search(&near[start]).is_ok() {
             continue;
         }
-        let mut members = vec![start as u32];
-        group[start] = start as u32;
-        stack.push(start as u32);
+        seen[start] = true;
+        let mut members = vec![near[start]];
+        stack.push(near[start]);
         let mut may_be_inside = true;
         while let Some(t) = stack.pop() {
-            let tb = Aabb::of_points(&x.corners(t));
-            // A triangle reaching out of y's box is outside y, and so is
-            // its whole group (no shared edge of it crosses y).
-            may_be_inside &= (0..3).all(|k| tb.min[k] >= yroot.min[k] && tb.max[k] <= yroot.max[k]);
             for &u in &x.across[t as usize] {
-                if !crossed[u as usize] && group[u as usize] == u32::MAX {
-                    group[u as usize] = start as u32;
-                    members.push(u);
-                    stack.push(u);
+                if hit.binary_search(&u).is_ok() {
+                    continue;
+                }
+                match near.binary_search(&u) {
+                    Ok(k) if !seen[k] => {
+                        seen[k] = true;
+                        members.push(u);
+                        stack.push(u);
+                    }
+                    Ok(_) => {}
+                    Err(_) => may_be_inside = false,
                 }
             }
         }
-        let first = x.corners(start as u32);
+        if !may_be_inside {
+            continue;
+        }
+        let first = x.corners(near[start]);
         let normal = cross(sub(first[1], first[0]), sub(first[2], first[0]));
         let inside = classify_along(y.mesh, &y.bvh, centroid(&first), Some(skew(normal)));
-        if !may_be_inside || inside != Some(true) {
+        if inside != Some(true) {
             continue;
         }
         members.sort_unstable();
         let mut vertices: Vec<u32> = Vec::with_capacity(members.len() * 3);
         for &t in &members {
-            out.add_piece(&rel(t), true);
+            out.add_piece(&x.corners(t).map(|p| sub(p, centre)), true);
             vertices.extend(x.mesh.triangles[t as usize]);
         }
         vertices.sort_unstable();
@@ -398,6 +375,53 @@ fn side(
         }
     }
     out
+}
+
+/// Triangle `t` of `x`, which meets the triangles `hits` of `y`, cut into
+/// cells along their planes, each cell added to `out` where it lies in or on
+/// `y`.
+#[allow(clippy::too_many_arguments)]
+fn cut_triangle(
+    x: &Solid,
+    y: &Solid,
+    t: u32,
+    hits: &[u32],
+    keep_same: bool,
+    centre: P,
+    eps: f64,
+    out: &mut Side,
+) {
+    let tri = x.corners(t);
+    let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
+        return;
+    };
+    let corners = tri.map(|p| sub(p, centre));
+    let (cells, on_face) = cells(corners, y, hits, centre, eps);
+    for cell in cells {
+        let c = add(centroid(&cell), centre);
+        // A cell no face of y lies on meets y's surface only along its
+        // boundary: its centre alone decides.
+        let place = match (on_face, classify_along(y.mesh, &y.bvh, c, Some(skew(n)))) {
+            (false, Some(true)) => Place::Inside,
+            (false, Some(false)) => Place::Outside,
+            _ => place(y, c, n, eps),
+        };
+        if place == Place::Outside {
+            continue;
+        }
+        out.add_piece(
+            &cell,
+            place == Place::Inside || (place == Place::OnSame && keep_same),
+        );
+        if place == Place::Inside {
+            // Cut corners lie on y's surface: only the centre and the
+            // triangle's own corners can be deepest.
+            out.sample(y, c);
+            for &p in cell.iter().filter(|p| corners.contains(p)) {
+                out.sample(y, add(p, centre));
+            }
+        }
+    }
 }
 
 /// The overlap of two closed solids (parts of different faults).
