@@ -3,7 +3,10 @@
 //! geologist drew.
 //!
 //! - W0701: two bodies cross, but no relation says how they meet (or only
-//!   `after`, which asserts no geometric interaction).
+//!   `after`, which asserts no geometric interaction). Found here, as a
+//!   [`Crossing`]; the validity stage (`validity.rs`) keeps it only where the
+//!   parts as built still meet, so that no warning names a contact an abut
+//!   or a cut removed.
 //! - W0702: `cuts` or `abuts` between faults whose bodies do not meet inside
 //!   the bounds: the gap and where.
 //! - W0703: a cut's slip has a component normal to the cutting fault.
@@ -100,6 +103,25 @@ impl<'a> Fault<'a> {
     }
 }
 
+/// Two faults whose bodies cross without `cuts` or `abuts` (a W0701 to be):
+/// `second` is later in construction order.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Crossing {
+    pub first: FaultId,
+    pub second: FaultId,
+    /// The `after` relation between them, if any (its index).
+    pub after: Option<usize>,
+    /// Where their bodies (before any interaction) meet.
+    pub at: P,
+}
+
+/// What the consistency checks found: warnings, and the crossings the
+/// validity stage confirms on the parts as built.
+pub(super) struct Findings {
+    pub warnings: Vec<Diagnostic>,
+    pub crossings: Vec<Crossing>,
+}
+
 /// A pair to check, by index into the faults in construction order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Task {
@@ -149,7 +171,7 @@ pub(super) fn check(
     geometry: &[FaultGeometry],
     meshes: &[TriMesh],
     touched: &PerFault<bool>,
-) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
+) -> Result<Findings, Vec<Diagnostic>> {
     let bodies: Vec<(FaultId, &TriMesh)> = geometry
         .iter()
         .zip(meshes)
@@ -177,7 +199,7 @@ fn check_bodies<'m>(
     checked: &Checked,
     bodies: &[(FaultId, &'m TriMesh)],
     exact: impl Fn(usize) -> Result<Cow<'m, TriMesh>, Diagnostic> + Sync,
-) -> Result<Vec<Diagnostic>, Vec<Diagnostic>> {
+) -> Result<Findings, Vec<Diagnostic>> {
     let model = checked.model();
     let spans = &checked.lowered.spans;
     let mut rank = vec![usize::MAX; model.faults.len()];
@@ -238,7 +260,8 @@ fn check_bodies<'m>(
     }
     let bounds = model.frame.bounds;
     let mut live: Vec<Option<Fault>> = (0..bodies.len()).map(|_| None).collect();
-    let mut found: Vec<(Task, Vec<Diagnostic>)> = Vec::with_capacity(tasks.len());
+    let mut found: Vec<(Task, Vec<Diagnostic>, Option<Crossing>)> =
+        Vec::with_capacity(tasks.len());
     for (g, group) in by_group.iter().enumerate() {
         let mut needed: Vec<usize> = group
             .iter()
@@ -262,15 +285,14 @@ fn check_bodies<'m>(
             rank: &rank,
         };
         found.par_extend(group.par_iter().map(|t| {
-            let d = match *t {
+            match *t {
                 Task::Cross {
                     first,
                     second,
                     after,
-                } => cx.cross(first, second, after).into_iter().collect(),
-                Task::Related { relation } => cx.related(relation),
-            };
-            (*t, d)
+                } => (*t, Vec::new(), cx.cross(first, second, after)),
+                Task::Related { relation } => (*t, cx.related(relation), None),
+            }
         }));
         for (i, l) in last.iter().enumerate() {
             if *l == Some(g) {
@@ -278,15 +300,23 @@ fn check_bodies<'m>(
             }
         }
     }
-    found.sort_by_key(|(t, _)| *t);
-    let mut out: Vec<Diagnostic> = found.into_iter().flat_map(|(_, d)| d).collect();
+    found.sort_by_key(|(t, _, _)| *t);
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut crossings = Vec::new();
+    for (_, d, c) in found {
+        out.extend(d);
+        crossings.extend(c);
+    }
     out.extend(crate::check::small_cuts_with_large_slip(
         model,
         &checked.plan.relations,
         spans,
     ));
     diag::sort(&mut out);
-    Ok(out)
+    Ok(Findings {
+        warnings: out,
+        crossings,
+    })
 }
 
 /// What every check reads.
@@ -373,17 +403,13 @@ impl Cx<'_> {
             .expect("a group's faults are made before its checks")
     }
 
-    fn name(&self, i: usize) -> &str {
-        &self.model.faults[self.fault(i).id.index()].name
-    }
-
     fn units(&self) -> &'static str {
         self.model.frame.units.symbol()
     }
 
-    /// W0701 for two faults without `cuts`/`abuts`: `second` is later in
-    /// construction order, so the likelier younger one; the caret goes there.
-    fn cross(&self, first: usize, second: usize, after: Option<usize>) -> Option<Diagnostic> {
+    /// Whether two faults without `cuts`/`abuts` cross (a W0701 to be):
+    /// `second` is later in construction order, so the likelier younger one.
+    fn cross(&self, first: usize, second: usize, after: Option<usize>) -> Option<Crossing> {
         let (a, b) = (self.fault(second), self.fault(first));
         // The sweep compared boxes that hold the clipped bodies; their own
         // boxes (the trees' roots) decide, as they always did.
@@ -392,39 +418,12 @@ impl Cx<'_> {
             _ => return None,
         }
         let at = self.contact(a, b)?;
-        let (na, nb) = (self.name(second), self.name(first));
-        let (sa, sb) = (
-            self.spans.faults[a.id.index()],
-            self.spans.faults[b.id.index()],
-        );
-        let d = match after {
-            None => Diagnostic::warning(
-                codes::UNRELATED_CROSSING,
-                format!("faults `{na}` and `{nb}` cross, but no relation says how they meet"),
-            )
-            .primary(sa, format!("`{na}` crosses `{nb}`"))
-            .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
-            .with_note(format!("their bodies meet at {}", point(at)))
-            .with_help(format!(
-                "say which is younger and how it meets the other, e.g. `{na} cuts {nb};` or `{na} abuts {nb};`"
-            )),
-            Some(k) => {
-                let r = &self.model.relations[k];
-                let (y, o) = (self.fault_name(r.younger), self.fault_name(r.older));
-                Diagnostic::warning(
-                    codes::UNRELATED_CROSSING,
-                    format!("`{y} after {o}` asserts no geometric interaction, but the faults cross"),
-                )
-                .primary(sa, format!("`{na}` crosses `{nb}`"))
-                .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
-                .secondary(self.spans.relations[k], "order only")
-                .with_note(format!("their bodies meet at {}", point(at)))
-                .with_help(format!(
-                    "say how they meet: `{y} cuts {o};` or `{y} abuts {o};` instead of `after`, or move them apart"
-                ))
-            }
-        };
-        Some(d)
+        Some(Crossing {
+            first: b.id,
+            second: a.id,
+            after,
+            at,
+        })
     }
 
     fn fault_name(&self, id: FaultId) -> &str {
@@ -558,6 +557,40 @@ impl Cx<'_> {
                 point(projected)
             )),
         )
+    }
+}
+
+/// W0701 for a crossing, meeting at `at`: the caret on the later fault.
+pub(super) fn crossing_warning(model: &Model, spans: &SourceMap, c: &Crossing, at: P) -> Diagnostic {
+    let name = |id: FaultId| &model.faults[id.index()].name;
+    let (na, nb) = (name(c.second), name(c.first));
+    let (sa, sb) = (spans.faults[c.second.index()], spans.faults[c.first.index()]);
+    match c.after {
+        None => Diagnostic::warning(
+            codes::UNRELATED_CROSSING,
+            format!("faults `{na}` and `{nb}` cross, but no relation says how they meet"),
+        )
+        .primary(sa, format!("`{na}` crosses `{nb}`"))
+        .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
+        .with_note(format!("their bodies meet at {}", point(at)))
+        .with_help(format!(
+            "say which is younger and how it meets the other, e.g. `{na} cuts {nb};` or `{na} abuts {nb};`"
+        )),
+        Some(k) => {
+            let r = &model.relations[k];
+            let (y, o) = (name(r.younger), name(r.older));
+            Diagnostic::warning(
+                codes::UNRELATED_CROSSING,
+                format!("`{y} after {o}` asserts no geometric interaction, but the faults cross"),
+            )
+            .primary(sa, format!("`{na}` crosses `{nb}`"))
+            .secondary(sb, format!("`{nb}` is crossed by `{na}`"))
+            .secondary(spans.relations[k], "order only")
+            .with_note(format!("their bodies meet at {}", point(at)))
+            .with_help(format!(
+                "say how they meet: `{y} cuts {o};` or `{y} abuts {o};` instead of `after`, or move them apart"
+            ))
+        }
     }
 }
 

@@ -6,7 +6,9 @@
 //! grid, body, clipped to the bounds), the consistency checks on those
 //! bodies (`consistency.rs`) side by side with the interactions
 //! ([`interact`]: abuts and cuts), the parts clipped to the bounds, and the
-//! assembly (`assemble.rs`: names, colours, warnings, relations).
+//! assembly (`assemble.rs`: names, colours, warnings, relations), and last
+//! the validity check on the parts as built (`validity.rs`: slivers dropped,
+//! f32-safe meshes, overlaps, crossings confirmed).
 
 mod assemble;
 mod bodies;
@@ -18,15 +20,17 @@ pub mod network;
 pub mod output;
 pub mod surface;
 mod timings;
+pub mod validity;
 
 pub use timings::Timings;
 
 use crate::check::Checked;
-use crate::diag::Diagnostic;
+use crate::diag::{codes, Diagnostic};
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::ProfileSpec;
 use bodies::FaultGeometry;
+use crate::model::PerFault;
 use network::Network;
 
 /// What the construction takes as fixed; `default()` is what the CLI uses.
@@ -95,10 +99,31 @@ pub fn construct_timed(
             bodies::clip_parts(checked, b, &geometry, &mut parts)
         })?;
     }
+    let spacing: PerFault<f64> = {
+        let mut s = PerFault::from_vec(vec![0.0; checked.model().faults.len()]);
+        for g in &geometry {
+            s[g.id] = validity::sample_spacing(&g.grid);
+        }
+        s
+    };
     let geometry = geometry.into_iter().zip(parts).collect();
     let mut built = timings.record("assemble", || assemble::assemble(checked, geometry));
+    let found = timings.record("validity", || {
+        validity::check(
+            checked,
+            &mut built.network,
+            &spacing,
+            &consistency.crossings,
+        )
+    });
+    let mut consistency = consistency.warnings;
+    consistency.extend(found.iter().filter(|d| d.code == codes::UNRELATED_CROSSING).cloned());
+    crate::diag::sort(&mut consistency);
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
+    built
+        .warnings
+        .extend(found.into_iter().filter(|d| d.code != codes::UNRELATED_CROSSING));
     assemble::attach_measurements(&mut built, interacted.measured);
     Ok(built)
 }
@@ -116,7 +141,7 @@ fn side_by_side(
     surfaces: &[Surface],
     meshes: &[TriMesh],
     timings: &mut Timings,
-) -> (Staged<Vec<Diagnostic>>, Staged<interact::Interacted>) {
+) -> (Staged<consistency::Findings>, Staged<interact::Interacted>) {
     let touched = bodies::touched(checked);
     let ((consistency, consistency_time), (interacted, interact_time)) = rayon::join(
         || timings::timed(|| consistency::check(checked, geometry, meshes, &touched)),

@@ -126,6 +126,47 @@ pub struct Network {
     pub parts: Vec<Part>,
     /// In the model's (younger, older) order.
     pub relations: Vec<AppliedRelation>,
+    /// What the final validity check measured on the parts; `None` for a
+    /// network that did not go through the construction's check.
+    pub validity: Option<Validity>,
+}
+
+/// The final validity check of a built network (docs/validity.md).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Validity {
+    /// Pairs of closed parts of different faults whose boxes meet: those
+    /// measured.
+    pub pairs_checked: usize,
+    /// Pairs that overlap by more than the tolerance, largest volume first.
+    pub overlapping: Vec<PartOverlap>,
+    /// Parts with thickness that are closed 2-manifolds with f32 positions.
+    pub closed_in_f32: usize,
+    /// Parts with thickness that are not (by name), after the f32 repair.
+    pub open_in_f32: Vec<String>,
+    /// Parts below the sliver floor, dropped from the output.
+    pub dropped: Vec<DroppedPart>,
+}
+
+/// Two parts of different faults that run into each other.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartOverlap {
+    pub a: String,
+    pub b: String,
+    pub volume: f64,
+    /// How far one's surface reaches into the other.
+    pub depth: f64,
+    pub contact_area: f64,
+    /// The deepest point found.
+    pub at: [f64; 3],
+}
+
+/// A sliver part the construction dropped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DroppedPart {
+    pub name: String,
+    pub volume: f64,
+    /// The floor it fell below.
+    pub floor: f64,
 }
 
 impl Network {
@@ -139,6 +180,7 @@ impl Network {
             order,
             parts: Vec::new(),
             relations: Vec::new(),
+            validity: None,
         }
     }
 

@@ -105,6 +105,12 @@ pub const SMALL_CUT_LARGE_SLIP: &str = "W0704";
 /// A cutting fault ends inside the fault it cuts: the older fault is
 /// dragged along a slit instead of split.
 pub const CUT_ENDS_INSIDE: &str = "W0710";
+/// Two parts of different faults, as built, overlap by more than the
+/// tolerance times their contact area (the final validity check).
+pub const PARTS_OVERLAP: &str = "W0720";
+/// A part below the sliver floor (tolerance x sample spacing squared x
+/// `construct::validity::SLIVER_FACTOR`) was dropped from the output.
+pub const SLIVER_DROPPED: &str = "N0601";
 /// A cut or abut cannot be built (the part is not a closed surface where the
 /// cutting zone crosses it).
 pub const CUT_FAILED: &str = "E0711";
@@ -195,6 +201,8 @@ pub const ALL: &[(&str, &str)] = &[
         "a cutting fault ends inside the fault it cuts",
     ),
     (CUT_FAILED, "a cut cannot be built"),
+    (PARTS_OVERLAP, "parts of different faults overlap"),
+    (SLIVER_DROPPED, "a sliver part was dropped"),
     (DATA_UNREADABLE, "input file cannot be read"),
     (DATA_MALFORMED, "malformed row in a data file"),
     (DATA_NOT_FINITE, "non-finite value in a data file"),

@@ -9,7 +9,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use super::OutputFile;
-use crate::construct::network::{Applied, AppliedRelation, Measurement, Network};
+use crate::construct::network::{Applied, AppliedRelation, Measurement, Network, Validity};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 
 #[derive(Serialize)]
@@ -24,6 +24,41 @@ struct Manifest<'a> {
     relations: Vec<RelationEntry<'a>>,
     profiles: Vec<ProfileEntry>,
     files: Vec<FileEntry<'a>>,
+    /// The final validity check (docs/validity.md); absent for a network
+    /// that did not go through it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    validity: Option<ValidityEntry<'a>>,
+}
+
+/// [`Validity`], rounded.
+#[derive(Serialize)]
+struct ValidityEntry<'a> {
+    /// Pairs of closed parts of different faults whose boxes meet.
+    pairs_checked: usize,
+    /// Those that overlap by more than the tolerance (each a warning).
+    overlapping: Vec<OverlapEntry<'a>>,
+    /// Parts with thickness that are closed 2-manifolds in f32.
+    closed_in_f32: usize,
+    open_in_f32: Vec<&'a str>,
+    /// Slivers left out of every output.
+    dropped: Vec<DroppedEntry<'a>>,
+}
+
+#[derive(Serialize)]
+struct OverlapEntry<'a> {
+    a: &'a str,
+    b: &'a str,
+    volume: f64,
+    depth: f64,
+    contact_area: f64,
+    at: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct DroppedEntry<'a> {
+    name: &'a str,
+    volume: f64,
+    floor: f64,
 }
 
 #[derive(Serialize)]
@@ -142,11 +177,41 @@ pub fn manifest(
         relations,
         profiles,
         files,
+        validity: network.validity.as_ref().map(|v| validity_entry(v, &r)),
     };
     let config = ron::ser::PrettyConfig::new().indentor("    ".to_string());
     let mut text = ron::ser::to_string_pretty(&m, config).expect("a manifest always serialises");
     text.push('\n');
     text
+}
+
+fn validity_entry<'a>(v: &'a Validity, r: &Rounder) -> ValidityEntry<'a> {
+    ValidityEntry {
+        pairs_checked: v.pairs_checked,
+        overlapping: v
+            .overlapping
+            .iter()
+            .map(|o| OverlapEntry {
+                a: &o.a,
+                b: &o.b,
+                volume: r.round(o.volume),
+                depth: r.round(o.depth),
+                contact_area: r.round(o.contact_area),
+                at: r.point(o.at),
+            })
+            .collect(),
+        closed_in_f32: v.closed_in_f32,
+        open_in_f32: v.open_in_f32.iter().map(String::as_str).collect(),
+        dropped: v
+            .dropped
+            .iter()
+            .map(|d| DroppedEntry {
+                name: &d.name,
+                volume: r.round(d.volume),
+                floor: r.round(d.floor),
+            })
+            .collect(),
+    }
 }
 
 fn relation_entry<'a>(

@@ -257,27 +257,39 @@ fn split(poly: &[P], o: P, n: P, eps: f64) -> Option<(Vec<P>, Vec<P>)> {
 }
 
 /// The cells of triangle `tri` (relative to `centre`) cut by the planes of
-/// the other's triangles `hits` (which meet it), and whether one of those
-/// lies in its plane (within `eps`): only then can a cell lie on the other's
-/// surface rather than beside it.
-fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> (Vec<Vec<P>>, bool) {
-    let mut out = vec![tri.to_vec()];
-    let mut on_face = false;
+/// the other's triangles `hits` (which meet it).
+struct Cells {
+    cells: Vec<Vec<P>>,
+    /// The hits lying in the triangle's plane (within `eps`), relative to
+    /// `centre`, with their unit normals: only on these can a cell lie on the
+    /// other's surface rather than beside it.
+    coplanar: Vec<([P; 3], P)>,
+    /// More than [`MAX_CELLS`]: some planes were not cut along, so a cell
+    /// may straddle the other's surface.
+    capped: bool,
+}
+
+fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Cells {
+    let mut out = Cells {
+        cells: vec![tri.to_vec()],
+        coplanar: Vec::new(),
+        capped: false,
+    };
     for &h in hits {
         let c = other.corners(h).map(|p| sub(p, centre));
         let Some(n) = unit(cross(sub(c[1], c[0]), sub(c[2], c[0]))) else {
             continue;
         };
         if tri.iter().all(|&p| dot(sub(p, c[0]), n).abs() <= eps) {
-            on_face = true; // coplanar: no line to cut along
+            out.coplanar.push((c, n)); // no line to cut along
             continue;
         }
-        if out.len() >= MAX_CELLS {
-            on_face = true;
+        if out.cells.len() >= MAX_CELLS {
+            out.capped = true;
             continue;
         }
-        let mut next = Vec::with_capacity(out.len() + 2);
-        for poly in out {
+        let mut next = Vec::with_capacity(out.cells.len() + 2);
+        for poly in std::mem::take(&mut out.cells) {
             match split(&poly, c[0], n, eps) {
                 Some((a, b)) => {
                     next.push(a);
@@ -286,9 +298,39 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> (Vec<
                 None => next.push(poly),
             }
         }
-        out = next;
+        out.cells = next;
     }
-    (out, on_face)
+    out
+}
+
+/// Where a cell centre `c` (relative, like `coplanar`) of a face with unit
+/// normal `n` lies if it is inside one of the coplanar triangles of the
+/// other part by more than `eps`: on its surface, facing as that triangle
+/// does relative to `n` (the parts' triangles face outward). `None` if it is
+/// in none of them, or too near an edge of one to say.
+fn on_coplanar(coplanar: &[([P; 3], P)], c: P, n: P, eps: f64) -> Option<Option<Place>> {
+    let mut near_edge = false;
+    for (t, m) in coplanar {
+        let sides = [0, 1, 2].map(|i| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let e = sub(b, a);
+            dot(cross(e, sub(c, a)), *m) / norm(e).max(f64::MIN_POSITIVE)
+        });
+        if sides.iter().all(|&s| s > eps) {
+            let facing = if dot(n, *m) > 0.0 {
+                Place::OnSame
+            } else {
+                Place::OnOpposite
+            };
+            return Some(Some(facing));
+        }
+        near_edge |= sides.iter().all(|&s| s > -eps);
+    }
+    if near_edge {
+        None
+    } else {
+        Some(None)
+    }
 }
 
 fn centroid(poly: &[P]) -> P {
@@ -396,15 +438,27 @@ fn cut_triangle(
         return;
     };
     let corners = tri.map(|p| sub(p, centre));
-    let (cells, on_face) = cells(corners, y, hits, centre, eps);
-    for cell in cells {
-        let c = add(centroid(&cell), centre);
-        // A cell no face of y lies on meets y's surface only along its
-        // boundary: its centre alone decides.
-        let place = match (on_face, classify_along(y.mesh, &y.bvh, c, Some(skew(n)))) {
-            (false, Some(true)) => Place::Inside,
-            (false, Some(false)) => Place::Outside,
-            _ => place(y, c, n, eps),
+    let cut = cells(corners, y, hits, centre, eps);
+    for cell in cut.cells {
+        let rel = centroid(&cell);
+        let c = add(rel, centre);
+        // A cell inside a face of y lying in its plane is on y's surface;
+        // one in no such face meets y's surface only along its boundary:
+        // its centre alone decides. Near a face's edge, or past the cap on
+        // cells, the points to either side of the cell decide.
+        let on = if cut.capped {
+            None
+        } else {
+            on_coplanar(&cut.coplanar, rel, n, eps)
+        };
+        let place = match on {
+            Some(Some(p)) => p,
+            Some(None) => match classify_along(y.mesh, &y.bvh, c, Some(skew(n))) {
+                Some(true) => Place::Inside,
+                Some(false) => Place::Outside,
+                None => place(y, c, n, eps),
+            },
+            None => place(y, c, n, eps),
         };
         if place == Place::Outside {
             continue;
