@@ -115,12 +115,12 @@ fn f32_delta(part: &Part) -> f64 {
     3f64.sqrt() * m * f64::from(f32::EPSILON) / 2.0
 }
 
-/// Parts that are closed in f64 but not once their positions are f32: a
+/// Parts that are closed in f64 but not once their positions are f32 (a
 /// sliver whose corners are distinct in f64 collapses to zero area in the
-/// glb and its edges no longer pair up. A defect of the glb writer or the
-/// cut (reported for src/, which this suite does not edit); listed exactly,
-/// so that a new one fails and the fix fails until the entry is removed.
-const OPEN_IN_F32: &[&str] = &["powerhouse: f153[f167:hw]"];
+/// glb and its edges no longer pair up): none, since the validity stage
+/// repairs every part with thickness for f32 before the back ends see it
+/// (the powerhouse's `f153[f167:hw]` was one).
+const OPEN_IN_F32: &[&str] = &[];
 
 #[test]
 fn every_part_is_closed_and_its_area_and_volume_are_the_manifests() {
