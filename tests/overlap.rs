@@ -411,26 +411,28 @@ fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
     agrees_with_the_boolean("powerhouse", 58, 50);
 }
 
-/// The one part of the examples that is not closed once f32 (part-overlaps:
-/// `f153[f167:hw]`, 4 edges not shared by exactly 2 triangles, 6 zero-area
-/// triangles) is reported, and the repair closes it without changing its
-/// volume; every other part is closed in f32 already.
+/// Every part of the powerhouse is closed once f32, as built: the
+/// construction repairs the one that was not (`f153[f167:hw]`: part-overlaps
+/// counted 4 edges not shared by exactly 2 triangles and 6 zero-area
+/// triangles before the repair), and the manifest's validity section counts
+/// them all; repairing a part again changes its volume by nothing that shows.
 #[test]
 fn the_f32_report_on_the_powerhouse() {
     let net = built("powerhouse");
     let origin = net.info.origin;
+    let mut solid = 0;
     for part in net.parts.iter().filter(|p| p.thickness > 0.0) {
+        solid += 1;
         let report = f32_report(&part.mesh, origin);
-        if part.name != "f153[f167:hw]" {
-            assert!(report.is_closed_manifold(), "{}: {report:?}", part.name);
-            continue;
+        assert!(report.is_closed_manifold(), "{}: {report:?}", part.name);
+        if part.name == "f153[f167:hw]" {
+            let again = repair_for_f32(&part.mesh, origin);
+            assert!(f32_report(&again, origin).is_closed_manifold());
+            let (v0, v1) = (part.mesh.volume(), again.volume());
+            assert!((v0 - v1).abs() <= 1e-6 * v0, "{v0} -> {v1}");
         }
-        assert!((3..=4).contains(&report.bad_edges.len()), "{report:?}");
-        assert_eq!(report.zero_area.len(), 6, "{report:?}");
-        let fixed = repair_for_f32(&part.mesh, origin);
-        let after = f32_report(&fixed, origin);
-        assert!(after.is_closed_manifold(), "{after:?}");
-        let (v0, v1) = (part.mesh.volume(), fixed.volume());
-        assert!((v0 - v1).abs() <= 1e-6 * v0, "{v0} -> {v1}");
     }
+    let v = net.validity.as_ref().expect("built by the construction");
+    assert_eq!(v.closed_in_f32, solid);
+    assert!(v.open_in_f32.is_empty(), "{:?}", v.open_in_f32);
 }

@@ -96,6 +96,8 @@ pub struct Solid<'a> {
     pub bvh: Bvh,
     /// For triangle t, the triangles across its edges (v0 v1, v1 v2, v2 v0).
     across: Vec<[u32; 3]>,
+    /// 1 if the triangles face outward (positive volume), else -1.
+    orientation: f64,
 }
 
 impl<'a> Solid<'a> {
@@ -107,6 +109,7 @@ impl<'a> Solid<'a> {
             mesh,
             bvh: Bvh::new(mesh),
             across,
+            orientation: if mesh.volume() < 0.0 { -1.0 } else { 1.0 },
         })
     }
 
@@ -126,13 +129,17 @@ fn neighbours(mesh: &TriMesh) -> Result<Vec<[u32; 3]>, NotClosed> {
         bad.boundary_edges = mesh.triangles.len().max(1);
         return Err(bad);
     }
-    let key = |v: u32| mesh.positions[v as usize].map(|x| (x + 0.0).to_bits());
-    let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by_key(|&v| (key(v), v));
+    let mut keyed: Vec<([u64; 3], u32)> = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| (p.map(|x| (x + 0.0).to_bits()), v as u32))
+        .collect();
+    keyed.sort_unstable();
     let mut id = vec![0u32; n];
-    for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
-        for &v in run {
-            id[v as usize] = run[0];
+    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+        for &(_, v) in run {
+            id[v as usize] = run[0].1;
         }
     }
     // (lo, hi, triangle, which edge of it)
@@ -264,6 +271,8 @@ struct Cells {
     /// `centre`, with their unit normals: only on these can a cell lie on the
     /// other's surface rather than beside it.
     coplanar: Vec<([P; 3], P)>,
+    /// The hits the triangle was cut along (relative, unit normals).
+    planes: Vec<([P; 3], P)>,
     /// More than [`MAX_CELLS`]: some planes were not cut along, so a cell
     /// may straddle the other's surface.
     capped: bool,
@@ -273,6 +282,7 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Cells
     let mut out = Cells {
         cells: vec![tri.to_vec()],
         coplanar: Vec::new(),
+        planes: Vec::new(),
         capped: false,
     };
     for &h in hits {
@@ -288,6 +298,7 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Cells
             out.capped = true;
             continue;
         }
+        out.planes.push((c, n));
         let mut next = Vec::with_capacity(out.cells.len() + 2);
         for poly in std::mem::take(&mut out.cells) {
             match split(&poly, c[0], n, eps) {
@@ -301,6 +312,48 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Cells
         out.cells = next;
     }
     out
+}
+
+/// Whether `m` (in the plane of `t`, unit normal `n`) lies inside triangle
+/// `t` by more than `margin` from each edge.
+fn strictly_inside(t: &[P; 3], n: P, m: P, margin: f64) -> bool {
+    (0..3).all(|i| {
+        let (a, b) = (t[i], t[(i + 1) % 3]);
+        let e = sub(b, a);
+        dot(cross(e, sub(m, a)), n) > margin * norm(e)
+    })
+}
+
+/// Inside or outside the other part, for a cell with an edge on the plane
+/// of a hit `h` whose middle lies inside `h` (away from its edges and from
+/// every other hit's plane): next to that point the other's surface is `h`
+/// alone, and the cell lies wholly on one side of its plane, so the side of
+/// the cell's centre `c` decides (behind an outward face is inside; `sign`
+/// is -1 for an inward-oriented part). `None` if no edge of the cell shows
+/// it; the caller sends a ray.
+fn by_plane(cell: &[P], c: P, planes: &[([P; 3], P)], sign: f64, eps: f64) -> Option<bool> {
+    for (k, (t, n)) in planes.iter().enumerate() {
+        let off = |p: P| dot(sub(p, t[0]), *n);
+        let side = off(c);
+        if side.abs() <= 8.0 * eps {
+            continue;
+        }
+        for i in 0..cell.len() {
+            let (p, q) = (cell[i], cell[(i + 1) % cell.len()]);
+            if off(p).abs() > eps || off(q).abs() > eps {
+                continue;
+            }
+            let m = scale(add(p, q), 0.5);
+            let alone = planes
+                .iter()
+                .enumerate()
+                .all(|(j, (u, v))| j == k || dot(sub(m, u[0]), *v).abs() > 8.0 * eps);
+            if alone && strictly_inside(t, *n, m, 8.0 * eps) {
+                return Some(side * sign < 0.0);
+            }
+        }
+    }
+    None
 }
 
 /// Where a cell centre `c` (relative, like `coplanar`) of a face with unit
@@ -368,37 +421,41 @@ fn side(
     // lies wholly inside or outside y, and so does each connected group of
     // them (a shared edge of two cannot cross y's surface). Only those whose
     // boxes lie in y's box can be inside: a group reaching out of it is out.
+    // Per triangle of x: 0 not in y's box, 1 in it, 2 met y, 3 grouped.
+    let mut state = vec![0u8; x.mesh.triangles.len()];
     let near = x.bvh.triangles_within(x.mesh, &yroot);
-    let mut seen = vec![false; near.len()];
+    for &t in &near {
+        state[t as usize] = 1;
+    }
+    for &t in &hit {
+        state[t as usize] = 2;
+    }
     let mut stack = Vec::new();
-    for start in 0..near.len() {
-        if seen[start] || hit.binary_search(&near[start]).is_ok() {
+    for &start in &near {
+        if state[start as usize] != 1 {
             continue;
         }
-        seen[start] = true;
-        let mut members = vec![near[start]];
-        stack.push(near[start]);
+        state[start as usize] = 3;
+        let mut members = vec![start];
+        stack.push(start);
         let mut may_be_inside = true;
         while let Some(t) = stack.pop() {
             for &u in &x.across[t as usize] {
-                if hit.binary_search(&u).is_ok() {
-                    continue;
-                }
-                match near.binary_search(&u) {
-                    Ok(k) if !seen[k] => {
-                        seen[k] = true;
+                match state[u as usize] {
+                    0 => may_be_inside = false,
+                    1 => {
+                        state[u as usize] = 3;
                         members.push(u);
                         stack.push(u);
                     }
-                    Ok(_) => {}
-                    Err(_) => may_be_inside = false,
+                    _ => {}
                 }
             }
         }
         if !may_be_inside {
             continue;
         }
-        let first = x.corners(near[start]);
+        let first = x.corners(start);
         let normal = cross(sub(first[1], first[0]), sub(first[2], first[0]));
         let inside = classify_along(y.mesh, &y.bvh, centroid(&first), Some(skew(normal)));
         if inside != Some(true) {
@@ -439,6 +496,15 @@ fn cut_triangle(
     };
     let corners = tri.map(|p| sub(p, centre));
     let cut = cells(corners, y, hits, centre, eps);
+    // Rays along y's normal where it meets the triangle cross y's sheets
+    // most directly (a ray at a grazing angle meets many of its boxes).
+    let ray = hits
+        .iter()
+        .find_map(|&h| {
+            let c = y.corners(h);
+            unit(cross(sub(c[1], c[0]), sub(c[2], c[0])))
+        })
+        .unwrap_or(n);
     for cell in cut.cells {
         let rel = centroid(&cell);
         let c = add(rel, centre);
@@ -453,7 +519,11 @@ fn cut_triangle(
         };
         let place = match on {
             Some(Some(p)) => p,
-            Some(None) => match classify_along(y.mesh, &y.bvh, c, Some(skew(n))) {
+            Some(None) => match (cut.coplanar.is_empty())
+                .then(|| by_plane(&cell, rel, &cut.planes, y.orientation, eps))
+                .flatten()
+                .or_else(|| classify_along(y.mesh, &y.bvh, c, Some(skew(ray))))
+            {
                 Some(true) => Place::Inside,
                 Some(false) => Place::Outside,
                 None => place(y, c, n, eps),

@@ -50,13 +50,18 @@ impl WeldReport {
 /// Weld classes: `class[v]` is the smallest index whose f32 position equals
 /// vertex `v`'s (with -0.0 == 0.0). Sorting, O(n log n).
 pub fn weld_classes(mesh: &TriMesh, origin: [f64; 3]) -> Vec<u32> {
-    let key = |v: u32| narrow(mesh.positions[v as usize], origin).map(|x| (x + 0.0).to_bits());
-    let mut order: Vec<u32> = (0..mesh.positions.len() as u32).collect();
-    order.sort_unstable_by_key(|&v| (key(v), v));
+    // Each key computed once, sorted with its vertex.
+    let mut keyed: Vec<([u32; 3], u32)> = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(v, &p)| (narrow(p, origin).map(|x| (x + 0.0).to_bits()), v as u32))
+        .collect();
+    keyed.sort_unstable();
     let mut class = vec![0; mesh.positions.len()];
-    for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
-        for &v in run {
-            class[v as usize] = run[0];
+    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+        for &(_, v) in run {
+            class[v as usize] = run[0].1;
         }
     }
     class
@@ -130,8 +135,15 @@ pub fn f32_report(mesh: &TriMesh, origin: [f64; 3]) -> WeldReport {
     used.sort_unstable();
     used.dedup();
     report.vertices = used.len();
-    let mut checked = mesh.clone();
-    checked.triangles.retain(valid);
+    // Triangles with an out-of-range index are left out of the edges (a
+    // copy of the mesh only then).
+    let checked = if mesh.triangles.iter().all(valid) {
+        std::borrow::Cow::Borrowed(mesh)
+    } else {
+        let mut m = mesh.clone();
+        m.triangles.retain(valid);
+        std::borrow::Cow::Owned(m)
+    };
     for uses in welded_edges(&checked, &class).chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
         if uses.len() != 2 {
             report.bad_edges.push(BadEdge {
