@@ -96,6 +96,8 @@ pub struct Solid<'a> {
     pub bvh: Bvh,
     /// For triangle t, the triangles across its edges (v0 v1, v1 v2, v2 v0).
     across: Vec<[u32; 3]>,
+    /// 1 if the triangles face outward (positive volume), else -1.
+    orientation: f64,
 }
 
 impl<'a> Solid<'a> {
@@ -107,6 +109,7 @@ impl<'a> Solid<'a> {
             mesh,
             bvh: Bvh::new(mesh),
             across,
+            orientation: if mesh.volume() < 0.0 { -1.0 } else { 1.0 },
         })
     }
 
@@ -126,13 +129,17 @@ fn neighbours(mesh: &TriMesh) -> Result<Vec<[u32; 3]>, NotClosed> {
         bad.boundary_edges = mesh.triangles.len().max(1);
         return Err(bad);
     }
-    let key = |v: u32| mesh.positions[v as usize].map(|x| (x + 0.0).to_bits());
-    let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by_key(|&v| (key(v), v));
+    let mut keyed: Vec<([u64; 3], u32)> = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| (p.map(|x| (x + 0.0).to_bits()), v as u32))
+        .collect();
+    keyed.sort_unstable();
     let mut id = vec![0u32; n];
-    for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
-        for &v in run {
-            id[v as usize] = run[0];
+    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+        for &(_, v) in run {
+            id[v as usize] = run[0].1;
         }
     }
     // (lo, hi, triangle, which edge of it)
@@ -257,27 +264,43 @@ fn split(poly: &[P], o: P, n: P, eps: f64) -> Option<(Vec<P>, Vec<P>)> {
 }
 
 /// The cells of triangle `tri` (relative to `centre`) cut by the planes of
-/// the other's triangles `hits` (which meet it), and whether one of those
-/// lies in its plane (within `eps`): only then can a cell lie on the other's
-/// surface rather than beside it.
-fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> (Vec<Vec<P>>, bool) {
-    let mut out = vec![tri.to_vec()];
-    let mut on_face = false;
+/// the other's triangles `hits` (which meet it).
+struct Cells {
+    cells: Vec<Vec<P>>,
+    /// The hits lying in the triangle's plane (within `eps`), relative to
+    /// `centre`, with their unit normals: only on these can a cell lie on the
+    /// other's surface rather than beside it.
+    coplanar: Vec<([P; 3], P)>,
+    /// The hits the triangle was cut along (relative, unit normals).
+    planes: Vec<([P; 3], P)>,
+    /// More than [`MAX_CELLS`]: some planes were not cut along, so a cell
+    /// may straddle the other's surface.
+    capped: bool,
+}
+
+fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> Cells {
+    let mut out = Cells {
+        cells: vec![tri.to_vec()],
+        coplanar: Vec::new(),
+        planes: Vec::new(),
+        capped: false,
+    };
     for &h in hits {
         let c = other.corners(h).map(|p| sub(p, centre));
         let Some(n) = unit(cross(sub(c[1], c[0]), sub(c[2], c[0]))) else {
             continue;
         };
         if tri.iter().all(|&p| dot(sub(p, c[0]), n).abs() <= eps) {
-            on_face = true; // coplanar: no line to cut along
+            out.coplanar.push((c, n)); // no line to cut along
             continue;
         }
-        if out.len() >= MAX_CELLS {
-            on_face = true;
+        if out.cells.len() >= MAX_CELLS {
+            out.capped = true;
             continue;
         }
-        let mut next = Vec::with_capacity(out.len() + 2);
-        for poly in out {
+        out.planes.push((c, n));
+        let mut next = Vec::with_capacity(out.cells.len() + 2);
+        for poly in std::mem::take(&mut out.cells) {
             match split(&poly, c[0], n, eps) {
                 Some((a, b)) => {
                     next.push(a);
@@ -286,9 +309,81 @@ fn cells(tri: [P; 3], other: &Solid, hits: &[u32], centre: P, eps: f64) -> (Vec<
                 None => next.push(poly),
             }
         }
-        out = next;
+        out.cells = next;
     }
-    (out, on_face)
+    out
+}
+
+/// Whether `m` (in the plane of `t`, unit normal `n`) lies inside triangle
+/// `t` by more than `margin` from each edge.
+fn strictly_inside(t: &[P; 3], n: P, m: P, margin: f64) -> bool {
+    (0..3).all(|i| {
+        let (a, b) = (t[i], t[(i + 1) % 3]);
+        let e = sub(b, a);
+        dot(cross(e, sub(m, a)), n) > margin * norm(e)
+    })
+}
+
+/// Inside or outside the other part, for a cell with an edge on the plane
+/// of a hit `h` whose middle lies inside `h` (away from its edges and from
+/// every other hit's plane): next to that point the other's surface is `h`
+/// alone, and the cell lies wholly on one side of its plane, so the side of
+/// the cell's centre `c` decides (behind an outward face is inside; `sign`
+/// is -1 for an inward-oriented part). `None` if no edge of the cell shows
+/// it; the caller sends a ray.
+fn by_plane(cell: &[P], c: P, planes: &[([P; 3], P)], sign: f64, eps: f64) -> Option<bool> {
+    for (k, (t, n)) in planes.iter().enumerate() {
+        let off = |p: P| dot(sub(p, t[0]), *n);
+        let side = off(c);
+        if side.abs() <= 8.0 * eps {
+            continue;
+        }
+        for i in 0..cell.len() {
+            let (p, q) = (cell[i], cell[(i + 1) % cell.len()]);
+            if off(p).abs() > eps || off(q).abs() > eps {
+                continue;
+            }
+            let m = scale(add(p, q), 0.5);
+            let alone = planes
+                .iter()
+                .enumerate()
+                .all(|(j, (u, v))| j == k || dot(sub(m, u[0]), *v).abs() > 8.0 * eps);
+            if alone && strictly_inside(t, *n, m, 8.0 * eps) {
+                return Some(side * sign < 0.0);
+            }
+        }
+    }
+    None
+}
+
+/// Where a cell centre `c` (relative, like `coplanar`) of a face with unit
+/// normal `n` lies if it is inside one of the coplanar triangles of the
+/// other part by more than `eps`: on its surface, facing as that triangle
+/// does relative to `n` (the parts' triangles face outward). `None` if it is
+/// in none of them, or too near an edge of one to say.
+fn on_coplanar(coplanar: &[([P; 3], P)], c: P, n: P, eps: f64) -> Option<Option<Place>> {
+    let mut near_edge = false;
+    for (t, m) in coplanar {
+        let sides = [0, 1, 2].map(|i| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let e = sub(b, a);
+            dot(cross(e, sub(c, a)), *m) / norm(e).max(f64::MIN_POSITIVE)
+        });
+        if sides.iter().all(|&s| s > eps) {
+            let facing = if dot(n, *m) > 0.0 {
+                Place::OnSame
+            } else {
+                Place::OnOpposite
+            };
+            return Some(Some(facing));
+        }
+        near_edge |= sides.iter().all(|&s| s > -eps);
+    }
+    if near_edge {
+        None
+    } else {
+        Some(None)
+    }
 }
 
 fn centroid(poly: &[P]) -> P {
@@ -313,82 +408,63 @@ fn side(
     let Some(yroot) = y.bvh.root() else {
         return out;
     };
-    let nt = x.mesh.triangles.len();
-    let mut crossed = vec![false; nt];
-    for &(i, _, _) in pairs {
-        crossed[i as usize] = true;
-    }
-    let rel = |t: u32| x.corners(t).map(|p| sub(p, centre));
-    // Triangles some box of y meets: cut into cells.
+    // Triangles that meet y's surface: cut into cells.
+    let mut hit: Vec<u32> = Vec::new();
     for run in pairs.chunk_by(|a, b| a.0 == b.0) {
-        let t = run[0].0;
-        let tri = x.corners(t);
         let hits: Vec<u32> = run.iter().filter(|p| p.2).map(|p| p.1).collect();
-        let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
-            continue;
-        };
-        let corners = rel(t);
-        let (cells, on_face) = cells(corners, y, &hits, centre, eps);
-        for cell in cells {
-            let c = add(centroid(&cell), centre);
-            // A cell no face of y lies on meets y's surface only along its
-            // boundary: its centre alone decides.
-            let place = match (on_face, classify_along(y.mesh, &y.bvh, c, Some(skew(n)))) {
-                (false, Some(true)) => Place::Inside,
-                (false, Some(false)) => Place::Outside,
-                _ => place(y, c, n, eps),
-            };
-            if place == Place::Outside {
-                continue;
-            }
-            out.add_piece(
-                &cell,
-                place == Place::Inside || (place == Place::OnSame && keep_same),
-            );
-            if place == Place::Inside {
-                // Cut corners lie on y's surface: only the centre and the
-                // triangle's own corners can be deepest.
-                out.sample(y, c);
-                for &p in cell.iter().filter(|p| corners.contains(p)) {
-                    out.sample(y, add(p, centre));
-                }
-            }
+        if !hits.is_empty() {
+            hit.push(run[0].0);
+            cut_triangle(x, y, run[0].0, &hits, keep_same, centre, eps, &mut out);
         }
     }
-    // The other triangles, a connected group at a time.
-    let mut group = vec![u32::MAX; nt];
+    // A triangle meeting no triangle of y (the test is exact and closed)
+    // lies wholly inside or outside y, and so does each connected group of
+    // them (a shared edge of two cannot cross y's surface). Only those whose
+    // boxes lie in y's box can be inside: a group reaching out of it is out.
+    // Per triangle of x: 0 not in y's box, 1 in it, 2 met y, 3 grouped.
+    let mut state = vec![0u8; x.mesh.triangles.len()];
+    let near = x.bvh.triangles_within(x.mesh, &yroot);
+    for &t in &near {
+        state[t as usize] = 1;
+    }
+    for &t in &hit {
+        state[t as usize] = 2;
+    }
     let mut stack = Vec::new();
-    for start in 0..nt {
-        if crossed[start] || group[start] != u32::MAX {
+    for &start in &near {
+        if state[start as usize] != 1 {
             continue;
         }
-        let mut members = vec![start as u32];
-        group[start] = start as u32;
-        stack.push(start as u32);
+        state[start as usize] = 3;
+        let mut members = vec![start];
+        stack.push(start);
         let mut may_be_inside = true;
         while let Some(t) = stack.pop() {
-            let tb = Aabb::of_points(&x.corners(t));
-            // A triangle reaching out of y's box is outside y, and so is
-            // its whole group (no shared edge of it crosses y).
-            may_be_inside &= (0..3).all(|k| tb.min[k] >= yroot.min[k] && tb.max[k] <= yroot.max[k]);
             for &u in &x.across[t as usize] {
-                if !crossed[u as usize] && group[u as usize] == u32::MAX {
-                    group[u as usize] = start as u32;
-                    members.push(u);
-                    stack.push(u);
+                match state[u as usize] {
+                    0 => may_be_inside = false,
+                    1 => {
+                        state[u as usize] = 3;
+                        members.push(u);
+                        stack.push(u);
+                    }
+                    _ => {}
                 }
             }
         }
-        let first = x.corners(start as u32);
+        if !may_be_inside {
+            continue;
+        }
+        let first = x.corners(start);
         let normal = cross(sub(first[1], first[0]), sub(first[2], first[0]));
         let inside = classify_along(y.mesh, &y.bvh, centroid(&first), Some(skew(normal)));
-        if !may_be_inside || inside != Some(true) {
+        if inside != Some(true) {
             continue;
         }
         members.sort_unstable();
         let mut vertices: Vec<u32> = Vec::with_capacity(members.len() * 3);
         for &t in &members {
-            out.add_piece(&rel(t), true);
+            out.add_piece(&x.corners(t).map(|p| sub(p, centre)), true);
             vertices.extend(x.mesh.triangles[t as usize]);
         }
         vertices.sort_unstable();
@@ -398,6 +474,78 @@ fn side(
         }
     }
     out
+}
+
+/// Triangle `t` of `x`, which meets the triangles `hits` of `y`, cut into
+/// cells along their planes, each cell added to `out` where it lies in or on
+/// `y`.
+#[allow(clippy::too_many_arguments)]
+fn cut_triangle(
+    x: &Solid,
+    y: &Solid,
+    t: u32,
+    hits: &[u32],
+    keep_same: bool,
+    centre: P,
+    eps: f64,
+    out: &mut Side,
+) {
+    let tri = x.corners(t);
+    let Some(n) = unit(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]))) else {
+        return;
+    };
+    let corners = tri.map(|p| sub(p, centre));
+    let cut = cells(corners, y, hits, centre, eps);
+    // Rays along y's normal where it meets the triangle cross y's sheets
+    // most directly (a ray at a grazing angle meets many of its boxes).
+    let ray = hits
+        .iter()
+        .find_map(|&h| {
+            let c = y.corners(h);
+            unit(cross(sub(c[1], c[0]), sub(c[2], c[0])))
+        })
+        .unwrap_or(n);
+    for cell in cut.cells {
+        let rel = centroid(&cell);
+        let c = add(rel, centre);
+        // A cell inside a face of y lying in its plane is on y's surface;
+        // one in no such face meets y's surface only along its boundary:
+        // its centre alone decides. Near a face's edge, or past the cap on
+        // cells, the points to either side of the cell decide.
+        let on = if cut.capped {
+            None
+        } else {
+            on_coplanar(&cut.coplanar, rel, n, eps)
+        };
+        let place = match on {
+            Some(Some(p)) => p,
+            Some(None) => match (cut.coplanar.is_empty())
+                .then(|| by_plane(&cell, rel, &cut.planes, y.orientation, eps))
+                .flatten()
+                .or_else(|| classify_along(y.mesh, &y.bvh, c, Some(skew(ray))))
+            {
+                Some(true) => Place::Inside,
+                Some(false) => Place::Outside,
+                None => place(y, c, n, eps),
+            },
+            None => place(y, c, n, eps),
+        };
+        if place == Place::Outside {
+            continue;
+        }
+        out.add_piece(
+            &cell,
+            place == Place::Inside || (place == Place::OnSame && keep_same),
+        );
+        if place == Place::Inside {
+            // Cut corners lie on y's surface: only the centre and the
+            // triangle's own corners can be deepest.
+            out.sample(y, c);
+            for &p in cell.iter().filter(|p| corners.contains(p)) {
+                out.sample(y, add(p, centre));
+            }
+        }
+    }
 }
 
 /// The overlap of two closed solids (parts of different faults).
