@@ -86,7 +86,9 @@ pub fn construct_timed(
     // W0703 is judged by the interactions, against the normal that projects
     // the slip (construct::kinematics); the bodies' check still makes one.
     let mut consistency = consistency?;
-    consistency.retain(|d| d.code != crate::diag::codes::SLIP_OFF_FAULT);
+    consistency
+        .warnings
+        .retain(|d| d.code != crate::diag::codes::SLIP_OFF_FAULT);
     let mut parts = interacted.parts;
     // A body the interactions leave as it is goes to the output as it is
     // (clipped to the bounds above).
