@@ -5,14 +5,16 @@
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
-    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part,
+    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, TraceLine, Part,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{Fold, Sheet};
+use crate::geometry::polyline;
+use crate::geometry::vec3::add;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
-use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb};
+use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb, Side};
 
 /// The network in construction order, with the warnings about its geometry.
 pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Portion>)>) -> Built {
@@ -155,6 +157,7 @@ fn applied(r: &Resolved) -> AppliedRelation {
         younger: r.younger(),
         older: r.older(),
         kind,
+        lines: Vec::new(),
     }
 }
 
@@ -187,11 +190,49 @@ fn fold_warning(
     .with_help("lower the thickness, smooth the net there, or raise the resolution")
 }
 
-/// Joins each cut's measurement to its relation.
-pub(super) fn attach_measurements(built: &mut Built, measured: Vec<(RelationId, Measurement)>) {
+/// Joins each cut's measurement to its relation, and each cut's and abut's
+/// trace, as polylines, to its intersection lines.
+pub(super) fn attach_measurements(
+    built: &mut Built,
+    measured: Vec<(RelationId, Measurement)>,
+    abut_traces: Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
+) {
+    // Two copies of a crossing differ by rounding; real points are a grid
+    // cell apart.
+    let eps = 1e-3 * built.network.info.tolerance;
+    let undisplaced = |segments: &[[[f64; 3]; 2]]| -> Vec<TraceLine> {
+        polyline::chain(segments, eps)
+            .into_iter()
+            .map(|points| TraceLine { wall: None, points })
+            .collect()
+    };
     for (k, m) in measured {
-        if let Applied::Cuts { measured, .. } = &mut built.network.relations[k.index()].kind {
+        let relation = &mut built.network.relations[k.index()];
+        // A cut that split and moved the older fault (a slit has no offset):
+        // the footwall trace, then the hanging-wall trace moved with it.
+        let moved = m.offset.is_some() && m.projected_slip.iter().any(|&c| c != 0.0);
+        relation.lines = if moved {
+            let foot = polyline::chain(&m.trace, eps);
+            let hanging = foot
+                .iter()
+                .map(|l| l.iter().map(|&p| add(p, m.projected_slip)).collect());
+            let wall = |side| move |points| TraceLine {
+                wall: Some(side),
+                points,
+            };
+            foot.clone()
+                .into_iter()
+                .map(wall(Side::Foot))
+                .chain(hanging.map(wall(Side::Hanging)))
+                .collect()
+        } else {
+            undisplaced(&m.trace)
+        };
+        if let Applied::Cuts { measured, .. } = &mut relation.kind {
             *measured = Some(m);
         }
+    }
+    for (k, trace) in abut_traces {
+        built.network.relations[k.index()].lines = undisplaced(&trace);
     }
 }

@@ -60,10 +60,12 @@ pub struct Portion {
 }
 
 /// What the stage returns: the parts of each fault (in construction order),
-/// the measurements of each cut (by relation index) and warnings.
+/// the measurements of each cut (by relation index), the trace of each abut
+/// (by relation index, as [`Measurement::trace`]) and warnings.
 pub struct Interacted {
     pub parts: Vec<Vec<Portion>>,
     pub measured: Vec<(RelationId, Measurement)>,
+    pub abut_traces: Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
     pub warnings: Vec<Diagnostic>,
 }
 
@@ -132,10 +134,11 @@ pub fn interact(
     // Diagnostics in the order of the relations' faults in construction
     // order: (younger, abut before cut, older).
     type Keyed = ((usize, u8, usize), Diagnostic);
-    // One fault's parts, measurements, warnings and errors.
+    // One fault's parts, measurements, abut traces, warnings and errors.
     type Built = (
         Vec<Portion>,
         Vec<(RelationId, Measurement)>,
+        Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
         Vec<Keyed>,
         Vec<Keyed>,
     );
@@ -144,6 +147,7 @@ pub fn interact(
         .enumerate()
         .map(|(x, src)| {
             let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
+            let mut traces = Vec::new();
             let mut own = vec![Portion {
                 sides: Vec::new(),
                 mesh: TriMesh::clone(src.mesh),
@@ -164,7 +168,10 @@ pub fn interact(
             );
             for (o, k) in abuts {
                 match abut(&own, &zone(o), src.thickness > 0.0) {
-                    Ok(trimmed) => own = trimmed,
+                    Ok(trimmed) => {
+                        own = trimmed;
+                        traces.push((RelationId(k as u32), abut_trace(src.grid, &zone(o), bounds)));
+                    }
                     Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
                 }
             }
@@ -197,14 +204,16 @@ pub fn interact(
                     Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
                 }
             }
-            (own, measured, warnings, errors)
+            (own, measured, traces, warnings, errors)
         })
         .collect();
     let mut parts = Vec::with_capacity(built.len());
     let (mut measured, mut warnings, mut errors) = (Vec::new(), Vec::new(), Vec::new());
-    for (own, m, w, e) in built {
+    let mut abut_traces = Vec::new();
+    for (own, m, t, w, e) in built {
         parts.push(own);
         measured.extend(m);
+        abut_traces.extend(t);
         warnings.extend(w);
         errors.extend(e);
     }
@@ -216,9 +225,11 @@ pub fn interact(
         return Err(unkey(errors));
     }
     measured.sort_by_key(|m| m.0);
+    abut_traces.sort_by_key(|t| t.0);
     Ok(Interacted {
         parts,
         measured,
+        abut_traces,
         warnings: unkey(warnings),
     })
 }
@@ -243,6 +254,22 @@ fn abut(own: &[Portion], x: &Zone, closed: bool) -> Result<Vec<Portion>, cut::Cu
     }
     let [hw, fw] = sides;
     Ok(if area[0] >= area[1] { hw } else { fw })
+}
+
+/// Where Y's mid-surface (sampled as `g`) meets X's proper, inside the
+/// bounds: the abut's intersection line, as loose segments.
+fn abut_trace(
+    g: &SurfaceGrid,
+    x: &Zone,
+    bounds: Option<([f64; 3], [f64; 3])>,
+) -> Vec<[[f64; 3]; 2]> {
+    let d = distances(g.nu, g.nv, &g.positions, x, &[0.0]);
+    Junction { y: x, bounds }
+        .level_trace((g.nu, g.nv), &g.positions, &d, 0.0)
+        .into_iter()
+        .filter(|t| t.on_y)
+        .map(|t| t.segment)
+        .collect()
 }
 
 /// The result of cutting every part of one fault.
@@ -359,6 +386,11 @@ fn cut_fault(
         on_surface_deviation: deviation,
         offset,
         expected_offset: expected,
+        trace: trace
+            .iter()
+            .filter(|t| t.on_y)
+            .map(|t| t.segment)
+            .collect(),
     };
     Ok(CutDone {
         portions,

@@ -99,7 +99,7 @@ pub fn construct_timed(
     let mut built = timings.record("assemble", || assemble::assemble(checked, geometry));
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
-    assemble::attach_measurements(&mut built, interacted.measured);
+    assemble::attach_measurements(&mut built, interacted.measured, interacted.abut_traces);
     Ok(built)
 }
 

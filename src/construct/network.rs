@@ -53,6 +53,29 @@ pub struct AppliedRelation {
     pub younger: FaultId,
     pub older: FaultId,
     pub kind: Applied,
+    /// Where the two faults meet as built (cuts and abuts; none for
+    /// `after`, or when they do not meet inside the bounds).
+    pub lines: Vec<TraceLine>,
+}
+
+/// One intersection line of a relation: a polyline in model coordinates
+/// where the older fault's mid-surface meets the younger's (for a cut) or
+/// the younger's meets the older's (for an abut), inside the bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceLine {
+    /// For a cut that displaces the older fault: the footwall trace, or the
+    /// hanging-wall trace (the footwall one moved by the projected slip).
+    /// `None` where the faults meet undisplaced (an abut, a cut without
+    /// slip, a slit).
+    pub wall: Option<Side>,
+    /// Two or more points; a closed loop repeats its first point last.
+    pub points: Vec<[f64; 3]>,
+}
+
+impl TraceLine {
+    pub fn length(&self) -> f64 {
+        crate::geometry::polyline::length(&self.points)
+    }
 }
 
 impl AppliedRelation {
@@ -113,6 +136,10 @@ pub struct Measurement {
     /// What the offset should be: the projected slip's component across the
     /// footwall trace (Vector-Link).
     pub expected_offset: Option<f64>,
+    /// The older fault's mid-surface trace on the younger's, where it lies
+    /// on the younger fault proper, inside the bounds: loose segments, one
+    /// per grid cell (joined into [`AppliedRelation::lines`] later).
+    pub trace: Vec<[[f64; 3]; 2]>,
 }
 
 /// The result of a construction, parts in construction order.

@@ -43,6 +43,7 @@ pub mod junction;
 pub mod mesh;
 pub mod nurbs;
 pub mod overlap;
+pub mod polyline;
 pub mod predicates;
 pub mod sampled;
 pub mod section;
