@@ -173,6 +173,16 @@ impl Network {
         &self.faults[id].name
     }
 
+    /// A relation as written in the DSL: `f2 cuts f1`.
+    pub fn relation_name(&self, r: &AppliedRelation) -> String {
+        format!(
+            "{} {} {}",
+            self.fault_name(r.younger),
+            r.kind.verb(),
+            self.fault_name(r.older)
+        )
+    }
+
     /// The fault names in construction order.
     pub fn order_names(&self) -> Vec<&str> {
         self.order.iter().map(|&id| self.fault_name(id)).collect()

@@ -12,6 +12,12 @@
 //!   profile names are identifiers, which have no `-`), in the fault's colour,
 //!   so that a profile can be shown or hidden on its own.
 //!
+//! - **Intersection lines**: where two faults meet as built, as open (or,
+//!   for a loop, closed) 3-D `POLYLINE`s on one layer per fault pair,
+//!   `<younger>-<verb>-<older>` (`f2-cuts-f1`; a displacing cut's footwall
+//!   and hanging-wall traces both go there), colour 7 (black on white, white
+//!   on black).
+//!
 //! Coordinates are full model coordinates, z up, in the model's units (R12
 //! records no units: see the manifest's `units`).
 
@@ -58,6 +64,15 @@ pub fn dxf(model: &ExportModel, profiles: &[ProfileSpec], sections: &[Vec<Sectio
             if any {
                 layers.push((layer, fault.color.map_or(7, nearest_aci)));
             }
+        }
+    }
+    for line in &model.lines {
+        let layer = format!("{}-{}-{}", line.younger, line.kind, line.older);
+        let closed = line.points.len() > 2 && line.points.first() == line.points.last();
+        let n = line.points.len() - usize::from(closed);
+        polyline_3d(&mut entities, &layer, line.points[..n].iter().copied(), closed);
+        if !layers.iter().any(|(l, _)| *l == layer) {
+            layers.push((layer, 7));
         }
     }
     let mut out = String::new();
@@ -179,16 +194,26 @@ fn faces(part: &ExportPart) -> String {
 /// A 3-D `POLYLINE` through the section points `ring` (in `plane`'s 2-D
 /// frame), closed if `closed`.
 fn polyline(out: &mut String, layer: &str, plane: &SectionPlane, ring: &[[f64; 2]], closed: bool) {
+    polyline_3d(out, layer, ring.iter().map(|q| to_model(plane, *q)), closed);
+}
+
+/// A 3-D `POLYLINE` through model points, closed if `closed`.
+fn polyline_3d(
+    out: &mut String,
+    layer: &str,
+    points: impl Iterator<Item = [f64; 3]>,
+    closed: bool,
+) {
     pair(out, 0, "POLYLINE");
     pair(out, 8, layer);
     pair(out, 66, "1");
     point(out, 10, [0.0; 3]);
     // 8: a 3-D polyline; 1: closed.
     pair(out, 70, if closed { "9" } else { "8" });
-    for q in ring {
+    for p in points {
         pair(out, 0, "VERTEX");
         pair(out, 8, layer);
-        point(out, 10, to_model(plane, *q));
+        point(out, 10, p);
         // 32: a vertex of a 3-D polyline.
         pair(out, 70, "32");
     }

@@ -44,6 +44,33 @@ pub struct ExportFault<'a> {
     pub color: Option<[f64; 3]>,
 }
 
+/// One intersection line of a relation (a polyline where two faults meet).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportLine<'a> {
+    /// The relation as written: `f2 cuts f1`.
+    pub relation: String,
+    pub younger: &'a str,
+    pub older: &'a str,
+    /// `abuts` or `cuts`.
+    pub kind: &'static str,
+    /// `fw` or `hw` for the two traces of a displacing cut.
+    pub wall: Option<&'static str>,
+    /// The line's index among all lines, from 0 (the VTK `line` array).
+    pub index: usize,
+    pub points: &'a [[f64; 3]],
+}
+
+impl ExportLine<'_> {
+    /// The name the formats give it: the relation, then the wall
+    /// (`f2 cuts f1 hw`).
+    pub fn name(&self) -> String {
+        match self.wall {
+            Some(w) => format!("{} {w}", self.relation),
+            None => self.relation.clone(),
+        }
+    }
+}
+
 /// The model as the exchange formats write it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExportModel<'a> {
@@ -58,6 +85,8 @@ pub struct ExportModel<'a> {
     pub faults: Vec<ExportFault<'a>>,
     /// Parts in the network's order (the glb's).
     pub parts: Vec<ExportPart<'a>>,
+    /// Intersection lines, relation by relation in the model's order.
+    pub lines: Vec<ExportLine<'a>>,
 }
 
 /// Why a network cannot be written in an exchange format.
@@ -139,6 +168,26 @@ pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
         })
         .collect();
     let info = &network.info;
+    let mut lines = Vec::new();
+    for rel in &network.relations {
+        for line in &rel.lines {
+            if let Some(vertex) = line.points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+                return Err(ExportError::NonFinite {
+                    part: network.relation_name(rel),
+                    vertex,
+                });
+            }
+            lines.push(ExportLine {
+                relation: network.relation_name(rel),
+                younger: network.fault_name(rel.younger),
+                older: network.fault_name(rel.older),
+                kind: rel.kind.verb(),
+                wall: line.wall.map(|s| s.short()),
+                index: lines.len(),
+                points: &line.points,
+            });
+        }
+    }
     Ok(ExportModel {
         name: info.name.as_deref(),
         units: info.units.symbol(),
@@ -146,6 +195,7 @@ pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
         bounds: info.bounds,
         faults,
         parts,
+        lines,
     })
 }
 

@@ -14,6 +14,9 @@
 //!   keeps its node but gets no mesh, since glTF allows neither an empty
 //!   accessor nor a mesh without primitives; a network without parts is a root
 //!   node without children and no buffer at all.
+//! - **then a node per relation with intersection lines**, named as the
+//!   relation is written (`f2 cuts f1`), with `LINES` primitives: see
+//!   [`gltf_lines`](super::gltf_lines).
 //! - **one material per fault**, named after it and shared by its parts: the
 //!   fault's sRGB colour turned linear (glTF's `baseColorFactor` is linear) by
 //!   the exact piecewise sRGB transfer function, metallic 0, roughness
@@ -50,6 +53,7 @@ use json::validation::{Checked::Valid, USize64};
 use rayon::prelude::*;
 use serde_json::Value;
 
+use super::gltf_lines::{self, LineBytes};
 use crate::construct::network::{Network, Part};
 use crate::model::FaultId;
 
@@ -215,6 +219,8 @@ struct BinLayout {
     len: usize,
     origin: [f64; 3],
     parts: Vec<Option<PartViews>>,
+    /// The intersection lines' data, after the parts'.
+    lines: LineBytes,
 }
 
 #[derive(Clone, Copy)]
@@ -242,6 +248,8 @@ impl BinLayout {
                 at = v.end;
             }
         }
+        let lines = &self.lines;
+        rest[lines.offset - at..lines.offset - at + lines.bytes.len()].copy_from_slice(&lines.bytes);
         let origin = self.origin;
         ranges.into_par_iter().for_each(|(part, v, out)| {
             let (pos, out) = out.split_at_mut(v.normals - v.positions);
@@ -339,6 +347,8 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             ..json::Node::default()
         }));
     }
+    let (line_nodes, lines) = gltf_lines::push_lines(&mut root, &mut bin, network)?;
+    children.extend(line_nodes);
     if !children.is_empty() {
         root.nodes[top.value()].children = Some(children);
     }
@@ -381,12 +391,16 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "thickness": part.thickness,
         });
     }
+    for (j, rel) in gltf_lines::with_lines(network).enumerate() {
+        doc["nodes"][1 + network.parts.len() + j]["extras"] = gltf_lines::extras(network, rel);
+    }
     Ok(Document {
         json: sorted_keys(doc),
         bin: BinLayout {
             len: bin,
             origin: info.origin,
             parts: views,
+            lines,
         },
     })
 }
@@ -619,7 +633,7 @@ fn mesh(
 
 /// Appends a buffer view of `len` bytes at byte `*bin` rounded up to a 4-byte
 /// boundary (advancing `*bin` past it); returns it and its offset.
-fn push_view(
+pub(super) fn push_view(
     root: &mut json::Root,
     bin: &mut usize,
     target: Target,
@@ -640,7 +654,7 @@ fn push_view(
     (view, offset)
 }
 
-fn accessor(
+pub(super) fn accessor(
     view: json::Index<json::buffer::View>,
     count: usize,
     component: ComponentType,
@@ -764,8 +778,13 @@ fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<
 fn check_read_back(bytes: &[u8], network: &Network) {
     let gltf = ::gltf::Gltf::from_slice(bytes).expect("faultline wrote a glTF it cannot read");
     let nodes: Vec<_> = gltf.nodes().collect();
-    assert_eq!(nodes.len(), network.parts.len() + 1, "node count");
-    for (node, part) in nodes[1..].iter().zip(&network.parts) {
+    let relations = gltf_lines::with_lines(network).count();
+    assert_eq!(
+        nodes.len(),
+        network.parts.len() + 1 + relations,
+        "node count"
+    );
+    for (node, part) in nodes[1..=network.parts.len()].iter().zip(&network.parts) {
         assert_eq!(node.name(), Some(part.name.as_str()));
         let Some(mesh) = node.mesh() else {
             assert!(

@@ -52,6 +52,18 @@ struct RelationEntry<'a> {
     mode: Option<&'static str>,
     slip: Option<[f64; 3]>,
     measured: Option<MeasurementEntry>,
+    /// Where the two faults meet as built, in the order the other outputs
+    /// write them.
+    lines: Vec<LineEntry>,
+}
+
+/// One intersection line: which wall of a displacing cut (`fw`, `hw`, or
+/// none), its number of points and its length, rounded.
+#[derive(Serialize)]
+struct LineEntry {
+    wall: Option<&'static str>,
+    points: usize,
+    length: f64,
 }
 
 /// [`Measurement`], rounded, its mode as the keyword.
@@ -173,6 +185,15 @@ fn relation_entry<'a>(
         mode,
         slip,
         measured,
+        lines: rel
+            .lines
+            .iter()
+            .map(|l| LineEntry {
+                wall: l.wall.map(|s| s.short()),
+                points: l.points.len(),
+                length: r.round(l.length()),
+            })
+            .collect(),
     }
 }
 

@@ -4,6 +4,7 @@
 pub mod dxf;
 pub mod export;
 pub mod gltf;
+mod gltf_lines;
 pub mod manifest;
 pub mod obj;
 pub mod svg;

@@ -14,6 +14,14 @@
 //!   `parts` and the glb's nodes after the root, 0-based);
 //! - `thickness` (double): the fault's thickness, 0 for an open surface.
 //!
+//! - `line` (int): -1.
+//!
+//! After the triangles come the intersection lines: each line's points after
+//! the parts', and each of its segments a cell of type 3 (`VTK_LINE`, which
+//! every reader takes; meshio has no polyline cell) with `fault` and `part`
+//! -1, `thickness` 0 and `line` the line's index (in the order of the
+//! manifest's relations and their `lines`).
+//!
 //! The title line names the model and its units.
 
 use std::fmt::Write;
@@ -22,8 +30,11 @@ use super::export::{push_num, push_point, ExportModel};
 
 /// The VTK file of `model`.
 pub fn vtk(model: &ExportModel) -> String {
-    let points: usize = model.parts.iter().map(|p| p.positions.len()).sum();
-    let cells: usize = model.parts.iter().map(|p| p.triangles.len()).sum();
+    let part_points: usize = model.parts.iter().map(|p| p.positions.len()).sum();
+    let points = part_points + model.lines.iter().map(|l| l.points.len()).sum::<usize>();
+    let triangles: usize = model.parts.iter().map(|p| p.triangles.len()).sum();
+    let segments: usize = model.lines.iter().map(|l| l.points.len() - 1).sum();
+    let cells = triangles + segments;
     let mut out = String::from("# vtk DataFile Version 3.0\n");
     out.push_str(&title(model));
     out.push_str("\nASCII\nDATASET UNSTRUCTURED_GRID\n");
@@ -34,7 +45,13 @@ pub fn vtk(model: &ExportModel) -> String {
             out.push('\n');
         }
     }
-    let _ = writeln!(out, "CELLS {cells} {}", cells * 4);
+    for line in &model.lines {
+        for p in line.points {
+            push_point(&mut out, *p, " ");
+            out.push('\n');
+        }
+    }
+    let _ = writeln!(out, "CELLS {cells} {}", triangles * 4 + segments * 3);
     let mut base = 0;
     for part in &model.parts {
         for t in &part.triangles {
@@ -43,27 +60,41 @@ pub fn vtk(model: &ExportModel) -> String {
         }
         base += part.positions.len();
     }
-    let _ = writeln!(out, "CELL_TYPES {cells}");
-    for _ in 0..cells {
-        // VTK_TRIANGLE
-        out.push_str("5\n");
+    for line in &model.lines {
+        for k in 1..line.points.len() {
+            let _ = writeln!(out, "2 {} {}", base + k - 1, base + k);
+        }
+        base += line.points.len();
     }
+    let _ = writeln!(out, "CELL_TYPES {cells}");
+    // VTK_TRIANGLE, then VTK_LINE.
+    out.push_str(&"5\n".repeat(triangles));
+    out.push_str(&"3\n".repeat(segments));
+    let on_lines = |out: &mut String, value: &str| out.push_str(&value.repeat(segments));
     let _ = writeln!(out, "CELL_DATA {cells}");
     out.push_str("SCALARS fault int 1\nLOOKUP_TABLE default\n");
     for part in &model.parts {
         let line = format!("{}\n", part.fault_index);
         out.push_str(&line.repeat(part.triangles.len()));
     }
+    on_lines(&mut out, "-1\n");
     out.push_str("SCALARS part int 1\nLOOKUP_TABLE default\n");
     for (i, part) in model.parts.iter().enumerate() {
         out.push_str(&format!("{i}\n").repeat(part.triangles.len()));
     }
+    on_lines(&mut out, "-1\n");
     out.push_str("SCALARS thickness double 1\nLOOKUP_TABLE default\n");
     for part in &model.parts {
         let mut line = String::new();
         push_num(&mut line, part.thickness);
         line.push('\n');
         out.push_str(&line.repeat(part.triangles.len()));
+    }
+    on_lines(&mut out, "0\n");
+    out.push_str("SCALARS line int 1\nLOOKUP_TABLE default\n");
+    out.push_str(&"-1\n".repeat(triangles));
+    for line in &model.lines {
+        out.push_str(&format!("{}\n", line.index).repeat(line.points.len() - 1));
     }
     out
 }
