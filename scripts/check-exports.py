@@ -68,8 +68,24 @@ def read_glb(path):
     origin = np.array(extras["origin"], dtype=np.float64)
     parts = {}
     order = []
+    lines = []
     for node in doc["nodes"][1:]:
         node_extras = node.get("extras", {})
+        if "relation" in node_extras:
+            # An intersection line node: LINES primitives, one per line.
+            prims = doc["meshes"][node["mesh"]]["primitives"]
+            check(node["name"] == node_extras["relation"], f"glb {node['name']}: named after its relation")
+            for prim, info in zip(prims, node_extras["lines"]):
+                check(prim.get("mode") == 1, f"glb {node['name']}: mode LINES")
+                lines.append({
+                    "relation": node_extras["relation"],
+                    "layer": "-".join([node_extras["younger"], node_extras["kind"], node_extras["older"]]),
+                    "wall": info["wall"],
+                    "length": info["length"],
+                    "positions": accessor(prim["attributes"]["POSITION"], "<f4", 3),
+                    "indices": accessor(prim["indices"], "<u4", 1),
+                })
+            continue
         part = {
             "fault": node_extras.get("fault"),
             "thickness": node_extras.get("thickness", 0.0),
@@ -82,7 +98,22 @@ def read_glb(path):
             part["triangles"] = accessor(prim["indices"], "<u4", 1).reshape(-1, 3)
         parts[node["name"]] = part
         order.append(node["name"])
+    extras["lines"] = lines
     return origin, parts, order, extras
+
+
+def line_name(line):
+    return line["relation"] + (f" {line['wall']}" if line["wall"] else "")
+
+
+def check_line(fmt, line, points, origin, tolerance):
+    """An exported intersection line: its f64 points, less the origin and
+    rounded to f32, are the glb line's, and its length is the glb's."""
+    name = line_name(line)
+    check(same_vertices(points, line["positions"], origin), f"{fmt} line {name}: points where the glb has them")
+    p = np.asarray(points, np.float64)
+    length = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) if len(p) > 1 else 0.0
+    check(abs(length - line["length"]) <= tolerance, f"{fmt} line {name}: length {length} as the glb says")
 
 
 def same_vertices(exported, glb_positions, origin):
@@ -125,7 +156,7 @@ def read_tsurf(path):
         if not line or line.startswith("#"):
             continue
         if line.startswith("GOCAD "):
-            obj = {"type": line.split()[1], "header": {}, "crs": {}, "ids": [], "positions": {}, "triangles": [], "faces": 0, "props": {}}
+            obj = {"type": line.split()[1], "header": {}, "crs": {}, "ids": [], "positions": {}, "triangles": [], "segs": [], "faces": 0, "props": {}}
             continue
         if obj is None:
             raise ValueError(f"data outside an object: {line}")
@@ -158,6 +189,8 @@ def read_tsurf(path):
             vid = int(rest[0])
             obj["ids"].append(vid)
             obj["positions"][vid] = obj["positions"][int(rest[1])]
+        elif word == "SEG":
+            obj["segs"].append([int(x) for x in rest[:2]])
         elif word == "TRGL":
             obj["triangles"].append([int(x) for x in rest[:3]])
         elif word == "END":
@@ -168,8 +201,25 @@ def read_tsurf(path):
     return objects
 
 
-def check_tsurf(path, origin, parts, units):
+def check_tsurf_lines(objects, origin, lines, tolerance):
+    plines = [o for o in objects if o["type"] == "PLine"]
+    check([o["header"].get("name") for o in plines] == [line_name(l) for l in lines], "ts: one PLine per glb line, in order")
+    for o, line in zip(plines, lines):
+        name = line_name(line)
+        check(o["ids"] == list(range(1, len(o["ids"]) + 1)), f"ts line {name}: 1-based ascending ids")
+        segs = o["segs"]
+        chained = all(a in o["positions"] and b in o["positions"] for a, b in segs) and all(
+            segs[k][1] == segs[k + 1][0] for k in range(len(segs) - 1))
+        check(len(segs) > 0 and chained, f"ts line {name}: SEGs chain through existing vertices")
+        if chained and segs:
+            points = [o["positions"][segs[0][0]]] + [o["positions"][b] for _, b in segs]
+            check_line("ts", line, points, origin, tolerance)
+
+
+def check_tsurf(path, origin, parts, units, lines, tolerance):
     objects = read_tsurf(path)
+    check_tsurf_lines(objects, origin, lines, tolerance)
+    objects = [o for o in objects if o["type"] == "TSurf"]
     check([o["header"].get("name") for o in objects] == list(parts), "ts: one object per part, in order")
     for o in objects:
         name = o["header"].get("name")
@@ -197,8 +247,17 @@ def check_tsurf(path, origin, parts, units):
 # ---- VTK, OBJ, DXF by their packages ----------------------------------------------
 
 
-def check_vtk(path, origin, parts, order, faults):
+def check_vtk(path, origin, parts, order, faults, lines, tolerance):
     mesh = meshio.read(path)
+    segs = mesh.cells_dict.get("line", np.zeros((0, 2), np.int64))
+    line_of = np.asarray(mesh.cell_data_dict["line"]["line"]).reshape(-1) if len(segs) else np.zeros(0)
+    check(len(set(line_of.tolist())) == len(lines), "vtk: line cells for every glb line")
+    for j, line in enumerate(lines):
+        mine = segs[line_of == j]
+        chained = len(mine) > 0 and bool(np.all(mine[1:, 0] == mine[:-1, 1]))
+        check(chained, f"vtk line {line_name(line)}: segments end to end")
+        if chained:
+            check_line("vtk", line, mesh.points[np.concatenate([mine[:1, 0], mine[:, 1]])], origin, tolerance)
     check(mesh.points.dtype == np.float64, "vtk: double points")
     tris = mesh.cells_dict.get("triangle", np.zeros((0, 3), np.int64))
     part_of = np.asarray(mesh.cell_data_dict["part"]["triangle"]).reshape(-1)
@@ -232,7 +291,7 @@ def check_obj(path, origin, parts, faults_rgb):
     check(len(geometry) == sum(1 for p in parts.values() if len(p["triangles"])), "obj: no other objects")
 
 
-def check_dxf(path, origin, parts, faults, profiles):
+def check_dxf(path, origin, parts, faults, profiles, lines, tolerance):
     doc = ezdxf.readfile(path)
     msp = doc.modelspace()
     layers = {layer.dxf.name for layer in doc.layers}
@@ -244,8 +303,19 @@ def check_dxf(path, origin, parts, faults, profiles):
         check(len(faces) == sum(len(p["triangles"]) for p in mine), f"dxf {fault}: one 3DFACE per triangle")
         glb = np.concatenate([p["positions"] for p in mine]) if mine else np.zeros((0, 3), np.float32)
         check(same_vertices(corners, glb, origin), f"dxf {fault}: corners where the glb has them")
+    for line in lines:
+        check(line["layer"] in layers, f"dxf: layer {line['layer']}")
+    for layer in sorted({l["layer"] for l in lines}):
+        mine = [l for l in lines if l["layer"] == layer]
+        found = list(msp.query(f'POLYLINE[layer=="{layer}"]'))
+        check(len(found) == len(mine), f"dxf {layer}: one polyline per glb line")
+        for e, line in zip(found, mine):
+            points = [list(v.dxf.location) for v in e.vertices]
+            if e.is_closed and points:
+                points.append(points[0])
+            check_line("dxf", line, points, origin, tolerance)
     for name, plane in profiles.items():
-        lines = [e for e in msp.query("POLYLINE") if e.dxf.layer.endswith("-" + name)]
+        lines = [e for e in msp.query("POLYLINE") if e.dxf.layer.endswith("-" + name) and e.dxf.layer.count("-") == 1]
         check(len(lines) > 0, f"dxf profile {name}: outlines")
         points = np.array([list(v.dxf.location) for e in lines for v in e.vertices]).reshape(-1, 3)
         check(bool(np.all(plane(points) < 0.01)), f"dxf profile {name}: outlines on the plane")
@@ -272,12 +342,16 @@ def main(argv):
     for stem in argv[2:]:
         origin, parts, order, extras = read_glb(out / f"{stem}.glb")
         manifest = (out / f"{stem}.manifest.ron").read_text()
-        faults, units = extras["order"], extras["units"]
+        faults, units, lines = extras["order"], extras["units"], extras["lines"]
+        tol = extras["tolerance"]
         before = dict(RESULTS)
-        check_tsurf(out / f"{stem}.ts", origin, parts, units)
-        check_vtk(out / f"{stem}.vtk", origin, parts, order, faults)
+        check_tsurf(out / f"{stem}.ts", origin, parts, units, lines, tol)
+        check_vtk(out / f"{stem}.vtk", origin, parts, order, faults, lines, tol)
         check_obj(out / f"{stem}.obj", origin, parts, faults)
-        check_dxf(out / f"{stem}.dxf", origin, parts, faults, profile_planes(manifest))
+        check_dxf(out / f"{stem}.dxf", origin, parts, faults, profile_planes(manifest), lines, tol)
+        manifest_lengths = [float(x) for x in re.findall(r"wall: (?:Some\(\"[fh]w\"\)|None),\s*points: \d+,\s*length: ([-\d.]+)", manifest)]
+        check(len(manifest_lengths) == len(lines) and all(
+            abs(m - l["length"]) <= tol for m, l in zip(manifest_lengths, lines)), "manifest: every line with its length")
         print(f"{stem}: {RESULTS['passed'] - before['passed']} checks passed, "
               f"{RESULTS['failed'] - before['failed']} failed ({len(parts)} parts)")
     print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
