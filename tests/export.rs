@@ -319,3 +319,83 @@ fn a_non_finite_position_is_an_error_that_names_the_part() {
     let err = view(&n).unwrap_err().to_string();
     assert_eq!(err, "position 2 of part `Seal` is not finite");
 }
+
+/// Figure 4's large cut: both faults are planes, so where they meet is a
+/// straight line known in closed form.
+#[test]
+fn a_cuts_lines_lie_on_both_faults_and_the_hanging_wall_one_is_moved_by_the_slip() {
+    let src = std::fs::read_to_string(common::example("figure4.fault")).unwrap();
+    let b = built(&src);
+    let n = &b.network;
+    let rel = n
+        .relations
+        .iter()
+        .find(|r| n.relation_name(r) == "y_large cuts x_large")
+        .unwrap();
+    let m = rel.measured().unwrap();
+    assert_eq!(rel.lines.len(), 2, "footwall and hanging-wall traces");
+    let (fw, hw) = (&rel.lines[0], &rel.lines[1]);
+    assert_eq!(fw.wall.map(|s| s.short()), Some("fw"));
+    assert_eq!(hw.wall.map(|s| s.short()), Some("hw"));
+    // x_large: z = 10.7 + (y + 20) 138.6 / 240; y_large: x = 343.7 - (z + 20) 87.4 / 240.
+    let on_x = |p: [f64; 3]| p[2] - (10.7 + (p[1] + 20.0) * 138.6 / 240.0);
+    let on_y = |p: [f64; 3]| p[0] - (343.7 - (p[2] + 20.0) * 87.4 / 240.0);
+    for p in &fw.points {
+        assert!(on_x(*p).abs() < 1e-6 && on_y(*p).abs() < 1e-6, "{p:?}");
+    }
+    for (a, b) in fw.points.iter().zip(&hw.points) {
+        for k in 0..3 {
+            assert!((b[k] - a[k] - m.projected_slip[k]).abs() < 1e-9);
+        }
+    }
+    // The line crosses the bounds from y = 0 to y = 200, less a grid cell at
+    // either end (the trace keeps segments inside the bounds).
+    let full = 200.0 * (1.0 + (138.6f64 / 240.0).powi(2) * (1.0 + (87.4f64 / 240.0).powi(2))).sqrt();
+    assert!(fw.length() > 0.95 * full && fw.length() <= full, "{}", fw.length());
+    assert!((fw.length() - m.intersection_length).abs() < 1e-9);
+}
+
+const ABUT: &str = r#"
+model "abut" { bounds (0, 0, 0) to (100, 100, 100); resolution 20 x 20; }
+fault f1 { degree 1 x 1; thickness 2;
+  control { (50, -10, -10) (50, 110, -10); (50, -10, 110) (50, 110, 110); } }
+fault f2 { degree 1 x 1; thickness 1;
+  control { (0, -10, 20) (0, 110, 20); (60, -10, 80) (60, 110, 80); } }
+f2 abuts f1;
+"#;
+
+#[test]
+fn an_abut_has_one_line_where_the_two_faults_meet_in_every_format() {
+    // f2 (z = 20 + x) abuts the wall f1 (x = 50): they meet at x = 50, z = 70.
+    let b = built(ABUT);
+    let rel = &b.network.relations[0];
+    assert_eq!(rel.lines.len(), 1);
+    let line = &rel.lines[0];
+    assert_eq!(line.wall, None);
+    for p in &line.points {
+        assert!((p[0] - 50.0).abs() < 1e-6 && (p[2] - 70.0).abs() < 1e-6, "{p:?}");
+    }
+    assert!(line.length() > 85.0 && line.length() <= 100.0, "{}", line.length());
+    let files = outputs_of(&b, "a", SceneFormat::Glb, &Format::ALL).unwrap();
+    let text = |name: &str| {
+        let f = files.iter().find(|f| f.name == name).unwrap();
+        String::from_utf8_lossy(&f.bytes).into_owned()
+    };
+    let ts = text("a.ts");
+    let pline = ts.split("GOCAD PLine 1\n").nth(1).expect("a PLine");
+    assert!(pline.starts_with("HEADER {\nname: f2 abuts f1\n"));
+    assert_eq!(records(pline, "VRTX").len(), line.points.len());
+    assert_eq!(records(pline, "SEG").len(), line.points.len() - 1);
+    let vtk = text("a.vtk");
+    let cells = vtk.split("CELL_TYPES").next().unwrap().split("\nCELLS ").nth(1).unwrap();
+    let segments = records(cells, "2").len();
+    assert_eq!(segments, line.points.len() - 1, "a VTK_LINE per segment");
+    assert!(vtk.contains("SCALARS line int 1\n"));
+    let dxf = text("a.dxf");
+    assert!(dxf.contains("\nf2-abuts-f1\n"), "the pair's layer");
+    let glb = text("a.glb");
+    assert!(glb.contains(r#""name":"f2 abuts f1""#));
+    assert!(glb.contains(r#""mode":1"#), "a LINES primitive");
+    let manifest = text("a.manifest.ron");
+    assert!(manifest.contains(&format!("points: {},", line.points.len())));
+}
