@@ -11,6 +11,7 @@ use super::Built;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{Fold, Sheet};
+use crate::geometry::precision;
 use crate::geometry::polyline;
 use crate::geometry::vec3::add;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
@@ -55,10 +56,13 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         name: frame.name.clone(),
         units: frame.units,
         crs: frame.crs.clone(),
-        origin: frame.origin.unwrap_or(bounds.min),
+        origin: frame
+            .origin
+            .unwrap_or_else(|| precision::default_origin((bounds.min, bounds.max))),
         bounds: (bounds.min, bounds.max),
         tolerance: frame.tolerance,
     };
+    warnings.extend(precision_warning(checked, &info));
     let profiles = model
         .profiles
         .iter()
@@ -82,6 +86,42 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         profiles,
         warnings,
     }
+}
+
+/// W0604: the glb's f32 positions can miss the tolerance; the help names
+/// the origin that fixes it, or says that none does.
+fn precision_warning(checked: &Checked, info: &ModelInfo) -> Option<Diagnostic> {
+    let error = precision::f32_error(info.bounds, info.origin);
+    if error <= info.tolerance {
+        return None;
+    }
+    let centre = precision::default_origin(info.bounds);
+    let best = precision::f32_error(info.bounds, centre);
+    let mut d = Diagnostic::warning(
+        codes::GLB_PRECISION,
+        format!(
+            "the glb's positions can be off by up to {}, more than the tolerance {}",
+            error, info.tolerance
+        ),
+    )
+    .with_note(format!(
+        "the glb stores positions as 32-bit floats measured from the origin {}; the farthest point of the bounds from it is where they are coarsest (the .ts, .vtk, .obj and .dxf keep full coordinates)",
+        point(info.origin)
+    ));
+    if let Some(span) = checked.spans().origin {
+        d = d.primary(span, "the origin is decided here");
+    }
+    Some(if best <= info.tolerance {
+        d.with_help(format!(
+            "measure from the bounds' centre: `origin {};` in the model block (error {best})",
+            point(centre)
+        ))
+    } else {
+        d.with_help(format!(
+            "no origin brings it within the tolerance (at best {best}, from {}): raise the tolerance to {best}, or read the full coordinates from `--format ts,vtk`",
+            point(centre)
+        ))
+    })
 }
 
 /// Each fault's name, thickness and colour (its own, else the palette's for

@@ -12,8 +12,8 @@ pub struct ModelInfo {
     pub name: Option<String>,
     pub units: Units,
     pub crs: Option<String>,
-    /// Positions in outputs are measured from here (the bounds' min corner unless
-    /// the model gives `origin`).
+    /// The glb's positions are measured from here: the model's `origin`, else
+    /// the bounds' centre, rounded ([`crate::geometry::precision::default_origin`]).
     pub origin: [f64; 3],
     pub bounds: ([f64; 3], [f64; 3]),
     pub tolerance: f64,

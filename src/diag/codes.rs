@@ -89,6 +89,9 @@ pub const DEGREE_LOWERED: &str = "N0401";
 pub const OFFSET_FOLDS: &str = "W0601";
 /// A fault lies entirely outside the bounds.
 pub const FAULT_OUTSIDE: &str = "W0602";
+/// The glb's f32 positions (relative to the origin) can be off by more than
+/// the model tolerance.
+pub const GLB_PRECISION: &str = "W0604";
 /// A fault's surface cannot be built from its net (e.g. the interpolation
 /// system through its observed points is singular).
 pub const SURFACE_FAILED: &str = "E0603";
@@ -185,6 +188,7 @@ pub const ALL: &[(&str, &str)] = &[
     (DEGREE_LOWERED, "degree lowered"),
     (OFFSET_FOLDS, "fault-zone offset folds over"),
     (FAULT_OUTSIDE, "fault outside the bounds"),
+    (GLB_PRECISION, "glb positions coarser than the tolerance"),
     (SURFACE_FAILED, "surface cannot be built"),
     (UNRELATED_CROSSING, "faults cross without a relation"),
     (RELATION_GAP, "related faults do not meet"),

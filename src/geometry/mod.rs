@@ -44,6 +44,7 @@ pub mod mesh;
 pub mod nurbs;
 pub mod overlap;
 pub mod polyline;
+pub mod precision;
 pub mod predicates;
 pub mod sampled;
 pub mod section;

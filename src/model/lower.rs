@@ -54,6 +54,7 @@ pub fn lower_with(
         faults: faults.iter().map(|(_, s)| *s).collect(),
         relations: relations.iter().map(|(_, s)| *s).collect(),
         profiles: profiles.iter().map(|(_, s)| *s).collect(),
+        origin: origin_span(file),
     };
     let model = Model {
         frame,
@@ -65,6 +66,23 @@ pub fn lower_with(
     inputs.files.sort_by(|a, b| a.path.cmp(&b.path));
     inputs.fits.sort_by(|a, b| a.fault.cmp(&b.fault));
     (Lowered { model, spans }, inputs, cx.diags)
+}
+
+/// [`SourceMap::origin`]: the first `model` block's `origin` statement, else
+/// its `bounds`, else its keyword.
+fn origin_span(file: &ast::File) -> Option<Span> {
+    let block = file.items.iter().find_map(|i| match i {
+        ast::Item::Model(m) => Some(m),
+        _ => None,
+    })?;
+    let find = |origin: bool| {
+        block.props.iter().find_map(|p| match p.kind {
+            ast::ModelPropKind::Origin(_) if origin => Some(p.span),
+            ast::ModelPropKind::Bounds(..) if !origin => Some(p.span),
+            _ => None,
+        })
+    };
+    Some(find(true).or(find(false)).unwrap_or(block.keyword))
 }
 
 /// The bounding box of every net point: the default clip box, and what profiles

@@ -259,4 +259,8 @@ pub struct SourceMap {
     pub relations: Vec<Span>,
     /// The name span of each profile, in `Model::profiles` order.
     pub profiles: Vec<Span>,
+    /// Where the output origin is decided: the `origin` statement, else the
+    /// `bounds` statement, else the `model` keyword (`None` without a
+    /// `model` block).
+    pub origin: Option<Span>,
 }
