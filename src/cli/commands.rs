@@ -43,6 +43,24 @@ pub fn run(cli: &Cli) -> u8 {
                 check: *check,
                 timings: *timings,
                 max_memory: *max_memory,
+                open: false,
+            },
+        ),
+        Command::View {
+            file,
+            out_dir,
+            no_open,
+        } => build(
+            &r,
+            file,
+            &BuildOptions {
+                out_dir,
+                format: SceneFormat::Glb,
+                formats: vec![crate::emit::Format::Html],
+                check: false,
+                timings: false,
+                max_memory: None,
+                open: !*no_open,
             },
         ),
     }
@@ -243,6 +261,31 @@ fn unread_pair(r: &Reporter, old: Option<Unread>, new: Option<Unread>) -> u8 {
     FAILED
 }
 
+/// Opens `page` with the system's opener, without waiting for the browser;
+/// a failure is reported but the page is written, so it is not an error.
+fn open_page(r: &Reporter, page: &Path) {
+    let (program, args): (&str, &[&str]) = if cfg!(target_os = "macos") {
+        ("open", &[])
+    } else if cfg!(windows) {
+        ("cmd", &["/C", "start", ""])
+    } else {
+        ("xdg-open", &[])
+    };
+    let spawned = std::process::Command::new(program)
+        .args(args)
+        .arg(page)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn();
+    if let Err(e) = spawned {
+        r.failure(&format!(
+            "cannot open {} with {program}: {e}; open it in a browser",
+            page.display()
+        ));
+    }
+}
+
 struct BuildOptions<'a> {
     out_dir: &'a Path,
     format: SceneFormat,
@@ -250,6 +293,8 @@ struct BuildOptions<'a> {
     check: bool,
     timings: bool,
     max_memory: Option<u64>,
+    /// Open the viewer page once written (`view`).
+    open: bool,
 }
 
 /// `build`: check, build, then write every output atomically or, with
@@ -310,6 +355,9 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             Ok(()) => {
                 for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
+                }
+                if opts.open {
+                    open_page(r, &opts.out_dir.join(format!("{stem}.html")));
                 }
                 OK
             }

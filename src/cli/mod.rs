@@ -87,6 +87,8 @@ pub enum FormatArg {
     Obj,
     /// AutoCAD DXF R12 (.dxf).
     Dxf,
+    /// The viewer: one self-contained HTML page (.html) that works offline.
+    Html,
     /// Every format above.
     All,
 }
@@ -105,6 +107,7 @@ impl FormatArg {
             FormatArg::Vtk => &[Format::Vtk],
             FormatArg::Obj => &[Format::Obj],
             FormatArg::Dxf => &[Format::Dxf],
+            FormatArg::Html => &[Format::Html],
             FormatArg::All => &Format::ALL,
         }
     }
@@ -159,6 +162,21 @@ pub enum Command {
         /// available is always a limit.
         #[arg(long, value_name = "SIZE", value_parser = memory::parse_size)]
         max_memory: Option<u64>,
+    },
+    /// Build a model's viewer page and open it in the browser.
+    ///
+    /// Writes `<stem>.html` (as `build --format html`: one self-contained
+    /// page that works offline) to the output directory, then opens it with
+    /// the system's opener (xdg-open, open, start) unless `--no-open`.
+    View {
+        /// The .fault file; the page is named after its stem.
+        file: PathBuf,
+        /// Output directory.
+        #[arg(short = 'o', long = "out-dir", default_value = "out")]
+        out_dir: PathBuf,
+        /// Write the page but do not open it.
+        #[arg(long)]
+        no_open: bool,
     },
     /// What changed from one model to another.
     ///

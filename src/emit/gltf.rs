@@ -36,7 +36,9 @@
 //! - the **scene's `extras`** record the model: `name`, `units`, `crs`,
 //!   `origin` (add it to a position, before the root's rotation, to get model
 //!   coordinates), `bounds`, `tolerance` and `order` (faults in construction
-//!   order). Positions are in the model's units, unscaled.
+//!   order), and `relations` (each as written, with its faults, kind, and a
+//!   cut's mode and slip as applied). Positions are in the model's units,
+//!   unscaled.
 //!
 //! gltf-json serialises `extras` only with its `extras` feature, which this
 //! crate does not turn on; the writer builds the document with gltf-json,
@@ -379,6 +381,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         "bounds": { "min": info.bounds.0, "max": info.bounds.1 },
         "tolerance": info.tolerance,
         "order": network.order_names(),
+        "relations": gltf_lines::relations(network),
     });
     if let Some(materials) = doc.get_mut("materials").and_then(Value::as_array_mut) {
         for material in materials {

@@ -19,7 +19,7 @@ use json::validation::Checked::Valid;
 use serde_json::Value;
 
 use super::gltf::{accessor, push_view, GltfError};
-use crate::construct::network::{AppliedRelation, Network};
+use crate::construct::network::{Applied, AppliedRelation, Network};
 
 /// The lines' buffer bytes, from `offset` in the buffer.
 pub(super) struct LineBytes {
@@ -142,6 +142,29 @@ fn black(root: &mut json::Root) -> json::Index<json::Material> {
         },
         ..Default::default()
     })
+}
+
+/// Every relation for the scene's `extras`: as written, its faults and
+/// kind, and a cut's mode and slip as applied (what the viewer shows for a
+/// picked part).
+pub(super) fn relations(network: &Network) -> Value {
+    network
+        .relations
+        .iter()
+        .map(|rel| {
+            let mut v = serde_json::json!({
+                "relation": network.relation_name(rel),
+                "younger": network.fault_name(rel.younger),
+                "older": network.fault_name(rel.older),
+                "kind": rel.kind.verb(),
+            });
+            if let Applied::Cuts { mode, slip, .. } = &rel.kind {
+                v["mode"] = Value::from(mode.keyword());
+                v["slip"] = serde_json::json!(slip);
+            }
+            v
+        })
+        .collect()
 }
 
 /// The `extras` of a relation's node.

@@ -4,6 +4,7 @@
 pub mod dxf;
 pub mod export;
 pub mod gltf;
+pub mod html;
 mod gltf_lines;
 pub mod manifest;
 pub mod obj;
@@ -48,19 +49,22 @@ pub enum Format {
     Obj,
     /// AutoCAD DXF R12 (`.dxf`).
     Dxf,
+    /// The viewer: one self-contained HTML page (`.html`).
+    Html,
     /// The review document (`.manifest.ron`).
     Manifest,
 }
 
 impl Format {
     /// Every format, in file order.
-    pub const ALL: [Format; 7] = [
+    pub const ALL: [Format; 8] = [
         Format::Glb,
         Format::Svg,
         Format::Ts,
         Format::Vtk,
         Format::Obj,
         Format::Dxf,
+        Format::Html,
         Format::Manifest,
     ];
     /// What a build writes unless told otherwise.
@@ -139,7 +143,7 @@ pub fn outputs_of(
             files.push(OutputFile { name: bin, bytes });
         }
     }
-    let sections: Vec<Vec<Section>> = if [Format::Svg, Format::Dxf, Format::Manifest]
+    let sections: Vec<Vec<Section>> = if [Format::Svg, Format::Dxf, Format::Html, Format::Manifest]
         .into_iter()
         .any(wants)
     {
@@ -161,6 +165,9 @@ pub fn outputs_of(
         }
     }
     files.extend(exchange_files(built, stem, formats, &sections)?);
+    if wants(Format::Html) {
+        files.push(viewer(built, stem, &files, &sections)?);
+    }
     if wants(Format::Manifest) {
         let manifest = manifest::manifest(network, &built.profiles, &sections, &files);
         files.push(OutputFile {
@@ -169,6 +176,39 @@ pub fn outputs_of(
         });
     }
     Ok(files)
+}
+
+/// The viewer page: the glb and SVGs already made, else made for it.
+fn viewer(
+    built: &Built,
+    stem: &str,
+    files: &[OutputFile],
+    sections: &[Vec<Section>],
+) -> Result<OutputFile, EmitError> {
+    let network = &built.network;
+    let made = |name: String| files.iter().find(|f| f.name == name).map(|f| &f.bytes);
+    let glb = match made(format!("{stem}.glb")) {
+        Some(bytes) => bytes.clone(),
+        None => gltf::glb(network)?,
+    };
+    let svgs: Vec<(&str, String)> = built
+        .profiles
+        .iter()
+        .zip(sections)
+        .map(|(profile, cut)| {
+            let svg = match made(format!("{stem}.{}.svg", profile.name)) {
+                Some(bytes) => String::from_utf8_lossy(bytes).into_owned(),
+                None => svg::profile_svg_of(network, profile, cut, &svg::SvgOptions::default()),
+            };
+            (profile.name.as_str(), svg)
+        })
+        .collect();
+    let svgs: Vec<(&str, &str)> = svgs.iter().map(|(n, s)| (*n, s.as_str())).collect();
+    let title = network.info.name.as_deref().unwrap_or(stem);
+    Ok(OutputFile {
+        name: format!("{stem}.html"),
+        bytes: html::html(title, &glb, &svgs).into_bytes(),
+    })
 }
 
 /// The TSurf, VTK, OBJ (+ MTL) and DXF files among `formats`, in that order,

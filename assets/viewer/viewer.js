@@ -1,0 +1,324 @@
+// faultline's viewer: reads the glb inlined in the page (base64 in
+// <script id="model">), draws each part in its fault's colour with three.js,
+// and offers a fault list, picking, a section plane, vertical exaggeration
+// and plan / section / perspective views. Everything it needs is in the page:
+// it makes no network request.
+import * as THREE from "three";
+import { OrbitControls } from "three/addons/OrbitControls";
+
+const $ = (id) => document.getElementById(id);
+
+/** The glb's JSON and binary chunks. */
+function readGlb(bytes) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (view.getUint32(0, true) !== 0x46546c67) throw new Error("not a glb");
+  const jsonLength = view.getUint32(12, true);
+  const json = JSON.parse(new TextDecoder().decode(bytes.subarray(20, 20 + jsonLength)));
+  const binStart = 20 + jsonLength + 8;
+  return { json, bin: bytes.subarray(binStart) };
+}
+
+/** An accessor's data as a typed array (tightly packed, as faultline writes). */
+function accessor(doc, bin, index) {
+  const a = doc.accessors[index];
+  const v = doc.bufferViews[a.bufferView];
+  const width = { SCALAR: 1, VEC3: 3 }[a.type];
+  const offset = bin.byteOffset + (v.byteOffset || 0) + (a.byteOffset || 0);
+  const Type = a.componentType === 5126 ? Float32Array : Uint32Array;
+  return new Type(bin.buffer.slice(offset, offset + a.count * width * 4));
+}
+
+const bytes = Uint8Array.from(atob($("model").textContent.trim()), (c) => c.charCodeAt(0));
+const { json: doc, bin } = readGlb(bytes);
+const info = doc.scenes[0].extras;
+
+const renderer = new THREE.WebGLRenderer({ canvas: $("view"), antialias: false, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+renderer.localClippingEnabled = true;
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xffffff);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x666666, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+sun.position.set(0.4, -0.6, 1);
+scene.add(sun);
+
+// Model coordinates less the origin, z up (the glb's root turns z up into
+// y up; here z stays up). `exaggerated` scales z.
+const model = new THREE.Group();
+const exaggerated = new THREE.Group();
+exaggerated.add(model);
+scene.add(exaggerated);
+
+const clip = new THREE.Plane(new THREE.Vector3(0, -1, 0), 0);
+const clipping = [];
+const faults = new Map(); // fault name -> { color, meshes, visible }
+const parts = [];
+const flat = { on: false };
+
+for (const node of doc.nodes.slice(1)) {
+  if (node.mesh === undefined) continue;
+  const mesh = doc.meshes[node.mesh];
+  const extras = node.extras || {};
+  if (extras.relation) {
+    for (const prim of mesh.primitives) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute("position", new THREE.BufferAttribute(accessor(doc, bin, prim.attributes.POSITION), 3));
+      g.setIndex(new THREE.BufferAttribute(accessor(doc, bin, prim.indices), 1));
+      const line = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x000000, clippingPlanes: clipping }));
+      line.userData = { relation: extras.relation, younger: extras.younger, older: extras.older };
+      line.renderOrder = 1;
+      model.add(line);
+    }
+    continue;
+  }
+  const prim = mesh.primitives[0];
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(accessor(doc, bin, prim.attributes.POSITION), 3));
+  g.setAttribute("normal", new THREE.BufferAttribute(accessor(doc, bin, prim.attributes.NORMAL), 3));
+  g.setIndex(new THREE.BufferAttribute(accessor(doc, bin, prim.indices), 1));
+  const m = doc.materials[prim.material];
+  const [r, gr, b] = m.pbrMetallicRoughness.baseColorFactor;
+  const color = new THREE.Color().setRGB(r, gr, b, THREE.LinearSRGBColorSpace);
+  const side = m.doubleSided ? THREE.DoubleSide : THREE.FrontSide;
+  const shaded = new THREE.MeshLambertMaterial({ color, side, clippingPlanes: clipping });
+  const plain = new THREE.MeshBasicMaterial({ color, side, clippingPlanes: clipping });
+  const part = new THREE.Mesh(g, shaded);
+  part.userData = { name: node.name, fault: extras.fault, thickness: extras.thickness, shaded, plain };
+  model.add(part);
+  parts.push(part);
+  if (!faults.has(extras.fault)) faults.set(extras.fault, { color, meshes: [], visible: true });
+  faults.get(extras.fault).meshes.push(part);
+}
+
+// The extent, for the camera and the section slider.
+const box = new THREE.Box3();
+const lo = info.bounds.min.map((c, k) => c - info.origin[k]);
+const hi = info.bounds.max.map((c, k) => c - info.origin[k]);
+box.set(new THREE.Vector3(...lo), new THREE.Vector3(...hi));
+const size = box.getSize(new THREE.Vector3());
+const radius = size.length() / 2 || 1;
+
+const camera = new THREE.PerspectiveCamera(40, 1, radius / 100, radius * 20);
+camera.up.set(0, 0, 1);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.addEventListener("change", render);
+
+function centre() {
+  return box.getCenter(new THREE.Vector3()).multiply(exaggerated.scale);
+}
+
+/** Plan (from above, north up), section (from the south) or perspective. */
+function look(kind) {
+  const c = centre();
+  const d = radius * 2.6;
+  const at = {
+    plan: [0, -1e-4, 1],
+    section: [0, -1, 0],
+    perspective: [0.8, -1.4, 0.9],
+  }[kind];
+  camera.position.set(c.x + at[0] * d, c.y + at[1] * d, c.z + at[2] * d);
+  controls.target.copy(c);
+  controls.update();
+  render();
+}
+
+function resize() {
+  const canvas = renderer.domElement;
+  const w = canvas.clientWidth || 800;
+  const h = canvas.clientHeight || 600;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / h;
+  camera.updateProjectionMatrix();
+  render();
+}
+
+let pending = false;
+function render() {
+  // One frame per change, however many events ask for it.
+  if (pending) return;
+  pending = true;
+  requestAnimationFrame(() => {
+    pending = false;
+    renderer.render(scene, camera);
+  });
+}
+
+/** Draws now (the test reads pixels right after). */
+function renderNow() {
+  renderer.render(scene, camera);
+}
+
+// ---- the fault list ---------------------------------------------------------
+const list = $("faults");
+for (const [name, f] of faults) {
+  const row = document.createElement("label");
+  row.className = "fault";
+  const box = document.createElement("input");
+  box.type = "checkbox";
+  box.checked = true;
+  box.dataset.fault = name;
+  box.addEventListener("change", () => setFault(name, box.checked));
+  const swatch = document.createElement("span");
+  swatch.className = "swatch";
+  swatch.style.background = "#" + f.color.getHexString();
+  row.append(box, swatch, document.createTextNode(name));
+  list.append(row);
+}
+
+function setFault(name, visible) {
+  const f = faults.get(name);
+  f.visible = visible;
+  for (const m of f.meshes) m.visible = visible;
+  render();
+}
+
+$("all").addEventListener("click", () => {
+  for (const box of list.querySelectorAll("input")) {
+    box.checked = true;
+    setFault(box.dataset.fault, true);
+  }
+});
+$("none").addEventListener("click", () => {
+  for (const box of list.querySelectorAll("input")) {
+    box.checked = false;
+    setFault(box.dataset.fault, false);
+  }
+});
+
+// ---- picking ----------------------------------------------------------------
+const relations = info.relations || [];
+const raycaster = new THREE.Raycaster();
+
+/** The part under canvas pixel (x, y), if any. */
+function pickAt(x, y) {
+  const canvas = renderer.domElement;
+  const ndc = new THREE.Vector2((x / canvas.clientWidth) * 2 - 1, -(y / canvas.clientHeight) * 2 + 1);
+  raycaster.setFromCamera(ndc, camera);
+  const hits = raycaster.intersectObjects(parts.filter((p) => p.visible), false);
+  const hit = hits.find((h) => clipping.length === 0 || clip.distanceToPoint(h.point.clone().divide(exaggerated.scale)) >= 0);
+  return hit ? hit.object : null;
+}
+
+function fmt(x) {
+  return Number.isFinite(x) ? +x.toFixed(3) : x;
+}
+
+function showPick(part) {
+  const out = $("pick");
+  if (!part) {
+    out.textContent = "nothing here";
+    out.dataset.name = "";
+    return;
+  }
+  const u = part.userData;
+  out.dataset.name = u.name;
+  const mine = relations.filter((r) => r.younger === u.fault || r.older === u.fault);
+  const rows = mine.map((r) => {
+    const slip = r.slip ? ` slip (${r.slip.map(fmt).join(", ")})` : "";
+    const mode = r.mode ? ` ${r.mode}` : "";
+    return `<li>${r.relation}${mode}${slip}</li>`;
+  });
+  out.innerHTML =
+    `<b class="name"></b><br>fault <span class="fault"></span>, thickness ${fmt(u.thickness)} ${info.units}` +
+    `<ul>${rows.join("") || "<li>no relations</li>"}</ul>`;
+  out.querySelector(".name").textContent = u.name;
+  out.querySelector(".fault").textContent = u.fault;
+}
+
+let down = null;
+renderer.domElement.addEventListener("pointerdown", (e) => (down = [e.offsetX, e.offsetY]));
+renderer.domElement.addEventListener("pointerup", (e) => {
+  // A click, not a drag of the camera.
+  if (down && Math.hypot(e.offsetX - down[0], e.offsetY - down[1]) < 4) showPick(pickAt(e.offsetX, e.offsetY));
+});
+
+// ---- section plane, exaggeration, views, colours ---------------------------
+function setSection() {
+  const on = $("section-on").checked;
+  const axis = $("section-axis").value;
+  const t = $("section-at").value / 1000;
+  const k = { x: 0, y: 1 }[axis];
+  const normal = new THREE.Vector3();
+  normal.setComponent(k, -1);
+  const at = lo[k] + t * (hi[k] - lo[k]);
+  clip.set(normal, at * exaggerated.scale.getComponent(k));
+  clipping.length = 0;
+  if (on) clipping.push(clip);
+  for (const p of parts) {
+    p.userData.shaded.clippingPlanes = clipping.slice();
+    p.userData.plain.clippingPlanes = clipping.slice();
+    p.material.needsUpdate = true;
+  }
+  model.traverse((o) => {
+    if (o.isLineSegments) {
+      o.material.clippingPlanes = clipping.slice();
+      o.material.needsUpdate = true;
+    }
+  });
+  $("section-value").textContent = `${fmt(at + info.origin[k])} ${info.units}`;
+  render();
+}
+for (const id of ["section-on", "section-axis", "section-at"]) $(id).addEventListener("input", setSection);
+
+$("exaggeration").addEventListener("input", () => {
+  const v = +$("exaggeration").value;
+  exaggerated.scale.set(1, 1, v);
+  $("exaggeration-value").textContent = `× ${v}`;
+  setSection();
+  controls.target.copy(centre());
+  controls.update();
+  render();
+});
+
+for (const kind of ["plan", "section", "perspective"]) $(kind).addEventListener("click", () => look(kind));
+
+$("flat").addEventListener("change", () => {
+  flat.on = $("flat").checked;
+  for (const p of parts) p.material = flat.on ? p.userData.plain : p.userData.shaded;
+  render();
+});
+$("lines").addEventListener("change", () => {
+  model.traverse((o) => {
+    if (o.isLineSegments) o.visible = $("lines").checked;
+  });
+  render();
+});
+
+window.addEventListener("resize", resize);
+$("title").textContent = info.name || "faultline";
+resize();
+look("perspective");
+setSection();
+
+// What the browser test drives: the same actions a user takes, named.
+window.faultline = {
+  faults: [...faults].map(([name, f]) => ({ name, color: "#" + f.color.getHexString(), parts: f.meshes.length })),
+  setFault: (name, visible) => {
+    const box = list.querySelector(`input[data-fault="${CSS.escape(name)}"]`);
+    box.checked = visible;
+    setFault(name, visible);
+    renderNow();
+  },
+  flat: (on) => {
+    $("flat").checked = on;
+    $("flat").dispatchEvent(new Event("change"));
+    renderNow();
+  },
+  look: (kind) => {
+    look(kind);
+    renderNow();
+  },
+  /** Canvas pixel (CSS px) where a part of `name` is drawn, or null. */
+  pixelOf: (name) => {
+    const canvas = renderer.domElement;
+    for (let y = 4; y < canvas.clientHeight; y += 6) {
+      for (let x = 4; x < canvas.clientWidth; x += 6) {
+        const p = pickAt(x, y);
+        if (p && p.userData.name === name) return [x, y];
+      }
+    }
+    return null;
+  },
+  ready: true,
+};
+renderNow();
