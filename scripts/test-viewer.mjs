@@ -66,21 +66,27 @@ const counts = () =>
     const scale = gl.clientWidth / gl.width;
     return window.faultline.faults.map((f) => {
       const want = [1, 3, 5].map((k) => parseInt(f.color.slice(k, k + 2), 16));
+      const match = (i) =>
+        i >= 0 && i < px.length && [0, 1, 2].every((k) => Math.abs(px[i + k] - want[k]) <= 3);
+      const w = 4 * c.width;
       let n = 0;
       let at = null;
       for (let i = 0; i < px.length; i += 4) {
-        if (Math.abs(px[i] - want[0]) <= 3 && Math.abs(px[i + 1] - want[1]) <= 3 && Math.abs(px[i + 2] - want[2]) <= 3) {
-          n += 1;
-          // A pixel well inside the fault's colour: its neighbours match too.
-          if (!at && n > 50) at = [((i / 4) % c.width) * scale, Math.floor(i / 4 / c.width) * scale];
-        }
+        if (!match(i)) continue;
+        n += 1;
+        // A pixel well inside the fault's colour: 4 px around it match too.
+        const inside = [-16, 16, -4 * w, 4 * w].every((d) => match(i + d));
+        if (!at && inside) at = [((i / 4) % c.width + 0.5) * scale, (Math.floor(i / 4 / c.width) + 0.5) * scale];
       }
       return { name: f.name, n, at };
     });
   });
 
-// Colours shared by two faults cannot tell them apart: those are skipped.
-const shared = new Set(faults.map((f) => f.color).filter((c, i, all) => all.indexOf(c) !== i));
+// Colours shared by two faults (or within the match tolerance, twice 3 per
+// channel) cannot tell them apart: those are skipped.
+const rgb = (c) => [1, 3, 5].map((k) => parseInt(c.slice(k, k + 2), 16));
+const near = (a, b) => rgb(a).every((x, k) => Math.abs(x - rgb(b)[k]) <= 6);
+const shared = new Set(faults.filter((f, i) => faults.some((g, j) => i !== j && near(f.color, g.color))).map((f) => f.color));
 const all = await counts();
 const seen = all.filter((c) => c.n > 0).length;
 const want = Number(flag("--faults") ?? faults.length);
@@ -104,7 +110,7 @@ check(visible.length > 0, "some fault with a colour of its own is visible");
 for (const v of visible.slice(0, 6)) {
   const box = await page.locator("#view").boundingBox();
   await page.mouse.click(box.x + v.at[0], box.y + v.at[1]);
-  const picked = await page.evaluate(() => document.querySelector("#pick .fault")?.textContent);
+  const picked = await page.evaluate(() => document.querySelector("#pick .pfault")?.textContent);
   check(picked === v.name, `clicking a pixel of ${v.name}'s colour picks ${v.name} (got ${picked})`);
   await page.evaluate((name) => window.faultline.setFault(name, false), v.name);
   const after = (await counts()).find((c) => c.name === v.name);

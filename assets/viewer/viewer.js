@@ -110,7 +110,7 @@ function centre() {
 /** Plan (from above, north up), section (from the south) or perspective. */
 function look(kind) {
   const c = centre();
-  const d = radius * 2.6;
+  const d = radius * 1.7;
   const at = {
     plan: [0, -1e-4, 1],
     section: [0, -1, 0],
@@ -219,10 +219,10 @@ function showPick(part) {
     return `<li>${r.relation}${mode}${slip}</li>`;
   });
   out.innerHTML =
-    `<b class="name"></b><br>fault <span class="fault"></span>, thickness ${fmt(u.thickness)} ${info.units}` +
+    `<b class="pname"></b><br>fault <span class="pfault"></span>, thickness ${fmt(u.thickness)} ${info.units}` +
     `<ul>${rows.join("") || "<li>no relations</li>"}</ul>`;
-  out.querySelector(".name").textContent = u.name;
-  out.querySelector(".fault").textContent = u.fault;
+  out.querySelector(".pname").textContent = u.name;
+  out.querySelector(".pfault").textContent = u.fault;
 }
 
 let down = null;
