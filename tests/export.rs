@@ -350,8 +350,13 @@ fn a_cuts_lines_lie_on_both_faults_and_the_hanging_wall_one_is_moved_by_the_slip
     }
     // The line crosses the bounds from y = 0 to y = 200, less a grid cell at
     // either end (the trace keeps segments inside the bounds).
-    let full = 200.0 * (1.0 + (138.6f64 / 240.0).powi(2) * (1.0 + (87.4f64 / 240.0).powi(2))).sqrt();
-    assert!(fw.length() > 0.95 * full && fw.length() <= full, "{}", fw.length());
+    let full =
+        200.0 * (1.0 + (138.6f64 / 240.0).powi(2) * (1.0 + (87.4f64 / 240.0).powi(2))).sqrt();
+    assert!(
+        fw.length() > 0.95 * full && fw.length() <= full,
+        "{}",
+        fw.length()
+    );
     assert!((fw.length() - m.intersection_length).abs() < 1e-9);
 }
 
@@ -373,9 +378,16 @@ fn an_abut_has_one_line_where_the_two_faults_meet_in_every_format() {
     let line = &rel.lines[0];
     assert_eq!(line.wall, None);
     for p in &line.points {
-        assert!((p[0] - 50.0).abs() < 1e-6 && (p[2] - 70.0).abs() < 1e-6, "{p:?}");
+        assert!(
+            (p[0] - 50.0).abs() < 1e-6 && (p[2] - 70.0).abs() < 1e-6,
+            "{p:?}"
+        );
     }
-    assert!(line.length() > 85.0 && line.length() <= 100.0, "{}", line.length());
+    assert!(
+        line.length() > 85.0 && line.length() <= 100.0,
+        "{}",
+        line.length()
+    );
     let files = outputs_of(&b, "a", SceneFormat::Glb, &Format::ALL).unwrap();
     let text = |name: &str| {
         let f = files.iter().find(|f| f.name == name).unwrap();
@@ -387,7 +399,13 @@ fn an_abut_has_one_line_where_the_two_faults_meet_in_every_format() {
     assert_eq!(records(pline, "VRTX").len(), line.points.len());
     assert_eq!(records(pline, "SEG").len(), line.points.len() - 1);
     let vtk = text("a.vtk");
-    let cells = vtk.split("CELL_TYPES").next().unwrap().split("\nCELLS ").nth(1).unwrap();
+    let cells = vtk
+        .split("CELL_TYPES")
+        .next()
+        .unwrap()
+        .split("\nCELLS ")
+        .nth(1)
+        .unwrap();
     let segments = records(cells, "2").len();
     assert_eq!(segments, line.points.len() - 1, "a VTK_LINE per segment");
     assert!(vtk.contains("SCALARS line int 1\n"));

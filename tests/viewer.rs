@@ -19,10 +19,9 @@ fn scripts() -> std::path::PathBuf {
 fn browser_tools() -> bool {
     let three = scripts().join("node_modules/three").is_dir();
     let playwright = scripts().join("node_modules/playwright-core").is_dir();
-    let chromium = Path::new(
-        &std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".to_string()),
-    )
-    .exists();
+    let chromium =
+        Path::new(&std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".to_string()))
+            .exists();
     if three && playwright && chromium {
         return true;
     }
@@ -49,10 +48,20 @@ fn figure4_page() -> (String, Vec<u8>) {
 fn the_page_holds_the_glb_the_profiles_and_three_js_and_names_nothing_outside() {
     let (page, glb) = figure4_page();
     assert!(page.contains(&html::base64(&glb)), "the glb, inlined");
-    assert_eq!(page.matches("<img alt=\"profile ").count(), 2, "AA and EL80");
-    let copyright = THREE_LICENSE.lines().find(|l| l.contains("Copyright")).unwrap();
+    assert_eq!(
+        page.matches("<img alt=\"profile ").count(),
+        2,
+        "AA and EL80"
+    );
+    let copyright = THREE_LICENSE
+        .lines()
+        .find(|l| l.contains("Copyright"))
+        .unwrap();
     assert!(page.contains(copyright), "three.js's licence kept");
-    assert!(page.contains("default-src 'none'"), "a policy that forbids requests");
+    assert!(
+        page.contains("default-src 'none'"),
+        "a policy that forbids requests"
+    );
     // No URL to fetch: every src and import is a data: URL.
     for needle in ["src=\"http", "src=\"//", "href=\"http", "\"three\":\"http"] {
         assert!(!page.contains(needle), "{needle}");
@@ -61,7 +70,12 @@ fn the_page_holds_the_glb_the_profiles_and_three_js_and_names_nothing_outside() 
     let map = map.split("</script>").next().unwrap();
     let map: serde_json::Value = serde_json::from_str(map).unwrap();
     for (name, url) in map["imports"].as_object().unwrap() {
-        assert!(url.as_str().unwrap().starts_with("data:text/javascript;base64,"), "{name}");
+        assert!(
+            url.as_str()
+                .unwrap()
+                .starts_with("data:text/javascript;base64,"),
+            "{name}"
+        );
     }
 }
 
@@ -98,7 +112,10 @@ fn vendored_three_js_is_the_pinned_npm_package_byte_for_byte() {
         ("LICENSE", THREE_LICENSE),
     ] {
         let theirs = std::fs::read_to_string(package.join(path)).unwrap();
-        assert!(theirs == ours, "assets/three differs from the npm package's {path}");
+        assert!(
+            theirs == ours,
+            "assets/three differs from the npm package's {path}"
+        );
     }
 }
 

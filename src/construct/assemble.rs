@@ -5,16 +5,17 @@
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
-    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, TraceLine, Part,
+    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part,
+    TraceLine,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{Fold, Sheet};
-use crate::geometry::precision;
 use crate::geometry::polyline;
-use crate::geometry::vec3::add;
+use crate::geometry::precision;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
+use crate::geometry::vec3::add;
 use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb, Side};
 
 /// The network in construction order, with the warnings about its geometry.
@@ -256,9 +257,11 @@ pub(super) fn attach_measurements(
             let hanging = foot
                 .iter()
                 .map(|l| l.iter().map(|&p| add(p, m.projected_slip)).collect());
-            let wall = |side| move |points| TraceLine {
-                wall: Some(side),
-                points,
+            let wall = |side| {
+                move |points| TraceLine {
+                    wall: Some(side),
+                    points,
+                }
             };
             foot.clone()
                 .into_iter()

@@ -386,11 +386,7 @@ fn cut_fault(
         on_surface_deviation: deviation,
         offset,
         expected_offset: expected,
-        trace: trace
-            .iter()
-            .filter(|t| t.on_y)
-            .map(|t| t.segment)
-            .collect(),
+        trace: trace.iter().filter(|t| t.on_y).map(|t| t.segment).collect(),
     };
     Ok(CutDone {
         portions,

@@ -70,7 +70,12 @@ pub fn dxf(model: &ExportModel, profiles: &[ProfileSpec], sections: &[Vec<Sectio
         let layer = format!("{}-{}-{}", line.younger, line.kind, line.older);
         let closed = line.points.len() > 2 && line.points.first() == line.points.last();
         let n = line.points.len() - usize::from(closed);
-        polyline_3d(&mut entities, &layer, line.points[..n].iter().copied(), closed);
+        polyline_3d(
+            &mut entities,
+            &layer,
+            line.points[..n].iter().copied(),
+            closed,
+        );
         if !layers.iter().any(|(l, _)| *l == layer) {
             layers.push((layer, 7));
         }

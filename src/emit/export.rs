@@ -171,7 +171,11 @@ pub fn view(network: &Network) -> Result<ExportModel<'_>, ExportError> {
     let mut lines = Vec::new();
     for rel in &network.relations {
         for line in &rel.lines {
-            if let Some(vertex) = line.points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            if let Some(vertex) = line
+                .points
+                .iter()
+                .position(|p| !p.iter().all(|c| c.is_finite()))
+            {
                 return Err(ExportError::NonFinite {
                     part: network.relation_name(rel),
                     vertex,

@@ -251,7 +251,8 @@ impl BinLayout {
             }
         }
         let lines = &self.lines;
-        rest[lines.offset - at..lines.offset - at + lines.bytes.len()].copy_from_slice(&lines.bytes);
+        rest[lines.offset - at..lines.offset - at + lines.bytes.len()]
+            .copy_from_slice(&lines.bytes);
         let origin = self.origin;
         ranges.into_par_iter().for_each(|(part, v, out)| {
             let (pos, out) = out.split_at_mut(v.normals - v.positions);

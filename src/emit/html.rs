@@ -63,7 +63,9 @@ pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
         ("{{GLB}}", base64(glb)),
         ("{{VIEWER}}", VIEWER.to_string()),
     ] {
-        let (before, after) = rest.split_once(key).expect("the template has every placeholder");
+        let (before, after) = rest
+            .split_once(key)
+            .expect("the template has every placeholder");
         page.push_str(before);
         page.push_str(&value);
         rest = after;
@@ -85,7 +87,11 @@ pub fn base64(bytes: &[u8]) -> String {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for k in 0..4 {
             if k <= chunk.len() {

@@ -4,8 +4,8 @@
 pub mod dxf;
 pub mod export;
 pub mod gltf;
-pub mod html;
 mod gltf_lines;
+pub mod html;
 pub mod manifest;
 pub mod obj;
 pub mod svg;

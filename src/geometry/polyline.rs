@@ -143,7 +143,10 @@ mod tests {
         assert_eq!(line.len(), 4);
         assert_eq!(length(line), 3.0);
         let xs: Vec<f64> = line.iter().map(|p| p[0].round()).collect();
-        assert!(xs == [3.0, 2.0, 1.0, 0.0] || xs == [0.0, 1.0, 2.0, 3.0], "{xs:?}");
+        assert!(
+            xs == [3.0, 2.0, 1.0, 0.0] || xs == [0.0, 1.0, 2.0, 3.0],
+            "{xs:?}"
+        );
     }
 
     #[test]
