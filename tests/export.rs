@@ -254,6 +254,7 @@ fn every_format_is_the_same_bytes_for_any_thread_count_and_the_manifest_hashes_i
             "m.obj",
             "m.mtl",
             "m.dxf",
+            "m.html",
             "m.manifest.ron"
         ]
     );
@@ -283,7 +284,7 @@ fn build_format_writes_the_chosen_outputs_and_check_compares_them() {
     assert_eq!(listing(dir.path()), ["m.mtl", "m.obj", "m.ts"]);
     let o = faultline(&["build", "m.fault", "--format", "all"], dir.path());
     assert_eq!(code(&o), 0);
-    assert_eq!(listing(dir.path()).len(), 8);
+    assert_eq!(listing(dir.path()).len(), 9, "every format, the viewer page included");
     let o = faultline(
         &["build", "m.fault", "--format", "all", "--check"],
         dir.path(),
@@ -296,6 +297,13 @@ fn build_format_writes_the_chosen_outputs_and_check_compares_them() {
     );
     assert_eq!(code(&o), 1);
     assert!(String::from_utf8_lossy(&o.stdout).contains("differs: out/m.dxf"));
+    // `view --no-open` writes the page alone, the same bytes as `--format html`.
+    let page = std::fs::read(dir.path().join("out/m.html")).unwrap();
+    let o = faultline(&["view", "m.fault", "-o", "v", "--no-open"], dir.path());
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let names: Vec<_> = std::fs::read_dir(dir.path().join("v")).unwrap().collect();
+    assert_eq!(names.len(), 1);
+    assert_eq!(std::fs::read(dir.path().join("v/m.html")).unwrap(), page);
 }
 
 #[test]
