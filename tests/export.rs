@@ -284,7 +284,11 @@ fn build_format_writes_the_chosen_outputs_and_check_compares_them() {
     assert_eq!(listing(dir.path()), ["m.mtl", "m.obj", "m.ts"]);
     let o = faultline(&["build", "m.fault", "--format", "all"], dir.path());
     assert_eq!(code(&o), 0);
-    assert_eq!(listing(dir.path()).len(), 9, "every format, the viewer page included");
+    assert_eq!(
+        listing(dir.path()).len(),
+        9,
+        "every format, the viewer page included"
+    );
     let o = faultline(
         &["build", "m.fault", "--format", "all", "--check"],
         dir.path(),
