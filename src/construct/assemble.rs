@@ -6,13 +6,17 @@ use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
     part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part, Seal,
+    TraceLine,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic, Span};
 use crate::geometry::body::{Fold, Sheet};
+use crate::geometry::polyline;
+use crate::geometry::precision;
 use crate::geometry::section::{ProfileSpec, SectionPlane};
-use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb};
+use crate::geometry::vec3::add;
+use crate::model::{Aabb, PerFault, ProfileKind, RelationId, Rgb, Side};
 
 /// The network in construction order, with the warnings about its geometry.
 pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Portion>)>) -> Built {
@@ -53,10 +57,13 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         name: frame.name.clone(),
         units: frame.units,
         crs: frame.crs.clone(),
-        origin: frame.origin.unwrap_or(bounds.min),
+        origin: frame
+            .origin
+            .unwrap_or_else(|| precision::default_origin((bounds.min, bounds.max))),
         bounds: (bounds.min, bounds.max),
         tolerance: frame.tolerance,
     };
+    warnings.extend(precision_warning(checked, &info));
     let profiles = model
         .profiles
         .iter()
@@ -81,6 +88,42 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         profiles,
         warnings,
     }
+}
+
+/// W0604: the glb's f32 positions can miss the tolerance; the help names
+/// the origin that fixes it, or says that none does.
+fn precision_warning(checked: &Checked, info: &ModelInfo) -> Option<Diagnostic> {
+    let error = precision::f32_error(info.bounds, info.origin);
+    if error <= info.tolerance {
+        return None;
+    }
+    let centre = precision::default_origin(info.bounds);
+    let best = precision::f32_error(info.bounds, centre);
+    let mut d = Diagnostic::warning(
+        codes::GLB_PRECISION,
+        format!(
+            "the glb's positions can be off by up to {}, more than the tolerance {}",
+            error, info.tolerance
+        ),
+    )
+    .with_note(format!(
+        "the glb stores positions as 32-bit floats measured from the origin {}; the farthest point of the bounds from it is where they are coarsest (the .ts, .vtk, .obj and .dxf keep full coordinates)",
+        point(info.origin)
+    ));
+    if let Some(span) = checked.spans().origin {
+        d = d.primary(span, "the origin is decided here");
+    }
+    Some(if best <= info.tolerance {
+        d.with_help(format!(
+            "measure from the bounds' centre: `origin {};` in the model block (error {best})",
+            point(centre)
+        ))
+    } else {
+        d.with_help(format!(
+            "no origin brings it within the tolerance (at best {best}, from {}): raise the tolerance to {best}, or read the full coordinates from `--format ts,vtk`",
+            point(centre)
+        ))
+    })
 }
 
 /// Each fault's name, thickness and colour (its own, else the palette's for
@@ -157,6 +200,7 @@ fn applied(r: &Resolved) -> AppliedRelation {
         older: r.older(),
         kind,
         seal: None,
+        lines: Vec::new(),
     }
 }
 
@@ -189,12 +233,52 @@ fn fold_warning(
     .with_help("lower the thickness, smooth the net there, or raise the resolution")
 }
 
-/// Joins each cut's measurement to its relation.
-pub(super) fn attach_measurements(built: &mut Built, measured: Vec<(RelationId, Measurement)>) {
+/// Joins each cut's measurement to its relation, and each cut's and abut's
+/// trace, as polylines, to its intersection lines.
+pub(super) fn attach_measurements(
+    built: &mut Built,
+    measured: Vec<(RelationId, Measurement)>,
+    abut_traces: Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
+) {
+    // Two copies of a crossing differ by rounding; real points are a grid
+    // cell apart.
+    let eps = 1e-3 * built.network.info.tolerance;
+    let undisplaced = |segments: &[[[f64; 3]; 2]]| -> Vec<TraceLine> {
+        polyline::chain(segments, eps)
+            .into_iter()
+            .map(|points| TraceLine { wall: None, points })
+            .collect()
+    };
     for (k, m) in measured {
-        if let Applied::Cuts { measured, .. } = &mut built.network.relations[k.index()].kind {
+        let relation = &mut built.network.relations[k.index()];
+        // A cut that split and moved the older fault (a slit has no offset):
+        // the footwall trace, then the hanging-wall trace moved with it.
+        let moved = m.offset.is_some() && m.projected_slip.iter().any(|&c| c != 0.0);
+        relation.lines = if moved {
+            let foot = polyline::chain(&m.trace, eps);
+            let hanging = foot
+                .iter()
+                .map(|l| l.iter().map(|&p| add(p, m.projected_slip)).collect());
+            let wall = |side| {
+                move |points| TraceLine {
+                    wall: Some(side),
+                    points,
+                }
+            };
+            foot.clone()
+                .into_iter()
+                .map(wall(Side::Foot))
+                .chain(hanging.map(wall(Side::Hanging)))
+                .collect()
+        } else {
+            undisplaced(&m.trace)
+        };
+        if let Applied::Cuts { measured, .. } = &mut relation.kind {
             *measured = Some(m);
         }
+    }
+    for (k, trace) in abut_traces {
+        built.network.relations[k.index()].lines = undisplaced(&trace);
     }
 }
 

@@ -38,7 +38,7 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{neg, norm};
+use crate::geometry::vec3::{add, neg, norm, sub};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
@@ -73,11 +73,13 @@ pub struct Portion {
 
 /// What the stage returns: the parts of each fault (in construction order),
 /// the measurements of each cut and the seal of each cut and abut (by
-/// relation index), and warnings.
+/// relation index), the trace of each abut (by relation index, as
+/// [`Measurement::trace`]) and warnings.
 pub struct Interacted {
     pub parts: Vec<Vec<Portion>>,
     pub measured: Vec<(RelationId, Measurement)>,
     pub seals: Vec<(RelationId, Seal)>,
+    pub abut_traces: Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
     pub warnings: Vec<Diagnostic>,
 }
 
@@ -140,12 +142,14 @@ pub fn interact(
     };
     // Each cut's slip, projected once onto its younger fault.
     let (slips, slip_warnings) = kinematics::block_slips(checked, &projectors);
-    // One fault's parts, measurements, warnings and errors (diagnostics in
+    // One fault's parts, measurements, abut traces, warnings and errors
+    // (diagnostics in
     // the order of the relations' faults in construction order: (younger,
     // abut before cut, older)).
     type Built = (
         Vec<Portion>,
         Vec<(RelationId, Measurement)>,
+        Vec<(RelationId, Vec<[[f64; 3]; 2]>)>,
         Vec<Keyed>,
         Vec<Keyed>,
     );
@@ -154,9 +158,10 @@ pub fn interact(
         .enumerate()
         .map(|(x, src)| {
             let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
+            let mut traces = Vec::new();
             if !src.touched {
                 // Goes to the output as it is (the construction puts it back).
-                return (vec![Portion::default()], measured, warnings, errors);
+                return (vec![Portion::default()], measured, traces, warnings, errors);
             }
             let mut own = vec![Portion {
                 sides: Vec::new(),
@@ -208,7 +213,11 @@ pub fn interact(
                     shift,
                 };
                 match abut(&own, &against, src.thickness > 0.0) {
-                    Ok(trimmed) => own = trimmed,
+                    Ok(trimmed) => {
+                        own = trimmed;
+                        let trace = abut_trace(src.grid, &against, bounds);
+                        traces.push((RelationId(k as u32), trace));
+                    }
                     Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
                 }
             }
@@ -244,14 +253,16 @@ pub fn interact(
                     Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
                 }
             }
-            (own, measured, warnings, errors)
+            (own, measured, traces, warnings, errors)
         })
         .collect();
     let mut parts = Vec::with_capacity(built.len());
     let (mut measured, mut warnings, mut errors) = (Vec::new(), slip_warnings, Vec::new());
-    for (own, m, w, e) in built {
+    let mut abut_traces = Vec::new();
+    for (own, m, t, w, e) in built {
         parts.push(own);
         measured.extend(m);
+        abut_traces.extend(t);
         warnings.extend(w);
         errors.extend(e);
     }
@@ -275,10 +286,12 @@ pub fn interact(
         bounds,
     });
     warnings.extend(opened);
+    abut_traces.sort_by_key(|t| t.0);
     Ok(Interacted {
         parts,
         measured,
         seals,
+        abut_traces,
         warnings: unkey(warnings),
     })
 }
@@ -340,6 +353,26 @@ fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut:
     }
     let [hw, fw] = sides;
     Ok(if area[0] >= area[1] { hw } else { fw })
+}
+
+/// Where Y's mid-surface (sampled as `g`) meets X's proper, inside the
+/// bounds: the abut's intersection line, as loose segments.
+/// Y's trace on X as X is placed: found in X's frame (Y and the bounds moved
+/// back by X's displacement), then moved forward again.
+fn abut_trace(
+    g: &SurfaceGrid,
+    x: &Against,
+    bounds: Option<([f64; 3], [f64; 3])>,
+) -> Vec<[[f64; 3]; 2]> {
+    let back: Vec<[f64; 3]> = g.positions.iter().map(|&p| sub(p, x.shift)).collect();
+    let bounds = bounds.map(|(lo, hi)| (sub(lo, x.shift), sub(hi, x.shift)));
+    let d = distances(g.nu, g.nv, &back, &x.zone, &[0.0]);
+    Junction { y: &x.zone, bounds }
+        .level_trace((g.nu, g.nv), &back, &d, 0.0)
+        .into_iter()
+        .filter(|t| t.on_y)
+        .map(|t| t.segment.map(|p| add(p, x.shift)))
+        .collect()
 }
 
 /// The result of cutting every part of one fault.
@@ -478,6 +511,7 @@ fn cut_fault(
         on_surface_deviation: deviation,
         offset,
         expected_offset: expected,
+        trace: trace.iter().filter(|t| t.on_y).map(|t| t.segment).collect(),
     };
     Ok(CutDone {
         portions,

@@ -132,7 +132,7 @@ pub fn construct_timed(
     built
         .warnings
         .extend(found.into_iter().filter(|d| d.code != codes::UNRELATED_CROSSING));
-    assemble::attach_measurements(&mut built, interacted.measured);
+    assemble::attach_measurements(&mut built, interacted.measured, interacted.abut_traces);
     assemble::attach_seals(&mut built, interacted.seals);
     Ok(built)
 }

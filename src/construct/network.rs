@@ -12,8 +12,8 @@ pub struct ModelInfo {
     pub name: Option<String>,
     pub units: Units,
     pub crs: Option<String>,
-    /// Positions in outputs are measured from here (the bounds' min corner unless
-    /// the model gives `origin`).
+    /// The glb's positions are measured from here: the model's `origin`, else
+    /// the bounds' centre, rounded ([`crate::geometry::precision::default_origin`]).
     pub origin: [f64; 3],
     pub bounds: ([f64; 3], [f64; 3]),
     pub tolerance: f64,
@@ -57,6 +57,9 @@ pub struct AppliedRelation {
     /// end on once the whole network is built; `None` for `after`, or when
     /// the relation left no face inside the bounds.
     pub seal: Option<Seal>,
+    /// Where the two faults meet as built (cuts and abuts; none for
+    /// `after`, or when they do not meet inside the bounds).
+    pub lines: Vec<TraceLine>,
 }
 
 /// The junction a cut or abut made, measured on the finished network: its
@@ -72,6 +75,26 @@ pub struct Seal {
     pub at: [f64; 3],
     /// Border points measured (those inside the bounds).
     pub points: usize,
+}
+
+/// One intersection line of a relation: a polyline in model coordinates
+/// where the older fault's mid-surface meets the younger's (for a cut) or
+/// the younger's meets the older's (for an abut), inside the bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceLine {
+    /// For a cut that displaces the older fault: the footwall trace, or the
+    /// hanging-wall trace (the footwall one moved by the projected slip).
+    /// `None` where the faults meet undisplaced (an abut, a cut without
+    /// slip, a slit).
+    pub wall: Option<Side>,
+    /// Two or more points; a closed loop repeats its first point last.
+    pub points: Vec<[f64; 3]>,
+}
+
+impl TraceLine {
+    pub fn length(&self) -> f64 {
+        crate::geometry::polyline::length(&self.points)
+    }
 }
 
 impl AppliedRelation {
@@ -132,6 +155,10 @@ pub struct Measurement {
     /// What the offset should be: the projected slip's component across the
     /// footwall trace (Vector-Link).
     pub expected_offset: Option<f64>,
+    /// The older fault's mid-surface trace on the younger's, where it lies
+    /// on the younger fault proper, inside the bounds: loose segments, one
+    /// per grid cell (joined into [`AppliedRelation::lines`] later).
+    pub trace: Vec<[[f64; 3]; 2]>,
 }
 
 /// The result of a construction, parts in construction order.
@@ -205,6 +232,16 @@ impl Network {
 
     pub fn fault_name(&self, id: FaultId) -> &str {
         &self.faults[id].name
+    }
+
+    /// A relation as written in the DSL: `f2 cuts f1`.
+    pub fn relation_name(&self, r: &AppliedRelation) -> String {
+        format!(
+            "{} {} {}",
+            self.fault_name(r.younger),
+            r.kind.verb(),
+            self.fault_name(r.older)
+        )
     }
 
     /// The fault names in construction order.

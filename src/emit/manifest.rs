@@ -89,6 +89,9 @@ struct RelationEntry<'a> {
     measured: Option<MeasurementEntry>,
     /// The junction the cut or abut made, on the finished network.
     seal: Option<SealEntry>,
+    /// Where the two faults meet as built, in the order the other outputs
+    /// write them.
+    lines: Vec<LineEntry>,
 }
 
 /// [`Seal`](crate::construct::network::Seal), rounded.
@@ -97,6 +100,15 @@ struct SealEntry {
     gap: f64,
     at: [f64; 3],
     points: usize,
+}
+
+/// One intersection line: which wall of a displacing cut (`fw`, `hw`, or
+/// none), its number of points and its length, rounded.
+#[derive(Serialize)]
+struct LineEntry {
+    wall: Option<&'static str>,
+    points: usize,
+    length: f64,
 }
 
 /// [`Measurement`], rounded, its mode as the keyword.
@@ -253,6 +265,15 @@ fn relation_entry<'a>(
             at: r.point(s.at),
             points: s.points,
         }),
+        lines: rel
+            .lines
+            .iter()
+            .map(|l| LineEntry {
+                wall: l.wall.map(|s| s.short()),
+                points: l.points.len(),
+                length: r.round(l.length()),
+            })
+            .collect(),
     }
 }
 
