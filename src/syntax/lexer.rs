@@ -58,23 +58,41 @@ fn is_ident_char(c: u8) -> bool {
 /// Splits `source` into tokens, comments included, whitespace dropped. Never fails:
 /// anything unknown becomes a one-character `Punct`.
 pub fn tokenize(source: &str) -> Vec<Tok> {
-    let bytes = source.as_bytes();
-    let mut toks = Vec::new();
-    let mut i = 0;
-    while i < bytes.len() {
-        let c = bytes[i];
-        if c.is_ascii_whitespace() {
-            i += 1;
-            continue;
-        }
-        let (kind, end) = lex_one(source, i);
-        toks.push(Tok {
-            kind,
-            span: Span::new(i, end),
-        });
-        i = end;
+    Tokens::new(source).collect()
+}
+
+/// The tokens of a source one at a time, for the passes that keep only a few
+/// (the comments of a file that parses).
+pub struct Tokens<'s> {
+    source: &'s str,
+    i: usize,
+}
+
+impl<'s> Tokens<'s> {
+    pub fn new(source: &'s str) -> Self {
+        Tokens { source, i: 0 }
     }
-    toks
+}
+
+impl Iterator for Tokens<'_> {
+    type Item = Tok;
+
+    fn next(&mut self) -> Option<Tok> {
+        let bytes = self.source.as_bytes();
+        while self.i < bytes.len() && bytes[self.i].is_ascii_whitespace() {
+            self.i += 1;
+        }
+        if self.i >= bytes.len() {
+            return None;
+        }
+        let start = self.i;
+        let (kind, end) = lex_one(self.source, start);
+        self.i = end;
+        Some(Tok {
+            kind,
+            span: Span::new(start, end),
+        })
+    }
 }
 
 /// Lexes the token that starts at byte `i` (not whitespace); returns its end.

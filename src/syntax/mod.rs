@@ -44,6 +44,7 @@
 
 pub mod ast;
 mod errors;
+mod fast;
 mod lexer;
 mod parser;
 

@@ -11,6 +11,7 @@ use pest::Parser as _;
 
 use super::ast::*;
 use super::errors;
+use super::fast;
 use super::lexer::{self, Tok, TokKind};
 use crate::diag::{self, codes, Diagnostic, Span};
 
@@ -23,7 +24,20 @@ struct FaultParser;
 /// Errors are E0101 (syntax) and E0102 (bad escape in a string), sorted by
 /// position. The parser never panics, whatever the input.
 pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
-    let toks = lexer::tokenize(source);
+    parse_with(source, true)
+}
+
+/// [`parse`] with pest alone: what the fast path is checked against.
+#[cfg(test)]
+pub(super) fn parse_pest_only(source: &str) -> Result<File, Vec<Diagnostic>> {
+    parse_with(source, false)
+}
+
+/// `fast`: try [`fast::next_item`] on each item before pest.
+fn parse_with(source: &str, fast: bool) -> Result<File, Vec<Diagnostic>> {
+    // The token view is for error messages and resynchronising only: made at
+    // the first error, never on a file that parses.
+    let mut toks: Option<Vec<Tok>> = None;
     let mut cx = Cx {
         off: 0,
         diags: Vec::new(),
@@ -31,6 +45,17 @@ pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
     let mut items = Vec::new();
     let mut pos = 0;
     while pos <= source.len() {
+        if fast {
+            match fast::next_item(source, pos) {
+                fast::Next::Item(item, end) => {
+                    items.push(item);
+                    pos = end;
+                    continue;
+                }
+                fast::Next::End => break,
+                fast::Next::Unsure => {}
+            }
+        }
         let rest = source.get(pos..).unwrap_or("");
         match FaultParser::parse(Rule::next_item, rest) {
             Ok(pairs) => {
@@ -49,9 +74,10 @@ pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
             }
             Err(err) => {
                 let at = pos + error_offset(&err);
+                let toks = toks.get_or_insert_with(|| lexer::tokenize(source));
                 cx.diags
-                    .push(errors::describe(source, &toks, pos, at, &positives(&err)));
-                match errors::resync(source, &toks, pos, at) {
+                    .push(errors::describe(source, toks, pos, at, &positives(&err)));
+                match errors::resync(source, toks, pos, at) {
                     Some(next) => pos = next,
                     None => break,
                 }
@@ -61,7 +87,7 @@ pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
     if cx.diags.is_empty() {
         Ok(File {
             items,
-            comments: comments(source, &toks),
+            comments: comments(source),
         })
     } else {
         diag::sort(&mut cx.diags);
@@ -83,9 +109,9 @@ fn positives(err: &pest::error::Error<Rule>) -> Vec<Rule> {
     }
 }
 
-/// Every comment the lexer saw, in source order.
-fn comments(source: &str, toks: &[Tok]) -> Vec<Comment> {
-    toks.iter()
+/// Every comment the lexer sees, in source order.
+fn comments(source: &str) -> Vec<Comment> {
+    lexer::Tokens::new(source)
         .filter(|t| t.is_comment())
         .map(|t| Comment {
             span: t.span,
