@@ -1,5 +1,6 @@
 //! The commands. Each returns its exit code.
 
+use std::io::IsTerminal;
 use std::path::Path;
 
 use super::report::{contents, Reporter};
@@ -252,6 +253,14 @@ struct BuildOptions<'a> {
     max_memory: Option<u64>,
 }
 
+/// Runs `f`, which prints, with the progress line (if any) out of the way.
+fn around(progress: &Option<super::progress::Progress>, f: impl FnOnce()) {
+    match progress {
+        Some(p) => p.suspend(f),
+        None => f(),
+    }
+}
+
 /// `build`: check, build, then write every output atomically or, with
 /// `--check`, compare them with the files on disk. Nothing is written unless
 /// the whole build succeeded.
@@ -262,14 +271,26 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         Err(e) => return e.exit(r),
     };
     let name = path.display().to_string();
-    let mut timings = crate::construct::Timings::default();
+    let show = super::progress::wanted(
+        std::io::stderr().is_terminal(),
+        std::env::var_os("CI").is_some(),
+        r.quiet(),
+        r.json(),
+    );
+    let progress = super::progress::Progress::start(&name, show);
+    let mut timings = match &progress {
+        Some(p) => crate::construct::Timings::watched(p.watcher()),
+        None => crate::construct::Timings::default(),
+    };
     let (checked, diags) = timings.record("check", || check_file(&source, path));
-    r.diagnostics(&name, &source, &diags);
+    around(&progress, || r.diagnostics(&name, &source, &diags));
     let Some(checked) = checked else {
+        drop(progress);
         r.summary(&diags);
         return FAILED;
     };
     if let Err(e) = within_budget(&checked, &source, opts.max_memory) {
+        drop(progress);
         r.diagnostics(&name, &source, std::slice::from_ref(&e));
         r.summary(&[e]);
         return FAILED;
@@ -278,12 +299,13 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     {
         Ok(b) => b,
         Err(errors) => {
+            drop(progress);
             r.diagnostics(&name, &source, &errors);
             r.summary(&errors);
             return FAILED;
         }
     };
-    r.diagnostics(&name, &source, &built.warnings);
+    around(&progress, || r.diagnostics(&name, &source, &built.warnings));
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -293,20 +315,24 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
     }) {
         Ok(f) => f,
         Err(e) => {
+            drop(progress);
             r.failure(&format!("cannot write the outputs of {name}: {e}"));
             return FAILED;
         }
     };
     let code = if opts.check {
+        drop(progress);
         compare(r, opts.out_dir, &files)
     } else {
         let staged: Vec<_> = files
             .iter()
             .map(|f| (opts.out_dir.join(&f.name), &f.bytes[..]))
             .collect();
-        match timings.record("write", || {
+        let written = timings.record("write", || {
             crate::construct::output::write_all_atomic(&staged)
-        }) {
+        });
+        drop(progress);
+        match written {
             Ok(()) => {
                 for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());

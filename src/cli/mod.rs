@@ -5,6 +5,7 @@
 
 mod commands;
 mod memory;
+mod progress;
 mod report;
 
 use std::path::PathBuf;

@@ -19,7 +19,7 @@ pub mod output;
 pub mod surface;
 mod timings;
 
-pub use timings::Timings;
+pub use timings::{StageEvent, StageWatcher, Timings};
 
 use crate::check::Checked;
 use crate::diag::Diagnostic;

@@ -16,7 +16,9 @@
 use super::ast::*;
 use crate::diag::Span;
 
-/// What the fast path found at a position.
+/// What the fast path found at a position. Returned and taken apart at once,
+/// never stored, so the size of an `Item` by value costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub(super) enum Next {
     /// An item and the byte offset where it ends.
     Item(Item, usize),
