@@ -175,6 +175,18 @@ pub fn section_mesh(mesh: &TriMesh, plane: &SectionPlane, shape: Shape) -> Secti
     let Some(eval) = Eval::new(plane) else {
         return Section::default();
     };
+    // A part wholly on one side of the plane (most parts, for a plan through
+    // a large network) has no cut triangle: skip the weld and the triangles.
+    let mut sides = mesh
+        .positions
+        .iter()
+        .filter(|p| p.iter().all(|c| c.is_finite()))
+        .map(|&p| eval.positive(p));
+    if let Some(first) = sides.next() {
+        if sides.all(|s| s == first) {
+            return Section::default();
+        }
+    }
     let (weld, ids) = weld(&mesh.positions);
     let side: Vec<bool> = weld.iter().map(|p| eval.positive(*p)).collect();
 
@@ -431,4 +443,59 @@ fn chain(segments: &[(Edge, Edge)]) -> Vec<Chain> {
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (b[0] - a[0]).hypot(b[1] - a[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit cube, triangles facing out.
+    fn cube() -> TriMesh {
+        let positions = (0..8)
+            .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+            .collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let triangles = quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .collect();
+        TriMesh {
+            positions,
+            triangles,
+            ..TriMesh::default()
+        }
+    }
+
+    #[test]
+    fn a_plane_that_misses_the_part_cuts_nothing_and_one_through_it_cuts_a_square() {
+        let cube = cube();
+        for plane in [
+            SectionPlane::Elevation(2.0),
+            SectionPlane::Elevation(-0.5),
+            SectionPlane::Vertical {
+                from: [3.0, -1.0],
+                to: [3.0, 5.0],
+            },
+        ] {
+            assert!(
+                section_mesh(&cube, &plane, Shape::Body).is_empty(),
+                "{plane:?}"
+            );
+        }
+        let through = section_mesh(&cube, &SectionPlane::Elevation(0.5), Shape::Body);
+        assert!((through.area() - 1.0).abs() < 1e-12, "{through:?}");
+        let vertical = SectionPlane::Vertical {
+            from: [0.5, -1.0],
+            to: [0.5, 2.0],
+        };
+        let across = section_mesh(&cube, &vertical, Shape::Body);
+        assert!((across.area().abs() - 1.0).abs() < 1e-12, "{across:?}");
+    }
 }
