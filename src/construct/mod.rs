@@ -24,7 +24,7 @@ pub mod surface;
 mod timings;
 pub mod validity;
 
-pub use timings::Timings;
+pub use timings::{StageEvent, StageWatcher, Timings};
 
 use crate::check::Checked;
 use crate::diag::{codes, Diagnostic};
