@@ -2,6 +2,8 @@
 //! GOCAD TSurf files, read relative to the model file and fitted to control
 //! nets; errors located in the data file.
 
+mod common;
+
 use std::path::Path;
 
 use faultline::diag::{codes, Diagnostic};
@@ -395,4 +397,45 @@ fn the_ventura_example_fits_its_eight_tsurf_files() {
             d.message
         );
     }
+}
+
+/// The manifest records each data file's SHA-256, and `build --check` names
+/// a data file changed since the outputs were built.
+#[test]
+fn the_manifest_hashes_inputs_and_build_check_names_a_changed_one() {
+    use common::{code, faultline};
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::new();
+    for s in 0..3 {
+        for k in 0..4 {
+            let p = plane(200.0 * s as f64 + 10.0 * k as f64, 90.0 * k as f64);
+            text.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
+        }
+        text.push('\n');
+    }
+    write(dir.path(), "f.sticks", &text);
+    write(
+        dir.path(),
+        "m.fault",
+        "model { bounds (-10, -10, -500) to (700, 300, 500); resolution 8 x 8; }\n\
+         fault F { sticks \"f.sticks\"; }\n",
+    );
+    assert_eq!(code(&faultline(&["build", "m.fault", "-o", "out"], dir.path())), 0);
+    let manifest = std::fs::read_to_string(dir.path().join("out/m.manifest.ron")).unwrap();
+    let sha = common::measure::sha256(text.as_bytes());
+    assert!(
+        manifest.contains(&format!("path: \"f.sticks\"")) && manifest.contains(&sha),
+        "{manifest}"
+    );
+    assert!(manifest.contains("source: \"sticks\""), "{manifest}");
+    let check = ["build", "--check", "m.fault", "-o", "out"];
+    assert_eq!(code(&faultline(&check, dir.path())), 0);
+
+    // One pick moved by a metre: the input is named, the check fails.
+    let moved = text.replacen(' ', "1 ", 1);
+    write(dir.path(), "f.sticks", &moved);
+    let o = faultline(&check, dir.path());
+    assert_eq!(code(&o), 1);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("input changed: f.sticks"), "{out}");
 }

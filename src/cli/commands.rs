@@ -298,7 +298,13 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         }
     };
     let code = if opts.check {
-        compare(r, opts.out_dir, &files)
+        let inputs = changed_inputs(opts.out_dir, &files, &checked.inputs);
+        let outputs = compare(r, opts.out_dir, &files);
+        if outputs == OK && !inputs {
+            OK
+        } else {
+            outputs.max(FAILED)
+        }
     } else {
         let staged: Vec<_> = files
             .iter()
@@ -384,6 +390,46 @@ fn timing_table(rows: &[(&str, f64)]) -> String {
         .iter()
         .map(|(s, ms)| format!("{s:<name_w$}  {ms:>ms_w$} ms\n"))
         .collect()
+}
+
+/// `build --check`: which data files differ from those the manifest on disk
+/// recorded (by SHA-256), printed as `input changed: <path>`; true if any.
+/// Outputs made from a changed input differ too, but this names the cause.
+fn changed_inputs(
+    dir: &Path,
+    files: &[crate::emit::OutputFile],
+    inputs: &crate::model::Inputs,
+) -> bool {
+    let Some(manifest) = files.iter().find(|f| f.name.ends_with(".manifest.ron")) else {
+        return false;
+    };
+    let Ok(text) = std::fs::read_to_string(dir.join(&manifest.name)) else {
+        return false;
+    };
+    let Some(recorded) = crate::emit::manifest::input_hashes(&text) else {
+        return false;
+    };
+    let mut changed = false;
+    for f in &inputs.files {
+        match recorded.iter().find(|(path, _)| *path == f.path) {
+            Some((_, sha)) if *sha == f.sha256 => {}
+            Some(_) => {
+                println!("input changed: {}", f.path);
+                changed = true;
+            }
+            None => {
+                println!("input not in the manifest: {}", f.path);
+                changed = true;
+            }
+        }
+    }
+    for (path, _) in &recorded {
+        if !inputs.files.iter().any(|f| f.path == *path) {
+            println!("input no longer read: {path}");
+            changed = true;
+        }
+    }
+    changed
 }
 
 /// `build --check`: which outputs are missing or differ from what is on disk.

@@ -79,6 +79,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
         },
         profiles,
         warnings,
+        inputs: checked.inputs.clone(),
     }
 }
 

@@ -50,6 +50,8 @@ pub struct Built {
     /// The sections to draw, sorted by name.
     pub profiles: Vec<ProfileSpec>,
     pub warnings: Vec<Diagnostic>,
+    /// The data files read and the fits made from them (for the manifest).
+    pub inputs: crate::model::Inputs,
 }
 
 /// Constructs every fault of a checked model. Errors (a surface that cannot

@@ -5,12 +5,13 @@
 //! it do not show up in a diff.
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::OutputFile;
 use crate::construct::network::{Applied, AppliedRelation, Measurement, Network};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
+use crate::model::data::{FitReport, Inputs};
 
 #[derive(Serialize)]
 struct Manifest<'a> {
@@ -24,6 +25,43 @@ struct Manifest<'a> {
     relations: Vec<RelationEntry<'a>>,
     profiles: Vec<ProfileEntry>,
     files: Vec<FileEntry<'a>>,
+    /// The data files read (their SHA-256) and each fit; absent for a model
+    /// without data.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inputs: Option<InputsEntry>,
+}
+
+/// [`Inputs`]: what `build --check` compares to notice a changed data file.
+#[derive(Serialize, Deserialize)]
+struct InputsEntry {
+    files: Vec<InputFileEntry>,
+    #[serde(default)]
+    fits: Vec<FitEntry>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct InputFileEntry {
+    path: String,
+    sha256: String,
+}
+
+/// [`FitReport`], rounded.
+#[derive(Serialize, Deserialize)]
+struct FitEntry {
+    fault: String,
+    /// `points`, `sticks`, `tsurf`, `trace` or `strokes`.
+    source: String,
+    file: Option<String>,
+    object: Option<String>,
+    points: usize,
+    net: (usize, usize),
+    degree: (usize, usize),
+    sigma: f64,
+    smoothing: f64,
+    rms: f64,
+    largest: f64,
+    largest_at: [f64; 3],
+    largest_line: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -93,6 +131,7 @@ pub fn manifest(
     profiles: &[ProfileSpec],
     sections: &[Vec<Section>],
     files: &[OutputFile],
+    inputs: &Inputs,
 ) -> String {
     let r = Rounder::new(network.info.tolerance);
     let parts = network
@@ -142,11 +181,69 @@ pub fn manifest(
         relations,
         profiles,
         files,
+        inputs: inputs_entry(inputs, &r),
     };
     let config = ron::ser::PrettyConfig::new().indentor("    ".to_string());
     let mut text = ron::ser::to_string_pretty(&m, config).expect("a manifest always serialises");
     text.push('\n');
     text
+}
+
+fn inputs_entry(inputs: &Inputs, r: &Rounder) -> Option<InputsEntry> {
+    if inputs.files.is_empty() && inputs.fits.is_empty() {
+        return None;
+    }
+    let files = inputs
+        .files
+        .iter()
+        .map(|f| InputFileEntry {
+            path: f.path.clone(),
+            sha256: f.sha256.clone(),
+        })
+        .collect();
+    let fits = inputs.fits.iter().map(|f| fit_entry(f, r)).collect();
+    Some(InputsEntry { files, fits })
+}
+
+fn fit_entry(f: &FitReport, r: &Rounder) -> FitEntry {
+    FitEntry {
+        fault: f.fault.clone(),
+        source: f.source.to_string(),
+        file: f.file.clone(),
+        object: f.object.clone(),
+        points: f.points,
+        net: f.net,
+        degree: f.degree,
+        sigma: r.round(f.sigma),
+        // A ratio, not a length: six significant digits.
+        smoothing: format!("{:.5e}", f.smoothing).parse().unwrap_or(f.smoothing),
+        rms: r.round(f.rms),
+        largest: r.round(f.largest),
+        largest_at: r.point(f.largest_at),
+        largest_line: f.largest_line,
+    }
+}
+
+/// The data files (path, SHA-256) a manifest records, to tell which input of
+/// a build changed (`build --check`). `None` when the text is not a manifest;
+/// empty for one without data.
+pub fn input_hashes(manifest: &str) -> Option<Vec<(String, String)>> {
+    #[derive(Deserialize)]
+    struct Read {
+        #[serde(default)]
+        inputs: Option<InputsEntry>,
+    }
+    let read: Read = ron::from_str(manifest).ok()?;
+    Some(
+        read.inputs
+            .map(|i| {
+                i.files
+                    .into_iter()
+                    .map(|f| (f.path, f.sha256))
+                    .collect()
+            })
+            .unwrap_or_default(),
+    )
 }
 
 fn relation_entry<'a>(

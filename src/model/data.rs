@@ -39,6 +39,8 @@ pub struct InputHash {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitReport {
     pub fault: String,
+    /// The data statement's keyword (`points`, `tsurf`, `trace`, ...).
+    pub source: &'static str,
     /// The data file as written, or `None` for inline points.
     pub file: Option<String>,
     /// The object's name in the file (TSurf HEADER name, or `select`).
@@ -153,6 +155,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     };
     cx.inputs.fits.push(FitReport {
         fault: fault.to_string(),
+        source: p.data.format.keyword(),
         file,
         object,
         points: samples.len(),
