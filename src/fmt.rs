@@ -402,6 +402,40 @@ impl Writer<'_> {
         let kw = d.format.keyword();
         match &d.body {
             DataBody::File(path) => self.simple(kw, d.span, |w| w.string(path)),
+            DataBody::Strokes(net) => self.net(kw, net),
+            DataBody::Trace(t) => {
+                self.begin(d.keyword.start);
+                self.tok(kw, d.keyword);
+                let close = t.set.end.saturating_sub(1);
+                if t.points.is_empty() && self.pending(close).is_none() {
+                    self.raw(" ");
+                    self.tok("{", Span::new(t.set.start, t.set.start + 1));
+                    self.tok("}", Span::new(close, close + 1));
+                } else {
+                    self.open_block(t.set.start, close, false);
+                    for p in &t.points {
+                        self.begin(p.span().start);
+                        match p {
+                            TracePoint::Map(p) => self.point2(p),
+                            TracePoint::At(p) => self.point3(p),
+                        }
+                        self.end(p.span().end);
+                    }
+                    // `}` with the sweep after it on the same line.
+                    self.own_line_comments(close);
+                    self.indent = self.indent.saturating_sub(1);
+                    self.fresh = true;
+                    self.begin(close);
+                    self.tok("}", Span::new(close, close + 1));
+                }
+                self.raw(" dip ");
+                self.number(&t.dip);
+                self.raw(" dipdir ");
+                self.number(&t.dipdir);
+                self.raw(" to ");
+                self.number(&t.to);
+                self.semi(d.span);
+            }
             DataBody::Inline(points) => {
                 self.begin(d.keyword.start);
                 self.tok(kw, d.keyword);

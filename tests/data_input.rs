@@ -385,7 +385,12 @@ fn the_ventura_example_fits_its_eight_tsurf_files() {
     assert_eq!(c.inputs.files.len(), 8);
     assert_eq!(c.inputs.fits.len(), 8);
     for fit in &c.inputs.fits {
-        assert!(fit.rms < 1.1 * fit.sigma, "{}: rms {}", fit.fault, fit.rms);
+        assert!(
+            fit.rms < 1.1 * fit.sigma.unwrap(),
+            "{}: rms {}",
+            fit.fault,
+            fit.rms
+        );
         assert!(fit.points > 900, "{}", fit.fault);
     }
     let (_, diags) = faultline::check_in(&source, &dir);
@@ -420,7 +425,10 @@ fn the_manifest_hashes_inputs_and_build_check_names_a_changed_one() {
         "model { bounds (-10, -10, -500) to (700, 300, 500); resolution 8 x 8; }\n\
          fault F { sticks \"f.sticks\"; }\n",
     );
-    assert_eq!(code(&faultline(&["build", "m.fault", "-o", "out"], dir.path())), 0);
+    assert_eq!(
+        code(&faultline(&["build", "m.fault", "-o", "out"], dir.path())),
+        0
+    );
     let manifest = std::fs::read_to_string(dir.path().join("out/m.manifest.ron")).unwrap();
     let sha = common::measure::sha256(text.as_bytes());
     assert!(
@@ -438,4 +446,221 @@ fn the_manifest_hashes_inputs_and_build_check_names_a_changed_one() {
     assert_eq!(code(&o), 1);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("input changed: f.sticks"), "{out}");
+}
+
+/// The mid-surface of the only fault, sampled on an `n x n` parameter grid.
+fn surface_samples(c: &faultline::Checked, n: usize) -> Vec<[f64; 3]> {
+    let fault = &c.model().faults[0];
+    let s = faultline::construct::surface::surface(fault).expect("surface");
+    let mut out = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            out.push(s.point(i as f64 / n as f64, j as f64 / n as f64));
+        }
+    }
+    out
+}
+
+/// A straight map trace at the top of the bounds, dip 65 towards 120
+/// (clockwise from north): the swept fault is that plane, exactly, from the
+/// top of the bounds down to `to`; the same with `(x, y, z)` vertices of a
+/// trace bent within the plane.
+#[test]
+fn a_straight_trace_with_a_dip_reproduces_its_plane() {
+    let (dip, dipdir) = (65f64.to_radians(), 120f64.to_radians());
+    // The upward normal of a plane dipping towards `dipdir`.
+    let n = [
+        dip.sin() * dipdir.sin(),
+        dip.sin() * dipdir.cos(),
+        dip.cos(),
+    ];
+    // Strike 30 degrees clockwise from north, across the dip direction.
+    let strike = [30f64.to_radians().sin(), 30f64.to_radians().cos()];
+    let (sx, sy) = (strike[0] * 5000.0, strike[1] * 5000.0);
+    let map = format!(
+        "model {{ bounds (-10000, -10000, -12000) to (10000, 10000, 0); }}\n\
+         fault F {{ trace {{ (0, 0) ({sx}, {sy}) }} dip 65 dipdir 120 to -12000; }}\n"
+    );
+    let c = faultline::check(&map).0.expect("a trace needs no files");
+    let fault = &c.model().faults[0];
+    assert!(matches!(&fault.net, Net::Through { grid } if grid.rows == 2 && grid.cols == 2));
+    let samples = surface_samples(&c, 8);
+    let (mut top, mut bottom) = (f64::NEG_INFINITY, f64::INFINITY);
+    for p in &samples {
+        let off = p[0] * n[0] + p[1] * n[1] + p[2] * n[2];
+        assert!(off.abs() < 1e-6, "{p:?} is {off} off the plane");
+        top = top.max(p[2]);
+        bottom = bottom.min(p[2]);
+    }
+    assert!(top.abs() < 1e-9 && (bottom + 12000.0).abs() < 1e-9);
+
+    // Vertices with elevations, on the plane but not on one line.
+    let on_plane = |x: f64, y: f64| [x, y, -(n[0] * x + n[1] * y) / n[2]];
+    let pts: Vec<[f64; 3]> = [(0.0, 0.0), (sx, sy), (2.0 * sx + 300.0, 2.0 * sy - 200.0)]
+        .iter()
+        .map(|&(x, y)| on_plane(x, y))
+        .collect();
+    let text: Vec<String> = pts
+        .iter()
+        .map(|p| format!("({}, {}, {})", p[0], p[1], p[2]))
+        .collect();
+    let src = format!(
+        "fault F {{ degree 1 x 1; trace {{ {} }} dip 65 dipdir 120 to -9000; }}\n",
+        text.join(" ")
+    );
+    let c = faultline::check(&src)
+        .0
+        .expect("3-D trace points need no bounds");
+    for p in surface_samples(&c, 8) {
+        let off = p[0] * n[0] + p[1] * n[1] + p[2] * n[2];
+        assert!(off.abs() < 1e-6, "{p:?} is {off} off the plane");
+    }
+}
+
+#[test]
+fn bad_traces_are_located_errors() {
+    let cases = [
+        // A dip of 0 sweeps nowhere.
+        ("model { bounds (0, 0, -10) to (10, 10, 0); }\nfault F { trace { (0, 0) (5, 5) } dip 0 dipdir 90 to -10; }", codes::DATA_VALUE, "0"),
+        ("model { bounds (0, 0, -10) to (10, 10, 0); }\nfault F { trace { (0, 0) (5, 5) } dip 60 dipdir 400 to -10; }", codes::DATA_VALUE, "400"),
+        // Swept up, not down.
+        ("model { bounds (0, 0, -10) to (10, 10, 0); }\nfault F { trace { (0, 0) (5, 5) } dip 60 dipdir 90 to 5; }", codes::DATA_VALUE, "(0, 0)"),
+        // A map point needs the top of the bounds.
+        ("fault F { trace { (0, 0) (5, 5) } dip 60 dipdir 90 to -10; }", codes::DATA_VALUE, "(0, 0)"),
+        ("fault F { trace { (0, 0, 0) } dip 60 dipdir 90 to -10; }", codes::DATA_TOO_FEW, "{ (0, 0, 0) }"),
+        ("fault F { trace { (0, 0, 0) (0, 0, 0) } dip 60 dipdir 90 to -10; }", codes::DATA_VALUE, "(0, 0, 0)"),
+        ("fault F { trace { (0, 0, 0) (1, 0, 0) } dip 60 dipdir 90 to -10; sigma 2; }", codes::MISPLACED_PROPERTY, "2"),
+    ];
+    for (src, code, at) in cases {
+        let (c, diags) = faultline::check(src);
+        assert!(c.is_none(), "{src}");
+        let d = diags
+            .iter()
+            .find(|d| d.code == code)
+            .unwrap_or_else(|| panic!("{src}: {:?}", codes_of(&diags)));
+        let span = d.labels[0].span;
+        assert_eq!(&src[span.start..span.end], at, "{src}: {}", d.message);
+    }
+}
+
+/// Strokes drawn on three vertical sections of a known plane: the HRBF
+/// surface is the plane (its linear part alone interpolates the strokes).
+#[test]
+fn strokes_on_a_plane_reproduce_it() {
+    let z = |x: f64, y: f64| -200.0 + 0.5 * x - 0.3 * y;
+    let mut rows = String::new();
+    for x in [0.0, 300.0, 600.0] {
+        let pts: Vec<String> = (0..5)
+            .map(|k| {
+                let y = 200.0 * k as f64;
+                format!("({x}, {y}, {})", z(x, y))
+            })
+            .collect();
+        rows.push_str(&format!("    {};\n", pts.join(" ")));
+    }
+    let src = format!("fault F {{\n  strokes {{\n{rows}  }}\n  fit 6 x 5;\n}}\n");
+    let c = faultline::check(&src).0.expect("strokes need no files");
+    let fault = &c.model().faults[0];
+    assert!(matches!(&fault.net, Net::Through { grid } if grid.rows == 6 && grid.cols == 5));
+    for p in surface_samples(&c, 10) {
+        let off = p[2] - z(p[0], p[1]);
+        assert!(off.abs() < 1e-6, "{p:?} is {off} off the plane");
+    }
+    let fit = &c.inputs.fits[0];
+    assert_eq!((fit.source, fit.points, fit.net), ("strokes", 15, (6, 5)));
+    assert!(fit.largest < 1e-6 && fit.sigma.is_none());
+}
+
+/// Arcs of a cylinder (radius 1 km, axis along x) drawn on five sections
+/// across the axis: the sampled surface lies within 0.5 % of the radius of
+/// the true cylinder, between the sections too.
+#[test]
+fn strokes_on_a_cylinder_reproduce_it_within_tolerance() {
+    let r = 1000.0;
+    let mut rows = String::new();
+    for x in [0.0, 250.0, 500.0, 750.0, 1000.0] {
+        let pts: Vec<String> = (0..8)
+            .map(|k| {
+                let t = (200.0 + 20.0 * k as f64).to_radians();
+                format!("({x}, {}, {})", r * t.cos(), r * t.sin())
+            })
+            .collect();
+        rows.push_str(&format!("    {};\n", pts.join(" ")));
+    }
+    let src = format!("fault F {{\n  strokes {{\n{rows}  }}\n}}\n");
+    let c = faultline::check(&src).0.expect("strokes need no files");
+    let mut worst: f64 = 0.0;
+    for p in surface_samples(&c, 24) {
+        worst = worst.max(((p[1] * p[1] + p[2] * p[2]).sqrt() - r).abs());
+    }
+    assert!(worst < 5.0, "{worst} m off the cylinder");
+    let fit = &c.inputs.fits[0];
+    assert_eq!((fit.points, fit.net), (40, (16, 16)));
+    assert!(fit.largest < 5.0, "{}", fit.largest);
+}
+
+#[test]
+fn bad_strokes_are_located_errors() {
+    let many: String = (0..2)
+        .map(|s| {
+            let pts: Vec<String> = (0..201)
+                .map(|k| format!("({}, {k}, {})", 100 * s, -k))
+                .collect();
+            format!("{};\n", pts.join(" "))
+        })
+        .collect();
+    let too_many = format!("fault F {{ strokes {{ {many} }} }}");
+    let cases = [
+        (
+            "fault F { strokes { (0, 0, 0) (0, 10, -10); } }",
+            codes::DATA_TOO_FEW,
+            "strokes",
+        ),
+        (
+            "fault F { strokes { (0, 0, 0) (0, 10, -10); (5, 0, 0); } }",
+            codes::DATA_TOO_FEW,
+            "(5, 0, 0);",
+        ),
+        (
+            "fault F { strokes { (0, 0, 0) (0, 0, 0); (5, 0, 0) (5, 9, 9); } }",
+            codes::DATA_VALUE,
+            "(0, 0, 0)",
+        ),
+        (
+            "fault F { strokes { (0, 0, 0) (0, 10, -10) w 2; (5, 0, 0) (5, 9, 9); } }",
+            codes::MISPLACED_PROPERTY,
+            "2",
+        ),
+        (too_many.as_str(), codes::DATA_TOO_LARGE, "strokes"),
+    ];
+    for (src, code, at) in cases {
+        let (c, diags) = faultline::check(src);
+        assert!(c.is_none(), "{src}");
+        let d = diags
+            .iter()
+            .find(|d| d.code == code)
+            .unwrap_or_else(|| panic!("{src}: {:?}", codes_of(&diags)));
+        let span = d.labels[0].span;
+        assert_eq!(&src[span.start..span.end], at, "{src}: {}", d.message);
+    }
+}
+
+#[test]
+fn fmt_of_traces_and_strokes_is_canonical_and_idempotent() {
+    let source = "fault F{trace{(0,0)(10,5,-1)}dip 60 dipdir 90 to -100;}\nfault G{strokes{(0,0,0)(0,1,-1);(5,0,0)(5,1,-1);}fit 4x4;}\n";
+    let format = |s: &str| faultline::fmt::format(&faultline::syntax::parse(s).expect("parses"), s);
+    let once = format(source);
+    assert_eq!(once, format(&once));
+    assert!(
+        once.contains(
+            "    trace {\n        (0, 0)\n        (10, 5, -1)\n    } dip 60 dipdir 90 to -100;\n"
+        ),
+        "{once}"
+    );
+    assert!(
+        once.contains(
+            "    strokes {\n        (0, 0, 0) (0, 1, -1);\n        (5, 0, 0) (5, 1, -1);\n    }\n"
+        ),
+        "{once}"
+    );
 }

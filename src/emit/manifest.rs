@@ -56,7 +56,7 @@ struct FitEntry {
     points: usize,
     net: (usize, usize),
     degree: (usize, usize),
-    sigma: f64,
+    sigma: Option<f64>,
     smoothing: f64,
     rms: f64,
     largest: f64,
@@ -214,9 +214,11 @@ fn fit_entry(f: &FitReport, r: &Rounder) -> FitEntry {
         points: f.points,
         net: f.net,
         degree: f.degree,
-        sigma: r.round(f.sigma),
+        sigma: f.sigma.map(|s| r.round(s)),
         // A ratio, not a length: six significant digits.
-        smoothing: format!("{:.5e}", f.smoothing).parse().unwrap_or(f.smoothing),
+        smoothing: format!("{:.5e}", f.smoothing)
+            .parse()
+            .unwrap_or(f.smoothing),
         rms: r.round(f.rms),
         largest: r.round(f.largest),
         largest_at: r.point(f.largest_at),
@@ -236,12 +238,7 @@ pub fn input_hashes(manifest: &str) -> Option<Vec<(String, String)>> {
     let read: Read = ron::from_str(manifest).ok()?;
     Some(
         read.inputs
-            .map(|i| {
-                i.files
-                    .into_iter()
-                    .map(|f| (f.path, f.sha256))
-                    .collect()
-            })
+            .map(|i| i.files.into_iter().map(|f| (f.path, f.sha256)).collect())
             .unwrap_or_default(),
     )
 }

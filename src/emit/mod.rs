@@ -161,7 +161,8 @@ pub fn outputs_of(
     }
     files.extend(exchange_files(built, stem, formats, &sections)?);
     if wants(Format::Manifest) {
-        let manifest = manifest::manifest(network, &built.profiles, &sections, &files, &built.inputs);
+        let manifest =
+            manifest::manifest(network, &built.profiles, &sections, &files, &built.inputs);
         files.push(OutputFile {
             name: format!("{stem}.manifest.ron"),
             bytes: manifest.into_bytes(),

@@ -37,6 +37,7 @@ pub mod cut;
 pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;
+pub mod hrbf;
 pub mod inside;
 pub mod intersect;
 pub mod junction;

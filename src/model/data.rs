@@ -49,7 +49,8 @@ pub struct FitReport {
     /// The control net chosen (`fit`, or from the data's density).
     pub net: (usize, usize),
     pub degree: (usize, usize),
-    pub sigma: f64,
+    /// The pick uncertainty fitted to (`None` for strokes, interpolated).
+    pub sigma: Option<f64>,
     pub smoothing: f64,
     pub rms: f64,
     pub largest: f64,
@@ -66,6 +67,8 @@ pub(super) struct FitProps<'a> {
     pub sigma: Option<&'a ast::Number>,
     pub select: Option<&'a ast::StrLit>,
     pub degree: Option<&'a ast::Pair>,
+    /// The top of the model's bounds (where a map trace lies).
+    pub top: Option<f64>,
 }
 
 /// Where a data point came from, to locate diagnostics about it.
@@ -80,6 +83,11 @@ enum Origin<'a> {
 /// The fitted control net of a fault, or (after an error) an empty net that
 /// is never built.
 pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, usize)) {
+    match &p.data.body {
+        DataBody::Trace(t) => return super::sketch::traced(cx, p, t),
+        DataBody::Strokes(net) => return super::sketch::sketched(cx, fault, p, net),
+        DataBody::Inline(_) | DataBody::File(_) => {}
+    }
     let failed = || {
         let grid = Grid {
             rows: 0,
@@ -147,7 +155,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     }
     let file = match &p.data.body {
         DataBody::File(s) => Some(s.value.clone()),
-        DataBody::Inline(_) => None,
+        _ => None,
     };
     let largest_line = match &origin {
         Origin::File { lines, .. } => lines.get(worst).copied(),
@@ -161,7 +169,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         points: samples.len(),
         net: fitted.size,
         degree: fitted.degree,
-        sigma,
+        sigma: Some(sigma),
         smoothing: fitted.smoothing,
         rms: fitted.residuals.rms,
         largest: fitted.residuals.largest,
@@ -205,14 +213,14 @@ fn sigma(cx: &mut Cx, n: &ast::Number) -> Option<f64> {
     None
 }
 
-fn net_size(cx: &mut Cx, pair: &ast::Pair) -> Option<(usize, usize)> {
+pub(super) fn net_size(cx: &mut Cx, pair: &ast::Pair) -> Option<(usize, usize)> {
     let range = 2..=MAX_NET_SIDE as u64;
     let u = cx.whole(&pair.u, range.clone(), codes::DATA_VALUE, "fitted net size");
     let v = cx.whole(&pair.v, range, codes::DATA_VALUE, "fitted net size");
     Some((u? as usize, v? as usize))
 }
 
-fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
+pub(super) fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
     cx.whole(
         n,
         1..=super::fault::MAX_DEGREE,
@@ -248,6 +256,8 @@ fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>
             }
             Some((out, Origin::Inline(points), None))
         }
+        // Drawn faults are lowered in `sketch` before any sample is read.
+        DataBody::Trace(_) | DataBody::Strokes(_) => None,
         DataBody::File(path) => {
             let set = read(cx, p.data, path, p.select.map(|s| s.value.as_str()))?;
             let object = set.name.clone();
@@ -328,6 +338,8 @@ fn read(
         DataFormat::Points => input::points::read(&file.text, select),
         DataFormat::Sticks => input::sticks::read(&file.text, select),
         DataFormat::Tsurf => input::tsurf::read(&file.text, select),
+        // The grammar gives these no file.
+        DataFormat::Trace | DataFormat::Strokes => return None,
     };
     match result {
         Ok(set) => Some(set),

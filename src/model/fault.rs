@@ -39,7 +39,8 @@ pub(super) fn lower_fault(cx: &mut Cx, block: &ast::FaultBlock, frame: &Frame) -
         .resolution
         .and_then(|p| cx.resolution(p))
         .unwrap_or(frame.resolution);
-    let (net, degree) = net(cx, block, &props);
+    let top = frame.bounds.map(|b| b.max[2]);
+    let (net, degree) = net(cx, block, &props, top);
     Fault {
         name: block.name.name.clone(),
         label: props.label.map(|s| s.value.clone()),
@@ -133,9 +134,9 @@ fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
 }
 
 /// The net (exactly one of control and through), its degree and knots.
-fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props) -> (Net, (usize, usize)) {
+fn net(cx: &mut Cx, block: &ast::FaultBlock, p: &Props, top: Option<f64>) -> (Net, (usize, usize)) {
     if let Some(data) = p.data {
-        return fitted(cx, block, p, data);
+        return fitted(cx, block, p, data, top);
     }
     fit_props_without_data(cx, p);
     let chosen = match (p.control, p.through) {
@@ -212,6 +213,7 @@ fn fitted(
     block: &ast::FaultBlock,
     p: &Props,
     data: &ast::Data,
+    top: Option<f64>,
 ) -> (Net, (usize, usize)) {
     if let Some(net) = p.control.or(p.through) {
         cx.push(
@@ -244,6 +246,7 @@ fn fitted(
         sigma: p.sigma,
         select: p.select,
         degree: p.degree,
+        top,
     };
     super::data::fitted(cx, &block.name.name, &props)
 }

@@ -11,6 +11,7 @@ pub mod data;
 mod fault;
 mod ids;
 pub mod lower;
+mod sketch;
 
 /// The side of a fault zone a part lies on (hanging wall or footwall).
 pub use crate::geometry::cut::Side;

@@ -179,6 +179,8 @@ pub enum DataFormat {
     Points,
     Sticks,
     Tsurf,
+    Trace,
+    Strokes,
 }
 
 impl DataFormat {
@@ -188,6 +190,8 @@ impl DataFormat {
             DataFormat::Points => "points",
             DataFormat::Sticks => "sticks",
             DataFormat::Tsurf => "tsurf",
+            DataFormat::Trace => "trace",
+            DataFormat::Strokes => "strokes",
         }
     }
 }
@@ -198,6 +202,40 @@ impl DataFormat {
 pub enum DataBody {
     Inline(Vec<NetPoint>),
     File(StrLit),
+    /// `trace { (x, y) ... } dip 65 dipdir 120 to -12000;`
+    Trace(Trace),
+    /// `strokes { (x, y, z) ...; ... }`: one polyline per row.
+    Strokes(Net),
+}
+
+/// A map trace and the dip it is swept down.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    pub points: Vec<TracePoint>,
+    /// The braces around the points.
+    pub set: Span,
+    /// Degrees from horizontal.
+    pub dip: Number,
+    /// Degrees clockwise from north.
+    pub dipdir: Number,
+    /// The elevation the trace is swept down to.
+    pub to: Number,
+}
+
+/// A trace vertex: on the map (at the top of the bounds) or with its elevation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TracePoint {
+    Map(Point2),
+    At(Point3),
+}
+
+impl TracePoint {
+    pub fn span(&self) -> Span {
+        match self {
+            TracePoint::Map(p) => p.span,
+            TracePoint::At(p) => p.span,
+        }
+    }
 }
 
 /// A data statement.

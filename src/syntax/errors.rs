@@ -27,6 +27,8 @@ const FAULT_PROPS: &[&str] = &[
     "fit",
     "sigma",
     "select",
+    "trace",
+    "strokes",
 ];
 const MODEL_PROPS: &[&str] = &[
     "units",
@@ -366,6 +368,8 @@ fn rule_words(r: Rule) -> Vec<String> {
         Rule::pair => "a pair `n x m`".to_string(),
         Rule::net_row => "a row of points".to_string(),
         Rule::point_set => "a block of points `{ (x, y, z) ... }`".to_string(),
+        Rule::trace_set => "a block of trace points `{ (x, y) ... }`".to_string(),
+        Rule::trace_point => "a point `(x, y)` or `(x, y, z)`".to_string(),
         Rule::item | Rule::next_item => {
             "an item (`model`, `fault`, `profile`, or a relation such as `f2 cuts f1;`)".to_string()
         }
@@ -396,6 +400,8 @@ fn keyword(r: Rule) -> Option<&'static str> {
         Rule::kw_after => "after",
         Rule::kw_small => "small",
         Rule::kw_large => "large",
+        Rule::kw_dip => "dip",
+        Rule::kw_dipdir => "dipdir",
         _ => return None,
     })
 }

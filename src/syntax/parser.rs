@@ -281,6 +281,16 @@ impl Cx {
             Rule::points_stmt => FaultPropKind::Data(self.data(DataFormat::Points, span, it)?),
             Rule::sticks_stmt => FaultPropKind::Data(self.data(DataFormat::Sticks, span, it)?),
             Rule::tsurf_stmt => FaultPropKind::Data(self.data(DataFormat::Tsurf, span, it)?),
+            Rule::trace_stmt => FaultPropKind::Data(self.trace(span, it)?),
+            Rule::strokes_stmt => {
+                let net = self.net(span, it)?;
+                FaultPropKind::Data(Data {
+                    format: DataFormat::Strokes,
+                    keyword: net.keyword,
+                    span,
+                    body: DataBody::Strokes(net),
+                })
+            }
             Rule::fit_stmt => FaultPropKind::Fit(self.pair(take(&mut it, Rule::pair, span)?)?),
             Rule::sigma_stmt => {
                 FaultPropKind::Sigma(self.number(take(&mut it, Rule::number, span)?))
@@ -347,6 +357,45 @@ impl Cx {
         Ok(Data {
             format,
             body,
+            keyword,
+            span,
+        })
+    }
+
+    /// `trace { points } dip a dipdir b to z;`; `span` is the whole statement.
+    fn trace(&mut self, span: Span, mut it: Pairs<'_, Rule>) -> R<Data> {
+        let keyword = self.span(&take(&mut it, Rule::kw_trace, span)?);
+        let set = take(&mut it, Rule::trace_set, span)?;
+        let set_span = self.span(&set);
+        let mut points = Vec::new();
+        for tp in set
+            .into_inner()
+            .filter(|c| c.as_rule() == Rule::trace_point)
+        {
+            let p = first(tp, span)?;
+            points.push(match p.as_rule() {
+                Rule::point3 => TracePoint::At(self.point3(p)?),
+                _ => TracePoint::Map(self.point2(p)?),
+            });
+        }
+        let mut numbers = it.filter(|c| c.as_rule() == Rule::number);
+        let mut next = || {
+            numbers.next().ok_or(Bug {
+                span,
+                what: "trace number",
+            })
+        };
+        let (dip, dipdir, to) = (next()?, next()?, next()?);
+        let trace = Trace {
+            points,
+            set: set_span,
+            dip: self.number(dip),
+            dipdir: self.number(dipdir),
+            to: self.number(to),
+        };
+        Ok(Data {
+            format: DataFormat::Trace,
+            body: DataBody::Trace(trace),
             keyword,
             span,
         })

@@ -15,6 +15,7 @@
 //! 4. Each point's parameter moves to its closest point on the fitted surface
 //!    (Newton), and the net is fitted again; a few rounds.
 
+pub mod sweep;
 mod system;
 
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -327,14 +328,14 @@ fn centroid(samples: &[Sample]) -> [f64; 3] {
 
 /// The best-fit plane through the centroid: `u` along strike (horizontal),
 /// `v` up dip, `normal` = u x v.
-struct PlaneFrame {
-    u: [f64; 3],
-    v: [f64; 3],
-    normal: [f64; 3],
+pub(crate) struct PlaneFrame {
+    pub u: [f64; 3],
+    pub v: [f64; 3],
+    pub normal: [f64; 3],
 }
 
 impl PlaneFrame {
-    fn new(rel: &[[f64; 3]], up: [f64; 3]) -> Result<PlaneFrame, FitError> {
+    pub(crate) fn new(rel: &[[f64; 3]], up: [f64; 3]) -> Result<PlaneFrame, FitError> {
         let mut cov: Matrix3<f64> = Matrix3::zeros();
         for p in rel {
             for r in 0..3 {
