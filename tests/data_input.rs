@@ -664,3 +664,69 @@ fn fmt_of_traces_and_strokes_is_canonical_and_idempotent() {
         "{once}"
     );
 }
+
+/// A TSurf's HEADER name, no identifier, becomes the label of a fault that
+/// gives none; a fault's own label wins.
+#[test]
+fn a_data_name_that_is_no_identifier_is_kept_as_the_label() {
+    let dir = tempfile::tempdir().unwrap();
+    let ts = "GOCAD TSurf 1\nHEADER {\nname:ETRA-PMFZ-MULT-Test_fault-CFM5\n}\nTFACE\n\
+              VRTX 1 0 0 0\nVRTX 2 100 0 -10\nVRTX 3 0 100 -5\nVRTX 4 100 100 -15\n\
+              TRGL 1 2 3\nTRGL 2 4 3\nEND\n";
+    write(dir.path(), "t.ts", ts);
+    let c = checked(
+        "fault a { tsurf \"t.ts\"; }\nfault b { label \"Mine\"; tsurf \"t.ts\"; }\n",
+        dir.path(),
+    );
+    let labels: Vec<Option<&str>> = c
+        .model()
+        .faults
+        .iter()
+        .map(|f| f.label.as_deref())
+        .collect();
+    assert_eq!(
+        labels,
+        [Some("ETRA-PMFZ-MULT-Test_fault-CFM5"), Some("Mine")]
+    );
+}
+
+/// W0801's threshold grows with the number of points like the largest of
+/// that many normal deviates, so that a dense, well-fitted surface does not
+/// warn for its largest residual while a few points still warn at 3 sigma.
+#[test]
+fn the_residual_warning_threshold_grows_with_the_point_count() {
+    use faultline::model::data::residual_sigmas;
+    assert_eq!(residual_sigmas(3), 3.0);
+    assert!((residual_sigmas(100) - 4.03).abs() < 0.01);
+    assert!((residual_sigmas(100_000) - 5.80).abs() < 0.01);
+    // Noise of sigma 1 on 2,500 points of a plane: the largest residual is
+    // near 3.5 sigma, which a fixed 3 sigma would flag.
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut normal = || {
+        // Box-Muller from a xorshift.
+        let mut uniform = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (a, b) = (uniform().max(1e-300), uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    };
+    let mut pts = String::new();
+    for i in 0..50 {
+        for j in 0..50 {
+            let (x, y) = (20.0 * i as f64, 20.0 * j as f64);
+            pts.push_str(&format!("({x}, {y}, {})\n", 0.2 * x + normal()));
+        }
+    }
+    let src = format!("fault F {{ points {{\n{pts}}} fit 6 x 6; sigma 1; }}\n");
+    let (c, diags) = faultline::check(&src);
+    let fit = &c.expect("checks").inputs.fits[0];
+    assert!(fit.largest > 3.0, "largest {}", fit.largest);
+    assert!(
+        !codes_of(&diags).contains(&codes::FIT_RESIDUAL),
+        "{:?}",
+        codes_of(&diags)
+    );
+}

@@ -136,7 +136,7 @@ pub const DATA_TOO_LARGE: &str = "E0809";
 /// system).
 pub const FIT_FAILED: &str = "E0810";
 /// The largest distance of a data point from its fitted surface exceeds
-/// three sigma.
+/// the largest expected of that many points (at least three sigma).
 pub const FIT_RESIDUAL: &str = "W0801";
 /// The fitted surface turns over (an overhanging fault that the projection
 /// onto its best-fit plane cannot parameterise).

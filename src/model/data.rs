@@ -16,8 +16,19 @@ use crate::syntax::ast::{self, DataBody, DataFormat};
 /// in most models), finer than any seismic pick.
 pub const DEFAULT_SIGMA: f64 = 1.0;
 
-/// A largest residual beyond this many sigma is reported (W0801).
+/// A largest residual beyond this many sigma is reported (W0801), for a
+/// handful of points; see [`residual_sigmas`].
 pub const RESIDUAL_SIGMAS: f64 = 3.0;
+
+/// How many sigma the largest of `n` residuals may reach before W0801: at
+/// least [`RESIDUAL_SIGMAS`], growing like the expected largest of `n`
+/// normal deviates, `sqrt(2 ln n)`, plus one sigma (3.1 at 10 points, 4 at
+/// 100, 5 at 3,000, 5.8 at 100,000). The fit's rms is about sigma by the
+/// FITPACK rule, so a fixed 3 sigma would flag every dense TSurf.
+pub fn residual_sigmas(n: usize) -> f64 {
+    let expected = (2.0 * (n.max(1) as f64).ln()).sqrt();
+    (expected + 1.0).max(RESIDUAL_SIGMAS)
+}
 
 /// What the model's data gave: every input file read, and every fit.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -124,14 +135,16 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         }
     };
     let worst = fitted.residuals.at;
-    if fitted.residuals.largest > RESIDUAL_SIGMAS * sigma {
+    let sigmas = residual_sigmas(samples.len());
+    if fitted.residuals.largest > sigmas * sigma {
         cx.push(
             Diagnostic::warning(
                 codes::FIT_RESIDUAL,
                 format!(
-                    "fault `{fault}` passes {:.3} from one of its data points, more than {RESIDUAL_SIGMAS} sigma ({:.3})",
+                    "fault `{fault}` passes {:.3} from one of its data points, more than {sigmas:.1} sigma ({:.3}) for {} points",
                     fitted.residuals.largest,
-                    RESIDUAL_SIGMAS * sigma
+                    sigmas * sigma,
+                    samples.len()
                 ),
             )
             .primary(locate(p.data, &origin, worst), where_is(&origin, worst))

@@ -41,9 +41,18 @@ pub(super) fn lower_fault(cx: &mut Cx, block: &ast::FaultBlock, frame: &Frame) -
         .unwrap_or(frame.resolution);
     let top = frame.bounds.map(|b| b.max[2]);
     let (net, degree) = net(cx, block, &props, top);
+    // A name from the data (a TSurf HEADER name, `select`) is often no
+    // identifier (`ETRA-PMFZ-MULT-...`): without a `label` it becomes one.
+    let from_data = cx
+        .inputs
+        .fits
+        .iter()
+        .rev()
+        .find(|f| f.fault == block.name.name)
+        .and_then(|f| f.object.clone());
     Fault {
         name: block.name.name.clone(),
-        label: props.label.map(|s| s.value.clone()),
+        label: props.label.map(|s| s.value.clone()).or(from_data),
         degree,
         thickness,
         slip: props.slip.map(|p| cx.point(p)),
