@@ -432,7 +432,7 @@ fn the_manifest_hashes_inputs_and_build_check_names_a_changed_one() {
     let manifest = std::fs::read_to_string(dir.path().join("out/m.manifest.ron")).unwrap();
     let sha = common::measure::sha256(text.as_bytes());
     assert!(
-        manifest.contains(&format!("path: \"f.sticks\"")) && manifest.contains(&sha),
+        manifest.contains("path: \"f.sticks\"") && manifest.contains(&sha),
         "{manifest}"
     );
     assert!(manifest.contains("source: \"sticks\""), "{manifest}");
