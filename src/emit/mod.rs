@@ -169,7 +169,8 @@ pub fn outputs_of(
         files.push(viewer(built, stem, &files, &sections)?);
     }
     if wants(Format::Manifest) {
-        let manifest = manifest::manifest(network, &built.profiles, &sections, &files);
+        let manifest =
+            manifest::manifest(network, &built.profiles, &sections, &files, &built.inputs);
         files.push(OutputFile {
             name: format!("{stem}.manifest.ron"),
             bytes: manifest.into_bytes(),

@@ -16,8 +16,19 @@ use crate::syntax::ast::{self, DataBody, DataFormat};
 /// in most models), finer than any seismic pick.
 pub const DEFAULT_SIGMA: f64 = 1.0;
 
-/// A largest residual beyond this many sigma is reported (W0801).
+/// A largest residual beyond this many sigma is reported (W0801), for a
+/// handful of points; see [`residual_sigmas`].
 pub const RESIDUAL_SIGMAS: f64 = 3.0;
+
+/// How many sigma the largest of `n` residuals may reach before W0801: at
+/// least [`RESIDUAL_SIGMAS`], growing like the expected largest of `n`
+/// normal deviates, `sqrt(2 ln n)`, plus one sigma (3.1 at 10 points, 4 at
+/// 100, 5 at 3,000, 5.8 at 100,000). The fit's rms is about sigma by the
+/// FITPACK rule, so a fixed 3 sigma would flag every dense TSurf.
+pub fn residual_sigmas(n: usize) -> f64 {
+    let expected = (2.0 * (n.max(1) as f64).ln()).sqrt();
+    (expected + 1.0).max(RESIDUAL_SIGMAS)
+}
 
 /// What the model's data gave: every input file read, and every fit.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -39,6 +50,8 @@ pub struct InputHash {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitReport {
     pub fault: String,
+    /// The data statement's keyword (`points`, `tsurf`, `trace`, ...).
+    pub source: &'static str,
     /// The data file as written, or `None` for inline points.
     pub file: Option<String>,
     /// The object's name in the file (TSurf HEADER name, or `select`).
@@ -47,7 +60,8 @@ pub struct FitReport {
     /// The control net chosen (`fit`, or from the data's density).
     pub net: (usize, usize),
     pub degree: (usize, usize),
-    pub sigma: f64,
+    /// The pick uncertainty fitted to (`None` for strokes, interpolated).
+    pub sigma: Option<f64>,
     pub smoothing: f64,
     pub rms: f64,
     pub largest: f64,
@@ -64,6 +78,8 @@ pub(super) struct FitProps<'a> {
     pub sigma: Option<&'a ast::Number>,
     pub select: Option<&'a ast::StrLit>,
     pub degree: Option<&'a ast::Pair>,
+    /// The top of the model's bounds (where a map trace lies).
+    pub top: Option<f64>,
 }
 
 /// Where a data point came from, to locate diagnostics about it.
@@ -78,6 +94,11 @@ enum Origin<'a> {
 /// The fitted control net of a fault, or (after an error) an empty net that
 /// is never built.
 pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, usize)) {
+    match &p.data.body {
+        DataBody::Trace(t) => return super::sketch::traced(cx, p, t),
+        DataBody::Strokes(net) => return super::sketch::sketched(cx, fault, p, net),
+        DataBody::Inline(_) | DataBody::File(_) => {}
+    }
     let failed = || {
         let grid = Grid {
             rows: 0,
@@ -114,14 +135,16 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         }
     };
     let worst = fitted.residuals.at;
-    if fitted.residuals.largest > RESIDUAL_SIGMAS * sigma {
+    let sigmas = residual_sigmas(samples.len());
+    if fitted.residuals.largest > sigmas * sigma {
         cx.push(
             Diagnostic::warning(
                 codes::FIT_RESIDUAL,
                 format!(
-                    "fault `{fault}` passes {:.3} from one of its data points, more than {RESIDUAL_SIGMAS} sigma ({:.3})",
+                    "fault `{fault}` passes {:.3} from one of its data points, more than {sigmas:.1} sigma ({:.3}) for {} points",
                     fitted.residuals.largest,
-                    RESIDUAL_SIGMAS * sigma
+                    sigmas * sigma,
+                    samples.len()
                 ),
             )
             .primary(locate(p.data, &origin, worst), where_is(&origin, worst))
@@ -145,7 +168,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     }
     let file = match &p.data.body {
         DataBody::File(s) => Some(s.value.clone()),
-        DataBody::Inline(_) => None,
+        _ => None,
     };
     let largest_line = match &origin {
         Origin::File { lines, .. } => lines.get(worst).copied(),
@@ -153,12 +176,13 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     };
     cx.inputs.fits.push(FitReport {
         fault: fault.to_string(),
+        source: p.data.format.keyword(),
         file,
         object,
         points: samples.len(),
         net: fitted.size,
         degree: fitted.degree,
-        sigma,
+        sigma: Some(sigma),
         smoothing: fitted.smoothing,
         rms: fitted.residuals.rms,
         largest: fitted.residuals.largest,
@@ -202,14 +226,14 @@ fn sigma(cx: &mut Cx, n: &ast::Number) -> Option<f64> {
     None
 }
 
-fn net_size(cx: &mut Cx, pair: &ast::Pair) -> Option<(usize, usize)> {
+pub(super) fn net_size(cx: &mut Cx, pair: &ast::Pair) -> Option<(usize, usize)> {
     let range = 2..=MAX_NET_SIDE as u64;
     let u = cx.whole(&pair.u, range.clone(), codes::DATA_VALUE, "fitted net size");
     let v = cx.whole(&pair.v, range, codes::DATA_VALUE, "fitted net size");
     Some((u? as usize, v? as usize))
 }
 
-fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
+pub(super) fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
     cx.whole(
         n,
         1..=super::fault::MAX_DEGREE,
@@ -245,6 +269,8 @@ fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>
             }
             Some((out, Origin::Inline(points), None))
         }
+        // Drawn faults are lowered in `sketch` before any sample is read.
+        DataBody::Trace(_) | DataBody::Strokes(_) => None,
         DataBody::File(path) => {
             let set = read(cx, p.data, path, p.select.map(|s| s.value.as_str()))?;
             let object = set.name.clone();
@@ -325,6 +351,8 @@ fn read(
         DataFormat::Points => input::points::read(&file.text, select),
         DataFormat::Sticks => input::sticks::read(&file.text, select),
         DataFormat::Tsurf => input::tsurf::read(&file.text, select),
+        // The grammar gives these no file.
+        DataFormat::Trace | DataFormat::Strokes => return None,
     };
     match result {
         Ok(set) => Some(set),
