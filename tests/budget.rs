@@ -1,0 +1,121 @@
+//! The memory budget (E0313): the estimate against peaks measured on release
+//! builds, how it grows, the resolution it proposes, and where the error points.
+
+mod common;
+
+use faultline::check::budget::{
+    check, estimate, fitting_resolution, Limit, LimitSource, BASE_BYTES,
+};
+use faultline::diag::codes;
+use faultline::model::Model;
+
+const PAPER: &str = include_str!("../examples/paper-network.fault");
+
+fn model(source: &str) -> Model {
+    let (checked, diags) = faultline::check(source);
+    checked
+        .unwrap_or_else(|| panic!("{diags:#?}"))
+        .lowered
+        .model
+}
+
+fn paper(u: u32, v: u32) -> Model {
+    let at = format!("resolution {u} x {v};");
+    model(&PAPER.replacen("resolution 160 x 80;", &at, 1))
+}
+
+fn generated(faults: usize, resolution: (u32, u32)) -> Model {
+    model(&common::generate::network(&common::generate::NetworkSpec {
+        faults,
+        resolution,
+        seed: 1,
+        relations: true,
+    }))
+}
+
+/// Peak RSS (`/usr/bin/time -v`, "Maximum resident set size", kB) of
+/// `faultline build` in a release build on the 2-core, 24 GB machine of
+/// 2026-12-18: examples/paper-network.fault with its model resolution
+/// changed, and `gen_network 100 40x30` / `gen_network 100 160x80`
+/// (seed 1, with relations).
+#[test]
+fn the_estimate_bounds_the_measured_peaks_within_3x() {
+    let points: [(&str, Model, u64); 6] = [
+        ("paper 160 x 80", paper(160, 80), 65_172),
+        ("paper 320 x 160", paper(320, 160), 261_244),
+        ("paper 640 x 320", paper(640, 320), 1_006_320),
+        ("paper 1024 x 1024", paper(1024, 1024), 4_713_956),
+        ("gen_network 100 40x30", generated(100, (40, 30)), 112_872),
+        ("gen_network 100 160x80", generated(100, (160, 80)), 797_624),
+    ];
+    for (name, m, kb) in points {
+        let measured = kb * 1024;
+        let est = estimate(&m).bytes;
+        assert!(est >= measured, "{name}: {est} < {measured}");
+        assert!(est <= 3 * measured, "{name}: {est} > 3 x {measured}");
+    }
+}
+
+#[test]
+fn a_fault_zone_and_its_cuts_cost_more_than_a_bare_surface() {
+    let bare = model("fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }");
+    let zone =
+        model("fault a { thickness 1; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }");
+    assert!(estimate(&zone).bytes > estimate(&bare).bytes);
+    let cut = paper(160, 80);
+    let mut uncut = cut.clone();
+    uncut.relations.clear();
+    assert!(estimate(&cut).bytes > estimate(&uncut).bytes);
+}
+
+#[test]
+fn the_fitting_resolution_fits_and_a_finer_one_does_not() {
+    let m = paper(1024, 1024);
+    let limit = 1 << 30;
+    assert!(estimate(&m).bytes > limit);
+    let (u, v) = fitting_resolution(&m, limit).expect("a resolution fits in 1 GB");
+    assert!(u < 1024 && u == v, "{u} x {v}");
+    let at = |n: u32| {
+        let mut m = m.clone();
+        m.faults.iter_mut().for_each(|f| f.resolution = (n, n));
+        estimate(&m).bytes
+    };
+    assert!(at(u) <= limit && at(u + 1) > limit, "{u}");
+    assert_eq!(fitting_resolution(&m, BASE_BYTES), None);
+}
+
+#[test]
+fn the_error_is_located_at_the_costliest_resolution() {
+    let src = "model { resolution 16 x 16; }\n\
+               fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n\
+               fault b { resolution 4096 x 4096; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n";
+    let (checked, _) = faultline::check(src);
+    let checked = checked.expect("checks");
+    let file = faultline::syntax::parse(src).expect("parses");
+    let limit = Limit {
+        bytes: 1 << 30,
+        source: LimitSource::Given,
+    };
+    let d = check(
+        checked.model(),
+        Some(&file),
+        &checked.lowered.spans.faults,
+        limit,
+    )
+    .expect_err("4096 x 4096 needs more than 1 GB");
+    assert_eq!(d.code, codes::MEMORY_BUDGET);
+    let span = d.primary_span().expect("located");
+    assert_eq!(&src[span.start..span.end], "resolution 4096 x 4096;");
+    let help = d.help.as_deref().unwrap_or_default();
+    assert!(help.contains("in fault `b`"), "{help}");
+    assert!(check(
+        checked.model(),
+        Some(&file),
+        &[],
+        Limit {
+            bytes: u64::MAX,
+            ..limit
+        }
+    )
+    .is_ok());
+}
