@@ -407,3 +407,105 @@ fn max_memory_takes_kb_mb_gb_and_refuses_anything_else() {
     }
     assert!(!dir.path().join("out").exists());
 }
+
+/// [`SMALL`] with two plans, `low` and `high`.
+fn two_plans() -> String {
+    format!("{SMALL}profile low {{ elevation 3; }}\nprofile high {{ elevation 7; }}\n")
+}
+
+/// The names of the files in `dir`, sorted.
+fn files_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_rebuild_removes_the_outputs_it_no_longer_writes_and_check_reports_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.fault");
+    std::fs::write(&model, two_plans()).unwrap();
+    assert_eq!(code(&faultline(&["build", "m.fault"], dir.path())), 0);
+    let out = dir.path().join("out");
+    // Files of the user's in the output directory, which no manifest lists.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    std::fs::write(out.join("m.extra.svg"), "mine too").unwrap();
+
+    // The profile `high` is removed from the source.
+    std::fs::write(
+        &model,
+        two_plans().replace("profile high { elevation 7; }\n", ""),
+    )
+    .unwrap();
+    let o = faultline(&["build", "--check", "m.fault"], dir.path());
+    assert_eq!(code(&o), 1);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("stale: out/m.high.svg\n"), "{stdout}");
+    assert!(!stdout.contains("m.low.svg"), "{stdout}");
+    assert!(out.join("m.high.svg").exists(), "--check removes nothing");
+
+    let o = faultline(&["build", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("removed out/m.high.svg"));
+    assert_eq!(
+        files_in(&out),
+        [
+            "m.extra.svg",
+            "m.glb",
+            "m.low.svg",
+            "m.manifest.ron",
+            "notes.txt"
+        ]
+    );
+    let o = faultline(&["build", "--check", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
+
+    // Switching to `.gltf` + `.bin` makes the glb stale.
+    assert_eq!(
+        code(&faultline(&["build", "--gltf", "m.fault"], dir.path())),
+        0
+    );
+    assert!(!out.join("m.glb").exists());
+    assert!(out.join("m.gltf").exists() && out.join("m.bin").exists());
+}
+
+#[test]
+fn a_failed_build_removes_nothing_and_a_manifest_cannot_name_foreign_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.fault");
+    std::fs::write(&model, two_plans()).unwrap();
+    assert_eq!(code(&faultline(&["build", "m.fault"], dir.path())), 0);
+    let out = dir.path().join("out");
+    let before = files_in(&out);
+
+    let broken = two_plans().replace(
+        "profile high { elevation 7; }\n",
+        "fault b { thickness -1; }\n",
+    );
+    std::fs::write(&model, broken).unwrap();
+    assert_eq!(code(&faultline(&["build", "m.fault"], dir.path())), 1);
+    assert_eq!(files_in(&out), before, "a failed build changes nothing");
+
+    // A hand-edited manifest naming files that are not outputs of `m`.
+    std::fs::write(dir.path().join("victim"), "keep").unwrap();
+    std::fs::write(out.join("other.glb"), "keep").unwrap();
+    let manifest = out.join("m.manifest.ron");
+    let text = std::fs::read_to_string(&manifest).unwrap().replace(
+        "    files: [\n",
+        "    files: [\n        (name: \"../victim\", sha256: \"\"),\n        (name: \"other.glb\", sha256: \"\"),\n",
+    );
+    std::fs::write(&manifest, text).unwrap();
+    std::fs::write(
+        &model,
+        two_plans().replace("profile high { elevation 7; }\n", ""),
+    )
+    .unwrap();
+    let o = faultline(&["build", "m.fault"], dir.path());
+    assert_eq!(code(&o), 0);
+    assert!(dir.path().join("victim").exists());
+    assert!(out.join("other.glb").exists());
+    assert!(!out.join("m.high.svg").exists());
+}

@@ -297,8 +297,11 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             return FAILED;
         }
     };
+    let written: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    // Read before the new manifest replaces the old one.
+    let stale = super::stale::stale_outputs(opts.out_dir, &stem, &written);
     let code = if opts.check {
-        compare(r, opts.out_dir, &files)
+        compare(r, opts.out_dir, &files).max(report_stale(&stale))
     } else {
         let staged: Vec<_> = files
             .iter()
@@ -311,7 +314,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
                 for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
                 }
-                OK
+                remove_stale(r, &stale)
             }
             Err(e) => {
                 r.failure(&format!("cannot write to {}: {e}", opts.out_dir.display()));
@@ -384,6 +387,39 @@ fn timing_table(rows: &[(&str, f64)]) -> String {
         .iter()
         .map(|(s, ms)| format!("{s:<name_w$}  {ms:>ms_w$} ms\n"))
         .collect()
+}
+
+/// `build --check`: the previous build's outputs that this one no longer
+/// writes, one `stale:` line each; exit 1 if there are any.
+fn report_stale(stale: &[std::path::PathBuf]) -> u8 {
+    for path in stale {
+        println!("stale: {}", path.display());
+    }
+    if stale.is_empty() {
+        OK
+    } else {
+        FAILED
+    }
+}
+
+/// After a successful write: removes the previous build's outputs that this
+/// one no longer writes (see [`super::stale`]).
+fn remove_stale(r: &Reporter, stale: &[std::path::PathBuf]) -> u8 {
+    for path in stale {
+        match std::fs::remove_file(path) {
+            Ok(()) => {
+                if !r.quiet() {
+                    eprintln!("removed {} (no longer an output)", path.display());
+                }
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                r.failure(&format!("cannot remove {}: {e}", path.display()));
+                return USAGE;
+            }
+        }
+    }
+    OK
 }
 
 /// `build --check`: which outputs are missing or differ from what is on disk.

@@ -6,6 +6,7 @@
 mod commands;
 mod memory;
 mod report;
+mod stale;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

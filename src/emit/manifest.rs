@@ -270,3 +270,20 @@ impl Rounder {
         p.map(|c| self.round(c))
     }
 }
+
+/// The file names a manifest lists under `files` (the outputs its build
+/// wrote besides itself), in its order; `None` if `text` is not a manifest.
+/// What a later build in the same directory reads to find the outputs it no
+/// longer writes.
+pub fn listed_files(text: &str) -> Option<Vec<String>> {
+    #[derive(serde::Deserialize)]
+    struct Listed {
+        files: Vec<Listing>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Listing {
+        name: String,
+    }
+    let listed: Listed = ron::from_str(text).ok()?;
+    Some(listed.files.into_iter().map(|f| f.name).collect())
+}
