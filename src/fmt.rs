@@ -520,6 +520,7 @@ impl Writer<'_> {
         let s = prop.span;
         let (kw, arg): (&str, &dyn Fn(&mut Self)) = match &prop.kind {
             ProfilePropKind::Elevation(e) => ("elevation", &|w: &mut Self| w.number(e)),
+            ProfilePropKind::Exaggeration(e) => ("exaggeration", &|w: &mut Self| w.number(e)),
             ProfilePropKind::Section(a, b) => ("section", &|w: &mut Self| {
                 w.point2(a);
                 w.raw(" to ");

@@ -561,3 +561,100 @@ fn consistency_warnings_are_the_same_for_any_thread_count() {
     );
     assert_eq!(one, warnings(3));
 }
+
+/// The JSON chunk of a glb.
+fn glb_json(glb: &[u8]) -> serde_json::Value {
+    let len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&glb[20..20 + len]).expect("the JSON chunk parses")
+}
+
+#[test]
+fn a_faults_label_is_in_the_legend_the_glb_extras_and_the_manifest() {
+    let src = "model { bounds (0, 0, 0) to (10, 10, 10); resolution 8 x 8; }\n\
+               fault a { label \"F1 <main> & co\"; degree 1 x 1; thickness 1;\n\
+                 control { (2, 0, 10) (2, 10, 10); (8, 0, 0) (8, 10, 0); } }\n\
+               fault b { degree 1 x 1; control { (0, 5, 0) (0, 5, 10); (10, 5, 0) (10, 5, 10); } }\n\
+               profile mid { elevation 5; }\n";
+    let b = built(src);
+    let files = faultline::emit::outputs(&b, "m", faultline::emit::SceneFormat::Glb).unwrap();
+    let file = |name: &str| {
+        &files
+            .iter()
+            .find(|f| f.name == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+            .bytes
+    };
+
+    let doc = glb_json(file("m.glb"));
+    let nodes = doc["nodes"].as_array().unwrap();
+    let of = |fault: &str| -> Vec<&serde_json::Value> {
+        nodes
+            .iter()
+            .filter(|n| n["extras"]["fault"] == fault)
+            .map(|n| &n["extras"])
+            .collect()
+    };
+    assert!(!of("a").is_empty() && !of("b").is_empty());
+    assert!(of("a").iter().all(|e| e["label"] == "F1 <main> & co"));
+    assert!(of("b").iter().all(|e| e.get("label").is_none()));
+
+    let svg = String::from_utf8(file("m.mid.svg").clone()).unwrap();
+    let legend = &svg[svg.find(r#"<g class="legend""#).expect("a legend")..];
+    assert!(
+        legend
+            .contains("a<tspan fill=\"#555555\"> \u{2013} F1 &lt;main&gt; &amp; co</tspan></text>"),
+        "{legend}"
+    );
+    assert!(legend.contains(">b</text>"), "{legend}");
+
+    let manifest = String::from_utf8(file("m.manifest.ron").clone()).unwrap();
+    let parts = &manifest[manifest.find("parts: [").unwrap()..manifest.find("relations:").unwrap()];
+    let labels = parts.matches("label: Some(\"F1 <main> & co\")").count();
+    let a_parts = parts.matches("fault: \"a\"").count();
+    assert!(a_parts > 0 && labels == a_parts, "{manifest}");
+    assert_eq!(manifest.matches("label:").count(), labels, "b has none");
+}
+
+/// A plan at z = 50 through `y`, a fault zone whose top (z = 100) is at
+/// x = `top` and bottom (z = 0) at x = `bottom`, cutting `x`, a vertical
+/// surface along y = 50: the hanging-wall tick on `y`'s trace, as drawn.
+fn hanging_wall_tick(top: f64, bottom: f64) -> ([f64; 2], [f64; 2]) {
+    let src = format!(
+        "model {{ bounds (0, 0, 0) to (100, 100, 100); resolution 8 x 8; }}\n\
+         fault x {{ degree 1 x 1; control {{ (0, 50, 0) (0, 50, 100); (100, 50, 0) (100, 50, 100); }} }}\n\
+         fault y {{ degree 1 x 1; thickness 2;\n\
+           control {{ ({top}, 0, 100) ({top}, 100, 100); ({bottom}, 0, 0) ({bottom}, 100, 0); }} }}\n\
+         y cuts x slip (0, 0, -3);\n\
+         profile mid {{ elevation 50; }}\n"
+    );
+    let b = built(&src);
+    let files = faultline::emit::outputs(&b, "m", faultline::emit::SceneFormat::Glb).unwrap();
+    let svg = String::from_utf8(files[1].bytes.clone()).unwrap();
+    let group = svg
+        .split(r#"<g class="hanging-wall""#)
+        .nth(1)
+        .unwrap_or_else(|| panic!("no ticks: {svg}"));
+    let group = &group[..group.find("</g>").unwrap()];
+    let ticks: Vec<&str> = group
+        .lines()
+        .filter(|l| l.contains("data-cuts=\"x\""))
+        .collect();
+    assert_eq!(ticks.len(), 1, "{group}");
+    assert!(ticks[0].contains(r#"data-fault="y""#), "{}", ticks[0]);
+    let d = ticks[0].split(" d=\"M").nth(1).unwrap();
+    let d = &d[..d.find('"').unwrap()];
+    let n: Vec<f64> = d.split(['L', ' ']).map(|s| s.parse().unwrap()).collect();
+    ([n[0], n[1]], [n[2], n[3]])
+}
+
+#[test]
+fn a_cut_trace_has_a_tick_on_the_hanging_wall_side() {
+    // Dipping east: at z = 50 the hanging wall (the block above) is east,
+    // to the right on the plan.
+    let (from, to) = hanging_wall_tick(30.0, 70.0);
+    assert!(to[0] > from[0] + 1.0, "{from:?} -> {to:?}");
+    assert!((to[1] - from[1]).abs() < 0.5, "across a N-S trace");
+    // Dipping west: the hanging wall is west.
+    let (from, to) = hanging_wall_tick(70.0, 30.0);
+    assert!(to[0] < from[0] - 1.0, "{from:?} -> {to:?}");
+}

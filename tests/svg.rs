@@ -193,6 +193,7 @@ fn network() -> Network {
 fn plan() -> ProfileSpec {
     ProfileSpec {
         name: "Plan 150".to_string(),
+        exaggeration: 1.0,
         kind: SectionPlane::Elevation(150.0),
     }
 }
@@ -200,6 +201,7 @@ fn plan() -> ProfileSpec {
 fn vertical() -> ProfileSpec {
     ProfileSpec {
         name: "A-A'".to_string(),
+        exaggeration: 1.0,
         kind: SectionPlane::Vertical {
             from: [50.0, 60.0],
             to: [950.0, 460.0],
@@ -859,6 +861,7 @@ fn text_is_escaped() {
     net.info.name = Some("<model> & co".to_string());
     let profile = ProfileSpec {
         name: "x < y & \"z\"".to_string(),
+        exaggeration: 1.0,
         kind: SectionPlane::Elevation(150.0),
     };
     let svg = draw("escaped", &net, &profile, &SvgOptions::default());
@@ -887,6 +890,7 @@ fn empty_and_degenerate_networks_still_draw() {
         &net,
         &ProfileSpec {
             name: "point".to_string(),
+            exaggeration: 1.0,
             kind: SectionPlane::Vertical {
                 from: [1.0, 1.0],
                 to: [1.0, 1.0],
@@ -914,4 +918,77 @@ fn snapshots_of_a_small_network() {
             draw("snapshot", &net, &vertical(), &SvgOptions::default())
         );
     });
+}
+
+/// The x and y extents on paper of every section path of `els`.
+fn drawn_extent(els: &[Element]) -> [f64; 4] {
+    let mut r = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for e in els.iter().filter(|e| e.attr("data-part").is_some()) {
+        let d = e.attr("d").unwrap_or_default();
+        let nums: Vec<f64> = d
+            .split(|c: char| c.is_ascii_alphabetic() || c == ' ')
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        for p in nums.chunks(2) {
+            r = [
+                r[0].min(p[0]),
+                r[1].min(p[1]),
+                r[2].max(p[0]),
+                r[3].max(p[1]),
+            ];
+        }
+    }
+    r
+}
+
+#[test]
+fn an_exaggerated_section_stretches_elevations_and_says_so() {
+    let net = network();
+    let options = SvgOptions {
+        scale: Some(2000.0),
+        ..SvgOptions::default()
+    };
+    let flat = draw("true-scale", &net, &vertical(), &options);
+    let tall = draw(
+        "exaggerated",
+        &net,
+        &ProfileSpec {
+            exaggeration: 2.0,
+            ..vertical()
+        },
+        &options,
+    );
+    let (a, b) = (parse_xml(&flat).unwrap(), parse_xml(&tall).unwrap());
+    let (fa, fb) = (with_class(&a, "frame")[0], with_class(&b, "frame")[0]);
+    assert_eq!(fa.num("width"), fb.num("width"));
+    assert!((fb.num("height") - 2.0 * fa.num("height")).abs() < 0.02);
+    let top = fa.num("y");
+    assert_eq!(top, fb.num("y"));
+    let (ea, eb) = (drawn_extent(&a), drawn_extent(&b));
+    assert!(ea[0].is_finite(), "the section shows something");
+    assert!((ea[0] - eb[0]).abs() < 0.02 && (ea[2] - eb[2]).abs() < 0.02);
+    for k in [1, 3] {
+        let (da, db) = (ea[k] - top, eb[k] - top);
+        assert!((db - 2.0 * da).abs() < 0.05, "{da} x 2 vs {db}");
+    }
+    assert!(tall.contains("H 1:2000, V 1:1000 (vertical exaggeration 2\u{d7})"));
+    assert!(tall.contains("(m, 2\u{d7} exaggerated)</text>"));
+    assert!(!flat.contains("exaggerat"));
+
+    // A plan is never exaggerated.
+    let plan_svg = profile_svg(
+        &net,
+        &ProfileSpec {
+            exaggeration: 2.0,
+            ..plan()
+        },
+        &options,
+    );
+    assert_eq!(plan_svg, profile_svg(&net, &plan(), &options));
 }

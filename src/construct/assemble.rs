@@ -66,6 +66,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
                 ProfileKind::Elevation(z) => SectionPlane::Elevation(z),
                 ProfileKind::Section { from, to } => SectionPlane::Vertical { from, to },
             },
+            exaggeration: p.exaggeration,
         })
         .collect();
     let relations = checked.plan.relations.iter().map(applied).collect();
@@ -95,6 +96,7 @@ fn fault_infos(checked: &Checked) -> PerFault<FaultInfo> {
                 .unwrap_or_else(|| Rgb::palette(checked.plan.rank[id]));
             FaultInfo {
                 name: fault.name.clone(),
+                label: fault.label.clone(),
                 thickness: fault.thickness,
                 color: color.unit(),
             }

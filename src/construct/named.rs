@@ -59,6 +59,7 @@ impl Network {
                 let first = self.parts.iter().find(|p| &p.fault == name);
                 typed::FaultInfo {
                     name: name.clone(),
+                    label: None,
                     thickness: first.map_or(0.0, |p| p.thickness),
                     color: first.map_or([0.6; 3], |p| p.color),
                 }

@@ -23,6 +23,9 @@ pub struct ModelInfo {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FaultInfo {
     pub name: String,
+    /// The display name for people (`label "...";`), shown beside the name
+    /// in the SVG legend, the glTF node extras and the manifest.
+    pub label: Option<String>,
     /// Fault-zone width; 0 is a bare surface.
     pub thickness: f64,
     /// sRGB colour, 0..=1 per channel: the fault's own, else the palette's

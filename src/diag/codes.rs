@@ -58,6 +58,9 @@ pub const NUMBER_RANGE: &str = "E0312";
 /// The build's estimated peak memory exceeds the memory available or the
 /// `--max-memory` limit ([`crate::check::budget`]).
 pub const MEMORY_BUDGET: &str = "E0313";
+/// A vertical exaggeration outside [`crate::model::EXAGGERATION_RANGE`], or on
+/// a plan.
+pub const EXAGGERATION: &str = "E0314";
 
 /// A fault with neither `control` nor `through`.
 pub const NO_NET: &str = "E0401";
@@ -172,6 +175,10 @@ pub const ALL: &[(&str, &str)] = &[
     ),
     (NUMBER_RANGE, "number out of range"),
     (MEMORY_BUDGET, "the build would need too much memory"),
+    (
+        EXAGGERATION,
+        "vertical exaggeration out of range or on a plan",
+    ),
     (NO_NET, "fault without control or through"),
     (BOTH_NETS, "fault with both control and through"),
     (RAGGED_NET, "rows of different lengths"),

@@ -357,11 +357,11 @@ fn profiles(len: &Lengths, a: &[Profile], b: &[Profile], out: &mut Vec<Change>) 
         |pa, pb| match (pa, pb) {
             (Some(p), None) => out.push(Change::ProfileRemoved {
                 profile: p.name.clone(),
-                plane: plane(len, &p.kind),
+                plane: plane(len, p),
             }),
             (None, Some(p)) => out.push(Change::ProfileAdded {
                 profile: p.name.clone(),
-                plane: plane(len, &p.kind),
+                plane: plane(len, p),
             }),
             (Some(pa), Some(pb)) => {
                 let differ = match (&pa.kind, &pb.kind) {
@@ -371,12 +371,12 @@ fn profiles(len: &Lengths, a: &[Profile], b: &[Profile], out: &mut Vec<Change>) 
                         ProfileKind::Section { from: f1, to: t1 },
                     ) => len.points_differ(f0, f1) || len.points_differ(t0, t1),
                     _ => true,
-                };
+                } || pa.exaggeration != pb.exaggeration;
                 if differ {
                     out.push(Change::ProfileChanged {
                         profile: pa.name.clone(),
-                        old: plane(len, &pa.kind),
-                        new: plane(len, &pb.kind),
+                        old: plane(len, pa),
+                        new: plane(len, pb),
                     });
                 }
             }
@@ -385,12 +385,18 @@ fn profiles(len: &Lengths, a: &[Profile], b: &[Profile], out: &mut Vec<Change>) 
     );
 }
 
-/// The profile's plane as the DSL writes it (and the manifest shows it).
-fn plane(len: &Lengths, kind: &ProfileKind) -> String {
-    match kind {
+/// The profile's plane as the DSL writes it (and the manifest shows it),
+/// with its vertical exaggeration when there is one.
+fn plane(len: &Lengths, p: &Profile) -> String {
+    let plane = match &p.kind {
         ProfileKind::Elevation(z) => format!("elevation {}", len.round(*z)),
         ProfileKind::Section { from, to } => {
             format!("section {} to {}", len.value(from), len.value(to))
         }
+    };
+    if p.exaggeration == 1.0 {
+        plane
+    } else {
+        format!("{plane}; exaggeration {}", p.exaggeration)
     }
 }

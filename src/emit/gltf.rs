@@ -9,7 +9,8 @@
 //!   Its children are the parts' nodes in the network's order, and the one
 //!   scene holds the root alone.
 //! - **node i + 1** is part i, named after the part, with `extras`
-//!   `{"fault", "thickness"}`, and its own mesh of the same name: one triangle
+//!   `{"fault", "thickness"}` (and `"label"`, the fault's, when it has one),
+//!   and its own mesh of the same name: one triangle
 //!   primitive with `POSITION`, `NORMAL` and indices. A part without triangles
 //!   keeps its node but gets no mesh, since glTF allows neither an empty
 //!   accessor nor a mesh without primitives; a network without parts is a root
@@ -376,10 +377,14 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         }
     }
     for (i, part) in network.parts.iter().enumerate() {
-        doc["nodes"][i + 1]["extras"] = serde_json::json!({
+        let extras = &mut doc["nodes"][i + 1]["extras"];
+        *extras = serde_json::json!({
             "fault": network.fault_name(part.fault),
             "thickness": part.thickness,
         });
+        if let Some(label) = &network.faults[part.fault].label {
+            extras["label"] = Value::from(label.as_str());
+        }
     }
     Ok(Document {
         json: sorted_keys(doc),

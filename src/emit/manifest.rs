@@ -30,6 +30,9 @@ struct Manifest<'a> {
 struct PartEntry<'a> {
     name: &'a str,
     fault: &'a str,
+    /// The fault's `label`, when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    label: Option<&'a str>,
     /// The side of each fault that cut it, in construction order.
     sides: Vec<String>,
     triangles: usize,
@@ -68,7 +71,8 @@ struct MeasurementEntry {
 #[derive(Serialize)]
 struct ProfileEntry {
     name: String,
-    /// `elevation 135` or `section (x0, y0) to (x1, y1)`.
+    /// `elevation 135` or `section (x0, y0) to (x1, y1)`, then
+    /// `; exaggeration 2` for a section drawn with one.
     plane: String,
     faults: Vec<ProfileFault>,
 }
@@ -103,6 +107,7 @@ pub fn manifest(
             PartEntry {
                 name: &p.name,
                 fault: network.fault_name(p.fault),
+                label: network.faults[p.fault].label.as_deref(),
                 sides: network.side_names(p),
                 triangles: p.mesh.triangles.len(),
                 vertices: p.mesh.positions.len(),
@@ -193,7 +198,7 @@ fn profile_entry(
     sections: &[Section],
     r: &Rounder,
 ) -> ProfileEntry {
-    let plane = match &p.kind {
+    let mut plane = match &p.kind {
         SectionPlane::Elevation(z) => format!("elevation {}", r.round(*z)),
         SectionPlane::Vertical { from, to } => format!(
             "section ({}, {}) to ({}, {})",
@@ -203,6 +208,9 @@ fn profile_entry(
             r.round(to[1])
         ),
     };
+    if p.exaggeration != 1.0 {
+        plane.push_str(&format!("; exaggeration {}", p.exaggeration));
+    }
     let mut faults: Vec<ProfileFault> = Vec::new();
     for &fault in &network.order {
         let (mut polygons, mut polylines) = (0, 0);

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use super::fault::lower_fault;
 use super::{
     Aabb, CutMode, FaultId, Frame, Model, Profile, ProfileKind, Relation, RelationKind, SourceMap,
-    Units, MAX_COORDINATE, MAX_TOTAL_SAMPLES, RESOLUTION_RANGE,
+    Units, EXAGGERATION_RANGE, MAX_COORDINATE, MAX_TOTAL_SAMPLES, RESOLUTION_RANGE,
 };
 use crate::diag::{codes, Diagnostic, Span};
 use crate::syntax::ast;
@@ -479,12 +479,18 @@ impl Cx {
         let mut seen = BTreeMap::new();
         let mut kind = None;
         let mut first: Option<Span> = None;
+        let mut exaggeration: Option<&ast::Number> = None;
         for prop in &block.props {
             let key = match prop.kind {
                 ast::ProfilePropKind::Elevation(_) => "elevation",
                 ast::ProfilePropKind::Section(..) => "section",
+                ast::ProfilePropKind::Exaggeration(_) => "exaggeration",
             };
             if !self.first_time(&mut seen, key, prop.span) {
+                continue;
+            }
+            if let ast::ProfilePropKind::Exaggeration(e) = &prop.kind {
+                exaggeration = Some(e);
                 continue;
             }
             if let Some(first) = first {
@@ -503,6 +509,7 @@ impl Cx {
             kind = match &prop.kind {
                 ast::ProfilePropKind::Elevation(z) => self.elevation(z, bounds),
                 ast::ProfilePropKind::Section(a, b) => self.section(a, b, prop.span, bounds),
+                ast::ProfilePropKind::Exaggeration(_) => None,
             };
         }
         if first.is_none() {
@@ -512,10 +519,39 @@ impl Cx {
                     .with_help("add `elevation 135;` for a plan or `section (x0, y0) to (x1, y1);` for a vertical section"),
             );
         }
+        let kind = kind?;
+        let exaggeration = match exaggeration {
+            Some(e) => self.exaggeration(e, &kind)?,
+            None => 1.0,
+        };
         Some(Profile {
             name: block.name.name.clone(),
-            kind: kind?,
+            kind,
+            exaggeration,
         })
+    }
+
+    /// `exaggeration e;`: within [`EXAGGERATION_RANGE`], on a vertical section.
+    fn exaggeration(&mut self, e: &ast::Number, kind: &ProfileKind) -> Option<f64> {
+        if matches!(kind, ProfileKind::Elevation(_)) {
+            self.push(
+                Diagnostic::error(codes::EXAGGERATION, "a plan has no vertical exaggeration")
+                    .primary(e.span, "exaggeration on a plan")
+                    .with_help(
+                        "exaggeration stretches the elevation axis of a `section`; remove it here",
+                    ),
+            );
+            return None;
+        }
+        if !EXAGGERATION_RANGE.contains(&e.value) {
+            self.push(
+                Diagnostic::error(codes::EXAGGERATION, "vertical exaggeration out of range")
+                    .primary(e.span, format!("{} is not within 0.1 to 50", e.text))
+                    .with_help("`exaggeration 2;` draws elevations twice the horizontal scale"),
+            );
+            return None;
+        }
+        Some(e.value)
     }
 
     fn elevation(&mut self, z: &ast::Number, bounds: Option<Aabb>) -> Option<ProfileKind> {

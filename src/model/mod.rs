@@ -30,6 +30,10 @@ pub const MAX_TOTAL_SAMPLES: u64 = 1 << 26;
 /// any survey that feeds a fault model.
 pub const RESOLUTION_RANGE: std::ops::RangeInclusive<u64> = 2..=4096;
 
+/// Vertical exaggeration of a section's drawing: from a tenth (a compressed
+/// overview) to 50 times (thin sedimentary sections).
+pub const EXAGGERATION_RANGE: std::ops::RangeInclusive<f64> = 0.1..=50.0;
+
 /// Largest magnitude of a coordinate: world coordinates (UTM northings ~1e7)
 /// fit with room to spare, and anything larger is a typo that would ruin f32
 /// output precision.
@@ -205,6 +209,9 @@ pub enum ProfileKind {
 pub struct Profile {
     pub name: String,
     pub kind: ProfileKind,
+    /// How many times the vertical scale of a vertical section's drawing is
+    /// the horizontal one (`exaggeration`; 1 for a plan, or when not given).
+    pub exaggeration: f64,
 }
 
 /// The checked model.

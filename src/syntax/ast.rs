@@ -299,4 +299,6 @@ pub enum ProfilePropKind {
     Elevation(Number),
     /// `section (x0, y0) to (x1, y1);`
     Section(Point2, Point2),
+    /// `exaggeration 2;` (vertical sections only)
+    Exaggeration(Number),
 }

@@ -36,7 +36,7 @@ const MODEL_PROPS: &[&str] = &[
     "tolerance",
     "origin",
 ];
-const PROFILE_PROPS: &[&str] = &["elevation", "section"];
+const PROFILE_PROPS: &[&str] = &["elevation", "section", "exaggeration"];
 const VERBS: &[&str] = &["cuts", "abuts", "after"];
 
 /// The tokens around an error position.

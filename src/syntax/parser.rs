@@ -458,6 +458,8 @@ impl Cx {
             let mut parts = stmt.into_inner();
             let kind = if rule == Rule::elevation_stmt {
                 ProfilePropKind::Elevation(self.number(take(&mut parts, Rule::number, span)?))
+            } else if rule == Rule::exaggeration_stmt {
+                ProfilePropKind::Exaggeration(self.number(take(&mut parts, Rule::number, span)?))
             } else {
                 let a = self.point2(take(&mut parts, Rule::point2, span)?)?;
                 let b = self.point2(take(&mut parts, Rule::point2, span)?)?;

@@ -95,8 +95,9 @@ impl Rect {
 pub(super) struct View {
     pub umin: f64,
     pub vmax: f64,
-    /// mm per model unit.
+    /// mm per model unit, along the frame and (`kv`) up it.
     pub k: f64,
+    pub kv: f64,
     pub ox: f64,
     pub oy: f64,
     pub tol: f64,
@@ -107,7 +108,7 @@ impl View {
         let (u, v) = (snap(p[0], self.tol), snap(p[1], self.tol));
         [
             round2(self.ox + (u - self.umin) * self.k),
-            round2(self.oy + (self.vmax - v) * self.k),
+            round2(self.oy + (self.vmax - v) * self.kv),
         ]
     }
 }
@@ -122,6 +123,8 @@ pub(super) struct Page<'a> {
     pub scale: f64,
     /// mm per model unit.
     pub k: f64,
+    /// The vertical exaggeration: 1 on a plan and on a true-scale section.
+    pub exaggeration: f64,
     /// The frame's width and height on paper.
     pub fw: f64,
     pub fh: f64,
@@ -138,8 +141,14 @@ pub(super) struct Page<'a> {
 }
 
 impl<'a> Page<'a> {
-    /// The frame of `plane` through the model's bounds, at the options' scale.
-    pub fn new(source: &Source<'a>, plane: SectionPlane, options: &SvgOptions) -> Page<'a> {
+    /// The frame of `plane` through the model's bounds, at the options' scale,
+    /// the vertical axis of a section stretched by `exaggeration`.
+    pub fn new(
+        source: &Source<'a>,
+        plane: SectionPlane,
+        exaggeration: f64,
+        options: &SvgOptions,
+    ) -> Page<'a> {
         let (lo, hi) = source.bounds;
         let (mut umin, mut umax, mut vmin, mut vmax) = match plane {
             SectionPlane::Elevation(_) => (lo[0], hi[0], lo[1], hi[1]),
@@ -164,8 +173,15 @@ impl<'a> Page<'a> {
             _ => default_scale(umax - umin, mpu, width_mm),
         };
         let k = mpu / scale;
+        let exaggeration = match plane {
+            SectionPlane::Vertical { .. } if exaggeration > 0.0 && exaggeration.is_finite() => {
+                exaggeration
+            }
+            _ => 1.0,
+        };
+        let kv = k * exaggeration;
         let fw = round2((umax - umin) * k);
-        let fh = round2((vmax - vmin) * k);
+        let fh = round2((vmax - vmin) * kv);
         let tol = source.tolerance;
 
         // Ticks, and the left margin their labels need.
@@ -176,7 +192,7 @@ impl<'a> Page<'a> {
                 .map(|&v| text_width(&num_model(v, xdec(s)), FONT_TICK))
                 .fold(0.0, f64::max)
         });
-        let ystep = tick_step(vmax - vmin, k, 8.0, |_| FONT_TICK);
+        let ystep = tick_step(vmax - vmin, kv, 8.0, |_| FONT_TICK);
         let xticks = ticks(umin, umax, xstep);
         let yticks = ticks(vmin, vmax, ystep);
         let ylabels: Vec<String> = yticks
@@ -199,6 +215,7 @@ impl<'a> Page<'a> {
             umin,
             vmax,
             k,
+            kv,
             ox,
             oy,
             tol,
@@ -210,6 +227,7 @@ impl<'a> Page<'a> {
             vmax,
             scale,
             k,
+            exaggeration,
             fw,
             fh,
             tol,

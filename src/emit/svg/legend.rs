@@ -1,5 +1,5 @@
 //! The legend in the right column: a swatch in the fault's colour (a line for
-//! an open surface) and its name, one row per fault the profile shows, in
+//! an open surface), its name and its label (in grey), one row per fault the profile shows, in
 //! construction order; in columns when one would be taller than the drawing.
 
 use std::fmt::Write;
@@ -7,7 +7,7 @@ use std::fmt::Write;
 use super::labels::text_width;
 use super::layout::{round2, Page, PaperPart, FONT_LEGEND};
 use super::writing::{darker, esc, hex, num};
-use super::Source;
+use super::{Source, SourceFault};
 
 /// Where the legend sits and how much room it takes.
 pub(super) struct Legend {
@@ -21,6 +21,17 @@ pub(super) struct Legend {
     /// Rows per column, and the width of a column.
     rows: usize,
     column: f64,
+}
+
+/// Between a fault's name and its label in a row.
+const LABEL_GAP: &str = " – ";
+
+/// A row's text: the fault's name, then its label if it has one.
+fn row_text(fault: &SourceFault) -> String {
+    match fault.label {
+        Some(label) => format!("{}{LABEL_GAP}{label}", fault.name),
+        None => fault.name.to_string(),
+    }
 }
 
 /// Height of a row and gap between columns, in mm.
@@ -38,7 +49,7 @@ impl Legend {
         let x = round2(page.frame.x1 + 10.0);
         let column = shown
             .iter()
-            .map(|&f| 8.0 + text_width(source.faults[f].name, FONT_LEGEND))
+            .map(|&f| 8.0 + text_width(&row_text(&source.faults[f]), FONT_LEGEND))
             .fold(text_width("Faults", FONT_LEGEND + 0.5), f64::max);
         let top = page.oy + if page.is_plan() { 20.0 } else { 0.0 };
         // The drawing ends below the scale bar.
@@ -99,9 +110,12 @@ impl Legend {
                     hex(darker(color, 0.6))
                 );
             }
+            let label = fault.label.map_or_else(String::new, |l| {
+                format!(r##"<tspan fill="#555555">{LABEL_GAP}{}</tspan>"##, esc(l))
+            });
             let _ = writeln!(
                 w,
-                r##"<text data-fault="{fe}" x="{}" y="{}" fill="#000000">{fe}</text>"##,
+                r##"<text data-fault="{fe}" x="{}" y="{}" fill="#000000">{fe}{label}</text>"##,
                 num(rx + 7.0),
                 num(y + 2.6)
             );

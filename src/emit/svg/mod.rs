@@ -7,7 +7,9 @@
 //!   1:N of the model's units (`m`, or `ft`). By default N is the smallest
 //!   "nice" scale (1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten)
 //!   at which the frame is at most [`DEFAULT_WIDTH_MM`] wide; [`SvgOptions::scale`]
-//!   sets N. Vertical sections are not exaggerated.
+//!   sets N. A vertical section's elevations are drawn `exaggeration` times
+//!   larger (the profile's `exaggeration`, 1 by default): the subtitle, the
+//!   scale text and the elevation axis's caption say so.
 //! - **the frame** is the model's bounds: x by y for a plan (north, +y, up),
 //!   distance 0..length along the line by the bounds' z range for a vertical
 //!   section (elevation up, `from` on the left). Coordinate ticks at round
@@ -33,9 +35,11 @@
 //!   nothing else of the neighbour. Candidates, lines and fills are found
 //!   through a grid over the paper, so the time grows about linearly with
 //!   the faults a profile shows.
+//! - **hanging-wall ticks**: where a fault cuts another, a short tick on its
+//!   trace towards its hanging wall ([`ticks`]).
 //! - **the legend** lists the faults the profile shows, in construction
-//!   order: a swatch in the fault's colour (a line for an open surface) and
-//!   its name; when the list is longer than the drawing is tall, it continues
+//!   order: a swatch in the fault's colour (a line for an open surface), its
+//!   name and, in grey, its label; when the list is longer than the drawing is tall, it continues
 //!   in further columns.
 //! - a **title** (the profile's name) and a line saying the plane (elevation,
 //!   or the line's ends, length and grid azimuth), the scale, the model's name
@@ -53,9 +57,13 @@ mod grid;
 mod labels;
 mod layout;
 mod legend;
+mod ticks;
 mod writing;
 
-use crate::construct::network::Network;
+use std::collections::BTreeMap;
+
+use crate::construct::network::{Applied, Network};
+use crate::geometry::cut::Side;
 use crate::geometry::section::{ProfileSpec, Section};
 use crate::model::{FaultId, PerFault, Units};
 
@@ -98,7 +106,7 @@ pub fn profile_svg_of(
     options: &SvgOptions,
 ) -> String {
     let source = Source::of(network);
-    let page = layout::Page::new(&source, profile.kind, options);
+    let page = layout::Page::new(&source, profile.kind, profile.exaggeration, options);
     let parts = layout::paper_parts(sections, &page.view);
     let labels = labels::place_labels(&source, &parts, &page.frame);
     let legend = legend::Legend::new(&page, &source, &parts);
@@ -109,6 +117,7 @@ pub fn profile_svg_of(
     let mut s = String::new();
     writing::header(&mut s, &page, &profile.name, width, height);
     writing::sections(&mut s, &source, &parts);
+    ticks::write(&mut s, &ticks::hanging_wall_ticks(&source, &parts));
     writing::frame(&mut s, &page);
     writing::axes(&mut s, &page);
     writing::labels(&mut s, &labels);
@@ -135,11 +144,23 @@ pub(crate) struct Source<'a> {
     pub faults: Vec<SourceFault<'a>>,
     /// In the network's part order.
     pub parts: Vec<SourcePart<'a>>,
+    /// The network's cuts, in relation order.
+    pub cuts: Vec<SourceCut>,
 }
 
-/// A fault as drawn: its name and its parts, in part order.
+/// A cut as drawn: the younger and the older fault (indices in
+/// [`Source::faults`]) and the parts of the older one that lie in the
+/// younger one's hanging wall.
+pub(crate) struct SourceCut {
+    pub younger: usize,
+    pub older: usize,
+    pub hanging: Vec<usize>,
+}
+
+/// A fault as drawn: its name, its label and its parts, in part order.
 pub(crate) struct SourceFault<'a> {
     pub name: &'a str,
+    pub label: Option<&'a str>,
     pub parts: Vec<usize>,
 }
 
@@ -161,6 +182,7 @@ impl<'a> Source<'a> {
             *index[id].get_or_insert_with(|| {
                 faults.push(SourceFault {
                     name: network.fault_name(id),
+                    label: network.faults[id].label.as_deref(),
                     parts: Vec::new(),
                 });
                 faults.len() - 1
@@ -180,6 +202,31 @@ impl<'a> Source<'a> {
                 body: p.thickness > 0.0,
             });
         }
+        // (older, younger) -> the older fault's parts in the younger's
+        // hanging wall, in part order.
+        let mut in_hanging_wall: BTreeMap<(FaultId, FaultId), Vec<usize>> = BTreeMap::new();
+        for (i, p) in network.parts.iter().enumerate() {
+            for &(younger, side) in &p.sides {
+                if side == Side::Hanging {
+                    in_hanging_wall
+                        .entry((p.fault, younger))
+                        .or_default()
+                        .push(i);
+                }
+            }
+        }
+        let cuts = network
+            .relations
+            .iter()
+            .filter(|r| matches!(r.kind, Applied::Cuts { .. }))
+            .filter_map(|r| {
+                Some(SourceCut {
+                    younger: index[r.younger]?,
+                    older: index[r.older]?,
+                    hanging: in_hanging_wall.remove(&(r.older, r.younger))?,
+                })
+            })
+            .collect();
         Source {
             name: info.name.as_deref(),
             crs: info.crs.as_deref(),
@@ -188,6 +235,7 @@ impl<'a> Source<'a> {
             tolerance: info.tolerance,
             faults,
             parts,
+            cuts,
         }
     }
 }

@@ -265,6 +265,14 @@ pub(super) fn axes(w: &mut String, page: &Page) {
         SectionPlane::Vertical { .. } => ("distance", "z"),
     };
     let uesc = esc(page.units);
+    let yunits = if page.exaggeration == 1.0 {
+        uesc.clone()
+    } else {
+        format!(
+            "{uesc}, {}\u{d7} exaggerated",
+            scale_text(page.exaggeration)
+        )
+    };
     let _ = writeln!(
         w,
         r##"<text class="axis" x="{}" y="{}" font-size="{}" fill="#000000" text-anchor="middle">{xcap} ({uesc})</text>"##,
@@ -276,7 +284,7 @@ pub(super) fn axes(w: &mut String, page: &Page) {
     let ycy = page.oy + page.fh / 2.0;
     let _ = writeln!(
         w,
-        r##"<text class="axis" x="{}" y="{}" font-size="{}" fill="#000000" text-anchor="middle" transform="rotate(-90 {} {})">{ycap} ({uesc})</text>"##,
+        r##"<text class="axis" x="{}" y="{}" font-size="{}" fill="#000000" text-anchor="middle" transform="rotate(-90 {} {})">{ycap} ({yunits})</text>"##,
         num(ycx),
         num(ycy),
         num(FONT_SUB),
@@ -372,13 +380,27 @@ pub(super) fn scale_bar(w: &mut String, page: &Page) {
     }
     let _ = writeln!(
         w,
-        r##"<text x="{}" y="{}" font-size="{}" fill="#000000">1:{}</text>"##,
+        r##"<text x="{}" y="{}" font-size="{}" fill="#000000">{}</text>"##,
         num(bx + bar + 6.0 + end_w / 2.0),
         num(by + 1.5),
         num(FONT_SUB),
-        scale_text(page.scale)
+        esc(&scales(page))
     );
     let _ = writeln!(w, "</g>");
+}
+
+/// `1:N`, or on an exaggerated section the horizontal and vertical scales.
+fn scales(page: &Page) -> String {
+    if page.exaggeration == 1.0 {
+        format!("1:{}", scale_text(page.scale))
+    } else {
+        format!(
+            "H 1:{}, V 1:{} (vertical exaggeration {}\u{d7})",
+            scale_text(page.scale),
+            scale_text(page.scale / page.exaggeration),
+            scale_text(page.exaggeration)
+        )
+    }
 }
 
 /// A north arrow (grid north, +y) at the top of the right column at `rx`.
@@ -446,7 +468,7 @@ pub(super) fn title(w: &mut String, page: &Page, name: &str, source: &Source) {
             )
         }
     }];
-    sub.push(format!("scale 1:{}", scale_text(page.scale)));
+    sub.push(format!("scale {}", scales(page)));
     if let Some(name) = source.name {
         sub.push(format!("model {name}"));
     }

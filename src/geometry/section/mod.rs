@@ -92,6 +92,20 @@ impl SectionPlane {
 pub struct ProfileSpec {
     pub name: String,
     pub kind: SectionPlane,
+    /// Vertical scale over horizontal scale of the drawing (1: true scale);
+    /// above 1 only on vertical sections.
+    pub exaggeration: f64,
+}
+
+impl ProfileSpec {
+    /// A profile drawn at true scale.
+    pub fn new(name: impl Into<String>, kind: SectionPlane) -> ProfileSpec {
+        ProfileSpec {
+            name: name.into(),
+            kind,
+            exaggeration: 1.0,
+        }
+    }
 }
 
 /// What a mesh is: a closed body, cut into polygons, or an open surface, cut
