@@ -14,7 +14,7 @@ use super::layout::{round2, PaperPart, Pt};
 use super::Source;
 
 /// Length of a tick on paper, in mm.
-pub(super) const TICK_MM: f64 = 1.6;
+pub(super) const TICK_MM: f64 = 2.0;
 /// Farthest a hanging-wall part may be drawn from the trace, in mm.
 const REACH: f64 = 3.0;
 /// Points of the hanging-wall parts considered, at most (evenly spaced), so
@@ -148,7 +148,7 @@ pub(super) fn write(w: &mut String, ticks: &[Tick]) {
     }
     let _ = writeln!(
         w,
-        r#"<g class="hanging-wall" fill="none" stroke-width="0.35" stroke-linecap="round" clip-path="url(#frame-clip)">"#
+        r#"<g class="hanging-wall" fill="none" stroke-width="0.4" stroke-linecap="round" clip-path="url(#frame-clip)">"#
     );
     for t in ticks {
         let _ = writeln!(
