@@ -365,10 +365,13 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             return FAILED;
         }
     };
+    let written: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    // Read before the new manifest replaces the old one.
+    let stale = super::stale::stale_outputs(opts.out_dir, &stem, &written);
     let code = if opts.check {
         drop(progress);
         let inputs = changed_inputs(opts.out_dir, &files, &checked.inputs);
-        let outputs = compare(r, opts.out_dir, &files);
+        let outputs = compare(r, opts.out_dir, &files).max(report_stale(&stale));
         if outputs == OK && !inputs {
             OK
         } else {
@@ -388,10 +391,11 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
                 for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
                     eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
                 }
+                let code = remove_stale(r, &stale);
                 if opts.open {
                     open_page(r, &opts.out_dir.join(format!("{stem}.html")));
                 }
-                OK
+                code
             }
             Err(e) => {
                 r.failure(&format!("cannot write to {}: {e}", opts.out_dir.display()));
@@ -504,6 +508,39 @@ fn changed_inputs(
         }
     }
     changed
+}
+
+/// `build --check`: the previous build's outputs that this one no longer
+/// writes, one `stale:` line each; exit 1 if there are any.
+fn report_stale(stale: &[std::path::PathBuf]) -> u8 {
+    for path in stale {
+        println!("stale: {}", path.display());
+    }
+    if stale.is_empty() {
+        OK
+    } else {
+        FAILED
+    }
+}
+
+/// After a successful write: removes the previous build's outputs that this
+/// one no longer writes (see [`super::stale`]).
+fn remove_stale(r: &Reporter, stale: &[std::path::PathBuf]) -> u8 {
+    for path in stale {
+        match std::fs::remove_file(path) {
+            Ok(()) => {
+                if !r.quiet() {
+                    eprintln!("removed {} (no longer an output)", path.display());
+                }
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                r.failure(&format!("cannot remove {}: {e}", path.display()));
+                return USAGE;
+            }
+        }
+    }
+    OK
 }
 
 /// `build --check`: which outputs are missing or differ from what is on disk.

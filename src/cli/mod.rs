@@ -7,6 +7,7 @@ mod commands;
 mod memory;
 mod progress;
 mod report;
+mod stale;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

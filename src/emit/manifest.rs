@@ -103,6 +103,9 @@ struct FitEntry {
 struct PartEntry<'a> {
     name: &'a str,
     fault: &'a str,
+    /// The fault's `label`, when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    label: Option<&'a str>,
     /// The side of each fault that cut it, in construction order.
     sides: Vec<String>,
     triangles: usize,
@@ -163,7 +166,8 @@ struct MeasurementEntry {
 #[derive(Serialize)]
 struct ProfileEntry {
     name: String,
-    /// `elevation 135` or `section (x0, y0) to (x1, y1)`.
+    /// `elevation 135` or `section (x0, y0) to (x1, y1)`, then
+    /// `; exaggeration 2` for a section drawn with one.
     plane: String,
     faults: Vec<ProfileFault>,
 }
@@ -199,6 +203,7 @@ pub fn manifest(
             PartEntry {
                 name: &p.name,
                 fault: network.fault_name(p.fault),
+                label: network.faults[p.fault].label.as_deref(),
                 sides: network.side_names(p),
                 triangles: p.mesh.triangles.len(),
                 vertices: p.mesh.positions.len(),
@@ -388,7 +393,7 @@ fn profile_entry(
     sections: &[Section],
     r: &Rounder,
 ) -> ProfileEntry {
-    let plane = match &p.kind {
+    let mut plane = match &p.kind {
         SectionPlane::Elevation(z) => format!("elevation {}", r.round(*z)),
         SectionPlane::Vertical { from, to } => format!(
             "section ({}, {}) to ({}, {})",
@@ -398,6 +403,9 @@ fn profile_entry(
             r.round(to[1])
         ),
     };
+    if p.exaggeration != 1.0 {
+        plane.push_str(&format!("; exaggeration {}", p.exaggeration));
+    }
     let mut faults: Vec<ProfileFault> = Vec::new();
     for &fault in &network.order {
         let (mut polygons, mut polylines) = (0, 0);
@@ -464,4 +472,21 @@ impl Rounder {
     pub fn point(&self, p: [f64; 3]) -> [f64; 3] {
         p.map(|c| self.round(c))
     }
+}
+
+/// The file names a manifest lists under `files` (the outputs its build
+/// wrote besides itself), in its order; `None` if `text` is not a manifest.
+/// What a later build in the same directory reads to find the outputs it no
+/// longer writes.
+pub fn listed_files(text: &str) -> Option<Vec<String>> {
+    #[derive(serde::Deserialize)]
+    struct Listed {
+        files: Vec<Listing>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Listing {
+        name: String,
+    }
+    let listed: Listed = ron::from_str(text).ok()?;
+    Some(listed.files.into_iter().map(|f| f.name).collect())
 }
