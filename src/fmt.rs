@@ -52,6 +52,7 @@ pub fn format(file: &File, source: &str) -> String {
             Item::Fault(f) => w.fault(f),
             Item::Relation(r) => w.relation(r),
             Item::Profile(p) => w.profile(p),
+            Item::Excavation(e) => w.excavation(e),
         }
         prev = Some(item);
     }
@@ -533,6 +534,60 @@ impl Writer<'_> {
             self.raw(" ");
             arg(self);
             self.tok(";", Span::new(s.end.saturating_sub(1), s.end));
+        }
+    }
+
+    /// `excavation NAME {` / `tunnel NAME {`, one statement per line, an
+    /// axis one point per line.
+    fn excavation(&mut self, e: &ExcavationBlock) {
+        self.begin(e.keyword.start);
+        self.tok(e.kind.text(), e.keyword);
+        self.raw(" ");
+        self.ident(&e.name);
+        self.block(e.name.span.end, e.span, e.props.is_empty(), |w| {
+            for p in &e.props {
+                w.excavation_prop(p);
+            }
+        });
+    }
+
+    fn excavation_prop(&mut self, p: &ExcavationProp) {
+        let s = p.span;
+        match &p.kind {
+            ExcavationPropKind::Label(l) => self.simple("label", s, |w| w.string(l)),
+            ExcavationPropKind::Color(c) => self.simple("color", s, |w| w.string(c)),
+            ExcavationPropKind::Box {
+                centre,
+                size,
+                azimuth,
+            } => self.simple("box", s, |w| {
+                w.point3(centre);
+                w.raw(" size ");
+                w.point3(size);
+                if let Some(a) = azimuth {
+                    w.raw(" azimuth ");
+                    w.number(a);
+                }
+            }),
+            ExcavationPropKind::Section(shape) => self.simple("section", s, |w| {
+                w.raw(shape.keyword());
+                w.raw(" ");
+                match shape {
+                    ShapeLit::Circle(d) => w.number(d),
+                    ShapeLit::Horseshoe(p) | ShapeLit::Rectangle(p) => w.pair(p),
+                }
+            }),
+            ExcavationPropKind::Axis { points, keyword } => {
+                self.begin(keyword.start);
+                self.tok("axis", *keyword);
+                self.block(keyword.end, s, points.is_empty(), |w| {
+                    for q in points {
+                        w.begin(q.span.start);
+                        w.point3(q);
+                        w.end(q.span.end);
+                    }
+                });
+            }
         }
     }
 

@@ -59,6 +59,19 @@ pub const NUMBER_RANGE: &str = "E0312";
 /// `--max-memory` limit ([`crate::check::budget`]).
 pub const MEMORY_BUDGET: &str = "E0313";
 
+/// An excavation size, tunnel width, height or diameter that is not above
+/// zero, or a horseshoe lower than half its width.
+pub const EXCAVATION_SIZE: &str = "E0330";
+/// A tunnel axis of fewer than two points, with a point repeated, or that
+/// turns back on itself.
+pub const AXIS_POINTS: &str = "E0331";
+/// An excavation without its `box`, or a tunnel without `axis` or `section`.
+pub const EXCAVATION_INCOMPLETE: &str = "E0332";
+/// An excavation or tunnel that lies wholly outside the bounds.
+pub const EXCAVATION_OUTSIDE: &str = "W0330";
+/// Two excavations (or tunnels) with the same name.
+pub const DUPLICATE_EXCAVATION: &str = "E0230";
+
 /// A fault with neither `control` nor `through`.
 pub const NO_NET: &str = "E0401";
 /// A fault with both `control` and `through`.
@@ -172,6 +185,11 @@ pub const ALL: &[(&str, &str)] = &[
     ),
     (NUMBER_RANGE, "number out of range"),
     (MEMORY_BUDGET, "the build would need too much memory"),
+    (EXCAVATION_SIZE, "excavation size not above zero"),
+    (AXIS_POINTS, "tunnel axis too short, repeated or folded"),
+    (EXCAVATION_INCOMPLETE, "excavation without box, axis or section"),
+    (EXCAVATION_OUTSIDE, "excavation outside the bounds"),
+    (DUPLICATE_EXCAVATION, "duplicate excavation name"),
     (NO_NET, "fault without control or through"),
     (BOTH_NETS, "fault with both control and through"),
     (RAGGED_NET, "rows of different lengths"),

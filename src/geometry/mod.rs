@@ -34,6 +34,7 @@ pub mod body;
 pub mod bvh;
 pub mod clip;
 pub mod cut;
+pub mod excavation;
 pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;

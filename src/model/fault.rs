@@ -117,7 +117,7 @@ fn thickness(cx: &mut Cx, n: &ast::Number) -> f64 {
     v
 }
 
-fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
+pub(super) fn color(cx: &mut Cx, s: &ast::StrLit) -> Option<Rgb> {
     let c = Rgb::parse(&s.value);
     if c.is_none() {
         cx.push(

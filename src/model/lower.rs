@@ -49,17 +49,20 @@ pub fn lower_with(
     let relations = cx.relations(file, &names, &faults);
     let bounds = frame.bounds.or_else(|| net_bounds(&faults));
     let profiles = cx.profiles(file, bounds);
+    let excavations = super::excavation::lower_excavations(&mut cx, file, bounds);
     cx.sample_cap(file, &faults);
     let spans = SourceMap {
         faults: faults.iter().map(|(_, s)| *s).collect(),
         relations: relations.iter().map(|(_, s)| *s).collect(),
         profiles: profiles.iter().map(|(_, s)| *s).collect(),
+        excavations: excavations.iter().map(|(_, s)| *s).collect(),
     };
     let model = Model {
         frame,
         faults: faults.into_iter().map(|(f, _)| f).collect(),
         relations: relations.into_iter().map(|(r, _)| r).collect(),
         profiles: profiles.into_iter().map(|(p, _)| p).collect(),
+        excavations: excavations.into_iter().map(|(e, _)| e).collect(),
     };
     let mut inputs = std::mem::take(&mut cx.inputs);
     inputs.files.sort_by(|a, b| a.path.cmp(&b.path));

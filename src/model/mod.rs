@@ -8,6 +8,7 @@
 
 mod color;
 pub mod data;
+pub mod excavation;
 mod fault;
 mod ids;
 pub mod lower;
@@ -16,6 +17,7 @@ pub mod lower;
 pub use crate::geometry::cut::Side;
 pub use color::Rgb;
 pub use data::Inputs;
+pub use excavation::{Excavation, ExcavationKind};
 pub use ids::{FaultId, PerFault, RelationId};
 pub use lower::lower;
 
@@ -217,6 +219,8 @@ pub struct Model {
     pub relations: Vec<Relation>,
     /// Sorted by name.
     pub profiles: Vec<Profile>,
+    /// Caverns and tunnels, sorted by name.
+    pub excavations: Vec<Excavation>,
 }
 
 impl Model {
@@ -259,4 +263,6 @@ pub struct SourceMap {
     pub relations: Vec<Span>,
     /// The name span of each profile, in `Model::profiles` order.
     pub profiles: Vec<Span>,
+    /// The name span of each excavation, in `Model::excavations` order.
+    pub excavations: Vec<Span>,
 }

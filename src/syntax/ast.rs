@@ -85,6 +85,8 @@ pub enum Item {
     Fault(FaultBlock),
     Relation(Relation),
     Profile(ProfileBlock),
+    /// `excavation NAME { box ...; }` or `tunnel NAME { axis {..} section ..; }`.
+    Excavation(ExcavationBlock),
 }
 
 impl Item {
@@ -94,6 +96,7 @@ impl Item {
             Item::Fault(f) => f.span,
             Item::Relation(r) => r.span,
             Item::Profile(p) => p.span,
+            Item::Excavation(e) => e.span,
         }
     }
 }
@@ -299,4 +302,80 @@ pub enum ProfilePropKind {
     Elevation(Number),
     /// `section (x0, y0) to (x1, y1);`
     Section(Point2, Point2),
+}
+
+/// Which keyword opened an excavation block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExcavationKeyword {
+    /// `excavation`: a box-shaped cavern.
+    Excavation,
+    /// `tunnel`: a section swept along an axis.
+    Tunnel,
+}
+
+impl ExcavationKeyword {
+    pub fn text(self) -> &'static str {
+        match self {
+            ExcavationKeyword::Excavation => "excavation",
+            ExcavationKeyword::Tunnel => "tunnel",
+        }
+    }
+}
+
+/// `excavation NAME { ... }` or `tunnel NAME { ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExcavationBlock {
+    pub kind: ExcavationKeyword,
+    pub name: Ident,
+    pub props: Vec<ExcavationProp>,
+    pub keyword: Span,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExcavationProp {
+    pub kind: ExcavationPropKind,
+    /// The whole statement.
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExcavationPropKind {
+    /// `box (x, y, z) size (length, width, height) azimuth a;`
+    Box {
+        centre: Point3,
+        size: Point3,
+        azimuth: Option<Number>,
+    },
+    /// `axis { (x, y, z) ... }`
+    Axis {
+        points: Vec<Point3>,
+        /// The `axis` keyword.
+        keyword: Span,
+    },
+    /// `section circle 6;`, `section horseshoe 8 x 9;`, `section rectangle 8 x 9;`
+    Section(ShapeLit),
+    Label(StrLit),
+    Color(StrLit),
+}
+
+/// A tunnel's cross-section as written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShapeLit {
+    /// `circle D`: the diameter.
+    Circle(Number),
+    /// `horseshoe W x H`
+    Horseshoe(Pair),
+    /// `rectangle W x H`
+    Rectangle(Pair),
+}
+
+impl ShapeLit {
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            ShapeLit::Circle(_) => "circle",
+            ShapeLit::Horseshoe(_) => "horseshoe",
+            ShapeLit::Rectangle(_) => "rectangle",
+        }
+    }
 }

@@ -37,6 +37,9 @@ const MODEL_PROPS: &[&str] = &[
     "origin",
 ];
 const PROFILE_PROPS: &[&str] = &["elevation", "section"];
+const EXCAVATION_PROPS: &[&str] = &["box", "label", "color"];
+const TUNNEL_PROPS: &[&str] = &["axis", "section", "label", "color"];
+const SHAPES: &[&str] = &["circle", "horseshoe", "rectangle"];
 const VERBS: &[&str] = &["cuts", "abuts", "after"];
 
 /// The tokens around an error position.
@@ -289,7 +292,10 @@ fn is_item_start(a: &Around, i: usize) -> bool {
         return false;
     }
     let text = t.text(a.source);
-    if matches!(text, "model" | "fault" | "profile") {
+    if matches!(
+        text,
+        "model" | "fault" | "profile" | "excavation" | "tunnel"
+    ) {
         return true;
     }
     let next = (i + 1..a.toks.len()).find(|&j| !a.toks[j].is_comment());
@@ -367,11 +373,16 @@ fn rule_words(r: Rule) -> Vec<String> {
         Rule::net_row => "a row of points".to_string(),
         Rule::point_set => "a block of points `{ (x, y, z) ... }`".to_string(),
         Rule::item | Rule::next_item => {
-            "an item (`model`, `fault`, `profile`, or a relation such as `f2 cuts f1;`)".to_string()
+            "an item (`model`, `fault`, `profile`, `excavation`, `tunnel`, or a relation such as `f2 cuts f1;`)".to_string()
         }
         Rule::model_prop => format!("a model property ({})", list(MODEL_PROPS)),
         Rule::fault_prop => format!("a fault property ({})", list(FAULT_PROPS)),
         Rule::profile_prop => format!("a profile property ({})", list(PROFILE_PROPS)),
+        Rule::excavation_prop => format!("an excavation property ({})", list(EXCAVATION_PROPS)),
+        Rule::tunnel_prop => format!("a tunnel property ({})", list(TUNNEL_PROPS)),
+        Rule::shape => format!("a section shape ({})", list(SHAPES)),
+        Rule::axis_points => "a block of points `{ (x, y, z) ... }`".to_string(),
+        Rule::azimuth | Rule::kw_azimuth => code("azimuth"),
         Rule::cut_mode => return vec![code("small"), code("large")],
         Rule::knot_dir => "`u` or `v`".to_string(),
         Rule::weight | Rule::kw_w => "a weight `w`".to_string(),
@@ -396,6 +407,7 @@ fn keyword(r: Rule) -> Option<&'static str> {
         Rule::kw_after => "after",
         Rule::kw_small => "small",
         Rule::kw_large => "large",
+        Rule::kw_size => "size",
         _ => return None,
     })
 }
@@ -430,7 +442,10 @@ fn suggestion(a: &Around, positives: &[Rule]) -> Option<&'static str> {
             Rule::fault_prop => candidates.extend(FAULT_PROPS),
             Rule::model_prop => candidates.extend(MODEL_PROPS),
             Rule::profile_prop => candidates.extend(PROFILE_PROPS),
-            Rule::item => candidates.extend(["model", "fault", "profile"]),
+            Rule::excavation_prop => candidates.extend(EXCAVATION_PROPS),
+            Rule::tunnel_prop => candidates.extend(TUNNEL_PROPS),
+            Rule::shape => candidates.extend(SHAPES),
+            Rule::item => candidates.extend(["model", "fault", "profile", "excavation", "tunnel"]),
             Rule::cut_mode => candidates.extend(["small", "large"]),
             other => candidates.extend(keyword(*other)),
         }

@@ -171,6 +171,10 @@ impl Cx {
             Rule::fault_item => Item::Fault(self.fault(inner)?),
             Rule::profile_item => Item::Profile(self.profile(inner)?),
             Rule::relation => Item::Relation(self.relation(inner)?),
+            Rule::excavation_item => {
+                Item::Excavation(self.excavation(inner, ExcavationKeyword::Excavation)?)
+            }
+            Rule::tunnel_item => Item::Excavation(self.excavation(inner, ExcavationKeyword::Tunnel)?),
             _ => return Err(self.bug(&inner, "unknown item")),
         };
         Ok(Some((parsed, span.end)))
@@ -443,6 +447,87 @@ impl Cx {
             }
         }
         Ok(RelationKind::Cuts { mode, slip })
+    }
+
+    /// `excavation NAME { .. }` or `tunnel NAME { .. }`.
+    fn excavation(&mut self, p: Pair<'_, Rule>, kind: ExcavationKeyword) -> R<ExcavationBlock> {
+        let span = self.span(&p);
+        let mut it = p.into_inner();
+        let kw_rule = match kind {
+            ExcavationKeyword::Excavation => Rule::kw_excavation,
+            ExcavationKeyword::Tunnel => Rule::kw_tunnel,
+        };
+        let keyword = self.span(&take(&mut it, kw_rule, span)?);
+        let name = self.ident(take(&mut it, Rule::ident, span)?);
+        let mut props = Vec::new();
+        for c in it.filter(|c| matches!(c.as_rule(), Rule::excavation_prop | Rule::tunnel_prop)) {
+            props.push(self.excavation_prop(c)?);
+        }
+        Ok(ExcavationBlock {
+            kind,
+            name,
+            props,
+            keyword,
+            span,
+        })
+    }
+
+    fn excavation_prop(&mut self, p: Pair<'_, Rule>) -> R<ExcavationProp> {
+        let stmt = first(p, self.off_span())?;
+        let span = self.span(&stmt);
+        let rule = stmt.as_rule();
+        let mut it = stmt.into_inner();
+        let kind = match rule {
+            Rule::label_stmt => {
+                ExcavationPropKind::Label(self.string(take(&mut it, Rule::string, span)?))
+            }
+            Rule::color_stmt => {
+                ExcavationPropKind::Color(self.string(take(&mut it, Rule::string, span)?))
+            }
+            Rule::box_stmt => {
+                let centre = self.point3(take(&mut it, Rule::point3, span)?)?;
+                let size = self.point3(take(&mut it, Rule::point3, span)?)?;
+                let azimuth = match it.find(|c| c.as_rule() == Rule::azimuth) {
+                    Some(a) => Some(self.number(take(&mut a.into_inner(), Rule::number, span)?)),
+                    None => None,
+                };
+                ExcavationPropKind::Box {
+                    centre,
+                    size,
+                    azimuth,
+                }
+            }
+            Rule::axis_stmt => {
+                let keyword = self.span(&take(&mut it, Rule::kw_axis, span)?);
+                let body = take(&mut it, Rule::axis_points, span)?;
+                let mut points = Vec::new();
+                for q in body.into_inner().filter(|c| c.as_rule() == Rule::point3) {
+                    points.push(self.point3(q)?);
+                }
+                ExcavationPropKind::Axis { points, keyword }
+            }
+            Rule::shape_stmt => {
+                let shape = first(take(&mut it, Rule::shape, span)?, span)?;
+                let shape_rule = shape.as_rule();
+                let mut parts = shape.into_inner();
+                ExcavationPropKind::Section(match shape_rule {
+                    Rule::circle_shape => {
+                        ShapeLit::Circle(self.number(take(&mut parts, Rule::number, span)?))
+                    }
+                    Rule::horseshoe_shape => {
+                        ShapeLit::Horseshoe(self.pair(take(&mut parts, Rule::pair, span)?)?)
+                    }
+                    _ => ShapeLit::Rectangle(self.pair(take(&mut parts, Rule::pair, span)?)?),
+                })
+            }
+            _ => {
+                return Err(Bug {
+                    span,
+                    what: "unknown excavation property",
+                })
+            }
+        };
+        Ok(ExcavationProp { kind, span })
     }
 
     fn profile(&mut self, p: Pair<'_, Rule>) -> R<ProfileBlock> {
