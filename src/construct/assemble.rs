@@ -5,7 +5,8 @@
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
-    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part,
+    part_name, Applied, AppliedRelation, ExcavationInfo, FaultInfo, Measurement, ModelInfo,
+    Network, Part, EXCAVATION_COLOR,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
@@ -76,6 +77,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
             order: checked.plan.order.clone(),
             parts,
             relations,
+            excavations: excavations(checked),
         },
         profiles,
         warnings,
@@ -194,4 +196,24 @@ pub(super) fn attach_measurements(built: &mut Built, measured: Vec<(RelationId, 
             *measured = Some(m);
         }
     }
+}
+
+/// The model's excavations swept into solids (their axes were checked when
+/// lowered, so none fails here), by name.
+fn excavations(checked: &Checked) -> Vec<ExcavationInfo> {
+    checked
+        .model()
+        .excavations
+        .iter()
+        .filter_map(|e| {
+            let solid = crate::geometry::excavation::Solid::new(e.axis.clone(), e.outline).ok()?;
+            Some(ExcavationInfo {
+                name: e.name.clone(),
+                label: e.label.clone(),
+                kind: e.kind,
+                color: e.color.map_or(EXCAVATION_COLOR, Rgb::unit),
+                solid,
+            })
+        })
+        .collect()
 }

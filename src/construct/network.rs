@@ -3,8 +3,9 @@
 //! model types, and names only where an output writes them
 //! ([`Network::fault_name`], [`Part::name`]).
 
+use crate::geometry::excavation::Solid;
 use crate::geometry::mesh::TriMesh;
-use crate::model::{CutMode, FaultId, PerFault, Side, Units};
+use crate::model::{CutMode, ExcavationKind, FaultId, PerFault, Side, Units};
 
 /// Model-wide facts the outputs carry.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +46,21 @@ pub struct Part {
     pub thickness: f64,
     pub mesh: TriMesh,
 }
+
+/// A cavern or tunnel as the outputs draw and report it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExcavationInfo {
+    pub name: String,
+    pub label: Option<String>,
+    pub kind: ExcavationKind,
+    /// sRGB colour, 0..=1 per channel: its own, else [`EXCAVATION_COLOR`].
+    pub color: [f64; 3],
+    pub solid: Solid,
+}
+
+/// The colour of an excavation that gives none: near-black, as plans draw
+/// the outlines of openings, apart from every palette colour of the faults.
+pub const EXCAVATION_COLOR: [f64; 3] = [0.2, 0.2, 0.2];
 
 /// A relation as the construction applied it, indexed like the model's
 /// relations (by [`RelationId`](crate::model::RelationId)).
@@ -126,6 +142,8 @@ pub struct Network {
     pub parts: Vec<Part>,
     /// In the model's (younger, older) order.
     pub relations: Vec<AppliedRelation>,
+    /// Caverns and tunnels, by name.
+    pub excavations: Vec<ExcavationInfo>,
 }
 
 impl Network {
@@ -139,6 +157,7 @@ impl Network {
             order,
             parts: Vec::new(),
             relations: Vec::new(),
+            excavations: Vec::new(),
         }
     }
 

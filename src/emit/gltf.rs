@@ -14,6 +14,10 @@
 //!   keeps its node but gets no mesh, since glTF allows neither an empty
 //!   accessor nor a mesh without primitives; a network without parts is a root
 //!   node without children and no buffer at all.
+//! - **then one node per excavation** (cavern or tunnel), after the parts,
+//!   named after it, with its closed mesh and `extras` `{"kind":
+//!   "excavation", "excavation": "cavern" | "tunnel", "label"}` and a
+//!   double-sided material of its own colour, named after it.
 //! - **one material per fault**, named after it and shared by its parts: the
 //!   fault's sRGB colour turned linear (glTF's `baseColorFactor` is linear) by
 //!   the exact piecewise sRGB transfer function, metallic 0, roughness
@@ -50,7 +54,8 @@ use json::validation::{Checked::Valid, USize64};
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::construct::network::{Network, Part};
+use crate::construct::network::{ExcavationInfo, Network, Part};
+use crate::geometry::mesh::TriMesh;
 use crate::model::FaultId;
 
 /// `asset.generator`.
@@ -233,20 +238,19 @@ impl BinLayout {
         let mut ranges = Vec::with_capacity(self.parts.len());
         let mut rest = bin;
         let mut at = 0;
-        for (part, views) in network.parts.iter().zip(&self.parts) {
+        for (mesh, views) in meshes(network).zip(&self.parts) {
             if let Some(v) = views {
                 let (_, tail) = rest.split_at_mut(v.positions - at);
                 let (mine, tail) = tail.split_at_mut(v.end - v.positions);
-                ranges.push((part, *v, mine));
+                ranges.push((mesh, *v, mine));
                 rest = tail;
                 at = v.end;
             }
         }
         let origin = self.origin;
-        ranges.into_par_iter().for_each(|(part, v, out)| {
+        ranges.into_par_iter().for_each(|(mesh, v, out)| {
             let (pos, out) = out.split_at_mut(v.normals - v.positions);
             let (nrm, idx) = out.split_at_mut(v.indices - v.normals);
-            let mesh = &part.mesh;
             for (dst, p) in pos.chunks_exact_mut(12).zip(&mesh.positions) {
                 write_f32x3(dst, relative_f32(p, origin));
             }
@@ -266,6 +270,13 @@ impl BinLayout {
             }
         });
     }
+}
+
+/// Every mesh the document holds, in node order: the parts', then the
+/// excavations'.
+fn meshes(network: &Network) -> impl Iterator<Item = &TriMesh> {
+    let parts = network.parts.iter().map(|p| &p.mesh);
+    parts.chain(network.excavations.iter().map(|e| &e.solid.mesh))
 }
 
 /// Three little-endian f32 into 12 bytes.
@@ -311,7 +322,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     let encoded: Vec<Result<Option<Encoded>, GltfError>> = network
         .parts
         .par_iter()
-        .map(|part| encode(part, info.origin))
+        .map(|part| encode(&part.name, &part.mesh, info.origin))
         .collect();
     let top = root.push(json::Node {
         name: Some(model_name.clone()),
@@ -324,7 +335,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         let mesh = match data? {
             Some(data) => {
                 let material = material(&mut root, &mut materials, network, part)?;
-                let (mesh, v) = mesh(&mut root, &mut bin, part, &data, material);
+                let (mesh, v) = mesh(&mut root, &mut bin, &part.name, &part.mesh, &data, material);
                 views.push(Some(v));
                 Some(mesh)
             }
@@ -335,6 +346,25 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         };
         children.push(root.push(json::Node {
             name: Some(part.name.clone()),
+            mesh,
+            ..json::Node::default()
+        }));
+    }
+    for e in &network.excavations {
+        let mesh = match encode(&e.name, &e.solid.mesh, info.origin)? {
+            Some(data) => {
+                let material = excavation_material(&mut root, e)?;
+                let (mesh, v) = mesh(&mut root, &mut bin, &e.name, &e.solid.mesh, &data, material);
+                views.push(Some(v));
+                Some(mesh)
+            }
+            None => {
+                views.push(None);
+                None
+            }
+        };
+        children.push(root.push(json::Node {
+            name: Some(e.name.clone()),
             mesh,
             ..json::Node::default()
         }));
@@ -381,6 +411,13 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "thickness": part.thickness,
         });
     }
+    for (i, e) in network.excavations.iter().enumerate() {
+        doc["nodes"][network.parts.len() + i + 1]["extras"] = serde_json::json!({
+            "kind": "excavation",
+            "excavation": e.kind.word(),
+            "label": e.label,
+        });
+    }
     Ok(Document {
         json: sorted_keys(doc),
         bin: BinLayout {
@@ -400,9 +437,8 @@ struct Encoded {
     max: [f32; 3],
 }
 
-fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
-    let mesh = &part.mesh;
-    let name = || part.name.clone();
+fn encode(name: &str, mesh: &TriMesh, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
+    let name = || name.to_string();
     if mesh.normals.len() != mesh.positions.len() {
         return Err(GltfError::NormalCount {
             part: name(),
@@ -551,12 +587,39 @@ fn material(
     Ok(index)
 }
 
-/// The mesh of a part and its buffer views, appended at byte `*bin` of the
-/// buffer (which advances past them).
+/// An excavation's own material, named after it: its colour, double-sided
+/// so that its walls show from inside too.
+fn excavation_material(
+    root: &mut json::Root,
+    e: &ExcavationInfo,
+) -> Result<json::Index<json::Material>, GltfError> {
+    if !e.color.iter().all(|c| (0.0..=1.0).contains(c)) {
+        return Err(GltfError::BadColor {
+            part: e.name.clone(),
+            color: e.color,
+        });
+    }
+    let [r, g, b] = e.color.map(|c| srgb_to_linear(c) as f32);
+    Ok(root.push(json::Material {
+        name: Some(e.name.clone()),
+        double_sided: true,
+        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+            base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+            metallic_factor: json::material::StrengthFactor(0.0),
+            roughness_factor: json::material::StrengthFactor(ROUGHNESS),
+            ..Default::default()
+        },
+        ..Default::default()
+    }))
+}
+
+/// The mesh of a part (or excavation) and its buffer views, appended at
+/// byte `*bin` of the buffer (which advances past them).
 fn mesh(
     root: &mut json::Root,
     bin: &mut usize,
-    part: &Part,
+    name: &str,
+    tri_mesh: &TriMesh,
     data: &Encoded,
     material: json::Index<json::Material>,
 ) -> (json::Index<json::Mesh>, PartViews) {
@@ -577,7 +640,7 @@ fn mesh(
         None,
     ));
 
-    let triangles = &part.mesh.triangles;
+    let triangles = &tri_mesh.triangles;
     // Always u32, as the issue specifies: one index type for every part, so
     // readers and diffs of the JSON see the same layout for any mesh size.
     let (view, at_indices) = push_view(root, bin, Target::ElementArrayBuffer, 12 * triangles.len());
@@ -599,7 +662,7 @@ fn mesh(
     let mesh = root.push(json::Mesh {
         extensions: None,
         extras: Default::default(),
-        name: Some(part.name.clone()),
+        name: Some(name.to_string()),
         primitives: vec![json::mesh::Primitive {
             attributes: BTreeMap::from([
                 (Valid(Semantic::Positions), positions),
@@ -764,7 +827,8 @@ fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<
 fn check_read_back(bytes: &[u8], network: &Network) {
     let gltf = ::gltf::Gltf::from_slice(bytes).expect("faultline wrote a glTF it cannot read");
     let nodes: Vec<_> = gltf.nodes().collect();
-    assert_eq!(nodes.len(), network.parts.len() + 1, "node count");
+    let count = network.parts.len() + network.excavations.len() + 1;
+    assert_eq!(nodes.len(), count, "node count");
     for (node, part) in nodes[1..].iter().zip(&network.parts) {
         assert_eq!(node.name(), Some(part.name.as_str()));
         let Some(mesh) = node.mesh() else {

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
+use super::crossings::Crossing;
 use super::OutputFile;
 use crate::construct::network::{Applied, AppliedRelation, Measurement, Network};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
@@ -23,6 +24,10 @@ struct Manifest<'a> {
     parts: Vec<PartEntry<'a>>,
     relations: Vec<RelationEntry<'a>>,
     profiles: Vec<ProfileEntry>,
+    /// Where fault zones meet excavations (`<stem>.crossings.csv`); left out
+    /// of a model without excavations.
+    #[serde(skip_serializing_if = "<[Crossing]>::is_empty")]
+    crossings: &'a [Crossing],
     files: Vec<FileEntry<'a>>,
 }
 
@@ -87,11 +92,13 @@ struct FileEntry<'a> {
 }
 
 /// The manifest of a build whose other outputs are `files`; `sections` holds,
-/// per profile, the section of every part in part order.
+/// per profile, the section of every part in part order; `crossings` the
+/// rows of the crossings report.
 pub fn manifest(
     network: &Network,
     profiles: &[ProfileSpec],
     sections: &[Vec<Section>],
+    crossings: &[Crossing],
     files: &[OutputFile],
 ) -> String {
     let r = Rounder::new(network.info.tolerance);
@@ -141,6 +148,7 @@ pub fn manifest(
         parts,
         relations,
         profiles,
+        crossings,
         files,
     };
     let config = ron::ser::PrettyConfig::new().indentor("    ".to_string());

@@ -1,6 +1,7 @@
 //! The back ends: a built [`Network`](crate::construct::network::Network) written
 //! out as files. Each back end only reads the network; none knows the syntax.
 
+pub mod crossings;
 pub mod dxf;
 pub mod export;
 pub mod gltf;
@@ -150,6 +151,11 @@ pub fn outputs_of(
     } else {
         Vec::new()
     };
+    let meetings = if !network.excavations.is_empty() && (wants(Format::Svg) || wants(Format::Manifest)) {
+        crossings::meetings(network)
+    } else {
+        Vec::new()
+    };
     if wants(Format::Svg) {
         for (profile, cut) in built.profiles.iter().zip(&sections) {
             let svg = svg::profile_svg_of(network, profile, cut, &svg::SvgOptions::default());
@@ -158,10 +164,28 @@ pub fn outputs_of(
                 bytes: svg.into_bytes(),
             });
         }
+        for (e, ex) in network.excavations.iter().enumerate() {
+            let on_it: Vec<_> = meetings
+                .iter()
+                .filter(|(k, _, _)| *k == e)
+                .map(|(_, p, m)| (*p, m))
+                .collect();
+            files.push(OutputFile {
+                name: format!("{stem}.{}.wallmap.svg", ex.name),
+                bytes: svg::wallmap::wallmap_svg(network, e, &on_it).into_bytes(),
+            });
+        }
     }
     files.extend(exchange_files(built, stem, formats, &sections)?);
     if wants(Format::Manifest) {
-        let manifest = manifest::manifest(network, &built.profiles, &sections, &files);
+        let rows = crossings::crossings(network, &meetings);
+        if !network.excavations.is_empty() {
+            files.push(OutputFile {
+                name: format!("{stem}.crossings.csv"),
+                bytes: crossings::csv(&rows).into_bytes(),
+            });
+        }
+        let manifest = manifest::manifest(network, &built.profiles, &sections, &rows, &files);
         files.push(OutputFile {
             name: format!("{stem}.manifest.ron"),
             bytes: manifest.into_bytes(),

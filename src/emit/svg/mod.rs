@@ -53,6 +53,8 @@ mod grid;
 mod labels;
 mod layout;
 mod legend;
+mod openings;
+pub mod wallmap;
 mod writing;
 
 use crate::construct::network::Network;
@@ -102,13 +104,24 @@ pub fn profile_svg_of(
     let parts = layout::paper_parts(sections, &page.view);
     let labels = labels::place_labels(&source, &parts, &page.frame);
     let legend = legend::Legend::new(&page, &source, &parts);
+    let openings = openings::openings(network, &profile.kind, &page.view);
     let below = page.frame.y1 + 24.0;
-    let width = layout::round2(legend.x + legend.width + layout::MARGIN);
-    let height = layout::round2(below.max(legend.bottom) + layout::MARGIN);
+    let openings_top = legend.bottom + 4.0;
+    let (mut right, mut bottom) = (legend.width, legend.bottom);
+    if !openings.is_empty() {
+        bottom = openings_top + 7.0 + 5.0 * openings.len() as f64;
+        for o in &openings {
+            right = right.max(7.0 + text_width(o.name, layout::FONT_LEGEND));
+        }
+        right = right.max(text_width("Excavations", 3.5));
+    }
+    let width = layout::round2(legend.x + right + layout::MARGIN);
+    let height = layout::round2(below.max(bottom) + layout::MARGIN);
 
     let mut s = String::new();
     writing::header(&mut s, &page, &profile.name, width, height);
     writing::sections(&mut s, &source, &parts);
+    openings::write(&mut s, &openings);
     writing::frame(&mut s, &page);
     writing::axes(&mut s, &page);
     writing::labels(&mut s, &labels);
@@ -117,6 +130,7 @@ pub fn profile_svg_of(
         writing::north_arrow(&mut s, &page, legend.x);
     }
     legend.write(&mut s, &source);
+    openings::legend(&mut s, &openings, legend.x, openings_top);
     writing::title(&mut s, &page, &profile.name, &source);
     s.push_str("</svg>\n");
     s
