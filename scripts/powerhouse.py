@@ -15,7 +15,7 @@ candidates were dropped.
 
 What it models (fictional but plausible, not survey data):
   * A 480 x 360 x 400 m block of granite in a local grid (x east, y north,
-    z elevation, metres) around the two caverns, which are not modelled.
+    z elevation, metres) around the two caverns (see EXCAVATIONS).
   * 67 steep faults (dips 60-88 degrees) in five strike groups:
       NE  (N42-60E, dipping SE)     16 faults, oldest set
       NW  (N40-60W, dipping SW)     17 faults  } one generation, the second set
@@ -947,7 +947,14 @@ def main():
         "//     python3 scripts/powerhouse.py > examples/powerhouse.fault",
         "//",
         "// A %s x %s x %s m block of granite in a local grid (x east, y north, z" % (num(XMAX), num(YMAX), num(ZMAX)),
-        "// elevation, m); the two caverns (152 x 21.5 x 49.4 m) are not modelled.",
+        "// elevation, m) around the two powerhouse caverns, 152 x 21.5 x 49.4 m as the",
+        "// paper gives them, placed here (the paper gives no coordinates): parallel, long",
+        "// axes at azimuth 35, 70 m apart centre to centre, centred at elevation 135 (floor",
+        "// 110.3, crown 159.7), so that plan EL135 cuts them at mid-height; an access",
+        "// tunnel (horseshoe 8 x 9) from the east edge to PH_B's south end at floor",
+        "// level, and a ventilation and cable shaft (circle 7) up from PH_A's crown",
+        "// through plan EL246, which shows the caverns' projection (dashed), as the",
+        "// paper's plans show the powerhouses.",
         "// Strike groups, oldest first: NE %d, NW %d and NNW %d (one generation), nearly"
         % (counts["NE"], counts["NW"], counts["NNW"]),
         "// EW %d, NNE %d; two NW faults are late reactivations. Six master faults cross"
@@ -991,11 +998,47 @@ def main():
         for _, y, o, mode in part:
             lines.append("%s %s %s%s;" % (y.name, kind, o.name, mode))
     lines.append("")
+    lines.append("// The excavations: the two powerhouse caverns, the access tunnel and the shaft.")
+    lines.extend(EXCAVATIONS.strip("\n").split("\n"))
+    lines.append("")
     lines.append("// The plans of the paper's figure 11 and a south-north section across the block.")
     lines.append("profile EL135 { elevation 135; }")
     lines.append("profile EL246 { elevation 246; }")
     lines.append("profile AA { section (%s, 0) to (%s, %s); }" % (num(XMAX / 2), num(XMAX / 2), num(YMAX)))
     sys.stdout.write("\n".join(lines) + "\n")
+
+
+# The excavations, in faultline fmt's canonical layout (see the header).
+EXCAVATIONS = """
+excavation PH_A {
+    label "Powerhouse A";
+    box (210, 190, 135) size (152, 21.5, 49.4) azimuth 35;
+}
+
+excavation PH_B {
+    label "Powerhouse B";
+    box (267.3, 149.8, 135) size (152, 21.5, 49.4) azimuth 35;
+}
+
+tunnel access {
+    label "Access tunnel";
+    axis {
+        (480, 30, 121)
+        (330, 45, 117)
+        (223.1, 86.7, 114.8)
+    }
+    section horseshoe 8 x 9;
+}
+
+tunnel shaft {
+    label "Ventilation and cable shaft";
+    axis {
+        (210, 190, 159.7)
+        (210, 190, 330)
+    }
+    section circle 7;
+}
+"""
 
 
 if __name__ == "__main__":

@@ -102,6 +102,7 @@ fn dsl_sample_parses_every_item_kind() {
             Item::Fault(_) => "fault",
             Item::Relation(_) => "relation",
             Item::Profile(_) => "profile",
+            Item::Excavation(_) => "excavation",
         })
         .collect();
     assert_eq!(

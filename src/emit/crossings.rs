@@ -46,7 +46,8 @@ pub struct Crossing {
     pub dip: f64,
     /// Azimuth the zone dips towards, degrees clockwise from north (+y).
     pub dip_direction: f64,
-    /// In plan, between the zone's strike and the axis, 0 to 90 degrees.
+    /// Between the zone's strike and the axis, in plan, 0 to 90 degrees
+    /// (90 for a vertical axis).
     pub strike_angle: f64,
     /// Between the axis and the zone's plane, 0 to 90 degrees:
     /// apparent width = true width / sin(axis_angle).
@@ -105,6 +106,10 @@ fn row(network: &Network, e: usize, p: usize, m: &Meeting, r: &Rounder) -> Optio
     let mut strike_angle = (axis_az - strike).rem_euclid(180.0);
     if strike_angle > 90.0 {
         strike_angle = 180.0 - strike_angle;
+    }
+    // A vertical axis (a shaft) is square to every horizontal line.
+    if tangent[0].hypot(tangent[1]) < 1e-9 {
+        strike_angle = 90.0;
     }
     let axis_angle = dot(tangent, normal).abs().clamp(0.0, 1.0).asin().to_degrees();
     Some(Crossing {

@@ -164,6 +164,8 @@ pub struct Solid {
     pub perimeter: Vec<f64>,
     /// The surface each outline edge (from point k to k + 1) belongs to.
     pub edge_surfaces: Vec<Surface>,
+    /// The outline placed at each axis point (on the mitre plane inside).
+    pub rings: Vec<Vec<[f64; 3]>>,
     pub facets: Vec<Facet>,
     /// The closed, outward-oriented surface.
     pub mesh: TriMesh,
@@ -259,6 +261,7 @@ impl Solid {
             section,
             perimeter,
             edge_surfaces,
+            rings,
             facets,
             mesh,
             bbox,
