@@ -7,12 +7,12 @@
 //! (see [`crate::geometry::excavation`]) top to bottom, so that the map reads
 //! as seen from inside: the floor's right half at the top, then the right
 //! wall, the roof in the middle, the left wall and the floor's left half at
-//! the bottom. True scale in both directions (1:N, N nice, chosen so that
-//! the longer of the length and six times the perimeter fits 250 mm: a long
-//! tunnel gives a long strip). Each part's traces are one `<path
-//! class="trace">` in its fault's colour; the faults are named in a legend
-//! and above the frame at their traces' mean chainage. The ends of the
-//! excavation are not mapped.
+//! the bottom. True scale in both directions (1:N, N nice: the length fits
+//! 250 mm, unless the perimeter would then be under 60 mm tall, when the
+//! perimeter fits 60 mm and a long tunnel gives a long strip). Each part's
+//! traces are one `<path class="trace">` in its fault's colour; the parts
+//! are named in a legend, their faults above the frame at the traces' mean
+//! chainage. The ends of the excavation are not mapped.
 
 use std::fmt::Write;
 
@@ -26,7 +26,7 @@ const MARGIN: f64 = 8.0;
 /// Room to the left of the frame for the surfaces' names.
 const LEFT: f64 = 26.0;
 /// Room above the frame for the faults' names.
-const TOP: f64 = 34.0;
+const TOP: f64 = 24.0;
 
 /// The wall map of excavation `e`, from how it meets the parts (`(part,
 /// meeting)` in part order).
@@ -35,7 +35,7 @@ pub fn wallmap_svg(network: &Network, e: usize, meetings: &[(usize, &Meeting)]) 
     let solid = &ex.solid;
     let (length, perimeter) = (solid.length(), solid.perimeter_length());
     let mm = mm_per_unit(network.info.units);
-    let scale = default_scale(length.max(6.0 * perimeter), mm, 250.0);
+    let scale = default_scale(length, mm, 250.0).min(default_scale(perimeter, mm, 60.0));
     let k = mm / scale;
     let (fw, fh) = (round2(length * k), round2(perimeter * k));
     let (ox, oy) = (MARGIN + LEFT, MARGIN + TOP);
@@ -96,7 +96,7 @@ pub fn wallmap_svg(network: &Network, e: usize, meetings: &[(usize, &Meeting)]) 
             num(oy - 1.5),
             num(x + 0.9),
             num(oy - 1.5),
-            esc(&part.name)
+            esc(network.fault_name(part.fault))
         );
     }
     frame(&mut w, network, length, k, ox, oy, fw, fh);
