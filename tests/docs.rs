@@ -162,8 +162,13 @@ fn codes(text: &str, fragment: Option<Fragment>) -> Result<BTreeSet<String>, Str
         Ok(built) => {
             codes.extend(built.warnings.iter().map(|d| d.code.to_string()));
             let files = outputs(&built, "doc", SceneFormat::Glb).map_err(|e| e.to_string())?;
-            // The scene, one drawing per profile, the manifest.
-            let want = 2 + checked.model().profiles.len();
+            // The scene, one drawing per profile, the manifest; with
+            // excavations a wall map each and the crossings report.
+            let excavations = checked.model().excavations.len();
+            let want = 2
+                + checked.model().profiles.len()
+                + excavations
+                + usize::from(excavations > 0);
             if files.len() != want || files.iter().any(|f| f.bytes.is_empty()) {
                 return Err(format!("{} outputs instead of {want}", files.len()));
             }

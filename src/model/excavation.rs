@@ -266,7 +266,14 @@ fn tunnel_axis(
     };
     let d = match err {
         AxisError::TooFew => Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis needs at least two points")
-            .primary(span, format!("{} point(s) here", points.len()))
+            .primary(
+                span,
+                if points.is_empty() {
+                    "no point here"
+                } else {
+                    "one point here"
+                },
+            )
             .secondary(*keyword, "the axis")
             .with_help("give the axis from portal to end: `axis { (x0, y0, z0) (x1, y1, z1) }`"),
         AxisError::Repeated(k) => Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis repeats a point")
