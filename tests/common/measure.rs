@@ -113,8 +113,10 @@ pub fn scene_of(json: &serde_json::Value, bin: &[u8]) -> Scene {
     assert_eq!(root, z_up_to_y_up, "the root's matrix");
     let children = nodes[0]["children"].as_array().cloned().unwrap_or_default();
     assert_eq!(children.len(), nodes.len() - 1, "every part under the root");
+    // Excavations are nodes of their own after the parts, not fault parts.
     let parts = nodes[1..]
         .iter()
+        .filter(|node| node["extras"]["kind"] != "excavation")
         .map(|node| {
             assert!(
                 node.get("matrix").is_none() && node.get("translation").is_none(),

@@ -140,12 +140,26 @@ pub(super) fn write(w: &mut String, openings: &[Opening]) {
             ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
             |(lo, hi), p| ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])]),
         );
+        // A section is named in its middle; a projection above its highest
+        // corner, clear of what the plane cuts inside it (a shaft over a cavern).
+        let at = if o.projected {
+            let top = o
+                .rings
+                .iter()
+                .flatten()
+                .min_by(|a, b| a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0])))
+                .copied()
+                .unwrap_or(lo);
+            [top[0], top[1] - 1.2]
+        } else {
+            [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0 + 0.8]
+        };
         let _ = writeln!(
             w,
             r#"<text data-excavation="{}" x="{}" y="{}" font-size="2.2" text-anchor="middle" fill="{}">{}</text>"#,
             esc(o.name),
-            num((lo[0] + hi[0]) / 2.0),
-            num((lo[1] + hi[1]) / 2.0 + 0.8),
+            num(at[0]),
+            num(at[1]),
             hex(o.color),
             esc(o.name)
         );
