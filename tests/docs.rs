@@ -165,10 +165,8 @@ fn codes(text: &str, fragment: Option<Fragment>) -> Result<BTreeSet<String>, Str
             // The scene, one drawing per profile, the manifest; with
             // excavations a wall map each and the crossings report.
             let excavations = checked.model().excavations.len();
-            let want = 2
-                + checked.model().profiles.len()
-                + excavations
-                + usize::from(excavations > 0);
+            let want =
+                2 + checked.model().profiles.len() + excavations + usize::from(excavations > 0);
             if files.len() != want || files.iter().any(|f| f.bytes.is_empty()) {
                 return Err(format!("{} outputs instead of {want}", files.len()));
             }

@@ -80,12 +80,20 @@ fn a_straight_tunnel_crosses_a_vertical_fault_at_its_angle() {
     close(c.axis_angle, 40.0, "axis angle");
     close(c.true_width, 2.0, "true width");
     let apparent = c.apparent_width.expect("the axis crosses the zone");
-    close(apparent, 2.0 / a.sin(), "apparent width = true / sin(angle)");
+    close(
+        apparent,
+        2.0 / a.sin(),
+        "apparent width = true / sin(angle)",
+    );
     assert_eq!(c.axis_crossings, 1);
     // The zone covers a band of the 48-gon's wall: perimeter times the
     // apparent width along the axis (the band's edges are ellipses whose
     // lengths along the axis cancel).
-    let solid = Solid::new(vec![[0.0; 3], [1.0, 0.0, 0.0]], Outline::Circle { diameter: 6.0 }).unwrap();
+    let solid = Solid::new(
+        vec![[0.0; 3], [1.0, 0.0, 0.0]],
+        Outline::Circle { diameter: 6.0 },
+    )
+    .unwrap();
     close(c.area, solid.perimeter_length() * 2.0 / a.sin(), "area");
 }
 
@@ -103,7 +111,11 @@ fn a_box_cavern_across_a_fault_has_its_traces_on_the_walls() {
     close(c.chainage, 20.0, "chainage");
     close(c.point[0], 50.0, "x");
     close(c.point[1], 30.0, "y");
-    close(c.apparent_width.unwrap(), 2.0, "apparent width at 90 degrees");
+    close(
+        c.apparent_width.unwrap(),
+        2.0,
+        "apparent width at 90 degrees",
+    );
     close(c.strike_angle, 90.0, "strike angle");
     // Walls, roof and floor inside the zone: the perimeter times 2.
     close(c.area, 2.0 * (10.0 + 20.0) * 2.0, "area");
@@ -133,7 +145,11 @@ fn a_box_cavern_across_a_fault_has_its_traces_on_the_walls() {
             .filter(|t| (t.a[0] - at).abs() < 1e-6)
             .map(|t| (t.b[1] - t.a[1]).abs())
             .sum();
-        close(len, solid.perimeter_length(), "trace length around the cavern");
+        close(
+            len,
+            solid.perimeter_length(),
+            "trace length around the cavern",
+        );
     }
 }
 
@@ -158,7 +174,11 @@ fn a_dipping_fault_reports_its_dip_and_dip_direction() {
     close(c.dip_direction, 90.0, "dip direction");
     close(c.strike_angle, 90.0, "strike angle");
     close(c.axis_angle, 60.0, "axis angle");
-    close(c.apparent_width.unwrap(), 2.0 / 60f64.to_radians().sin(), "apparent width");
+    close(
+        c.apparent_width.unwrap(),
+        2.0 / 60f64.to_radians().sin(),
+        "apparent width",
+    );
 }
 
 #[test]
@@ -171,8 +191,14 @@ fn a_tunnel_that_misses_the_fault_has_no_crossing() {
 fn the_solid_is_closed_and_outward() {
     for outline in [
         Outline::Circle { diameter: 6.0 },
-        Outline::Horseshoe { width: 8.0, height: 9.0 },
-        Outline::Rectangle { width: 8.0, height: 9.0 },
+        Outline::Horseshoe {
+            width: 8.0,
+            height: 9.0,
+        },
+        Outline::Rectangle {
+            width: 8.0,
+            height: 9.0,
+        },
     ] {
         let axis = vec![[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [150.0, 60.0, 5.0]];
         let s = Solid::new(axis, outline).unwrap();
@@ -201,23 +227,42 @@ fn faultline_area(ring: &[[f64; 2]]) -> f64 {
 
 #[test]
 fn outputs_draw_and_report_the_excavations() {
-    let items = "excavation PH { box (50, 30, 50) size (40, 10, 20) azimuth 90; color \"#8b0000\"; }\n\
+    let items =
+        "excavation PH { box (50, 30, 50) size (40, 10, 20) azimuth 90; color \"#8b0000\"; }\n\
                  tunnel T1 { axis { (10, 70, 50) (90, 70, 50) } section circle 6; }\n\
                  profile P { elevation 50; }";
     let b = built(&model(VERTICAL, items));
     let files = outputs(&b, "m", SceneFormat::Glb).unwrap();
     let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
-    for want in ["m.glb", "m.P.svg", "m.PH.wallmap.svg", "m.T1.wallmap.svg", "m.crossings.csv", "m.manifest.ron"] {
+    for want in [
+        "m.glb",
+        "m.P.svg",
+        "m.PH.wallmap.svg",
+        "m.T1.wallmap.svg",
+        "m.crossings.csv",
+        "m.manifest.ron",
+    ] {
         assert!(names.contains(&want), "{want} in {names:?}");
     }
-    let text = |n: &str| String::from_utf8(files.iter().find(|f| f.name == n).unwrap().bytes.clone()).unwrap();
+    let text = |n: &str| {
+        String::from_utf8(files.iter().find(|f| f.name == n).unwrap().bytes.clone()).unwrap()
+    };
     let plan = text("m.P.svg");
-    assert!(plan.contains(r##"class="excavation" data-excavation="PH" fill="#8b0000""##), "{plan}");
+    assert!(
+        plan.contains(r##"class="excavation" data-excavation="PH" fill="#8b0000""##),
+        "{plan}"
+    );
     assert!(plan.contains(r#"data-excavation="T1""#));
     assert!(plan.contains(">Excavations</text>"));
     let csv = text("m.crossings.csv");
     assert_eq!(csv.lines().count(), 3, "{csv}");
-    assert!(csv.lines().nth(1).unwrap().starts_with("PH,f1,f1,20,50,30,50,"), "{csv}");
+    assert!(
+        csv.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("PH,f1,f1,20,50,30,50,"),
+        "{csv}"
+    );
     let manifest = text("m.manifest.ron");
     assert!(manifest.contains("crossings: ["), "{manifest}");
     assert!(manifest.contains("\"m.crossings.csv\""));
@@ -227,7 +272,10 @@ fn outputs_draw_and_report_the_excavations() {
     let json = faultline::emit::gltf::json_chunk(&b.network).unwrap();
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let nodes = doc["nodes"].as_array().unwrap();
-    let t1 = nodes.iter().find(|n| n["name"] == "T1").expect("a node for T1");
+    let t1 = nodes
+        .iter()
+        .find(|n| n["name"] == "T1")
+        .expect("a node for T1");
     assert_eq!(t1["extras"]["kind"], "excavation");
     assert_eq!(t1["extras"]["excavation"], "tunnel");
     assert!(t1.get("mesh").is_some());
@@ -275,18 +323,30 @@ fn bad_excavations_get_located_errors() {
             .unwrap_or_else(|| panic!("{code} for {items}: {diags:#?}"));
         assert_eq!(d.severity, Severity::Error, "{items}");
         let span = d.labels.first().expect("a located error").span;
-        assert!(span.start >= src.find(items.lines().next().unwrap()).unwrap(), "{items}: {span:?}");
+        assert!(
+            span.start >= src.find(items.lines().next().unwrap()).unwrap(),
+            "{items}: {span:?}"
+        );
     }
 }
 
 #[test]
 fn an_excavation_outside_the_bounds_is_a_warning() {
-    let src = model(VERTICAL, "excavation far { box (500, 500, 50) size (40, 10, 20); }");
+    let src = model(
+        VERTICAL,
+        "excavation far { box (500, 500, 50) size (40, 10, 20); }",
+    );
     let c = codes(&src);
-    assert!(c.contains(&("W0330".to_string(), Severity::Warning)), "{c:?}");
+    assert!(
+        c.contains(&("W0330".to_string(), Severity::Warning)),
+        "{c:?}"
+    );
     assert!(!has_errors(&diagnostics(&src)));
     // Inside, no warning.
-    let inside = model(VERTICAL, "excavation near { box (50, 50, 50) size (40, 10, 20); }");
+    let inside = model(
+        VERTICAL,
+        "excavation near { box (50, 50, 50) size (40, 10, 20); }",
+    );
     assert!(codes(&inside).iter().all(|(c, _)| c != "W0330"));
 }
 
@@ -305,7 +365,10 @@ fn excavations_format_canonically() {
 
 #[test]
 fn a_misspelt_shape_is_a_syntax_error_with_a_suggestion() {
-    let src = model(VERTICAL, "tunnel T { axis { (1, 1, 1) (5, 1, 1) } section horseshoo 8 x 9; }");
+    let src = model(
+        VERTICAL,
+        "tunnel T { axis { (1, 1, 1) (5, 1, 1) } section horseshoo 8 x 9; }",
+    );
     let diags = diagnostics(&src);
     assert_eq!(diags[0].code, "E0101", "{diags:#?}");
     let text = format!("{:?}", diags[0]);

@@ -187,7 +187,10 @@ pub const ALL: &[(&str, &str)] = &[
     (MEMORY_BUDGET, "the build would need too much memory"),
     (EXCAVATION_SIZE, "excavation size not above zero"),
     (AXIS_POINTS, "tunnel axis too short, repeated or folded"),
-    (EXCAVATION_INCOMPLETE, "excavation without box, axis or section"),
+    (
+        EXCAVATION_INCOMPLETE,
+        "excavation without box, axis or section",
+    ),
     (EXCAVATION_OUTSIDE, "excavation outside the bounds"),
     (DUPLICATE_EXCAVATION, "duplicate excavation name"),
     (NO_NET, "fault without control or through"),

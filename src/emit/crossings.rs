@@ -111,7 +111,11 @@ fn row(network: &Network, e: usize, p: usize, m: &Meeting, r: &Rounder) -> Optio
     if tangent[0].hypot(tangent[1]) < 1e-9 {
         strike_angle = 90.0;
     }
-    let axis_angle = dot(tangent, normal).abs().clamp(0.0, 1.0).asin().to_degrees();
+    let axis_angle = dot(tangent, normal)
+        .abs()
+        .clamp(0.0, 1.0)
+        .asin()
+        .to_degrees();
     Some(Crossing {
         excavation: ex.name.clone(),
         fault: network.fault_name(part.fault).to_string(),

@@ -151,11 +151,12 @@ pub fn outputs_of(
     } else {
         Vec::new()
     };
-    let meetings = if !network.excavations.is_empty() && (wants(Format::Svg) || wants(Format::Manifest)) {
-        crossings::meetings(network)
-    } else {
-        Vec::new()
-    };
+    let meetings =
+        if !network.excavations.is_empty() && (wants(Format::Svg) || wants(Format::Manifest)) {
+            crossings::meetings(network)
+        } else {
+            Vec::new()
+        };
     if wants(Format::Svg) {
         for (profile, cut) in built.profiles.iter().zip(&sections) {
             let svg = svg::profile_svg_of(network, profile, cut, &svg::SvgOptions::default());

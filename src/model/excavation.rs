@@ -159,7 +159,12 @@ fn cavern(
         _,
     )) = shape
     else {
-        missing(cx, block, "box", "box (x, y, z) size (length, width, height) azimuth 35;");
+        missing(
+            cx,
+            block,
+            "box",
+            "box (x, y, z) size (length, width, height) azimuth 35;",
+        );
         return None;
     };
     let c = cx.point(centre);
@@ -265,31 +270,46 @@ fn tunnel_axis(
         Err(e) => e,
     };
     let d = match err {
-        AxisError::TooFew => Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis needs at least two points")
-            .primary(
-                span,
-                if points.is_empty() {
-                    "no point here"
-                } else {
-                    "one point here"
-                },
-            )
-            .secondary(*keyword, "the axis")
-            .with_help("give the axis from portal to end: `axis { (x0, y0, z0) (x1, y1, z1) }`"),
-        AxisError::Repeated(k) => Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis repeats a point")
-            .primary(points[k].span, "the same point as the one before")
-            .secondary(points[k - 1].span, "first here")
-            .with_help("remove the repeated point"),
-        AxisError::FoldsBack(k) => Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis turns back on itself")
-            .primary(points[k].span, "the axis turns by more than 120 degrees here")
-            .with_help("split the tunnel in two, or add points to round the bend"),
+        AxisError::TooFew => Diagnostic::error(
+            codes::AXIS_POINTS,
+            "a tunnel axis needs at least two points",
+        )
+        .primary(
+            span,
+            if points.is_empty() {
+                "no point here"
+            } else {
+                "one point here"
+            },
+        )
+        .secondary(*keyword, "the axis")
+        .with_help("give the axis from portal to end: `axis { (x0, y0, z0) (x1, y1, z1) }`"),
+        AxisError::Repeated(k) => {
+            Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis repeats a point")
+                .primary(points[k].span, "the same point as the one before")
+                .secondary(points[k - 1].span, "first here")
+                .with_help("remove the repeated point")
+        }
+        AxisError::FoldsBack(k) => {
+            Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis turns back on itself")
+                .primary(
+                    points[k].span,
+                    "the axis turns by more than 120 degrees here",
+                )
+                .with_help("split the tunnel in two, or add points to round the bend")
+        }
     };
     cx.push(d);
     None
 }
 
 /// W0330 when no part of the excavation lies inside the model's bounds.
-fn outside_warning(cx: &mut Cx, block: &ast::ExcavationBlock, e: &Excavation, bounds: Option<Aabb>) {
+fn outside_warning(
+    cx: &mut Cx,
+    block: &ast::ExcavationBlock,
+    e: &Excavation,
+    bounds: Option<Aabb>,
+) {
     let Some(b) = bounds else { return };
     let (w, h) = e.outline.extent();
     let reach = w.hypot(h) / 2.0;

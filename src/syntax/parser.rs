@@ -174,7 +174,9 @@ impl Cx {
             Rule::excavation_item => {
                 Item::Excavation(self.excavation(inner, ExcavationKeyword::Excavation)?)
             }
-            Rule::tunnel_item => Item::Excavation(self.excavation(inner, ExcavationKeyword::Tunnel)?),
+            Rule::tunnel_item => {
+                Item::Excavation(self.excavation(inner, ExcavationKeyword::Tunnel)?)
+            }
             _ => return Err(self.bug(&inner, "unknown item")),
         };
         Ok(Some((parsed, span.end)))

@@ -23,7 +23,11 @@ pub(super) struct Opening<'a> {
 }
 
 /// The excavations the plane cuts, by name.
-pub(super) fn openings<'a>(network: &'a Network, plane: &SectionPlane, view: &View) -> Vec<Opening<'a>> {
+pub(super) fn openings<'a>(
+    network: &'a Network,
+    plane: &SectionPlane,
+    view: &View,
+) -> Vec<Opening<'a>> {
     network
         .excavations
         .iter()
@@ -96,7 +100,8 @@ fn hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
             Box::new(pts.iter().rev())
         };
         for &p in iter {
-            while out.len() >= start + 2 && cross(out[out.len() - 2], out[out.len() - 1], p) <= 0.0 {
+            while out.len() >= start + 2 && cross(out[out.len() - 2], out[out.len() - 1], p) <= 0.0
+            {
                 out.pop();
             }
             out.push(p);
@@ -116,7 +121,13 @@ pub(super) fn write(w: &mut String, openings: &[Opening]) {
         let mut d = String::new();
         for ring in &o.rings {
             for (i, p) in ring.iter().enumerate() {
-                let _ = write!(d, "{}{} {}", if i == 0 { 'M' } else { 'L' }, num(p[0]), num(p[1]));
+                let _ = write!(
+                    d,
+                    "{}{} {}",
+                    if i == 0 { 'M' } else { 'L' },
+                    num(p[0]),
+                    num(p[1])
+                );
             }
             d.push('Z');
         }
@@ -138,7 +149,12 @@ pub(super) fn write(w: &mut String, openings: &[Opening]) {
         }
         let (lo, hi) = o.rings.iter().flatten().fold(
             ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
-            |(lo, hi), p| ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])]),
+            |(lo, hi), p| {
+                (
+                    [lo[0].min(p[0]), lo[1].min(p[1])],
+                    [hi[0].max(p[0]), hi[1].max(p[1])],
+                )
+            },
         );
         // A section is named in its middle; a projection above its highest
         // corner, clear of what the plane cuts inside it (a shaft over a cavern).

@@ -77,7 +77,14 @@ pub fn wallmap_svg(network: &Network, e: usize, meetings: &[(usize, &Meeting)]) 
         let mut d = String::new();
         for t in &m.traces {
             let (a, b) = (paper(t.a), paper(t.b));
-            let _ = write!(d, "M{} {}L{} {}", num(a[0]), num(a[1]), num(b[0]), num(b[1]));
+            let _ = write!(
+                d,
+                "M{} {}L{} {}",
+                num(a[0]),
+                num(a[1]),
+                num(b[0]),
+                num(b[1])
+            );
         }
         let _ = writeln!(
             w,
@@ -86,7 +93,8 @@ pub fn wallmap_svg(network: &Network, e: usize, meetings: &[(usize, &Meeting)]) 
             esc(network.fault_name(part.fault)),
             hex(part.color)
         );
-        let mean = m.traces.iter().map(|t| t.a[0] + t.b[0]).sum::<f64>() / (2.0 * m.traces.len() as f64);
+        let mean =
+            m.traces.iter().map(|t| t.a[0] + t.b[0]).sum::<f64>() / (2.0 * m.traces.len() as f64);
         let x = paper([mean, 0.0])[0];
         let _ = writeln!(
             w,
@@ -125,7 +133,14 @@ pub fn wallmap_svg(network: &Network, e: usize, meetings: &[(usize, &Meeting)]) 
 
 /// The surfaces as bands across the frame: a dashed line where one ends and
 /// the next begins, the name at the left.
-fn bands(w: &mut String, solid: &crate::geometry::excavation::Solid, k: f64, ox: f64, oy: f64, fw: f64) {
+fn bands(
+    w: &mut String,
+    solid: &crate::geometry::excavation::Solid,
+    k: f64,
+    ox: f64,
+    oy: f64,
+    fw: f64,
+) {
     let _ = writeln!(w, r#"<g class="surfaces" font-size="2.5">"#);
     let n = solid.edge_surfaces.len();
     let mut start = 0;
@@ -166,7 +181,16 @@ fn bands(w: &mut String, solid: &crate::geometry::excavation::Solid, k: f64, ox:
 
 /// The frame and the chainage ticks along the bottom (`0+050` for 50 m).
 #[allow(clippy::too_many_arguments)]
-fn frame(w: &mut String, network: &Network, length: f64, k: f64, ox: f64, oy: f64, fw: f64, fh: f64) {
+fn frame(
+    w: &mut String,
+    network: &Network,
+    length: f64,
+    k: f64,
+    ox: f64,
+    oy: f64,
+    fw: f64,
+    fh: f64,
+) {
     let _ = writeln!(
         w,
         r##"<rect class="frame" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#000000" stroke-width="0.3"/>"##,
@@ -177,7 +201,10 @@ fn frame(w: &mut String, network: &Network, length: f64, k: f64, ox: f64, oy: f6
     );
     // A tick at least every 15 mm.
     let step = nice_floor(length.max(1e-9)).min(nice_step(15.0 / k));
-    let _ = writeln!(w, r#"<g class="chainage" font-size="2.5" text-anchor="middle">"#);
+    let _ = writeln!(
+        w,
+        r#"<g class="chainage" font-size="2.5" text-anchor="middle">"#
+    );
     let count = (length / step).floor() as usize;
     for i in 0..=count.min(10_000) {
         let c = i as f64 * step;

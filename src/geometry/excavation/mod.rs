@@ -38,11 +38,19 @@ const ARC_POINTS: usize = 24;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Outline {
     /// A circle of this diameter.
-    Circle { diameter: f64 },
+    Circle {
+        diameter: f64,
+    },
     /// A flat floor of this width, vertical walls, and a half-circle roof of
     /// diameter `width`, `height` from floor to crown (`height >= width / 2`).
-    Horseshoe { width: f64, height: f64 },
-    Rectangle { width: f64, height: f64 },
+    Horseshoe {
+        width: f64,
+        height: f64,
+    },
+    Rectangle {
+        width: f64,
+        height: f64,
+    },
 }
 
 impl Outline {
@@ -248,7 +256,14 @@ impl Solid {
             chainages.push(chainages[k - 1] + norm(sub(axis[k], axis[k - 1])));
         }
         let rings = rings(&axis, &section);
-        let facets = facets(&axis, &section, &rings, &chainages, &perimeter, &edge_surfaces);
+        let facets = facets(
+            &axis,
+            &section,
+            &rings,
+            &chainages,
+            &perimeter,
+            &edge_surfaces,
+        );
         let mesh = mesh(&axis, &rings);
         let bbox = Aabb::around(mesh.positions.iter().copied()).unwrap_or(Aabb {
             min: axis[0],
