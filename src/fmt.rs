@@ -556,15 +556,11 @@ impl Writer<'_> {
         match &p.kind {
             ExcavationPropKind::Label(l) => self.simple("label", s, |w| w.string(l)),
             ExcavationPropKind::Color(c) => self.simple("color", s, |w| w.string(c)),
-            ExcavationPropKind::Box {
-                centre,
-                size,
-                azimuth,
-            } => self.simple("box", s, |w| {
-                w.point3(centre);
+            ExcavationPropKind::Box(b) => self.simple("box", s, |w| {
+                w.point3(&b.centre);
                 w.raw(" size ");
-                w.point3(size);
-                if let Some(a) = azimuth {
+                w.point3(&b.size);
+                if let Some(a) = &b.azimuth {
                     w.raw(" azimuth ");
                     w.number(a);
                 }

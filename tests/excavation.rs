@@ -374,3 +374,16 @@ fn a_misspelt_shape_is_a_syntax_error_with_a_suggestion() {
     let text = format!("{:?}", diags[0]);
     assert!(text.contains("horseshoe"), "{text}");
 }
+
+#[test]
+fn an_axis_of_too_many_points_is_refused_before_anything_is_swept() {
+    let points: Vec<String> = (0..10_001)
+        .map(|k| format!("({}, 50, 50)", k as f64 * 0.01))
+        .collect();
+    let items = format!(
+        "tunnel T {{ axis {{ {} }} section circle 1; }}",
+        points.join(" ")
+    );
+    let c = codes(&model(VERTICAL, &items));
+    assert!(c.contains(&("E0331".to_string(), Severity::Error)), "{c:?}");
+}

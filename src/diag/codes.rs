@@ -62,8 +62,8 @@ pub const MEMORY_BUDGET: &str = "E0313";
 /// An excavation size, tunnel width, height or diameter that is not above
 /// zero, or a horseshoe lower than half its width.
 pub const EXCAVATION_SIZE: &str = "E0330";
-/// A tunnel axis of fewer than two points, with a point repeated, or that
-/// turns back on itself.
+/// A tunnel axis of fewer than two points (or more than 10,000), with a
+/// point repeated, or that turns back on itself.
 pub const AXIS_POINTS: &str = "E0331";
 /// An excavation without its `box`, or a tunnel without `axis` or `section`.
 pub const EXCAVATION_INCOMPLETE: &str = "E0332";

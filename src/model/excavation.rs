@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use super::lower::Cx;
 use super::{Aabb, Rgb};
 use crate::diag::{codes, Diagnostic, Span};
-use crate::geometry::excavation::{check_axis, AxisError, Outline};
+use crate::geometry::excavation::{check_axis, AxisError, Outline, MAX_AXIS_POINTS};
 use crate::syntax::ast;
 
 /// What the engineer calls it.
@@ -94,7 +94,7 @@ fn lower_one(cx: &mut Cx, block: &ast::ExcavationBlock) -> Option<Excavation> {
     for prop in &block.props {
         use ast::ExcavationPropKind as K;
         let key = match &prop.kind {
-            K::Box { .. } => "box",
+            K::Box(_) => "box",
             K::Axis { .. } => "axis",
             K::Section(_) => "section",
             K::Label(_) => "label",
@@ -150,15 +150,7 @@ fn cavern(
     block: &ast::ExcavationBlock,
     shape: Option<(&ast::ExcavationPropKind, Span)>,
 ) -> Option<(Vec<[f64; 3]>, Outline)> {
-    let Some((
-        ast::ExcavationPropKind::Box {
-            centre,
-            size,
-            azimuth,
-        },
-        _,
-    )) = shape
-    else {
+    let Some((ast::ExcavationPropKind::Box(b), _)) = shape else {
         missing(
             cx,
             block,
@@ -167,6 +159,11 @@ fn cavern(
         );
         return None;
     };
+    let ast::BoxLit {
+        centre,
+        size,
+        azimuth,
+    } = &**b;
     let c = cx.point(centre);
     let dims = [(&size.x, "length"), (&size.y, "width"), (&size.z, "height")];
     let mut ok = true;
@@ -289,6 +286,14 @@ fn tunnel_axis(
                 .primary(points[k].span, "the same point as the one before")
                 .secondary(points[k - 1].span, "first here")
                 .with_help("remove the repeated point")
+        }
+        AxisError::TooMany => {
+            Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis has too many points")
+                .primary(span, format!("{} points here", points.len()))
+                .with_note(format!(
+                    "at most {MAX_AXIS_POINTS} points keep the solid within memory"
+                ))
+                .with_help("thin the alignment to a point every few metres")
         }
         AxisError::FoldsBack(k) => {
             Diagnostic::error(codes::AXIS_POINTS, "a tunnel axis turns back on itself")

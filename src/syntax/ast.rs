@@ -341,12 +341,9 @@ pub struct ExcavationProp {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExcavationPropKind {
-    /// `box (x, y, z) size (length, width, height) azimuth a;`
-    Box {
-        centre: Point3,
-        size: Point3,
-        azimuth: Option<Number>,
-    },
+    /// `box (x, y, z) size (length, width, height) azimuth a;` (boxed: the
+    /// largest statement by far).
+    Box(Box<BoxLit>),
     /// `axis { (x, y, z) ... }`
     Axis {
         points: Vec<Point3>,
@@ -357,6 +354,14 @@ pub enum ExcavationPropKind {
     Section(ShapeLit),
     Label(StrLit),
     Color(StrLit),
+}
+
+/// A cavern's `box` statement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxLit {
+    pub centre: Point3,
+    pub size: Point3,
+    pub azimuth: Option<Number>,
 }
 
 /// A tunnel's cross-section as written.

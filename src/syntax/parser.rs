@@ -493,11 +493,11 @@ impl Cx {
                     Some(a) => Some(self.number(take(&mut a.into_inner(), Rule::number, span)?)),
                     None => None,
                 };
-                ExcavationPropKind::Box {
+                ExcavationPropKind::Box(Box::new(BoxLit {
                     centre,
                     size,
                     azimuth,
-                }
+                }))
             }
             Rule::axis_stmt => {
                 let keyword = self.span(&take(&mut it, Rule::kw_axis, span)?);

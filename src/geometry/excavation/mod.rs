@@ -33,6 +33,9 @@ use super::vec3::{add, cross, dot, norm, scale, sub, unit};
 const CIRCLE_POINTS: usize = 48;
 /// Points of a horseshoe's roof arc (a half circle).
 const ARC_POINTS: usize = 24;
+/// Most points of one axis: a surveyed alignment has one every few metres,
+/// so this is tens of kilometres; each point costs a ring of facets.
+pub const MAX_AXIS_POINTS: usize = 10_000;
 
 /// A tunnel's cross-section.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,6 +192,8 @@ pub enum AxisError {
     Repeated(usize),
     /// The axis turns back by more than 120 degrees at point `k`.
     FoldsBack(usize),
+    /// More than [`MAX_AXIS_POINTS`] points.
+    TooMany,
 }
 
 /// The frame of one axis segment: tangent, right, up (unit, right-handed as
@@ -208,6 +213,9 @@ fn segment_frame(a: [f64; 3], b: [f64; 3]) -> ([f64; 3], [f64; 3], [f64; 3]) {
 pub fn check_axis(axis: &[[f64; 3]]) -> Result<(), AxisError> {
     if axis.len() < 2 {
         return Err(AxisError::TooFew);
+    }
+    if axis.len() > MAX_AXIS_POINTS {
+        return Err(AxisError::TooMany);
     }
     if let Some(k) = (1..axis.len()).find(|&k| norm(sub(axis[k], axis[k - 1])) == 0.0) {
         return Err(AxisError::Repeated(k));
