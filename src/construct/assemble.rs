@@ -5,8 +5,8 @@
 use super::bodies::FaultGeometry;
 use super::interact::Portion;
 use super::network::{
-    part_name, Applied, AppliedRelation, FaultInfo, Measurement, ModelInfo, Network, Part, Seal,
-    TraceLine,
+    part_name, Applied, AppliedRelation, ExcavationInfo, FaultInfo, Measurement, ModelInfo,
+    Network, Part, Seal, TraceLine, EXCAVATION_COLOR,
 };
 use super::Built;
 use crate::check::{Checked, Resolved};
@@ -85,6 +85,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
             parts,
             relations,
             validity: None,
+            excavations: excavations(checked),
         },
         profiles,
         warnings,
@@ -290,4 +291,24 @@ pub(super) fn attach_seals(built: &mut Built, seals: Vec<(RelationId, Seal)>) {
     for (k, s) in seals {
         built.network.relations[k.index()].seal = Some(s);
     }
+}
+
+/// The model's excavations swept into solids (their axes were checked when
+/// lowered, so none fails here), by name.
+fn excavations(checked: &Checked) -> Vec<ExcavationInfo> {
+    checked
+        .model()
+        .excavations
+        .iter()
+        .filter_map(|e| {
+            let solid = crate::geometry::excavation::Solid::new(e.axis.clone(), e.outline).ok()?;
+            Some(ExcavationInfo {
+                name: e.name.clone(),
+                label: e.label.clone(),
+                kind: e.kind,
+                color: e.color.map_or(EXCAVATION_COLOR, Rgb::unit),
+                solid,
+            })
+        })
+        .collect()
 }

@@ -8,6 +8,7 @@
 
 mod color;
 pub mod data;
+pub mod excavation;
 mod fault;
 mod ids;
 pub mod lower;
@@ -17,6 +18,7 @@ mod sketch;
 pub use crate::geometry::cut::Side;
 pub use color::Rgb;
 pub use data::Inputs;
+pub use excavation::{Excavation, ExcavationKind};
 pub use ids::{FaultId, PerFault, RelationId};
 pub use lower::lower;
 
@@ -225,6 +227,8 @@ pub struct Model {
     pub relations: Vec<Relation>,
     /// Sorted by name.
     pub profiles: Vec<Profile>,
+    /// Caverns and tunnels, sorted by name.
+    pub excavations: Vec<Excavation>,
 }
 
 impl Model {
@@ -271,4 +275,6 @@ pub struct SourceMap {
     /// `bounds` statement, else the `model` keyword (`None` without a
     /// `model` block).
     pub origin: Option<Span>,
+    /// The name span of each excavation, in `Model::excavations` order.
+    pub excavations: Vec<Span>,
 }

@@ -113,10 +113,12 @@ pub fn scene_of(json: &serde_json::Value, bin: &[u8]) -> Scene {
     assert_eq!(root, z_up_to_y_up, "the root's matrix");
     let children = nodes[0]["children"].as_array().cloned().unwrap_or_default();
     assert_eq!(children.len(), nodes.len() - 1, "every part under the root");
-    // The intersection lines' nodes (`extras.relation`) are not parts.
+    // The intersection lines' nodes (`extras.relation`) and the excavations
+    // (nodes of their own after the parts) are not fault parts.
     let parts = nodes[1..]
         .iter()
         .filter(|node| node["extras"].get("relation").is_none())
+        .filter(|node| node["extras"]["kind"] != "excavation")
         .map(|node| {
             assert!(
                 node.get("matrix").is_none() && node.get("translation").is_none(),
