@@ -44,6 +44,10 @@ type P = [f64; 3];
 /// and its error is at most its own area times its size).
 const MAX_CELLS: usize = 4096;
 
+/// Most planes a triangle may be cut along for [`by_plane`] to classify its
+/// cells (it costs cells x planes² at worst).
+const MAX_PLANES: usize = 12;
+
 /// What [`measure`] finds for a pair of parts.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Overlap {
@@ -332,6 +336,10 @@ fn strictly_inside(t: &[P; 3], n: P, m: P, margin: f64) -> bool {
 /// is -1 for an inward-oriented part). `None` if no edge of the cell shows
 /// it; the caller sends a ray.
 fn by_plane(cell: &[P], c: P, planes: &[([P; 3], P)], sign: f64, eps: f64) -> Option<bool> {
+    // Past a few planes a ray is cheaper than the pairs of planes.
+    if planes.len() > MAX_PLANES {
+        return None;
+    }
     for (k, (t, n)) in planes.iter().enumerate() {
         let off = |p: P| dot(sub(p, t[0]), *n);
         let side = off(c);
@@ -344,11 +352,14 @@ fn by_plane(cell: &[P], c: P, planes: &[([P; 3], P)], sign: f64, eps: f64) -> Op
                 continue;
             }
             let m = scale(add(p, q), 0.5);
+            if !strictly_inside(t, *n, m, 8.0 * eps) {
+                continue;
+            }
             let alone = planes
                 .iter()
                 .enumerate()
                 .all(|(j, (u, v))| j == k || dot(sub(m, u[0]), *v).abs() > 8.0 * eps);
-            if alone && strictly_inside(t, *n, m, 8.0 * eps) {
+            if alone {
                 return Some(side * sign < 0.0);
             }
         }
