@@ -322,7 +322,8 @@ fn built(name: &str) -> Network {
 
 /// `(part, part, volume)` of every overlap `part-overlaps` (trimesh and
 /// manifold3d, exact mesh booleans on the glb's f32 positions) reported on
-/// an example as built by main on 2026-12-17: tests/data/part-overlaps/.
+/// an example as built with the validity stage (slivers dropped, parts
+/// repaired for f32), 2026-12-18: tests/data/part-overlaps/ (header line).
 fn reported_overlaps(name: &str) -> Vec<(String, String, f64)> {
     let path = format!(
         "{}/tests/data/part-overlaps/{name}.txt",
