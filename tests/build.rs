@@ -511,7 +511,9 @@ fn examples_are_consistent() {
         let w07: Vec<String> = b
             .warnings
             .iter()
-            .filter(|w| w.code.starts_with("W07") && w.code != faultline::diag::codes::PARTS_OVERLAP)
+            .filter(|w| {
+                w.code.starts_with("W07") && w.code != faultline::diag::codes::PARTS_OVERLAP
+            })
             .map(|w| format!("{}: {}", w.code, w.message))
             .collect();
         assert!(w07.is_empty(), "{name}: {w07:#?}");
