@@ -322,7 +322,8 @@ fn built(name: &str) -> Network {
 
 /// `(part, part, volume)` of every overlap `part-overlaps` (trimesh and
 /// manifold3d, exact mesh booleans on the glb's f32 positions) reported on
-/// an example as built by main on 2026-12-17: tests/data/part-overlaps/.
+/// an example as built with the validity stage (slivers dropped, parts
+/// repaired for f32), 2026-12-18: tests/data/part-overlaps/ (header line).
 fn reported_overlaps(name: &str) -> Vec<(String, String, f64)> {
     let path = format!(
         "{}/tests/data/part-overlaps/{name}.txt",
@@ -408,7 +409,7 @@ fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
 #[test]
 #[ignore = "slow in debug: run with --release --ignored"]
 fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
-    agrees_with_the_boolean("powerhouse", 58, 50);
+    agrees_with_the_boolean("powerhouse", 56, 48);
 }
 
 /// Every part of the powerhouse is closed once f32, as built: the
