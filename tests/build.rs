@@ -498,35 +498,32 @@ fn manifests_of_every_example_are_reviewed() {
 }
 
 /// Every example's relations fit its geometry: building it gives no
-/// consistency (W07xx) warning, except those block kinematics now measures
-/// and the examples' relations do not yet answer (issue 12: relations are
-/// added to the examples once the final validity check lands): the
-/// junctions of paper-network left open (W0706, listed, so that any other
-/// fails), and powerhouse's per-relation slips (W0705) and the junctions
-/// they and its missing cuts leave open (W0706), which it may only show.
+/// consistency (W07xx) warning but those listed, exactly and in order, in
+/// tests/data/examples-open/NAME.txt (one `CODE: message` a line; no file,
+/// none), so that any new one fails. What is listed is what the relations
+/// cannot seal (issue 12): a junction opened or an overlap left by a fault
+/// whose block reaches past its own tip, where every relation the help
+/// names is between faults that do not meet (W0702).
 #[test]
 fn examples_are_consistent() {
-    let known_open: &[&str] = &[
-        "W0706: the junction of `f45 cuts f304` opens: `f48` moves `f304` and not `f45`",
-        "W0706: the junction of `f45 cuts f304` opens: `f49` moves `f304` and not `f45`",
-        "W0706: the junction of `f48 cuts f304` opens: `f49` moves `f304` and not `f48`",
-        "W0706: the junction of `f45 cuts f304` opens: `f33` moves `f45` and not `f304`",
-        "W0706: the junction of `f48 cuts f304` opens: `f33` moves `f48` and not `f304`",
-    ];
+    let names = example_names();
+    let dir = format!("{}/tests/data/examples-open", env!("CARGO_MANIFEST_DIR"));
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        assert!(names.contains(&stem), "{} names no example", path.display());
+    }
     assert!(!built_examples().is_empty());
     for (name, b) in built_examples() {
         let w07: Vec<String> = b
             .warnings
             .iter()
             .filter(|w| w.code.starts_with("W07"))
-            .filter(|w| name != "powerhouse" || !["W0705", "W0706"].contains(&w.code))
             .map(|w| format!("{}: {}", w.code, w.message))
             .collect();
-        let expected: &[&str] = if name == "paper-network" {
-            known_open
-        } else {
-            &[]
-        };
+        let expected: Vec<String> = std::fs::read_to_string(format!("{dir}/{name}.txt"))
+            .map(|t| t.lines().map(str::to_string).collect())
+            .unwrap_or_default();
         assert_eq!(w07, expected, "{name}");
     }
 }
