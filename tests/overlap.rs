@@ -322,7 +322,7 @@ fn built(name: &str) -> Network {
 
 /// `(part, part, volume)` of every overlap `part-overlaps` (trimesh and
 /// manifold3d, exact mesh booleans on the glb's f32 positions) reported on
-/// an example as built by main on 2026-12-17: tests/data/part-overlaps/.
+/// an example as built by its branch (issue 12): tests/data/part-overlaps/.
 fn reported_overlaps(name: &str) -> Vec<(String, String, f64)> {
     let path = format!(
         "{}/tests/data/part-overlaps/{name}.txt",
@@ -356,8 +356,7 @@ fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
 }
 
 /// The check agrees with the independent boolean on the examples as built
-/// today (this test records today's defects; when the block kinematics land,
-/// both lists should become empty): every pair it reported has the same
+/// (the overlaps their relations leave, see tests/data/examples-open): every pair it reported has the same
 /// volume here within 5 % (or 0.01 model units^3: the glb is f32; all but
 /// one agree within 1 %), and the check names it unless it is within the
 /// tolerance (volume at most the tolerance times the contact area: the
@@ -401,14 +400,14 @@ fn agrees_with_the_boolean(name: &str, expected: usize, named: usize) {
 
 #[test]
 fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
-    agrees_with_the_boolean("paper-network", 4, 4);
+    agrees_with_the_boolean("paper-network", 3, 3);
 }
 
 /// About a minute in a debug build (the check over its 200-odd parts).
 #[test]
 #[ignore = "slow in debug: run with --release --ignored"]
 fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
-    agrees_with_the_boolean("powerhouse", 58, 50);
+    agrees_with_the_boolean("powerhouse", 48, 46);
 }
 
 /// Every part of the powerhouse is closed once f32, as built: the
