@@ -11,8 +11,8 @@ use faultline::diag::{codes, Diagnostic};
 use faultline::emit::SceneFormat;
 
 fn build(path: &str) -> (Built, Vec<Diagnostic>) {
-    let src =
-        std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).expect("input");
+    let src = std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR")))
+        .expect("input");
     let (checked, diags) = faultline::check(&src);
     let checked = checked.unwrap_or_else(|| panic!("{path}: {diags:#?}"));
     let built = construct(&checked, &ConstructOptions::default()).expect("builds");
@@ -21,10 +21,7 @@ fn build(path: &str) -> (Built, Vec<Diagnostic>) {
 }
 
 fn validity(b: &Built) -> &Validity {
-    b.network
-        .validity
-        .as_ref()
-        .expect("the construction runs the check")
+    b.network.validity.as_ref().expect("the construction runs the check")
 }
 
 fn with_code<'a>(d: &'a [Diagnostic], code: &str) -> Vec<&'a Diagnostic> {
@@ -43,10 +40,7 @@ fn a_part_moved_into_another_fault_is_warned_with_the_fix() {
         .iter()
         .find(|o| {
             let names = [o.a.as_str(), o.b.as_str()];
-            names.contains(&"z")
-                && names
-                    .iter()
-                    .any(|n| n.starts_with("x[") && n.contains("z:fw"))
+            names.contains(&"z") && names.iter().any(|n| n.starts_with("x[") && n.contains("z:fw"))
         })
         .unwrap_or_else(|| panic!("no x-z overlap in {:#?}", v.overlapping));
     let expected = 1.0 * 1.0 * 49.5;
@@ -56,47 +50,26 @@ fn a_part_moved_into_another_fault_is_warned_with_the_fix() {
         pair.volume
     );
     // The depth reaches across z's zone at most (half of it from a face).
-    assert!(
-        pair.depth > 0.4 && pair.depth <= 0.5 + 1e-9,
-        "depth {}",
-        pair.depth
-    );
+    assert!(pair.depth > 0.4 && pair.depth <= 0.5 + 1e-9, "depth {}", pair.depth);
     let w = with_code(&warnings, codes::PARTS_OVERLAP);
     let named = w
         .iter()
-        .find(|d| {
-            d.message.contains(&format!("`{}`", pair.a))
-                && d.message.contains(&format!("`{}`", pair.b))
-        })
+        .find(|d| d.message.contains(&format!("`{}`", pair.a)) && d.message.contains(&format!("`{}`", pair.b)))
         .unwrap_or_else(|| panic!("no W0720 names {} and {}: {w:#?}", pair.a, pair.b));
     assert_eq!(named.help.as_deref(), Some("add `y cuts z;`"));
     // `y` and `z` cross as drawn and as built: one W0701, carrying their
     // overlap, and no W0720 of its own for that pair of faults.
     let crossing = with_code(&warnings, codes::UNRELATED_CROSSING);
     assert_eq!(crossing.len(), 1, "{crossing:#?}");
-    assert!(
-        crossing[0]
-            .notes
-            .iter()
-            .any(|n| n.contains("as built, parts `")),
-        "{crossing:#?}"
-    );
-    assert!(w
-        .iter()
-        .all(|d| !(d.message.contains("faults `y` and `z`")
-            || d.message.contains("faults `z` and `y`"))));
+    assert!(crossing[0].notes.iter().any(|n| n.contains("as built, parts `")), "{crossing:#?}");
+    assert!(w.iter().all(|d| !(d.message.contains("faults `y` and `z`") || d.message.contains("faults `z` and `y`"))));
     // Every overlapping pair is named by some warning.
     for o in &v.overlapping {
         let named = |d: &&Diagnostic| {
             let text = format!("{} {}", d.message, d.notes.join(" "));
             text.contains(&format!("`{}`", o.a)) && text.contains(&format!("`{}`", o.b))
         };
-        assert!(
-            warnings.iter().any(|d| named(&d)),
-            "{} / {} not named",
-            o.a,
-            o.b
-        );
+        assert!(warnings.iter().any(|d| named(&d)), "{} / {} not named", o.a, o.b);
     }
 }
 
@@ -117,25 +90,16 @@ fn a_sliver_is_dropped_listed_and_noted() {
     assert!(notes[0].message.contains("`edge`"));
     // The manifest lists it.
     let files = faultline::emit::outputs(&b, "m", SceneFormat::Glb).expect("outputs");
-    let manifest = files
-        .iter()
-        .find(|f| f.name == "m.manifest.ron")
-        .expect("manifest");
+    let manifest = files.iter().find(|f| f.name == "m.manifest.ron").expect("manifest");
     let text = String::from_utf8_lossy(&manifest.bytes);
-    assert!(
-        text.contains("dropped: [") && text.contains("name: \"edge\""),
-        "{text}"
-    );
+    assert!(text.contains("dropped: [") && text.contains("name: \"edge\""), "{text}");
 }
 
 /// As drawn, `c` crosses `a`; `a abuts b` drops the piece of `a` it crosses.
 #[test]
 fn no_crossing_warning_for_a_piece_an_abut_removed() {
     let (b, warnings) = build("tests/inputs/validity/abut-removes-contact.fault");
-    assert!(
-        with_code(&warnings, codes::UNRELATED_CROSSING).is_empty(),
-        "{warnings:#?}"
-    );
+    assert!(with_code(&warnings, codes::UNRELATED_CROSSING).is_empty(), "{warnings:#?}");
     assert!(validity(&b).overlapping.is_empty());
     // Whereas the bodies as drawn do cross: without the abut, W0701.
     let src = std::fs::read_to_string(format!(
@@ -147,10 +111,7 @@ fn no_crossing_warning_for_a_piece_an_abut_removed() {
     let (checked, _) = faultline::check(&src);
     let built = construct(&checked.expect("checks"), &ConstructOptions::default()).expect("builds");
     let crossing = with_code(&built.warnings, codes::UNRELATED_CROSSING);
-    assert!(
-        crossing.iter().any(|d| d.message.contains("`c` and `a`")),
-        "{crossing:#?}"
-    );
+    assert!(crossing.iter().any(|d| d.message.contains("`c` and `a`")), "{crossing:#?}");
 }
 
 /// The manifest section of the example every reviewer opens first: each

@@ -260,7 +260,8 @@ fn check_bodies<'m>(
     }
     let bounds = model.frame.bounds;
     let mut live: Vec<Option<Fault>> = (0..bodies.len()).map(|_| None).collect();
-    let mut found: Vec<(Task, Vec<Diagnostic>, Option<Crossing>)> = Vec::with_capacity(tasks.len());
+    let mut found: Vec<(Task, Vec<Diagnostic>, Option<Crossing>)> =
+        Vec::with_capacity(tasks.len());
     for (g, group) in by_group.iter().enumerate() {
         let mut needed: Vec<usize> = group
             .iter()
@@ -283,13 +284,15 @@ fn check_bodies<'m>(
             faults: &live,
             rank: &rank,
         };
-        found.par_extend(group.par_iter().map(|t| match *t {
-            Task::Cross {
-                first,
-                second,
-                after,
-            } => (*t, Vec::new(), cx.cross(first, second, after)),
-            Task::Related { relation } => (*t, cx.related(relation), None),
+        found.par_extend(group.par_iter().map(|t| {
+            match *t {
+                Task::Cross {
+                    first,
+                    second,
+                    after,
+                } => (*t, Vec::new(), cx.cross(first, second, after)),
+                Task::Related { relation } => (*t, cx.related(relation), None),
+            }
         }));
         for (i, l) in last.iter().enumerate() {
             if *l == Some(g) {
@@ -558,18 +561,10 @@ impl Cx<'_> {
 }
 
 /// W0701 for a crossing, meeting at `at`: the caret on the later fault.
-pub(super) fn crossing_warning(
-    model: &Model,
-    spans: &SourceMap,
-    c: &Crossing,
-    at: P,
-) -> Diagnostic {
+pub(super) fn crossing_warning(model: &Model, spans: &SourceMap, c: &Crossing, at: P) -> Diagnostic {
     let name = |id: FaultId| &model.faults[id.index()].name;
     let (na, nb) = (name(c.second), name(c.first));
-    let (sa, sb) = (
-        spans.faults[c.second.index()],
-        spans.faults[c.first.index()],
-    );
+    let (sa, sb) = (spans.faults[c.second.index()], spans.faults[c.first.index()]);
     match c.after {
         None => Diagnostic::warning(
             codes::UNRELATED_CROSSING,

@@ -31,8 +31,8 @@ use crate::diag::{codes, Diagnostic};
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::section::ProfileSpec;
-use crate::model::PerFault;
 use bodies::FaultGeometry;
+use crate::model::PerFault;
 use network::Network;
 
 /// What the construction takes as fixed; `default()` is what the CLI uses.
@@ -125,20 +125,13 @@ pub fn construct_timed(
         )
     });
     let mut consistency = consistency.warnings;
-    consistency.extend(
-        found
-            .iter()
-            .filter(|d| d.code == codes::UNRELATED_CROSSING)
-            .cloned(),
-    );
+    consistency.extend(found.iter().filter(|d| d.code == codes::UNRELATED_CROSSING).cloned());
     crate::diag::sort(&mut consistency);
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
-    built.warnings.extend(
-        found
-            .into_iter()
-            .filter(|d| d.code != codes::UNRELATED_CROSSING),
-    );
+    built
+        .warnings
+        .extend(found.into_iter().filter(|d| d.code != codes::UNRELATED_CROSSING));
     assemble::attach_measurements(&mut built, interacted.measured);
     assemble::attach_seals(&mut built, interacted.seals);
     Ok(built)

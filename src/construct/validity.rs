@@ -139,8 +139,9 @@ pub(super) fn check(
         .collect();
     for (a, b, o) in &pairs {
         let (fa, fb) = (network.parts[*a].fault, network.parts[*b].fault);
-        let same =
-            |c: &Crossing| (c.first, c.second) == (fa, fb) || (c.first, c.second) == (fb, fa);
+        let same = |c: &Crossing| {
+            (c.first, c.second) == (fa, fb) || (c.first, c.second) == (fb, fa)
+        };
         if let Some((_, d)) = crossing_warnings.iter_mut().find(|(c, _)| same(c)) {
             d.notes.push(format!(
                 "as built, parts `{}` and `{}` overlap by {}",
@@ -232,12 +233,7 @@ fn confirmed_crossings(network: &Network, crossings: &[Crossing]) -> Vec<(Crossi
     let trees: Vec<Option<Bvh>> = network
         .parts
         .par_iter()
-        .map(|p| {
-            wanted
-                .binary_search(&p.fault)
-                .is_ok()
-                .then(|| Bvh::new(&p.mesh))
-        })
+        .map(|p| wanted.binary_search(&p.fault).is_ok().then(|| Bvh::new(&p.mesh)))
         .collect();
     let of = |f: FaultId| -> Vec<(&Part, &Bvh)> {
         network
@@ -309,10 +305,7 @@ fn overlap_warning(
         ),
     );
     d = match relation {
-        Some(k) => d.primary(
-            spans.relations[k],
-            "this relation does not seal their junction",
-        ),
+        Some(k) => d.primary(spans.relations[k], "this relation does not seal their junction"),
         None => d
             .primary(
                 spans.faults[py.fault.index()],
