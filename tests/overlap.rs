@@ -356,9 +356,10 @@ fn solid_parts(net: &Network) -> Vec<(usize, &TriMesh)> {
 }
 
 /// The check agrees with the independent boolean on the examples as built
-/// (the overlaps their relations leave, see tests/data/examples-open): every pair it reported has the same
-/// volume here within 5 % (or 0.01 model units^3: the glb is f32; all but
-/// one agree within 1 %), and the check names it unless it is within the
+/// (the overlaps their relations leave, see tests/data/examples-open):
+/// every pair it reported has the same volume here within 5 % (or 0.01
+/// model units^3: the glb is f32; all but one agree within 1 %), and the
+/// check names it unless it is within the
 /// tolerance (volume at most the tolerance times the contact area: the
 /// boolean counts anything over 1e-4 of the smaller part).
 fn agrees_with_the_boolean(name: &str, expected: usize, named: usize) {
