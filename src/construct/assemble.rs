@@ -76,6 +76,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
             order: checked.plan.order.clone(),
             parts,
             relations,
+            blocks: Default::default(),
         },
         profiles,
         warnings,

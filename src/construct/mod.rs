@@ -6,9 +6,11 @@
 //! grid, body, clipped to the bounds), the consistency checks on those
 //! bodies (`consistency.rs`) side by side with the interactions
 //! ([`interact`]: abuts and cuts), the parts clipped to the bounds, and the
-//! assembly (`assemble.rs`: names, colours, warnings, relations).
+//! assembly (`assemble.rs`: names, colours, warnings, relations), then the
+//! fault blocks ([`blocks`]: the region tree, read-only on the parts).
 
 mod assemble;
+pub mod blocks;
 mod bodies;
 mod consistency;
 mod failure;
@@ -35,11 +37,16 @@ pub struct ConstructOptions {
     /// Vertices within this share of the model tolerance of a cutting
     /// zone's face are moved onto it.
     pub snap_fraction: f64,
+    /// Most fault blocks the network is divided into (W0631 beyond).
+    pub max_blocks: usize,
 }
 
 impl Default for ConstructOptions {
     fn default() -> Self {
-        ConstructOptions { snap_fraction: 0.1 }
+        ConstructOptions {
+            snap_fraction: 0.1,
+            max_blocks: blocks::MAX_BLOCKS,
+        }
     }
 }
 
@@ -95,11 +102,26 @@ pub fn construct_timed(
             bodies::clip_parts(checked, b, &geometry, &mut parts)
         })?;
     }
+    let grids: Vec<_> = geometry
+        .iter_mut()
+        .map(|g| std::mem::take(&mut g.grid))
+        .collect();
     let geometry = geometry.into_iter().zip(parts).collect();
     let mut built = timings.record("assemble", || assemble::assemble(checked, geometry));
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
     assemble::attach_measurements(&mut built, interacted.measured);
+    let input = blocks::Input {
+        surfaces: &surfaces,
+        grids: &grids,
+        max_blocks: options.max_blocks,
+        snap: options.snap_fraction * checked.model().frame.tolerance,
+    };
+    let (blocks, warnings) = timings.record("blocks", || {
+        blocks::blocks(checked, &built.network, &input)
+    });
+    built.network.blocks = blocks;
+    built.warnings.extend(warnings);
     Ok(built)
 }
 

@@ -3,6 +3,7 @@
 //! model types, and names only where an output writes them
 //! ([`Network::fault_name`], [`Part::name`]).
 
+use super::blocks::Blocks;
 use crate::geometry::mesh::TriMesh;
 use crate::model::{CutMode, FaultId, PerFault, Side, Units};
 
@@ -126,6 +127,8 @@ pub struct Network {
     pub parts: Vec<Part>,
     /// In the model's (younger, older) order.
     pub relations: Vec<AppliedRelation>,
+    /// The fault blocks (the region tree), once the blocks stage has run.
+    pub blocks: Blocks,
 }
 
 impl Network {
@@ -139,6 +142,7 @@ impl Network {
             order,
             parts: Vec::new(),
             relations: Vec::new(),
+            blocks: Blocks::default(),
         }
     }
 

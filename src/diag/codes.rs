@@ -142,6 +142,17 @@ pub const FIT_RESIDUAL: &str = "W0801";
 /// onto its best-fit plane cannot parameterise).
 pub const FIT_FOLDS: &str = "W0802";
 
+/// A fault block could not be divided by a fault: the cut of the block by
+/// the fault's mid-surface does not close (the block is kept whole).
+pub const BLOCK_CUT_FAILED: &str = "W0630";
+/// The network is divided into [`crate::construct::blocks::MAX_BLOCKS`]
+/// fault blocks or more: the faults after stop dividing.
+pub const BLOCKS_CAPPED: &str = "W0631";
+
+/// A `where` query point that is not three finite coordinates (on the
+/// command line, or a row of a points file with fewer than three).
+pub const QUERY_POINT: &str = "E0811";
+
 /// Every code with a one-line summary, for `faultline explain` and the docs.
 pub const ALL: &[(&str, &str)] = &[
     (SYNTAX, "syntax error"),
@@ -207,4 +218,7 @@ pub const ALL: &[(&str, &str)] = &[
     (FIT_FAILED, "surface fit failed"),
     (FIT_RESIDUAL, "a data point far from its fitted surface"),
     (FIT_FOLDS, "fitted surface folds over"),
+    (BLOCK_CUT_FAILED, "a fault block cannot be divided"),
+    (BLOCKS_CAPPED, "too many fault blocks"),
+    (QUERY_POINT, "a query point is not three coordinates"),
 ];

@@ -27,7 +27,9 @@
 //! the profiles); `trace` (where a mid-surface crosses a level of another
 //! fault's distance); `inside` (point in a closed mesh, distance to it),
 //! `overlap` (how far two closed parts run into each other: the final
-//! validity check) and `weld` (a mesh as an f32 reader welds it).
+//! validity check) and `weld` (a mesh as an f32 reader welds it);
+//! `region` (the region tree of fault blocks: a region divided by a fault's
+//! mid-surface, a point's block).
 
 pub mod aabb;
 pub mod body;
@@ -44,6 +46,7 @@ pub mod mesh;
 pub mod nurbs;
 pub mod overlap;
 pub mod predicates;
+pub mod region;
 pub mod sampled;
 pub mod section;
 pub mod trace;
