@@ -30,6 +30,12 @@
 //!   **Indices** are u32 for every part.
 //! - one buffer; one buffer view per accessor, each starting on a 4-byte
 //!   boundary, with target `ARRAY_BUFFER` or `ELEMENT_ARRAY_BUFFER`.
+//! - the **fault blocks** (docs/blocks.md) are in a second scene, `fault
+//!   blocks`, so that the default scene shows the faults: its root node
+//!   (after the parts' nodes, with the same matrix) has one child per block,
+//!   named after it, with `extras` `{"sides", "inside"}` and a closed mesh
+//!   of the block's own grey material (`fault block`). A network without
+//!   blocks has no second scene.
 //! - the **scene's `extras`** record the model: `name`, `units`, `crs`,
 //!   `origin` (add it to a position, before the root's rotation, to get model
 //!   coordinates), `bounds`, `tolerance` and `order` (faults in construction
@@ -51,6 +57,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::construct::network::{Network, Part};
+use crate::geometry::mesh::TriMesh;
 use crate::model::FaultId;
 
 /// `asset.generator`.
@@ -70,6 +77,20 @@ pub const ROUGHNESS: f32 = 0.8;
 
 /// The root's name when the model has none.
 pub const DEFAULT_NAME: &str = "faultline";
+
+/// The name of the blocks' scene, its root node and their material.
+pub const BLOCKS_SCENE: &str = "fault blocks";
+const BLOCK_MATERIAL: &str = "fault block";
+/// The blocks' colour (sRGB): a neutral grey, so that the faults stand out.
+const BLOCK_COLOR: [f64; 3] = [0.62, 0.62, 0.6];
+
+/// Every mesh the buffer holds, in its order: the parts', then the blocks'.
+fn meshes(network: &Network) -> Vec<&TriMesh> {
+    let parts = network.parts.iter().map(|p| &p.mesh);
+    parts
+        .chain(network.blocks.blocks.iter().map(|b| &b.mesh))
+        .collect()
+}
 
 /// Why a network could not be written. Each names the part at fault.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,7 +185,7 @@ impl std::error::Error for GltfError {}
 pub fn glb(network: &Network) -> Result<Vec<u8>, GltfError> {
     let doc = build(network, None)?;
     let json = serde_json::to_string(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
-    let bytes = glb_container(json.as_bytes(), &doc.bin, network)?;
+    let bytes = glb_container(json.as_bytes(), &doc.bin, &meshes(network))?;
     #[cfg(debug_assertions)]
     check_read_back(&bytes, network);
     Ok(bytes)
@@ -180,7 +201,7 @@ pub fn gltf_separate(network: &Network, bin_name: &str) -> Result<(String, Vec<u
     let json =
         serde_json::to_string_pretty(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
     let mut bin = vec![0; doc.bin.len];
-    doc.bin.write(network, &mut bin);
+    doc.bin.write(&meshes(network), &mut bin);
     Ok((json, bin))
 }
 
@@ -229,11 +250,11 @@ impl BinLayout {
     /// Fills `bin` (`self.len` bytes) with the positions relative to the
     /// origin and the unit normals as f32 and the indices as u32, all
     /// little-endian; parts in parallel, each into its own range.
-    fn write(&self, network: &Network, bin: &mut [u8]) {
+    fn write(&self, meshes: &[&TriMesh], bin: &mut [u8]) {
         let mut ranges = Vec::with_capacity(self.parts.len());
         let mut rest = bin;
         let mut at = 0;
-        for (part, views) in network.parts.iter().zip(&self.parts) {
+        for (&part, views) in meshes.iter().zip(&self.parts) {
             if let Some(v) = views {
                 let (_, tail) = rest.split_at_mut(v.positions - at);
                 let (mine, tail) = tail.split_at_mut(v.end - v.positions);
@@ -246,7 +267,7 @@ impl BinLayout {
         ranges.into_par_iter().for_each(|(part, v, out)| {
             let (pos, out) = out.split_at_mut(v.normals - v.positions);
             let (nrm, idx) = out.split_at_mut(v.indices - v.normals);
-            let mesh = &part.mesh;
+            let mesh = part;
             for (dst, p) in pos.chunks_exact_mut(12).zip(&mesh.positions) {
                 write_f32x3(dst, relative_f32(p, origin));
             }
@@ -311,7 +332,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     let encoded: Vec<Result<Option<Encoded>, GltfError>> = network
         .parts
         .par_iter()
-        .map(|part| encode(part, info.origin))
+        .map(|part| encode(&part.name, &part.mesh, info.origin))
         .collect();
     let top = root.push(json::Node {
         name: Some(model_name.clone()),
@@ -324,7 +345,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         let mesh = match data? {
             Some(data) => {
                 let material = material(&mut root, &mut materials, network, part)?;
-                let (mesh, v) = mesh(&mut root, &mut bin, part, &data, material);
+                let (mesh, v) = mesh(&mut root, &mut bin, &part.name, &part.mesh, &data, material);
                 views.push(Some(v));
                 Some(mesh)
             }
@@ -349,6 +370,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         nodes: vec![top],
     });
     root.scene = Some(scene);
+    block_nodes(&mut root, &mut bin, &mut views, network)?;
     if bin > 0 {
         bin = bin.next_multiple_of(4);
         root.push(json::Buffer {
@@ -381,6 +403,16 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "thickness": part.thickness,
         });
     }
+    let first_block = network.parts.len() + 2;
+    for (i, block) in network.blocks.blocks.iter().enumerate() {
+        let names = |ids: &mut dyn Iterator<Item = String>| ids.collect::<Vec<String>>();
+        doc["nodes"][first_block + i]["extras"] = serde_json::json!({
+            "sides": names(&mut block.sides.iter().map(|&(f, s)| {
+                format!("{}:{}", network.fault_name(f), s.short())
+            })),
+            "inside": names(&mut block.inside.iter().map(|&f| network.fault_name(f).to_string())),
+        });
+    }
     Ok(Document {
         json: sorted_keys(doc),
         bin: BinLayout {
@@ -400,9 +432,73 @@ struct Encoded {
     max: [f32; 3],
 }
 
-fn encode(part: &Part, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
-    let mesh = &part.mesh;
-    let name = || part.name.clone();
+/// The blocks' scene (see the module docs): its root node, a node per
+/// block, their meshes (buffer views appended to `views`) and material.
+fn block_nodes(
+    root: &mut json::Root,
+    bin: &mut usize,
+    views: &mut Vec<Option<PartViews>>,
+    network: &Network,
+) -> Result<(), GltfError> {
+    let blocks = &network.blocks.blocks;
+    if blocks.is_empty() {
+        return Ok(());
+    }
+    let origin = network.info.origin;
+    let encoded: Vec<Result<Option<Encoded>, GltfError>> = blocks
+        .par_iter()
+        .map(|b| encode(&b.name, &b.mesh, origin))
+        .collect();
+    let top = root.push(json::Node {
+        name: Some(BLOCKS_SCENE.to_string()),
+        matrix: Some(Z_UP_TO_Y_UP),
+        ..json::Node::default()
+    });
+    let [r, g, b] = BLOCK_COLOR.map(|c| srgb_to_linear(c) as f32);
+    let mut material = None;
+    let mut children = Vec::with_capacity(blocks.len());
+    for (block, data) in blocks.iter().zip(encoded) {
+        let mesh = match data? {
+            Some(data) => {
+                let m = *material.get_or_insert_with(|| {
+                    root.push(json::Material {
+                        name: Some(BLOCK_MATERIAL.to_string()),
+                        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                            base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+                            metallic_factor: json::material::StrengthFactor(0.0),
+                            roughness_factor: json::material::StrengthFactor(ROUGHNESS),
+                            ..Default::default()
+                        },
+                        ..Default::default()
+                    })
+                });
+                let (mesh, v) = mesh(root, bin, &block.name, &block.mesh, &data, m);
+                views.push(Some(v));
+                Some(mesh)
+            }
+            None => {
+                views.push(None);
+                None
+            }
+        };
+        children.push(root.push(json::Node {
+            name: Some(block.name.clone()),
+            mesh,
+            ..json::Node::default()
+        }));
+    }
+    root.nodes[top.value()].children = Some(children);
+    root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some(BLOCKS_SCENE.to_string()),
+        nodes: vec![top],
+    });
+    Ok(())
+}
+
+fn encode(name: &str, mesh: &TriMesh, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
+    let name = || name.to_string();
     if mesh.normals.len() != mesh.positions.len() {
         return Err(GltfError::NormalCount {
             part: name(),
@@ -551,12 +647,13 @@ fn material(
     Ok(index)
 }
 
-/// The mesh of a part and its buffer views, appended at byte `*bin` of the
-/// buffer (which advances past them).
+/// The mesh of a part (or block) and its buffer views, appended at byte
+/// `*bin` of the buffer (which advances past them).
 fn mesh(
     root: &mut json::Root,
     bin: &mut usize,
-    part: &Part,
+    name: &str,
+    source: &TriMesh,
     data: &Encoded,
     material: json::Index<json::Material>,
 ) -> (json::Index<json::Mesh>, PartViews) {
@@ -577,7 +674,7 @@ fn mesh(
         None,
     ));
 
-    let triangles = &part.mesh.triangles;
+    let triangles = &source.triangles;
     // Always u32, as the issue specifies: one index type for every part, so
     // readers and diffs of the JSON see the same layout for any mesh size.
     let (view, at_indices) = push_view(root, bin, Target::ElementArrayBuffer, 12 * triangles.len());
@@ -599,7 +696,7 @@ fn mesh(
     let mesh = root.push(json::Mesh {
         extensions: None,
         extras: Default::default(),
-        name: Some(part.name.clone()),
+        name: Some(name.to_string()),
         primitives: vec![json::mesh::Primitive {
             attributes: BTreeMap::from([
                 (Valid(Semantic::Positions), positions),
@@ -730,7 +827,7 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 /// The GLB container: 12-byte header, the JSON chunk padded with spaces and,
 /// if there is a buffer, the BIN chunk padded with zeros, its data written in
 /// place (one allocation for the whole file).
-fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<u8>, GltfError> {
+fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Vec<u8>, GltfError> {
     let json_len = json.len().next_multiple_of(4);
     let bin_len = bin.len.next_multiple_of(4);
     let total = 12 + 8 + json_len as u64 + if bin.len == 0 { 0 } else { 8 + bin_len as u64 };
@@ -753,7 +850,7 @@ fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<
     out[..head.len()].copy_from_slice(&head);
     if bin.len > 0 {
         let start = head.len();
-        bin.write(network, &mut out[start..start + bin.len]);
+        bin.write(meshes, &mut out[start..start + bin.len]);
     }
     Ok(out)
 }
@@ -764,7 +861,13 @@ fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<
 fn check_read_back(bytes: &[u8], network: &Network) {
     let gltf = ::gltf::Gltf::from_slice(bytes).expect("faultline wrote a glTF it cannot read");
     let nodes: Vec<_> = gltf.nodes().collect();
-    assert_eq!(nodes.len(), network.parts.len() + 1, "node count");
+    let blocks = network.blocks.blocks.len();
+    let block_nodes = if blocks > 0 { blocks + 1 } else { 0 };
+    assert_eq!(
+        nodes.len(),
+        network.parts.len() + 1 + block_nodes,
+        "node count"
+    );
     for (node, part) in nodes[1..].iter().zip(&network.parts) {
         assert_eq!(node.name(), Some(part.name.as_str()));
         let Some(mesh) = node.mesh() else {

@@ -1,6 +1,6 @@
 //! `<stem>.manifest.ron`: the review document of a build. What a reviewer
 //! reads next to a diff of the source: the order, each part's size, each
-//! relation as given, what each profile shows, and the hash of every other
+//! relation as given, the fault blocks, what each profile shows, and the hash of every other
 //! output. Numbers are rounded to the model tolerance so that changes below
 //! it do not show up in a diff.
 
@@ -22,6 +22,7 @@ struct Manifest<'a> {
     order: Vec<&'a str>,
     parts: Vec<PartEntry<'a>>,
     relations: Vec<RelationEntry<'a>>,
+    blocks: Vec<BlockEntry<'a>>,
     profiles: Vec<ProfileEntry>,
     files: Vec<FileEntry<'a>>,
 }
@@ -37,6 +38,19 @@ struct PartEntry<'a> {
     area: f64,
     /// `None` for an open surface (thickness 0).
     volume: Option<f64>,
+    bbox: ([f64; 3], [f64; 3]),
+}
+
+/// A fault block (docs/blocks.md): its sides, the faults that end inside
+/// it, its volume and box.
+#[derive(Serialize)]
+struct BlockEntry<'a> {
+    name: &'a str,
+    /// The side of each fault that divided it, in construction order.
+    sides: Vec<String>,
+    /// Faults that enter the block but end inside it, in construction order.
+    inside: Vec<&'a str>,
+    volume: f64,
     bbox: ([f64; 3], [f64; 3]),
 }
 
@@ -117,6 +131,25 @@ pub fn manifest(
         .iter()
         .map(|rel| relation_entry(network, rel, &r))
         .collect();
+    let blocks = network
+        .blocks
+        .blocks
+        .iter()
+        .map(|b| {
+            let (lo, hi) = b.mesh.bounding_box().unwrap_or(([0.0; 3], [0.0; 3]));
+            BlockEntry {
+                name: &b.name,
+                sides: b
+                    .sides
+                    .iter()
+                    .map(|&(f, s)| format!("{}:{}", network.fault_name(f), s.short()))
+                    .collect(),
+                inside: b.inside.iter().map(|&f| network.fault_name(f)).collect(),
+                volume: r.round(b.mesh.volume()),
+                bbox: (r.point(lo), r.point(hi)),
+            }
+        })
+        .collect();
     let profiles = profiles
         .iter()
         .zip(sections)
@@ -140,6 +173,7 @@ pub fn manifest(
         order: network.order_names(),
         parts,
         relations,
+        blocks,
         profiles,
         files,
     };
