@@ -49,6 +49,7 @@ pub mod fmt;
 pub mod geometry;
 pub mod input;
 pub mod model;
+pub mod query;
 pub mod syntax;
 
 pub use check::Checked;

@@ -8,11 +8,11 @@ use crate::diag::{self, Diagnostic};
 use crate::emit::SceneFormat;
 
 /// Exit code: success.
-const OK: u8 = 0;
+pub(super) const OK: u8 = 0;
 /// Exit code: the model has errors, or a `--check` found a difference.
-const FAILED: u8 = 1;
+pub(super) const FAILED: u8 = 1;
 /// Exit code: usage or I/O error.
-const USAGE: u8 = 2;
+pub(super) const USAGE: u8 = 2;
 
 pub fn run(cli: &Cli) -> u8 {
     let r = Reporter::new(cli);
@@ -21,6 +21,11 @@ pub fn run(cli: &Cli) -> u8 {
         Command::Order { file, dot } => order(&r, file, *dot),
         Command::Fmt { files, check } => fmt(&r, files, *check),
         Command::Diff { old, new } => diff(&r, old, new),
+        Command::Where {
+            file,
+            coords,
+            points,
+        } => super::locate::run(&r, file, coords, points.as_deref()),
         Command::Build {
             file,
             out_dir,
@@ -49,7 +54,7 @@ pub fn run(cli: &Cli) -> u8 {
 }
 
 /// Why a source file gave no text; either way it has been reported.
-enum Unread {
+pub(super) enum Unread {
     /// An I/O failure: a usage error (exit 2).
     Io,
     /// Bytes that are not UTF-8: an error in the file (E0107, exit 1).
@@ -58,7 +63,7 @@ enum Unread {
 
 impl Unread {
     /// The exit code, after the closing summary of an error in the file.
-    fn exit(self, r: &Reporter) -> u8 {
+    pub(super) fn exit(self, r: &Reporter) -> u8 {
         match self {
             Unread::Io => USAGE,
             Unread::NotUtf8(d) => {
@@ -71,7 +76,7 @@ impl Unread {
 
 /// Reads a source file: I/O problems are usage errors, text that is not
 /// UTF-8 is reported as a located error in the file.
-fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
+pub(super) fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
     let bytes = std::fs::read(path).map_err(|e| {
         r.failure(&format!("cannot read {}: {e}", path.display()));
         Unread::Io
@@ -84,7 +89,7 @@ fn read(r: &Reporter, path: &Path) -> Result<String, Unread> {
 }
 
 /// The front end on a model file: its data files are found beside it.
-fn check_file(source: &str, path: &Path) -> (Option<crate::Checked>, Vec<Diagnostic>) {
+pub(super) fn check_file(source: &str, path: &Path) -> (Option<crate::Checked>, Vec<Diagnostic>) {
     let base = path.parent().unwrap_or(Path::new(""));
     let base = if base.as_os_str().is_empty() {
         Path::new(".")
@@ -352,7 +357,7 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
 /// The budget check before a build: E0313 when the estimated peak memory
 /// exceeds `--max-memory` or the memory available. The source is parsed again
 /// only to locate the error.
-fn within_budget(
+pub(super) fn within_budget(
     checked: &crate::Checked,
     source: &str,
     max_memory: Option<u64>,

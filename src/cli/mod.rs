@@ -4,6 +4,7 @@
 //! found a difference), 2 usage or I/O errors.
 
 mod commands;
+mod locate;
 mod memory;
 mod report;
 
@@ -21,6 +22,8 @@ Examples:
   faultline build --check model.fault    are the files in out/ up to date? (for CI)
   faultline fmt --check *.fault          which files are not in the canonical layout
   faultline diff old.fault new.fault     what changed in the interpretation
+  faultline where model.fault 120 80 -35 the fault block of a point, the nearest fault, the zone
+  faultline where model.fault --points picks.csv   the same for every point of a file
 
 Exit status: 0 success, 1 the model has errors (or a --check or diff found a
 difference), 2 usage or I/O errors.
@@ -170,6 +173,24 @@ pub enum Command {
         old: PathBuf,
         /// The model after.
         new: PathBuf,
+    },
+    /// Which fault block each point lies in, the nearest fault and the
+    /// distance to it, and the fault zone it lies inside.
+    ///
+    /// The model is built in memory (nothing is written). One point as
+    /// `X Y Z`, or every point of a file with `--points` (a header naming
+    /// `x`, `y`, `z` and optionally `id`, or `x y z` rows). Prints
+    /// tab-separated columns with a header, or one JSON object per point
+    /// with `--message-format json` (docs/blocks.md).
+    Where {
+        /// The .fault file.
+        file: PathBuf,
+        /// The point's coordinates, in the model's units.
+        #[arg(value_name = "X Y Z", allow_negative_numbers = true)]
+        coords: Vec<String>,
+        /// A file of points (CSV or whitespace-separated) instead.
+        #[arg(long, value_name = "FILE", conflicts_with = "coords")]
+        points: Option<PathBuf>,
     },
     /// Rewrite files in the canonical layout.
     Fmt {

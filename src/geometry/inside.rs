@@ -185,7 +185,7 @@ pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> 
 /// The point of triangle `t` closest to `p` (Ericson, Real-Time Collision
 /// Detection 5.1.5: by the Voronoi region of `p`), computed relative to
 /// `t[0]` so that world coordinates keep their digits.
-fn closest_on_triangle(p: P, t: [P; 3]) -> P {
+pub fn closest_on_triangle(p: P, t: [P; 3]) -> P {
     let (a, b, c) = (t[0], t[1], t[2]);
     let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
     let (d1, d2) = (dot(ab, ap), dot(ac, ap));
