@@ -117,3 +117,143 @@ fault short {
     assert_eq!(blocks.blocks[0].inside.len(), 1);
     assert!(close(blocks.blocks[0].mesh.volume(), 1e6, 1e-12));
 }
+
+/// Points on both sides of each face of the zone of `east` (x = 39 and
+/// x = 41), inside it, and on both sides of the bare `oblique`: the block
+/// each lies in, the nearest fault and the distance in closed form, the
+/// zone; and each point lies inside the closed solid of the block named.
+#[test]
+fn point_queries_on_both_sides_of_each_face_and_inside_a_zone() {
+    use faultline::geometry::{bvh::Bvh, inside::contains};
+    use faultline::query::Locator;
+    let b = built(TWO_PLANES);
+    let net = &b.network;
+    let locator = Locator::new(net);
+    let block_of = |p: [f64; 3]| {
+        let a = locator.locate(p);
+        let block = &net.blocks.blocks[a.block.expect("inside the bounds")];
+        let bvh = Bvh::new(&block.mesh);
+        assert!(contains(&block.mesh, &bvh, p), "{p:?} is not inside {}", block.name);
+        (block, a)
+    };
+    let side = |block: &faultline::construct::blocks::Block, fault: &str| {
+        block
+            .sides
+            .iter()
+            .find(|s| net.fault_name(s.0) == fault)
+            .map(|s| s.1)
+    };
+    let fault_of = |part: usize| net.fault_name(net.parts[part].fault);
+    // Across the zone of `east`, at y = 80 (north of `oblique`).
+    let cases = [
+        (38.5, Some(Side::Foot), false, 0.5),
+        (39.5, Some(Side::Foot), true, 0.0),
+        (40.5, Some(Side::Hanging), true, 0.0),
+        (41.5, Some(Side::Hanging), false, 0.5),
+    ];
+    for (x, expected, in_zone, distance) in cases {
+        let (block, a) = block_of([x, 80.0, 50.0]);
+        assert_eq!(side(block, "east"), expected, "x = {x}: {}", block.name);
+        let (part, d) = a.nearest.unwrap();
+        assert_eq!(fault_of(part), "east", "x = {x}");
+        assert!((d - distance).abs() < 1e-9, "x = {x}: distance {d}");
+        assert_eq!(a.zone.is_some(), in_zone, "x = {x}");
+        if let Some(z) = a.zone {
+            assert_eq!(fault_of(z), "east");
+        }
+    }
+    // Across `oblique` at x = 70, where it runs through y = 48; the
+    // distance to the plane is 1 / sqrt(1 + 0.4^2).
+    let (south, a) = block_of([70.0, 47.0, 50.0]);
+    let (north, c) = block_of([70.0, 49.0, 50.0]);
+    assert_ne!(side(south, "oblique"), side(north, "oblique"));
+    assert_eq!(side(south, "east"), Some(Side::Hanging));
+    assert_eq!(side(north, "east"), Some(Side::Hanging));
+    let plane = 1.0 / 1.16f64.sqrt();
+    for answer in [a, c] {
+        let (part, d) = answer.nearest.unwrap();
+        assert_eq!(fault_of(part), "oblique");
+        assert!((d - plane).abs() < 1e-9, "distance {d}, expected {plane}");
+        assert_eq!(answer.zone, None, "a bare fault has no zone");
+    }
+    // The hanging wall of a vertical fault lies east (or, along x, north).
+    assert_eq!(side(north, "oblique"), Some(Side::Foot));
+    // Outside the bounds: no block, still a nearest fault: `oblique`'s
+    // edge on the bounds, at (100, 60).
+    let out = locator.locate([150.0, 80.0, 50.0]);
+    assert_eq!(out.block, None);
+    let (part, d) = out.nearest.unwrap();
+    assert_eq!(fault_of(part), "oblique");
+    assert!((d - 2900f64.sqrt()).abs() < 1e-9, "distance {d}");
+    // A batch answers as one query at a time does.
+    let points: Vec<[f64; 3]> = (0..500)
+        .map(|i| {
+            let t = i as f64;
+            [(t * 7.3) % 100.0, (t * 3.1) % 100.0, (t * 1.7) % 100.0]
+        })
+        .collect();
+    let one_by_one: Vec<_> = points.iter().map(|&p| locator.locate(p)).collect();
+    assert_eq!(locator.locate_all(&points), one_by_one);
+}
+
+#[test]
+fn where_prints_a_row_per_point_and_json_on_request() {
+    let dir = std::env::temp_dir().join(format!("faultline-where-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("two.fault"), TWO_PLANES).unwrap();
+    let o = common::faultline(&["where", "two.fault", "38.5", "80", "50"], &dir);
+    assert_eq!(common::code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows[0], "x\ty\tz\tblock\tnearest fault\tpart\tdistance\tzone");
+    let cells: Vec<&str> = rows[1].split('\t').collect();
+    assert_eq!(cells[4], "east");
+    assert_eq!(cells[6], "0.5");
+    assert_eq!(cells[7], "-");
+    assert!(cells[3].contains("east:fw"), "{}", cells[3]);
+
+    std::fs::write(dir.join("picks.csv"), "id,x,y,z\nA,39.5,80,50\nB,-20,10,10\n").unwrap();
+    let o = common::faultline(
+        &["where", "two.fault", "--points", "picks.csv", "--message-format", "json"],
+        &dir,
+    );
+    assert_eq!(common::code(&o), 0);
+    let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["id"], "A");
+    assert_eq!(lines[0]["line"], 2);
+    assert_eq!(lines[0]["nearest"]["distance"], 0.0);
+    assert!(lines[0]["zone"].as_str().unwrap().starts_with("east"));
+    assert_eq!(lines[1]["block"], serde_json::Value::Null, "outside the bounds");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_points_get_located_errors_with_a_code() {
+    let dir = std::env::temp_dir().join(format!("faultline-where-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("two.fault"), TWO_PLANES).unwrap();
+    // Too few coordinates on the command line: a usage error with its code.
+    let o = common::faultline(&["where", "two.fault", "10", "20"], &dir);
+    assert_eq!(common::code(&o), 2);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("E0811") && err.contains("2 coordinates"), "{err}");
+    // A row with two fields, and one with a word for a number.
+    std::fs::write(dir.join("short.xyz"), "# picks\n1 2 3\n4 5\n").unwrap();
+    std::fs::write(dir.join("word.csv"), "x,y,z\n1,2,3\n4,five,6\n").unwrap();
+    for (file, code, place) in [
+        ("short.xyz", "E0811", "short.xyz:3:4"),
+        ("word.csv", "E0802", "word.csv:3:3"),
+    ] {
+        let o = common::faultline(&["where", "two.fault", "--points", file], &dir);
+        assert_eq!(common::code(&o), 1, "{file}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(code) && err.contains(place), "{file}: {err}");
+        assert!(o.stdout.is_empty(), "no answers after an error");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

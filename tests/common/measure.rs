@@ -112,8 +112,12 @@ pub fn scene_of(json: &serde_json::Value, bin: &[u8]) -> Scene {
     ];
     assert_eq!(root, z_up_to_y_up, "the root's matrix");
     let children = nodes[0]["children"].as_array().cloned().unwrap_or_default();
-    assert_eq!(children.len(), nodes.len() - 1, "every part under the root");
-    let parts = nodes[1..]
+    // The default scene's root holds the parts, nodes 1..=n; the fault
+    // blocks' scene (if any) follows them.
+    let n = children.len();
+    let numbers: Vec<u64> = children.iter().map(|c| c.as_u64().unwrap()).collect();
+    assert_eq!(numbers, (1..=n as u64).collect::<Vec<_>>(), "every part under the root");
+    let parts = nodes[1..=n]
         .iter()
         .map(|node| {
             assert!(
