@@ -257,3 +257,21 @@ fn bad_points_get_located_errors_with_a_code() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The cap on the number of blocks stops the division with W0631 and
+/// leaves a consistent tree: every block still a closed solid, their
+/// volumes summing to the box.
+#[test]
+fn the_block_cap_stops_the_division_with_a_warning() {
+    let (checked, _) = faultline::check(TWO_PLANES);
+    let options = ConstructOptions {
+        max_blocks: 2,
+        ..ConstructOptions::default()
+    };
+    let b = construct(&checked.unwrap(), &options).unwrap();
+    assert!(!b.network.blocks.complete);
+    assert!(b.warnings.iter().any(|w| w.code == "W0631"));
+    assert_eq!(b.network.blocks.blocks.len(), 2);
+    let total: f64 = b.network.blocks.blocks.iter().map(|b| b.mesh.volume()).sum();
+    assert!(close(total, 1e6, 1e-9));
+}

@@ -528,6 +528,17 @@ fn every_build_code_has_an_input() {
         if *code == faultline::diag::codes::CUT_FAILED {
             continue;
         }
+        // W0630 guards the geometry core like E0711 (no model is known to
+        // make a block cut fail); W0631 needs 4,096 blocks, so tests/blocks.rs
+        // lowers the cap through ConstructOptions instead.
+        if [
+            faultline::diag::codes::BLOCK_CUT_FAILED,
+            faultline::diag::codes::BLOCKS_CAPPED,
+        ]
+        .contains(code)
+        {
+            continue;
+        }
         if code[1..].starts_with("06") || code[1..].starts_with("07") {
             assert!(
                 named.iter().any(|n| n.starts_with(&format!("{code}-"))),

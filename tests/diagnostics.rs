@@ -61,6 +61,11 @@ fn every_front_end_code_has_an_input() {
         if *code == codes::DATA_TOO_LARGE {
             continue;
         }
+        // E0811 is about a `where` query point, not a model: tests/blocks.rs
+        // covers it on the command line and in a points file.
+        if *code == codes::QUERY_POINT {
+            continue;
+        }
         assert!(named.contains(*code), "no input for {code}");
     }
 }
