@@ -281,7 +281,12 @@ fn query_header(
     }
     match xyz {
         [Some(x), Some(y), Some(z)] => {
-            let needed = [Some(x), Some(y), Some(z), id].into_iter().flatten().max().unwrap_or(2) + 1;
+            let needed = [Some(x), Some(y), Some(z), id]
+                .into_iter()
+                .flatten()
+                .max()
+                .unwrap_or(2)
+                + 1;
             Ok(([x, y, z], id, needed))
         }
         _ => Err(DataError::at(

@@ -75,7 +75,10 @@ fn two_planes_divide_the_box_into_four_blocks_of_the_closed_form_volumes() {
         let (lo, hi) = block.mesh.bounding_box().unwrap();
         let (west, east) = (hi[0] <= 40.0 + 1e-9, lo[0] >= 40.0 - 1e-9);
         assert!(west || east, "{} straddles x = 40", block.name);
-        let side_east = block.sides.iter().find(|s| b.network.fault_name(s.0) == "east");
+        let side_east = block
+            .sides
+            .iter()
+            .find(|s| b.network.fault_name(s.0) == "east");
         assert_eq!(
             side_east.map(|s| s.1),
             Some(if east { Side::Hanging } else { Side::Foot }),
@@ -133,7 +136,11 @@ fn point_queries_on_both_sides_of_each_face_and_inside_a_zone() {
         let a = locator.locate(p);
         let block = &net.blocks.blocks[a.block.expect("inside the bounds")];
         let bvh = Bvh::new(&block.mesh);
-        assert!(contains(&block.mesh, &bvh, p), "{p:?} is not inside {}", block.name);
+        assert!(
+            contains(&block.mesh, &bvh, p),
+            "{p:?} is not inside {}",
+            block.name
+        );
         (block, a)
     };
     let side = |block: &faultline::construct::blocks::Block, fault: &str| {
@@ -202,19 +209,38 @@ fn where_prints_a_row_per_point_and_json_on_request() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("two.fault"), TWO_PLANES).unwrap();
     let o = common::faultline(&["where", "two.fault", "38.5", "80", "50"], &dir);
-    assert_eq!(common::code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        common::code(&o),
+        0,
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let text = String::from_utf8(o.stdout).unwrap();
     let rows: Vec<&str> = text.lines().collect();
-    assert_eq!(rows[0], "x\ty\tz\tblock\tnearest fault\tpart\tdistance\tzone");
+    assert_eq!(
+        rows[0],
+        "x\ty\tz\tblock\tnearest fault\tpart\tdistance\tzone"
+    );
     let cells: Vec<&str> = rows[1].split('\t').collect();
     assert_eq!(cells[4], "east");
     assert_eq!(cells[6], "0.5");
     assert_eq!(cells[7], "-");
     assert!(cells[3].contains("east:fw"), "{}", cells[3]);
 
-    std::fs::write(dir.join("picks.csv"), "id,x,y,z\nA,39.5,80,50\nB,-20,10,10\n").unwrap();
+    std::fs::write(
+        dir.join("picks.csv"),
+        "id,x,y,z\nA,39.5,80,50\nB,-20,10,10\n",
+    )
+    .unwrap();
     let o = common::faultline(
-        &["where", "two.fault", "--points", "picks.csv", "--message-format", "json"],
+        &[
+            "where",
+            "two.fault",
+            "--points",
+            "picks.csv",
+            "--message-format",
+            "json",
+        ],
         &dir,
     );
     assert_eq!(common::code(&o), 0);
@@ -228,7 +254,11 @@ fn where_prints_a_row_per_point_and_json_on_request() {
     assert_eq!(lines[0]["line"], 2);
     assert_eq!(lines[0]["nearest"]["distance"], 0.0);
     assert!(lines[0]["zone"].as_str().unwrap().starts_with("east"));
-    assert_eq!(lines[1]["block"], serde_json::Value::Null, "outside the bounds");
+    assert_eq!(
+        lines[1]["block"],
+        serde_json::Value::Null,
+        "outside the bounds"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -241,7 +271,10 @@ fn bad_points_get_located_errors_with_a_code() {
     let o = common::faultline(&["where", "two.fault", "10", "20"], &dir);
     assert_eq!(common::code(&o), 2);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("E0811") && err.contains("2 coordinates"), "{err}");
+    assert!(
+        err.contains("E0811") && err.contains("2 coordinates"),
+        "{err}"
+    );
     // A row with two fields, and one with a word for a number.
     std::fs::write(dir.join("short.xyz"), "# picks\n1 2 3\n4 5\n").unwrap();
     std::fs::write(dir.join("word.csv"), "x,y,z\n1,2,3\n4,five,6\n").unwrap();
@@ -272,6 +305,12 @@ fn the_block_cap_stops_the_division_with_a_warning() {
     assert!(!b.network.blocks.complete);
     assert!(b.warnings.iter().any(|w| w.code == "W0631"));
     assert_eq!(b.network.blocks.blocks.len(), 2);
-    let total: f64 = b.network.blocks.blocks.iter().map(|b| b.mesh.volume()).sum();
+    let total: f64 = b
+        .network
+        .blocks
+        .blocks
+        .iter()
+        .map(|b| b.mesh.volume())
+        .sum();
     assert!(close(total, 1e6, 1e-9));
 }

@@ -64,7 +64,11 @@ pub(super) fn run(r: &Reporter, file: &Path, coords: &[String], points: Option<&
         table(&built.network, &queries, &answers)
     };
     let mut out = std::io::stdout().lock();
-    if out.write_all(text.as_bytes()).and_then(|_| out.flush()).is_err() {
+    if out
+        .write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .is_err()
+    {
         return USAGE;
     }
     let secs = started.elapsed().as_secs_f64();

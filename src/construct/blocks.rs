@@ -221,8 +221,8 @@ impl Growth<'_> {
                     let side = |mesh: TriMesh, s: Side| {
                         let mut sides = leaf.sides.clone();
                         sides.push((f, s));
-                        let bbox = Aabb::around(mesh.positions.iter().copied())
-                            .unwrap_or(Aabb::EMPTY);
+                        let bbox =
+                            Aabb::around(mesh.positions.iter().copied()).unwrap_or(Aabb::EMPTY);
                         Leaf {
                             mesh,
                             bbox,
@@ -232,10 +232,8 @@ impl Growth<'_> {
                         }
                     };
                     let (h, w) = (side(hanging, Side::Hanging), side(foot, Side::Foot));
-                    let (h, w) = rayon::join(
-                        || self.try_faults(h, &again),
-                        || self.try_faults(w, &again),
-                    );
+                    let (h, w) =
+                        rayon::join(|| self.try_faults(h, &again), || self.try_faults(w, &again));
                     return Grown::Split {
                         fault: f,
                         hanging: Box::new(h),
@@ -302,7 +300,11 @@ fn finish(
             };
             let block = Block {
                 name,
-                sides: leaf.sides.iter().map(|&(k, s)| (network.order[k], s)).collect(),
+                sides: leaf
+                    .sides
+                    .iter()
+                    .map(|&(k, s)| (network.order[k], s))
+                    .collect(),
                 inside: leaf.inside.iter().map(|&k| network.order[k]).collect(),
                 mesh: leaf.mesh,
             };

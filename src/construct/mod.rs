@@ -117,9 +117,8 @@ pub fn construct_timed(
         max_blocks: options.max_blocks,
         snap: options.snap_fraction * checked.model().frame.tolerance,
     };
-    let (blocks, warnings) = timings.record("blocks", || {
-        blocks::blocks(checked, &built.network, &input)
-    });
+    let (blocks, warnings) =
+        timings.record("blocks", || blocks::blocks(checked, &built.network, &input));
     built.network.blocks = blocks;
     built.warnings.extend(warnings);
     Ok(built)

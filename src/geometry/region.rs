@@ -121,7 +121,8 @@ pub fn box_mesh(b: &Aabb, n: usize) -> TriMesh {
             let id = |i: usize, j: usize| first + (i * (n + 1) + j) as u32;
             for i in 0..n {
                 for j in 0..n {
-                    let (p00, p10, p11, p01) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                    let (p00, p10, p11, p01) =
+                        (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
                     if max {
                         mesh.triangles.push([p00, p10, p11]);
                         mesh.triangles.push([p00, p11, p01]);

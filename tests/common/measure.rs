@@ -116,7 +116,11 @@ pub fn scene_of(json: &serde_json::Value, bin: &[u8]) -> Scene {
     // blocks' scene (if any) follows them.
     let n = children.len();
     let numbers: Vec<u64> = children.iter().map(|c| c.as_u64().unwrap()).collect();
-    assert_eq!(numbers, (1..=n as u64).collect::<Vec<_>>(), "every part under the root");
+    assert_eq!(
+        numbers,
+        (1..=n as u64).collect::<Vec<_>>(),
+        "every part under the root"
+    );
     let parts = nodes[1..=n]
         .iter()
         .map(|node| {
