@@ -2,7 +2,6 @@
 //! against closed forms on planar faults.
 
 mod common;
-use common::faultline;
 
 use faultline::construct::{construct, Built, ConstructOptions};
 use faultline::model::Side;
