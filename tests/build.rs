@@ -400,7 +400,9 @@ fn gltf_flag_writes_json_and_bin() {
     assert_eq!(o.status.code(), Some(0));
     let json = std::fs::read(dir.path().join("models/m.gltf")).unwrap();
     let doc = gltf::Gltf::from_slice(&json).expect("the .gltf parses");
-    assert_eq!(doc.meshes().count(), 1);
+    // The part's mesh, and the two fault blocks' (its second scene).
+    assert_eq!(doc.meshes().count(), 3);
+    assert_eq!(doc.scenes().count(), 2);
     let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
     let bin = std::fs::read(dir.path().join("models/m.bin")).expect("the .bin beside it");
     assert_eq!(value["buffers"][0]["uri"], "m.bin");
