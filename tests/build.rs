@@ -400,7 +400,9 @@ fn gltf_flag_writes_json_and_bin() {
     assert_eq!(o.status.code(), Some(0));
     let json = std::fs::read(dir.path().join("models/m.gltf")).unwrap();
     let doc = gltf::Gltf::from_slice(&json).expect("the .gltf parses");
-    assert_eq!(doc.meshes().count(), 1);
+    // The part's mesh, and the two fault blocks' (its second scene).
+    assert_eq!(doc.meshes().count(), 3);
+    assert_eq!(doc.scenes().count(), 2);
     let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
     let bin = std::fs::read(dir.path().join("models/m.bin")).expect("the .bin beside it");
     assert_eq!(value["buffers"][0]["uri"], "m.bin");
@@ -497,11 +499,6 @@ fn manifests_of_every_example_are_reviewed() {
     }
 }
 
-/// W0720 (parts that overlap as built) per example today: the examples are
-/// not yet consistent as built (issue 12). Listed exactly, so that a new
-/// overlap fails and a fix fails until its count is lowered here.
-const KNOWN_OVERLAPS: &[(&str, usize)] = &[("paper-network", 5), ("powerhouse", 65)];
-
 /// Every example's relations fit its geometry: building it gives no
 /// consistency (W07xx) warning but those listed, exactly and in order, in
 /// tests/data/examples-open/NAME.txt (one `CODE: message` a line; no file,
@@ -546,6 +543,17 @@ fn every_build_code_has_an_input() {
     // the diagnostic (a_cut_that_cannot_be_capped_reports_e0711_at_the_relation).
     for (code, _) in faultline::diag::codes::ALL {
         if *code == faultline::diag::codes::CUT_FAILED {
+            continue;
+        }
+        // W0630 guards the geometry core like E0711 (no model is known to
+        // make a block cut fail); W0631 needs 4,096 blocks, so tests/blocks.rs
+        // lowers the cap through ConstructOptions instead.
+        if [
+            faultline::diag::codes::BLOCK_CUT_FAILED,
+            faultline::diag::codes::BLOCKS_CAPPED,
+        ]
+        .contains(code)
+        {
             continue;
         }
         if code[1..].starts_with("06") || code[1..].starts_with("07") {

@@ -86,6 +86,7 @@ pub(super) fn assemble(checked: &Checked, geometry: Vec<(FaultGeometry, Vec<Port
             relations,
             validity: None,
             excavations: excavations(checked),
+            blocks: Default::default(),
         },
         profiles,
         warnings,

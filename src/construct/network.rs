@@ -4,6 +4,7 @@
 //! ([`Network::fault_name`], [`Part::name`]).
 
 use crate::geometry::excavation::Solid;
+use super::blocks::Blocks;
 use crate::geometry::mesh::TriMesh;
 use crate::model::{CutMode, ExcavationKind, FaultId, PerFault, Side, Units};
 
@@ -196,6 +197,8 @@ pub struct Network {
     pub validity: Option<Validity>,
     /// Caverns and tunnels, by name.
     pub excavations: Vec<ExcavationInfo>,
+    /// The fault blocks (the region tree), once the blocks stage has run.
+    pub blocks: Blocks,
 }
 
 /// The final validity check of a built network (docs/validity.md).
@@ -249,6 +252,7 @@ impl Network {
             relations: Vec::new(),
             validity: None,
             excavations: Vec::new(),
+            blocks: Blocks::default(),
         }
     }
 

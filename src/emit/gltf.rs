@@ -38,6 +38,12 @@
 //!   **Indices** are u32 for every part.
 //! - one buffer; one buffer view per accessor, each starting on a 4-byte
 //!   boundary, with target `ARRAY_BUFFER` or `ELEMENT_ARRAY_BUFFER`.
+//! - the **fault blocks** (docs/blocks.md) are in a second scene, `fault
+//!   blocks`, so that the default scene shows the faults: its root node
+//!   (after the parts' nodes, with the same matrix) has one child per block,
+//!   named after it, with `extras` `{"sides", "inside"}` and a closed mesh
+//!   of the block's own grey material (`fault block`). A network without
+//!   blocks has no second scene.
 //! - the **scene's `extras`** record the model: `name`, `units`, `crs`,
 //!   `origin` (add it to a position, before the root's rotation, to get model
 //!   coordinates), `bounds`, `tolerance` and `order` (faults in construction
@@ -82,6 +88,23 @@ pub const ROUGHNESS: f32 = 0.8;
 
 /// The root's name when the model has none.
 pub const DEFAULT_NAME: &str = "faultline";
+
+/// The name of the blocks' scene, its root node and their material.
+pub const BLOCKS_SCENE: &str = "fault blocks";
+const BLOCK_MATERIAL: &str = "fault block";
+/// The blocks' colour (sRGB): a neutral grey, so that the faults stand out.
+const BLOCK_COLOR: [f64; 3] = [0.62, 0.62, 0.6];
+
+/// Every mesh the buffer holds, in its order: the parts', the
+/// excavations', then the blocks' (the intersection lines' bytes lie
+/// between the excavations' and the blocks').
+fn meshes(network: &Network) -> Vec<&TriMesh> {
+    let parts = network.parts.iter().map(|p| &p.mesh);
+    parts
+        .chain(network.excavations.iter().map(|e| &e.solid.mesh))
+        .chain(network.blocks.blocks.iter().map(|b| &b.mesh))
+        .collect()
+}
 
 /// Why a network could not be written. Each names the part at fault.
 #[derive(Clone, Debug, PartialEq)]
@@ -176,7 +199,7 @@ impl std::error::Error for GltfError {}
 pub fn glb(network: &Network) -> Result<Vec<u8>, GltfError> {
     let doc = build(network, None)?;
     let json = serde_json::to_string(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
-    let bytes = glb_container(json.as_bytes(), &doc.bin, network)?;
+    let bytes = glb_container(json.as_bytes(), &doc.bin, &meshes(network))?;
     #[cfg(debug_assertions)]
     check_read_back(&bytes, network);
     Ok(bytes)
@@ -192,7 +215,7 @@ pub fn gltf_separate(network: &Network, bin_name: &str) -> Result<(String, Vec<u
     let json =
         serde_json::to_string_pretty(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
     let mut bin = vec![0; doc.bin.len];
-    doc.bin.write(network, &mut bin);
+    doc.bin.write(&meshes(network), &mut bin);
     Ok((json, bin))
 }
 
@@ -243,11 +266,22 @@ impl BinLayout {
     /// Fills `bin` (`self.len` bytes) with the positions relative to the
     /// origin and the unit normals as f32 and the indices as u32, all
     /// little-endian; parts in parallel, each into its own range.
-    fn write(&self, network: &Network, bin: &mut [u8]) {
+    fn write(&self, meshes: &[&TriMesh], bin: &mut [u8]) {
         let mut ranges = Vec::with_capacity(self.parts.len());
         let mut rest = bin;
         let mut at = 0;
-        for (mesh, views) in meshes(network).zip(&self.parts) {
+        let lines = &self.lines;
+        let mut lines_done = false;
+        for (&mesh, views) in meshes.iter().zip(&self.parts) {
+            if !lines_done && !lines.bytes.is_empty() && views.is_some_and(|v| v.positions >= lines.offset) {
+                // The lines' bytes lie between the excavations' and the blocks'.
+                let (_, tail) = rest.split_at_mut(lines.offset - at);
+                let (mine, tail) = tail.split_at_mut(lines.bytes.len());
+                mine.copy_from_slice(&lines.bytes);
+                rest = tail;
+                at = lines.offset + lines.bytes.len();
+                lines_done = true;
+            }
             if let Some(v) = views {
                 let (_, tail) = rest.split_at_mut(v.positions - at);
                 let (mine, tail) = tail.split_at_mut(v.end - v.positions);
@@ -256,9 +290,10 @@ impl BinLayout {
                 at = v.end;
             }
         }
-        let lines = &self.lines;
-        rest[lines.offset - at..lines.offset - at + lines.bytes.len()]
-            .copy_from_slice(&lines.bytes);
+        if !lines_done && !lines.bytes.is_empty() {
+            rest[lines.offset - at..lines.offset - at + lines.bytes.len()]
+                .copy_from_slice(&lines.bytes);
+        }
         let origin = self.origin;
         ranges.into_par_iter().for_each(|(mesh, v, out)| {
             let (pos, out) = out.split_at_mut(v.normals - v.positions);
@@ -282,13 +317,6 @@ impl BinLayout {
             }
         });
     }
-}
-
-/// Every mesh the document holds, in node order: the parts', then the
-/// excavations'.
-fn meshes(network: &Network) -> impl Iterator<Item = &TriMesh> {
-    let parts = network.parts.iter().map(|p| &p.mesh);
-    parts.chain(network.excavations.iter().map(|e| &e.solid.mesh))
 }
 
 /// Three little-endian f32 into 12 bytes.
@@ -393,6 +421,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
         nodes: vec![top],
     });
     root.scene = Some(scene);
+    block_nodes(&mut root, &mut bin, &mut views, network)?;
     if bin > 0 {
         bin = bin.next_multiple_of(4);
         root.push(json::Buffer {
@@ -440,6 +469,16 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "label": e.label,
         });
     }
+    let first_block = network.parts.len() + 2;
+    for (i, block) in network.blocks.blocks.iter().enumerate() {
+        let names = |ids: &mut dyn Iterator<Item = String>| ids.collect::<Vec<String>>();
+        doc["nodes"][first_block + i]["extras"] = serde_json::json!({
+            "sides": names(&mut block.sides.iter().map(|&(f, s)| {
+                format!("{}:{}", network.fault_name(f), s.short())
+            })),
+            "inside": names(&mut block.inside.iter().map(|&f| network.fault_name(f).to_string())),
+        });
+    }
     Ok(Document {
         json: sorted_keys(doc),
         bin: BinLayout {
@@ -458,6 +497,71 @@ struct Encoded {
     vertices: usize,
     min: [f32; 3],
     max: [f32; 3],
+}
+
+/// The blocks' scene (see the module docs): its root node, a node per
+/// block, their meshes (buffer views appended to `views`) and material.
+fn block_nodes(
+    root: &mut json::Root,
+    bin: &mut usize,
+    views: &mut Vec<Option<PartViews>>,
+    network: &Network,
+) -> Result<(), GltfError> {
+    let blocks = &network.blocks.blocks;
+    if blocks.is_empty() {
+        return Ok(());
+    }
+    let origin = network.info.origin;
+    let encoded: Vec<Result<Option<Encoded>, GltfError>> = blocks
+        .par_iter()
+        .map(|b| encode(&b.name, &b.mesh, origin))
+        .collect();
+    let top = root.push(json::Node {
+        name: Some(BLOCKS_SCENE.to_string()),
+        matrix: Some(Z_UP_TO_Y_UP),
+        ..json::Node::default()
+    });
+    let [r, g, b] = BLOCK_COLOR.map(|c| srgb_to_linear(c) as f32);
+    let mut material = None;
+    let mut children = Vec::with_capacity(blocks.len());
+    for (block, data) in blocks.iter().zip(encoded) {
+        let mesh = match data? {
+            Some(data) => {
+                let m = *material.get_or_insert_with(|| {
+                    root.push(json::Material {
+                        name: Some(BLOCK_MATERIAL.to_string()),
+                        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                            base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+                            metallic_factor: json::material::StrengthFactor(0.0),
+                            roughness_factor: json::material::StrengthFactor(ROUGHNESS),
+                            ..Default::default()
+                        },
+                        ..Default::default()
+                    })
+                });
+                let (mesh, v) = mesh(root, bin, &block.name, &block.mesh, &data, m);
+                views.push(Some(v));
+                Some(mesh)
+            }
+            None => {
+                views.push(None);
+                None
+            }
+        };
+        children.push(root.push(json::Node {
+            name: Some(block.name.clone()),
+            mesh,
+            ..json::Node::default()
+        }));
+    }
+    root.nodes[top.value()].children = Some(children);
+    root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some(BLOCKS_SCENE.to_string()),
+        nodes: vec![top],
+    });
+    Ok(())
 }
 
 fn encode(name: &str, mesh: &TriMesh, origin: [f64; 3]) -> Result<Option<Encoded>, GltfError> {
@@ -636,7 +740,7 @@ fn excavation_material(
     }))
 }
 
-/// The mesh of a part (or excavation) and its buffer views, appended at
+/// The mesh of a part (or excavation, or block) and its buffer views, appended at
 /// byte `*bin` of the buffer (which advances past them).
 fn mesh(
     root: &mut json::Root,
@@ -816,7 +920,7 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 /// The GLB container: 12-byte header, the JSON chunk padded with spaces and,
 /// if there is a buffer, the BIN chunk padded with zeros, its data written in
 /// place (one allocation for the whole file).
-fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<u8>, GltfError> {
+fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Vec<u8>, GltfError> {
     let json_len = json.len().next_multiple_of(4);
     let bin_len = bin.len.next_multiple_of(4);
     let total = 12 + 8 + json_len as u64 + if bin.len == 0 { 0 } else { 8 + bin_len as u64 };
@@ -839,7 +943,7 @@ fn glb_container(json: &[u8], bin: &BinLayout, network: &Network) -> Result<Vec<
     out[..head.len()].copy_from_slice(&head);
     if bin.len > 0 {
         let start = head.len();
-        bin.write(network, &mut out[start..start + bin.len]);
+        bin.write(meshes, &mut out[start..start + bin.len]);
     }
     Ok(out)
 }
@@ -851,7 +955,9 @@ fn check_read_back(bytes: &[u8], network: &Network) {
     let gltf = ::gltf::Gltf::from_slice(bytes).expect("faultline wrote a glTF it cannot read");
     let nodes: Vec<_> = gltf.nodes().collect();
     let relations = gltf_lines::with_lines(network).count();
-    let count = network.parts.len() + network.excavations.len() + 1 + relations;
+    let blocks = network.blocks.blocks.len();
+    let block_nodes = if blocks > 0 { blocks + 1 } else { 0 };
+    let count = network.parts.len() + network.excavations.len() + 1 + relations + block_nodes;
     assert_eq!(nodes.len(), count, "node count");
     for (node, part) in nodes[1..=network.parts.len()].iter().zip(&network.parts) {
         assert_eq!(node.name(), Some(part.name.as_str()));

@@ -112,10 +112,17 @@ pub fn scene_of(json: &serde_json::Value, bin: &[u8]) -> Scene {
     ];
     assert_eq!(root, z_up_to_y_up, "the root's matrix");
     let children = nodes[0]["children"].as_array().cloned().unwrap_or_default();
-    assert_eq!(children.len(), nodes.len() - 1, "every part under the root");
-    // The intersection lines' nodes (`extras.relation`) and the excavations
-    // (nodes of their own after the parts) are not fault parts.
-    let parts = nodes[1..]
+    // The default scene's root holds the parts, the excavations and the
+    // intersection lines (`extras.relation`), nodes 1..=n; the fault blocks'
+    // scene (if any) follows them. Only the parts are fault parts.
+    let n = children.len();
+    let numbers: Vec<u64> = children.iter().map(|c| c.as_u64().unwrap()).collect();
+    assert_eq!(
+        numbers,
+        (1..=n as u64).collect::<Vec<_>>(),
+        "every part under the root"
+    );
+    let parts = nodes[1..=n]
         .iter()
         .filter(|node| node["extras"].get("relation").is_none())
         .filter(|node| node["extras"]["kind"] != "excavation")
