@@ -147,9 +147,11 @@ pub fn construct_timed(
     crate::diag::sort(&mut consistency);
     built.warnings.extend(consistency);
     built.warnings.extend(interacted.warnings);
-    built
-        .warnings
-        .extend(found.into_iter().filter(|d| d.code != codes::UNRELATED_CROSSING));
+    built.warnings.extend(
+        found
+            .into_iter()
+            .filter(|d| d.code != codes::UNRELATED_CROSSING),
+    );
     assemble::attach_measurements(&mut built, interacted.measured, interacted.abut_traces);
     assemble::attach_seals(&mut built, interacted.seals);
     let input = blocks::Input {

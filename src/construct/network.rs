@@ -3,8 +3,8 @@
 //! model types, and names only where an output writes them
 //! ([`Network::fault_name`], [`Part::name`]).
 
-use crate::geometry::excavation::Solid;
 use super::blocks::Blocks;
+use crate::geometry::excavation::Solid;
 use crate::geometry::mesh::TriMesh;
 use crate::model::{CutMode, ExcavationKind, FaultId, PerFault, Side, Units};
 

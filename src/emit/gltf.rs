@@ -273,7 +273,10 @@ impl BinLayout {
         let lines = &self.lines;
         let mut lines_done = false;
         for (&mesh, views) in meshes.iter().zip(&self.parts) {
-            if !lines_done && !lines.bytes.is_empty() && views.is_some_and(|v| v.positions >= lines.offset) {
+            if !lines_done
+                && !lines.bytes.is_empty()
+                && views.is_some_and(|v| v.positions >= lines.offset)
+            {
                 // The lines' bytes lie between the excavations' and the blocks'.
                 let (_, tail) = rest.split_at_mut(lines.offset - at);
                 let (mine, tail) = tail.split_at_mut(lines.bytes.len());

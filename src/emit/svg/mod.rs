@@ -57,8 +57,8 @@ mod grid;
 mod labels;
 mod layout;
 mod legend;
-mod ticks;
 mod openings;
+mod ticks;
 pub mod wallmap;
 mod writing;
 
