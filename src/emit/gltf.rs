@@ -462,8 +462,13 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             extras["label"] = Value::from(label.as_str());
         }
     }
+    // Node order: the root, the parts, the excavations, the relations'
+    // lines, then the blocks' root and its blocks.
+    let first_line = 1 + network.parts.len() + network.excavations.len();
+    let mut relation_nodes = 0;
     for (j, rel) in gltf_lines::with_lines(network).enumerate() {
-        doc["nodes"][1 + network.parts.len() + j]["extras"] = gltf_lines::extras(network, rel);
+        doc["nodes"][first_line + j]["extras"] = gltf_lines::extras(network, rel);
+        relation_nodes += 1;
     }
     for (i, e) in network.excavations.iter().enumerate() {
         doc["nodes"][network.parts.len() + i + 1]["extras"] = serde_json::json!({
@@ -472,7 +477,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "label": e.label,
         });
     }
-    let first_block = network.parts.len() + 2;
+    let first_block = first_line + relation_nodes + 1;
     for (i, block) in network.blocks.blocks.iter().enumerate() {
         let names = |ids: &mut dyn Iterator<Item = String>| ids.collect::<Vec<String>>();
         doc["nodes"][first_block + i]["extras"] = serde_json::json!({
