@@ -55,7 +55,10 @@ const faults = new Map(); // fault name -> { color, meshes, visible }
 const parts = [];
 const flat = { on: false };
 
-for (const node of doc.nodes.slice(1)) {
+// The default scene's root holds the parts, the excavations and the
+// relations' lines; the fault blocks are a scene of their own.
+const top = doc.nodes[doc.scenes[0].nodes[0]];
+for (const node of (top.children || []).map((i) => doc.nodes[i])) {
   if (node.mesh === undefined) continue;
   const mesh = doc.meshes[node.mesh];
   const extras = node.extras || {};
@@ -83,11 +86,13 @@ for (const node of doc.nodes.slice(1)) {
   const shaded = new THREE.MeshLambertMaterial({ color, side, clippingPlanes: clipping });
   const plain = new THREE.MeshBasicMaterial({ color, side, clippingPlanes: clipping });
   const part = new THREE.Mesh(g, shaded);
-  part.userData = { name: node.name, fault: extras.fault, thickness: extras.thickness, shaded, plain };
+  // An excavation is listed (and toggled) under its own name.
+  const key = extras.kind === "excavation" ? node.name : extras.fault;
+  part.userData = { name: node.name, fault: key, thickness: extras.thickness, shaded, plain };
   model.add(part);
   parts.push(part);
-  if (!faults.has(extras.fault)) faults.set(extras.fault, { color, meshes: [], visible: true });
-  faults.get(extras.fault).meshes.push(part);
+  if (!faults.has(key)) faults.set(key, { color, meshes: [], visible: true });
+  faults.get(key).meshes.push(part);
 }
 
 // The extent, for the camera and the section slider.
