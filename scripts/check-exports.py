@@ -69,8 +69,13 @@ def read_glb(path):
     parts = {}
     order = []
     lines = []
-    for node in doc["nodes"][1:]:
+    # The default scene's root holds the parts, the excavations and the
+    # relations' lines; the fault blocks are a scene of their own.
+    top = doc["nodes"][doc["scenes"][0]["nodes"][0]]
+    for node in (doc["nodes"][i] for i in top.get("children", [])):
         node_extras = node.get("extras", {})
+        if node_extras.get("kind") == "excavation":
+            continue
         if "relation" in node_extras:
             # An intersection line node: LINES primitives, one per line.
             prims = doc["meshes"][node["mesh"]]["primitives"]
