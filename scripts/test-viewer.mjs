@@ -106,7 +106,27 @@ await page.evaluate(() => window.faultline.faults.forEach((g) => window.faultlin
 // Toggling a visible fault removes its colour; picking one of its pixels
 // names a part of it.
 const visible = (await counts()).filter((c) => c.n > 0 && c.at && !shared.has(faults.find((f) => f.name === c.name).color));
-check(visible.length > 0, "some fault with a colour of its own is visible");
+if (unique.length > 0) {
+  check(visible.length > 0, "some fault with a colour of its own is visible");
+} else {
+  // More faults than palette colours: every colour is shared, so a colour
+  // names a group of faults. Picking a pixel of it names one of the group,
+  // and hiding the whole group removes the colour.
+  const c = (await counts()).find((c) => c.n > 0 && c.at);
+  check(c !== undefined, "some fault colour is visible");
+  if (c) {
+    const colour = faults.find((f) => f.name === c.name).color;
+    const group = faults.filter((f) => near(f.color, colour)).map((f) => f.name);
+    const box = await page.locator("#view").boundingBox();
+    await page.mouse.click(box.x + c.at[0], box.y + c.at[1]);
+    const picked = await page.evaluate(() => document.querySelector("#pick .pfault")?.textContent);
+    check(group.includes(picked), `clicking a pixel of ${colour} picks a fault of that colour (got ${picked})`);
+    await page.evaluate((names) => names.forEach((n) => window.faultline.setFault(n, false)), group);
+    const left = (await counts()).filter((x) => group.includes(x.name)).reduce((a, x) => a + x.n, 0);
+    check(left === 0, `hiding the ${group.length} faults of ${colour} removes it (${left} pixels left)`);
+    await page.evaluate((names) => names.forEach((n) => window.faultline.setFault(n, true)), group);
+  }
+}
 for (const v of visible.slice(0, 6)) {
   const box = await page.locator("#view").boundingBox();
   await page.mouse.click(box.x + v.at[0], box.y + v.at[1]);
