@@ -23,7 +23,7 @@ use std::sync::OnceLock;
 
 use super::aabb::Aabb;
 use super::mesh::TriMesh;
-use super::triangle::{part_in_box, triangle_distance};
+use super::triangle::{closest_on_triangle, part_in_box, triangle_distance};
 use super::vec3::{cross, dot, sub};
 
 /// Most triangles in one leaf.
@@ -856,49 +856,4 @@ fn pieces_distance(a: &[[[f64; 3]; 3]], b: &[[[f64; 3]; 3]]) -> Option<(f64, [f6
         }
     }
     best
-}
-
-/// The point of triangle `t` nearest to `p` (Ericson, Real-Time Collision
-/// Detection, 5.1.5: by the Voronoi regions of the corners and edges).
-fn closest_on_triangle(p: [f64; 3], t: [[f64; 3]; 3]) -> [f64; 3] {
-    use super::vec3::{add, scale};
-    let [a, b, c] = t;
-    let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
-    let (d1, d2) = (dot(ab, ap), dot(ac, ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = sub(p, b);
-    let (d3, d4) = (dot(ab, bp), dot(ac, bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return add(a, scale(ab, d1 / (d1 - d3)));
-    }
-    let cp = sub(p, c);
-    let (d5, d6) = (dot(ab, cp), dot(ac, cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return add(a, scale(ac, d2 / (d2 - d6)));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return add(b, scale(sub(c, b), w));
-    }
-    let denom = va + vb + vc;
-    if denom == 0.0 || !denom.is_finite() {
-        // A degenerate triangle: the nearest of its corners.
-        return [a, b, c]
-            .into_iter()
-            .min_by(|x, y| super::vec3::dist2(p, *x).total_cmp(&super::vec3::dist2(p, *y)))
-            .unwrap_or(a);
-    }
-    let (v, w) = (vb / denom, vc / denom);
-    add(a, add(scale(ab, v), scale(ac, w)))
 }

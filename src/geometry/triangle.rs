@@ -25,7 +25,7 @@
 
 use super::aabb::Aabb;
 use super::predicates::{orient2d_dropping, orient3d};
-use super::vec3::{add, dot, scale, sub};
+use super::vec3::{add, dist2, dot, scale, sub};
 
 type P = [f64; 3];
 
@@ -463,4 +463,48 @@ pub fn part_in_box(t: [P; 3], w: &Aabb) -> Vec<[P; 3]> {
             .map(|i| [poly[0], poly[i], poly[i + 1]])
             .collect(),
     }
+}
+
+/// The point of triangle `t` closest to `p` (Ericson, Real-Time Collision
+/// Detection 5.1.5: by the Voronoi region of `p`), computed relative to
+/// `t[0]` so that world coordinates keep their digits.
+pub fn closest_on_triangle(p: [f64; 3], t: [[f64; 3]; 3]) -> [f64; 3] {
+    let (a, b, c) = (t[0], t[1], t[2]);
+    let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
+    let (d1, d2) = (dot(ab, ap), dot(ac, ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = sub(p, b);
+    let (d3, d4) = (dot(ab, bp), dot(ac, bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return add(a, scale(ab, d1 / (d1 - d3)));
+    }
+    let cp = sub(p, c);
+    let (d5, d6) = (dot(ab, cp), dot(ac, cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return add(a, scale(ac, d2 / (d2 - d6)));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    }
+    let denom = va + vb + vc;
+    if denom == 0.0 || !denom.is_finite() {
+        // Degenerate (zero-area) triangle: the nearest of its corners.
+        return [a, b, c]
+            .into_iter()
+            .min_by(|x, y| dist2(p, *x).total_cmp(&dist2(p, *y)))
+            .unwrap_or(a);
+    }
+    let (v, w) = (vb / denom, vc / denom);
+    add(a, add(scale(ab, v), scale(ac, w)))
 }
