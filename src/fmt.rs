@@ -325,6 +325,13 @@ impl<'a> Writer<'a> {
         self.number(&p.v);
     }
 
+    /// `250 m`: one space between the number and its unit.
+    fn spacing(&mut self, s: &Spacing) {
+        self.number(&s.value);
+        self.raw(" ");
+        self.ident(&s.unit);
+    }
+
     /// `kw arg;` for a statement whose argument `arg` writes itself.
     fn simple(&mut self, kw: &str, span: Span, arg: impl FnOnce(&mut Self)) {
         self.keyword(kw, span);
@@ -362,6 +369,7 @@ impl Writer<'_> {
                 w.point3(b);
             }),
             ModelPropKind::Resolution(r) => self.simple("resolution", s, |w| w.pair(r)),
+            ModelPropKind::Spacing(r) => self.simple("resolution", s, |w| w.spacing(r)),
             ModelPropKind::Tolerance(t) => self.simple("tolerance", s, |w| w.number(t)),
             ModelPropKind::Origin(o) => self.simple("origin", s, |w| w.point3(o)),
         }
@@ -388,6 +396,7 @@ impl Writer<'_> {
             FaultPropKind::Slip(v) => self.simple("slip", s, |w| w.point3(v)),
             FaultPropKind::Color(c) => self.simple("color", s, |w| w.string(c)),
             FaultPropKind::Resolution(r) => self.simple("resolution", s, |w| w.pair(r)),
+            FaultPropKind::Spacing(r) => self.simple("resolution", s, |w| w.spacing(r)),
             FaultPropKind::Control(n) => self.net("control", n),
             FaultPropKind::Through(n) => self.net("through", n),
             FaultPropKind::Knots(k) => self.knots(k, s),
@@ -501,12 +510,16 @@ impl Writer<'_> {
         self.raw(" ");
         let verb = match r.kind {
             RelationKind::Cuts { .. } => "cuts",
-            RelationKind::Abuts => "abuts",
+            RelationKind::Abuts | RelationKind::AbutsExtend(_) => "abuts",
             RelationKind::After => "after",
         };
         self.tok(verb, r.verb);
         self.raw(" ");
         self.ident(&r.older);
+        if let RelationKind::AbutsExtend(span) = r.kind {
+            self.raw(" ");
+            self.tok("extend", span);
+        }
         if let RelationKind::Cuts { mode, slip } = &r.kind {
             if let Some((m, span)) = mode {
                 self.raw(" ");

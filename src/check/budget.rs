@@ -15,6 +15,8 @@
 //!   [`PART_COPY_SHARE`] percent of the fault's own cost per relation (fitted
 //!   so that the paper network, 11 such relations on 7 faults, and generated
 //!   networks, 0.9 per fault, give the same cost per sample);
+//! - a fault extended to the faults it abuts (`abuts ... extend`) counts
+//!   its samples [`extended_share`] times, the most the extensions may add;
 //! - every fault costs [`BYTES_PER_FAULT`] whatever its resolution (surface,
 //!   trees, the pairs the interactions test; fitted: 0.44 MB);
 //! - a fixed [`BASE_BYTES`] for the process and the thread pools (measured:
@@ -30,7 +32,7 @@
 
 use crate::diag::codes;
 use crate::diag::{Diagnostic, Span};
-use crate::model::{FaultId, Model, RelationKind, RESOLUTION_RANGE};
+use crate::model::{FaultId, Model, RelationKind, SampleSpacing, RESOLUTION_RANGE};
 use crate::syntax::ast;
 
 /// Bytes per sample per sheet of a fault body (margin included).
@@ -64,9 +66,13 @@ pub fn estimate(model: &Model) -> Estimate {
 /// The estimate with every fault's resolution passed through `scale`.
 fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Estimate {
     let mut copies = vec![0u64; model.faults.len()];
+    let mut extends = vec![0u32; model.faults.len()];
     for r in &model.relations {
         if !matches!(r.kind, RelationKind::After) {
             copies[r.older.index()] += 1;
+        }
+        if r.extend {
+            extends[r.younger.index()] += 1;
         }
     }
     let mut bytes = BASE_BYTES;
@@ -75,6 +81,7 @@ fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Est
         let (u, v) = scale(f.resolution);
         let sheets: u64 = if f.thickness > 0.0 { 2 } else { 1 };
         let own = u64::from(u) * u64::from(v) * sheets * BYTES_PER_SHEET_SAMPLE;
+        let own = own.saturating_mul(extended_share(extends[i]));
         let parts = own
             .saturating_mul(copies[i])
             .saturating_mul(PART_COPY_SHARE)
@@ -89,6 +96,14 @@ fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Est
         bytes,
         costliest: costliest.map(|(_, id)| id),
     }
+}
+
+/// How many times its own samples a fault may have once extended
+/// (`abuts ... extend`): each extension adds at most the fault's count along
+/// the extended direction (construct/extend.rs), so one doubles it, two on
+/// different directions quadruple it, and all four edges make at most nine.
+pub fn extended_share(extensions: u32) -> u64 {
+    1u64.checked_shl(extensions).unwrap_or(u64::MAX).min(9)
 }
 
 /// Where a limit on memory comes from, for the message.
@@ -185,7 +200,11 @@ pub fn check(
     ));
     d = match (fault, fitting_resolution(model, limit.bytes)) {
         (Some(f), Some((u, v))) => d.with_help(format!(
-            "`resolution {u} x {v};` in {} (and the other resolutions lowered in proportion) would fit",
+            "`resolution {};` in {} (and the other resolutions lowered in proportion) would fit",
+            match f.spacing {
+                Some(s) => spacing_for(s, (u, v), model.frame.units.symbol()),
+                None => format!("{u} x {v}"),
+            },
             match own {
                 Some(_) => format!("fault `{}`", f.name),
                 None => "the model".to_string(),
@@ -196,11 +215,19 @@ pub fn check(
     Err(Box::new(d))
 }
 
+/// `250 m`: the spacing that gives a fault about `counts` samples, the
+/// coarser of the two directions, rounded up.
+fn spacing_for(s: SampleSpacing, (u, v): (u32, u32), units: &str) -> String {
+    let per = |length: f64, n: u32| length / f64::from(n.max(2) - 1);
+    let spacing = per(s.lengths.0, u).max(per(s.lengths.1, v)).max(s.spacing);
+    format!("{} {units}", crate::model::spacing::round_up(spacing))
+}
+
 /// The span of a fault's own `resolution` statement.
 fn fault_resolution(file: &ast::File, name: &str) -> Option<Span> {
     file.items.iter().find_map(|i| match i {
         ast::Item::Fault(f) if f.name.name == name => f.props.iter().find_map(|p| match p.kind {
-            ast::FaultPropKind::Resolution(_) => Some(p.span),
+            ast::FaultPropKind::Resolution(_) | ast::FaultPropKind::Spacing(_) => Some(p.span),
             _ => None,
         }),
         _ => None,
@@ -214,7 +241,9 @@ fn model_resolution(file: &ast::File) -> Option<Span> {
             m.props
                 .iter()
                 .find_map(|p| match p.kind {
-                    ast::ModelPropKind::Resolution(_) => Some(p.span),
+                    ast::ModelPropKind::Resolution(_) | ast::ModelPropKind::Spacing(_) => {
+                        Some(p.span)
+                    }
                     _ => None,
                 })
                 .unwrap_or(m.keyword),

@@ -37,7 +37,8 @@ pub const UNKNOWN_UNITS: &str = "E0301";
 pub const INVALID_COLOR: &str = "E0302";
 /// A negative fault-zone thickness.
 pub const NEGATIVE_THICKNESS: &str = "E0303";
-/// A resolution outside 2..=4096 per direction, or not a whole number.
+/// A resolution outside 2..=4096 per direction, or not a whole number; a
+/// sample spacing not above 0, or so fine that a count would exceed 4096.
 pub const RESOLUTION_RANGE: &str = "E0304";
 /// The model would sample more points than [`crate::model::MAX_TOTAL_SAMPLES`].
 pub const SAMPLE_CAP: &str = "E0305";
@@ -58,6 +59,8 @@ pub const NUMBER_RANGE: &str = "E0312";
 /// The build's estimated peak memory exceeds the memory available or the
 /// `--max-memory` limit ([`crate::check::budget`]).
 pub const MEMORY_BUDGET: &str = "E0313";
+/// `resolution 250 ft;` in a model whose units are metres (or the reverse).
+pub const SPACING_UNITS: &str = "E0315";
 /// A vertical exaggeration outside [`crate::model::EXAGGERATION_RANGE`], or on
 /// a plan.
 pub const EXAGGERATION: &str = "E0314";
@@ -139,6 +142,9 @@ pub const SLIVER_DROPPED: &str = "N0601";
 /// A cut or abut cannot be built (the part is not a closed surface where the
 /// cutting zone crosses it).
 pub const CUT_FAILED: &str = "E0711";
+/// `Y abuts X extend;` where Y's tangent continuation does not meet X within
+/// the reach (10 km and the bounds).
+pub const EXTEND_UNREACHED: &str = "E0712";
 
 /// An input file named by the model cannot be read (missing, too large,
 /// not UTF-8), or the model has no base directory to find it from.
@@ -214,6 +220,7 @@ pub const ALL: &[(&str, &str)] = &[
     ),
     (NUMBER_RANGE, "number out of range"),
     (MEMORY_BUDGET, "the build would need too much memory"),
+    (SPACING_UNITS, "sample spacing not in the model's units"),
     (
         EXAGGERATION,
         "vertical exaggeration out of range or on a plan",
@@ -252,6 +259,10 @@ pub const ALL: &[(&str, &str)] = &[
         "a cutting fault ends inside the fault it cuts",
     ),
     (CUT_FAILED, "a cut cannot be built"),
+    (
+        EXTEND_UNREACHED,
+        "an extended fault does not reach the fault it abuts",
+    ),
     (PARTS_OVERLAP, "parts of different faults overlap"),
     (SLIVER_DROPPED, "a sliver part was dropped"),
     (DATA_UNREADABLE, "input file cannot be read"),

@@ -20,6 +20,7 @@ struct Props<'a> {
     slip: Option<&'a ast::Point3>,
     color: Option<&'a ast::StrLit>,
     resolution: Option<&'a ast::Pair>,
+    spacing: Option<(&'a ast::Spacing, Span)>,
     control: Option<&'a ast::Net>,
     through: Option<&'a ast::Net>,
     knots_u: Option<&'a ast::Knots>,
@@ -35,12 +36,11 @@ pub(super) fn lower_fault(cx: &mut Cx, block: &ast::FaultBlock, frame: &Frame) -
     let props = collect(cx, block);
     let thickness = props.thickness.map_or(0.0, |n| thickness(cx, n));
     let color = props.color.and_then(|s| color(cx, s));
-    let resolution = props
-        .resolution
-        .and_then(|p| cx.resolution(p))
-        .unwrap_or(frame.resolution);
+    let counts = props.resolution.map(|p| cx.resolution(p));
+    let own_spacing = props.spacing.map(|(s, at)| (cx.spacing(s, frame), at));
     let top = frame.bounds.map(|b| b.max[2]);
     let (net, degree) = net(cx, block, &props, top);
+    let (resolution, spacing) = samples(cx, block, frame, &net, counts, own_spacing);
     // A name from the data (a TSurf HEADER name, `select`) is often no
     // identifier (`ETRA-PMFZ-MULT-...`): without a `label` it becomes one.
     let from_data = cx
@@ -58,8 +58,41 @@ pub(super) fn lower_fault(cx: &mut Cx, block: &ast::FaultBlock, frame: &Frame) -
         slip: props.slip.map(|p| cx.point(p)),
         color,
         resolution,
+        spacing,
         net,
     }
+}
+
+/// The fault's counts: its own `resolution u x v`, else from its own
+/// spacing, else from the model's spacing, else the model's counts. A
+/// value already reported falls back to the model's.
+fn samples(
+    cx: &mut Cx,
+    block: &ast::FaultBlock,
+    frame: &Frame,
+    net: &Net,
+    counts: Option<Option<(u32, u32)>>,
+    own_spacing: Option<(Option<f64>, Span)>,
+) -> ((u32, u32), Option<super::SampleSpacing>) {
+    let spacing = match (counts, own_spacing) {
+        (Some(Some(r)), _) => return (r, None),
+        (_, Some((Some(s), at))) => Some((s, at, true)),
+        _ => frame.spacing.zip(cx.model_spacing).map(|(s, at)| (s, at, false)),
+    };
+    let Some((s, at, own)) = spacing else {
+        return (frame.resolution, None);
+    };
+    let before = cx.diags.len();
+    let (r, sampling) = cx.spaced(&block.name.name, net.grid(), s, at, frame.units.symbol());
+    // The model's spacing too fine: one error for all faults (the first by
+    // declaration), not one per fault.
+    if !own && cx.diags.len() > before {
+        if cx.model_spacing_reported {
+            cx.diags.truncate(before);
+        }
+        cx.model_spacing_reported = true;
+    }
+    (r, Some(sampling))
 }
 
 /// Sorts the statements into [`Props`], reporting repeats.
@@ -73,7 +106,7 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Thickness(_) => "thickness",
             K::Slip(_) => "slip",
             K::Color(_) => "color",
-            K::Resolution(_) => "resolution",
+            K::Resolution(_) | K::Spacing(_) => "resolution",
             K::Control(_) => "control",
             K::Through(_) => "through",
             K::Knots(k) if k.direction == Direction::U => "knots u",
@@ -94,6 +127,7 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Slip(s) => p.slip = Some(s),
             K::Color(c) => p.color = Some(c),
             K::Resolution(r) => p.resolution = Some(r),
+            K::Spacing(r) => p.spacing = Some((r, prop.span)),
             K::Control(n) => p.control = Some(n),
             K::Through(n) => p.through = Some(n),
             K::Knots(k) if k.direction == Direction::U => p.knots_u = Some(k),

@@ -106,6 +106,10 @@ pub(super) struct Cx {
     pub(super) sources: crate::input::Sources,
     /// Hashes and fits of the data, for [`crate::Checked`].
     pub(super) inputs: super::Inputs,
+    /// The model's `resolution 250 m;` statement, when it has one.
+    pub(super) model_spacing: Option<Span>,
+    /// Whether a fault too long for the model's spacing was reported (once).
+    pub(super) model_spacing_reported: bool,
 }
 
 impl Cx {
@@ -267,13 +271,15 @@ impl Cx {
             ..Frame::default()
         };
         let mut seen = BTreeMap::new();
+        // Checked once the units are known, wherever `units` is written.
+        let mut spacing = None;
         for prop in &block.props {
             use ast::ModelPropKind as K;
             let key = match &prop.kind {
                 K::Units(_) => "units",
                 K::Crs(_) => "crs",
                 K::Bounds(..) => "bounds",
-                K::Resolution(_) => "resolution",
+                K::Resolution(_) | K::Spacing(_) => "resolution",
                 K::Tolerance(_) => "tolerance",
                 K::Origin(_) => "origin",
             };
@@ -289,10 +295,15 @@ impl Cx {
                         frame.resolution = r;
                     }
                 }
+                K::Spacing(s) => {
+                    self.model_spacing = Some(prop.span);
+                    spacing = Some(s);
+                }
                 K::Tolerance(n) => frame.tolerance = self.tolerance(n, frame.tolerance),
                 K::Origin(p) => frame.origin = Some(self.point(p)),
             }
         }
+        frame.spacing = spacing.and_then(|s| self.spacing(s, &frame));
         frame
     }
 
@@ -428,6 +439,7 @@ impl Cx {
                     younger,
                     older,
                     kind,
+                    extend: matches!(rel.kind, ast::RelationKind::AbutsExtend(_)),
                 },
                 rel.span,
             ));
@@ -445,7 +457,7 @@ impl Cx {
                 }),
                 slip: slip.as_ref().map(|p| self.point(p)),
             },
-            ast::RelationKind::Abuts => RelationKind::Abuts,
+            ast::RelationKind::Abuts | ast::RelationKind::AbutsExtend(_) => RelationKind::Abuts,
             ast::RelationKind::After => RelationKind::After,
         }
     }

@@ -13,6 +13,7 @@ mod fault;
 mod ids;
 pub mod lower;
 mod sketch;
+pub mod spacing;
 
 /// The side of a fault zone a part lies on (hanging wall or footwall).
 pub use crate::geometry::cut::Side;
@@ -82,6 +83,10 @@ pub struct Frame {
     /// The clip box; `None` means "the bounding box of all faults".
     pub bounds: Option<Aabb>,
     pub resolution: (u32, u32),
+    /// `resolution 250 m;` in the model block: the sample spacing of every
+    /// fault that gives neither a count nor a spacing (then `resolution` is
+    /// unused).
+    pub spacing: Option<f64>,
     pub tolerance: f64,
     /// Where output positions are measured from; `None`: the bounds' min corner.
     pub origin: Option<[f64; 3]>,
@@ -95,6 +100,7 @@ impl Default for Frame {
             crs: None,
             bounds: None,
             resolution: DEFAULT_RESOLUTION,
+            spacing: None,
             tolerance: DEFAULT_TOLERANCE,
             origin: None,
         }
@@ -144,9 +150,20 @@ pub struct Fault {
     /// Default displacement this fault imposes on what it cuts.
     pub slip: Option<[f64; 3]>,
     pub color: Option<Rgb>,
-    /// Samples along u x v (the fault's own or the model's).
+    /// Samples along u x v (the fault's own or the model's, or chosen from
+    /// a spacing).
     pub resolution: (u32, u32),
+    /// The spacing `resolution` was chosen from, when one was given.
+    pub spacing: Option<SampleSpacing>,
     pub net: Net,
+}
+
+/// How a `resolution 250 m;` became a fault's counts: the spacing, and the
+/// lengths along u and v it divided (see [`spacing::counts`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleSpacing {
+    pub spacing: f64,
+    pub lengths: (f64, f64),
 }
 
 /// How a younger fault displaces an older one it cuts (docs/language.md).
@@ -196,6 +213,9 @@ pub struct Relation {
     pub younger: FaultId,
     pub older: FaultId,
     pub kind: RelationKind,
+    /// `Y abuts X extend;`: Y is extended along its tangent continuation
+    /// until it meets X (abuts only).
+    pub extend: bool,
 }
 
 /// What a profile cuts through the model.

@@ -78,6 +78,15 @@ pub struct Pair {
     pub span: Span,
 }
 
+/// `250 m`, as in `resolution 250 m;`: a sample spacing in the model's units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spacing {
+    pub value: Number,
+    /// `m` or `ft` as written.
+    pub unit: Ident,
+    pub span: Span,
+}
+
 /// A top-level item.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
@@ -129,6 +138,8 @@ pub enum ModelPropKind {
     Bounds(Point3, Point3),
     /// `resolution 160 x 80;`
     Resolution(Pair),
+    /// `resolution 250 m;`: the default sample spacing of every fault.
+    Spacing(Spacing),
     /// `tolerance 0.001;`
     Tolerance(Number),
     /// `origin (x, y, z);` (extension: where glTF positions are measured from)
@@ -159,6 +170,8 @@ pub enum FaultPropKind {
     Slip(Point3),
     Color(StrLit),
     Resolution(Pair),
+    /// `resolution 250 m;`: samples chosen from the surface's length.
+    Spacing(Spacing),
     /// `control { rows }`: the control net.
     Control(Net),
     /// `through { rows }`: points the surface interpolates.
@@ -309,6 +322,9 @@ pub enum RelationKind {
         slip: Option<Point3>,
     },
     Abuts,
+    /// `Y abuts X extend;`: Y is first extended along its tangent
+    /// continuation until it meets X. The span is the `extend` keyword.
+    AbutsExtend(Span),
     After,
 }
 

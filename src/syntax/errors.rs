@@ -176,6 +176,9 @@ fn unit_after_number(a: &Around) -> Option<String> {
         return None;
     }
     let word = found.text(a.source);
+    if context(a).as_deref() == Some("resolution") {
+        return Some(spacing_unit_help(number.text(a.source), word));
+    }
     let unit = match word.to_ascii_lowercase().as_str() {
         "m" | "meter" | "meters" | "metre" | "metres" => "m",
         "ft" | "foot" | "feet" => "ft",
@@ -192,6 +195,32 @@ fn unit_after_number(a: &Around) -> Option<String> {
          so write `{}` without `{word}`",
         number.text(a.source)
     ))
+}
+
+/// `resolution 250 km;`: a spacing is written in the model's units, `m` or
+/// `ft` (a count is `u x v`).
+fn spacing_unit_help(number: &str, word: &str) -> String {
+    let factor = match word.to_ascii_lowercase().as_str() {
+        "km" => Some(("m", 1000.0)),
+        "cm" => Some(("m", 0.01)),
+        "mm" => Some(("m", 0.001)),
+        "meter" | "meters" | "metre" | "metres" | "M" => Some(("m", 1.0)),
+        "feet" | "foot" => Some(("ft", 1.0)),
+        "yd" | "yard" | "yards" => Some(("ft", 3.0)),
+        "mi" => Some(("ft", 5280.0)),
+        _ => None,
+    };
+    let value = number.parse::<f64>().ok().filter(|v| v.is_finite());
+    match (factor, value) {
+        (Some((unit, f)), Some(v)) => format!(
+            "a sample spacing is in the model's units, `m` or `ft`: write `resolution {} {unit};` \
+             (or a count, `resolution 160 x 80;`)",
+            v * f
+        ),
+        _ => "a sample spacing is in the model's units, `m` or `ft` (`resolution 250 m;`), \
+              a count is `u x v` (`resolution 160 x 80;`)"
+            .to_string(),
+    }
 }
 
 /// `(1, 2)` where `(x, y, z)` is needed, and `(1, 2, 3)` where `(x, y)` is.
@@ -372,6 +401,7 @@ fn rule_words(r: Rule) -> Vec<String> {
         Rule::point3 | Rule::net_point => "a point `(x, y, z)`".to_string(),
         Rule::point2 => "a point `(x, y)`".to_string(),
         Rule::pair => "a pair `n x m`".to_string(),
+        Rule::length_unit => "a unit `m` or `ft` (as in `resolution 250 m`)".to_string(),
         Rule::net_row => "a row of points".to_string(),
         Rule::point_set => "a block of points `{ (x, y, z) ... }`".to_string(),
         Rule::trace_set => "a block of trace points `{ (x, y) ... }`".to_string(),
@@ -414,6 +444,7 @@ fn keyword(r: Rule) -> Option<&'static str> {
         Rule::kw_dip => "dip",
         Rule::kw_dipdir => "dipdir",
         Rule::kw_size => "size",
+        Rule::kw_extend => "extend",
         _ => return None,
     })
 }

@@ -351,7 +351,10 @@ impl<'s> Reader<'s> {
             "color" => FaultPropKind::Color(self.string_stmt()?),
             "select" => FaultPropKind::Select(self.string_stmt()?),
             "degree" => FaultPropKind::Degree(self.pair_stmt()?),
-            "resolution" => FaultPropKind::Resolution(self.pair_stmt()?),
+            "resolution" => match self.spacing_stmt()? {
+                Ok(spacing) => FaultPropKind::Spacing(spacing),
+                Err(pair) => FaultPropKind::Resolution(pair),
+            },
             "fit" => FaultPropKind::Fit(self.pair_stmt()?),
             "thickness" => FaultPropKind::Thickness(self.number_stmt()?),
             "sigma" => FaultPropKind::Sigma(self.number_stmt()?),
@@ -384,6 +387,28 @@ impl<'s> Reader<'s> {
         let p = self.pair()?;
         self.punct(b';')?;
         Some(p)
+    }
+
+    /// After `resolution`: `u x v ;` (as `Err`, the count) or `250 m ;`
+    /// (`length_unit`: `m` or `ft`, a whole word).
+    fn spacing_stmt(&mut self) -> F<Result<Spacing, Pair>> {
+        let at = self.i;
+        let value = self.number()?;
+        self.skip()?;
+        let unit = match self.word_here() {
+            Some((w @ ("m" | "ft"), span)) => Ident {
+                name: w.to_string(),
+                span,
+            },
+            _ => {
+                self.i = at;
+                return Some(Err(self.pair_stmt()?));
+            }
+        };
+        self.i = unit.span.end;
+        self.punct(b';')?;
+        let span = Span::new(value.span.start, unit.span.end);
+        Some(Ok(Spacing { value, unit, span }))
     }
 
     fn number_stmt(&mut self) -> F<Number> {
@@ -425,7 +450,10 @@ impl<'s> Reader<'s> {
                 };
                 RelationKind::Cuts { mode, slip }
             }
-            "abuts" => RelationKind::Abuts,
+            "abuts" => match self.keyword("extend")? {
+                Some(span) => RelationKind::AbutsExtend(span),
+                None => RelationKind::Abuts,
+            },
             "after" => RelationKind::After,
             _ => return None,
         };
@@ -515,6 +543,11 @@ mod tests {
         for src in [
             "fault f { thickness 1; slip (0,0,-1); through { (1,2,3) w2 (4,5,6)w 3; (1,2,3); } }",
             "fault f { degree 3X3; resolution 160x80; knots u 0 0 1 1; knots v; }",
+            "fault f { resolution 250 m; } fault g { resolution 2.5e2ft; resolution 1 mm; }",
+            "fault f { resolution 250 m } fault g { resolution 25 /* c */ m; resolution 5 m x 4; }",
+            "fault f { resolution 250 m2; resolution m; resolution 3 ftx; }",
+            "a abuts b extend; a abuts b extended; a abuts b extend small; a abuts extend;",
+            "a abuts b extend /* c */ ; a abuts b extend x; extend abuts extend extend;",
             "fault f { label \"a\"; color \"#fff\"; points { (1,2,3) (4,5,6) w 1 } sticks \"s\"; }",
             "fault f { label \"a\\\"b\"; }",
             "fault f { label \"a\\q\"; }",

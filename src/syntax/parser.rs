@@ -245,6 +245,9 @@ impl Cx {
             Rule::resolution_stmt => {
                 ModelPropKind::Resolution(self.pair(take(&mut it, Rule::pair, span)?)?)
             }
+            Rule::spacing_stmt => {
+                ModelPropKind::Spacing(self.spacing(take(&mut it, Rule::spacing, span)?)?)
+            }
             Rule::tolerance_stmt => {
                 ModelPropKind::Tolerance(self.number(take(&mut it, Rule::number, span)?))
             }
@@ -300,6 +303,9 @@ impl Cx {
             }
             Rule::resolution_stmt => {
                 FaultPropKind::Resolution(self.pair(take(&mut it, Rule::pair, span)?)?)
+            }
+            Rule::spacing_stmt => {
+                FaultPropKind::Spacing(self.spacing(take(&mut it, Rule::spacing, span)?)?)
             }
             Rule::thickness_stmt => {
                 FaultPropKind::Thickness(self.number(take(&mut it, Rule::number, span)?))
@@ -484,7 +490,10 @@ impl Cx {
         let older = self.ident(take(&mut parts, Rule::ident, span)?);
         let kind = match tail_rule {
             Rule::cuts_rel => self.cuts(parts)?,
-            Rule::abuts_rel => RelationKind::Abuts,
+            Rule::abuts_rel => match parts.find(|c| c.as_rule() == Rule::kw_extend) {
+                Some(kw) => RelationKind::AbutsExtend(self.span(&kw)),
+                None => RelationKind::Abuts,
+            },
             Rule::after_rel => RelationKind::After,
             _ => {
                 return Err(Bug {
@@ -669,6 +678,15 @@ impl Cx {
         let span = self.span(&p);
         let [u, v] = self.numbers::<2>(p)?;
         Ok(Pair_ { u, v, span })
+    }
+
+    /// `250 m`: a number and its unit.
+    fn spacing(&self, p: Pair<'_, Rule>) -> R<Spacing> {
+        let span = self.span(&p);
+        let mut it = p.into_inner();
+        let value = self.number(take(&mut it, Rule::number, span)?);
+        let unit = self.ident(take(&mut it, Rule::length_unit, span)?);
+        Ok(Spacing { value, unit, span })
     }
 
     fn number(&self, p: Pair<'_, Rule>) -> Number {
