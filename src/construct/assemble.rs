@@ -146,6 +146,7 @@ fn fault_infos(checked: &Checked) -> PerFault<FaultInfo> {
                 label: fault.label.clone(),
                 thickness: fault.thickness,
                 color: color.unit(),
+                sampling: fault.spacing.map(|s| (s.spacing, fault.resolution)),
             }
         })
         .collect()
@@ -206,6 +207,7 @@ fn applied(r: &Resolved) -> AppliedRelation {
         kind,
         seal: None,
         lines: Vec::new(),
+        extended: None,
     }
 }
 

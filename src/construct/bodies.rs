@@ -56,8 +56,8 @@ pub(super) fn bodies(
         .zip(surfaces)
         .map(|(&id, s)| {
             let fault = model.fault(id);
-            let (nu, nv) = fault.resolution;
-            let grid = s.grid(nu as usize, nv as usize, true);
+            let (nu, nv) = super::extend::samples(fault, s);
+            let grid = s.grid(nu, nv, true);
             body::body(&grid, fault.thickness)
                 .map(|body| FaultGeometry {
                     id,

@@ -15,6 +15,7 @@ mod assemble;
 pub mod blocks;
 mod bodies;
 mod consistency;
+mod extend;
 mod failure;
 pub mod interact;
 mod kinematics;
@@ -80,7 +81,8 @@ pub fn construct_timed(
     timings: &mut Timings,
 ) -> Result<Built, Vec<Diagnostic>> {
     let bounds = checked.model().frame.bounds;
-    let surfaces = timings.record("surfaces", || bodies::surfaces(checked))?;
+    let mut surfaces = timings.record("surfaces", || bodies::surfaces(checked))?;
+    let extensions = timings.record("extend", || extend::extend_all(checked, &mut surfaces))?;
     let mut geometry = timings.record("bodies", || bodies::bodies(checked, &surfaces))?;
     if let Some(b) = &bounds {
         timings.record("clip", || bodies::clip_bodies(checked, b, &mut geometry))?;
@@ -154,6 +156,9 @@ pub fn construct_timed(
     );
     assemble::attach_measurements(&mut built, interacted.measured, interacted.abut_traces);
     assemble::attach_seals(&mut built, interacted.seals);
+    for e in extensions {
+        built.network.relations[e.relation.index()].extended = Some(e.length);
+    }
     let input = blocks::Input {
         surfaces: &surfaces,
         grids: &grids,

@@ -62,6 +62,7 @@ impl Network {
                     label: None,
                     thickness: first.map_or(0.0, |p| p.thickness),
                     color: first.map_or([0.6; 3], |p| p.color),
+                    sampling: None,
                 }
             })
             .collect();

@@ -33,6 +33,9 @@ pub struct FaultInfo {
     /// sRGB colour, 0..=1 per channel: the fault's own, else the palette's
     /// colour for its place in construction order.
     pub color: [f64; 3],
+    /// For a fault sampled at a spacing (`resolution 250 m;`): the spacing
+    /// and the counts along u and v chosen from it.
+    pub sampling: Option<(f64, (u32, u32))>,
 }
 
 /// One closed body (or open surface, for thickness 0) of a fault.
@@ -80,6 +83,10 @@ pub struct AppliedRelation {
     /// Where the two faults meet as built (cuts and abuts; none for
     /// `after`, or when they do not meet inside the bounds).
     pub lines: Vec<TraceLine>,
+    /// For `abuts ... extend`: the largest length the younger fault was
+    /// extended by to meet the older one's mid-surface (0 when it already
+    /// crossed it).
+    pub extended: Option<f64>,
 }
 
 /// The junction a cut or abut made, measured on the finished network: its

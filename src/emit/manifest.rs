@@ -24,6 +24,9 @@ struct Manifest<'a> {
     order: Vec<&'a str>,
     parts: Vec<PartEntry<'a>>,
     relations: Vec<RelationEntry<'a>>,
+    /// The faults sampled at a spacing; left out when none is.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    sampling: Vec<SamplingEntry<'a>>,
     blocks: Vec<BlockEntry<'a>>,
     profiles: Vec<ProfileEntry>,
     /// Where fault zones meet excavations (`<stem>.crossings.csv`); left out
@@ -152,6 +155,18 @@ struct RelationEntry<'a> {
     /// Where the two faults meet as built, in the order the other outputs
     /// write them.
     lines: Vec<LineEntry>,
+    /// `abuts ... extend`: the largest length added to the younger fault
+    /// (to the older one's mid-surface); left out for other relations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    extended: Option<f64>,
+}
+
+/// A fault sampled at a spacing (`resolution 250 m;`): the counts chosen.
+#[derive(Serialize)]
+struct SamplingEntry<'a> {
+    fault: &'a str,
+    spacing: f64,
+    samples: (u32, u32),
 }
 
 /// [`Seal`](crate::construct::network::Seal), rounded.
@@ -281,6 +296,17 @@ pub fn manifest(
         order: network.order_names(),
         parts,
         relations,
+        sampling: network
+            .faults
+            .iter()
+            .filter_map(|(_, f)| {
+                f.sampling.map(|(spacing, samples)| SamplingEntry {
+                    fault: &f.name,
+                    spacing,
+                    samples,
+                })
+            })
+            .collect(),
         blocks,
         profiles,
         crossings,
@@ -401,6 +427,7 @@ fn relation_entry<'a>(
         mode,
         slip,
         measured,
+        extended: rel.extended.map(|e| r.round(e)),
         seal: rel.seal.as_ref().map(|s| SealEntry {
             gap: r.round(s.gap),
             at: r.point(s.at),
