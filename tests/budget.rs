@@ -119,3 +119,56 @@ fn the_error_is_located_at_the_costliest_resolution() {
     )
     .is_ok());
 }
+
+/// `resolution 250 m;` on a 55 km fault: the counts come from its length
+/// and the budget sees them at check time; the help gives a spacing.
+#[test]
+fn a_spacing_too_fine_for_the_budget_is_refused_with_a_spacing_that_fits() {
+    let src = "model { resolution 5 m; }\n\
+               fault long { control { (0, 0, 0) (0, 12000, 0); (55000, 0, 0) (55000, 12000, 0); } }\n";
+    let (checked, diags) = faultline::check(src);
+    // 55 km / 5 m = 11,000 intervals: more than 4096 per direction is E0304
+    // at check time, so this model is refused before the budget...
+    assert!(checked.is_none());
+    assert!(diags.iter().any(|d| d.code == codes::RESOLUTION_RANGE));
+    let src = src.replace("5 m", "20 m");
+    let (checked, diags) = faultline::check(&src);
+    let checked = checked.unwrap_or_else(|| panic!("{diags:#?}"));
+    let f = &checked.model().faults[0];
+    assert_eq!(f.resolution, (2751, 601), "55 km and 12 km at 20 m");
+    let file = faultline::syntax::parse(&src).expect("parses");
+    let limit = Limit {
+        bytes: 256 << 20,
+        source: LimitSource::Given,
+    };
+    let spans = &checked.lowered.spans.faults;
+    let d = check(checked.model(), Some(&file), spans, limit).expect_err("2751 x 601 > 256 MB");
+    let span = d.primary_span().expect("located");
+    assert_eq!(&src[span.start..span.end], "resolution 20 m;");
+    let help = d.help.as_deref().unwrap_or_default();
+    let spacing: f64 = help
+        .strip_prefix("`resolution ")
+        .and_then(|h| h.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("a spacing in the help: {help}"));
+    assert!(help.contains(&format!("resolution {spacing} m;` in the model")), "{help}");
+    // ...and the spacing proposed does fit.
+    let fits = src.replace("20 m", &format!("{spacing} m"));
+    let (checked, _) = faultline::check(&fits);
+    let checked = checked.expect("checks");
+    let file = faultline::syntax::parse(&fits).expect("parses");
+    assert!(check(checked.model(), Some(&file), spans, limit).is_ok(), "{spacing}");
+}
+
+/// An extended fault may have up to twice its samples per extension: the
+/// budget counts them before anything is built.
+#[test]
+fn an_extended_fault_costs_what_its_extension_may_add() {
+    let plain = "fault a { control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n\
+                 fault b { control { (2, 0, 0) (2, 1, 0); (2, 0, 1) (2, 1, 1); } }\n\
+                 a abuts b;\n";
+    let extended = plain.replace("a abuts b;", "a abuts b extend;");
+    let (p, e) = (estimate(&model(plain)), estimate(&model(&extended)));
+    let own = 160 * 80 * faultline::check::budget::BYTES_PER_SHEET_SAMPLE;
+    assert_eq!(e.bytes - p.bytes, own, "one extension: the fault's samples once more");
+}

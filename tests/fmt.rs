@@ -115,3 +115,13 @@ fn messy_input_is_actually_rewritten() {
     assert!(out.contains("(0, 0, 100) (0, 100, 100) w 2.0;"));
     assert!(out.ends_with("}\n") && !out.ends_with("\n\n"));
 }
+
+#[test]
+fn spacings_and_extends_are_written_canonically() {
+    let src = "model{resolution 250m;}\nfault a{resolution 2.5e2ft;}\na   abuts b   extend ;\n";
+    let out = fmt(src);
+    assert!(out.contains("    resolution 250 m;\n"), "{out}");
+    assert!(out.contains("    resolution 2.5e2 ft;\n"), "{out}");
+    assert!(out.contains("a abuts b extend;\n"), "{out}");
+    assert_eq!(fmt(&out), out, "idempotent");
+}

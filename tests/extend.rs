@@ -1,0 +1,165 @@
+//! `Y abuts X extend;` and `resolution 250 m;` (docs/language.md): a fault
+//! digitised short of the one it ends on is extended along its tangent
+//! continuation and ends on that fault's face; a spacing gives counts from
+//! the fault's length.
+
+use faultline::construct::{construct, Built, ConstructOptions};
+use faultline::diag::codes;
+
+fn fault_id(b: &Built, name: &str) -> faultline::model::FaultId {
+    b.network
+        .faults
+        .iter()
+        .find(|(_, f)| f.name == name)
+        .map(|(id, _)| id)
+        .unwrap_or_else(|| panic!("no fault `{name}`"))
+}
+
+fn built(src: &str) -> Result<Built, Vec<faultline::diag::Diagnostic>> {
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
+    construct(&checked, &ConstructOptions::default())
+}
+
+/// B: the vertical plane x = 3000, 20 thick (faces at 2990 and 3010). A:
+/// a plane dipping along x from x = 0 to x = 2000 (z from 0 to -500), 1000
+/// short of B.
+fn planar(relation: &str) -> String {
+    format!(
+        "model {{ bounds (-10, -10, -1500) to (4000, 2010, 10); resolution 41 x 11; }}\n\
+         fault a {{ degree 1 x 1; thickness 4; control {{ (0, 0, 0) (0, 2000, 0); (2000, 0, -500) (2000, 2000, -500); }} }}\n\
+         fault b {{ degree 1 x 1; thickness 20; control {{ (3000, -100, 100) (3000, 2100, 100); (3000, -100, -1600) (3000, 2100, -1600); }} }}\n\
+         {relation}\n"
+    )
+}
+
+/// The largest x of fault `a`'s parts, and the vertices near it.
+fn far_end(b: &Built) -> (f64, Vec<[f64; 3]>) {
+    let a = fault_id(b, "a");
+    let points: Vec<[f64; 3]> = b
+        .network
+        .parts
+        .iter()
+        .filter(|p| p.fault == a)
+        .flat_map(|p| p.mesh.positions.iter().copied())
+        .collect();
+    let max = points.iter().map(|p| p[0]).fold(f64::MIN, f64::max);
+    let end = points.into_iter().filter(|p| p[0] > max - 1.0).collect();
+    (max, end)
+}
+
+#[test]
+fn an_extended_fault_ends_on_the_face_of_the_fault_it_abuts() {
+    let b = built(&planar("a abuts b extend;")).expect("builds");
+    let (max, end) = far_end(&b);
+    // B's near face is x = 3000 - 20 / 2; the tolerance is 0.001.
+    assert!((max - 2990.0).abs() < 1e-3, "a ends at x = {max}");
+    assert!(end.len() >= 4, "an end face, not a point: {end:?}");
+    for p in &end {
+        assert!((p[0] - 2990.0).abs() < 1e-3, "{p:?} off B's face");
+        // On A's plane continued: z = -x / 4 (within A's half-thickness).
+        let off = (p[2] + p[0] / 4.0).abs() / (1.0f64 + 1.0 / 16.0).sqrt();
+        assert!(off < 2.0 + 1e-3, "{p:?} is {off} off A's plane");
+    }
+    // Along A's dip line (2000, 0, -500) from its edge at x = 2000 to B's
+    // mid-surface at x = 3000: 1000 / cos = sqrt(1000^2 + 250^2).
+    let k = b
+        .network
+        .relations
+        .iter()
+        .position(|r| r.extended.is_some())
+        .expect("the abut records its extension");
+    let added = b.network.relations[k].extended.unwrap_or_default();
+    assert!((added - 1000f64.hypot(250.0)).abs() < 1e-6, "{added}");
+}
+
+#[test]
+fn without_extend_the_fault_stays_where_it_was_digitised() {
+    let b = built(&planar("a abuts b;")).expect("builds");
+    let (max, _) = far_end(&b);
+    assert!((max - 2000.0).abs() < 1.0, "a ends at x = {max}");
+    assert!(b.network.relations.iter().all(|r| r.extended.is_none()));
+}
+
+#[test]
+fn the_same_model_gives_the_same_extension_whatever_the_declaration_order() {
+    let src = planar("a abuts b extend;");
+    let lines: Vec<&str> = src.lines().collect();
+    let shuffled = [lines[3], lines[2], lines[0], lines[1]].join("\n");
+    let (a, b) = (built(&src).expect("builds"), built(&shuffled).expect("builds"));
+    assert_eq!(a.network.parts, b.network.parts);
+    assert_eq!(a.network.relations, b.network.relations);
+}
+
+#[test]
+fn an_extension_that_cannot_reach_is_a_located_error() {
+    // B is a horizontal plane 5 km below: A's dip line meets it 18 km on,
+    // beyond the 10 km reach and outside the bounds.
+    let src = "model { bounds (-10, -10, -6000) to (4000, 2010, 10); resolution 21 x 11; }\n\
+               fault a { degree 1 x 1; control { (0, 0, 0) (0, 2000, 0); (2000, 0, -500) (2000, 2000, -500); } }\n\
+               fault b { degree 1 x 1; control { (-100, -100, -5000) (-100, 2100, -5000); (4100, -100, -5000) (4100, 2100, -5000); } }\n\
+               a abuts b extend;\n";
+    let errors = built(src).err().expect("cannot reach");
+    let e = errors
+        .iter()
+        .find(|d| d.code == codes::EXTEND_UNREACHED)
+        .unwrap_or_else(|| panic!("{errors:#?}"));
+    let span = e.primary_span().expect("located");
+    assert_eq!(&src[span.start..span.end], "a abuts b extend;");
+}
+
+#[test]
+fn a_spacing_gives_counts_from_the_fault_length() {
+    let src = "model { bounds (0, 0, -3000) to (60000, 3000, 0); resolution 250 m; }\n\
+               fault short { control { (0, 0, 0) (0, 2000, 0); (5000, 0, 0) (5000, 2000, 0); } }\n\
+               fault long { control { (0, 0, -1000) (0, 2000, -1000); (55000, 0, -1000) (55000, 2000, -1000); } }\n\
+               fault own { resolution 100 m; control { (0, 0, -2000) (0, 1000, -2000); (1000, 0, -2000) (1000, 1000, -2000); } }\n\
+               fault count { resolution 8 x 9; control { (0, 0, -2500) (0, 1000, -2500); (1000, 0, -2500) (1000, 1000, -2500); } }\n";
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("{diags:#?}"));
+    let m = checked.model();
+    let counts = |name: &str| m.fault(m.fault_id(name).expect("fault")).resolution;
+    // 5 km / 250 m = 20 intervals, 21 samples; 2 km: 9 samples.
+    assert_eq!(counts("short"), (21, 9));
+    assert_eq!(counts("long"), (221, 9));
+    assert_eq!(counts("own"), (11, 11));
+    assert_eq!(counts("count"), (8, 9));
+    let b = construct(&checked, &ConstructOptions::default()).expect("builds");
+    let info = |name: &str| b.network.faults[fault_id(&b, name)].sampling;
+    assert_eq!(info("long"), Some((250.0, (221, 9))));
+    assert_eq!(info("count"), None);
+}
+
+#[test]
+fn a_spacing_in_other_units_or_too_fine_is_a_located_error() {
+    let src = "model { units ft; resolution 250 m; }\n\
+               fault a { control { (0, 0, 0) (0, 2000, 0); (5000, 0, 0) (5000, 2000, 0); } }\n";
+    let (_, diags) = faultline::check(src);
+    let d = diags
+        .iter()
+        .find(|d| d.code == codes::SPACING_UNITS)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let span = d.primary_span().expect("located");
+    assert_eq!(&src[span.start..span.end], "m");
+    assert!(d.help.as_deref().unwrap_or_default().contains("resolution 821 ft;"), "{d:?}");
+    let fine = "fault a { resolution 1 m; control { (0, 0, 0) (0, 2000, 0); (5000, 0, 0) (5000, 2000, 0); } }\n";
+    let (_, diags) = faultline::check(fine);
+    let d = diags
+        .iter()
+        .find(|d| d.code == codes::RESOLUTION_RANGE)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let span = d.primary_span().expect("located");
+    assert_eq!(&fine[span.start..span.end], "resolution 1 m;");
+    assert!(d.help.as_deref().unwrap_or_default().contains("resolution 1.23 m;"), "{d:?}");
+}
+
+#[test]
+fn a_unit_other_than_the_models_is_explained_at_the_resolution() {
+    let src = "fault a { resolution 2 km; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n";
+    let (_, diags) = faultline::check(src);
+    let d = diags.first().expect("a syntax error");
+    assert_eq!(d.code, codes::SYNTAX);
+    let help = d.help.as_deref().unwrap_or_default();
+    assert!(help.contains("`resolution 2000 m;`"), "{help}");
+    assert!(!help.contains("carries no unit"), "{help}");
+}
