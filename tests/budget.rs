@@ -151,13 +151,19 @@ fn a_spacing_too_fine_for_the_budget_is_refused_with_a_spacing_that_fits() {
         .and_then(|h| h.split(' ').next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("a spacing in the help: {help}"));
-    assert!(help.contains(&format!("resolution {spacing} m;` in the model")), "{help}");
+    assert!(
+        help.contains(&format!("resolution {spacing} m;` in the model")),
+        "{help}"
+    );
     // ...and the spacing proposed does fit.
     let fits = src.replace("20 m", &format!("{spacing} m"));
     let (checked, _) = faultline::check(&fits);
     let checked = checked.expect("checks");
     let file = faultline::syntax::parse(&fits).expect("parses");
-    assert!(check(checked.model(), Some(&file), spans, limit).is_ok(), "{spacing}");
+    assert!(
+        check(checked.model(), Some(&file), spans, limit).is_ok(),
+        "{spacing}"
+    );
 }
 
 /// An extended fault may have up to twice its samples per extension: the
@@ -170,5 +176,9 @@ fn an_extended_fault_costs_what_its_extension_may_add() {
     let extended = plain.replace("a abuts b;", "a abuts b extend;");
     let (p, e) = (estimate(&model(plain)), estimate(&model(&extended)));
     let own = 160 * 80 * faultline::check::budget::BYTES_PER_SHEET_SAMPLE;
-    assert_eq!(e.bytes - p.bytes, own, "one extension: the fault's samples once more");
+    assert_eq!(
+        e.bytes - p.bytes,
+        own,
+        "one extension: the fault's samples once more"
+    );
 }

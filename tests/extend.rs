@@ -86,7 +86,10 @@ fn the_same_model_gives_the_same_extension_whatever_the_declaration_order() {
     let src = planar("a abuts b extend;");
     let lines: Vec<&str> = src.lines().collect();
     let shuffled = [lines[3], lines[2], lines[0], lines[1]].join("\n");
-    let (a, b) = (built(&src).expect("builds"), built(&shuffled).expect("builds"));
+    let (a, b) = (
+        built(&src).expect("builds"),
+        built(&shuffled).expect("builds"),
+    );
     assert_eq!(a.network.parts, b.network.parts);
     assert_eq!(a.network.relations, b.network.relations);
 }
@@ -141,7 +144,13 @@ fn a_spacing_in_other_units_or_too_fine_is_a_located_error() {
         .unwrap_or_else(|| panic!("{diags:#?}"));
     let span = d.primary_span().expect("located");
     assert_eq!(&src[span.start..span.end], "m");
-    assert!(d.help.as_deref().unwrap_or_default().contains("resolution 821 ft;"), "{d:?}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or_default()
+            .contains("resolution 821 ft;"),
+        "{d:?}"
+    );
     let fine = "fault a { resolution 1 m; control { (0, 0, 0) (0, 2000, 0); (5000, 0, 0) (5000, 2000, 0); } }\n";
     let (_, diags) = faultline::check(fine);
     let d = diags
@@ -150,12 +159,19 @@ fn a_spacing_in_other_units_or_too_fine_is_a_located_error() {
         .unwrap_or_else(|| panic!("{diags:#?}"));
     let span = d.primary_span().expect("located");
     assert_eq!(&fine[span.start..span.end], "resolution 1 m;");
-    assert!(d.help.as_deref().unwrap_or_default().contains("resolution 1.23 m;"), "{d:?}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or_default()
+            .contains("resolution 1.23 m;"),
+        "{d:?}"
+    );
 }
 
 #[test]
 fn a_unit_other_than_the_models_is_explained_at_the_resolution() {
-    let src = "fault a { resolution 2 km; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n";
+    let src =
+        "fault a { resolution 2 km; control { (0, 0, 0) (0, 1, 0); (1, 0, 0) (1, 1, 0); } }\n";
     let (_, diags) = faultline::check(src);
     let d = diags.first().expect("a syntax error");
     assert_eq!(d.code, codes::SYNTAX);

@@ -394,3 +394,48 @@ fn error_two_broken_items_give_two_errors() {
 fn error_at_end_of_unfinished_relation() {
     snapshot_errors("unfinished_relation", "f2 cuts f1 small");
 }
+
+#[test]
+fn a_spacing_and_an_extend_parse_with_their_spans() {
+    let src = "model { resolution 250 m; }\nfault a { resolution 2.5e2ft; }\nfault b { resolution 8x9; }\na abuts b extend;\nb abuts a;\n";
+    let f = ok(src);
+    let Item::Model(m) = &f.items[0] else {
+        panic!("a model first")
+    };
+    let ModelPropKind::Spacing(s) = &m.props[0].kind else {
+        panic!("a spacing: {:?}", m.props[0])
+    };
+    assert_eq!((s.value.value, text(src, s.unit.span)), (250.0, "m"));
+    assert_eq!(text(src, s.span), "250 m");
+    let FaultPropKind::Spacing(s) = &fault(&f, "a").props[0].kind else {
+        panic!("a fault spacing")
+    };
+    assert_eq!(
+        (s.value.text.as_str(), s.unit.name.as_str()),
+        ("2.5e2", "ft")
+    );
+    assert!(matches!(
+        fault(&f, "b").props[0].kind,
+        FaultPropKind::Resolution(_)
+    ));
+    let Item::Relation(r) = &f.items[3] else {
+        panic!("a relation")
+    };
+    let RelationKind::AbutsExtend(kw) = r.kind else {
+        panic!("abuts extend: {:?}", r.kind)
+    };
+    assert_eq!(text(src, kw), "extend");
+    assert_eq!(text(src, r.span), "a abuts b extend;");
+    let Item::Relation(r) = &f.items[4] else {
+        panic!("a relation")
+    };
+    assert_eq!(r.kind, RelationKind::Abuts);
+    // Not units: `mm`, `m2`; `extended` is no keyword.
+    for bad in [
+        "fault a { resolution 2 mm; }",
+        "fault a { resolution 2 m2; }",
+        "a abuts b extended;",
+    ] {
+        assert!(!errors(bad).is_empty(), "{bad}");
+    }
+}

@@ -77,7 +77,8 @@ pub(super) fn extend_all(
             continue;
         }
         let tol = model.frame.tolerance;
-        let margin = |h: f64| 0.5 * older.thickness + younger.thickness + (0.02 * h).max(10.0 * tol);
+        let margin =
+            |h: f64| 0.5 * older.thickness + younger.thickness + (0.02 * h).max(10.0 * tol);
         let lengths: Vec<f64> = reach.lengths.iter().map(|&h| h + margin(h)).collect();
         match extend::extend(&surfaces[y], reach.edge, &lengths) {
             Ok(s) => {
@@ -88,8 +89,11 @@ pub(super) fn extend_all(
                 });
             }
             Err(e) => errors.push(
-                Diagnostic::error(codes::SURFACE_FAILED, format!("fault `{}` cannot be extended", younger.name))
-                    .primary(checked.spans().relations[id.index()], e.to_string()),
+                Diagnostic::error(
+                    codes::SURFACE_FAILED,
+                    format!("fault `{}` cannot be extended", younger.name),
+                )
+                .primary(checked.spans().relations[id.index()], e.to_string()),
             ),
         }
     }
@@ -145,8 +149,5 @@ pub(super) fn samples(fault: &Fault, s: &Surface) -> (usize, usize) {
         let added = ((n - 1) as f64 * (ratio - 1.0) - 1e-9).ceil() as usize;
         n + added.min(3 * (n - 1))
     };
-    (
-        more(nu, du, s.domain_u()),
-        more(nv, dv, s.domain_v()),
-    )
+    (more(nu, du, s.domain_u()), more(nv, dv, s.domain_v()))
 }

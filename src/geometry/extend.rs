@@ -150,7 +150,8 @@ pub fn reach(
     limit: f64,
     inside: Option<&super::aabb::Aabb>,
 ) -> Option<Reach> {
-    let within = |p: [f64; 3]| inside.is_none_or(|b| (0..3).all(|k| p[k] >= b.min[k] && p[k] <= b.max[k]));
+    let within =
+        |p: [f64; 3]| inside.is_none_or(|b| (0..3).all(|k| p[k] >= b.min[k] && p[k] <= b.max[k]));
     let mut best: Option<Reach> = None;
     for edge in Edge::ALL {
         let mut lengths: Vec<Option<f64>> = Vec::new();
@@ -272,9 +273,14 @@ pub fn extend(s: &Surface, edge: Edge, lengths: &[f64]) -> Result<Surface, Nurbs
                 ),
                 Edge::UEnd if i >= nu => (added(j, i - nu + 1), edge_weight(j)),
                 Edge::VStart if j < degree => (added(i, degree - j), edge_weight(i)),
-                Edge::VStart => (s.control_point(i, j - degree).unwrap_or_default(), s.weight(i, j - degree)),
+                Edge::VStart => (
+                    s.control_point(i, j - degree).unwrap_or_default(),
+                    s.weight(i, j - degree),
+                ),
                 Edge::VEnd if j >= nv => (added(i, j - nv + 1), edge_weight(i)),
-                Edge::UEnd | Edge::VEnd => (s.control_point(i, j).unwrap_or_default(), s.weight(i, j)),
+                Edge::UEnd | Edge::VEnd => {
+                    (s.control_point(i, j).unwrap_or_default(), s.weight(i, j))
+                }
             };
             points.push(pt);
             weights.push(w.unwrap_or(1.0));

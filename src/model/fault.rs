@@ -77,7 +77,10 @@ fn samples(
     let spacing = match (counts, own_spacing) {
         (Some(Some(r)), _) => return (r, None),
         (_, Some((Some(s), at))) => Some((s, at, true)),
-        _ => frame.spacing.zip(cx.model_spacing).map(|(s, at)| (s, at, false)),
+        _ => frame
+            .spacing
+            .zip(cx.model_spacing)
+            .map(|(s, at)| (s, at, false)),
     };
     let Some((s, at, own)) = spacing else {
         return (frame.resolution, None);

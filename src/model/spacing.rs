@@ -42,8 +42,8 @@ pub fn lengths(grid: &Grid) -> (f64, f64) {
 /// one, at least 2. Not capped: the caller checks the range.
 pub fn count(length: f64, spacing: f64) -> u64 {
     let intervals = (length / spacing * (1.0 - DIVISION_SLACK)).ceil();
-    let top = *RESOLUTION_RANGE.end() as f64 * 2.0;
-    (intervals.clamp(1.0, top) as u64 + 1).max(*RESOLUTION_RANGE.start())
+    // Far above the range, so a message can say how many it would be.
+    (intervals.clamp(1.0, 1e15) as u64 + 1).max(*RESOLUTION_RANGE.start())
 }
 
 /// The counts along u and v for `lengths` at `spacing`, uncapped.
@@ -80,7 +80,10 @@ impl Cx {
             self.push(
                 Diagnostic::error(
                     codes::SPACING_UNITS,
-                    format!("the spacing is in `{}`, the model in `{units}`", s.unit.name),
+                    format!(
+                        "the spacing is in `{}`, the model in `{units}`",
+                        s.unit.name
+                    ),
                 )
                 .primary(s.unit.span, format!("the model's units are `{units}`"))
                 .with_note("a spacing is in the model's units, like every length of the file")
@@ -134,7 +137,7 @@ impl Cx {
                         format!("fault `{fault}` would get {n} samples along {dir}"),
                     )
                     .with_note(format!(
-                        "fault `{fault}` is {} long along {dir}; at most {max} samples per direction",
+                        "fault `{fault}` is {} {units} long along {dir}; at most {max} samples per direction",
                         round_up(length)
                     ))
                     .with_help(format!(
