@@ -73,6 +73,54 @@ fn an_extended_fault_ends_on_the_face_of_the_fault_it_abuts() {
     assert!((added - 1000f64.hypot(250.0)).abs() < 1e-6, "{added}");
 }
 
+/// B oblique to A's dip: x + y / 2 = 3000, so each line of A's net runs its
+/// own length, and the end face lies on B's near face x + y / 2 = 3000 -
+/// 10 sqrt(1.25).
+#[test]
+fn an_oblique_fault_is_reached_line_by_line() {
+    let src = planar("a abuts b extend;").replace(
+        "(3000, -100, 100) (3000, 2100, 100); (3000, -100, -1600) (3000, 2100, -1600);",
+        "(3050, -100, 100) (1950, 2100, 100); (3050, -100, -1600) (1950, 2100, -1600);",
+    );
+    let b = built(&src).expect("builds");
+    let a = fault_id(&b, "a");
+    let face = 3000.0 - 10.0 * 1.25f64.sqrt();
+    let points: Vec<[f64; 3]> = b
+        .network
+        .parts
+        .iter()
+        .filter(|p| p.fault == a)
+        .flat_map(|p| p.mesh.positions.iter().copied())
+        .collect();
+    let at = |p: &[f64; 3]| p[0] + p[1] / 2.0;
+    for p in &points {
+        assert!(at(p) < face + 1e-3, "{p:?} is past B's face, at {}", at(p));
+    }
+    // The end face: on B's face across A's whole width (y from 0 to 2000).
+    let on: Vec<&[f64; 3]> = points
+        .iter()
+        .filter(|p| (at(p) - face).abs() < 1e-3)
+        .collect();
+    let (lo, hi) = on.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(p[1]), hi.max(p[1]))
+    });
+    assert!(
+        on.len() >= 4 && lo < 1.0 && hi > 1999.0,
+        "end face {lo}..{hi}: {on:?}"
+    );
+    // The line at y = 0 runs to x = 3000, the one at y = 2000 to x = 2000
+    // (its edge point is on B already: not lengthened).
+    let k = b
+        .network
+        .relations
+        .iter()
+        .position(|r| r.extended.is_some());
+    let added = k
+        .and_then(|k| b.network.relations[k].extended)
+        .unwrap_or_default();
+    assert!((added - 1000f64.hypot(250.0)).abs() < 1e-6, "{added}");
+}
+
 #[test]
 fn without_extend_the_fault_stays_where_it_was_digitised() {
     let b = built(&planar("a abuts b;")).expect("builds");
@@ -102,7 +150,7 @@ fn an_extension_that_cannot_reach_is_a_located_error() {
                fault a { degree 1 x 1; control { (0, 0, 0) (0, 2000, 0); (2000, 0, -500) (2000, 2000, -500); } }\n\
                fault b { degree 1 x 1; control { (-100, -100, -5000) (-100, 2100, -5000); (4100, -100, -5000) (4100, 2100, -5000); } }\n\
                a abuts b extend;\n";
-    let errors = built(src).err().expect("cannot reach");
+    let errors = built(src).expect_err("cannot reach");
     let e = errors
         .iter()
         .find(|d| d.code == codes::EXTEND_UNREACHED)

@@ -99,11 +99,12 @@ fn estimate_with(model: &Model, scale: impl Fn((u32, u32)) -> (u32, u32)) -> Est
 }
 
 /// How many times its own samples a fault may have once extended
-/// (`abuts ... extend`): each extension adds at most the fault's count along
-/// the extended direction (construct/extend.rs), so one doubles it, two on
-/// different directions quadruple it, and all four edges make at most nine.
+/// (`abuts ... extend`): each extension at most doubles the count along the
+/// extended direction, and all of them together at most quadruple it
+/// (construct/extend.rs), so one extension doubles the samples, two
+/// quadruple them, and no number of them gives more than 16 times.
 pub fn extended_share(extensions: u32) -> u64 {
-    1u64.checked_shl(extensions).unwrap_or(u64::MAX).min(9)
+    1u64.checked_shl(extensions).unwrap_or(u64::MAX).min(16)
 }
 
 /// Where a limit on memory comes from, for the message.

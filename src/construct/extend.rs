@@ -126,8 +126,9 @@ fn unreached(checked: &Checked, id: RelationId, y: &Fault, x: &Fault, limit: f64
 /// The samples along u and v of `fault`'s surface `s`: its resolution, and
 /// as many more in a direction as an extension grew the parameter domain
 /// there (the domain of an unextended surface is its knots' as given, else
-/// [0, 1]). An extension at most doubles the domain per edge, so this stays
-/// within what the memory budget counted (check/budget.rs).
+/// [0, 1]). An extension at most doubles the domain, and the samples added
+/// per direction are capped at three times the count's intervals, so this
+/// stays within what the memory budget counted (check/budget.rs).
 pub(super) fn samples(fault: &Fault, s: &Surface) -> (usize, usize) {
     let (nu, nv) = (fault.resolution.0 as usize, fault.resolution.1 as usize);
     let given = |k: &Option<Vec<f64>>| {
@@ -143,7 +144,7 @@ pub(super) fn samples(fault: &Fault, s: &Surface) -> (usize, usize) {
     };
     let more = |n: usize, (a, b): (f64, f64), (c, d): (f64, f64)| {
         let ratio = (d - c) / (b - a);
-        if !(ratio > 1.0 + 1e-9) {
+        if ratio.is_nan() || ratio <= 1.0 + 1e-9 {
             return n;
         }
         let added = ((n - 1) as f64 * (ratio - 1.0) - 1e-9).ceil() as usize;
