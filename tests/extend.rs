@@ -227,3 +227,57 @@ fn a_unit_other_than_the_models_is_explained_at_the_resolution() {
     assert!(help.contains("`resolution 2000 m;`"), "{help}");
     assert!(!help.contains("carries no unit"), "{help}");
 }
+
+/// The extension is exact B-spline algebra: at every edge of a curved,
+/// weighted bicubic net, the surface before the edge is unchanged and the
+/// added strip is straight (its middle is the middle of its ends).
+#[test]
+fn extending_keeps_the_surface_and_adds_a_straight_strip_at_every_edge() {
+    use faultline::geometry::extend::{extend, Edge};
+    use faultline::geometry::nurbs::Surface;
+    let (n, m) = (5, 6);
+    let mut points = Vec::new();
+    let mut weights = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (x, y) = (i as f64 * 100.0, j as f64 * 80.0);
+            points.push([x, y, 0.002 * x * x - 0.001 * y * y + 0.0005 * x * y]);
+            weights.push(1.0 + 0.1 * ((i * 7 + j * 3) % 5) as f64);
+        }
+    }
+    let s = Surface::clamped_uniform(3, 3, n, m, points, weights).expect("a surface");
+    let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-9 * 1000.0);
+    for edge in Edge::ALL {
+        let lines = if edge.along_u() { m } else { n };
+        let lengths: Vec<f64> = (0..lines).map(|k| 150.0 + 10.0 * k as f64).collect();
+        let e = extend(&s, edge, &lengths).expect("extends");
+        let (du, dv) = (e.domain_u(), e.domain_v());
+        for a in 0..=8 {
+            for b in 0..=8 {
+                let (u, v) = (a as f64 / 8.0, b as f64 / 8.0);
+                assert!(
+                    close(s.point(u, v), e.point(u, v)),
+                    "{edge:?} changed S({u}, {v})"
+                );
+            }
+        }
+        // The strip: from the old edge (parameter 0 or 1) to the new one.
+        for a in 0..=8 {
+            let t = a as f64 / 8.0;
+            let at = |x: f64| match edge {
+                Edge::UStart => e.point(x * du.0, t),
+                Edge::UEnd => e.point(1.0 + x * (du.1 - 1.0), t),
+                Edge::VStart => e.point(t, x * dv.0),
+                Edge::VEnd => e.point(t, 1.0 + x * (dv.1 - 1.0)),
+            };
+            let (p0, p1, mid) = (at(0.0), at(1.0), at(0.5));
+            let half = [0, 1, 2].map(|k| 0.5 * (p0[k] + p1[k]));
+            assert!(close(mid, half), "{edge:?}: the strip bends at {t}");
+            let run = faultline::geometry::vec3::dist(p0, p1);
+            assert!(
+                run > 140.0 && run < 150.0 + 10.0 * lines as f64,
+                "{edge:?}: {run}"
+            );
+        }
+    }
+}
