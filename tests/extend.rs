@@ -281,3 +281,24 @@ fn extending_keeps_the_surface_and_adds_a_straight_strip_at_every_edge() {
         }
     }
 }
+
+/// The model's spacing too fine for several faults: one error, for the
+/// fault that needs the coarsest spacing, whose help then fits them all.
+#[test]
+fn a_model_spacing_too_fine_is_one_error_for_the_longest_fault() {
+    let src = "model { resolution 2 m; }\n\
+               fault a { degree 1 x 1; control { (0, 0, 0) (0, 10, 0); (9000, 0, 0) (9000, 10, 0); } }\n\
+               fault b { degree 1 x 1; control { (0, 0, 1) (0, 10, 1); (55000, 0, 1) (55000, 10, 1); } }\n\
+               fault c { degree 1 x 1; control { (0, 0, 2) (0, 10, 2); (20000, 0, 2) (20000, 10, 2); } }\n";
+    let (_, diags) = faultline::check(src);
+    let too_fine: Vec<_> = diags
+        .iter()
+        .filter(|d| d.code == codes::RESOLUTION_RANGE)
+        .collect();
+    assert_eq!(too_fine.len(), 1, "{diags:#?}");
+    let help = too_fine[0].help.as_deref().unwrap_or_default();
+    assert!(
+        help.contains("resolution 13.5 m;") && help.contains("`b`"),
+        "{help}"
+    );
+}

@@ -87,13 +87,19 @@ fn samples(
     };
     let before = cx.diags.len();
     let (r, sampling) = cx.spaced(&block.name.name, net.grid(), s, at, frame.units.symbol());
-    // The model's spacing too fine: one error for all faults (the first by
-    // declaration), not one per fault.
+    // The model's spacing too fine: one error for all faults, naming the
+    // fault that needs the coarsest spacing (so its help fits them all).
     if !own && cx.diags.len() > before {
-        if cx.model_spacing_reported {
-            cx.diags.truncate(before);
+        let finest = super::spacing::finest(sampling.lengths);
+        match cx.model_spacing_error {
+            Some((_, worst)) if worst >= finest => cx.diags.truncate(before),
+            Some((k, _)) => {
+                let d = cx.diags.swap_remove(before);
+                cx.diags[k] = d;
+                cx.model_spacing_error = Some((k, finest));
+            }
+            None => cx.model_spacing_error = Some((before, finest)),
         }
-        cx.model_spacing_reported = true;
     }
     (r, Some(sampling))
 }

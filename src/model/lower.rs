@@ -108,8 +108,9 @@ pub(super) struct Cx {
     pub(super) inputs: super::Inputs,
     /// The model's `resolution 250 m;` statement, when it has one.
     pub(super) model_spacing: Option<Span>,
-    /// Whether a fault too long for the model's spacing was reported (once).
-    pub(super) model_spacing_reported: bool,
+    /// The one error for faults too long for the model's spacing: its
+    /// index in `diags` and the finest spacing its help gives.
+    pub(super) model_spacing_error: Option<(usize, f64)>,
 }
 
 impl Cx {
