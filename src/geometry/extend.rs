@@ -98,25 +98,90 @@ fn ray(points: &[[f64; 3]]) -> Option<([f64; 3], [f64; 3], f64)> {
     Some((origin, dir, length))
 }
 
-/// The first parameter `t` in `(lo, hi]` where the ray meets a triangle of
-/// `target`, nearest to 0 (Möller-Trumbore).
-fn cast(target: &SurfaceGrid, origin: [f64; 3], dir: [f64; 3], lo: f64, hi: f64) -> Option<f64> {
-    let mut best: Option<f64> = None;
-    let (nu, nv) = (target.nu, target.nv);
-    for i in 1..nu {
-        for j in 1..nv {
-            let p = |a: usize, b: usize| target.positions[target.index(a, b)];
-            let quad = [p(i - 1, j - 1), p(i, j - 1), p(i, j), p(i - 1, j)];
-            for tri in [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]] {
-                if let Some(t) = hit(tri, origin, dir) {
-                    if t > lo && t <= hi && best.is_none_or(|b| t.abs() < b.abs()) {
-                        best = Some(t);
+/// Quads per side of a block of the target grid: a ray is tested against a
+/// block's box before its triangles.
+const BLOCK: usize = 8;
+
+/// The target's quads in blocks of [`BLOCK`] x [`BLOCK`], each with its box.
+struct Target<'a> {
+    grid: &'a SurfaceGrid,
+    /// (first quad row, first quad column, box min, box max).
+    blocks: Vec<(usize, usize, [f64; 3], [f64; 3])>,
+}
+
+impl<'a> Target<'a> {
+    fn new(grid: &'a SurfaceGrid) -> Target<'a> {
+        let mut blocks = Vec::new();
+        let (nu, nv) = (grid.nu, grid.nv);
+        for i0 in (0..nu.saturating_sub(1)).step_by(BLOCK) {
+            for j0 in (0..nv.saturating_sub(1)).step_by(BLOCK) {
+                let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
+                for i in i0..=(i0 + BLOCK).min(nu - 1) {
+                    for j in j0..=(j0 + BLOCK).min(nv - 1) {
+                        let p = grid.positions[grid.index(i, j)];
+                        for k in 0..3 {
+                            lo[k] = lo[k].min(p[k]);
+                            hi[k] = hi[k].max(p[k]);
+                        }
+                    }
+                }
+                blocks.push((i0, j0, lo, hi));
+            }
+        }
+        Target { grid, blocks }
+    }
+
+    /// The parameter `t` in `(lo, hi]` nearest to 0 where the ray meets a
+    /// triangle of the target (Möller-Trumbore).
+    fn cast(&self, origin: [f64; 3], dir: [f64; 3], lo: f64, hi: f64) -> Option<f64> {
+        let g = self.grid;
+        let mut best: Option<f64> = None;
+        for &(i0, j0, bmin, bmax) in &self.blocks {
+            if !slab(origin, dir, lo, hi, bmin, bmax) {
+                continue;
+            }
+            for i in i0 + 1..=(i0 + BLOCK).min(g.nu - 1) {
+                for j in j0 + 1..=(j0 + BLOCK).min(g.nv - 1) {
+                    let p = |a: usize, b: usize| g.positions[g.index(a, b)];
+                    let quad = [p(i - 1, j - 1), p(i, j - 1), p(i, j), p(i - 1, j)];
+                    for tri in [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]] {
+                        if let Some(t) = hit(tri, origin, dir) {
+                            if t > lo && t <= hi && best.is_none_or(|b| t.abs() < b.abs()) {
+                                best = Some(t);
+                            }
+                        }
                     }
                 }
             }
         }
+        best
     }
-    best
+}
+
+/// Whether the segment `origin + t dir`, t in `[lo, hi]`, meets the box
+/// (grown by a relative slack, so a hit on a face is not lost).
+fn slab(origin: [f64; 3], dir: [f64; 3], lo: f64, hi: f64, bmin: [f64; 3], bmax: [f64; 3]) -> bool {
+    let (mut t0, mut t1) = (lo, hi);
+    for k in 0..3 {
+        let pad = 1e-9 * (1.0 + bmax[k].abs().max(bmin[k].abs()));
+        let (a, b) = (bmin[k] - pad, bmax[k] + pad);
+        if dir[k].abs() < 1e-300 {
+            if origin[k] < a || origin[k] > b {
+                return false;
+            }
+            continue;
+        }
+        let (mut ta, mut tb) = ((a - origin[k]) / dir[k], (b - origin[k]) / dir[k]);
+        if ta > tb {
+            std::mem::swap(&mut ta, &mut tb);
+        }
+        t0 = t0.max(ta);
+        t1 = t1.min(tb);
+        if t0 > t1 {
+            return false;
+        }
+    }
+    true
 }
 
 /// Where the line `origin + t dir` crosses triangle `tri` (edges included).
@@ -152,6 +217,7 @@ pub fn reach(
 ) -> Option<Reach> {
     let within =
         |p: [f64; 3]| inside.is_none_or(|b| (0..3).all(|k| p[k] >= b.min[k] && p[k] <= b.max[k]));
+    let target = Target::new(target);
     let mut best: Option<Reach> = None;
     for edge in Edge::ALL {
         let mut lengths: Vec<Option<f64>> = Vec::new();
@@ -159,10 +225,12 @@ pub fn reach(
             let found = ray(&line(s, edge, k)).and_then(|(o, d, own)| {
                 // Already across the target: it lies behind the edge, on
                 // the line itself.
-                if cast(target, o, d, -own, 0.0).is_some() {
+                if target.cast(o, d, -own, 0.0).is_some() {
                     return Some(0.0);
                 }
-                cast(target, o, d, 0.0, limit).filter(|&t| within(add(o, scale(d, t))))
+                target
+                    .cast(o, d, 0.0, limit)
+                    .filter(|&t| within(add(o, scale(d, t))))
             });
             lengths.push(found);
         }
