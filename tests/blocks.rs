@@ -313,3 +313,72 @@ fn the_block_cap_stops_the_division_with_a_warning() {
         .sum();
     assert!(close(total, 1e6, 1e-9));
 }
+
+/// A wide, flat box like a regional model's, and a wavy fault (bent along
+/// strike and down dip, like a fault fitted to real data) far smaller than
+/// the box in one model and reaching through it in the other. The
+/// mid-surface's tangent continuation past a wavy edge turns with it, so
+/// the side of a point far from the fault depends on which stretch of edge
+/// is nearest: the division must still close (no W0630), the one fault
+/// divide the box into two closed blocks and the other lie inside it.
+fn wavy(name: &str, net: &str) -> String {
+    format!(
+        r#"
+model "wavy" {{
+    bounds (0, 0, -2000) to (20000, 6000, 0);
+    resolution 24 x 12;
+}}
+
+fault {name} {{
+    control {{
+{net}
+    }}
+}}
+"#
+    )
+}
+
+const WAVY_THROUGH: &str = "        (-600, 2089, 300) (2429, 2000, 300) (5457, 1133, 300) (8486, 837, 300) (11514, 1572, 300) (14543, 2195, 300) (17571, 1738, 300) (20600, 911, 300);
+        (-600, 3330, -667) (2429, 2690, -667) (5457, 1862, -667) (8486, 2046, -667) (11514, 2859, -667) (14543, 2978, -667) (17571, 2224, -667) (20600, 1841, -667);
+        (-600, 4273, -1633) (2429, 3343, -1633) (5457, 2872, -1633) (8486, 3418, -1633) (11514, 3938, -1633) (14543, 3504, -1633) (17571, 2806, -1633) (20600, 3069, -1633);
+        (-600, 4999, -2600) (2429, 4149, -2600) (5457, 4167, -2600) (8486, 4764, -2600) (11514, 4719, -2600) (14543, 3925, -2600) (17571, 3637, -2600) (20600, 4515, -2600);";
+
+const WAVY_INSIDE: &str = "        (3000, 1500, 300) (5000, 2182, 300) (7000, 1804, 300) (9000, 953, 300) (11000, 953, 300) (13000, 1804, 300) (15000, 2182, 300) (17000, 1500, 300);
+        (3000, 3066, -267) (5000, 3233, -267) (7000, 2368, -267) (9000, 1728, -267) (11000, 2212, -267) (13000, 3007, -267) (15000, 2885, -267) (17000, 2105, -267);
+        (3000, 4447, -833) (5000, 4013, -833) (7000, 2996, -833) (9000, 2803, -833) (11000, 3540, -833) (13000, 3942, -833) (15000, 3399, -833) (17000, 2895, -833);
+        (3000, 5537, -1400) (5000, 4660, -1400) (7000, 3857, -1400) (9000, 4114, -1400) (11000, 4741, -1400) (13000, 4583, -1400) (15000, 3909, -1400) (17000, 3977, -1400);";
+
+#[test]
+fn a_wavy_fault_divides_a_wide_box_or_lies_inside_it() {
+    use faultline::query::Locator;
+    let volume = 20000.0 * 6000.0 * 2000.0;
+    let b = built(&wavy("through", WAVY_THROUGH));
+    let codes: Vec<&str> = b.warnings.iter().map(|w| w.code).collect();
+    assert!(!codes.contains(&"W0630"), "{codes:?}");
+    let blocks = &b.network.blocks.blocks;
+    let names: Vec<&str> = blocks.iter().map(|b| b.name.as_str()).collect();
+    assert_eq!(names, ["B[through:fw]", "B[through:hw]"]);
+    for block in blocks {
+        assert!(
+            block.mesh.topology_welded().is_closed_manifold(),
+            "{} not closed",
+            block.name
+        );
+    }
+    let total: f64 = blocks.iter().map(|b| b.mesh.volume()).sum();
+    assert!(close(total, volume, 1e-6), "volumes sum to {total}");
+    // The fault dips north: its hanging wall is the north, upper side.
+    let locator = Locator::new(&b.network);
+    let name_at = |p: [f64; 3]| blocks[locator.locate(p).block.unwrap()].name.as_str();
+    assert_eq!(name_at([10000.0, 5800.0, -100.0]), "B[through:hw]");
+    assert_eq!(name_at([10000.0, 200.0, -1900.0]), "B[through:fw]");
+
+    let b = built(&wavy("inside", WAVY_INSIDE));
+    let codes: Vec<&str> = b.warnings.iter().map(|w| w.code).collect();
+    assert!(!codes.contains(&"W0630"), "{codes:?}");
+    let blocks = &b.network.blocks.blocks;
+    assert_eq!(blocks.len(), 1);
+    assert_eq!(blocks[0].name, "B");
+    assert_eq!(blocks[0].inside.len(), 1, "the fault ends inside the box");
+    assert!(close(blocks[0].mesh.volume(), volume, 1e-9));
+}

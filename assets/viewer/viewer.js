@@ -5,6 +5,7 @@
 // it makes no network request.
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/OrbitControls";
+import { excavations } from "faultline/excavations";
 
 const $ = (id) => document.getElementById(id);
 
@@ -53,6 +54,7 @@ const clip = new THREE.Plane(new THREE.Vector3(0, -1, 0), 0);
 const clipping = [];
 const faults = new Map(); // fault name -> { color, meshes, visible }
 const parts = [];
+const excavationMeshes = []; // drawn and clipped like parts, listed apart
 const flat = { on: false };
 
 // The default scene's root holds the parts, the excavations and the
@@ -86,11 +88,14 @@ for (const node of (top.children || []).map((i) => doc.nodes[i])) {
   const shaded = new THREE.MeshLambertMaterial({ color, side, clippingPlanes: clipping });
   const plain = new THREE.MeshBasicMaterial({ color, side, clippingPlanes: clipping });
   const part = new THREE.Mesh(g, shaded);
-  // An excavation is listed (and toggled) under its own name.
-  const key = extras.kind === "excavation" ? node.name : extras.fault;
+  const key = extras.fault;
   part.userData = { name: node.name, fault: key, thickness: extras.thickness, shaded, plain };
   model.add(part);
   parts.push(part);
+  if (extras.kind === "excavation") {
+    excavationMeshes.push(part);
+    continue;
+  }
   if (!faults.has(key)) faults.set(key, { color, meshes: [], visible: true });
   faults.get(key).meshes.push(part);
 }
@@ -190,6 +195,13 @@ $("none").addEventListener("click", () => {
   }
 });
 
+// The excavations' list, x-ray toggle and pick text (excavations.js).
+const digs = excavations({
+  meshes: excavationMeshes,
+  faultMaterials: () => [...faults.values()].flatMap((f) => f.meshes.flatMap((m) => [m.userData.shaded, m.userData.plain])),
+  render,
+});
+
 // ---- picking ----------------------------------------------------------------
 const relations = info.relations || [];
 const raycaster = new THREE.Raycaster();
@@ -200,7 +212,8 @@ function pickAt(x, y) {
   const ndc = new THREE.Vector2((x / canvas.clientWidth) * 2 - 1, -(y / canvas.clientHeight) * 2 + 1);
   raycaster.setFromCamera(ndc, camera);
   const hits = raycaster.intersectObjects(parts.filter((p) => p.visible), false);
-  const hit = hits.find((h) => clipping.length === 0 || clip.distanceToPoint(h.point.clone().divide(exaggerated.scale)) >= 0);
+  const shown = hits.filter((h) => clipping.length === 0 || clip.distanceToPoint(h.point.clone().divide(exaggerated.scale)) >= 0);
+  const hit = digs.prefer(shown);
   return hit ? hit.object : null;
 }
 
@@ -217,6 +230,11 @@ function showPick(part) {
   }
   const u = part.userData;
   out.dataset.name = u.name;
+  const excavation = digs.describe(part, info.units);
+  if (excavation) {
+    out.innerHTML = excavation;
+    return;
+  }
   const mine = relations.filter((r) => r.younger === u.fault || r.older === u.fault);
   const rows = mine.map((r) => {
     const slip = r.slip ? ` slip (${r.slip.map(fmt).join(", ")})` : "";
@@ -312,6 +330,20 @@ window.faultline = {
   look: (kind) => {
     look(kind);
     renderNow();
+  },
+  excavations: digs.names,
+  setExcavation: (name, visible) => {
+    digs.set(name, visible);
+    renderNow();
+  },
+  xray: (on) => {
+    digs.xray(on);
+    renderNow();
+  },
+  /** Picks canvas pixel (x, y) as a click does; the pick panel's text. */
+  pick: (x, y) => {
+    showPick(pickAt(x, y));
+    return $("pick").textContent;
   },
   /** Canvas pixel (CSS px) where a part of `name` is drawn, or null. */
   pixelOf: (name) => {

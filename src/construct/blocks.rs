@@ -125,11 +125,9 @@ pub(super) fn blocks(
     // A fault reaches a block's side if it ends within a zone's width of it
     // (an abutting fault ends on the older one's face, not its mid-surface).
     let reach = network.info.tolerance + widest;
-    let dividers: Vec<Divider> = input
-        .surfaces
-        .iter()
-        .zip(input.grids)
-        .map(|(s, g)| {
+    let dividers: Vec<Divider> = (0..input.surfaces.len())
+        .map(|k| {
+            let (s, g) = dividing_surface(input, k);
             let proj = Projector::new(s, g);
             // The surface bulges past its samples by less than their spacing.
             let pad = reach + proj.margin();
@@ -187,6 +185,17 @@ pub(super) fn blocks(
     warnings.sort_by_key(|w| w.primary_span().map(|s| s.start));
     let blocks = finish(network, nodes, leaves, input, complete);
     (blocks, warnings)
+}
+
+/// The surface fault `k` (construction order) divides blocks by, and the
+/// samples it is searched from: today its mid-surface as modelled, before
+/// any cut displaces a part. The one place the blocks take a fault's
+/// surface: a displacement model (each cutting fault's field moving the
+/// blocks on its hanging wall) plugs in here by returning the displaced
+/// surface and its samples, as must [`Splitter`]'s copy in [`finish`] so
+/// that the point queries ask the same surface.
+fn dividing_surface<'a>(input: &Input<'a>, k: usize) -> (&'a Surface, &'a SurfaceGrid) {
+    (&input.surfaces[k], &input.grids[k])
 }
 
 /// The faults and tolerances one fault's turn uses.
@@ -332,10 +341,13 @@ fn finish(
     }
     let splitters = used
         .iter()
-        .map(|&k| Splitter {
-            fault: network.order[k],
-            surface: input.surfaces[k].clone(),
-            grid: input.grids[k].clone(),
+        .map(|&k| {
+            let (surface, grid) = dividing_surface(input, k);
+            Splitter {
+                fault: network.order[k],
+                surface: surface.clone(),
+                grid: grid.clone(),
+            }
         })
         .collect();
     Blocks {
@@ -368,7 +380,7 @@ fn failed(checked: &Checked, network: &Network, k: usize) -> Diagnostic {
     Diagnostic::warning(
         codes::BLOCK_CUT_FAILED,
         format!(
-            "a fault block cannot be divided by `{}`: the block is left out",
+            "a fault block cannot be divided by `{}`: the block is kept whole",
             network.fault_name(id)
         ),
     )

@@ -13,6 +13,7 @@ pub(super) fn changes(old: &Built, new: &Built) -> Vec<Change> {
     );
     relations(&len, &ra, &rb, &mut out);
     parts(&len, &old.network, &new.network, &mut out);
+    super::excavations::crossing_changes(&len, old, new, &mut out);
     out
 }
 

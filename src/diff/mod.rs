@@ -4,14 +4,18 @@
 //! Two comparisons, each over one stage's result:
 //! - [`models`] compares two [`Checked`] models: the frame, the faults (matched
 //!   by name: net, largest point move, weights, knots, degree, resolution,
-//!   thickness, slip, label, colour), the construction order and the profiles;
+//!   thickness, slip, label, colour), the construction order, the profiles
+//!   and the excavations (by name: box, axis, section, label, colour);
 //! - [`builds`] compares two [`Built`] networks: the relations as the build
-//!   applies them (mode and slip after the defaults) and the parts, matched by
-//!   [`Part::name`](crate::construct::network::Part::name), by volume and area.
+//!   applies them (mode and slip after the defaults), the parts, matched by
+//!   [`Part::name`](crate::construct::network::Part::name), by volume and area,
+//!   and the crossings of excavations and parts (chainage, apparent width,
+//!   wall area).
 //!
 //! [`diff`] runs both (it builds the two models) and returns a [`Diff`]: a
 //! list of typed [`Change`]s in a fixed order (model, faults by name, relations
-//! by (younger, older), order, profiles, parts by name; within one fault the
+//! by (younger, older), order, profiles, excavations by name, parts by name,
+//! crossings by (excavation, part); within one fault the
 //! kinds in the order of [`Change`]), rendered as text by [`Diff::text`] or
 //! serialised with serde.
 //!
@@ -23,6 +27,7 @@
 //! a colour left out is the palette's), so writing out a default is no change.
 
 mod built;
+mod excavations;
 mod model;
 mod text;
 
@@ -162,6 +167,38 @@ pub enum Change {
         old: String,
         new: String,
     },
+    /// A cavern or tunnel added: `kind` is `cavern` or `tunnel`, `shape` its
+    /// box, or its axis and section, as the DSL writes them.
+    ExcavationAdded {
+        excavation: String,
+        kind: &'static str,
+        shape: String,
+    },
+    ExcavationRemoved {
+        excavation: String,
+        kind: &'static str,
+        shape: String,
+    },
+    /// `box` (a cavern's centre, size or azimuth), `axis` (a tunnel's axis
+    /// with another number of points), `section`, `kind` (old and new are
+    /// then the whole shapes), `label` or `color`; `kind` is the new one's.
+    ExcavationChanged {
+        excavation: String,
+        kind: &'static str,
+        property: &'static str,
+        old: Value,
+        new: Value,
+    },
+    /// Points of a tunnel's axis moved by more than the tolerance: the
+    /// largest move (`point` counts from 1) and how many points moved.
+    ExcavationMoved {
+        excavation: String,
+        point: usize,
+        distance: f64,
+        old: [f64; 3],
+        new: [f64; 3],
+        moved: usize,
+    },
     /// `volume` is `None` for an open surface (thickness 0).
     PartAdded {
         part: String,
@@ -186,6 +223,36 @@ pub enum Change {
         delta: Option<f64>,
         relative: Option<f64>,
     },
+    /// An excavation now meets a fault part (a row of the crossings report):
+    /// where along the axis, the length of axis inside the zone (`None`
+    /// where only the walls meet it) and the wall area inside it.
+    CrossingAdded {
+        excavation: String,
+        part: String,
+        fault: String,
+        chainage: f64,
+        apparent_width: Option<f64>,
+        area: f64,
+    },
+    CrossingRemoved {
+        excavation: String,
+        part: String,
+        fault: String,
+        chainage: f64,
+        apparent_width: Option<f64>,
+        area: f64,
+    },
+    /// `quantity` is `chainage`, `apparent width` or `area`; `delta` is new -
+    /// old (`None` where a side has no apparent width).
+    CrossingChanged {
+        excavation: String,
+        part: String,
+        fault: String,
+        quantity: &'static str,
+        old: Option<f64>,
+        new: Option<f64>,
+        delta: Option<f64>,
+    },
 }
 
 impl Change {
@@ -207,7 +274,14 @@ impl Change {
             Change::ProfileAdded { .. }
             | Change::ProfileRemoved { .. }
             | Change::ProfileChanged { .. } => 4,
-            Change::PartAdded { .. } | Change::PartRemoved { .. } | Change::PartChanged { .. } => 5,
+            Change::ExcavationAdded { .. }
+            | Change::ExcavationRemoved { .. }
+            | Change::ExcavationChanged { .. }
+            | Change::ExcavationMoved { .. } => 5,
+            Change::PartAdded { .. } | Change::PartRemoved { .. } | Change::PartChanged { .. } => 6,
+            Change::CrossingAdded { .. }
+            | Change::CrossingRemoved { .. }
+            | Change::CrossingChanged { .. } => 7,
         }
     }
 }

@@ -40,6 +40,7 @@ pub(super) fn changes(old: &Checked, new: &Checked) -> Vec<Change> {
     );
     order(old, new, &mut out);
     profiles(&len, &a.profiles, &b.profiles, &mut out);
+    super::excavations::changes(&len, &a.excavations, &b.excavations, &mut out);
     out
 }
 

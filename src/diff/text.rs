@@ -141,6 +141,91 @@ fn line(c: &Change, units: &str) -> String {
         Change::ProfileChanged { profile, old, new } => {
             format!("profile {profile}: {old} -> {new}")
         }
+        Change::ExcavationAdded {
+            excavation,
+            kind,
+            shape,
+        } => format!("{} {excavation}: added ({shape})", keyword(kind)),
+        Change::ExcavationRemoved {
+            excavation,
+            kind,
+            shape,
+        } => format!("{} {excavation}: removed ({shape})", keyword(kind)),
+        Change::ExcavationChanged {
+            excavation,
+            kind,
+            property,
+            old,
+            new,
+        } => {
+            let subject = format!("{} {excavation}", keyword(kind));
+            match *property {
+                "kind" => format!("{subject}: now a {new} (was a {old})"),
+                // The values name themselves (`box ...`, `axis of ...`).
+                "box" | "axis" => format!("{subject}: {old} -> {new}"),
+                _ => format!("{subject}: {property} {old} -> {new}"),
+            }
+        }
+        Change::ExcavationMoved {
+            excavation,
+            point: k,
+            distance,
+            old,
+            new,
+            moved,
+        } => format!(
+            "tunnel {excavation}: moved {distance} {units} at axis point {k}, {} -> {}{}",
+            point(old),
+            point(new),
+            of(*moved, "point", "moved")
+        ),
+        Change::CrossingAdded {
+            excavation,
+            part,
+            chainage,
+            apparent_width,
+            area,
+            ..
+        } => format!(
+            "crossing of {excavation} and {part}: added at chainage {chainage} {units} ({})",
+            crossing(*apparent_width, *area, units)
+        ),
+        Change::CrossingRemoved {
+            excavation,
+            part,
+            chainage,
+            apparent_width,
+            area,
+            ..
+        } => format!(
+            "crossing of {excavation} and {part}: removed, was at chainage {chainage} {units} ({})",
+            crossing(*apparent_width, *area, units)
+        ),
+        Change::CrossingChanged {
+            excavation,
+            part,
+            quantity,
+            old,
+            new,
+            delta,
+            ..
+        } => {
+            let unit = match *quantity {
+                "area" => squared(units),
+                _ => units.to_string(),
+            };
+            let value = |x: &Option<f64>| x.map_or("none".to_string(), |x| format!("{x} {unit}"));
+            let mut s = format!(
+                "crossing of {excavation} and {part}: {quantity} {} -> {}",
+                value(old),
+                value(new)
+            );
+            if let Some(d) = delta {
+                let sign = if *d > 0.0 { "+" } else { "" };
+                s.push_str(&format!(" ({sign}{d} {unit})"));
+            }
+            s
+        }
         Change::PartAdded {
             part, area, volume, ..
         } => format!("part {part}: added ({})", measures(*area, *volume, units)),
@@ -172,6 +257,24 @@ fn line(c: &Change, units: &str) -> String {
             }
             s
         }
+    }
+}
+
+/// The DSL's keyword for an excavation of this kind.
+fn keyword(kind: &str) -> &'static str {
+    match kind {
+        "tunnel" => "tunnel",
+        _ => "excavation",
+    }
+}
+
+/// `apparent width 2.3 m, area 40 m²`, or `walls only, area 12 m²` where the
+/// axis misses the zone.
+fn crossing(apparent_width: Option<f64>, area: f64, units: &str) -> String {
+    let area = format!("area {area} {}", squared(units));
+    match apparent_width {
+        Some(w) => format!("apparent width {w} {units}, {area}"),
+        None => format!("walls only, {area}"),
     }
 }
 

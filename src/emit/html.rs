@@ -11,9 +11,17 @@
 //! page as `data:` URLs in an import map: `three` (three.module.min.js, its
 //! imports of `./three.core.min.js` renamed `three/core`, since a
 //! relative import cannot resolve against a `data:` URL), `three/core` and
-//! `three/addons/OrbitControls`.
+//! `three/addons/OrbitControls`; the viewer's excavations part
+//! (assets/viewer/excavations.js) comes the same way as
+//! `faultline/excavations`, with the facts it shows on pick in a JSON
+//! block ([`Card`]).
 
 use std::fmt::Write;
+
+use serde::Serialize;
+
+use crate::construct::network::Network;
+use crate::model::ExcavationKind;
 
 /// three.js's licence, kept in the page.
 pub const THREE_LICENSE: &str = include_str!("../../assets/three/LICENSE");
@@ -26,10 +34,78 @@ pub const THREE_VERSION: &str = "0.171.0";
 
 const TEMPLATE: &str = include_str!("../../assets/viewer/viewer.html");
 const VIEWER: &str = include_str!("../../assets/viewer/viewer.js");
+const EXCAVATIONS: &str = include_str!("../../assets/viewer/excavations.js");
 
-/// The viewer page of a model named `title`: its `glb` and each profile's
-/// `(name, svg)`.
-pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
+/// What the viewer shows of an excavation when it is picked.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Card {
+    pub name: String,
+    /// `cavern` or `tunnel`.
+    pub kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// A cavern's length, width and height.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 3]>,
+    /// A cavern's azimuth, degrees clockwise from north (0 to 180).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub azimuth: Option<f64>,
+    /// A tunnel's section as the DSL writes it (`horseshoe 8 x 9`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub section: Option<String>,
+    /// Points of the axis.
+    pub points: usize,
+    /// The axis's length: chainages run from 0 to it.
+    pub length: f64,
+}
+
+/// The cards of a network's excavations, in its (name) order, lengths
+/// rounded to the tolerance.
+pub fn cards(network: &Network) -> Vec<Card> {
+    let r = super::manifest::Rounder::new(network.info.tolerance);
+    network
+        .excavations
+        .iter()
+        .map(|e| {
+            let solid = &e.solid;
+            let (width, height) = solid.outline.extent();
+            let cavern = e.kind == ExcavationKind::Cavern;
+            let (p, q) = (solid.axis[0], solid.axis[solid.axis.len() - 1]);
+            let azimuth = (q[0] - p[0])
+                .atan2(q[1] - p[1])
+                .to_degrees()
+                .rem_euclid(180.0);
+            Card {
+                name: e.name.clone(),
+                kind: e.kind.word(),
+                label: e.label.clone(),
+                size: cavern.then(|| [solid.length(), width, height].map(|x| r.round(x))),
+                azimuth: cavern.then(|| (azimuth * 1e6).round() / 1e6 % 180.0),
+                section: (!cavern).then(|| section(&solid.outline, &r)),
+                points: solid.axis.len(),
+                length: r.round(solid.length()),
+            }
+        })
+        .collect()
+}
+
+/// A section as the DSL writes it.
+fn section(o: &crate::geometry::excavation::Outline, r: &super::manifest::Rounder) -> String {
+    use crate::geometry::excavation::Outline;
+    match *o {
+        Outline::Circle { diameter } => format!("circle {}", r.round(diameter)),
+        Outline::Horseshoe { width, height } => {
+            format!("horseshoe {} x {}", r.round(width), r.round(height))
+        }
+        Outline::Rectangle { width, height } => {
+            format!("rectangle {} x {}", r.round(width), r.round(height))
+        }
+    }
+}
+
+/// The viewer page of a model named `title`: its `glb`, each profile's
+/// `(name, svg)` and its excavations' cards.
+pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)], excavations: &[Card]) -> String {
     let module = THREE_MODULE.replace("\"./three.core.min.js\"", "\"three/core\"");
     let js = |text: &str| format!("data:text/javascript;base64,{}", base64(text.as_bytes()));
     let imports = serde_json::json!({
@@ -37,6 +113,7 @@ pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
             "three": js(&module),
             "three/core": js(THREE_CORE),
             "three/addons/OrbitControls": js(ORBIT_CONTROLS),
+            "faultline/excavations": js(EXCAVATIONS),
         }
     });
     let mut figures = String::new();
@@ -61,6 +138,13 @@ pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
         ("{{IMPORTMAP}}", imports.to_string()),
         ("{{PROFILES}}", figures),
         ("{{GLB}}", base64(glb)),
+        // `</` would end the script block; JSON reads `<\/` as `</`.
+        (
+            "{{EXCAVATIONS}}",
+            serde_json::to_string(excavations)
+                .expect("cards serialise")
+                .replace("</", "<\\/"),
+        ),
         ("{{VIEWER}}", VIEWER.to_string()),
     ] {
         let (before, after) = rest
@@ -128,7 +212,7 @@ mod tests {
         // Its import and its re-export of the core; no other relative import.
         assert_eq!(THREE_MODULE.matches("\"./three.core.min.js\"").count(), 2);
         assert_eq!(THREE_MODULE.matches("from\"./").count(), 2);
-        let page = html("a <b> & \"c\"", b"glTF", &[("AA", "<svg/>")]);
+        let page = html("a <b> & \"c\"", b"glTF", &[("AA", "<svg/>")], &[]);
         assert!(page.contains("<title>a &lt;b&gt; &amp; &quot;c&quot;</title>"));
         assert!(page.contains(&base64(b"glTF")));
         assert!(!page.contains("{{"));

@@ -239,7 +239,7 @@ fn viewer(
     let title = network.info.name.as_deref().unwrap_or(stem);
     Ok(OutputFile {
         name: format!("{stem}.html"),
-        bytes: html::html(title, &glb, &svgs).into_bytes(),
+        bytes: html::html(title, &glb, &svgs, &html::cards(network)).into_bytes(),
     })
 }
 

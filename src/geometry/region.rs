@@ -22,12 +22,14 @@
 use super::aabb::Aabb;
 use super::bvh::Bvh;
 use super::cut::Side;
-use super::foot::Projector;
-use super::halfspace::cut_by;
+use super::foot::{Foot, Projector};
+use super::halfspace::{cut_by, Cutter};
 use super::inside::contains;
 use super::mesh::TriMesh;
 use super::triangulate::CapError;
-use super::zone::{Face, Feet};
+
+use super::vec3::{add, dot, lex_cmp, scale, sub};
+use super::zone::Feet;
 
 type P = [f64; 3];
 
@@ -149,14 +151,30 @@ pub fn divide(
     reach: f64,
 ) -> Result<Division, CapError> {
     let feet = Feet::default();
-    let up = Face::new(proj, 0.0, true, snap, &feet);
-    let hanging = cut_by(region, &up, true)?;
-    if hanging.mesh.triangles.is_empty() {
-        return Ok(Division::Apart);
-    }
-    let down = Face::new(proj, 0.0, false, snap, &feet);
-    let foot = cut_by(region, &down, true)?;
-    if foot.mesh.triangles.is_empty() {
+    let up = MidSurface::new(proj, true, snap, &feet);
+    let down = MidSurface::new(proj, false, snap, &feet);
+    let on_fault = |p: &P| {
+        let f = up.foot(*p);
+        f.beyond[0].abs().max(f.beyond[1].abs()) <= reach
+    };
+    let (hanging, foot) = match (cut_by(region, &up, true), cut_by(region, &down, true)) {
+        (Ok(h), Ok(f)) => (h, f),
+        (Err(e), _) | (_, Err(e)) => {
+            // The caps do not close. Where the cut leaves the fault (its
+            // tangent continuation, far past a curved fault's edges, turns
+            // with the edge and folds), the fault does not divide the
+            // region, and that needs no cap: decide from the open cut.
+            let open = cut_by(region, &up, false)?;
+            if open.mesh.triangles.is_empty() {
+                return Ok(Division::Apart);
+            }
+            if open.border.iter().all(on_fault) {
+                return Err(e);
+            }
+            return Ok(not_divided(region, samples, &open.border, on_fault));
+        }
+    };
+    if hanging.mesh.triangles.is_empty() || foot.mesh.triangles.is_empty() {
         return Ok(Division::Apart);
     }
     // A cut that leaves a sliver of no volume only grazes the region.
@@ -165,20 +183,191 @@ pub fn divide(
     if least <= 1e-9 * whole {
         return Ok(Division::Apart);
     }
-    let on_fault = |p: &P| {
-        let f = up.foot(*p);
-        f.beyond[0].abs().max(f.beyond[1].abs()) <= reach
-    };
     if hanging.border.iter().all(on_fault) {
         return Ok(Division::Divided {
             hanging: hanging.mesh,
             foot: foot.mesh,
         });
     }
-    if hanging.border.iter().any(on_fault) || meets_inside(region, samples) {
-        Ok(Division::Inside)
+    Ok(not_divided(region, samples, &hanging.border, on_fault))
+}
+
+/// A fault whose cut leaves it somewhere on the region's boundary: it lies
+/// inside the region if it reaches the boundary somewhere or a sample of it
+/// lies inside, else it is apart (only its continuation meets the region).
+fn not_divided(
+    region: &TriMesh,
+    samples: &[P],
+    border: &[P],
+    on_fault: impl Fn(&P) -> bool,
+) -> Division {
+    if border.iter().any(on_fault) || meets_inside(region, samples) {
+        Division::Inside
     } else {
-        Ok(Division::Apart)
+        Division::Apart
+    }
+}
+
+/// The mid-surface as a cutter of a region: the level set `d = 0` of the
+/// signed distance to the fault, continued past its edges as its tangent
+/// planes, every answer taken from the exact foot ([`Projector::foot`]) of
+/// the position asked about and nothing else.
+///
+/// Why not the zone faces' cutter (`zone::Face`): to be quick it classifies
+/// by the distance to the tangent plane at the sample a walk from the last
+/// query ends on, and walks a cut point from its end's cached foot. Across a
+/// region many times the fault's size, far from a curved fault, the tangent
+/// continuations past a wavy edge disagree with one another, so two copies
+/// of one box corner (or of one box edge, cut from the two faces that share
+/// it) could be classified or cut differently depending on what was asked
+/// before, and the cap would not close (W0630 on real faults). Here every
+/// answer is a pure function of the position (the same bits in, the same
+/// bits out), and the two cuts of one division agree on every vertex.
+struct MidSurface<'p, 's> {
+    proj: &'p Projector<'s>,
+    /// +1 keeps the hanging wall (`d > 0`), -1 the footwall.
+    keep: f64,
+    snap: f64,
+    lengths: (f64, f64),
+    /// Chart `(v, u)`: counter-clockwise seen from outside the kept side.
+    swap: bool,
+    /// Exact feet by the bits of the point asked about (pure, so shared by
+    /// the division's two cuts).
+    feet: &'p Feet,
+}
+
+impl<'p, 's> MidSurface<'p, 's> {
+    fn new(proj: &'p Projector<'s>, hanging: bool, snap: f64, feet: &'p Feet) -> Self {
+        let keep = if hanging { 1.0 } else { -1.0 };
+        MidSurface {
+            proj,
+            keep,
+            snap,
+            lengths: proj.lengths(),
+            // As `zone::Face`: outward from the kept side is -keep along the
+            // oriented normal, to which (u, v) is right-handed when the
+            // orientation is +1.
+            swap: -keep * proj.orientation() < 0.0,
+            feet,
+        }
+    }
+
+    /// The exact foot of `p`, computed once per position.
+    fn foot(&self, p: P) -> Foot {
+        let key = p.map(f64::to_bits);
+        if let Some(f) = self.feet.borrow().get(&key) {
+            return *f;
+        }
+        let f = self.proj.foot(p);
+        self.feet.borrow_mut().insert(key, f);
+        f
+    }
+}
+
+impl Cutter for MidSurface<'_, '_> {
+    const CURVED: bool = true;
+
+    fn classify(&self, p: P) -> (bool, bool) {
+        let v = self.keep * self.foot(p).distance;
+        (v > self.snap, v.abs() <= self.snap)
+    }
+
+    /// Along the foot's normal onto the surface (beyond an edge, onto its
+    /// tangent plane there).
+    fn snap(&self, p: P) -> P {
+        let f = self.foot(p);
+        if f.inside {
+            f.point
+        } else {
+            sub(p, scale(f.normal, f.distance))
+        }
+    }
+
+    /// Newton on the exact distance along the edge (its slope is the foot
+    /// normal's component along the edge), safeguarded by regula falsi
+    /// (Illinois) inside the bracket the vertices' sides give, so it stays
+    /// on the edge and converges to the sign change, even where that is a
+    /// jump between two tangent continuations rather than a zero (then to
+    /// the jump). Walked from the lexicographically smaller end, so it
+    /// depends on the edge only.
+    fn split(&self, inside: P, outside: P) -> (P, f64) {
+        let flip = lex_cmp(outside, inside).is_lt();
+        let (a, b) = if flip {
+            (outside, inside)
+        } else {
+            (inside, outside)
+        };
+        let d = sub(b, a);
+        let at = |t: f64| add(a, scale(d, t));
+        let (fa, fb) = (self.foot(a), self.foot(b));
+        let (mut t0, mut g0) = (0.0, fa.distance);
+        let (mut t1, mut g1) = (1.0, fb.distance);
+        let (mut t, mut f) = if g0.abs() <= g1.abs() {
+            (t0, fa)
+        } else {
+            (t1, fb)
+        };
+        let mut best = (t, f.distance.abs());
+        let mut stuck = 0;
+        for _ in 0..64 {
+            if !(g0 * g1 < 0.0) || t1 - t0 <= 4.0 * f64::EPSILON {
+                break;
+            }
+            let slope = dot(f.normal, d);
+            let newton = t - f.distance / slope;
+            let next = if slope != 0.0 && newton > t0 && newton < t1 {
+                newton
+            } else {
+                (t0 - g0 * (t1 - t0) / (g1 - g0)).clamp(t0, t1)
+            };
+            f = self.proj.foot(at(next));
+            t = next;
+            let g = f.distance;
+            if g.abs() < best.1 {
+                best = (t, g.abs());
+            }
+            if g.abs() <= self.snap * 1e-6 {
+                break;
+            }
+            // Illinois: an end kept twice has its value halved, so that the
+            // bracket shrinks from both sides.
+            if (g > 0.0) == (g0 > 0.0) {
+                (t0, g0) = (t, g);
+                stuck = if stuck < 0 { stuck - 1 } else { -1 };
+                if stuck < -1 {
+                    g1 *= 0.5;
+                }
+            } else {
+                (t1, g1) = (t, g);
+                stuck = if stuck > 0 { stuck + 1 } else { 1 };
+                if stuck > 1 {
+                    g0 *= 0.5;
+                }
+            }
+        }
+        // A jump, not a zero: the last bracket is where it is.
+        let t = if best.1 <= self.snap {
+            best.0
+        } else {
+            0.5 * (t0 + t1)
+        };
+        (at(t), if flip { 1.0 - t } else { t })
+    }
+
+    fn chart(&self, p: P) -> [f64; 2] {
+        let f = self.foot(p);
+        // Beyond an edge the chart continues in the tangent plane there.
+        let a = f.u * self.lengths.0 + f.beyond[0] + 0.0;
+        let b = f.v * self.lengths.1 + f.beyond[1] + 0.0;
+        if self.swap {
+            [b, a]
+        } else {
+            [a, b]
+        }
+    }
+
+    fn cap_normal(&self, p: P) -> P {
+        scale(self.foot(p).normal, -self.keep)
     }
 }
 
