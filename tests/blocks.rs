@@ -382,3 +382,58 @@ fn a_wavy_fault_divides_a_wide_box_or_lies_inside_it() {
     assert_eq!(blocks[0].inside.len(), 1, "the fault ends inside the box");
     assert!(close(blocks[0].mesh.volume(), volume, 1e-9));
 }
+
+/// A vertical fault bent into a C in plan (270 degrees of arc), ending
+/// inside the box: past its two ends its tangent continuations turn back and
+/// cross one another inside the box, where the side of a point jumps from one
+/// continuation to the other. The cut by the mid-surface cannot be capped
+/// there (W0630 before), but it leaves the fault, so the fault lies inside
+/// the one block; and the real CFM faults of the Ventura example, whose
+/// continuations fold the same way across a box 142 km wide, leave every
+/// block whole and closed.
+#[test]
+fn a_fault_bent_back_on_itself_lies_inside_the_box_without_w0630() {
+    let src = r#"
+model "bent" {
+    bounds (0, 0, 0) to (1000, 1000, 100);
+    resolution 24 x 4;
+}
+
+fault bent {
+    degree 1 x 3;
+    control {
+        (358.6, 358.6, -10) (448.2, 306.8, -10) (551.8, 306.8, -10) (641.4, 358.6, -10) (693.2, 448.2, -10) (693.2, 551.8, -10) (641.4, 641.4, -10) (551.8, 693.2, -10) (448.2, 693.2, -10) (358.6, 641.4, -10);
+        (358.6, 358.6, 110) (448.2, 306.8, 110) (551.8, 306.8, 110) (641.4, 358.6, 110) (693.2, 448.2, 110) (693.2, 551.8, 110) (641.4, 641.4, 110) (551.8, 693.2, 110) (448.2, 693.2, 110) (358.6, 641.4, 110);
+    }
+}
+"#;
+    let b = built(src);
+    let codes: Vec<&str> = b.warnings.iter().map(|w| w.code).collect();
+    assert!(!codes.contains(&"W0630"), "{codes:?}");
+    let blocks = &b.network.blocks.blocks;
+    assert_eq!(blocks.len(), 1);
+    assert_eq!(blocks[0].inside.len(), 1, "the fault ends inside the box");
+    assert!(close(blocks[0].mesh.volume(), 1e8, 1e-9));
+
+    let path = common::example("ventura/ventura.fault");
+    let (checked, diags) = faultline::check_in(
+        &std::fs::read_to_string(&path).unwrap(),
+        path.parent().unwrap(),
+    );
+    let checked = checked.unwrap_or_else(|| panic!("{diags:#?}"));
+    let b = construct(&checked, &ConstructOptions::default()).unwrap();
+    let codes: Vec<&str> = b.warnings.iter().map(|w| w.code).collect();
+    assert!(!codes.contains(&"W0630"), "{codes:?}");
+    let (lo, hi) = b.network.info.bounds;
+    let volume: f64 = (0..3).map(|k| hi[k] - lo[k]).product();
+    let blocks = &b.network.blocks.blocks;
+    let total: f64 = blocks.iter().map(|b| b.mesh.volume()).sum();
+    assert!(close(total, volume, 1e-6), "{total} of {volume}");
+    for block in blocks {
+        assert!(
+            block.mesh.topology_welded().is_closed_manifold(),
+            "{} not closed",
+            block.name
+        );
+    }
+}

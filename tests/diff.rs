@@ -544,3 +544,161 @@ fn cli_json_is_one_object_per_change_per_line() {
     assert_eq!(code(&o), 0);
     assert_eq!(String::from_utf8_lossy(&o.stdout), "");
 }
+
+/// A fault zone 2 thick at x = 40 (or 45), a tunnel along y = 50 and a
+/// cavern: the model with excavations that the diff compares.
+fn dig(fault_x: f64, excavations: &str) -> String {
+    format!(
+        r#"
+model "dig" {{
+    bounds (0, 0, 0) to (100, 100, 100);
+    resolution 8 x 8;
+}}
+
+fault f {{
+    degree 1 x 1;
+    thickness 2;
+    control {{
+        ({fault_x}, -10, -10) ({fault_x}, 110, -10);
+        ({fault_x}, -10, 110) ({fault_x}, 110, 110);
+    }}
+}}
+{excavations}
+"#
+    )
+}
+
+const DIG_OLD: &str = r#"
+tunnel t1 {
+    axis { (10, 50, 50) (90, 50, 50) }
+    section horseshoe 8 x 9;
+}
+
+excavation cav {
+    label "Cavern";
+    box (70, 20, 50) size (20, 8, 10) azimuth 90;
+}
+
+tunnel gone {
+    axis { (10, 90, 20) (30, 90, 20) }
+    section circle 4;
+}
+"#;
+
+/// t1: its end moved 10 north and its section now a circle; cav: longer,
+/// turned and recoloured; gone removed, shaft added.
+const DIG_NEW: &str = r##"
+tunnel t1 {
+    axis { (10, 50, 50) (90, 60, 50) }
+    section circle 6;
+}
+
+excavation cav {
+    label "Cavern";
+    color "#aa3300";
+    box (70, 20, 50) size (24, 8, 10) azimuth 80;
+}
+
+tunnel shaft {
+    axis { (60, 80, 10) (60, 80, 90) }
+    section circle 5;
+}
+"##;
+
+#[test]
+fn excavations_added_removed_moved_resized_and_their_crossings() {
+    let old = checked_source(&dig(40.0, DIG_OLD));
+    let new = checked_source(&dig(45.0, DIG_NEW));
+    let d = diff::diff(&old, &new).unwrap();
+    let c = &d.changes;
+    let has = |want: &Change| c.contains(want);
+    assert!(
+        has(&Change::ExcavationRemoved {
+            excavation: "gone".into(),
+            kind: "tunnel",
+            shape: "axis of 2 points, length 20; section circle 4".into(),
+        }),
+        "{c:#?}"
+    );
+    assert!(c.iter().any(|x| matches!(x,
+        Change::ExcavationAdded { excavation, kind: "tunnel", .. } if excavation == "shaft")));
+    // The largest axis move: point 2, 10 north.
+    assert!(
+        has(&Change::ExcavationMoved {
+            excavation: "t1".into(),
+            point: 2,
+            distance: 10.0,
+            old: [90.0, 50.0, 50.0],
+            new: [90.0, 60.0, 50.0],
+            moved: 1,
+        }),
+        "{c:#?}"
+    );
+    assert!(has(&Change::ExcavationChanged {
+        excavation: "t1".into(),
+        kind: "tunnel",
+        property: "section",
+        old: Value::Word("horseshoe 8 x 9".into()),
+        new: Value::Word("circle 6".into()),
+    }));
+    assert!(has(&Change::ExcavationChanged {
+        excavation: "cav".into(),
+        kind: "cavern",
+        property: "box",
+        old: Value::Word("box (70, 20, 50) size (20, 8, 10) azimuth 90".into()),
+        new: Value::Word("box (70, 20, 50) size (24, 8, 10) azimuth 80".into()),
+    }));
+    assert!(has(&Change::ExcavationChanged {
+        excavation: "cav".into(),
+        kind: "cavern",
+        property: "color",
+        old: Value::Word("#333333 (default)".into()),
+        new: Value::Word("#aa3300".into()),
+    }));
+    // The zone moved 5 east along the tunnel: t1 meets it 5 further on
+    // (along an axis turned by atan(10 / 80), so 5 / cos of that), still
+    // the one part `f`.
+    let chainage = c
+        .iter()
+        .find_map(|x| match x {
+            Change::CrossingChanged {
+                excavation,
+                quantity: "chainage",
+                old,
+                new,
+                ..
+            } if excavation == "t1" => Some((old.unwrap(), new.unwrap())),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("{c:#?}"));
+    let along = (80f64.powi(2) + 10f64.powi(2)).sqrt() / 80.0;
+    assert!((chainage.0 - 30.0).abs() < 1e-6, "{chainage:?}");
+    assert!((chainage.1 - 35.0 * along).abs() < 1e-3, "{chainage:?}");
+    // The removed tunnel took its crossing (if any) with it; the shaft at
+    // x = 60 meets no zone; every change is in report order.
+    let sections: Vec<u8> = c
+        .iter()
+        .map(|x| match x {
+            Change::FaultMoved { .. } => 1,
+            Change::ExcavationAdded { .. }
+            | Change::ExcavationRemoved { .. }
+            | Change::ExcavationChanged { .. }
+            | Change::ExcavationMoved { .. } => 5,
+            Change::PartChanged { .. } => 6,
+            Change::CrossingAdded { .. }
+            | Change::CrossingRemoved { .. }
+            | Change::CrossingChanged { .. } => 7,
+            other => panic!("unexpected {other:?}"),
+        })
+        .collect();
+    let mut sorted = sections.clone();
+    sorted.sort();
+    assert_eq!(sections, sorted);
+    // The same models give the same report; equal models none.
+    assert_eq!(diff::diff(&old, &new).unwrap(), d);
+    assert!(diff::diff(&old, &old).unwrap().is_empty());
+    common::snapshots("diff", || {
+        insta::assert_snapshot!("excavations", d.text());
+        insta::assert_snapshot!("excavations.json", d.json_lines());
+    });
+}

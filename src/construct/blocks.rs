@@ -97,7 +97,7 @@ struct Divider<'a> {
     proj: Projector<'a>,
     /// The mid-surface samples' box.
     bbox: Aabb,
-    samples: &'a [[f64; 3]],
+    grid: &'a SurfaceGrid,
 }
 
 /// What the stage needs besides the network: per fault in construction
@@ -138,7 +138,7 @@ pub(super) fn blocks(
             Divider {
                 proj,
                 bbox: bbox.unwrap_or(Aabb::EMPTY),
-                samples: &g.positions,
+                grid: g,
             }
         })
         .collect();
@@ -218,7 +218,7 @@ impl Growth<'_> {
                 // continuation may cross it, but that divides nothing).
                 continue;
             }
-            let division = region::divide(&leaf.mesh, &d.proj, d.samples, self.snap, self.reach);
+            let division = region::divide(&leaf.mesh, &d.proj, d.grid, self.snap, self.reach);
             match division {
                 Err(_) => leaf.failed.push(f),
                 Ok(Division::Apart) => {}

@@ -28,8 +28,11 @@ use super::inside::contains;
 use super::mesh::TriMesh;
 use super::triangulate::CapError;
 
-use super::vec3::{add, dot, lex_cmp, scale, sub};
+use super::sampled::SurfaceGrid;
+use super::vec3::{add, dist2, dot, lex_cmp, scale, sub};
 use super::zone::Feet;
+use super::FastMap;
+use std::cell::RefCell;
 
 type P = [f64; 3];
 
@@ -140,19 +143,21 @@ pub fn box_mesh(b: &Aabb, n: usize) -> TriMesh {
 }
 
 /// Divides the closed `region` by the mid-surface `proj` projects onto
-/// (see the module docs). Vertices within `snap` of the surface are moved
-/// onto it; the fault reaches a point of the region's boundary if the point
-/// lies within `reach` of the fault's edges or inside them.
+/// (see the module docs), `grid` its samples. Vertices within `snap` of the
+/// surface are moved onto it; the fault reaches a point of the region's
+/// boundary if the point lies within `reach` of the fault's edges or inside
+/// them.
 pub fn divide(
     region: &TriMesh,
     proj: &Projector<'_>,
-    samples: &[P],
+    grid: &SurfaceGrid,
     snap: f64,
     reach: f64,
 ) -> Result<Division, CapError> {
-    let feet = Feet::default();
-    let up = MidSurface::new(proj, true, snap, &feet);
-    let down = MidSurface::new(proj, false, snap, &feet);
+    let samples = &grid.positions;
+    let known = Known::default();
+    let up = MidSurface::new(proj, grid, true, snap, &known);
+    let down = MidSurface::new(proj, grid, false, snap, &known);
     let on_fault = |p: &P| {
         let f = up.foot(*p);
         f.beyond[0].abs().max(f.beyond[1].abs()) <= reach
@@ -211,7 +216,9 @@ fn not_divided(
 /// The mid-surface as a cutter of a region: the level set `d = 0` of the
 /// signed distance to the fault, continued past its edges as its tangent
 /// planes, every answer taken from the exact foot ([`Projector::foot`]) of
-/// the position asked about and nothing else.
+/// the position asked about and nothing else (where the quick distance to
+/// a tangent plane is certain of the side, it decides; the sample it is
+/// taken at is found from the position alone too).
 ///
 /// Why not the zone faces' cutter (`zone::Face`): to be quick it classifies
 /// by the distance to the tangent plane at the sample a walk from the last
@@ -231,13 +238,27 @@ struct MidSurface<'p, 's> {
     lengths: (f64, f64),
     /// Chart `(v, u)`: counter-clockwise seen from outside the kept side.
     swap: bool,
-    /// Exact feet by the bits of the point asked about (pure, so shared by
-    /// the division's two cuts).
-    feet: &'p Feet,
+    grid: &'p SurfaceGrid,
+    /// What is known of each position asked about (pure, so shared by the
+    /// division's two cuts).
+    known: &'p Known,
+}
+
+/// Exact feet and signed distances by the bits of the point asked about.
+#[derive(Default)]
+struct Known {
+    feet: Feet,
+    distances: RefCell<FastMap<[u64; 3], f64>>,
 }
 
 impl<'p, 's> MidSurface<'p, 's> {
-    fn new(proj: &'p Projector<'s>, hanging: bool, snap: f64, feet: &'p Feet) -> Self {
+    fn new(
+        proj: &'p Projector<'s>,
+        grid: &'p SurfaceGrid,
+        hanging: bool,
+        snap: f64,
+        known: &'p Known,
+    ) -> Self {
         let keep = if hanging { 1.0 } else { -1.0 };
         MidSurface {
             proj,
@@ -248,18 +269,62 @@ impl<'p, 's> MidSurface<'p, 's> {
             // oriented normal, to which (u, v) is right-handed when the
             // orientation is +1.
             swap: -keep * proj.orientation() < 0.0,
-            feet,
+            grid,
+            known,
         }
+    }
+
+    /// The signed distance of `p`: the quick one to the tangent plane at the
+    /// nearest sample where it is sure of the side (and off the surface by
+    /// more than the snap), else the exact foot's. Computed once per
+    /// position, and from the position alone: the walk to the nearest
+    /// sample starts from the nearest of a fixed sub-grid.
+    fn distance(&self, p: P) -> f64 {
+        let key = p.map(f64::to_bits);
+        if let Some(&d) = self.known.distances.borrow().get(&key) {
+            return d;
+        }
+        let mut hint = self.start(p);
+        let quick = self.proj.side_hint(p, &mut hint);
+        let d = if self.proj.sure(quick, 0.0) && quick.abs() > 2.0 * self.snap {
+            quick
+        } else {
+            self.foot(p).distance
+        };
+        self.known.distances.borrow_mut().insert(key, d);
+        d
+    }
+
+    /// The nearest sample of about 9 x 9 spread over the grid, corners
+    /// included.
+    fn start(&self, p: P) -> (usize, usize) {
+        let g = self.grid;
+        let spread = |n: usize| {
+            let step = n.div_ceil(8).max(1);
+            (0..n)
+                .step_by(step)
+                .chain(std::iter::once(n.saturating_sub(1)))
+        };
+        let mut best = (f64::INFINITY, (0, 0));
+        for i in spread(g.nu) {
+            for j in spread(g.nv) {
+                let d = dist2(g.positions[g.index(i, j)], p);
+                if d < best.0 {
+                    best = (d, (i, j));
+                }
+            }
+        }
+        best.1
     }
 
     /// The exact foot of `p`, computed once per position.
     fn foot(&self, p: P) -> Foot {
         let key = p.map(f64::to_bits);
-        if let Some(f) = self.feet.borrow().get(&key) {
+        if let Some(f) = self.known.feet.borrow().get(&key) {
             return *f;
         }
         let f = self.proj.foot(p);
-        self.feet.borrow_mut().insert(key, f);
+        self.known.feet.borrow_mut().insert(key, f);
         f
     }
 }
@@ -268,7 +333,7 @@ impl Cutter for MidSurface<'_, '_> {
     const CURVED: bool = true;
 
     fn classify(&self, p: P) -> (bool, bool) {
-        let v = self.keep * self.foot(p).distance;
+        let v = self.keep * self.distance(p);
         (v > self.snap, v.abs() <= self.snap)
     }
 
@@ -299,13 +364,14 @@ impl Cutter for MidSurface<'_, '_> {
         };
         let d = sub(b, a);
         let at = |t: f64| add(a, scale(d, t));
-        let (fa, fb) = (self.foot(a), self.foot(b));
-        let (mut t0, mut g0) = (0.0, fa.distance);
-        let (mut t1, mut g1) = (1.0, fb.distance);
+        // The ends' distances as they were classified (their signs are the
+        // sides), the walk from the nearer end's exact foot.
+        let (mut t0, mut g0) = (0.0, self.distance(a));
+        let (mut t1, mut g1) = (1.0, self.distance(b));
         let (mut t, mut f) = if g0.abs() <= g1.abs() {
-            (t0, fa)
+            (t0, self.foot(a))
         } else {
-            (t1, fb)
+            (t1, self.foot(b))
         };
         let mut best = (t, f.distance.abs());
         let mut stuck = 0;
