@@ -387,3 +387,50 @@ fn an_axis_of_too_many_points_is_refused_before_anything_is_swept() {
     let c = codes(&model(VERTICAL, &items));
     assert!(c.contains(&("E0331".to_string(), Severity::Error)), "{c:?}");
 }
+
+/// The viewer page carries what it shows of each excavation on pick: a
+/// cavern's size and azimuth, a tunnel's section and chainage range (its
+/// axis length), in name order; and the excavations' own script.
+#[test]
+fn the_viewer_page_describes_each_excavation() {
+    use faultline::emit::{outputs_of, Format};
+    let src = model(
+        VERTICAL,
+        r#"excavation cav { label "Cavern <A>"; box (30, 50, 50) size (20, 8, 10) azimuth 125; }
+tunnel t1 { axis { (10, 20, 50) (40, 60, 50) (80, 60, 50) } section horseshoe 8 x 9; }"#,
+    );
+    let b = built(&src);
+    let files = outputs_of(&b, "x", SceneFormat::Glb, &[Format::Html]).unwrap();
+    let page = String::from_utf8(files[0].bytes.clone()).unwrap();
+    let json = page
+        .split("<script id=\"excavations\" type=\"application/json\">")
+        .nth(1)
+        .and_then(|rest| rest.split("</script>").next())
+        .expect("the excavations' block");
+    assert!(!json.contains("</"), "nothing that ends the script early");
+    let cards: serde_json::Value = serde_json::from_str(json).unwrap();
+    let cards = cards.as_array().unwrap();
+    assert_eq!(cards.len(), 2);
+    let cav = &cards[0];
+    assert_eq!(cav["name"], "cav");
+    assert_eq!(cav["kind"], "cavern");
+    assert_eq!(cav["label"], "Cavern <A>");
+    let size: Vec<f64> = cav["size"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(size, [20.0, 8.0, 10.0]);
+    close(cav["azimuth"].as_f64().unwrap(), 125.0, "azimuth");
+    close(cav["length"].as_f64().unwrap(), 20.0, "cavern length");
+    let t1 = &cards[1];
+    assert_eq!(t1["kind"], "tunnel");
+    assert_eq!(t1["section"], "horseshoe 8 x 9");
+    assert_eq!(t1["points"], 3);
+    // 50 (a 30-40-50 triangle) then 40.
+    close(t1["length"].as_f64().unwrap(), 90.0, "tunnel length");
+    assert!(t1.get("size").is_none());
+    assert!(page.contains("id=\"xray\""), "the x-ray toggle");
+    assert!(page.contains("\"faultline/excavations\":\"data:text/javascript;base64,"));
+}
