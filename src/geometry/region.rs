@@ -376,7 +376,7 @@ impl Cutter for MidSurface<'_, '_> {
         let mut best = (t, f.distance.abs());
         let mut stuck = 0;
         for _ in 0..64 {
-            if !(g0 * g1 < 0.0) || t1 - t0 <= 4.0 * f64::EPSILON {
+            if g0 * g1 >= 0.0 || (g0 * g1).is_nan() || t1 - t0 <= 4.0 * f64::EPSILON {
                 break;
             }
             let slope = dot(f.normal, d);
