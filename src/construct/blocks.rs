@@ -97,7 +97,7 @@ struct Divider<'a> {
     proj: Projector<'a>,
     /// The mid-surface samples' box.
     bbox: Aabb,
-    samples: &'a [[f64; 3]],
+    grid: &'a SurfaceGrid,
 }
 
 /// What the stage needs besides the network: per fault in construction
@@ -125,11 +125,9 @@ pub(super) fn blocks(
     // A fault reaches a block's side if it ends within a zone's width of it
     // (an abutting fault ends on the older one's face, not its mid-surface).
     let reach = network.info.tolerance + widest;
-    let dividers: Vec<Divider> = input
-        .surfaces
-        .iter()
-        .zip(input.grids)
-        .map(|(s, g)| {
+    let dividers: Vec<Divider> = (0..input.surfaces.len())
+        .map(|k| {
+            let (s, g) = dividing_surface(input, k);
             let proj = Projector::new(s, g);
             // The surface bulges past its samples by less than their spacing.
             let pad = reach + proj.margin();
@@ -140,7 +138,7 @@ pub(super) fn blocks(
             Divider {
                 proj,
                 bbox: bbox.unwrap_or(Aabb::EMPTY),
-                samples: &g.positions,
+                grid: g,
             }
         })
         .collect();
@@ -189,6 +187,17 @@ pub(super) fn blocks(
     (blocks, warnings)
 }
 
+/// The surface fault `k` (construction order) divides blocks by, and the
+/// samples it is searched from: today its mid-surface as modelled, before
+/// any cut displaces a part. The one place the blocks take a fault's
+/// surface: a displacement model (each cutting fault's field moving the
+/// blocks on its hanging wall) plugs in here by returning the displaced
+/// surface and its samples, as must [`Splitter`]'s copy in [`finish`] so
+/// that the point queries ask the same surface.
+fn dividing_surface<'a>(input: &Input<'a>, k: usize) -> (&'a Surface, &'a SurfaceGrid) {
+    (&input.surfaces[k], &input.grids[k])
+}
+
 /// The faults and tolerances one fault's turn uses.
 struct Growth<'a> {
     dividers: &'a [Divider<'a>],
@@ -209,7 +218,7 @@ impl Growth<'_> {
                 // continuation may cross it, but that divides nothing).
                 continue;
             }
-            let division = region::divide(&leaf.mesh, &d.proj, d.samples, self.snap, self.reach);
+            let division = region::divide(&leaf.mesh, &d.proj, d.grid, self.snap, self.reach);
             match division {
                 Err(_) => leaf.failed.push(f),
                 Ok(Division::Apart) => {}
@@ -332,10 +341,13 @@ fn finish(
     }
     let splitters = used
         .iter()
-        .map(|&k| Splitter {
-            fault: network.order[k],
-            surface: input.surfaces[k].clone(),
-            grid: input.grids[k].clone(),
+        .map(|&k| {
+            let (surface, grid) = dividing_surface(input, k);
+            Splitter {
+                fault: network.order[k],
+                surface: surface.clone(),
+                grid: grid.clone(),
+            }
         })
         .collect();
     Blocks {
@@ -368,7 +380,7 @@ fn failed(checked: &Checked, network: &Network, k: usize) -> Diagnostic {
     Diagnostic::warning(
         codes::BLOCK_CUT_FAILED,
         format!(
-            "a fault block cannot be divided by `{}`: the block is left out",
+            "a fault block cannot be divided by `{}`: the block is kept whole",
             network.fault_name(id)
         ),
     )
