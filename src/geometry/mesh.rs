@@ -269,3 +269,101 @@ fn fan_components(fan: &[(u32, u32, u32)], nodes: &mut Vec<u32>, parent: &mut Ve
     }
     groups
 }
+
+/// Vertex classes by exact key: `class[v]` is the smallest index `u` with
+/// `key(u) == key(v)`. One hash lookup per vertex rather than a sort of all
+/// of them; the map is only looked into, never iterated, so the classes are
+/// the same on every run.
+pub fn first_with_key<K: std::hash::Hash + Eq>(n: usize, key: impl Fn(usize) -> K) -> Vec<u32> {
+    let mut first: super::FastMap<K, u32> =
+        super::FastMap::with_capacity_and_hasher(n, Default::default());
+    (0..n)
+        .map(|v| *first.entry(key(v)).or_insert(v as u32))
+        .collect()
+}
+
+/// The undirected edges `(lo, hi, triangle, which edge)` of `triangles`,
+/// their vertices read as `id(v)` (each below `n`), edges whose two ends are
+/// one id left out, in increasing order. A counting sort by `lo` and a sort
+/// of each (short) bucket: linear in the triangles, where sorting all the
+/// edges costs n log n (it was most of the f32 weld check and of a solid's
+/// neighbours).
+pub fn sorted_edges(
+    triangles: &[[u32; 3]],
+    n: usize,
+    id: impl Fn(u32) -> u32,
+) -> Vec<(u32, u32, u32, u8)> {
+    let ends = |t: &[u32; 3], e: usize| {
+        let (a, b) = (id(t[e]), id(t[(e + 1) % 3]));
+        (a.min(b), a.max(b))
+    };
+    let mut start = vec![0usize; n + 1];
+    for t in triangles {
+        for e in 0..3 {
+            let (lo, hi) = ends(t, e);
+            if lo != hi {
+                start[lo as usize + 1] += 1;
+            }
+        }
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut out = vec![(0, 0, 0, 0); start[n]];
+    let mut next = start.clone();
+    for (k, t) in triangles.iter().enumerate() {
+        for e in 0..3 {
+            let (lo, hi) = ends(t, e);
+            if lo != hi {
+                out[next[lo as usize]] = (lo, hi, k as u32, e as u8);
+                next[lo as usize] += 1;
+            }
+        }
+    }
+    for w in start.windows(2) {
+        if w[1] - w[0] > 1 {
+            out[w[0]..w[1]].sort_unstable();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sorted_edges_are_those_of_a_full_sort() {
+        // A strip of quads, each vertex twice (a rim copy), one degenerate
+        // triangle whose two ends weld to one id.
+        let n = 40u32;
+        let mut triangles = Vec::new();
+        for i in 0..n / 2 - 1 {
+            let (a, b, c, d) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
+            triangles.push([a, b, c]);
+            triangles.push([c, b, d + n]);
+        }
+        triangles.push([0, n, 1]);
+        let id = |v: u32| v % n;
+        let mut expected = Vec::new();
+        for (k, t) in triangles.iter().enumerate() {
+            for e in 0..3 {
+                let (a, b) = (id(t[e]), id(t[(e + 1) % 3]));
+                if a != b {
+                    expected.push((a.min(b), a.max(b), k as u32, e as u8));
+                }
+            }
+        }
+        expected.sort_unstable();
+        assert_eq!(sorted_edges(&triangles, 2 * n as usize, id), expected);
+    }
+
+    #[test]
+    fn each_vertex_class_is_its_first_equal() {
+        let keys = [5, 3, 5, 7, 3, 5];
+        assert_eq!(
+            first_with_key(keys.len(), |v| keys[v]),
+            vec![0, 1, 0, 3, 1, 0]
+        );
+    }
+}

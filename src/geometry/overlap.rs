@@ -33,7 +33,7 @@ use rayon::prelude::*;
 use super::aabb::Aabb;
 use super::bvh::Bvh;
 use super::inside::{classify_along, distance_to_surface};
-use super::mesh::TriMesh;
+use super::mesh::{first_with_key, sorted_edges, TriMesh};
 use super::triangle::triangles_intersect;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit};
 
@@ -133,31 +133,8 @@ fn neighbours(mesh: &TriMesh) -> Result<Vec<[u32; 3]>, NotClosed> {
         bad.boundary_edges = mesh.triangles.len().max(1);
         return Err(bad);
     }
-    let mut keyed: Vec<([u64; 3], u32)> = mesh
-        .positions
-        .iter()
-        .enumerate()
-        .map(|(v, p)| (p.map(|x| (x + 0.0).to_bits()), v as u32))
-        .collect();
-    keyed.sort_unstable();
-    let mut id = vec![0u32; n];
-    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
-        for &(_, v) in run {
-            id[v as usize] = run[0].1;
-        }
-    }
-    // (lo, hi, triangle, which edge of it)
-    let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let w = tri.map(|v| id[v as usize]);
-        for e in 0..3 {
-            let (a, b) = (w[e], w[(e + 1) % 3]);
-            if a != b {
-                edges.push((a.min(b), a.max(b), t as u32, e as u8));
-            }
-        }
-    }
-    edges.sort_unstable();
+    let id = first_with_key(n, |v| mesh.positions[v].map(|x| (x + 0.0).to_bits()));
+    let edges = sorted_edges(&mesh.triangles, n, |v| id[v as usize]);
     let mut across = vec![[u32::MAX; 3]; mesh.triangles.len()];
     for uses in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
         match uses {

@@ -5,7 +5,7 @@
 //! by three or more triangles. [`f32_report`] says where; [`repair_for_f32`]
 //! changes the f64 mesh so that its f32 form is closed again.
 
-use super::mesh::TriMesh;
+use super::mesh::{first_with_key, sorted_edges, TriMesh};
 
 /// A position relative to `origin`, narrowed to f32 (as the glTF writer does).
 pub fn narrow(p: [f64; 3], origin: [f64; 3]) -> [f32; 3] {
@@ -48,23 +48,11 @@ impl WeldReport {
 }
 
 /// Weld classes: `class[v]` is the smallest index whose f32 position equals
-/// vertex `v`'s (with -0.0 == 0.0). Sorting, O(n log n).
+/// vertex `v`'s (with -0.0 == 0.0).
 pub fn weld_classes(mesh: &TriMesh, origin: [f64; 3]) -> Vec<u32> {
-    // Each key computed once, sorted with its vertex.
-    let mut keyed: Vec<([u32; 3], u32)> = mesh
-        .positions
-        .iter()
-        .enumerate()
-        .map(|(v, &p)| (narrow(p, origin).map(|x| (x + 0.0).to_bits()), v as u32))
-        .collect();
-    keyed.sort_unstable();
-    let mut class = vec![0; mesh.positions.len()];
-    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
-        for &(_, v) in run {
-            class[v as usize] = run[0].1;
-        }
-    }
-    class
+    first_with_key(mesh.positions.len(), |v| {
+        narrow(mesh.positions[v], origin).map(|x| (x + 0.0).to_bits())
+    })
 }
 
 /// Twice the area vector of a triangle of f32 corners, computed in f64 (the
@@ -90,20 +78,10 @@ fn is_zero_area(mesh: &TriMesh, origin: [f64; 3], class: &[u32], t: [u32; 3]) ->
     }
 }
 
-/// Sorted undirected welded edges `(lo, hi, triangle)`, repeated vertices
-/// left out.
-fn welded_edges(mesh: &TriMesh, class: &[u32]) -> Vec<(u32, u32, u32)> {
-    let mut edges: Vec<(u32, u32, u32)> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for (i, t) in mesh.triangles.iter().enumerate() {
-        let w = t.map(|v| class[v as usize]);
-        for (a, b) in [(w[0], w[1]), (w[1], w[2]), (w[2], w[0])] {
-            if a != b {
-                edges.push((a.min(b), a.max(b), i as u32));
-            }
-        }
-    }
-    edges.sort_unstable();
-    edges
+/// Sorted undirected welded edges `(lo, hi, triangle, which edge)`,
+/// repeated vertices left out.
+fn welded_edges(mesh: &TriMesh, class: &[u32]) -> Vec<(u32, u32, u32, u8)> {
+    sorted_edges(&mesh.triangles, mesh.positions.len(), |v| class[v as usize])
 }
 
 /// The defects of `mesh` as a glTF reader sees it with positions relative to
@@ -113,7 +91,8 @@ pub fn f32_report(mesh: &TriMesh, origin: [f64; 3]) -> WeldReport {
     let valid = |t: &[u32; 3]| t.iter().all(|&v| (v as usize) < n);
     let class = weld_classes(mesh, origin);
     let mut report = WeldReport::default();
-    let mut used: Vec<u32> = Vec::new();
+    // Which weld classes the triangles use.
+    let mut used = vec![false; n];
     for (i, t) in mesh.triangles.iter().enumerate() {
         if !valid(t) {
             let at = mesh.positions.first().copied().unwrap_or_default();
@@ -123,7 +102,9 @@ pub fn f32_report(mesh: &TriMesh, origin: [f64; 3]) -> WeldReport {
             });
             continue;
         }
-        used.extend(t.map(|v| class[v as usize]));
+        for v in t {
+            used[class[*v as usize] as usize] = true;
+        }
         if is_zero_area(mesh, origin, &class, *t) {
             let at = mesh.positions[t[0] as usize];
             report.zero_area.push(ZeroArea {
@@ -132,9 +113,7 @@ pub fn f32_report(mesh: &TriMesh, origin: [f64; 3]) -> WeldReport {
             });
         }
     }
-    used.sort_unstable();
-    used.dedup();
-    report.vertices = used.len();
+    report.vertices = used.iter().filter(|&&u| u).count();
     // Triangles with an out-of-range index are left out of the edges (a
     // copy of the mesh only then).
     let checked = if mesh.triangles.iter().all(valid) {
