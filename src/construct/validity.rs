@@ -27,7 +27,7 @@ use crate::check::Checked;
 use crate::diag::{codes, point, round, Diagnostic};
 use crate::geometry::aabb::Aabb;
 use crate::geometry::bvh::Bvh;
-use crate::geometry::inside::distance_to_surface;
+use crate::geometry::inside::distance_to_surface_beyond;
 use crate::geometry::intersect::first_contact;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::overlap::overlapping_parts;
@@ -253,7 +253,8 @@ fn confirmed_crossings(network: &Network, crossings: &[Crossing]) -> Vec<(Crossi
             let (a, b) = (of(c.second), of(c.first));
             let on = |parts: &[(&Part, &Bvh)]| {
                 parts.iter().any(|(p, t)| {
-                    distance_to_surface(&p.mesh, t, c.at).is_some_and(|(d, _)| d <= tolerance)
+                    distance_to_surface_beyond(&p.mesh, t, c.at, tolerance)
+                        .is_some_and(|(d, _)| d <= tolerance)
                 })
             };
             if on(&a) && on(&b) {

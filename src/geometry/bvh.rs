@@ -85,6 +85,43 @@ fn total_key(x: f64) -> u64 {
     ((b ^ (((b >> 63) as u64) >> 1) as i64) as u64) ^ (1 << 63)
 }
 
+/// A single-tree walk's pending nodes, held in the call's own frame rather
+/// than a heap vector (point queries run by the hundred thousand). A median
+/// split halves every node, so a tree of u32 triangle indices is at most 32
+/// levels deep, and a depth-first walk holds at most one pending sibling per
+/// level and the two children it pushes.
+pub(crate) struct NodeStack {
+    items: [u32; 66],
+    len: usize,
+}
+
+impl NodeStack {
+    /// The stack holding the root, or nothing for an empty tree.
+    #[inline]
+    pub(crate) fn of(tree: &Bvh) -> NodeStack {
+        let mut s = NodeStack {
+            items: [0; 66],
+            len: 0,
+        };
+        if !tree.nodes.is_empty() {
+            s.push(0);
+        }
+        s
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, node: u32) {
+        self.items[self.len] = node;
+        self.len += 1;
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<u32> {
+        self.len = self.len.checked_sub(1)?;
+        Some(self.items[self.len])
+    }
+}
+
 /// One node: a leaf if `count > 0` (triangles `order[first..first + count]`),
 /// otherwise an inner node with children `first` and `first + 1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -277,12 +314,9 @@ impl Bvh {
     pub fn nearest_distance(&self, mesh: &TriMesh, p: [f64; 3]) -> f64 {
         let at = Aabb { min: p, max: p };
         let mut best2 = f64::INFINITY;
-        let mut stack: Vec<usize> = Vec::new();
-        if !self.nodes.is_empty() {
-            stack.push(0);
-        }
+        let mut stack = NodeStack::of(self);
         while let Some(i) = stack.pop() {
-            let n = &self.nodes[i];
+            let n = &self.nodes[i as usize];
             if n.bbox.distance2(&at) >= best2 {
                 continue;
             }
@@ -293,16 +327,18 @@ impl Bvh {
                 }
                 continue;
             }
-            let (a, b) = (n.first as usize, n.first as usize + 1);
+            let (a, b) = (n.first, n.first + 1);
             let (da, db) = (
-                self.nodes[a].bbox.distance2(&at),
-                self.nodes[b].bbox.distance2(&at),
+                self.nodes[a as usize].bbox.distance2(&at),
+                self.nodes[b as usize].bbox.distance2(&at),
             );
             // The nearer child is popped first.
             if da <= db {
-                stack.extend([b, a]);
+                stack.push(b);
+                stack.push(a);
             } else {
-                stack.extend([a, b]);
+                stack.push(a);
+                stack.push(b);
             }
         }
         best2.sqrt()
@@ -345,7 +381,7 @@ impl Bvh {
         if self.nodes.is_empty() {
             return out;
         }
-        let mut stack = vec![0u32];
+        let mut stack = NodeStack::of(self);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i as usize];
             if !region.overlaps(&n.bbox) {

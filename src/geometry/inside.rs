@@ -4,7 +4,7 @@
 //! another.
 
 use super::aabb::Aabb;
-use super::bvh::Bvh;
+use super::bvh::{Bvh, NodeStack};
 use super::mesh::TriMesh;
 use super::predicates::orient3d;
 pub use super::triangle::closest_on_triangle;
@@ -81,9 +81,9 @@ fn corners(mesh: &TriMesh, t: u32) -> [P; 3] {
 /// Parity of the crossings of `p..q` with the mesh, `None` if undecided.
 fn parity(mesh: &TriMesh, bvh: &Bvh, p: P, q: P, pad: f64) -> Option<bool> {
     let mut odd = false;
-    let mut stack = vec![0usize];
+    let mut stack = NodeStack::of(bvh);
     while let Some(i) = stack.pop() {
-        let n = &bvh.nodes[i];
+        let n = &bvh.nodes[i as usize];
         if !segment_meets_box(p, q, &n.bbox, pad) {
             continue;
         }
@@ -93,8 +93,8 @@ fn parity(mesh: &TriMesh, bvh: &Bvh, p: P, q: P, pad: f64) -> Option<bool> {
                 odd ^= crosses(p, q, corners(mesh, t))?;
             }
         } else {
-            stack.push(n.first as usize + 1);
-            stack.push(n.first as usize);
+            stack.push(n.first + 1);
+            stack.push(n.first);
         }
     }
     Some(odd)
@@ -147,12 +147,21 @@ pub fn contains(mesh: &TriMesh, bvh: &Bvh, p: P) -> bool {
 /// Distance from `p` to the mesh's surface and the closest point there, by
 /// branch and bound over the tree (`None` for an empty tree).
 pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> {
+    distance_to_surface_beyond(mesh, bvh, p, f64::NEG_INFINITY)
+}
+
+/// [`distance_to_surface`] for a caller that only needs distances beyond
+/// `reach` (the deepest point of an overlap so far, a tolerance): the search
+/// stops at the first triangle within `reach`, and the distance returned is
+/// then one at most `reach` (not the least). Beyond `reach` it is exactly
+/// [`distance_to_surface`]'s: the same walk, only cut short.
+pub fn distance_to_surface_beyond(mesh: &TriMesh, bvh: &Bvh, p: P, reach: f64) -> Option<(f64, P)> {
     bvh.root()?;
     let point = Aabb { min: p, max: p };
     let mut best = (f64::INFINITY, p);
-    let mut stack = vec![0usize];
+    let mut stack = NodeStack::of(bvh);
     while let Some(i) = stack.pop() {
-        let n = &bvh.nodes[i];
+        let n = &bvh.nodes[i as usize];
         if n.bbox.distance2(&point) >= best.0 * best.0 {
             continue;
         }
@@ -164,11 +173,14 @@ pub fn distance_to_surface(mesh: &TriMesh, bvh: &Bvh, p: P) -> Option<(f64, P)> 
                     best = (d, on);
                 }
             }
+            if best.0 <= reach {
+                break;
+            }
         } else {
-            let (a, b) = (n.first as usize, n.first as usize + 1);
+            let (a, b) = (n.first, n.first + 1);
             let (da, db) = (
-                bvh.nodes[a].bbox.distance2(&point),
-                bvh.nodes[b].bbox.distance2(&point),
+                bvh.nodes[a as usize].bbox.distance2(&point),
+                bvh.nodes[b as usize].bbox.distance2(&point),
             );
             // Nearer child first (popped first).
             if da <= db {

@@ -32,7 +32,7 @@ use rayon::prelude::*;
 
 use super::aabb::Aabb;
 use super::bvh::Bvh;
-use super::inside::{classify_along, distance_to_surface};
+use super::inside::{classify_along, distance_to_surface_beyond};
 use super::mesh::{first_with_key, sorted_edges, TriMesh};
 use super::triangle::triangles_intersect;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit};
@@ -173,8 +173,16 @@ impl Side {
         }
     }
 
+    /// Takes `p` as the deepest point if it lies farther from `other`'s
+    /// surface than the deepest so far (a search that finds the surface
+    /// nearer than that stops there).
     fn sample(&mut self, other: &Solid, p: P) {
-        if let Some((d, _)) = distance_to_surface(other.mesh, &other.bvh, p) {
+        let reach = if self.at.is_some() {
+            self.depth
+        } else {
+            f64::NEG_INFINITY
+        };
+        if let Some((d, _)) = distance_to_surface_beyond(other.mesh, &other.bvh, p, reach) {
             if d > self.depth || self.at.is_none() {
                 self.depth = d;
                 self.at = Some(p);
