@@ -44,24 +44,36 @@ struct Item {
     t: u32,
 }
 
-/// The positions `0..keys.len()` sorted by key, ties in position order: a
-/// least-significant-digit-first radix sort (stable) on 11-bit digits,
-/// skipping the digits all keys share. Several times cheaper than comparison
+/// The keys with their positions, sorted by key, ties in position order.
+/// A least-significant-digit-first radix sort (stable) of the (key,
+/// position) pairs on 11-bit digits of the keys' high bits only, skipping
+/// the digits all keys share, then each run of keys that share those bits
+/// sorted by the whole key (stably). The keys are centroid coordinates, and
+/// two that agree in sign, exponent and 30 bits of mantissa (1e-9 apart,
+/// relatively) are nearly always equal, so the runs are short: two passes
+/// fewer than a sort on every digit, for the same order, and each pass
+/// reads its pairs in sequence. Several times cheaper than comparison
 /// sorting the pairs.
-fn radix_sort(keys: &[u64]) -> Vec<u32> {
+fn radix_sort(keys: &[u64]) -> Vec<(u64, u32)> {
     const BITS: usize = 11;
+    /// The low digits left to the runs' sort.
+    const LOW: usize = 2;
     const PASSES: usize = 64_usize.div_ceil(BITS);
     let digit = |key: u64, p: usize| ((key >> (BITS * p)) & ((1 << BITS) - 1)) as usize;
     let n = keys.len();
     let mut counts = vec![[0usize; 1 << BITS]; PASSES];
     for &key in keys {
-        for (p, c) in counts.iter_mut().enumerate() {
+        for (p, c) in counts.iter_mut().enumerate().skip(LOW) {
             c[digit(key, p)] += 1;
         }
     }
-    let mut idx: Vec<u32> = (0..n as u32).collect();
-    let mut next = vec![0u32; n];
-    for (p, count) in counts.iter_mut().enumerate() {
+    let mut cur: Vec<(u64, u32)> = keys
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| (k, i as u32))
+        .collect();
+    let mut next = vec![(0u64, 0u32); n];
+    for (p, count) in counts.iter_mut().enumerate().skip(LOW) {
         if count.contains(&n) {
             continue;
         }
@@ -69,20 +81,35 @@ fn radix_sort(keys: &[u64]) -> Vec<u32> {
         for c in count.iter_mut() {
             (*c, sum) = (sum, sum + *c);
         }
-        for &i in &idx {
-            let d = digit(keys[i as usize], p);
-            next[count[d]] = i;
+        for &(k, i) in &cur {
+            let d = digit(k, p);
+            next[count[d]] = (k, i);
             count[d] += 1;
         }
-        std::mem::swap(&mut idx, &mut next);
+        std::mem::swap(&mut cur, &mut next);
     }
-    idx
+    for run in cur.chunk_by_mut(|a, b| a.0 >> (BITS * LOW) == b.0 >> (BITS * LOW)) {
+        if run.len() > 1 {
+            run.sort_by_key(|x| x.0);
+        }
+    }
+    cur
 }
 
 /// A key whose integer order is [`f64::total_cmp`]'s.
 fn total_key(x: f64) -> u64 {
     let b = x.to_bits() as i64;
     ((b ^ (((b >> 63) as u64) >> 1) as i64) as u64) ^ (1 << 63)
+}
+
+/// The number whose [`total_key`] is `k` (the same bits).
+fn from_total_key(k: u64) -> f64 {
+    let t = k ^ (1 << 63);
+    f64::from_bits(if (t as i64) < 0 {
+        t ^ (u64::MAX >> 1)
+    } else {
+        t
+    })
 }
 
 /// A single-tree walk's pending nodes, held in the call's own frame rather
@@ -214,11 +241,8 @@ impl Bvh {
                 keys.extend((0..m).map(|i| total_key(centroids[bvh.order[i] as usize][k])));
                 // `order` is by triangle index, so ties by position are ties by index.
                 let sorted = radix_sort(&keys);
-                at[k] = sorted
-                    .iter()
-                    .map(|&i| centroids[bvh.order[i as usize] as usize][k])
-                    .collect();
-                for (rank, &i) in sorted.iter().enumerate() {
+                at[k] = sorted.iter().map(|&(key, _)| from_total_key(key)).collect();
+                for (rank, &(_, i)) in sorted.iter().enumerate() {
                     items[i as usize].r[k] = rank as u32;
                 }
             }
@@ -892,4 +916,58 @@ fn pieces_distance(a: &[[[f64; 3]; 3]], b: &[[[f64; 3]; 3]]) -> Option<(f64, [f6
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The order of a plain comparison sort by (key, position).
+    fn by_comparison(keys: &[u64]) -> Vec<(u64, u32)> {
+        let mut idx: Vec<u32> = (0..keys.len() as u32).collect();
+        idx.sort_by_key(|&i| (keys[i as usize], i));
+        idx.into_iter().map(|i| (keys[i as usize], i)).collect()
+    }
+
+    #[test]
+    fn the_radix_order_is_the_comparison_order_with_near_and_equal_keys() {
+        // Coordinates around 1e3 with exact repeats (caps on a face of the
+        // bounds), neighbours 1e-12 apart (sharing the high bits the radix
+        // passes look at), negatives and zeros of both signs.
+        let mut xs = Vec::new();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for i in 0..5000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = (state % 1_000_000) as f64 / 1000.0 - 300.0;
+            xs.push(match i % 7 {
+                0 => 1000.0,
+                1 => x + 1e-12,
+                2 => -0.0,
+                3 => 0.0,
+                _ => x,
+            });
+        }
+        xs.extend(xs.clone().iter().map(|x| x * (1.0 + f64::EPSILON)));
+        let keys: Vec<u64> = xs.iter().map(|&x| total_key(x)).collect();
+        assert_eq!(radix_sort(&keys), by_comparison(&keys));
+        // The keys order as the coordinates do.
+        let order = radix_sort(&keys);
+        for w in order.windows(2) {
+            let (a, b) = (xs[w[0].1 as usize], xs[w[1].1 as usize]);
+            assert!(a.total_cmp(&b).is_le());
+        }
+        // And give back the very numbers.
+        for &x in &xs {
+            assert_eq!(from_total_key(total_key(x)).to_bits(), x.to_bits());
+        }
+    }
+
+    #[test]
+    fn all_equal_keys_keep_their_positions() {
+        let keys = vec![total_key(42.5); 300];
+        let positions: Vec<u32> = radix_sort(&keys).iter().map(|x| x.1).collect();
+        assert_eq!(positions, (0..300).collect::<Vec<u32>>());
+    }
 }
