@@ -32,10 +32,10 @@ use rayon::prelude::*;
 
 use super::aabb::Aabb;
 use super::bvh::Bvh;
-use super::inside::{classify_along, distance_to_surface_beyond};
+use super::inside::{classify_along, closest_on_triangle, distance_to_surface_beyond};
 use super::mesh::{first_with_key, sorted_edges, TriMesh};
 use super::triangle::triangles_intersect;
-use super::vec3::{add, cross, dot, norm, scale, sub, unit};
+use super::vec3::{add, cross, dist, dot, norm, scale, sub, unit};
 
 type P = [f64; 3];
 
@@ -171,6 +171,26 @@ impl Side {
                 self.six_volume += dot(poly[0], g);
             }
         }
+    }
+
+    /// [`sample`](Self::sample) for a point next to the triangles `near` of
+    /// `other`: skipped when one of them alone shows it to be no deeper than
+    /// the deepest so far (the distance to any triangle bounds the distance
+    /// to the surface from above; the margin is far above the rounding of
+    /// either). Most cells inside are, and each costs a few triangles then
+    /// instead of a search of `other`'s tree.
+    fn sample_near(&mut self, other: &Solid, p: P, near: &[u32]) {
+        if self.at.is_some() {
+            let bound = near
+                .iter()
+                .map(|&h| dist(p, closest_on_triangle(p, other.corners(h))))
+                .fold(f64::INFINITY, f64::min);
+            let margin = 1e-9 * (1.0 + p.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+            if bound + margin < self.depth {
+                return;
+            }
+        }
+        self.sample(other, p);
     }
 
     /// Takes `p` as the deepest point if it lies farther from `other`'s
@@ -536,9 +556,9 @@ fn cut_triangle(
         if place == Place::Inside {
             // Cut corners lie on y's surface: only the centre and the
             // triangle's own corners can be deepest.
-            out.sample(y, c);
+            out.sample_near(y, c, hits);
             for &p in cell.iter().filter(|p| corners.contains(p)) {
-                out.sample(y, add(p, centre));
+                out.sample_near(y, add(p, centre), hits);
             }
         }
     }
