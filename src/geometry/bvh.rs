@@ -38,10 +38,11 @@ pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
 /// centre's coordinate, ties by triangle index) stands in for the coordinate.
 /// Ranks order the triangles exactly as the coordinates do, so the splits are
 /// the same, but a comparison is one integer compare and an item half the size.
+/// `r[3]` is the triangle: four lanes, so that a node's extent is one
+/// vector minimum and maximum per item.
 #[derive(Clone, Copy)]
 struct Item {
-    r: [u32; 3],
-    t: u32,
+    r: [u32; 4],
 }
 
 /// The keys with their positions, sorted by key, ties in position order.
@@ -49,15 +50,15 @@ struct Item {
 /// position) pairs on 11-bit digits of the keys' high bits only, skipping
 /// the digits all keys share, then each run of keys that share those bits
 /// sorted by the whole key (stably). The keys are centroid coordinates, and
-/// two that agree in sign, exponent and 30 bits of mantissa (1e-9 apart,
-/// relatively) are nearly always equal, so the runs are short: two passes
-/// fewer than a sort on every digit, for the same order, and each pass
-/// reads its pairs in sequence. Several times cheaper than comparison
-/// sorting the pairs.
+/// those that agree in sign, exponent and 19 bits of mantissa (2e-6 apart,
+/// relatively: a millimetre in a kilometre) are few, so the runs are short:
+/// three passes fewer than a sort on every digit, for the same order, and
+/// each pass reads its pairs in sequence. Several times cheaper than
+/// comparison sorting the pairs.
 fn radix_sort(keys: &[u64]) -> Vec<(u64, u32)> {
     const BITS: usize = 11;
     /// The low digits left to the runs' sort.
-    const LOW: usize = 2;
+    const LOW: usize = 3;
     const PASSES: usize = 64_usize.div_ceil(BITS);
     let digit = |key: u64, p: usize| ((key >> (BITS * p)) & ((1 << BITS) - 1)) as usize;
     let n = keys.len();
@@ -94,6 +95,35 @@ fn radix_sort(keys: &[u64]) -> Vec<(u64, u32)> {
         }
     }
     cur
+}
+
+/// The least and greatest rank along each axis among `items`: two
+/// independent running extents over all four lanes (as i32: ranks and
+/// triangle indices of a tree stay below 2^31), which the compiler turns
+/// into vector minima and maxima. A node's extent is read at every level of
+/// the build, so this loop was half of it.
+fn rank_extent(items: &[Item]) -> ([u32; 3], [u32; 3]) {
+    let (mut lo, mut hi) = ([[i32::MAX; 4]; 2], [[i32::MIN; 4]; 2]);
+    let mut two = items.chunks_exact(2);
+    for pair in &mut two {
+        let (a, b) = (pair[0].r, pair[1].r);
+        for k in 0..4 {
+            lo[0][k] = lo[0][k].min(a[k] as i32);
+            hi[0][k] = hi[0][k].max(a[k] as i32);
+            lo[1][k] = lo[1][k].min(b[k] as i32);
+            hi[1][k] = hi[1][k].max(b[k] as i32);
+        }
+    }
+    for it in two.remainder() {
+        for k in 0..4 {
+            lo[0][k] = lo[0][k].min(it.r[k] as i32);
+            hi[0][k] = hi[0][k].max(it.r[k] as i32);
+        }
+    }
+    (
+        [0, 1, 2].map(|k| lo[0][k].min(lo[1][k]) as u32),
+        [0, 1, 2].map(|k| hi[0][k].max(hi[1][k]) as u32),
+    )
 }
 
 /// A key whose integer order is [`f64::total_cmp`]'s.
@@ -232,7 +262,11 @@ impl Bvh {
                 count: 0,
             });
             let m = bvh.order.len();
-            let mut items: Vec<Item> = bvh.order.iter().map(|&t| Item { r: [0; 3], t }).collect();
+            let mut items: Vec<Item> = bvh
+                .order
+                .iter()
+                .map(|&t| Item { r: [0, 0, 0, t] })
+                .collect();
             // By rank along each axis, the centre coordinate.
             let mut at: [Vec<f64>; 3] = Default::default();
             let mut keys: Vec<u64> = Vec::with_capacity(m);
@@ -248,7 +282,7 @@ impl Bvh {
             }
             bvh.build(0, 0, &mut items, &at);
             for (o, it) in bvh.order.iter_mut().zip(&items) {
-                *o = it.t;
+                *o = it.r[3];
             }
             bvh.fit_boxes(&boxes);
             // Median splits leave some leaves short, so the node count can
@@ -273,13 +307,7 @@ impl Bvh {
             };
             return;
         }
-        let (mut rlo, mut rhi) = ([u32::MAX; 3], [0u32; 3]);
-        for it in items.iter() {
-            for k in 0..3 {
-                rlo[k] = rlo[k].min(it.r[k]);
-                rhi[k] = rhi[k].max(it.r[k]);
-            }
-        }
+        let (rlo, rhi) = rank_extent(items);
         // The extent of the centres: the extreme ranks hold the extreme coordinates.
         let e = [0, 1, 2].map(|k| at[k][rhi[k] as usize] - at[k][rlo[k] as usize]);
         let axis = if e[0] >= e[1] && e[0] >= e[2] {
@@ -950,6 +978,14 @@ mod tests {
             });
         }
         xs.extend(xs.clone().iter().map(|x| x * (1.0 + f64::EPSILON)));
+        // A centimetre's worth of coordinates near 500: long runs that share
+        // every digit the radix passes look at, in no order.
+        for _ in 0..2000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            xs.push(500.0 + (state % 10_000) as f64 * 1e-6);
+        }
         let keys: Vec<u64> = xs.iter().map(|&x| total_key(x)).collect();
         assert_eq!(radix_sort(&keys), by_comparison(&keys));
         // The keys order as the coordinates do.
