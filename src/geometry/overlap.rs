@@ -564,6 +564,34 @@ fn cut_triangle(
     }
 }
 
+/// The distinct triangle pairs `pairs` (their ends swapped with `swap`)
+/// sorted, as a comparison sort would: a counting sort by the first
+/// triangle (below `n`), then each short run sorted. Junctions give a pair
+/// of parts some hundred thousand pairs, and this is linear in them.
+fn by_first(pairs: &[(u32, u32, bool)], n: usize, swap: bool) -> Vec<(u32, u32, bool)> {
+    let flip = |&(i, j, m): &(u32, u32, bool)| if swap { (j, i, m) } else { (i, j, m) };
+    let mut start = vec![0usize; n + 1];
+    for p in pairs {
+        start[flip(p).0 as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut out = vec![(0, 0, false); pairs.len()];
+    let mut next = start.clone();
+    for p in pairs {
+        let q = flip(p);
+        out[next[q.0 as usize]] = q;
+        next[q.0 as usize] += 1;
+    }
+    for w in start.windows(2) {
+        if w[1] - w[0] > 1 {
+            out[w[0]..w[1]].sort_unstable();
+        }
+    }
+    out
+}
+
 /// The overlap of two closed solids (parts of different faults).
 pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     let (Some(ra), Some(rb)) = (a.bvh.root(), b.bvh.root()) else {
@@ -590,9 +618,8 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     a.bvh.overlapping_pairs(a.mesh, &b.bvh, b.mesh, |i, j| {
         ab.push((i, j, triangles_intersect(a.corners(i), b.corners(j))))
     });
-    ab.sort_unstable();
-    let mut ba: Vec<(u32, u32, bool)> = ab.iter().map(|&(i, j, m)| (j, i, m)).collect();
-    ba.sort_unstable();
+    let ab = by_first(&ab, a.mesh.triangles.len(), false);
+    let ba = by_first(&ab, b.mesh.triangles.len(), true);
     let sa = side(a, b, &ab, true, centre, eps);
     let sb = side(b, a, &ba, false, centre, eps);
     let (da, db) = (sa.depth, sb.depth);
