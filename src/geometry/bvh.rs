@@ -430,9 +430,15 @@ impl Bvh {
     /// inside another part whose box is `region`.
     pub fn triangles_within(&self, mesh: &TriMesh, region: &Aabb) -> Vec<u32> {
         let mut out = Vec::new();
-        if self.nodes.is_empty() {
-            return out;
-        }
+        self.for_each_within(mesh, region, |t| out.push(t));
+        out.sort_unstable();
+        out
+    }
+
+    /// Calls `visit` on each triangle of
+    /// [`triangles_within`](Self::triangles_within), in the tree's order (a
+    /// caller that marks them needs no sorted list).
+    pub fn for_each_within(&self, mesh: &TriMesh, region: &Aabb, mut visit: impl FnMut(u32)) {
         let mut stack = NodeStack::of(self);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i as usize];
@@ -442,21 +448,18 @@ impl Bvh {
             if n.is_leaf() {
                 let leaf = self.leaf(n);
                 if region.contains(&n.bbox) {
-                    out.extend_from_slice(leaf);
+                    leaf.iter().for_each(|&t| visit(t));
                 } else {
-                    out.extend(
-                        leaf.iter()
-                            .copied()
-                            .filter(|&t| region.contains(&triangle_box(mesh, t))),
-                    );
+                    leaf.iter()
+                        .copied()
+                        .filter(|&t| region.contains(&triangle_box(mesh, t)))
+                        .for_each(&mut visit);
                 }
             } else {
                 stack.push(n.first + 1);
                 stack.push(n.first);
             }
         }
-        out.sort_unstable();
-        out
     }
 
     /// Every pair of leaves (of `self`, of `other`) whose boxes overlap, as

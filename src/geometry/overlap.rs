@@ -439,15 +439,14 @@ fn side(
     // boxes lie in y's box can be inside: a group reaching out of it is out.
     // Per triangle of x: 0 not in y's box, 1 in it, 2 met y, 3 grouped.
     let mut state = vec![0u8; x.mesh.triangles.len()];
-    let near = x.bvh.triangles_within(x.mesh, &yroot);
-    for &t in &near {
-        state[t as usize] = 1;
-    }
+    x.bvh
+        .for_each_within(x.mesh, &yroot, |t| state[t as usize] = 1);
     for &t in &hit {
         state[t as usize] = 2;
     }
     let mut stack = Vec::new();
-    for &start in &near {
+    // In increasing order, as the groups' pieces are summed.
+    for start in 0..x.mesh.triangles.len() as u32 {
         if state[start as usize] != 1 {
             continue;
         }
