@@ -38,30 +38,43 @@ pub fn triangle_box(mesh: &TriMesh, t: u32) -> Aabb {
 /// centre's coordinate, ties by triangle index) stands in for the coordinate.
 /// Ranks order the triangles exactly as the coordinates do, so the splits are
 /// the same, but a comparison is one integer compare and an item half the size.
+/// `r[3]` is the triangle: four lanes, so that a node's extent is one
+/// vector minimum and maximum per item.
 #[derive(Clone, Copy)]
 struct Item {
-    r: [u32; 3],
-    t: u32,
+    r: [u32; 4],
 }
 
-/// The positions `0..keys.len()` sorted by key, ties in position order: a
-/// least-significant-digit-first radix sort (stable) on 11-bit digits,
-/// skipping the digits all keys share. Several times cheaper than comparison
-/// sorting the pairs.
-fn radix_sort(keys: &[u64]) -> Vec<u32> {
+/// The keys with their positions, sorted by key, ties in position order.
+/// A least-significant-digit-first radix sort (stable) of the (key,
+/// position) pairs on 11-bit digits of the keys' high bits only, skipping
+/// the digits all keys share, then each run of keys that share those bits
+/// sorted by the whole key (stably). The keys are centroid coordinates, and
+/// those that agree in sign, exponent and 19 bits of mantissa (2e-6 apart,
+/// relatively: a millimetre in a kilometre) are few, so the runs are short:
+/// three passes fewer than a sort on every digit, for the same order, and
+/// each pass reads its pairs in sequence. Several times cheaper than
+/// comparison sorting the pairs.
+fn radix_sort(keys: &[u64]) -> Vec<(u64, u32)> {
     const BITS: usize = 11;
+    /// The low digits left to the runs' sort.
+    const LOW: usize = 3;
     const PASSES: usize = 64_usize.div_ceil(BITS);
     let digit = |key: u64, p: usize| ((key >> (BITS * p)) & ((1 << BITS) - 1)) as usize;
     let n = keys.len();
     let mut counts = vec![[0usize; 1 << BITS]; PASSES];
     for &key in keys {
-        for (p, c) in counts.iter_mut().enumerate() {
+        for (p, c) in counts.iter_mut().enumerate().skip(LOW) {
             c[digit(key, p)] += 1;
         }
     }
-    let mut idx: Vec<u32> = (0..n as u32).collect();
-    let mut next = vec![0u32; n];
-    for (p, count) in counts.iter_mut().enumerate() {
+    let mut cur: Vec<(u64, u32)> = keys
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| (k, i as u32))
+        .collect();
+    let mut next = vec![(0u64, 0u32); n];
+    for (p, count) in counts.iter_mut().enumerate().skip(LOW) {
         if count.contains(&n) {
             continue;
         }
@@ -69,20 +82,101 @@ fn radix_sort(keys: &[u64]) -> Vec<u32> {
         for c in count.iter_mut() {
             (*c, sum) = (sum, sum + *c);
         }
-        for &i in &idx {
-            let d = digit(keys[i as usize], p);
-            next[count[d]] = i;
+        for &(k, i) in &cur {
+            let d = digit(k, p);
+            next[count[d]] = (k, i);
             count[d] += 1;
         }
-        std::mem::swap(&mut idx, &mut next);
+        std::mem::swap(&mut cur, &mut next);
     }
-    idx
+    for run in cur.chunk_by_mut(|a, b| a.0 >> (BITS * LOW) == b.0 >> (BITS * LOW)) {
+        if run.len() > 1 {
+            run.sort_by_key(|x| x.0);
+        }
+    }
+    cur
+}
+
+/// The least and greatest rank along each axis among `items`: two
+/// independent running extents over all four lanes (as i32: ranks and
+/// triangle indices of a tree stay below 2^31), which the compiler turns
+/// into vector minima and maxima. A node's extent is read at every level of
+/// the build, so this loop was half of it.
+fn rank_extent(items: &[Item]) -> ([u32; 3], [u32; 3]) {
+    let (mut lo, mut hi) = ([[i32::MAX; 4]; 2], [[i32::MIN; 4]; 2]);
+    let mut two = items.chunks_exact(2);
+    for pair in &mut two {
+        let (a, b) = (pair[0].r, pair[1].r);
+        for k in 0..4 {
+            lo[0][k] = lo[0][k].min(a[k] as i32);
+            hi[0][k] = hi[0][k].max(a[k] as i32);
+            lo[1][k] = lo[1][k].min(b[k] as i32);
+            hi[1][k] = hi[1][k].max(b[k] as i32);
+        }
+    }
+    for it in two.remainder() {
+        for k in 0..4 {
+            lo[0][k] = lo[0][k].min(it.r[k] as i32);
+            hi[0][k] = hi[0][k].max(it.r[k] as i32);
+        }
+    }
+    (
+        [0, 1, 2].map(|k| lo[0][k].min(lo[1][k]) as u32),
+        [0, 1, 2].map(|k| hi[0][k].max(hi[1][k]) as u32),
+    )
 }
 
 /// A key whose integer order is [`f64::total_cmp`]'s.
 fn total_key(x: f64) -> u64 {
     let b = x.to_bits() as i64;
     ((b ^ (((b >> 63) as u64) >> 1) as i64) as u64) ^ (1 << 63)
+}
+
+/// The number whose [`total_key`] is `k` (the same bits).
+fn from_total_key(k: u64) -> f64 {
+    let t = k ^ (1 << 63);
+    f64::from_bits(if (t as i64) < 0 {
+        t ^ (u64::MAX >> 1)
+    } else {
+        t
+    })
+}
+
+/// A single-tree walk's pending nodes, held in the call's own frame rather
+/// than a heap vector (point queries run by the hundred thousand). A median
+/// split halves every node, so a tree of u32 triangle indices is at most 32
+/// levels deep, and a depth-first walk holds at most one pending sibling per
+/// level and the two children it pushes.
+pub(crate) struct NodeStack {
+    items: [u32; 66],
+    len: usize,
+}
+
+impl NodeStack {
+    /// The stack holding the root, or nothing for an empty tree.
+    #[inline]
+    pub(crate) fn of(tree: &Bvh) -> NodeStack {
+        let mut s = NodeStack {
+            items: [0; 66],
+            len: 0,
+        };
+        if !tree.nodes.is_empty() {
+            s.push(0);
+        }
+        s
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, node: u32) {
+        self.items[self.len] = node;
+        self.len += 1;
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<u32> {
+        self.len = self.len.checked_sub(1)?;
+        Some(self.items[self.len])
+    }
 }
 
 /// One node: a leaf if `count > 0` (triangles `order[first..first + count]`),
@@ -168,7 +262,11 @@ impl Bvh {
                 count: 0,
             });
             let m = bvh.order.len();
-            let mut items: Vec<Item> = bvh.order.iter().map(|&t| Item { r: [0; 3], t }).collect();
+            let mut items: Vec<Item> = bvh
+                .order
+                .iter()
+                .map(|&t| Item { r: [0, 0, 0, t] })
+                .collect();
             // By rank along each axis, the centre coordinate.
             let mut at: [Vec<f64>; 3] = Default::default();
             let mut keys: Vec<u64> = Vec::with_capacity(m);
@@ -177,17 +275,14 @@ impl Bvh {
                 keys.extend((0..m).map(|i| total_key(centroids[bvh.order[i] as usize][k])));
                 // `order` is by triangle index, so ties by position are ties by index.
                 let sorted = radix_sort(&keys);
-                at[k] = sorted
-                    .iter()
-                    .map(|&i| centroids[bvh.order[i as usize] as usize][k])
-                    .collect();
-                for (rank, &i) in sorted.iter().enumerate() {
+                at[k] = sorted.iter().map(|&(key, _)| from_total_key(key)).collect();
+                for (rank, &(_, i)) in sorted.iter().enumerate() {
                     items[i as usize].r[k] = rank as u32;
                 }
             }
             bvh.build(0, 0, &mut items, &at);
             for (o, it) in bvh.order.iter_mut().zip(&items) {
-                *o = it.t;
+                *o = it.r[3];
             }
             bvh.fit_boxes(&boxes);
             // Median splits leave some leaves short, so the node count can
@@ -212,13 +307,7 @@ impl Bvh {
             };
             return;
         }
-        let (mut rlo, mut rhi) = ([u32::MAX; 3], [0u32; 3]);
-        for it in items.iter() {
-            for k in 0..3 {
-                rlo[k] = rlo[k].min(it.r[k]);
-                rhi[k] = rhi[k].max(it.r[k]);
-            }
-        }
+        let (rlo, rhi) = rank_extent(items);
         // The extent of the centres: the extreme ranks hold the extreme coordinates.
         let e = [0, 1, 2].map(|k| at[k][rhi[k] as usize] - at[k][rlo[k] as usize]);
         let axis = if e[0] >= e[1] && e[0] >= e[2] {
@@ -277,12 +366,9 @@ impl Bvh {
     pub fn nearest_distance(&self, mesh: &TriMesh, p: [f64; 3]) -> f64 {
         let at = Aabb { min: p, max: p };
         let mut best2 = f64::INFINITY;
-        let mut stack: Vec<usize> = Vec::new();
-        if !self.nodes.is_empty() {
-            stack.push(0);
-        }
+        let mut stack = NodeStack::of(self);
         while let Some(i) = stack.pop() {
-            let n = &self.nodes[i];
+            let n = &self.nodes[i as usize];
             if n.bbox.distance2(&at) >= best2 {
                 continue;
             }
@@ -293,16 +379,18 @@ impl Bvh {
                 }
                 continue;
             }
-            let (a, b) = (n.first as usize, n.first as usize + 1);
+            let (a, b) = (n.first, n.first + 1);
             let (da, db) = (
-                self.nodes[a].bbox.distance2(&at),
-                self.nodes[b].bbox.distance2(&at),
+                self.nodes[a as usize].bbox.distance2(&at),
+                self.nodes[b as usize].bbox.distance2(&at),
             );
             // The nearer child is popped first.
             if da <= db {
-                stack.extend([b, a]);
+                stack.push(b);
+                stack.push(a);
             } else {
-                stack.extend([a, b]);
+                stack.push(a);
+                stack.push(b);
             }
         }
         best2.sqrt()
@@ -342,10 +430,16 @@ impl Bvh {
     /// inside another part whose box is `region`.
     pub fn triangles_within(&self, mesh: &TriMesh, region: &Aabb) -> Vec<u32> {
         let mut out = Vec::new();
-        if self.nodes.is_empty() {
-            return out;
-        }
-        let mut stack = vec![0u32];
+        self.for_each_within(mesh, region, |t| out.push(t));
+        out.sort_unstable();
+        out
+    }
+
+    /// Calls `visit` on each triangle of
+    /// [`triangles_within`](Self::triangles_within), in the tree's order (a
+    /// caller that marks them needs no sorted list).
+    pub fn for_each_within(&self, mesh: &TriMesh, region: &Aabb, mut visit: impl FnMut(u32)) {
+        let mut stack = NodeStack::of(self);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i as usize];
             if !region.overlaps(&n.bbox) {
@@ -354,21 +448,18 @@ impl Bvh {
             if n.is_leaf() {
                 let leaf = self.leaf(n);
                 if region.contains(&n.bbox) {
-                    out.extend_from_slice(leaf);
+                    leaf.iter().for_each(|&t| visit(t));
                 } else {
-                    out.extend(
-                        leaf.iter()
-                            .copied()
-                            .filter(|&t| region.contains(&triangle_box(mesh, t))),
-                    );
+                    leaf.iter()
+                        .copied()
+                        .filter(|&t| region.contains(&triangle_box(mesh, t)))
+                        .for_each(&mut visit);
                 }
             } else {
                 stack.push(n.first + 1);
                 stack.push(n.first);
             }
         }
-        out.sort_unstable();
-        out
     }
 
     /// Every pair of leaves (of `self`, of `other`) whose boxes overlap, as
@@ -856,4 +947,66 @@ fn pieces_distance(a: &[[[f64; 3]; 3]], b: &[[[f64; 3]; 3]]) -> Option<(f64, [f6
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The order of a plain comparison sort by (key, position).
+    fn by_comparison(keys: &[u64]) -> Vec<(u64, u32)> {
+        let mut idx: Vec<u32> = (0..keys.len() as u32).collect();
+        idx.sort_by_key(|&i| (keys[i as usize], i));
+        idx.into_iter().map(|i| (keys[i as usize], i)).collect()
+    }
+
+    #[test]
+    fn the_radix_order_is_the_comparison_order_with_near_and_equal_keys() {
+        // Coordinates around 1e3 with exact repeats (caps on a face of the
+        // bounds), neighbours 1e-12 apart (sharing the high bits the radix
+        // passes look at), negatives and zeros of both signs.
+        let mut xs = Vec::new();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for i in 0..5000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = (state % 1_000_000) as f64 / 1000.0 - 300.0;
+            xs.push(match i % 7 {
+                0 => 1000.0,
+                1 => x + 1e-12,
+                2 => -0.0,
+                3 => 0.0,
+                _ => x,
+            });
+        }
+        xs.extend(xs.clone().iter().map(|x| x * (1.0 + f64::EPSILON)));
+        // A centimetre's worth of coordinates near 500: long runs that share
+        // every digit the radix passes look at, in no order.
+        for _ in 0..2000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            xs.push(500.0 + (state % 10_000) as f64 * 1e-6);
+        }
+        let keys: Vec<u64> = xs.iter().map(|&x| total_key(x)).collect();
+        assert_eq!(radix_sort(&keys), by_comparison(&keys));
+        // The keys order as the coordinates do.
+        let order = radix_sort(&keys);
+        for w in order.windows(2) {
+            let (a, b) = (xs[w[0].1 as usize], xs[w[1].1 as usize]);
+            assert!(a.total_cmp(&b).is_le());
+        }
+        // And give back the very numbers.
+        for &x in &xs {
+            assert_eq!(from_total_key(total_key(x)).to_bits(), x.to_bits());
+        }
+    }
+
+    #[test]
+    fn all_equal_keys_keep_their_positions() {
+        let keys = vec![total_key(42.5); 300];
+        let positions: Vec<u32> = radix_sort(&keys).iter().map(|x| x.1).collect();
+        assert_eq!(positions, (0..300).collect::<Vec<u32>>());
+    }
 }

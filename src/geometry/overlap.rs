@@ -32,10 +32,10 @@ use rayon::prelude::*;
 
 use super::aabb::Aabb;
 use super::bvh::Bvh;
-use super::inside::{classify_along, distance_to_surface};
-use super::mesh::TriMesh;
+use super::inside::{classify_along, closest_on_triangle, distance_to_surface_beyond};
+use super::mesh::{first_with_key, sorted_edges, TriMesh};
 use super::triangle::triangles_intersect;
-use super::vec3::{add, cross, dot, norm, scale, sub, unit};
+use super::vec3::{add, cross, dist, dot, norm, scale, sub, unit};
 
 type P = [f64; 3];
 
@@ -133,31 +133,8 @@ fn neighbours(mesh: &TriMesh) -> Result<Vec<[u32; 3]>, NotClosed> {
         bad.boundary_edges = mesh.triangles.len().max(1);
         return Err(bad);
     }
-    let mut keyed: Vec<([u64; 3], u32)> = mesh
-        .positions
-        .iter()
-        .enumerate()
-        .map(|(v, p)| (p.map(|x| (x + 0.0).to_bits()), v as u32))
-        .collect();
-    keyed.sort_unstable();
-    let mut id = vec![0u32; n];
-    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
-        for &(_, v) in run {
-            id[v as usize] = run[0].1;
-        }
-    }
-    // (lo, hi, triangle, which edge of it)
-    let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let w = tri.map(|v| id[v as usize]);
-        for e in 0..3 {
-            let (a, b) = (w[e], w[(e + 1) % 3]);
-            if a != b {
-                edges.push((a.min(b), a.max(b), t as u32, e as u8));
-            }
-        }
-    }
-    edges.sort_unstable();
+    let id = first_with_key(n, |v| mesh.positions[v].map(|x| (x + 0.0).to_bits()));
+    let edges = sorted_edges(&mesh.triangles, n, |v| id[v as usize]);
     let mut across = vec![[u32::MAX; 3]; mesh.triangles.len()];
     for uses in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
         match uses {
@@ -196,8 +173,36 @@ impl Side {
         }
     }
 
+    /// [`sample`](Self::sample) for a point next to the triangles `near` of
+    /// `other`: skipped when one of them alone shows it to be no deeper than
+    /// the deepest so far (the distance to any triangle bounds the distance
+    /// to the surface from above; the margin is far above the rounding of
+    /// either). Most cells inside are, and each costs a few triangles then
+    /// instead of a search of `other`'s tree.
+    fn sample_near(&mut self, other: &Solid, p: P, near: &[u32]) {
+        if self.at.is_some() {
+            let bound = near
+                .iter()
+                .map(|&h| dist(p, closest_on_triangle(p, other.corners(h))))
+                .fold(f64::INFINITY, f64::min);
+            let margin = 1e-9 * (1.0 + p.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+            if bound + margin < self.depth {
+                return;
+            }
+        }
+        self.sample(other, p);
+    }
+
+    /// Takes `p` as the deepest point if it lies farther from `other`'s
+    /// surface than the deepest so far (a search that finds the surface
+    /// nearer than that stops there).
     fn sample(&mut self, other: &Solid, p: P) {
-        if let Some((d, _)) = distance_to_surface(other.mesh, &other.bvh, p) {
+        let reach = if self.at.is_some() {
+            self.depth
+        } else {
+            f64::NEG_INFINITY
+        };
+        if let Some((d, _)) = distance_to_surface_beyond(other.mesh, &other.bvh, p, reach) {
             if d > self.depth || self.at.is_none() {
                 self.depth = d;
                 self.at = Some(p);
@@ -434,15 +439,14 @@ fn side(
     // boxes lie in y's box can be inside: a group reaching out of it is out.
     // Per triangle of x: 0 not in y's box, 1 in it, 2 met y, 3 grouped.
     let mut state = vec![0u8; x.mesh.triangles.len()];
-    let near = x.bvh.triangles_within(x.mesh, &yroot);
-    for &t in &near {
-        state[t as usize] = 1;
-    }
+    x.bvh
+        .for_each_within(x.mesh, &yroot, |t| state[t as usize] = 1);
     for &t in &hit {
         state[t as usize] = 2;
     }
     let mut stack = Vec::new();
-    for &start in &near {
+    // In increasing order, as the groups' pieces are summed.
+    for start in 0..x.mesh.triangles.len() as u32 {
         if state[start as usize] != 1 {
             continue;
         }
@@ -551,12 +555,40 @@ fn cut_triangle(
         if place == Place::Inside {
             // Cut corners lie on y's surface: only the centre and the
             // triangle's own corners can be deepest.
-            out.sample(y, c);
+            out.sample_near(y, c, hits);
             for &p in cell.iter().filter(|p| corners.contains(p)) {
-                out.sample(y, add(p, centre));
+                out.sample_near(y, add(p, centre), hits);
             }
         }
     }
+}
+
+/// The distinct triangle pairs `pairs` (their ends swapped with `swap`)
+/// sorted, as a comparison sort would: a counting sort by the first
+/// triangle (below `n`), then each short run sorted. Junctions give a pair
+/// of parts some hundred thousand pairs, and this is linear in them.
+fn by_first(pairs: &[(u32, u32, bool)], n: usize, swap: bool) -> Vec<(u32, u32, bool)> {
+    let flip = |&(i, j, m): &(u32, u32, bool)| if swap { (j, i, m) } else { (i, j, m) };
+    let mut start = vec![0usize; n + 1];
+    for p in pairs {
+        start[flip(p).0 as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut out = vec![(0, 0, false); pairs.len()];
+    let mut next = start.clone();
+    for p in pairs {
+        let q = flip(p);
+        out[next[q.0 as usize]] = q;
+        next[q.0 as usize] += 1;
+    }
+    for w in start.windows(2) {
+        if w[1] - w[0] > 1 {
+            out[w[0]..w[1]].sort_unstable();
+        }
+    }
+    out
 }
 
 /// The overlap of two closed solids (parts of different faults).
@@ -585,9 +617,8 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     a.bvh.overlapping_pairs(a.mesh, &b.bvh, b.mesh, |i, j| {
         ab.push((i, j, triangles_intersect(a.corners(i), b.corners(j))))
     });
-    ab.sort_unstable();
-    let mut ba: Vec<(u32, u32, bool)> = ab.iter().map(|&(i, j, m)| (j, i, m)).collect();
-    ba.sort_unstable();
+    let ab = by_first(&ab, a.mesh.triangles.len(), false);
+    let ba = by_first(&ab, b.mesh.triangles.len(), true);
     let sa = side(a, b, &ab, true, centre, eps);
     let sb = side(b, a, &ba, false, centre, eps);
     let (da, db) = (sa.depth, sb.depth);
