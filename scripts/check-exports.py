@@ -9,7 +9,8 @@ and the .ts by the small TSurf reader below, written from the format's
 published description (GOCAD ASCII: a `GOCAD TSurf 1` line opens an object,
 `HEADER { key: value ... }`, `TFACE` opens a face, `VRTX id x y z` / `PVRTX`
 and `ATOM id vertex` / `PATOM` give 1-based vertex ids, `TRGL a b c` a
-triangle, `END` closes the object). The .glb is the reference: every part it
+triangle, `END` closes the object). The .glb is the reference (and is read by
+trimesh too, as scripts/part-overlaps reads it): every part it
 holds must be in each format, with the same triangle count, closed by vertex
 ids when it is a body (thickness > 0), and with the same vertices: each
 exported f64 vertex, less the glb's origin and rounded to f32, is one of the
@@ -77,19 +78,22 @@ def read_glb(path):
         if node_extras.get("kind") == "excavation":
             continue
         if "relation" in node_extras:
-            # An intersection line node: LINES primitives, one per line.
+            # An intersection line's node: one mesh, one LINES primitive
+            # (trimesh cannot merge a mesh's LINES primitives).
             prims = doc["meshes"][node["mesh"]]["primitives"]
-            check(node["name"] == node_extras["relation"], f"glb {node['name']}: named after its relation")
-            for prim, info in zip(prims, node_extras["lines"]):
-                check(prim.get("mode") == 1, f"glb {node['name']}: mode LINES")
-                lines.append({
-                    "relation": node_extras["relation"],
-                    "layer": "-".join([node_extras["younger"], node_extras["kind"], node_extras["older"]]),
-                    "wall": info["wall"],
-                    "length": info["length"],
-                    "positions": accessor(prim["attributes"]["POSITION"], "<f4", 3),
-                    "indices": accessor(prim["indices"], "<u4", 1),
-                })
+            check(len(prims) == 1, f"glb {node['name']}: one primitive")
+            prim = prims[0]
+            check(prim.get("mode") == 1, f"glb {node['name']}: mode LINES")
+            line = {
+                "relation": node_extras["relation"],
+                "layer": "-".join([node_extras["younger"], node_extras["kind"], node_extras["older"]]),
+                "wall": node_extras["wall"],
+                "length": node_extras["length"],
+                "positions": accessor(prim["attributes"]["POSITION"], "<f4", 3),
+                "indices": accessor(prim["indices"], "<u4", 1),
+            }
+            check(node["name"] == line_name(line), f"glb {node['name']}: named after its relation and wall")
+            lines.append(line)
             continue
         part = {
             "fault": node_extras.get("fault"),
@@ -296,6 +300,30 @@ def check_obj(path, origin, parts, faults_rgb):
     check(len(geometry) == sum(1 for p in parts.values() if len(p["triangles"])), "obj: no other objects")
 
 
+def check_glb_trimesh(path, parts, lines):
+    """The glb as trimesh reads it, the way scripts/part-overlaps loads it
+    (primitives merged per mesh): every part a mesh of its triangles, every
+    intersection line a path through its points in order (trimesh reads a
+    LINES primitive as one polyline through its vertices)."""
+    scene = trimesh.load(path, force="scene", process=False, merge_primitives=True)
+    geometry = {node: scene.geometry[scene.graph[node][1]] for node in scene.graph.nodes_geometry}
+    for name, ref in parts.items():
+        if not len(ref["triangles"]):
+            continue
+        g = geometry.get(name)
+        check(isinstance(g, trimesh.Trimesh) and len(g.faces) == len(ref["triangles"]), f"glb/trimesh {name}: its triangles")
+    paths = [g for g in geometry.values() if isinstance(g, trimesh.path.Path3D)]
+    check(len(paths) == len(lines), f"glb/trimesh: one path per line ({len(paths)} for {len(lines)})")
+    names = Counter(line_name(l) for l in lines)
+    for line in lines:
+        name = line_name(line)
+        if names[name] > 1:
+            continue  # trimesh renames repeated node names
+        g = geometry.get(name)
+        ok = isinstance(g, trimesh.path.Path3D) and np.array_equal(g.vertices, line["positions"].astype(np.float64))
+        check(ok, f"glb/trimesh line {name}: a path through its points")
+
+
 def check_dxf(path, origin, parts, faults, profiles, lines, tolerance):
     doc = ezdxf.readfile(path)
     msp = doc.modelspace()
@@ -350,6 +378,7 @@ def main(argv):
         faults, units, lines = extras["order"], extras["units"], extras["lines"]
         tol = extras["tolerance"]
         before = dict(RESULTS)
+        check_glb_trimesh(out / f"{stem}.glb", parts, lines)
         check_tsurf(out / f"{stem}.ts", origin, parts, units, lines, tol)
         check_vtk(out / f"{stem}.vtk", origin, parts, order, faults, lines, tol)
         check_obj(out / f"{stem}.obj", origin, parts, faults)

@@ -15,9 +15,9 @@
 //!   keeps its node but gets no mesh, since glTF allows neither an empty
 //!   accessor nor a mesh without primitives; a network without parts is a root
 //!   node without children and no buffer at all.
-//! - **then a node per relation with intersection lines**, named as the
-//!   relation is written (`f2 cuts f1`), with `LINES` primitives: see
-//!   [`gltf_lines`](super::gltf_lines).
+//! - **then a node per intersection line**, named as the relation is
+//!   written and the line's wall (`f2 cuts f1 fw`), with one `LINES`
+//!   primitive: see [`gltf_lines`](super::gltf_lines).
 //! - **then one node per excavation** (cavern or tunnel), after the parts,
 //!   named after it, with its closed mesh and `extras` `{"kind":
 //!   "excavation", "excavation": "cavern" | "tunnel", "label"}` and a
@@ -465,10 +465,10 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
     // Node order: the root, the parts, the excavations, the relations'
     // lines, then the blocks' root and its blocks.
     let first_line = 1 + network.parts.len() + network.excavations.len();
-    let mut relation_nodes = 0;
-    for (j, rel) in gltf_lines::with_lines(network).enumerate() {
-        doc["nodes"][first_line + j]["extras"] = gltf_lines::extras(network, rel);
-        relation_nodes += 1;
+    let mut line_nodes = 0;
+    for (j, (rel, line)) in gltf_lines::lines(network).enumerate() {
+        doc["nodes"][first_line + j]["extras"] = gltf_lines::extras(network, rel, line);
+        line_nodes += 1;
     }
     for (i, e) in network.excavations.iter().enumerate() {
         doc["nodes"][network.parts.len() + i + 1]["extras"] = serde_json::json!({
@@ -477,7 +477,7 @@ fn build(network: &Network, buffer_uri: Option<String>) -> Result<Document, Gltf
             "label": e.label,
         });
     }
-    let first_block = first_line + relation_nodes + 1;
+    let first_block = first_line + line_nodes + 1;
     for (i, block) in network.blocks.blocks.iter().enumerate() {
         let names = |ids: &mut dyn Iterator<Item = String>| ids.collect::<Vec<String>>();
         doc["nodes"][first_block + i]["extras"] = serde_json::json!({
@@ -962,10 +962,10 @@ fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Ve
 fn check_read_back(bytes: &[u8], network: &Network) {
     let gltf = ::gltf::Gltf::from_slice(bytes).expect("faultline wrote a glTF it cannot read");
     let nodes: Vec<_> = gltf.nodes().collect();
-    let relations = gltf_lines::with_lines(network).count();
+    let lines = gltf_lines::lines(network).count();
     let blocks = network.blocks.blocks.len();
     let block_nodes = if blocks > 0 { blocks + 1 } else { 0 };
-    let count = network.parts.len() + network.excavations.len() + 1 + relations + block_nodes;
+    let count = network.parts.len() + network.excavations.len() + 1 + lines + block_nodes;
     assert_eq!(nodes.len(), count, "node count");
     for (node, part) in nodes[1..=network.parts.len()].iter().zip(&network.parts) {
         assert_eq!(node.name(), Some(part.name.as_str()));

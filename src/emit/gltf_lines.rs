@@ -1,10 +1,17 @@
-//! The intersection lines in the glb: after the parts' nodes, one node per
-//! relation that has lines, named as the relation is written (`f2 cuts f1`),
-//! with its own mesh of the same name: one `LINES` primitive per line (a
-//! displacing cut has its footwall trace, then its hanging-wall trace),
-//! positions relative to the origin as f32 like the parts', u32 index pairs,
-//! and one shared black material, `intersection`. The node's `extras` say
-//! which relation it is and each line's wall and length (model units).
+//! The intersection lines in the glb: after the parts' and excavations'
+//! nodes, one node per line, named as the exchange formats name it (the
+//! relation as written, then a displacing cut's wall: `f2 cuts f1 fw`,
+//! `f2 cuts f1 hw`, `f3 abuts f1`), with its own mesh of the same name and
+//! one `LINES` primitive: positions relative to the origin as f32 like the
+//! parts', u32 index pairs, and one shared black material, `intersection`.
+//! The node's `extras` say which relation it is, the line's wall and its
+//! length (model units).
+//!
+//! One primitive per mesh, not one mesh per relation with a primitive per
+//! line: trimesh (4.10) cannot merge a mesh's `LINES` primitives
+//! (`merge_primitives`, as scripts/part-overlaps loads), and it reads a
+//! `LINES` primitive as one polyline through its vertices in order, so two
+//! traces merged into one primitive would be joined by a false segment.
 //!
 //! Lines are small next to the parts' meshes: their bytes are made here,
 //! in full, and copied after the parts' data.
@@ -19,7 +26,7 @@ use json::validation::Checked::Valid;
 use serde_json::Value;
 
 use super::gltf::{accessor, push_view, GltfError};
-use crate::construct::network::{Applied, AppliedRelation, Network};
+use crate::construct::network::{Applied, AppliedRelation, Network, TraceLine};
 
 /// The lines' buffer bytes, from `offset` in the buffer.
 pub(super) struct LineBytes {
@@ -27,12 +34,27 @@ pub(super) struct LineBytes {
     pub bytes: Vec<u8>,
 }
 
-/// The relations that get a node: those with lines, in the model's order.
-pub(super) fn with_lines(network: &Network) -> impl Iterator<Item = &AppliedRelation> {
-    network.relations.iter().filter(|r| !r.lines.is_empty())
+/// The lines that get a node, each with its relation: relations in the
+/// model's order, a relation's lines in its order (a displacing cut's
+/// footwall traces, then its hanging-wall traces).
+pub(super) fn lines(network: &Network) -> impl Iterator<Item = (&AppliedRelation, &TraceLine)> {
+    network
+        .relations
+        .iter()
+        .flat_map(|r| r.lines.iter().map(move |l| (r, l)))
 }
 
-/// Appends a node (and mesh) per relation with lines to `root`, their data
+/// A line's node and mesh name: its relation, then its wall if it has one
+/// (as the exchange formats name it).
+fn line_name(network: &Network, rel: &AppliedRelation, line: &TraceLine) -> String {
+    let relation = network.relation_name(rel);
+    match line.wall {
+        Some(w) => format!("{relation} {}", w.short()),
+        None => relation,
+    }
+}
+
+/// Appends a node (and mesh) per intersection line to `root`, their data
 /// at byte `*bin` of the buffer (which advances past it); returns the
 /// nodes, to be the root's children, and the bytes.
 pub(super) fn push_lines(
@@ -40,72 +62,22 @@ pub(super) fn push_lines(
     bin: &mut usize,
     network: &Network,
 ) -> Result<(Vec<json::Index<json::Node>>, LineBytes), GltfError> {
-    let origin = network.info.origin;
     let start = bin.next_multiple_of(4);
     let mut bytes = Vec::new();
     let mut nodes = Vec::new();
     let mut material = None;
-    for rel in with_lines(network) {
-        let name = network.relation_name(rel);
-        let mut primitives = Vec::with_capacity(rel.lines.len());
-        for line in &rel.lines {
-            let mut min = [f32::INFINITY; 3];
-            let mut max = [f32::NEG_INFINITY; 3];
-            let mut positions = Vec::with_capacity(12 * line.points.len());
-            for (vertex, p) in line.points.iter().enumerate() {
-                let q = [0, 1, 2].map(|k| (p[k] - origin[k]) as f32);
-                if !q.iter().all(|c| c.is_finite()) {
-                    return Err(GltfError::OutOfRange {
-                        part: name.clone(),
-                        vertex,
-                    });
-                }
-                for k in 0..3 {
-                    min[k] = min[k].min(q[k]);
-                    max[k] = max[k].max(q[k]);
-                    positions.extend(q[k].to_le_bytes());
-                }
-            }
-            let n = line.points.len();
-            let vec3 = |v: [f32; 3]| Value::from(v.map(f64::from).to_vec());
-            let (view, at) = push_view(root, bin, Target::ArrayBuffer, positions.len());
-            put(&mut bytes, start, at, &positions);
-            let position = root.push(accessor(
-                view,
-                n,
-                ComponentType::F32,
-                Type::Vec3,
-                Some((vec3(min), vec3(max))),
-            ));
-            let indices: Vec<u8> = (1..n as u32)
-                .flat_map(|k| [k - 1, k])
-                .flat_map(u32::to_le_bytes)
-                .collect();
-            let (view, at) = push_view(root, bin, Target::ElementArrayBuffer, indices.len());
-            put(&mut bytes, start, at, &indices);
-            let index = root.push(accessor(
-                view,
-                2 * (n - 1),
-                ComponentType::U32,
-                Type::Scalar,
-                None,
-            ));
-            let material = *material.get_or_insert_with(|| black(root));
-            primitives.push(json::mesh::Primitive {
-                attributes: BTreeMap::from([(Valid(Semantic::Positions), position)]),
-                extensions: None,
-                extras: Default::default(),
-                indices: Some(index),
-                material: Some(material),
-                mode: Valid(Mode::Lines),
-                targets: None,
-            });
-        }
+    for (rel, line) in lines(network) {
+        let name = line_name(network, rel, line);
+        let primitive = push_primitive(root, bin, &mut bytes, start, network, &name, line)?;
+        let material = *material.get_or_insert_with(|| black(root));
         let mesh = root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
             name: Some(name.clone()),
-            primitives,
+            primitives: vec![json::mesh::Primitive {
+                material: Some(material),
+                ..primitive
+            }],
             weights: None,
         });
         nodes.push(root.push(json::Node {
@@ -121,6 +93,71 @@ pub(super) fn push_lines(
             bytes,
         },
     ))
+}
+
+/// One line's `LINES` primitive (without its material): its positions and
+/// index pairs written into `bytes` (buffer offset `start`) and their views
+/// and accessors pushed to `root`.
+fn push_primitive(
+    root: &mut json::Root,
+    bin: &mut usize,
+    bytes: &mut Vec<u8>,
+    start: usize,
+    network: &Network,
+    name: &str,
+    line: &TraceLine,
+) -> Result<json::mesh::Primitive, GltfError> {
+    let origin = network.info.origin;
+    let mut min = [f32::INFINITY; 3];
+    let mut max = [f32::NEG_INFINITY; 3];
+    let mut positions = Vec::with_capacity(12 * line.points.len());
+    for (vertex, p) in line.points.iter().enumerate() {
+        let q = [0, 1, 2].map(|k| (p[k] - origin[k]) as f32);
+        if !q.iter().all(|c| c.is_finite()) {
+            return Err(GltfError::OutOfRange {
+                part: name.to_string(),
+                vertex,
+            });
+        }
+        for k in 0..3 {
+            min[k] = min[k].min(q[k]);
+            max[k] = max[k].max(q[k]);
+            positions.extend(q[k].to_le_bytes());
+        }
+    }
+    let n = line.points.len();
+    let vec3 = |v: [f32; 3]| Value::from(v.map(f64::from).to_vec());
+    let (view, at) = push_view(root, bin, Target::ArrayBuffer, positions.len());
+    put(bytes, start, at, &positions);
+    let position = root.push(accessor(
+        view,
+        n,
+        ComponentType::F32,
+        Type::Vec3,
+        Some((vec3(min), vec3(max))),
+    ));
+    let indices: Vec<u8> = (1..n as u32)
+        .flat_map(|k| [k - 1, k])
+        .flat_map(u32::to_le_bytes)
+        .collect();
+    let (view, at) = push_view(root, bin, Target::ElementArrayBuffer, indices.len());
+    put(bytes, start, at, &indices);
+    let index = root.push(accessor(
+        view,
+        2 * (n - 1),
+        ComponentType::U32,
+        Type::Scalar,
+        None,
+    ));
+    Ok(json::mesh::Primitive {
+        attributes: BTreeMap::from([(Valid(Semantic::Positions), position)]),
+        extensions: None,
+        extras: Default::default(),
+        indices: Some(index),
+        material: None,
+        mode: Valid(Mode::Lines),
+        targets: None,
+    })
 }
 
 /// Writes `data` at buffer offset `at` into `bytes`, which starts at buffer
@@ -167,23 +204,15 @@ pub(super) fn relations(network: &Network) -> Value {
         .collect()
 }
 
-/// The `extras` of a relation's node.
-pub(super) fn extras(network: &Network, rel: &AppliedRelation) -> Value {
-    let lines: Vec<Value> = rel
-        .lines
-        .iter()
-        .map(|l| {
-            serde_json::json!({
-                "wall": l.wall.map(|s| s.short()),
-                "length": l.length(),
-            })
-        })
-        .collect();
+/// The `extras` of a line's node: its relation, the line's wall (`fw`,
+/// `hw`, or null) and length.
+pub(super) fn extras(network: &Network, rel: &AppliedRelation, line: &TraceLine) -> Value {
     serde_json::json!({
         "relation": network.relation_name(rel),
         "younger": network.fault_name(rel.younger),
         "older": network.fault_name(rel.older),
         "kind": rel.kind.verb(),
-        "lines": lines,
+        "wall": line.wall.map(|s| s.short()),
+        "length": line.length(),
     })
 }
