@@ -47,7 +47,13 @@ fn figure4_page() -> (String, Vec<u8>) {
 #[test]
 fn the_page_holds_the_glb_the_profiles_and_three_js_and_names_nothing_outside() {
     let (page, glb) = figure4_page();
-    assert!(page.contains(&html::base64(&glb)), "the glb, inlined");
+    let model: Vec<&str> = page
+        .split("<script class=\"model\" type=\"application/octet-stream\">")
+        .skip(1)
+        .map(|s| s.split("</script>").next().unwrap())
+        .collect();
+    let chunks: Vec<String> = glb.chunks(html::MODEL_CHUNK).map(html::base64).collect();
+    assert_eq!(model, chunks, "the glb, inlined in slices, in order");
     assert_eq!(
         page.matches("<img alt=\"profile ").count(),
         2,

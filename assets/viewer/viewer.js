@@ -18,18 +18,45 @@ function readGlb(bytes) {
   return { json, bin: bytes.subarray(binStart) };
 }
 
-/** An accessor's data as a typed array (tightly packed, as faultline writes). */
+/**
+ * An accessor's data as a typed array over the glb's bytes, not a copy
+ * (tightly packed on 4-byte boundaries, as faultline writes).
+ */
 function accessor(doc, bin, index) {
   const a = doc.accessors[index];
   const v = doc.bufferViews[a.bufferView];
   const width = { SCALAR: 1, VEC3: 3 }[a.type];
   const offset = bin.byteOffset + (v.byteOffset || 0) + (a.byteOffset || 0);
   const Type = a.componentType === 5126 ? Float32Array : Uint32Array;
-  return new Type(bin.buffer.slice(offset, offset + a.count * width * 4));
+  return new Type(bin.buffer, offset, a.count * width);
 }
 
-const bytes = Uint8Array.from(atob($("model").textContent.trim()), (c) => c.charCodeAt(0));
+/**
+ * The glb from the page's `<script class="model">` elements, each a slice
+ * of its base64 (a multiple of 3 bytes, only the last padded): the
+ * browser's own decoder where it has one, else atob.
+ */
+function decode(texts) {
+  const size = (t) => (t.length / 4) * 3 - (t.endsWith("==") ? 2 : t.endsWith("=") ? 1 : 0);
+  const out = new Uint8Array(texts.reduce((n, t) => n + size(t), 0));
+  let at = 0;
+  for (const text of texts) {
+    if (Uint8Array.fromBase64) {
+      out.set(Uint8Array.fromBase64(text), at);
+    } else {
+      const chunk = atob(text);
+      for (let k = 0; k < chunk.length; k++) out[at + k] = chunk.charCodeAt(k);
+    }
+    at += size(text);
+  }
+  return out;
+}
+
+// When each stage of loading ended (ms from navigation), for the test.
+const stages = { script: performance.now() };
+const bytes = decode([...document.querySelectorAll("script.model")].map((s) => s.textContent.trim()));
 const { json: doc, bin } = readGlb(bytes);
+stages.decoded = performance.now();
 const info = doc.scenes[0].extras;
 
 const renderer = new THREE.WebGLRenderer({ canvas: $("view"), antialias: false, preserveDrawingBuffer: true });
@@ -58,20 +85,13 @@ const flat = { on: false };
 // The default scene's root holds the parts, the excavations and the
 // relations' lines; the fault blocks are a scene of their own.
 const top = doc.nodes[doc.scenes[0].nodes[0]];
+const lineNodes = [];
 for (const node of (top.children || []).map((i) => doc.nodes[i])) {
   if (node.mesh === undefined) continue;
   const mesh = doc.meshes[node.mesh];
   const extras = node.extras || {};
   if (extras.relation) {
-    for (const prim of mesh.primitives) {
-      const g = new THREE.BufferGeometry();
-      g.setAttribute("position", new THREE.BufferAttribute(accessor(doc, bin, prim.attributes.POSITION), 3));
-      g.setIndex(new THREE.BufferAttribute(accessor(doc, bin, prim.indices), 1));
-      const line = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x000000, clippingPlanes: clipping }));
-      line.userData = { relation: extras.relation, younger: extras.younger, older: extras.older };
-      line.renderOrder = 1;
-      model.add(line);
-    }
+    lineNodes.push(mesh.primitives[0]);
     continue;
   }
   const prim = mesh.primitives[0];
@@ -88,12 +108,36 @@ for (const node of (top.children || []).map((i) => doc.nodes[i])) {
   const part = new THREE.Mesh(g, shaded);
   // An excavation is listed (and toggled) under its own name.
   const key = extras.kind === "excavation" ? node.name : extras.fault;
+  g.computeBoundingBox();
   part.userData = { name: node.name, fault: key, thickness: extras.thickness, shaded, plain };
   model.add(part);
   parts.push(part);
   if (!faults.has(key)) faults.set(key, { color, meshes: [], visible: true });
   faults.get(key).meshes.push(part);
 }
+
+// Every intersection line in one geometry: one draw call, however many.
+if (lineNodes.length > 0) {
+  const arrays = lineNodes.map((p) => [accessor(doc, bin, p.attributes.POSITION), accessor(doc, bin, p.indices)]);
+  const positions = new Float32Array(arrays.reduce((n, [p]) => n + p.length, 0));
+  const indices = new Uint32Array(arrays.reduce((n, [, i]) => n + i.length, 0));
+  let vertices = 0;
+  let at = 0;
+  for (const [p, i] of arrays) {
+    positions.set(p, 3 * vertices);
+    for (let k = 0; k < i.length; k++) indices[at + k] = i[k] + vertices;
+    vertices += p.length / 3;
+    at += i.length;
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(positions, 3));
+  g.setIndex(new THREE.BufferAttribute(indices, 1));
+  const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x000000, clippingPlanes: clipping }));
+  lines.renderOrder = 1;
+  model.add(lines);
+}
+
+stages.meshes = performance.now();
 
 // The extent, for the camera and the section slider.
 const box = new THREE.Box3();
@@ -194,14 +238,56 @@ $("none").addEventListener("click", () => {
 const relations = info.relations || [];
 const raycaster = new THREE.Raycaster();
 
-/** The part under canvas pixel (x, y), if any. */
+/**
+ * The part under canvas pixel (x, y), if any: the nearest triangle the ray
+ * meets on the kept side of the section plane. Parts are tried in the order
+ * the ray enters their bounding boxes, and the search stops at the first box
+ * entered beyond the nearest hit, so a click tests a few parts' triangles,
+ * not all of them.
+ */
 function pickAt(x, y) {
   const canvas = renderer.domElement;
   const ndc = new THREE.Vector2((x / canvas.clientWidth) * 2 - 1, -(y / canvas.clientHeight) * 2 + 1);
   raycaster.setFromCamera(ndc, camera);
-  const hits = raycaster.intersectObjects(parts.filter((p) => p.visible), false);
-  const hit = hits.find((h) => clipping.length === 0 || clip.distanceToPoint(h.point.clone().divide(exaggerated.scale)) >= 0);
-  return hit ? hit.object : null;
+  // The ray in model coordinates: distances along it keep their order.
+  model.updateWorldMatrix(true, false);
+  const ray = raycaster.ray.clone().applyMatrix4(model.matrixWorld.clone().invert());
+  const entry = new THREE.Vector3();
+  const boxes = [];
+  for (const p of parts) {
+    const box = p.geometry.boundingBox;
+    if (!p.visible || !ray.intersectBox(box, entry)) continue;
+    boxes.push({ part: p, at: box.containsPoint(ray.origin) ? 0 : entry.distanceTo(ray.origin) });
+  }
+  boxes.sort((a, b) => a.at - b.at);
+  let best = null;
+  let nearest = Infinity;
+  for (const { part, at } of boxes) {
+    if (at > nearest) break;
+    const d = nearestTriangle(part.geometry, ray);
+    if (d < nearest) {
+      nearest = d;
+      best = part;
+    }
+  }
+  return best;
+}
+
+const triangle = [new THREE.Vector3(), new THREE.Vector3(), new THREE.Vector3()];
+const crossing = new THREE.Vector3();
+
+/** The distance along `ray` to the nearest triangle of `g` it meets where the section plane keeps it. */
+function nearestTriangle(g, ray) {
+  const pos = g.attributes.position.array;
+  const index = g.index.array;
+  let nearest = Infinity;
+  for (let t = 0; t < index.length; t += 3) {
+    for (let k = 0; k < 3; k++) triangle[k].fromArray(pos, 3 * index[t + k]);
+    if (!ray.intersectTriangle(triangle[0], triangle[1], triangle[2], false, crossing)) continue;
+    const d = crossing.distanceTo(ray.origin);
+    if (d < nearest && (clipping.length === 0 || clip.distanceToPoint(crossing) >= 0)) nearest = d;
+  }
+  return nearest;
 }
 
 function fmt(x) {
@@ -313,17 +399,41 @@ window.faultline = {
     look(kind);
     renderNow();
   },
-  /** Canvas pixel (CSS px) where a part of `name` is drawn, or null. */
-  pixelOf: (name) => {
-    const canvas = renderer.domElement;
-    for (let y = 4; y < canvas.clientHeight; y += 6) {
-      for (let x = 4; x < canvas.clientWidth; x += 6) {
-        const p = pickAt(x, y);
-        if (p && p.userData.name === name) return [x, y];
-      }
-    }
-    return null;
+  /** The picked part's name at canvas pixel (CSS px) (x, y), as a click shows it. */
+  pick: (x, y) => {
+    showPick(pickAt(x, y));
+    return $("pick").dataset.name;
   },
-  ready: true,
+  /**
+   * Orbits the camera `steps` times by `degrees` about the vertical through
+   * the target, each frame drawn to completion (a pixel read back); the
+   * milliseconds of each frame.
+   */
+  orbit: (steps, degrees) => {
+    const gl = renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const z = new THREE.Vector3(0, 0, 1);
+    const times = [];
+    for (let i = 0; i < steps; i++) {
+      const t = performance.now();
+      const offset = camera.position.clone().sub(controls.target).applyAxisAngle(z, (degrees * Math.PI) / 180);
+      camera.position.copy(controls.target).add(offset);
+      controls.update();
+      renderer.render(scene, camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+      times.push(performance.now() - t);
+    }
+    return times;
+  },
+  /** Milliseconds from the page's navigation to the first frame. */
+  loaded: 0,
+  ready: false,
 };
 renderNow();
+{
+  const gl = renderer.getContext();
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+}
+window.faultline.loaded = performance.now();
+window.faultline.stages = stages;
+window.faultline.ready = true;

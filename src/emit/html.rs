@@ -1,8 +1,9 @@
 //! `<stem>.html`: the viewer, one self-contained page that works offline
 //! from disk. It holds three.js (the npm package `three`, pinned in
 //! scripts/package.json and vendored under assets/three/ with its licence),
-//! the viewer's own script (assets/viewer/viewer.js), the glb (base64) and
-//! the profile SVGs; its Content-Security-Policy allows no request at all.
+//! the viewer's own script (assets/viewer/viewer.js), the glb (base64, in
+//! script elements of [`MODEL_CHUNK`] bytes each) and the profile SVGs; its
+//! Content-Security-Policy allows no request at all.
 //!
 //! three.js is vendored rather than fetched when faultline is built, so
 //! that a clone builds without Node.js or a network, and the page is the
@@ -23,6 +24,12 @@ pub const THREE_CORE: &str = include_str!("../../assets/three/three.core.min.js"
 pub const ORBIT_CONTROLS: &str = include_str!("../../assets/three/OrbitControls.js");
 /// The three.js version vendored (the npm package's, pinned in scripts/package.json).
 pub const THREE_VERSION: &str = "0.171.0";
+
+/// The glb bytes base64-encoded per `<script class="model">` element (a
+/// multiple of 3, so only the last is padded; 1 MiB of base64). Chromium
+/// parses one 176 MB element (1,000 generated faults) in 36 s, the same
+/// text in 1 MiB elements in under 2 s.
+pub const MODEL_CHUNK: usize = 3 << 18;
 
 const TEMPLATE: &str = include_str!("../../assets/viewer/viewer.html");
 const VIEWER: &str = include_str!("../../assets/viewer/viewer.js");
@@ -60,7 +67,7 @@ pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
         ("{{TITLE}}", escape(title)),
         ("{{IMPORTMAP}}", imports.to_string()),
         ("{{PROFILES}}", figures),
-        ("{{GLB}}", base64(glb)),
+        ("{{GLB}}", model_scripts(glb)),
         ("{{VIEWER}}", VIEWER.to_string()),
     ] {
         let (before, after) = rest
@@ -72,6 +79,17 @@ pub fn html(title: &str, glb: &[u8], profiles: &[(&str, &str)]) -> String {
     }
     page.push_str(rest);
     page.replacen("<html", &format!("{licence}<html"), 1)
+}
+
+/// The glb as script elements the viewer decodes and joins in order.
+fn model_scripts(glb: &[u8]) -> String {
+    let mut out = String::with_capacity(4 * glb.len() / 3 + 64 * (glb.len() / MODEL_CHUNK + 1));
+    for chunk in glb.chunks(MODEL_CHUNK) {
+        out.push_str("<script class=\"model\" type=\"application/octet-stream\">");
+        out.push_str(&base64(chunk));
+        out.push_str("</script>\n");
+    }
+    out
 }
 
 /// `&`, `<`, `>` and `"` as entities.
@@ -130,7 +148,7 @@ mod tests {
         assert_eq!(THREE_MODULE.matches("from\"./").count(), 2);
         let page = html("a <b> & \"c\"", b"glTF", &[("AA", "<svg/>")]);
         assert!(page.contains("<title>a &lt;b&gt; &amp; &quot;c&quot;</title>"));
-        assert!(page.contains(&base64(b"glTF")));
+        assert!(page.contains(&format!(">{}</script>", base64(b"glTF"))));
         assert!(!page.contains("{{"));
         assert!(page.starts_with("<!doctype html>\n<!-- three.js"));
     }
