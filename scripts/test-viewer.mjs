@@ -1,13 +1,19 @@
 // The viewer page in a real headless Chromium (Debian's `chromium`, driven by
 // playwright-core, pinned in package.json; no browser download):
 //
-//   node scripts/test-viewer.mjs PAGE.html [--screenshot OUT.png] [--faults N]
+//   node scripts/test-viewer.mjs PAGE.html [--screenshot OUT.png] [--faults N] [--timing-only]
 //
 // Fails unless: the page makes no network request and logs no console error;
 // with flat colours, each fault's colour is on the canvas when it is shown
 // alone (and at least N faults' colours, default all, with every fault
 // shown); hiding a fault removes its colour; clicking a pixel of a fault's
 // colour reports a part of that fault. CHROMIUM overrides /usr/bin/chromium.
+//
+// It also times what a user waits for and fails past generous bounds (a
+// software renderer on a shared machine): the page loaded and drawn
+// (< 60 s), a frame while orbiting (median of 10, < 2 s), hiding a fault
+// (< 1 s) and a pick (< 1 s); `--timing-only` skips the colour checks (for
+// 1,000 faults, whose build CI does not wait for).
 import { chromium } from "playwright-core";
 import { pathToFileURL } from "node:url";
 import { resolve } from "node:path";
@@ -48,6 +54,36 @@ await page.goto(url);
 await page.waitForFunction(() => window.faultline && window.faultline.ready, null, { timeout: 120000 });
 
 const faults = await page.evaluate(() => window.faultline.faults);
+
+// Timings, with the page as loaded (shaded, perspective).
+const timing = await page.evaluate(() => {
+  const f = window.faultline;
+  const frames = f.orbit(10, 3).sort((a, b) => a - b);
+  let t = performance.now();
+  f.setFault(f.faults[0].name, false);
+  const toggle = performance.now() - t;
+  f.setFault(f.faults[0].name, true);
+  const canvas = document.getElementById("view");
+  t = performance.now();
+  f.pick(canvas.clientWidth / 2, canvas.clientHeight / 2);
+  const pick = performance.now() - t;
+  return { load: f.loaded, frame: frames[5], toggle, pick, triangles: f.drawn };
+});
+const ms = (x) => `${Math.round(x)} ms`;
+console.log(
+  `load ${ms(timing.load)}, orbit frame ${ms(timing.frame)} (median of 10, ${timing.triangles} triangles), ` +
+    `hide a fault ${ms(timing.toggle)}, pick ${ms(timing.pick)}`,
+);
+check(timing.load < 60000, `loaded in ${ms(timing.load)} (want < 60 s)`);
+check(timing.frame < 2000, `an orbit frame in ${ms(timing.frame)} (want < 2 s)`);
+check(timing.toggle < 1000, `a fault hidden in ${ms(timing.toggle)} (want < 1 s)`);
+check(timing.pick < 1000, `a pick in ${ms(timing.pick)} (want < 1 s)`);
+if (args.includes("--timing-only")) {
+  check(errors.length === 0, `no console error (${errors.join(" | ")})`);
+  await browser.close();
+  console.log(`${page_path}: ${faults.length} faults; ${failed ? failed + " checks failed" : "all checks passed"}`);
+  process.exit(failed ? 1 : 0);
+}
 await page.evaluate(() => {
   window.faultline.flat(true);
   window.faultline.look("plan");

@@ -109,7 +109,7 @@ for (const node of (top.children || []).map((i) => doc.nodes[i])) {
   // An excavation is listed (and toggled) under its own name.
   const key = extras.kind === "excavation" ? node.name : extras.fault;
   g.computeBoundingBox();
-  part.userData = { name: node.name, fault: key, thickness: extras.thickness, shaded, plain };
+  part.userData = { name: node.name, fault: key, thickness: extras.thickness, shaded, plain, full: g };
   model.add(part);
   parts.push(part);
   if (!faults.has(key)) faults.set(key, { color, meshes: [], visible: true });
@@ -151,6 +151,63 @@ const camera = new THREE.PerspectiveCamera(40, 1, radius / 100, radius * 20);
 camera.up.set(0, 0, 1);
 const controls = new OrbitControls(camera, renderer.domElement);
 controls.addEventListener("change", render);
+
+// ---- a coarse copy of each part, drawn while the camera moves ---------------
+// 1,000 generated faults are ~5 million triangles: a software renderer takes
+// seconds a frame. While the mouse orbits, pans or zooms, each part is drawn
+// from a copy whose vertices are clustered on a grid of 12 cells across its
+// box (a triangle whose corners share a cell is dropped); when it stops, the
+// full parts are drawn again. Picking always uses the full parts.
+const CELLS = 12;
+
+function coarse(g) {
+  const pos = g.attributes.position.array;
+  const nrm = g.attributes.normal.array;
+  const index = g.index.array;
+  const box = g.boundingBox;
+  const cell = box.getSize(new THREE.Vector3()).length() / CELLS || 1;
+  const ids = new Map();
+  const remap = new Uint32Array(pos.length / 3);
+  const positions = [];
+  const normals = [];
+  for (let v = 0; v < remap.length; v++) {
+    const k = [0, 1, 2].map((c) => Math.floor((pos[3 * v + c] - box.min.getComponent(c)) / cell));
+    const key = (k[0] * 64 + k[1]) * 64 + k[2];
+    let id = ids.get(key);
+    if (id === undefined) {
+      id = ids.size;
+      ids.set(key, id);
+      for (let c = 0; c < 3; c++) {
+        positions.push(pos[3 * v + c]);
+        normals.push(nrm[3 * v + c]);
+      }
+    }
+    remap[v] = id;
+  }
+  const kept = [];
+  for (let t = 0; t < index.length; t += 3) {
+    const [a, b, c] = [remap[index[t]], remap[index[t + 1]], remap[index[t + 2]]];
+    if (a !== b && b !== c && a !== c) kept.push(a, b, c);
+  }
+  const out = new THREE.BufferGeometry();
+  out.setAttribute("position", new THREE.BufferAttribute(new Float32Array(positions), 3));
+  out.setAttribute("normal", new THREE.BufferAttribute(new Float32Array(normals), 3));
+  out.setIndex(new THREE.BufferAttribute(new Uint32Array(kept), 1));
+  return out;
+}
+
+/** Coarse copies for every part (made once, on the first move). */
+function coarsen() {
+  for (const p of parts) p.userData.coarse ??= coarse(p.userData.full);
+}
+
+function moving(on) {
+  if (on) coarsen();
+  for (const p of parts) p.geometry = on ? p.userData.coarse : p.userData.full;
+  render();
+}
+controls.addEventListener("start", () => moving(true));
+controls.addEventListener("end", () => moving(false));
 
 function centre() {
   return box.getCenter(new THREE.Vector3()).multiply(exaggerated.scale);
@@ -255,7 +312,7 @@ function pickAt(x, y) {
   const entry = new THREE.Vector3();
   const boxes = [];
   for (const p of parts) {
-    const box = p.geometry.boundingBox;
+    const box = p.userData.full.boundingBox;
     if (!p.visible || !ray.intersectBox(box, entry)) continue;
     boxes.push({ part: p, at: box.containsPoint(ray.origin) ? 0 : entry.distanceTo(ray.origin) });
   }
@@ -264,7 +321,7 @@ function pickAt(x, y) {
   let nearest = Infinity;
   for (const { part, at } of boxes) {
     if (at > nearest) break;
-    const d = nearestTriangle(part.geometry, ray);
+    const d = nearestTriangle(part.userData.full, ray);
     if (d < nearest) {
       nearest = d;
       best = part;
@@ -406,10 +463,11 @@ window.faultline = {
   },
   /**
    * Orbits the camera `steps` times by `degrees` about the vertical through
-   * the target, each frame drawn to completion (a pixel read back); the
-   * milliseconds of each frame.
+   * the target, as a drag does (coarse parts while it moves), each frame
+   * drawn to completion (a pixel read back); the milliseconds of each frame.
    */
   orbit: (steps, degrees) => {
+    moving(true);
     const gl = renderer.getContext();
     const pixel = new Uint8Array(4);
     const z = new THREE.Vector3(0, 0, 1);
@@ -423,6 +481,9 @@ window.faultline = {
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
       times.push(performance.now() - t);
     }
+    window.faultline.drawn = renderer.info.render.triangles;
+    moving(false);
+    renderNow();
     return times;
   },
   /** Milliseconds from the page's navigation to the first frame. */
