@@ -79,6 +79,7 @@ check(timing.frame < 2000, `an orbit frame in ${ms(timing.frame)} (want < 2 s)`)
 check(timing.toggle < 1000, `a fault hidden in ${ms(timing.toggle)} (want < 1 s)`);
 check(timing.pick < 1000, `a pick in ${ms(timing.pick)} (want < 1 s)`);
 if (args.includes("--timing-only")) {
+  if (flag("--screenshot")) await page.screenshot({ path: flag("--screenshot") });
   check(errors.length === 0, `no console error (${errors.join(" | ")})`);
   await browser.close();
   console.log(`${page_path}: ${faults.length} faults; ${failed ? failed + " checks failed" : "all checks passed"}`);
