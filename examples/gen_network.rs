@@ -1,6 +1,8 @@
 //! Prints a generated fault network:
-//! `cargo run --release --example gen_network -- 1000 [40x30] [seed] [--no-relations] [--profiles]`
+//! `cargo run --release --example gen_network -- 1000 [40x30] [seed] [--no-relations] [--dense] [--profiles]`
 //! (`--no-relations`: independent faults, bodies only, as in the build bench;
+//! `--dense`: faults four times as close, each crossing a dozen others, and
+//! about 2.5 relations per fault (2,481 at 1,000 faults, seed 1);
 //! `--profiles`: two plans and a vertical section that the faults cross).
 
 #[path = "../benches/support/generate.rs"]
@@ -8,14 +10,15 @@ mod generate;
 
 fn main() {
     let mut positional = Vec::new();
-    let (mut relations, mut profiles) = (true, false);
+    let (mut relations, mut profiles, mut dense) = (true, false, false);
     for arg in std::env::args().skip(1) {
         match arg.as_str() {
             "--no-relations" => relations = false,
             "--profiles" => profiles = true,
+            "--dense" => dense = true,
             other if other.starts_with("--") => {
                 eprintln!(
-                    "gen_network: unknown argument `{other}` (expected --no-relations or --profiles)"
+                    "gen_network: unknown argument `{other}` (expected --no-relations, --dense or --profiles)"
                 );
                 std::process::exit(2);
             }
@@ -48,8 +51,14 @@ fn main() {
         seed,
         relations,
     };
-    print!("{}", generate::network(&spec));
-    if profiles {
+    if dense {
+        print!("{}", generate::dense_network(&spec));
+    } else {
+        print!("{}", generate::network(&spec));
+    }
+    if profiles && dense {
+        print!("{}", generate::dense_profiles(&spec));
+    } else if profiles {
         print!("{}", generate::profiles(&spec));
     }
 }

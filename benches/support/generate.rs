@@ -5,6 +5,11 @@
 //! fault meets a handful of neighbours whatever the size. Each fault relates to
 //! its near older neighbours (lower index) by `cuts`, `abuts` or `after`, so the
 //! precedence graph is acyclic by construction. Deterministic for a given seed.
+//!
+//! [`dense_network`] packs the same faults four times as close (each crosses
+//! a dozen neighbours) and relates each to two or three of its nearest older
+//! ones: about 2.5 relations per fault whose faults really meet, the case
+//! where the consistency checks and the interactions do the most work.
 #![allow(dead_code)]
 
 use std::fmt::Write;
@@ -54,10 +59,42 @@ const SPACING: f64 = 60.0;
 const DEPTH: f64 = 200.0;
 const HALF_LENGTH: f64 = 60.0;
 
+/// How a network is laid out: map area per fault and how many older
+/// neighbours each fault relates to.
+#[derive(Clone, Copy)]
+struct Layout {
+    spacing: f64,
+    /// Relations of a fault: `fewest` plus one more on a coin toss.
+    fewest: usize,
+    coin: bool,
+}
+
+const SPARSE: Layout = Layout {
+    spacing: SPACING,
+    fewest: 3,
+    coin: false,
+};
+
+const DENSE: Layout = Layout {
+    spacing: SPACING / 2.0,
+    fewest: 2,
+    coin: true,
+};
+
 /// The `.fault` text of a generated network.
 pub fn network(spec: &NetworkSpec) -> String {
+    network_of(spec, SPARSE)
+}
+
+/// The `.fault` text of a dense network (see the module docs): faults 30 m
+/// apart instead of 60 m, 2.5 relations per fault on average.
+pub fn dense_network(spec: &NetworkSpec) -> String {
+    network_of(spec, DENSE)
+}
+
+fn network_of(spec: &NetworkSpec, layout: Layout) -> String {
     let mut rng = Rng::new(spec.seed);
-    let side = SPACING * (spec.faults as f64).sqrt().max(1.0);
+    let side = layout.spacing * (spec.faults as f64).sqrt().max(1.0);
     let mut s = String::new();
     let (ru, rv) = spec.resolution;
     let _ = writeln!(
@@ -73,7 +110,7 @@ pub fn network(spec: &NetworkSpec) -> String {
         fault(&mut s, &mut rng, i, c);
     }
     if spec.relations {
-        relations(&mut s, &mut rng, &centres);
+        relations(&mut s, &mut rng, &centres, layout);
     }
     s
 }
@@ -83,7 +120,16 @@ pub fn network(spec: &NetworkSpec) -> String {
 /// a vertical section west to east through the middle of the map, which
 /// cuts the faults whose traces reach its line (about 1.3 sqrt(n) of n).
 pub fn profiles(spec: &NetworkSpec) -> String {
-    let side = SPACING * (spec.faults as f64).sqrt().max(1.0);
+    profiles_of(spec, SPARSE)
+}
+
+/// [`profiles`] across a [`dense_network`].
+pub fn dense_profiles(spec: &NetworkSpec) -> String {
+    profiles_of(spec, DENSE)
+}
+
+fn profiles_of(spec: &NetworkSpec, layout: Layout) -> String {
+    let side = layout.spacing * (spec.faults as f64).sqrt().max(1.0);
     let end = side.ceil() + 1.0;
     let mid = (end / 2.0).round();
     format!(
@@ -128,9 +174,10 @@ fn fault(s: &mut String, rng: &mut Rng, i: usize, c: [f64; 2]) {
     s.push_str("    }\n}\n\n");
 }
 
-/// Relations from each fault to up to three older neighbours within reach,
+/// Relations from each fault to up to three older neighbours within reach
+/// (the youngest first; in a dense layout two or three, the nearest first),
 /// found through a bucket grid so generation stays linear.
-fn relations(s: &mut String, rng: &mut Rng, centres: &[[f64; 2]]) {
+fn relations(s: &mut String, rng: &mut Rng, centres: &[[f64; 2]], layout: Layout) {
     let cell = 2.0 * HALF_LENGTH;
     let mut buckets: std::collections::BTreeMap<(i64, i64), Vec<usize>> = Default::default();
     for (i, c) in centres.iter().enumerate() {
@@ -148,7 +195,14 @@ fn relations(s: &mut String, rng: &mut Rng, centres: &[[f64; 2]]) {
             }
         }
         near.sort_unstable();
-        for &j in near.iter().rev().take(3) {
+        near.reverse();
+        let mut take = layout.fewest;
+        if layout.coin {
+            // Nearest first (a dense fault meets its nearest), ties youngest first.
+            near.sort_by(|&a, &b| dist(centres[a], *c).total_cmp(&dist(centres[b], *c)));
+            take += (rng.next_u64() % 2) as usize;
+        }
+        for &j in near.iter().take(take) {
             let verb = match rng.next_u64() % 3 {
                 0 => "cuts",
                 1 => "abuts",

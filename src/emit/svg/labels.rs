@@ -70,6 +70,27 @@ const NEAR: f64 = 1.5;
 /// Cells of the fine grids (lines, labels), in mm: about a label's height.
 const FINE_CELL: f64 = 3.0;
 
+/// Finest cell of the line grid, in mm: a fifth of a label's height.
+const FINEST_CELL: f64 = 0.6;
+
+/// Section lines per cell of the line grid the cell size aims at.
+const LINES_PER_CELL: f64 = 4.0;
+
+/// The cell of the line grid: [`FINE_CELL`] in an ordinary drawing, smaller
+/// where the lines are dense (thousands of faults on one plan), so that a
+/// query reads a few lines per cell and stops at its first hits, whatever the
+/// number of faults on the fixed width of paper. Down to [`FINEST_CELL`]:
+/// finer cells than that hold more copies of each line than they save.
+fn line_cell(frame: &Rect, lines: usize) -> f64 {
+    let area = (frame.x1 - frame.x0) * (frame.y1 - frame.y0);
+    let even = (area * LINES_PER_CELL / lines.max(1) as f64).sqrt();
+    if even.is_finite() {
+        even.clamp(FINEST_CELL, FINE_CELL)
+    } else {
+        FINE_CELL
+    }
+}
+
 impl<'p> Obstacles<'p> {
     fn of(source: &Source, parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
         let mut segments: Vec<(Pt, Pt)> = Vec::new();
@@ -92,7 +113,7 @@ impl<'p> Obstacles<'p> {
             }
             owners.resize(segments.len(), source.parts[pp.part].fault);
         }
-        let mut segment_grid = Grid::new(frame, FINE_CELL);
+        let mut segment_grid = Grid::new(frame, line_cell(frame, segments.len()));
         for (i, &(a, b)) in segments.iter().enumerate() {
             segment_grid.insert_segment(i as u32, a, b);
         }
