@@ -4,7 +4,11 @@
 //! the consistency checks) of 100, 1,000 and 5,000 faults at 40 x 30 and of
 //! 100 and 1,000 faults at 160 x 80 (5,000 at 160 x 80 would need about
 //! 30 GB). The generator keeps the density constant, so the cost should grow
-//! about linearly with the number of faults.
+//! about linearly with the number of faults. Last, the dense network of
+//! 1,000 faults at 40 x 30 (`gen_network 1000 40x30 11 --dense`: faults 30 m
+//! apart, each crossing a dozen others, 2.5 relations per fault), where the
+//! consistency checks and the interactions do the most work per fault
+//! (target: under 3 s).
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 
@@ -88,5 +92,29 @@ fn bench_interactions(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_examples, bench_generated, bench_interactions);
+fn bench_dense(c: &mut Criterion) {
+    let mut g = c.benchmark_group("build_dense");
+    g.sample_size(10);
+    let src = generate::dense_network(&generate::NetworkSpec {
+        faults: 1_000,
+        resolution: (40, 30),
+        seed: 11,
+        relations: true,
+    });
+    if let Err(e) = builds(&src) {
+        panic!("build_dense/1000: the generated network does not build: {e}");
+    }
+    g.bench_with_input(BenchmarkId::from_parameter(1_000), &src, |b, s| {
+        b.iter(|| black_box(build_glb(s)))
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_examples,
+    bench_generated,
+    bench_interactions,
+    bench_dense
+);
 criterion_main!(benches);

@@ -2,7 +2,7 @@
 //! `cargo run --release --example gen_network -- 1000 [40x30] [seed] [--no-relations] [--dense] [--profiles]`
 //! (`--no-relations`: independent faults, bodies only, as in the build bench;
 //! `--dense`: faults four times as close, each crossing a dozen others, and
-//! about 2.5 relations per fault (2,481 at 1,000 faults, seed 1);
+//! about 2.5 relations per fault (2,415 at 1,000 faults, seed 1);
 //! `--profiles`: two plans and a vertical section that the faults cross).
 
 #[path = "../benches/support/generate.rs"]

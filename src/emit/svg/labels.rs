@@ -422,3 +422,81 @@ fn point_at(p: &[Pt], at: f64) -> Pt {
     }
     p[p.len() - 1]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PLAN: Rect = Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: 250.0,
+        y1: 250.0,
+    };
+
+    #[test]
+    fn line_cells_shrink_with_the_density_of_lines_within_bounds() {
+        // An ordinary drawing (a few hundred segments) keeps label-sized cells.
+        assert_eq!(line_cell(&PLAN, 0), FINE_CELL);
+        assert_eq!(line_cell(&PLAN, 500), FINE_CELL);
+        // Thousands of faults on one plan: a few lines per cell.
+        let dense = line_cell(&PLAN, 100_000);
+        assert!(dense < FINE_CELL && dense > FINEST_CELL, "{dense}");
+        let per_cell = 100_000.0 * dense * dense / (250.0 * 250.0);
+        assert!((per_cell - LINES_PER_CELL).abs() < 1e-9, "{per_cell}");
+        // Never finer than the finest cell, and finer the denser.
+        assert_eq!(line_cell(&PLAN, 100_000_000), FINEST_CELL);
+        assert!(line_cell(&PLAN, 200_000) <= dense);
+        // A degenerate frame still gets a usable cell.
+        let empty = Rect { x1: 0.0, ..PLAN };
+        assert!(line_cell(&empty, 1000) >= FINEST_CELL);
+    }
+
+    #[test]
+    fn a_dense_grid_finds_every_line_a_box_meets() {
+        // 4,000 short lines scattered over the plan: the fine grid returns
+        // every one a box meets (a cell size changes the time, never the
+        // answer).
+        let mut segments = Vec::new();
+        let mut s = 7u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..4000 {
+            let a = [250.0 * next(), 250.0 * next()];
+            let b = [a[0] + 4.0 * next() - 2.0, a[1] + 4.0 * next() - 2.0];
+            segments.push((a, b));
+        }
+        let cell = line_cell(&PLAN, segments.len());
+        assert!(cell < FINE_CELL);
+        let mut grid = Grid::new(&PLAN, cell);
+        for (i, &(a, b)) in segments.iter().enumerate() {
+            grid.insert_segment(i as u32, a, b);
+        }
+        for k in 0..200 {
+            let (x, y) = (240.0 * next(), 245.0 * next());
+            let b = Rect {
+                x0: x,
+                y0: y,
+                x1: x + 3.0 + (k % 7) as f64,
+                y1: y + 3.0,
+            };
+            let mut found = Vec::new();
+            grid.query(&b, |i| {
+                let (p, q) = segments[i as usize];
+                if b.meets(p, q) {
+                    found.push(i);
+                }
+                true
+            });
+            found.sort_unstable();
+            let all: Vec<u32> = (0..segments.len() as u32)
+                .filter(|&i| b.meets(segments[i as usize].0, segments[i as usize].1))
+                .collect();
+            assert_eq!(found, all, "box {k}");
+        }
+    }
+}
