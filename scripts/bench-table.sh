@@ -10,13 +10,14 @@
 #   BIG_RUNS  runs of the build at 10,000 faults or more (default 3: a run
 #             takes minutes)
 # Networks: `gen_network N 40x30 1 --profiles` (with relations).
+# NO_BUILD=1 uses the release binaries already built.
 set -euo pipefail
 sizes=${1:-"100 1000 10000"}
 runs=${2:-5}
 big_runs=${3:-3}
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cd "$repo"
-cargo build --release --quiet --bin faultline --example gen_network
+[ -n "${NO_BUILD:-}" ] || cargo build --release --quiet --bin faultline --example gen_network
 bin=$repo/target/release/faultline
 gen=$repo/target/release/examples/gen_network
 work=$(mktemp -d)
