@@ -30,9 +30,13 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a
 timed() {
   local t0 t1
   t0=$(date +%s.%N)
-  /usr/bin/time -f "%M" -o "$work/t" "$@" >/dev/null 2>&1 || true
+  if ! /usr/bin/time -f "%M" -o "$work/t" "$@" >/dev/null 2>"$work/err"; then
+    echo "bench-table: failed: $*" >&2
+    grep -m3 -E '^(error|  = note)' "$work/err" >&2 || true
+    exit 1
+  fi
   t1=$(date +%s.%N)
-  echo "$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}') $(cat "$work/t")"
+  echo "$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}') $(tail -n1 "$work/t")"
 }
 
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GB; load $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -43,7 +47,9 @@ prev_n="" prev_c="" prev_b=""
 for n in $sizes; do
   f=$work/g$n.fault
   "$gen" "$n" 40x30 1 --profiles > "$f"
-  c=$(for _ in $(seq "$runs"); do timed "$bin" check "$f" | cut -d' ' -f1; done | median)
+  : > "$work/c"
+  for _ in $(seq "$runs"); do timed "$bin" check "$f" >> "$work/c"; done
+  c=$(cut -d' ' -f1 "$work/c" | median)
   k=$runs; [ "$n" -ge 10000 ] && k=$big_runs
   : > "$work/b"
   for _ in $(seq "$k"); do timed "$bin" build -q "$f" -o "$work/out" >> "$work/b"; done

@@ -12,7 +12,7 @@ use super::layout::{Pt, Rect};
 
 /// Largest number of cells along a side: bounds the memory of a drawing at a
 /// huge scale.
-const MAX_SIDE: usize = 512;
+const MAX_SIDE: usize = 256;
 
 /// Margin in mm added around every item and query, so that rounding at a
 /// cell border never loses an item.

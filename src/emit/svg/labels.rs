@@ -70,27 +70,6 @@ const NEAR: f64 = 1.5;
 /// Cells of the fine grids (lines, labels), in mm: about a label's height.
 const FINE_CELL: f64 = 3.0;
 
-/// Finest cell of the line grid, in mm: a fifth of a label's height.
-const FINEST_CELL: f64 = 0.6;
-
-/// Section lines per cell of the line grid the cell size aims at.
-const LINES_PER_CELL: f64 = 4.0;
-
-/// The cell of the line grid: [`FINE_CELL`] in an ordinary drawing, smaller
-/// where the lines are dense (thousands of faults on one plan), so that a
-/// query reads a few lines per cell and stops at its first hits, whatever the
-/// number of faults on the fixed width of paper. Down to [`FINEST_CELL`]:
-/// finer cells than that hold more copies of each line than they save.
-fn line_cell(frame: &Rect, lines: usize) -> f64 {
-    let area = (frame.x1 - frame.x0) * (frame.y1 - frame.y0);
-    let even = (area * LINES_PER_CELL / lines.max(1) as f64).sqrt();
-    if even.is_finite() {
-        even.clamp(FINEST_CELL, FINE_CELL)
-    } else {
-        FINE_CELL
-    }
-}
-
 impl<'p> Obstacles<'p> {
     fn of(source: &Source, parts: &'p [PaperPart], frame: &Rect) -> Obstacles<'p> {
         let mut segments: Vec<(Pt, Pt)> = Vec::new();
@@ -113,7 +92,7 @@ impl<'p> Obstacles<'p> {
             }
             owners.resize(segments.len(), source.parts[pp.part].fault);
         }
-        let mut segment_grid = Grid::new(frame, line_cell(frame, segments.len()));
+        let mut segment_grid = Grid::new(frame, FINE_CELL);
         for (i, &(a, b)) in segments.iter().enumerate() {
             segment_grid.insert_segment(i as u32, a, b);
         }
@@ -435,28 +414,10 @@ mod tests {
     };
 
     #[test]
-    fn line_cells_shrink_with_the_density_of_lines_within_bounds() {
-        // An ordinary drawing (a few hundred segments) keeps label-sized cells.
-        assert_eq!(line_cell(&PLAN, 0), FINE_CELL);
-        assert_eq!(line_cell(&PLAN, 500), FINE_CELL);
-        // Thousands of faults on one plan: a few lines per cell.
-        let dense = line_cell(&PLAN, 100_000);
-        assert!(dense < FINE_CELL && dense > FINEST_CELL, "{dense}");
-        let per_cell = 100_000.0 * dense * dense / (250.0 * 250.0);
-        assert!((per_cell - LINES_PER_CELL).abs() < 1e-9, "{per_cell}");
-        // Never finer than the finest cell, and finer the denser.
-        assert_eq!(line_cell(&PLAN, 100_000_000), FINEST_CELL);
-        assert!(line_cell(&PLAN, 200_000) <= dense);
-        // A degenerate frame still gets a usable cell.
-        let empty = Rect { x1: 0.0, ..PLAN };
-        assert!(line_cell(&empty, 1000) >= FINEST_CELL);
-    }
-
-    #[test]
     fn a_dense_grid_finds_every_line_a_box_meets() {
-        // 4,000 short lines scattered over the plan: the fine grid returns
-        // every one a box meets (a cell size changes the time, never the
-        // answer).
+        // 100,000 short lines scattered over a 250 mm plan (10,000 faults
+        // on one plan): the line grid, about 20 lines a cell, returns every line
+        // a label's box meets, once.
         let mut segments = Vec::new();
         let mut s = 7u64;
         let mut next = || {
@@ -465,18 +426,16 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
-        for _ in 0..4000 {
+        for _ in 0..100_000 {
             let a = [250.0 * next(), 250.0 * next()];
-            let b = [a[0] + 4.0 * next() - 2.0, a[1] + 4.0 * next() - 2.0];
+            let b = [a[0] + 2.0 * next() - 1.0, a[1] + 2.0 * next() - 1.0];
             segments.push((a, b));
         }
-        let cell = line_cell(&PLAN, segments.len());
-        assert!(cell < FINE_CELL);
-        let mut grid = Grid::new(&PLAN, cell);
+        let mut grid = Grid::new(&PLAN, FINE_CELL);
         for (i, &(a, b)) in segments.iter().enumerate() {
             grid.insert_segment(i as u32, a, b);
         }
-        for k in 0..200 {
+        for k in 0..100 {
             let (x, y) = (240.0 * next(), 245.0 * next());
             let b = Rect {
                 x0: x,
