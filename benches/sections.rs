@@ -5,9 +5,9 @@
 //! the legend used to grow with the cube of the faults in a section; with
 //! the spatial index the drawing should grow about as n log n.
 //! `profile_svg/EL135/1000` is the case that caught it (1,000 faults across
-//! one plan: 176 s of drawing before the index); at 10,000 the lines are so
-//! dense on the fixed width of paper that the line grid's cells shrink
-//! (`emit/svg/labels.rs`, `line_cell`).
+//! one plan: 176 s of drawing before the index). At 10,000 the lines are
+//! dense on the fixed width of paper (about 20 a 3 mm cell of the line grid);
+//! smaller cells were tried and were no faster (README, Speed).
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 
