@@ -401,3 +401,61 @@ fn point_at(p: &[Pt], at: f64) -> Pt {
     }
     p[p.len() - 1]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PLAN: Rect = Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: 250.0,
+        y1: 250.0,
+    };
+
+    #[test]
+    fn a_dense_grid_finds_every_line_a_box_meets() {
+        // 100,000 short lines scattered over a 250 mm plan (10,000 faults
+        // on one plan): the line grid, about 20 lines a cell, returns every line
+        // a label's box meets, once.
+        let mut segments = Vec::new();
+        let mut s = 7u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..100_000 {
+            let a = [250.0 * next(), 250.0 * next()];
+            let b = [a[0] + 2.0 * next() - 1.0, a[1] + 2.0 * next() - 1.0];
+            segments.push((a, b));
+        }
+        let mut grid = Grid::new(&PLAN, FINE_CELL);
+        for (i, &(a, b)) in segments.iter().enumerate() {
+            grid.insert_segment(i as u32, a, b);
+        }
+        for k in 0..100 {
+            let (x, y) = (240.0 * next(), 245.0 * next());
+            let b = Rect {
+                x0: x,
+                y0: y,
+                x1: x + 3.0 + (k % 7) as f64,
+                y1: y + 3.0,
+            };
+            let mut found = Vec::new();
+            grid.query(&b, |i| {
+                let (p, q) = segments[i as usize];
+                if b.meets(p, q) {
+                    found.push(i);
+                }
+                true
+            });
+            found.sort_unstable();
+            let all: Vec<u32> = (0..segments.len() as u32)
+                .filter(|&i| b.meets(segments[i as usize].0, segments[i as usize].1))
+                .collect();
+            assert_eq!(found, all, "box {k}");
+        }
+    }
+}
