@@ -158,9 +158,11 @@ fn grown(mesh: &TriMesh, bounds: &Aabb, margin: f64) -> ([f64; 3], [f64; 3]) {
     (min, max)
 }
 
-/// Per fault: whether the interactions change its body (it is cut, or it
-/// abuts another). The others are clipped to the bounds once, before the
-/// consistency checks, which then see the body the output gets.
+/// Per fault: whether the interactions change its body (it is cut, it
+/// abuts another, or a younger fault that cuts something may move it with
+/// its hanging-wall block: see `kinematics`). The others are clipped to the
+/// bounds once, before the consistency checks, which then see the body the
+/// output gets.
 pub(super) fn touched(checked: &Checked) -> PerFault<bool> {
     let mut touched = PerFault::filled(checked.model().faults.len(), false);
     for r in &checked.plan.relations {
@@ -170,21 +172,59 @@ pub(super) fn touched(checked: &Checked) -> PerFault<bool> {
             Resolved::After { .. } => {}
         }
     }
+    let movers = movers(checked);
+    for &x in &checked.plan.order {
+        touched[x] |= movers[x].0 > 0;
+    }
     touched
 }
 
-/// Per fault: how far its parts can be moved by the cuts of younger faults
-/// (each moves a hanging wall by at most its slip, and the moves add up),
-/// plus the largest thickness.
+/// Per fault: how many younger faults that cut something (and do not abut
+/// it) may move it with their fields, and the sum of their largest slips.
+fn movers(checked: &Checked) -> PerFault<(usize, f64)> {
+    let plan = &checked.plan;
+    let n = checked.model().faults.len();
+    let norm = |s: [f64; 3]| (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+    // By rank: the largest slip of each fault that cuts something.
+    let mut slip: Vec<Option<f64>> = vec![None; n];
+    for r in &plan.relations {
+        if let Resolved::Cut {
+            younger, slip: s, ..
+        } = *r
+        {
+            let e = slip[plan.rank[younger]].get_or_insert(0.0);
+            *e = e.max(norm(s));
+        }
+    }
+    let mut out = PerFault::filled(n, (0, 0.0));
+    let mut suffix = (0usize, 0.0f64);
+    for (rx, &x) in plan.order.iter().enumerate().rev() {
+        out[x] = suffix;
+        if let Some(s) = slip[rx] {
+            suffix = (suffix.0 + 1, suffix.1 + s);
+        }
+    }
+    for r in &plan.relations {
+        if let Resolved::Abut { younger, older } = *r {
+            if let Some(s) = slip[plan.rank[younger]] {
+                let e = &mut out[older];
+                *e = (e.0.saturating_sub(1), (e.1 - s).max(0.0));
+            }
+        }
+    }
+    out
+}
+
+/// Per fault: how far its parts can be moved by the fields of younger
+/// faults (each moves a hanging wall by at most its slip, and the moves add
+/// up), plus the largest thickness.
 fn interaction_margins(checked: &Checked) -> PerFault<f64> {
     let model = checked.model();
-    let norm = |s: [f64; 3]| (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
     let thick = model.faults.iter().map(|f| f.thickness).fold(0.0, f64::max);
     let mut margins = PerFault::filled(model.faults.len(), thick);
-    for r in &checked.plan.relations {
-        if let Resolved::Cut { older, slip, .. } = *r {
-            margins[older] += norm(slip);
-        }
+    let movers = movers(checked);
+    for &x in &checked.plan.order {
+        margins[x] += movers[x].1;
     }
     margins
 }

@@ -31,6 +31,7 @@ use rayon::prelude::*;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::cut::{self, Piece, Side, Zone};
+use crate::geometry::field::{Field, Motion};
 use crate::geometry::foot::Projector;
 use crate::geometry::junction::{distances, Displacement, Junction, TracePiece};
 use crate::geometry::mesh::TriMesh;
@@ -38,12 +39,12 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, neg, norm, sub};
+use crate::geometry::vec3::{add, neg, sub};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
 use super::bodies::FaultGeometry;
-use super::kinematics::{self, EarlierCut, Keyed};
+use super::kinematics::{self, Keyed};
 use super::network::{Measurement, Seal};
 use super::seal::{self, Joint};
 
@@ -83,12 +84,37 @@ pub struct Interacted {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// A cut to apply: relation index, mode and the applied slip (projected
-/// onto the cutting fault: its block's displacement).
-struct CutJob {
+/// A cut to apply: relation index, mode and the cutting fault's field with
+/// the applied slip (projected onto the cutting fault).
+struct CutJob<'a> {
     relation: usize,
     mode: CutMode,
-    slip: [f64; 3],
+    field: Field<'a>,
+}
+
+/// Every part moved by a younger fault's field that does not cut them
+/// (`motion`: a step across it, or the drag), its junctions alike; a part
+/// with vertices on both sides of the fault (they cross without a relation)
+/// is dragged, not torn.
+fn moved_by(own: Vec<Portion>, field: &Field, motion: Motion) -> Vec<Portion> {
+    own.into_par_iter()
+        .map(|mut p| {
+            let Some(b) = p.mesh.bounding_box() else {
+                return p;
+            };
+            if !field.reaches(b, motion) {
+                return p;
+            }
+            let motion = if motion == Motion::Step && field.straddles(&p.mesh) {
+                Motion::Drag
+            } else {
+                motion
+            };
+            field.displace(&mut p.mesh, motion);
+            p.joints = seal::moved(&p.joints, field, motion);
+            p
+        })
+        .collect()
 }
 
 /// What the stage reads of each fault, in construction order.
@@ -135,13 +161,19 @@ pub fn interact(
         .par_iter()
         .map(|s| Projector::new(s.surface, s.grid))
         .collect();
-    let zone = |r: usize| Zone {
-        proj: &projectors[r],
-        half: sources[r].thickness / 2.0,
-        snap,
-    };
+    let zones: Vec<Zone> = (0..sources.len())
+        .map(|r| Zone {
+            proj: &projectors[r],
+            half: sources[r].thickness / 2.0,
+            snap,
+        })
+        .collect();
+    let zone = |r: usize| zones[r];
     // Each cut's slip, projected once onto its younger fault.
     let (slips, slip_warnings) = kinematics::block_slips(checked, &projectors);
+    // Each younger fault's field, and where each abut meets its older fault.
+    let grids: Vec<&SurfaceGrid> = sources.iter().map(|s| s.grid).collect();
+    let kin = kinematics::fields(checked, &zones, &grids, &slips, bounds);
     // One fault's parts, measurements, abut traces, warnings and errors
     // (diagnostics in
     // the order of the relations' faults in construction order: (younger,
@@ -168,49 +200,22 @@ pub fn interact(
                 mesh: TriMesh::clone(src.mesh),
                 joints: Vec::new(),
             }];
-            let by_rank = |mut v: Vec<(usize, usize)>| {
-                v.sort_unstable();
-                v
-            };
-            let abuts = by_rank(
-                plan.relations
-                    .iter()
-                    .enumerate()
-                    .filter(
-                        |(_, r)| matches!(r, Resolved::Abut { younger, .. } if *younger == src.id),
-                    )
-                    .map(|(k, r)| (rank[r.older()], k))
-                    .collect(),
-            );
-            for (o, k) in abuts {
-                // X as placed now: moved by its cuts by the faults built
-                // between X and Y, where Y meets it.
-                let earlier: Vec<EarlierCut> = by_rank(
-                    plan.relations
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, r)| r.older() == sources[o].id && rank[r.younger()] < x)
-                        .map(|(j, r)| (rank[r.younger()], j))
-                        .collect(),
-                )
-                .into_iter()
-                .filter_map(|(w, j)| {
-                    let Resolved::Cut { mode, .. } = plan.relations[j] else {
-                        return None;
-                    };
-                    Some(EarlierCut {
-                        zone: zone(w),
-                        mode,
-                        slip: slips[j]?,
-                    })
-                })
+            let mut abuts: Vec<(usize, usize)> = plan
+                .relations
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| matches!(r, Resolved::Abut { younger, .. } if *younger == src.id))
+                .map(|(k, r)| (rank[r.older()], k))
                 .collect();
-                let shift = kinematics::abut_shift(src.grid, &zone(o), &earlier, bounds);
+            abuts.sort_unstable();
+            for (o, k) in abuts {
+                // X as placed now: moved by the fields of the faults built
+                // between X and Y, where Y meets it.
                 let against = Against {
                     zone: zone(o),
                     fault: sources[o].id,
                     relation: k,
-                    shift,
+                    shift: kin.shifts[k],
                 };
                 match abut(&own, &against, src.thickness > 0.0) {
                     Ok(trimmed) => {
@@ -221,27 +226,27 @@ pub fn interact(
                     Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
                 }
             }
-            let cuts = by_rank(
-                plan.relations
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, r)| r.older() == src.id)
-                    .map(|(k, r)| (rank[r.younger()], k))
-                    .collect(),
-            );
-            for (y, k) in cuts {
+            // Every younger fault that moves X, in construction order: its
+            // cut, or its field alone.
+            for (y, cut) in kin.moves(x) {
+                let Some(mover) = &kin.movers[y] else {
+                    continue;
+                };
+                let Some(k) = cut else {
+                    own = moved_by(own, &mover.field, mover.uncut);
+                    continue;
+                };
                 let (Resolved::Cut { mode, .. }, Some(slip)) = (&plan.relations[k], slips[k])
                 else {
                     continue;
                 };
-                let mode = *mode;
                 let job = CutJob {
                     relation: k,
-                    mode,
-                    slip,
+                    mode: *mode,
+                    field: mover.field.with_slip(slip),
                 };
                 let spacing = projectors[x].margin();
-                match cut_fault(&own, src, &zone(y), sources[y].id, &job, bounds, spacing) {
+                match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
                     Ok(done) => {
                         if let Some(notched) = done.slit {
                             let w = slit_warning(model, spans, &job, notched);
@@ -387,7 +392,6 @@ struct CutDone {
 fn cut_fault(
     portions: &[Portion],
     older: &Source,
-    y: &Zone,
     yid: FaultId,
     job: &CutJob,
     bounds: Option<([f64; 3], [f64; 3])>,
@@ -395,7 +399,9 @@ fn cut_fault(
     x_spacing: f64,
 ) -> Result<CutDone, cut::CutError> {
     let closed = older.thickness > 0.0;
-    let reach = (2.0 * 2.0 * y.half).max(2.0 * norm(job.slip));
+    let field = &job.field;
+    let y = &field.zone;
+    let reach = field.reach;
     let g = older.grid;
     // X's mid-surface against Y's: the trace, whether Y divides X inside the
     // bounds (every trace point has its foot on Y proper). The distances also serve the offset measurement, at
@@ -416,7 +422,7 @@ fn cut_fault(
     let meets = trace.iter().any(|t| t.on_y);
     let apart = beyond && !meets;
     let slit = beyond && meets;
-    let slip = job.slip;
+    let slip = field.slip;
 
     let mut pieces: Vec<(&Portion, Side, Piece, Vec<Joint>)> = Vec::new();
     let mut deviation: f64 = 0.0;
@@ -430,8 +436,11 @@ fn cut_fault(
             .map(|p| {
                 let (hw_joints, fw_joints, (hw, fw)) = match job.mode {
                     CutMode::Large => {
-                        let moved = cut::translate(&p.mesh, slip);
-                        let joints = seal::translated(&p.joints, slip);
+                        // The whole part moved as Y's hanging wall, then
+                        // that side cut from it: its cut face lies on Y.
+                        let mut moved = p.mesh.clone();
+                        field.displace(&mut moved, Motion::Block);
+                        let joints = seal::moved(&p.joints, field, Motion::Block);
                         (
                             joints,
                             p.joints.clone(),
@@ -440,8 +449,8 @@ fn cut_fault(
                     }
                     CutMode::Small => {
                         let mut m = p.mesh.clone();
-                        cut::drag(&mut m, y, slip, reach, None);
-                        let joints = seal::dragged(&p.joints, y, slip, reach, None);
+                        field.displace(&mut m, Motion::Drag);
+                        let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }
                 };
@@ -471,7 +480,7 @@ fn cut_fault(
     let portions = if apart {
         portions.to_vec()
     } else if slit {
-        let dragged = dragged_along_slit(portions, y, slip, reach);
+        let dragged = moved_by(portions.to_vec(), field, Motion::Drag);
         match slit_edge(&trace, y) {
             Some(edge) => {
                 let (parts, all) = cut_out_slit(dragged, y, edge, closed, job.relation, yid)?;
@@ -571,25 +580,6 @@ fn cut_out_slit(
         .collect::<Result<_, cut::CutError>>()?;
     let all = parts.iter().all(|p| p.1);
     Ok((parts.into_iter().map(|p| p.0).collect(), all))
-}
-
-/// Not split: every part dragged, the slip tapering to zero at Y's edge
-/// over twice the reach (at least 4 |slip|), so that the taper's gradient
-/// times the slip stays below about a half and the drag cannot fold X, even
-/// where Y's curvature spreads its feet.
-fn dragged_along_slit(portions: &[Portion], y: &Zone, slip: [f64; 3], reach: f64) -> Vec<Portion> {
-    portions
-        .iter()
-        .map(|p| {
-            let mut m = p.mesh.clone();
-            cut::drag(&mut m, y, slip, reach, Some(2.0 * reach));
-            Portion {
-                sides: p.sides.clone(),
-                mesh: m,
-                joints: seal::dragged(&p.joints, y, slip, reach, Some(2.0 * reach)),
-            }
-        })
-        .collect()
 }
 
 fn cut_failed(

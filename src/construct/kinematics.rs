@@ -15,7 +15,8 @@
 
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic};
-use crate::geometry::cut::{self, Zone};
+use crate::geometry::cut::Zone;
+use crate::geometry::field::{self, End, Field, Motion};
 use crate::geometry::foot::Projector;
 use crate::geometry::junction::{distances, Bounds, Junction};
 use crate::geometry::sampled::SurfaceGrid;
@@ -183,46 +184,181 @@ fn unit_point(n: [f64; 3]) -> String {
     format!("({}, {}, {})", f(n[0]), f(n[1]), f(n[2]))
 }
 
-/// A cut of the older fault of an abut, made before the younger is built.
-pub(super) struct EarlierCut<'a> {
-    pub zone: Zone<'a>,
-    pub mode: CutMode,
-    /// The applied (projected) slip.
-    pub slip: [f64; 3],
+/// A younger fault's field as it moves the faults older than it.
+pub(super) struct Mover<'a> {
+    pub field: Field<'a>,
+    /// How it moves a fault it does not cut: as by a large cut (a step
+    /// across V) if any of its cuts is large, else as by a small one (drag).
+    pub uncut: Motion,
 }
 
-impl EarlierCut<'_> {
-    /// The share of the slip this cut moved the point of X that now lies at
-    /// `q` (on X's side of the cutting zone as X is placed).
-    fn weight(&self, q: [f64; 3]) -> f64 {
-        let d = self.zone.proj.foot(q).distance;
-        match self.mode {
-            CutMode::Large => {
-                if d > 0.0 {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            CutMode::Small => {
-                let reach = (2.0 * 2.0 * self.zone.half).max(2.0 * norm(self.slip));
-                cut::drag_weight(&self.zone, d, reach)
-            }
+/// How each younger fault moves the older ones, and where each abut's
+/// older fault was when the younger one formed.
+pub(super) struct Kinematics<'a> {
+    /// By rank: the field of each fault that cuts something.
+    pub movers: Vec<Option<Mover<'a>>>,
+    /// By relation: an abut's [`abut_shift`] (zero for the others).
+    pub shifts: Vec<[f64; 3]>,
+    /// (younger rank, older rank) -> the cut's relation.
+    cuts: std::collections::BTreeMap<(usize, usize), usize>,
+    /// (younger rank, older rank) of each abut.
+    abuts: std::collections::BTreeSet<(usize, usize)>,
+}
+
+/// What moves a fault after it formed: (rank of the younger fault, the cut
+/// relation if it cuts it).
+pub(super) type Move = (usize, Option<usize>);
+
+impl<'a> Kinematics<'a> {
+    /// The faults younger than `x` (by rank) whose fields move it, in
+    /// construction order, with the relation if it is a cut: every fault
+    /// that cuts something, except those that end at `x` (abut it).
+    pub fn moves(&self, x: usize) -> Vec<Move> {
+        (x + 1..self.movers.len())
+            .filter(|&w| self.movers[w].is_some() && !self.abuts.contains(&(w, x)))
+            .map(|w| (w, self.cuts.get(&(w, x)).copied()))
+            .collect()
+    }
+
+    /// How `w`'s field moves a part of `x` (the cut's mode if it cuts it).
+    pub fn motion(&self, checked: &Checked, w: usize, cut: Option<usize>) -> Motion {
+        match cut.map(|k| &checked.plan.relations[k]) {
+            Some(Resolved::Cut {
+                mode: CutMode::Large,
+                ..
+            }) => Motion::Step,
+            Some(Resolved::Cut { .. }) => Motion::Drag,
+            _ => self.movers[w].as_ref().map_or(Motion::Step, |m| m.uncut),
         }
     }
 }
 
-/// Where Y (sampled as `y`) meets X (`x`) as displaced by `earlier` (its
-/// cuts by the faults built between X and Y, oldest first): the
-/// displacement of X there. Found by a fixed point: Y's trace on X shifted
-/// by the displacement so far gives the place, and the place (walked back
-/// through the cuts, youngest first) the displacement. A small cut's share
-/// is its drag at the place; a slit's taper is not applied. Zero where Y
+/// The drag's reach beyond a cutting zone's faces: max(2 t, 2 |slip|).
+pub(super) fn reach(half: f64, slip: [f64; 3]) -> f64 {
+    (2.0 * 2.0 * half).max(2.0 * norm(slip))
+}
+
+/// Every fault's field and every abut's shift, in construction order (a
+/// field ends at the faults its fault abuts, as placed when it formed, and
+/// an abut's shift is the fields of the faults between its two).
+pub(super) fn fields<'a>(
+    checked: &Checked,
+    zones: &[Zone<'a>],
+    grids: &[&SurfaceGrid],
+    slips: &[Option<[f64; 3]>],
+    bounds: Option<Bounds>,
+) -> Kinematics<'a> {
+    let plan = &checked.plan;
+    let rank = &plan.rank;
+    let n = zones.len();
+    let mut cuts = std::collections::BTreeMap::new();
+    let mut abuts = std::collections::BTreeSet::new();
+    // By younger rank: (older rank, relation) of its cuts and of its abuts.
+    let mut cut_list: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+    let mut abut_list: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+    for (k, r) in plan.relations.iter().enumerate() {
+        let (y, o) = (rank[r.younger()], rank[r.older()]);
+        match r {
+            Resolved::Cut { .. } if slips[k].is_some() => {
+                cuts.insert((y, o), k);
+                cut_list[y].push((o, k));
+            }
+            Resolved::Abut { .. } => {
+                abuts.insert((y, o));
+                abut_list[y].push((o, k));
+            }
+            _ => {}
+        }
+    }
+    let mut kin = Kinematics {
+        movers: (0..n).map(|_| None).collect(),
+        shifts: vec![[0.0; 3]; plan.relations.len()],
+        cuts,
+        abuts,
+    };
+    for v in 0..n {
+        abut_list[v].sort_unstable();
+        cut_list[v].sort_unstable();
+        let mut ends = Vec::new();
+        for &(o, k) in &abut_list[v] {
+            let earlier: Vec<(&Field, Motion)> = kin
+                .moves(o)
+                .into_iter()
+                .filter(|m| m.0 < v)
+                .filter_map(|(w, c)| {
+                    let m = kin.movers[w].as_ref()?;
+                    Some((&m.field, kin.motion(checked, w, c)))
+                })
+                .collect();
+            let shift = abut_shift(grids[v], &zones[o], &earlier, bounds);
+            kin.shifts[k] = shift;
+            let keep = kept_side(grids[v], &zones[o], shift, bounds);
+            ends.push(End {
+                zone: zones[o],
+                shift,
+                keep,
+            });
+        }
+        let Some(&(_, first)) = cut_list[v].first() else {
+            continue;
+        };
+        let slip = slips[first].unwrap_or_default();
+        let large = cut_list[v].iter().any(|&(_, k)| {
+            matches!(
+                plan.relations[k],
+                Resolved::Cut {
+                    mode: CutMode::Large,
+                    ..
+                }
+            )
+        });
+        let z = zones[v];
+        let r = reach(z.half, slip);
+        let tips = field::tip_edges(grids[v], bounds);
+        let field = Field::new(z, grids[v], slip, r, 2.0 * r, tips, ends);
+        kin.movers[v] = Some(Mover {
+            field,
+            uncut: if large { Motion::Step } else { Motion::Drag },
+        });
+    }
+    kin
+}
+
+/// +1 if Y (sampled as `y`) keeps to X's hanging wall where it abuts X
+/// (moved by `shift`), -1 to its footwall: the side with more of Y's samples
+/// inside the bounds (all of them without any inside).
+fn kept_side(y: &SurfaceGrid, x: &Zone, shift: [f64; 3], bounds: Option<Bounds>) -> f64 {
+    let inside =
+        |p: [f64; 3]| bounds.is_none_or(|(lo, hi)| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]));
+    let count = |all: bool| {
+        let mut hint = (0, 0);
+        y.positions
+            .iter()
+            .filter(|&&p| all || inside(p))
+            .map(|&p| x.proj.side_hint(sub(p, shift), &mut hint).signum())
+            .sum::<f64>()
+    };
+    let mut s = count(false);
+    if s == 0.0 {
+        s = count(true);
+    }
+    if s >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// Where Y (sampled as `y`) meets X (`x`) as displaced by `earlier` (the
+/// fields of the faults built between X and Y that move it, oldest first):
+/// the displacement of X there. Found by a fixed point: Y's trace on X
+/// shifted by the displacement so far gives the place, and the place (walked
+/// back through the fields, youngest first) the displacement. Zero where Y
 /// does not meet X.
 pub(super) fn abut_shift(
     y: &SurfaceGrid,
     x: &Zone,
-    earlier: &[EarlierCut],
+    earlier: &[(&Field, Motion)],
     bounds: Option<Bounds>,
 ) -> [f64; 3] {
     let mut shift = [0.0; 3];
@@ -234,8 +370,8 @@ pub(super) fn abut_shift(
             break;
         };
         let (mut next, mut back) = ([0.0; 3], q);
-        for w in earlier.iter().rev() {
-            let moved = scale(w.slip, w.weight(back));
+        for (f, motion) in earlier.iter().rev() {
+            let moved = scale(f.slip, f.weight(back, *motion));
             next = add(next, moved);
             back = sub(back, moved);
         }

@@ -16,7 +16,8 @@ use rayon::prelude::*;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic};
 use crate::geometry::bvh::Bvh;
-use crate::geometry::cut::{self, Side, Zone};
+use crate::geometry::cut::{Side, Zone};
+use crate::geometry::field::{Field, Motion};
 use crate::geometry::foot::{Foot, Projector};
 use crate::geometry::junction::Bounds;
 use crate::geometry::mesh::TriMesh;
@@ -68,18 +69,12 @@ pub fn translated(joints: &[Joint], by: [f64; 3]) -> Vec<Joint> {
         .collect()
 }
 
-/// `joints` dragged as [`cut::drag`] drags a mesh.
-pub fn dragged(
-    joints: &[Joint],
-    zone: &Zone,
-    slip: [f64; 3],
-    reach: f64,
-    taper: Option<f64>,
-) -> Vec<Joint> {
+/// `joints` moved as [`Field::displace`] moves a mesh.
+pub fn moved(joints: &[Joint], field: &Field, motion: Motion) -> Vec<Joint> {
     joints
         .iter()
         .map(|j| Joint {
-            points: cut::drag_points(&j.points, zone, slip, reach, taper),
+            points: field.displace_points(&j.points, motion),
             ..j.clone()
         })
         .collect()

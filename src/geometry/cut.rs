@@ -44,6 +44,7 @@ impl Side {
 }
 
 /// The cutting fault: its mid-surface and half thickness.
+#[derive(Clone, Copy)]
 pub struct Zone<'a> {
     pub proj: &'a Projector<'a>,
     pub half: f64,

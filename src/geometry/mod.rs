@@ -37,6 +37,7 @@ pub mod bvh;
 pub mod clip;
 pub mod cut;
 pub mod excavation;
+pub mod field;
 pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;
