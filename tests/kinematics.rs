@@ -1,10 +1,11 @@
 //! Block kinematics and sealed junctions, on planar faults against closed
 //! forms (plane equations written here, not the build's own measures): one
 //! displacement per cutting fault, W0703 relative to the slip, W0705 for two
-//! slips of one fault, a junction that moves with the block and stays sealed,
-//! one that a later fault opens (W0706, naming the relation that seals it),
-//! an abut against a fault as its earlier cuts displaced it, and a slit cut
-//! out of the fault it ends in.
+//! slips of one fault, a junction that moves with the block and stays sealed
+//! (also where the younger fault does not cut one of the two), the slip's
+//! taper to zero at a tip line (a move that folds nothing and keeps the
+//! volume), an abut against a fault as its earlier cuts displaced it, and a
+//! slit cut out of the fault it ends in.
 
 use faultline::construct::network::Part;
 use faultline::construct::{construct, Built, ConstructOptions};
@@ -212,29 +213,148 @@ fn a_junction_in_the_hanging_wall_moves_with_the_block_and_stays_sealed() {
 }
 
 #[test]
-fn a_junction_a_later_fault_opens_is_reported_with_the_relation_that_seals_it() {
-    let b = built(&junction_model(false));
-    // `y` moved `x`'s parts north of it by (6, 0, -8), `z` stayed at
-    // x = 39..41: the junction is open by the move's 6 m across `z` (and
-    // more to the nearest point of `z` left).
-    let d = b
-        .warnings
-        .iter()
-        .find(|d| d.code == "W0706")
-        .unwrap_or_else(|| panic!("no W0706: {:#?}", b.warnings));
-    assert!(d.message.contains("`z cuts x`"), "{}", d.message);
-    // `y after z` joins them already: the help says to make it a cut.
-    assert_eq!(
-        d.help.as_deref(),
-        Some("`y after z` keeps `z` out of `y`'s block: `y cuts z;` instead would move it too")
+fn a_junction_of_a_fault_the_younger_does_not_cut_moves_with_its_block() {
+    // `z` (z = 90, over x = 20..80) is older than `x` (x = 40, vertical),
+    // which abuts it from below; `y` (z = 70, hanging wall up) cuts `x` only
+    // and slides its block 6 m east. `z` lies wholly in `y`'s hanging wall
+    // and does not cross `y`: `y`'s field moves it with the block, so `x`'s
+    // upper part (x = 45..47) still ends on `z`'s lower face z = 89, now at
+    // x = 26..86.
+    let src = format!(
+        "{MODEL}{}{}fault y {{ degree 1 x 1; thickness 2; slip (6, 0, 0); control {{ (-20, -20, 70) (-20, 120, 70); (120, -20, 70) (120, 120, 70); }} }}\nx abuts z;\ny cuts x large;\n",
+        flat("z", 90.0, 20.0, 80.0),
+        north_south("x", 40.0, -20.0, ""),
     );
-    let seal =
-        b.network.relations.iter().find(|r| {
-            b.network.fault_name(r.younger) == "z" && b.network.fault_name(r.older) == "x"
-        });
-    let seal = seal.and_then(|r| r.seal.clone()).unwrap();
-    assert!(seal.gap >= 4.0, "{seal:?}");
-    assert!(seal.at[1] >= 51.0, "the open end is north of y: {seal:?}");
+    let b = built(&src);
+    let tol = b.network.info.tolerance;
+    let z = part(&b, "z");
+    let (lo, hi) = range(z, 0);
+    assert!(
+        (lo - 26.0).abs() < 1e-6 && (hi - 86.0).abs() < 1e-6,
+        "z at x = {lo}..{hi}"
+    );
+    let up = part(&b, "x[y:hw]");
+    let (lo, hi) = range(up, 0);
+    assert!(
+        (lo - 45.0).abs() < 1e-6 && (hi - 47.0).abs() < 1e-6,
+        "x at {lo}..{hi}"
+    );
+    // Its top is z's lower face: every vertex there is on the plane z = 89
+    // and inside z's moved outline.
+    let top: Vec<&[f64; 3]> = up.mesh.positions.iter().filter(|q| q[2] > 88.5).collect();
+    assert!(top.len() >= 4);
+    for q in top {
+        assert!(
+            (q[2] - 89.0).abs() <= tol && q[0] > 26.0 && q[0] < 86.0,
+            "{q:?}"
+        );
+    }
+    let seal = b
+        .network
+        .relations
+        .iter()
+        .find(|r| b.network.fault_name(r.younger) == "x" && b.network.fault_name(r.older) == "z")
+        .and_then(|r| r.seal.clone())
+        .expect("x abuts z is sealed");
+    assert!(seal.gap <= tol, "{seal:?}");
+    assert!(!codes(&b).contains(&"W0706"), "{:#?}", b.warnings);
+}
+
+/// `y` (y = 50, hanging wall north, 4 m down) ends inside the bounds at
+/// x = 60 and cuts `a` (z = 80, x < 40: all of it within `y`); `z` (z = 30,
+/// north of y = 60) is older than `y` and not cut by it.
+fn tapered_model() -> String {
+    format!(
+        "{MODEL}{}fault z {{ degree 1 x 1; thickness 2; control {{ (-20, 60, 30) (-20, 120, 30); (120, 60, 30) (120, 120, 30); }} }}\nfault y {{ degree 1 x 1; thickness 2; slip (0, 0, -4); control {{ (-20, 50, -20) (-20, 50, 120); (60, 50, -20) (60, 50, 120); }} }}\ny cuts a large;\ny after z;\n",
+        flat("a", 80.0, -20.0, 40.0),
+    )
+}
+
+/// The closed form of the taper: `y`'s slip share at x, a quintic
+/// smoothstep over the 16 m band (2 x max(2 t, 2 |slip|)) inside its tip
+/// line x = 60.
+fn tau(x: f64) -> f64 {
+    let e = ((60.0 - x) / 16.0).clamp(0.0, 1.0);
+    e * e * e * (e * (e * 6.0 - 15.0) + 10.0)
+}
+
+#[test]
+fn the_slip_tapers_to_zero_at_the_younger_faults_tip_line() {
+    // `z` moves by the whole slip (z = 25..27) west of x = 44, not at all
+    // from y's tip line x = 60 east, and by slip * tau(x) in between: every
+    // vertex of its upper face is on z = 31 - 4 tau(x).
+    let b = built(&tapered_model());
+    let z = part(&b, "z");
+    let mut upper = 0;
+    // (The bounds' clip adds vertices on the box's faces between moved
+    // ones: those are left out.)
+    let clipped = |q: &[f64; 3]| q[1] > 100.0 - 1e-6 || q[0] < 1e-6 || q[0] > 100.0 - 1e-6;
+    for q in z.mesh.positions.iter().filter(|q| !clipped(q)) {
+        if q[0] <= 44.0 {
+            assert!(
+                q[2] >= 25.0 - 1e-9 && q[2] <= 27.0 + 1e-9,
+                "interior point not moved by the slip: {q:?}"
+            );
+        } else if q[0] >= 60.0 {
+            assert!(
+                q[2] >= 29.0 - 1e-9 && q[2] <= 31.0 + 1e-9,
+                "point past the tip moved: {q:?}"
+            );
+        }
+        if q[1] > 60.0 + 1e-6 && q[2] > 30.0 - 4.0 * tau(q[0]) {
+            upper += 1;
+            let want = 31.0 - 4.0 * tau(q[0]);
+            assert!((q[2] - want).abs() < 1e-6, "{q:?}: want z = {want}");
+        }
+    }
+    assert!(upper >= 20, "{upper} upper vertices");
+    // The part `y` cuts moved by the whole slip: `a` is all within y's interior.
+    let moved = part(&b, "a[y:hw]");
+    let (lo, hi) = range(moved, 2);
+    assert!(
+        (lo - 75.0).abs() < 1e-6 && (hi - 77.0).abs() < 1e-6,
+        "{lo} {hi}"
+    );
+}
+
+#[test]
+fn a_tapered_move_folds_nothing_and_keeps_the_volume() {
+    // The field moves `z` down by slip * tau(x): a shear along y's plane
+    // (the slip is vertical, the taper varies along x), volume-preserving:
+    // z stays one closed part of its volume 100 x 40 x 2.
+    let b = built(&tapered_model());
+    let z = part(&b, "z");
+    assert!(
+        z.mesh.topology_welded().is_closed_manifold(),
+        "z is not closed"
+    );
+    let v = z.mesh.volume();
+    assert!((v - 8000.0).abs() < 1e-6 * 8000.0, "volume {v}");
+    // Nothing folded: every triangle of the upper and lower faces (inside
+    // the rims) still faces out, within 60 degrees of up or down.
+    let mut faces = 0;
+    for t in 0..z.mesh.triangles.len() as u32 {
+        let c = z.mesh.corners(t);
+        if !c.iter().all(|q| {
+            q[1] > 60.0 + 1e-6 && q[1] < 100.0 - 1e-6 && q[0] > 1e-6 && q[0] < 100.0 - 1e-6
+        }) {
+            continue;
+        }
+        faces += 1;
+        let e1 = [c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]];
+        let e2 = [c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]];
+        let n = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let m = [0, 1, 2].map(|k| (c[0][k] + c[1][k] + c[2][k]) / 3.0);
+        let up = m[2] > 30.0 - 4.0 * tau(m[0]);
+        let nz = if up { n[2] } else { -n[2] };
+        assert!(nz > 0.5 * len, "a folded triangle at {c:?}");
+    }
+    assert!(faces >= 20, "{faces} face triangles");
 }
 
 #[test]

@@ -447,16 +447,18 @@ impl<'a> Field<'a> {
         m.positions
     }
 
-    /// Whether `mesh` has vertices clearly on both sides of V (a step would
-    /// tear it across V where the field reaches).
+    /// Whether `mesh` crosses V where the field reaches (a step would tear
+    /// it): vertices on both sides near V (within its drag's edge and two
+    /// sample spacings) where the taper is not zero.
     pub fn straddles(&self, mesh: &TriMesh) -> bool {
         let proj = self.zone.proj;
+        let near = self.zone.half + self.reach + 2.0 * proj.margin();
         let mut hint = (0, 0);
         let (mut above, mut below) = (false, false);
         let mut last: Option<([f64; 3], f64)> = None;
         for &p in &mesh.positions {
             let d = match last {
-                Some((q, dq)) if dq.abs() > 2.0 * dist(p, q) + proj.margin() => dq,
+                Some((q, dq)) if dq.abs() > 2.0 * dist(p, q) + near => dq,
                 _ => {
                     let d = proj.side_hint(p, &mut hint);
                     last = Some((p, d));
@@ -464,8 +466,13 @@ impl<'a> Field<'a> {
                 }
             };
             let err = proj.hint_error(d) + proj.margin();
-            above |= d > err;
-            below |= d < -err;
+            if d.abs() > near || d.abs() <= err || (d > 0.0 && above) || (d < 0.0 && below) {
+                continue;
+            }
+            if self.weight(p, Motion::Block) > 0.0 {
+                above |= d > 0.0;
+                below |= d < 0.0;
+            }
             if above && below {
                 return true;
             }
