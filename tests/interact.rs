@@ -100,12 +100,12 @@ fn figure_4_splits_both_older_faults_into_named_sides() {
     assert_eq!(
         names,
         [
-            "x_large[y_large:fw]",
-            "x_large[y_large:hw]",
             "x_small[y_small:fw]",
             "x_small[y_small:hw]",
-            "y_large",
-            "y_small"
+            "y_small",
+            "x_large[y_large:fw]",
+            "x_large[y_large:hw]",
+            "y_large"
         ]
     );
     assert!(b.warnings.is_empty(), "{:#?}", b.warnings);
@@ -143,9 +143,16 @@ fn cut_parts_end_on_the_younger_faults_faces_and_never_enter_its_zone() {
     }
     // The build's own number (the same Projector placed the border); the
     // emitted borders are measured independently in tests/measure.rs.
-    for r in &b.network.relations {
-        let m = r.measured().unwrap();
-        assert!(m.on_surface_deviation <= 1e-3, "{r:?}");
+    // (`x_large after y_small` is not a cut.)
+    let cuts: Vec<_> = b
+        .network
+        .relations
+        .iter()
+        .filter_map(|r| r.measured())
+        .collect();
+    assert_eq!(cuts.len(), 2);
+    for m in cuts {
+        assert!(m.on_surface_deviation <= 1e-3, "{m:?}");
     }
 }
 

@@ -261,26 +261,28 @@ fn a_junction_of_a_fault_the_younger_does_not_cut_moves_with_its_block() {
 }
 
 /// `y` (y = 50, hanging wall north, 4 m down) ends inside the bounds at
-/// x = 60 and cuts `a` (z = 80, x < 40: all of it within `y`); `z` (z = 30,
+/// x = 60 and cuts `a` (z = 80, x < 20: all of it past the taper); `z` (z = 30,
 /// north of y = 60) is older than `y` and not cut by it.
 fn tapered_model() -> String {
     format!(
         "{MODEL}{}fault z {{ degree 1 x 1; thickness 2; control {{ (-20, 60, 30) (-20, 120, 30); (120, 60, 30) (120, 120, 30); }} }}\nfault y {{ degree 1 x 1; thickness 2; slip (0, 0, -4); control {{ (-20, 50, -20) (-20, 50, 120); (60, 50, -20) (60, 50, 120); }} }}\ny cuts a large;\ny after z;\n",
-        flat("a", 80.0, -20.0, 40.0),
+        flat("a", 80.0, -20.0, 20.0),
     )
 }
 
 /// The closed form of the taper: `y`'s slip share at x, a quintic
-/// smoothstep over the 16 m band (2 x max(2 t, 2 |slip|)) inside its tip
-/// line x = 60.
+/// smoothstep over the band inside its tip line x = 60: a quarter of `y`'s
+/// size (140 m, its height), more than 2 x max(2 t, 2 |slip|) = 16 m.
+const BAND: f64 = 35.0;
+
 fn tau(x: f64) -> f64 {
-    let e = ((60.0 - x) / 16.0).clamp(0.0, 1.0);
+    let e = ((60.0 - x) / BAND).clamp(0.0, 1.0);
     e * e * e * (e * (e * 6.0 - 15.0) + 10.0)
 }
 
 #[test]
 fn the_slip_tapers_to_zero_at_the_younger_faults_tip_line() {
-    // `z` moves by the whole slip (z = 25..27) west of x = 44, not at all
+    // `z` moves by the whole slip (z = 25..27) west of x = 25, not at all
     // from y's tip line x = 60 east, and by slip * tau(x) in between: every
     // vertex of its upper face is on z = 31 - 4 tau(x).
     let b = built(&tapered_model());
@@ -290,7 +292,7 @@ fn the_slip_tapers_to_zero_at_the_younger_faults_tip_line() {
     // ones: those are left out.)
     let clipped = |q: &[f64; 3]| q[1] > 100.0 - 1e-6 || q[0] < 1e-6 || q[0] > 100.0 - 1e-6;
     for q in z.mesh.positions.iter().filter(|q| !clipped(q)) {
-        if q[0] <= 44.0 {
+        if q[0] <= 60.0 - BAND {
             assert!(
                 q[2] >= 25.0 - 1e-9 && q[2] <= 27.0 + 1e-9,
                 "interior point not moved by the slip: {q:?}"

@@ -30,6 +30,12 @@ use crate::model::{CutMode, FaultId};
 /// on purpose is off by far more.
 pub const SLIP_NORMAL_SHARE: f64 = 0.02;
 
+/// The taper's band along a fault is at least this share of the fault's
+/// size (and twice the drag's reach, so at least 4 |slip|): a coarse mesh
+/// (a part's triangles are as long as its sample spacing) sees the slip
+/// vary gently enough across each triangle not to fold its rims.
+pub const BAND_SHARE: f64 = 0.25;
+
 /// Diagnostics keyed for the stage's order: (younger's rank, abut 0 / cut 1,
 /// older's rank).
 pub(super) type Keyed = ((usize, u8, usize), Diagnostic);
@@ -315,7 +321,8 @@ pub(super) fn fields<'a>(
         let z = zones[v];
         let r = reach(z.half, slip);
         let tips = field::tip_edges(grids[v], bounds);
-        let field = Field::new(z, grids[v], slip, r, 2.0 * r, tips, ends);
+        let mut field = Field::new(z, grids[v], slip, r, 2.0 * r, tips, ends);
+        field.band = field.band.max(BAND_SHARE * field.size());
         kin.movers[v] = Some(Mover {
             field,
             uncut: if large { Motion::Step } else { Motion::Drag },

@@ -173,6 +173,12 @@ impl<'a> Field<'a> {
         }
     }
 
+    /// V's largest extent across its mean normal (from its samples).
+    pub fn size(&self) -> f64 {
+        let e = &self.extent;
+        (e.hi[0] - e.lo[0]).max(e.hi[1] - e.lo[1]).max(0.0)
+    }
+
     /// The same field with another slip.
     pub fn with_slip(&self, slip: [f64; 3]) -> Field<'a> {
         Field {
@@ -447,18 +453,16 @@ impl<'a> Field<'a> {
         m.positions
     }
 
-    /// Whether `mesh` crosses V where the field reaches (a step would tear
-    /// it): vertices on both sides near V (within its drag's edge and two
-    /// sample spacings) where the taper is not zero.
+    /// Whether `mesh` has vertices clearly on both sides of V (its
+    /// continuation past its edges included): a step would tear it.
     pub fn straddles(&self, mesh: &TriMesh) -> bool {
         let proj = self.zone.proj;
-        let near = self.zone.half + self.reach + 2.0 * proj.margin();
         let mut hint = (0, 0);
         let (mut above, mut below) = (false, false);
         let mut last: Option<([f64; 3], f64)> = None;
         for &p in &mesh.positions {
             let d = match last {
-                Some((q, dq)) if dq.abs() > 2.0 * dist(p, q) + near => dq,
+                Some((q, dq)) if dq.abs() > 2.0 * dist(p, q) + proj.margin() => dq,
                 _ => {
                     let d = proj.side_hint(p, &mut hint);
                     last = Some((p, d));
@@ -466,13 +470,8 @@ impl<'a> Field<'a> {
                 }
             };
             let err = proj.hint_error(d) + proj.margin();
-            if d.abs() > near || d.abs() <= err || (d > 0.0 && above) || (d < 0.0 && below) {
-                continue;
-            }
-            if self.weight(p, Motion::Block) > 0.0 {
-                above |= d > 0.0;
-                below |= d < 0.0;
-            }
+            above |= d > err;
+            below |= d < -err;
             if above && below {
                 return true;
             }
