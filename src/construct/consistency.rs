@@ -9,7 +9,8 @@
 //!   or a cut removed.
 //! - W0702: `cuts` or `abuts` between faults whose bodies do not meet inside
 //!   the bounds: the gap and where.
-//! - W0703: a cut's slip has a component normal to the cutting fault.
+//! - W0703 (a slip off the cutting fault) is judged by the interactions,
+//!   against the normal that projects the slip (`kinematics.rs`).
 //! - W0704 (no geometry: [`crate::check::small_cuts_with_large_slip`]) is
 //!   sorted in with these.
 //!
@@ -45,27 +46,18 @@
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 
-use nalgebra::{Matrix3, SymmetricEigen};
 use rayon::prelude::*;
 
 use super::bodies::FaultGeometry;
 use super::failure::{all_or_errors, AtFault, Failed};
 use crate::check::Checked;
-use crate::check::Resolved;
 use crate::diag::{self, codes, point, round, Diagnostic};
 use crate::geometry::aabb::Aabb as Box3;
 use crate::geometry::bvh::Bvh;
 use crate::geometry::clip;
 use crate::geometry::intersect::first_contact_deferring;
 use crate::geometry::mesh::TriMesh;
-use crate::geometry::vec3::{cross, dot, sub};
 use crate::model::{Aabb, FaultId, Model, PerFault, RelationKind, SourceMap};
-
-/// Triangles whose oriented normal makes more than this cosine with the
-/// contact's principal direction count toward the mean normal (about 37
-/// degrees): the two sheets do, the strips that close the body (square to
-/// the sheets) do not.
-const SHEET_COSINE: f64 = 0.8;
 
 /// W0702 reports the gap to within the model tolerance or this fraction of
 /// it, whichever is larger (a gap of 80 m to within 4 m): enough to say how
@@ -278,7 +270,6 @@ fn check_bodies<'m>(
         }
         let cx = Cx {
             model,
-            plan: &checked.plan,
             spans,
             faults: &live,
             rank: &rank,
@@ -319,7 +310,6 @@ fn check_bodies<'m>(
 /// What every check reads.
 struct Cx<'a> {
     model: &'a Model,
-    plan: &'a crate::check::Plan,
     spans: &'a SourceMap,
     /// By index in construction order: the faults the current group reads.
     faults: &'a [Option<Fault<'a>>],
@@ -427,7 +417,7 @@ impl Cx<'_> {
         &self.model.faults[id.index()].name
     }
 
-    /// W0702 and W0703 for one `cuts` or `abuts` relation.
+    /// W0702 for one `cuts` or `abuts` relation.
     fn related(&self, k: usize) -> Vec<Diagnostic> {
         let r = &self.model.relations[k];
         let (iy, io) = (self.rank[r.younger.index()], self.rank[r.older.index()]);
@@ -436,43 +426,11 @@ impl Cx<'_> {
             // W0602 already says the fault is outside the bounds.
             return Vec::new();
         }
-        let slip = self.plan.relations[k]
-            .slip()
-            .filter(|s| s.iter().any(|&c| c != 0.0));
         let mut out = Vec::new();
-        let met = self.contact(y, o).is_some();
-        if !met {
+        if self.contact(y, o).is_none() {
             out.push(self.gap(k, y, o));
         }
-        if let Some(slip) = slip {
-            let near = if met {
-                self.near_contact(y, o)
-            } else {
-                Vec::new()
-            };
-            let normal = mean_normal(y, near.iter().copied())
-                .or_else(|| mean_normal(y, 0..y.mesh.triangles.len() as u32));
-            if let Some(n) = normal {
-                out.extend(self.slip_warning(k, slip, n, met && !near.is_empty()));
-            }
-        }
         out
-    }
-
-    /// The triangles of `y` next to where it meets `o`: those in a leaf of
-    /// `y`'s tree whose box overlaps that of a leaf of `o` holding more than
-    /// caps (the caps in the faces of the bounds are left out on both sides:
-    /// a cap's box spans a whole cut, far from the contact). Sorted, each once.
-    fn near_contact(&self, y: &Fault, o: &Fault) -> Vec<u32> {
-        let mut tris = Vec::new();
-        y.bvh.overlapping_leaves(&o.bvh, |ly, lo| {
-            if lo.iter().any(|&j| !o.caps[j as usize]) {
-                tris.extend(ly.iter().copied().filter(|&i| !y.caps[i as usize]));
-            }
-        });
-        tris.sort_unstable();
-        tris.dedup();
-        tris
     }
 
     /// W0702: the relation's faults do not meet.
@@ -502,58 +460,6 @@ impl Cx<'_> {
         .with_help(format!(
             "extend `{ny}` (or `{no}`) so that they meet, or write `{ny} after {no};` if they do not interact"
         ))
-    }
-
-    /// W0703: the slip's component along the cutting fault's mean normal.
-    fn slip_warning(&self, k: usize, slip: P, n: P, met: bool) -> Option<Diagnostic> {
-        let r = &self.model.relations[k];
-        let along = dot(slip, n);
-        if along.abs() <= self.model.frame.tolerance {
-            return None;
-        }
-        let projected = [0, 1, 2].map(|c| slip[c] - along * n[c]);
-        let (ny, no) = (self.fault_name(r.younger), self.fault_name(r.older));
-        let u = self.units();
-        let over = if met {
-            format!("where it meets `{no}`")
-        } else {
-            "over its whole surface".to_string()
-        };
-        let mut d = Diagnostic::warning(
-            codes::SLIP_OFF_FAULT,
-            format!("the slip of `{ny} cuts {no}` is not in the plane of `{ny}`"),
-        )
-        .primary(
-            self.spans.relations[k],
-            format!("{} {u} of the slip is normal to `{ny}`", round(along)),
-        );
-        let explicit = matches!(
-            self.plan.relations[k],
-            Resolved::Cut {
-                slip_given: true,
-                ..
-            }
-        );
-        if !explicit {
-            d = d.secondary(
-                self.spans.faults[r.younger.index()],
-                format!("the slip is `{ny}`'s"),
-            );
-        }
-        Some(
-            d.with_note(format!(
-                "slip {} has a component of {} {u} along the mean normal {} of `{ny}` {over}; \
-                 in the fault's plane it is {}",
-                point(slip),
-                round(along),
-                unit_point(n),
-                point(projected)
-            ))
-            .with_help(format!(
-                "the cut moves `{no}` by the projected slip; give a slip along `{ny}`, e.g. `slip {}`",
-                point(projected)
-            )),
-        )
     }
 }
 
@@ -599,50 +505,6 @@ pub(super) fn crossing_warning(
     }
 }
 
-/// The mean unit normal of `tris` of `mesh`, oriented per docs/language.md (z >= 0;
-/// vertical: east, then north). The triangles' normals are first oriented
-/// along their principal direction (so a nearly vertical fault's normals do
-/// not cancel), only those of the sheets count ([`SHEET_COSINE`]), and caps
-/// lying in a face of the bounds are left out. `None` if nothing counts.
-fn mean_normal(f: &Fault, tris: impl Iterator<Item = u32> + Clone) -> Option<P> {
-    let normals = || {
-        tris.clone().filter_map(|t| {
-            if f.caps[t as usize] {
-                return None;
-            }
-            let c = f.mesh.corners(t);
-            let n = cross(sub(c[1], c[0]), sub(c[2], c[0]));
-            (dot(n, n) > 0.0).then_some(n)
-        })
-    };
-    // Principal direction of the area-weighted normal tensor.
-    let mut m = Matrix3::<f64>::zeros();
-    for n in normals() {
-        let len = dot(n, n).sqrt();
-        for i in 0..3 {
-            for j in 0..3 {
-                m[(i, j)] += n[i] * n[j] / len;
-            }
-        }
-    }
-    if m.iter().all(|&x| x == 0.0) {
-        return None;
-    }
-    let eig = SymmetricEigen::new(m);
-    let k = eig.eigenvalues.imax();
-    let e = [0, 1, 2].map(|i| eig.eigenvectors[(i, k)]);
-    let mut sum = [0.0; 3];
-    for n in normals() {
-        let c = dot(n, e) / dot(n, n).sqrt();
-        if c.abs() >= SHEET_COSINE {
-            let s = c.signum();
-            sum = [0, 1, 2].map(|i| sum[i] + s * n[i]);
-        }
-    }
-    let len = dot(sum, sum).sqrt();
-    (len > 0.0).then(|| orient(sum.map(|x| x / len)))
-}
-
 /// A triangle lying in a face of the bounds (a clip cap).
 fn on_bounds_face(c: &[P; 3], b: &Aabb) -> bool {
     (0..3).any(|k| {
@@ -650,36 +512,4 @@ fn on_bounds_face(c: &[P; 3], b: &Aabb) -> bool {
             .iter()
             .any(|&f| c.iter().all(|p| p[k] == f))
     })
-}
-
-/// The language's orientation (docs/language.md) of a fault normal: non-negative z; for a vertical
-/// fault (|z| within rounding of 0), east, then north.
-fn orient(n: P) -> P {
-    const VERTICAL: f64 = 1e-9;
-    let flip = if n[2].abs() > VERTICAL {
-        n[2] < 0.0
-    } else if n[0].abs() > VERTICAL {
-        n[0] < 0.0
-    } else {
-        n[1] < 0.0
-    };
-    if flip {
-        n.map(|x| -x)
-    } else {
-        n
-    }
-}
-
-/// A unit vector for a message: four decimals.
-fn unit_point(n: P) -> String {
-    let f = |x: f64| {
-        let s = format!("{:.4}", x);
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" {
-            "0".to_string()
-        } else {
-            s.to_string()
-        }
-    };
-    format!("({}, {}, {})", f(n[0]), f(n[1]), f(n[2]))
 }

@@ -92,12 +92,7 @@ pub fn construct_timed(
     let (consistency, interacted) =
         side_by_side(checked, options, &geometry, &surfaces, &meshes, timings);
     let interacted = interacted?;
-    // W0703 is judged by the interactions, against the normal that projects
-    // the slip (construct::kinematics); the bodies' check still makes one.
-    let mut consistency = consistency?;
-    consistency
-        .warnings
-        .retain(|d| d.code != crate::diag::codes::SLIP_OFF_FAULT);
+    let consistency = consistency?;
     let mut parts = interacted.parts;
     // A body the interactions leave as it is goes to the output as it is
     // (clipped to the bounds above).
