@@ -507,9 +507,27 @@ fn cut_fault(
     let (offset, expected) = if slit || apart {
         (None, None)
     } else {
-        let moved = match mode {
-            CutMode::Large => Displacement::Rigid { slip },
-            CutMode::Small => Displacement::Drag { slip, reach },
+        // X's samples as the field moved them, and the field's share of
+        // the slip where X's hanging wall is measured (the median over that
+        // trace: less than 1 near Y's tip lines).
+        let motion = match mode {
+            CutMode::Large => Motion::Block,
+            CutMode::Small => Motion::Drag,
+        };
+        let mut shares: Vec<f64> = junction
+            .level_trace((g.nu, g.nv), &g.positions, &d, measured_at)
+            .iter()
+            .filter(|t| t.on_y)
+            .map(|t| {
+                let mid = [0, 1, 2].map(|k| (t.segment[0][k] + t.segment[1][k]) / 2.0);
+                field.weight(mid, Motion::Block)
+            })
+            .collect();
+        shares.sort_by(f64::total_cmp);
+        let moved = Displacement::Moved {
+            slip,
+            share: shares.get(shares.len() / 2).copied().unwrap_or(1.0),
+            positions: field.displace_points(&g.positions, motion),
         };
         junction.offset(g, &d, moved, measured_at)
     };

@@ -22,12 +22,19 @@ pub struct Junction<'a> {
 }
 
 /// How the hanging-wall side of the older surface is moved by a cut.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub enum Displacement {
     /// Moved rigidly by the slip (a large cut).
     Rigid { slip: [f64; 3] },
     /// Dragged across the zone, reaching `reach` beyond its faces (a small cut).
     Drag { slip: [f64; 3], reach: f64 },
+    /// Moved to `positions` (one per sample) by a field whose slip is
+    /// `slip` times `share` where X meets the zone (a taper).
+    Moved {
+        slip: [f64; 3],
+        share: f64,
+        positions: Vec<[f64; 3]>,
+    },
 }
 
 /// A segment of a trace on Y, inside the bounds.
@@ -144,6 +151,11 @@ impl Junction<'_> {
     ) -> (Option<f64>, Option<f64>) {
         let y = self.y;
         let (slip, positions) = match moved {
+            Displacement::Moved {
+                slip,
+                share,
+                positions,
+            } => (scale(slip, share), positions),
             Displacement::Rigid { slip } => (
                 slip,
                 g.positions
