@@ -7,7 +7,7 @@
 //! wall and the part on its footwall, both ending on Y's faces, the
 //! hanging-wall one displaced by the slip projected onto Y:
 //!
-//! - `large`: the hanging-wall part is X moved rigidly by the slip, then cut;
+//! - `large`: the hanging-wall part is X moved as Y's block, then cut;
 //!   X is built past the bounds by the sum of the slips of its cuts (the
 //!   bounds clip comes after this stage), so no gap opens at the model's edge.
 //! - `small`: X is dragged across Y's zone ([`cut::drag`]), the drag
@@ -16,12 +16,16 @@
 //!   continuation), X is not split: it is dragged with the slip tapering to
 //!   zero at Y's edge, Y's zone is cut out of it where Y exists (a notch,
 //!   [`notch::cut_out`]), and a warning says so (large falls back to small).
-//! - The slip is the cutting fault's, projected once onto its mean normal
-//!   (`kinematics`), so every fault it cuts moves with one block; every face
-//!   a cut or abut makes keeps its border points with its part (`seal`).
+//! - The slip is the cutting fault's, projected once onto its mean normal,
+//!   and applied as one field tapering to zero at its tip lines
+//!   (`kinematics`, `geometry::field`): every older fault it does not cut
+//!   moves with the block too, so junctions between older faults stay
+//!   sealed; every face a cut or abut makes keeps its border points with its
+//!   part (`seal`).
 //!
-//! Each fault's parts depend only on its own relations (the other fault of
-//! each is read through its mid-surface), so the faults are built in
+//! Each fault's parts depend only on its own relations and the fields of the
+//! younger faults (every other fault is read through its mid-surface), so
+//! the faults are built in
 //! parallel, and the parts of one in parallel within a cut; each result
 //! depends only on its inputs, so the bytes are the same for any thread
 //! count.

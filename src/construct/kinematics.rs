@@ -1,16 +1,17 @@
 //! Block kinematics: the slip of a cut belongs to the cutting fault.
 //!
-//! A younger fault Y moves its hanging-wall block once: every relation
-//! `Y cuts X` applies Y's slip projected onto Y's own area-weighted mean
-//! normal (the normal that orients Y's hanging wall), so that every part of
-//! every fault Y cuts moves by the same vector (`large`) or the same drag
-//! field (`small`), and a junction between two of them inside Y's hanging
-//! wall moves with the block. Two relations of one Y with different slips
-//! would move two faults of one block apart: W0705 says so. W0703 judges
-//! the slip against the same normal, relative to the slip.
+//! A younger fault V that cuts something moves its hanging-wall block once,
+//! with one displacement field ([`fields`], `geometry::field`): V's slip
+//! projected onto V's own area-weighted mean normal, times the taper to V's
+//! tip lines and to the faults V abuts. The field applies, in construction
+//! order, to every part of every older fault (cut by V or not, except those
+//! V abuts), so a junction between two of them inside V's hanging wall moves
+//! with the block. Two relations of one V with different slips would move two
+//! faults of one block apart: W0705 says so. W0703 judges the slip against
+//! the same normal, relative to the slip.
 //!
 //! `Y abuts X` trims Y at X as X is placed when Y is built: X moved by the
-//! cuts of the faults between them in construction order, taken where Y
+//! fields of the faults between them in construction order, taken where Y
 //! meets X ([`abut_shift`]).
 
 use crate::check::{Checked, Resolved};
