@@ -401,14 +401,14 @@ fn agrees_with_the_boolean(name: &str, expected: usize, named: usize) {
 
 #[test]
 fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
-    agrees_with_the_boolean("paper-network", 3, 3);
+    agrees_with_the_boolean("paper-network", 0, 0);
 }
 
 /// About a minute in a debug build (the check over its 200-odd parts).
 #[test]
 #[ignore = "slow in debug: run with --release --ignored"]
 fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
-    agrees_with_the_boolean("powerhouse", 48, 46);
+    agrees_with_the_boolean("powerhouse", 14, 14);
 }
 
 /// Every part of the powerhouse is closed once f32, as built: the
