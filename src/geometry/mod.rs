@@ -38,6 +38,7 @@ pub mod clip;
 pub mod cut;
 pub mod excavation;
 pub mod extend;
+pub mod field;
 pub mod fit;
 pub mod foot;
 pub(crate) mod halfspace;
