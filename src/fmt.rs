@@ -395,6 +395,16 @@ impl Writer<'_> {
             FaultPropKind::Fit(f) => self.simple("fit", s, |w| w.pair(f)),
             FaultPropKind::Sigma(n) => self.simple("sigma", s, |w| w.number(n)),
             FaultPropKind::Select(n) => self.simple("select", s, |w| w.string(n)),
+            FaultPropKind::Extent(e) => self.simple("extent", s, |w| match &e.kind {
+                ExtentKind::Full => w.tok("full", e.kind_span),
+                ExtentKind::Hull(margin) => {
+                    w.tok("hull", e.kind_span);
+                    if let Some(m) = margin {
+                        w.raw(" ");
+                        w.number(m);
+                    }
+                }
+            }),
         }
     }
 

@@ -346,6 +346,20 @@ fn data_statements_misplaced_or_out_of_range_are_errors() {
             "fault F { points { (0, 0, 0) w 20 (1, 0, 0) (0, 1, 0) } }".to_string(),
             codes::DATA_VALUE,
         ),
+        (format!("fault F {{ {pts} extent hull 0; }}"), codes::DATA_VALUE),
+        (format!("fault F {{ {pts} extent hull -50; }}"), codes::DATA_VALUE),
+        (
+            format!("fault F {{ {pts} extent hull; extent full; }}"),
+            codes::DUPLICATE_PROPERTY,
+        ),
+        (
+            "fault F { control { (0,0,0) (1,0,0); (0,1,0) (1,1,1); } extent hull; }".to_string(),
+            codes::MISPLACED_PROPERTY,
+        ),
+        (
+            "model { bounds (0,0,-10) to (10,10,0); } fault F { trace { (0, 0) (5, 5) } dip 60 dipdir 90 to -5; extent full; }".to_string(),
+            codes::MISPLACED_PROPERTY,
+        ),
     ];
     for (source, code) in cases {
         let (_, diags) = faultline::check(&source);
@@ -355,7 +369,7 @@ fn data_statements_misplaced_or_out_of_range_are_errors() {
 
 #[test]
 fn fmt_of_data_statements_is_canonical_and_idempotent() {
-    let source = "fault F{points{(0,0,0)(10,0,1) w 2\n(0,10,2)}fit 4x4;sigma 0.5;}\nfault G { tsurf \"a b.ts\" ; select \"X\"; }\n";
+    let source = "fault F{points{(0,0,0)(10,0,1) w 2\n(0,10,2)}fit 4x4;sigma 0.5;extent  hull   500 ;}\nfault G { tsurf \"a b.ts\" ; select \"X\"; extent full/* c */; }\n";
     let format = |s: &str| faultline::fmt::format(&faultline::syntax::parse(s).expect("parses"), s);
     let once = format(source);
     let twice = format(&once);
@@ -366,11 +380,57 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
         ),
         "{once}"
     );
-    assert!(once.contains("    fit 4 x 4;\n    sigma 0.5;\n"), "{once}");
     assert!(
-        once.contains("    tsurf \"a b.ts\";\n    select \"X\";\n"),
+        once.contains("    fit 4 x 4;\n    sigma 0.5;\n    extent hull 500;\n"),
         "{once}"
     );
+    assert!(
+        once.contains("    tsurf \"a b.ts\";\n    select \"X\";\n    extent full /* c */;\n"),
+        "{once}"
+    );
+}
+
+/// `extent hull` ends a fitted fault near the outline of its data, and the
+/// margin used goes with the fit; `extent full` (the default) keeps the
+/// rectangle.
+#[test]
+fn extent_hull_trims_a_fitted_fault_to_its_data() {
+    // Picks of the plane z = 0.1 x - 0.05 y over a triangle: the rectangle
+    // around them has a corner 1 km from the nearest pick.
+    let mut pts = String::new();
+    for i in 0..=10 {
+        for j in 0..=(10 - i) {
+            let (x, y) = (100.0 * i as f64, 100.0 * j as f64);
+            pts.push_str(&format!("({x}, {y}, {}) ", 0.1 * x - 0.05 * y));
+        }
+    }
+    let corner = |extent: &str| {
+        let source = format!("fault F {{ points {{ {pts} }} fit 6 x 6; sigma 0.1; {extent} }}");
+        let (checked, diags) = faultline::check(&source);
+        assert!(!faultline::diag::has_errors(&diags), "{diags:#?}");
+        let c = checked.expect("checked");
+        let fit = &c.inputs.fits[0];
+        // How far the surface's rim reaches beyond the triangle x + y <= 1000.
+        let beyond = surface_samples(&c, 20)
+            .iter()
+            .map(|p| p[0] + p[1] - 1000.0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        (fit.margin, beyond)
+    };
+    let (margin, beyond) = corner("");
+    assert_eq!(margin, None);
+    assert!(beyond > 900.0, "the full rectangle reaches {beyond} beyond");
+    let (margin, beyond) = corner("extent full;");
+    assert_eq!((margin, beyond > 900.0), (None, true));
+    let (margin, beyond) = corner("extent hull 50;");
+    assert_eq!(margin, Some(50.0));
+    // The hull's rim: 50 m out along the hypotenuse's normal is 71 m in
+    // x + y; a little more where the surface's square end meets it.
+    assert!(beyond < 150.0, "the hull's rim reaches {beyond} beyond");
+    // One sample spacing by default: 66 points over 500,000 m^2.
+    let (margin, _) = corner("extent hull;");
+    let m = margin.expect("a hull margin");
+    assert!((80.0..95.0).contains(&m), "{m}");
 }
 
 /// The public-data example (kept out of `examples/*.fault`, which every

@@ -3,7 +3,7 @@
 //! fitted surface must lie much closer to the *true* surface than sigma
 //! wherever there are data, and not depend on the order of the points.
 
-use faultline::geometry::fit::{closest, fit, FitError, FitOptions, Fitted, Sample};
+use faultline::geometry::fit::{closest, fit, Extent, FitError, FitOptions, Fitted, Sample};
 use faultline::geometry::vec3::dist;
 
 /// A fixed LCG with Box-Muller normals: the same noise on every run.
@@ -260,4 +260,122 @@ fn a_heavier_point_pulls_the_surface_toward_it() {
         gap(&heavy),
         gap(&light)
     );
+}
+
+/// 1,500 noisy picks of a plane dipping 40 degrees, spread over a disc
+/// 1,000 m in radius on it (a fault whose data have a round outline), with
+/// the disc's centre and the plane's unit vectors along strike and up dip.
+fn disc(seed: u64) -> (Vec<Sample>, [f64; 3], [[f64; 3]; 2]) {
+    let (c, s) = (40f64.to_radians().cos(), 40f64.to_radians().sin());
+    let strike = [0.0, 1.0, 0.0];
+    let up = [-c, 0.0, s];
+    let centre = [500_000.0, 4_100_000.0, -2000.0];
+    let mut rng = Rng(seed);
+    let mut out = Vec::new();
+    while out.len() < 1500 {
+        let (a, b) = (2.0 * rng.uniform() - 1.0, 2.0 * rng.uniform() - 1.0);
+        if a * a + b * b > 1.0 {
+            continue;
+        }
+        let mut p = [0.0; 3];
+        for k in 0..3 {
+            p[k] = centre[k] + 1000.0 * (a * strike[k] + b * up[k]) + 2.0 * rng.normal();
+        }
+        out.push(Sample::at(p));
+    }
+    (out, centre, [strike, up])
+}
+
+/// The surface's rim: its points along the four edges of the parameter
+/// square, each as its distance from `centre` within the plane.
+fn rim_radii(f: &Fitted, centre: [f64; 3], axes: [[f64; 3]; 2]) -> Vec<f64> {
+    let n = 64;
+    let mut out = Vec::new();
+    for k in 0..=n {
+        let t = k as f64 / n as f64;
+        for (u, v) in [(t, 0.0), (t, 1.0), (0.0, t), (1.0, t)] {
+            let p = f.surface.point(u, v);
+            let d: Vec<f64> = axes
+                .iter()
+                .map(|a| (0..3).map(|i| (p[i] - centre[i]) * a[i]).sum::<f64>())
+                .collect();
+            out.push(d[0].hypot(d[1]));
+        }
+    }
+    out
+}
+
+#[test]
+fn extent_hull_ends_the_surface_at_the_grown_outline_of_its_data() {
+    let (samples, centre, axes) = disc(21);
+    let margin = 100.0;
+    let hull = FitOptions {
+        sigma: 2.0,
+        extent: Extent::Hull {
+            margin: Some(margin),
+        },
+        ..FitOptions::default()
+    };
+    let full = FitOptions {
+        extent: Extent::Full,
+        ..hull
+    };
+    let (h, f) = (fit(&samples, &hull).unwrap(), fit(&samples, &full).unwrap());
+    assert_eq!(h.margin, Some(margin));
+    assert_eq!(f.margin, None);
+    // The full rectangle's corners lie ~1,414 m out; the hull's rim stays
+    // within the disc grown by the margin (its square ends reach the margin
+    // beyond the disc's last point, its corners a little more).
+    let (hr, fr) = (rim_radii(&h, centre, axes), rim_radii(&f, centre, axes));
+    let widest = |r: &[f64]| r.iter().copied().fold(0.0, f64::max);
+    assert!(widest(&fr) > 1350.0, "full: {}", widest(&fr));
+    assert!(
+        widest(&hr) < 1000.0 + 1.6 * margin,
+        "hull rim reaches {} m from the centre",
+        widest(&hr)
+    );
+    // The rim goes round the data: no rim point falls inside the disc.
+    let nearest = hr.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(nearest > 1000.0 - 20.0, "hull rim passes {nearest} m from the centre");
+    // And the surface still honours the data: residuals of the noise, the
+    // plane recovered, no fold.
+    assert!(h.residuals.rms < 1.3 * 2.0, "{:?}", h.residuals);
+    assert!(!h.folds);
+    let normal = [axes[0][1] * axes[1][2] - axes[0][2] * axes[1][1], axes[0][2] * axes[1][0] - axes[0][0] * axes[1][2], axes[0][0] * axes[1][1] - axes[0][1] * axes[1][0]];
+    for k in 0..=10 {
+        for l in 0..=10 {
+            let p = h.surface.point(0.1 + 0.08 * k as f64, 0.1 + 0.08 * l as f64);
+            let off: f64 = (0..3).map(|i| (p[i] - centre[i]) * normal[i]).sum();
+            assert!(off.abs() < 2.0, "{p:?} is {off} m off the plane");
+        }
+    }
+}
+
+#[test]
+fn extent_hull_is_independent_of_the_points_order_and_checks_its_margin() {
+    let (samples, _, _) = disc(5);
+    let mut shuffled = samples.clone();
+    shuffled.reverse();
+    let options = FitOptions {
+        sigma: 2.0,
+        size: Some((10, 10)),
+        extent: Extent::Hull { margin: None },
+        ..FitOptions::default()
+    };
+    let (a, b) = (fit(&samples, &options).unwrap(), fit(&shuffled, &options).unwrap());
+    assert_eq!(a.surface, b.surface);
+    assert_eq!(a.margin.map(f64::to_bits), b.margin.map(f64::to_bits));
+    // One mean sample spacing: 1,500 points over pi km^2, about 45 m.
+    let m = a.margin.unwrap();
+    assert!((40.0..50.0).contains(&m), "{m}");
+    for bad in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        let o = FitOptions {
+            extent: Extent::Hull { margin: Some(bad) },
+            ..options
+        };
+        assert!(
+            matches!(fit(&samples, &o), Err(FitError::BadMargin { .. })),
+            "{bad}"
+        );
+    }
 }

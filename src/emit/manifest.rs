@@ -98,6 +98,15 @@ struct FitEntry {
     net: (usize, usize),
     degree: (usize, usize),
     sigma: Option<f64>,
+    /// `full` (the whole parameter rectangle) or `hull` (the data's outline
+    /// grown by `margin`).
+    #[serde(default)]
+    extent: String,
+    #[serde(default)]
+    margin: Option<f64>,
+    /// `plane` or `depth`: how the points got their first parameters.
+    #[serde(default)]
+    parameters: String,
     smoothing: f64,
     rms: f64,
     largest: f64,
@@ -349,6 +358,9 @@ fn fit_entry(f: &FitReport, r: &Rounder) -> FitEntry {
         net: f.net,
         degree: f.degree,
         sigma: f.sigma.map(|s| r.round(s)),
+        extent: if f.margin.is_some() { "hull" } else { "full" }.to_string(),
+        margin: f.margin.map(|m| r.round(m)),
+        parameters: f.parameters.to_string(),
         // A ratio, not a length: six significant digits.
         smoothing: format!("{:.5e}", f.smoothing)
             .parse()

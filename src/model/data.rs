@@ -8,7 +8,7 @@
 use super::lower::Cx;
 use super::{Grid, Net};
 use crate::diag::{codes, Diagnostic, Span};
-use crate::geometry::fit::{self, FitError, FitOptions, Sample, MAX_NET_SIDE};
+use crate::geometry::fit::{self, Extent, FitError, FitOptions, Sample, MAX_NET_SIDE};
 use crate::input::{self, DataError, PointSet};
 use crate::syntax::ast::{self, DataBody, DataFormat};
 
@@ -62,6 +62,12 @@ pub struct FitReport {
     pub degree: (usize, usize),
     /// The pick uncertainty fitted to (`None` for strokes, interpolated).
     pub sigma: Option<f64>,
+    /// `extent hull`'s margin around the data's outline, as used (the
+    /// default is one sample spacing); `None`: the whole parameter rectangle.
+    pub margin: Option<f64>,
+    /// The first parameters: `plane` (projected onto the best-fit plane) or
+    /// `depth` (along strike and by elevation, where the plane's folded).
+    pub parameters: &'static str,
     pub smoothing: f64,
     pub rms: f64,
     pub largest: f64,
@@ -77,6 +83,7 @@ pub(super) struct FitProps<'a> {
     pub fit: Option<&'a ast::Pair>,
     pub sigma: Option<&'a ast::Number>,
     pub select: Option<&'a ast::StrLit>,
+    pub extent: Option<&'a ast::Extent>,
     pub degree: Option<&'a ast::Pair>,
     /// The top of the model's bounds (where a map trace lies).
     pub top: Option<f64>,
@@ -110,12 +117,16 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     };
     let sigma = p.sigma.map_or(Some(DEFAULT_SIGMA), |n| sigma(cx, n));
     let size = p.fit.and_then(|pair| net_size(cx, pair));
+    let extent = extent(cx, p.extent);
     let degree = p.degree.map(|d| (degree(cx, &d.u), degree(cx, &d.v)));
     let Some((samples, origin, object)) = samples(cx, p) else {
         return failed();
     };
-    let (Some(sigma), Some(degree)) = (sigma, degree.unwrap_or((Some(3), Some(3))).zip_both())
-    else {
+    let (Some(sigma), Some(degree), Some(extent)) = (
+        sigma,
+        degree.unwrap_or((Some(3), Some(3))).zip_both(),
+        extent,
+    ) else {
         return failed();
     };
     if p.fit.is_some() && size.is_none() {
@@ -126,6 +137,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         degree,
         sigma,
         up: [0.0, 0.0, 1.0],
+        extent,
     };
     let fitted = match fit::fit(&samples, &options) {
         Ok(f) => f,
@@ -155,7 +167,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         cx.push(
             Diagnostic::warning(codes::FIT_FOLDS, format!("the surface fitted to fault `{fault}` folds over"))
                 .primary(p.data.keyword, "fitted from these data")
-                .with_note("the data overhang their best-fit plane (a listric or overturned fault); the projection onto that plane cannot parameterise them")
+                .with_note("the data overhang their best-fit plane and the vertical (an overturned fault, or one that wraps round along strike): neither the projection onto that plane nor strike and elevation parameterise them")
                 .with_help("split the fault, or give a `control` net"),
         );
     }
@@ -183,6 +195,8 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         net: fitted.size,
         degree: fitted.degree,
         sigma: Some(sigma),
+        margin: fitted.margin,
+        parameters: fitted.parameters.name(),
         smoothing: fitted.smoothing,
         rms: fitted.residuals.rms,
         largest: fitted.residuals.largest,
@@ -222,6 +236,30 @@ fn sigma(cx: &mut Cx, n: &ast::Number) -> Option<f64> {
         Diagnostic::error(codes::DATA_VALUE, "sigma must be positive")
             .primary(n.span, format!("`{}` is not > 0", n.text))
             .with_help("sigma is the pick uncertainty in model units, e.g. `sigma 5;` for 5 m"),
+    );
+    None
+}
+
+/// `extent`: the whole rectangle by default; `extent hull` with a margin
+/// `> 0` in model units, or one sample spacing. `None` after an error.
+fn extent(cx: &mut Cx, e: Option<&ast::Extent>) -> Option<Extent> {
+    let Some(e) = e else {
+        return Some(Extent::Full);
+    };
+    let margin = match &e.kind {
+        ast::ExtentKind::Full => return Some(Extent::Full),
+        ast::ExtentKind::Hull(None) => return Some(Extent::Hull { margin: None }),
+        ast::ExtentKind::Hull(Some(n)) => n,
+    };
+    let v = cx.number(margin);
+    if v > 0.0 && v <= super::MAX_COORDINATE {
+        return Some(Extent::Hull { margin: Some(v) });
+    }
+    cx.push(
+        Diagnostic::error(codes::DATA_VALUE, "the hull margin must be positive")
+            .primary(margin.span, format!("`{}` is not > 0", margin.text))
+            .with_note("the margin is how far the fault runs on beyond the outline of its data, in model units")
+            .with_help("e.g. `extent hull 500;`, or `extent hull;` for one sample spacing"),
     );
     None
 }
@@ -397,8 +435,8 @@ fn fit_error(e: &FitError, data: &ast::Data, origin: &Origin) -> Diagnostic {
         ),
         FitError::TooManyPoints { .. } => (codes::DATA_TOO_LARGE, "thin the data"),
         FitError::NonFinite { .. } => (codes::DATA_NOT_FINITE, "coordinates must be finite"),
-        FitError::BadWeight { .. } | FitError::BadSigma { .. } => {
-            (codes::DATA_VALUE, "weights are 0.1 to 10, sigma > 0")
+        FitError::BadWeight { .. } | FitError::BadSigma { .. } | FitError::BadMargin { .. } => {
+            (codes::DATA_VALUE, "weights are 0.1 to 10, sigma and margins > 0")
         }
         FitError::Collinear => (
             codes::DATA_COLLINEAR,

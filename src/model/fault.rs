@@ -28,6 +28,7 @@ struct Props<'a> {
     fit: Option<&'a ast::Pair>,
     sigma: Option<&'a ast::Number>,
     select: Option<&'a ast::StrLit>,
+    extent: Option<&'a ast::Extent>,
 }
 
 /// Lowers a fault block. Invalid values are reported and defaulted.
@@ -83,6 +84,7 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Fit(_) => "fit",
             K::Sigma(_) => "sigma",
             K::Select(_) => "select",
+            K::Extent(_) => "extent",
         };
         if !cx.first_time(&mut seen, key, prop.span) {
             continue;
@@ -102,6 +104,7 @@ fn collect<'a>(cx: &mut Cx, block: &'a ast::FaultBlock) -> Props<'a> {
             K::Fit(f) => p.fit = Some(f),
             K::Sigma(n) => p.sigma = Some(n),
             K::Select(s) => p.select = Some(s),
+            K::Extent(e) => p.extent = Some(e),
         }
     }
     p
@@ -254,18 +257,20 @@ fn fitted(
         fit: p.fit,
         sigma: p.sigma,
         select: p.select,
+        extent: p.extent,
         degree: p.degree,
         top,
     };
     super::data::fitted(cx, &block.name.name, &props)
 }
 
-/// `fit`, `sigma` and `select` only shape a fit to data.
+/// `fit`, `sigma`, `select` and `extent` only shape a fit to data.
 fn fit_props_without_data(cx: &mut Cx, p: &Props) {
     let spans = [
         p.fit.map(|x| (x.span, "fit")),
         p.sigma.map(|x| (x.span, "sigma")),
         p.select.map(|x| (x.span, "select")),
+        p.extent.map(|x| (x.keyword, "extent")),
     ];
     for (span, key) in spans.into_iter().flatten() {
         cx.push(

@@ -65,6 +65,13 @@ pub(super) fn traced(cx: &mut Cx, p: &FitProps, trace: &ast::Trace) -> (Net, (us
         kw,
         "there is no file to select from",
     );
+    refuse(
+        cx,
+        "extent",
+        p.extent.map(|e| e.keyword),
+        kw,
+        "a trace ends at its first and last vertex",
+    );
     let dip = angle(
         cx,
         &trace.dip,
@@ -203,6 +210,13 @@ pub(super) fn sketched(
         kw,
         "there is no file to select from",
     );
+    refuse(
+        cx,
+        "extent",
+        p.extent.map(|e| e.keyword),
+        kw,
+        "the surface is sampled over the strokes' own extent",
+    );
     let size = match p.fit {
         Some(pair) => net_size(cx, pair),
         None => Some(DEFAULT_STROKE_GRID),
@@ -246,6 +260,8 @@ pub(super) fn sketched(
         net: (rows, cols),
         degree,
         sigma: None,
+        margin: None,
+        parameters: "plane",
         smoothing: 0.0,
         rms,
         largest,

@@ -174,6 +174,28 @@ pub enum FaultPropKind {
     Sigma(Number),
     /// `select "F31";`: which fault or object of a data file.
     Select(StrLit),
+    /// `extent hull 500;`, `extent hull;` or `extent full;`: where a fitted
+    /// fault ends.
+    Extent(Extent),
+}
+
+/// `extent ...;` of a fitted fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Extent {
+    /// The `extent` keyword.
+    pub keyword: Span,
+    pub kind: ExtentKind,
+    /// `hull` or `full`.
+    pub kind_span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExtentKind {
+    /// The data's outline grown by a margin in model units (`None`: one
+    /// sample spacing).
+    Hull(Option<Number>),
+    /// The whole parameter rectangle of the fit.
+    Full,
 }
 
 /// Which reader a data file goes through.

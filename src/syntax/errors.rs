@@ -29,6 +29,7 @@ const FAULT_PROPS: &[&str] = &[
     "select",
     "trace",
     "strokes",
+    "extent",
 ];
 const MODEL_PROPS: &[&str] = &[
     "units",

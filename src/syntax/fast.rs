@@ -366,6 +366,7 @@ impl<'s> Reader<'s> {
             "points" => FaultPropKind::Data(self.data(DataFormat::Points, kw_span)?.0),
             "sticks" => FaultPropKind::Data(self.data(DataFormat::Sticks, kw_span)?.0),
             "tsurf" => FaultPropKind::Data(self.data(DataFormat::Tsurf, kw_span)?.0),
+            "extent" => FaultPropKind::Extent(self.extent(kw_span)?),
             _ => return None,
         };
         Some(FaultProp {
@@ -384,6 +385,23 @@ impl<'s> Reader<'s> {
         let p = self.pair()?;
         self.punct(b';')?;
         Some(p)
+    }
+
+    /// `hull NUMBER?;` or `full;`, after `extent`.
+    fn extent(&mut self, keyword: Span) -> F<Extent> {
+        let (kind, kind_span) = self.word()?;
+        let kind = match kind {
+            "full" => ExtentKind::Full,
+            "hull" if self.at(b';')? => ExtentKind::Hull(None),
+            "hull" => ExtentKind::Hull(Some(self.number()?)),
+            _ => return None,
+        };
+        self.punct(b';')?;
+        Some(Extent {
+            keyword,
+            kind,
+            kind_span,
+        })
     }
 
     fn number_stmt(&mut self) -> F<Number> {
@@ -529,6 +547,10 @@ mod tests {
             "fault f { points \"p.csv\"; points { } } g abuts f;\n\n",
             "fault f { through { (1,2,3) /* c */ (4,5,6) // d\n ; (1,2,3)w1/**/; } }",
             "fault f { wx } fault g { through { (1,2,3) wx; } } fault h { through { (1,2,3) w; } }",
+            "fault f { tsurf \"t\"; extent hull 500; extent hull; extent full; extent hull -1; }",
+            "fault f { extent hull /* c */ 2e3 ; extent full\n; } g abuts f;",
+            "fault f { extent hull500; } fault g { extent fullx; } fault h { extent; }",
+            "fault f { extent hull 1 2; } fault g { extent full 3; } fault h { extent hull x; }",
         ] {
             same(src, "tricky");
         }

@@ -330,6 +330,7 @@ impl Cx {
             Rule::select_stmt => {
                 FaultPropKind::Select(self.string(take(&mut it, Rule::string, span)?))
             }
+            Rule::extent_stmt => FaultPropKind::Extent(self.extent(it, span)?),
             _ => {
                 return Err(Bug {
                     span,
@@ -669,6 +670,33 @@ impl Cx {
         let span = self.span(&p);
         let [u, v] = self.numbers::<2>(p)?;
         Ok(Pair_ { u, v, span })
+    }
+
+    /// `extent hull NUMBER?;` or `extent full;`, after the keyword.
+    fn extent(&self, mut it: Pairs<'_, Rule>, at: Span) -> R<Extent> {
+        let keyword = self.span(&take(&mut it, Rule::kw_extent, at)?);
+        let kind = it.find(|c| matches!(c.as_rule(), Rule::extent_hull | Rule::kw_full));
+        let kind = kind.ok_or(Bug {
+            span: at,
+            what: "an extent without hull or full",
+        })?;
+        if kind.as_rule() == Rule::kw_full {
+            return Ok(Extent {
+                keyword,
+                kind: ExtentKind::Full,
+                kind_span: self.span(&kind),
+            });
+        }
+        let mut inner = kind.into_inner();
+        let kind_span = self.span(&take(&mut inner, Rule::kw_hull, at)?);
+        let margin = inner
+            .find(|c| c.as_rule() == Rule::number)
+            .map(|n| self.number(n));
+        Ok(Extent {
+            keyword,
+            kind: ExtentKind::Hull(margin),
+            kind_span,
+        })
     }
 
     fn number(&self, p: Pair<'_, Rule>) -> Number {

@@ -15,6 +15,7 @@
 //! 4. Each point's parameter moves to its closest point on the fitted surface
 //!    (Newton), and the net is fitted again; a few rounds.
 
+pub mod outline;
 pub mod sweep;
 mod system;
 
@@ -22,16 +23,17 @@ use nalgebra::{Matrix3, SymmetricEigen};
 
 use super::nurbs::{clamped_uniform_knots, NurbsError, Surface};
 use super::vec3::{cross, dot, scale, sub, unit};
+use outline::Outline;
 use system::{rows, weighted_residual, System};
 
 /// Smallest and largest per-point weight (the NURBS paper's range).
 pub const WEIGHT_RANGE: (f64, f64) = (0.1, 10.0);
 
 /// Most control points along one direction of a fitted net, and in all:
-/// enough for a 55 km fault at a few hundred metres, small enough that the
-/// smoothing search stays well under a second.
-pub const MAX_NET_SIDE: usize = 96;
-pub const MAX_NET_POINTS: usize = 4096;
+/// enough for a 55 km fault at a control point per 500 m sample, small
+/// enough that the smoothing search stays around a second.
+pub const MAX_NET_SIDE: usize = 192;
+pub const MAX_NET_POINTS: usize = 8192;
 
 /// Most data points one fit takes (a dense TSurf of a large fault has ~1e5).
 pub const MAX_POINTS: usize = 2_000_000;
@@ -73,6 +75,19 @@ pub struct FitOptions {
     pub sigma: f64,
     /// The fault's "up": v runs up dip, u along strike.
     pub up: [f64; 3],
+    /// Where the surface ends.
+    pub extent: Extent,
+}
+
+/// Where a fitted surface ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Extent {
+    /// The whole rectangle around the data's projections onto the fit's
+    /// plane (its corners may lie far from any data).
+    Full,
+    /// The data's convex hull in the plane grown by `margin` model units
+    /// (`None`: one mean sample spacing); see [`outline`].
+    Hull { margin: Option<f64> },
 }
 
 impl Default for FitOptions {
@@ -82,6 +97,7 @@ impl Default for FitOptions {
             degree: (3, 3),
             sigma: 1.0,
             up: [0.0, 0.0, 1.0],
+            extent: Extent::Full,
         }
     }
 }
@@ -109,6 +125,10 @@ pub struct Fitted {
     pub folds: bool,
     /// Final parameters of each point, in the caller's order.
     pub params: Vec<[f64; 2]>,
+    /// The margin around the data's hull (`None`: [`Extent::Full`]).
+    pub margin: Option<f64>,
+    /// The parameterisation the surface was fitted on.
+    pub parameters: Parameters,
 }
 
 /// Why points cannot be fitted.
@@ -131,6 +151,10 @@ pub enum FitError {
     BadSigma {
         index: usize,
         sigma: f64,
+    },
+    /// An `extent hull` margin not > 0 and finite.
+    BadMargin {
+        margin: f64,
     },
     /// Every point on one line (or all the same point).
     Collinear,
@@ -164,6 +188,9 @@ impl std::fmt::Display for FitError {
             FitError::BadSigma { index, sigma } => {
                 write!(f, "point {index} has sigma {sigma}, not > 0")
             }
+            FitError::BadMargin { margin } => {
+                write!(f, "a hull margin of {margin}, not > 0")
+            }
             FitError::Collinear => f.write_str("the points lie on a line"),
             FitError::NetTooLarge { size } => write!(
                 f,
@@ -176,6 +203,47 @@ impl std::fmt::Display for FitError {
     }
 }
 
+/// How the points were given their first parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parameters {
+    /// Projected onto the best-fit plane: along strike and up dip.
+    Plane,
+    /// Along strike and by elevation: the fallback for a fault that
+    /// overhangs its best-fit plane (a listric fault, or one whose dip
+    /// changes along strike) but not the vertical, where the plane's
+    /// projection folds.
+    Depth,
+}
+
+impl Parameters {
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameters::Plane => "plane",
+            Parameters::Depth => "depth",
+        }
+    }
+}
+
+/// A plane whose normal is within this cosine of the vertical is too flat
+/// for the depth parameterisation (elevation hardly varies over it).
+const DEPTH_FLATTEST: f64 = 0.9;
+
+/// The points of one fit, in canonical order, relative to their centroid.
+struct Data<'a> {
+    rel: &'a [[f64; 3]],
+    omega: &'a [f64],
+}
+
+/// A fit on one parameterisation, before it is moved back to world
+/// coordinates.
+struct Attempt {
+    net: Vec<[f64; 3]>,
+    smoothing: f64,
+    params: Vec<[f64; 2]>,
+    residuals: Residuals,
+    folds: bool,
+}
+
 /// Fits a B-spline surface to `samples` (see the module docs).
 pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError> {
     validate(samples, options)?;
@@ -186,10 +254,20 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
     let centroid = centroid(&sorted);
     let rel: Vec<[f64; 3]> = sorted.iter().map(|s| sub(s.point, centroid)).collect();
     let frame = PlaneFrame::new(&rel, options.up)?;
-    let (mut params, extent) = frame.project(&rel);
+    let ab = frame.coords(&rel);
+    let outline = Outline::of(&ab).ok_or(FitError::Collinear)?;
+    let area = outline.area();
+    let margin = match options.extent {
+        Extent::Full => None,
+        Extent::Hull { margin } => Some(margin.unwrap_or_else(|| spacing(area, rel.len()))),
+    };
+    let extent = match margin {
+        None => rectangle(&ab).1,
+        Some(m) => outline.extent(m),
+    };
     let size = match options.size {
         Some(s) => s,
-        None => default_size(extent, rel.len(), options.degree),
+        None => default_size(extent, area, rel.len(), options.degree),
     };
     if size.0 > MAX_NET_SIDE || size.1 > MAX_NET_SIDE || size.0 * size.1 > MAX_NET_POINTS {
         return Err(FitError::NetTooLarge { size });
@@ -205,39 +283,28 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         .iter()
         .map(|s| s.weight / s.sigma.unwrap_or(options.sigma).powi(2))
         .collect();
-    let knots = [
-        clamped_uniform_knots(size.0, degree.0),
-        clamped_uniform_knots(size.1, degree.1),
-    ];
-    let mut net = Vec::new();
-    let mut smoothing = 0.0;
-    for round in 0..=CORRECTIONS {
-        let basis = rows(&params, degree, [&knots[0], &knots[1]]);
-        let sys = System::new(size, degree, [&knots[0], &knots[1]], &basis, &rel, &omega);
-        // FITPACK's rule: s = n, the expected chi-square of n residuals of
-        // the given sigma (its spread is +- sqrt(2 n)).
-        let target = rel.len() as f64;
-        let residual =
-            |ctrl: &[[f64; 3]]| weighted_residual(size.1, degree, ctrl, &basis, &rel, &omega);
-        // The smoothing is searched on the first parameters and again on
-        // the final ones; the rounds between keep it (it barely moves while
-        // the parameters settle, and each search is some thirty solves).
-        if round == 0 || round == CORRECTIONS {
-            let (mu, ctrl) = choose_smoothing(&sys, target, residual)?;
-            smoothing = mu;
-            net = ctrl;
-        } else {
-            net = sys
-                .solve(smoothing * sys.penalty_scale())
-                .ok_or(FitError::Singular)?;
-        }
-        if round < CORRECTIONS {
-            let surface = relative_surface(size, degree, &net)?;
-            correct(&surface, &rel, &mut params);
+    let data = Data {
+        rel: &rel,
+        omega: &omega,
+    };
+    let mut chosen = attempt(&data, start(&ab, margin)?, size, degree, frame.normal)?;
+    let mut parameters = Parameters::Plane;
+    if chosen.folds && frame.normal[2].abs() < DEPTH_FLATTEST {
+        let depth: Vec<[f64; 2]> = rel.iter().map(|p| [dot(*p, frame.u), p[2]]).collect();
+        let across = unit(cross(frame.u, [0.0, 0.0, 1.0])).ok_or(FitError::Collinear)?;
+        let second = attempt(&data, start(&depth, margin)?, size, degree, across)?;
+        if !second.folds {
+            chosen = second;
+            parameters = Parameters::Depth;
         }
     }
-    let surface = relative_surface(size, degree, &net)?;
-    let (residuals, folds) = assess(&surface, &rel, &params, frame.normal);
+    let Attempt {
+        net,
+        smoothing,
+        params,
+        residuals,
+        folds,
+    } = chosen;
     let world: Vec<[f64; 3]> = net.iter().map(|p| super::vec3::add(*p, centroid)).collect();
     let surface = Surface::clamped_uniform(
         degree.0,
@@ -263,6 +330,72 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         },
         folds,
         params: caller_params,
+        margin,
+        parameters,
+    })
+}
+
+/// First parameters from coordinates in a plane: over their rectangle, or
+/// over their hull grown by `margin`.
+fn start(coords: &[[f64; 2]], margin: Option<f64>) -> Result<Vec<[f64; 2]>, FitError> {
+    Ok(match margin {
+        None => rectangle(coords).0,
+        Some(m) => Outline::of(coords)
+            .ok_or(FitError::Collinear)?
+            .params(coords, m),
+    })
+}
+
+/// The fit from first parameters `params`: the net, then rounds of
+/// parameter correction; folds judged against `normal`.
+fn attempt(
+    data: &Data,
+    mut params: Vec<[f64; 2]>,
+    size: (usize, usize),
+    degree: (usize, usize),
+    normal: [f64; 3],
+) -> Result<Attempt, FitError> {
+    let (rel, omega) = (data.rel, data.omega);
+    let knots = [
+        clamped_uniform_knots(size.0, degree.0),
+        clamped_uniform_knots(size.1, degree.1),
+    ];
+    let mut net = Vec::new();
+    let mut smoothing: f64 = 0.0;
+    for round in 0..=CORRECTIONS {
+        let basis = rows(&params, degree, [&knots[0], &knots[1]]);
+        let sys = System::new(size, degree, [&knots[0], &knots[1]], &basis, rel, omega);
+        // FITPACK's rule: s = n, the expected chi-square of n residuals of
+        // the given sigma (its spread is +- sqrt(2 n)).
+        let target = rel.len() as f64;
+        let residual =
+            |ctrl: &[[f64; 3]]| weighted_residual(size.1, degree, ctrl, &basis, rel, omega);
+        // The smoothing is searched on the first parameters and again on
+        // the final ones, near the first; the rounds between keep it (it
+        // barely moves while the parameters settle).
+        if round == 0 || round == CORRECTIONS {
+            let around = (round > 0 && smoothing > 0.0).then(|| smoothing.log10());
+            let (mu, ctrl) = choose_smoothing(&sys, target, residual, around)?;
+            smoothing = mu;
+            net = ctrl;
+        } else {
+            net = sys
+                .solve(smoothing * sys.penalty_scale())
+                .ok_or(FitError::Singular)?;
+        }
+        if round < CORRECTIONS {
+            let surface = relative_surface(size, degree, &net)?;
+            correct(&surface, rel, &mut params);
+        }
+    }
+    let surface = relative_surface(size, degree, &net)?;
+    let (residuals, folds) = assess(&surface, rel, &params, normal);
+    Ok(Attempt {
+        net,
+        smoothing,
+        params,
+        residuals,
+        folds,
     })
 }
 
@@ -291,6 +424,14 @@ fn validate(samples: &[Sample], options: &FitOptions) -> Result<(), FitError> {
         let sigma = s.sigma.unwrap_or(options.sigma);
         if !(sigma > 0.0 && sigma.is_finite()) {
             return Err(FitError::BadSigma { index, sigma });
+        }
+    }
+    if let Extent::Hull {
+        margin: Some(margin),
+    } = options.extent
+    {
+        if !(margin > 0.0 && margin.is_finite()) {
+            return Err(FitError::BadMargin { margin });
         }
     }
     Ok(())
@@ -370,28 +511,36 @@ impl PlaneFrame {
         Ok(PlaneFrame { u, v, normal })
     }
 
-    /// Parameters in [0, 1]^2 of each point's projection, and the extent of
-    /// the projections along u and v.
-    fn project(&self, rel: &[[f64; 3]]) -> (Vec<[f64; 2]>, [f64; 2]) {
-        let ab: Vec<[f64; 2]> = rel
-            .iter()
+    /// Each point's coordinates in the plane: along strike, up dip.
+    fn coords(&self, rel: &[[f64; 3]]) -> Vec<[f64; 2]> {
+        rel.iter()
             .map(|p| [dot(*p, self.u), dot(*p, self.v)])
-            .collect();
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for p in &ab {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let ext = [hi[0] - lo[0], hi[1] - lo[1]];
-        let params = ab
-            .iter()
-            .map(|p| [(p[0] - lo[0]) / ext[0], (p[1] - lo[1]) / ext[1]])
-            .collect();
-        (params, ext)
+            .collect()
     }
+}
+
+/// Parameters in [0, 1]^2 over the rectangle around points in the plane,
+/// and the rectangle's extent along u and v ([`Extent::Full`]).
+fn rectangle(ab: &[[f64; 2]]) -> (Vec<[f64; 2]>, [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in ab {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let ext = [hi[0] - lo[0], hi[1] - lo[1]];
+    let params = ab
+        .iter()
+        .map(|p| [(p[0] - lo[0]) / ext[0], (p[1] - lo[1]) / ext[1]])
+        .collect();
+    (params, ext)
+}
+
+/// The mean spacing of `count` points spread over `area`.
+pub fn spacing(area: f64, count: usize) -> f64 {
+    (area / count.max(1) as f64).sqrt().max(f64::MIN_POSITIVE)
 }
 
 /// A direction with its largest component positive: eigenvectors come with
@@ -410,19 +559,43 @@ fn canonical_sign(d: [f64; 3]) -> [f64; 3] {
     }
 }
 
-/// The net size that follows the data's density: a control point per two
-/// mean point spacings along each direction, within the degree's minimum
-/// and [`MAX_NET_SIDE`] / [`MAX_NET_POINTS`].
-pub fn default_size(extent: [f64; 2], count: usize, degree: (usize, usize)) -> (usize, usize) {
-    let spacing = (extent[0] * extent[1] / count as f64)
-        .sqrt()
-        .max(f64::MIN_POSITIVE);
-    let side = |e: f64, p: usize| {
-        let spans = (e / (2.0 * spacing)).round();
-        let spans = if spans.is_finite() { spans as usize } else { 1 };
-        (spans.max(1) + p).clamp(p + 1, MAX_NET_SIDE)
+/// The net size that follows the data's extent and density: a control
+/// point per mean point spacing along each direction (the spacing from the
+/// area of the data's convex hull in the fit's plane, so a ragged outline
+/// does not count its empty corners), within the degree's minimum and
+/// [`MAX_NET_SIDE`] / [`MAX_NET_POINTS`]. A 500 m mesh then gets a control
+/// point per 500 m, which a cubic surface needs to follow the mesh's bends
+/// (at one per two spacings the Ventura meshes came out 100 to 470 m off).
+pub fn default_size(
+    extent: [f64; 2],
+    area: f64,
+    count: usize,
+    degree: (usize, usize),
+) -> (usize, usize) {
+    let area = if area > 0.0 {
+        area
+    } else {
+        extent[0] * extent[1]
     };
-    let (mut nu, mut nv) = (side(extent[0], degree.0), side(extent[1], degree.1));
+    let spacing = spacing(area, count);
+    let spans = |e: f64| {
+        let s = (e / spacing).round();
+        if s.is_finite() && s >= 1.0 {
+            s.min(MAX_NET_SIDE as f64)
+        } else {
+            1.0
+        }
+    };
+    let (mut su, mut sv) = (spans(extent[0]), spans(extent[1]));
+    // Over the budget: both sides shrink alike, so the net keeps its shape.
+    let total = (su + degree.0 as f64) * (sv + degree.1 as f64);
+    if total > MAX_NET_POINTS as f64 {
+        let f = (MAX_NET_POINTS as f64 / total).sqrt();
+        su = (su * f).floor().max(1.0);
+        sv = (sv * f).floor().max(1.0);
+    }
+    let side = |s: f64, p: usize| (s as usize + p).clamp(p + 1, MAX_NET_SIDE);
+    let (mut nu, mut nv) = (side(su, degree.0), side(sv, degree.1));
     while nu * nv > MAX_NET_POINTS {
         if nu >= nv {
             nu -= 1;
@@ -433,28 +606,42 @@ pub fn default_size(extent: [f64; 2], count: usize, degree: (usize, usize)) -> (
     (nu, nv)
 }
 
-/// The smoothing weight by the FITPACK rule and the net it gives: bisection
-/// on `log mu` for weighted squared residuals equal to `target` (they grow
-/// with `mu`).
+/// Bounds of the smoothing search, `log10 mu`.
+const LOG_MU: (f64, f64) = (-8.0, 6.0);
+
+/// One trial of the smoothing search: `log10 mu`, `mu`, the net, and its
+/// weighted squared residuals.
+type Trial = (f64, f64, Vec<[f64; 3]>, f64);
+
+/// The smoothing weight by the FITPACK rule and the net it gives: a root
+/// search on `log mu` for weighted squared residuals equal to `target` (they
+/// grow with `mu`). With `around` (the `log10 mu` of an earlier search on
+/// nearby parameters), the search starts within a decade of it, and widens
+/// to the whole range only if the root is not there.
 fn choose_smoothing(
     sys: &System,
     target: f64,
     residual: impl Fn(&[[f64; 3]]) -> f64,
+    around: Option<f64>,
 ) -> Result<(f64, Vec<[f64; 3]>), FitError> {
     let scale = sys.penalty_scale();
-    let (lo, hi) = (-8.0f64, 6.0f64);
-    let solve = |log_mu: f64| {
+    let eval = |log_mu: f64| -> Result<Trial, FitError> {
         let mu = 10f64.powf(log_mu);
-        sys.solve(mu * scale).map(|c| (mu, c))
-    };
-    let eval = |log_mu: f64| -> Result<(f64, Vec<[f64; 3]>, f64), FitError> {
-        let (mu, c) = solve(log_mu).ok_or(FitError::Singular)?;
+        let c = sys.solve(mu * scale).ok_or(FitError::Singular)?;
         let f = residual(&c);
-        Ok((mu, c, f))
+        Ok((log_mu, mu, c, f))
     };
+    if let Some(c) = around {
+        let (a, b) = ((c - 1.0).max(LOG_MU.0), (c + 1.0).min(LOG_MU.1));
+        if let (Ok(ea), Ok(eb)) = (eval(a), eval(b)) {
+            if ea.3 <= target && eb.3 > target {
+                return search(&eval, target, ea, eb);
+            }
+        }
+    }
     // Where data are sparse the weakest penalty may leave the system
     // singular to working precision: start from the first that solves.
-    let mut lo = lo;
+    let (mut lo, hi) = LOG_MU;
     let first = loop {
         match eval(lo) {
             Ok(e) => break e,
@@ -462,32 +649,62 @@ fn choose_smoothing(
             Err(e) => return Err(e),
         }
     };
-    if first.2 >= target {
-        return Ok((first.0, first.1));
+    if first.3 >= target {
+        return Ok((first.1, first.2));
     }
     let last = eval(hi)?;
-    if last.2 <= target {
-        return Ok((last.0, last.1));
+    if last.3 <= target {
+        return Ok((last.1, last.2));
     }
-    let (mut a, mut b) = (lo, hi);
-    let mut best = first;
+    search(&eval, target, first, last)
+}
+
+/// Regula falsi on `ln f` against `log mu` between a trial below the target
+/// and one above (the curve is nearly straight, so a handful of solves where
+/// bisection took a dozen), Illinois-style: the end that stays twice in a
+/// row has its value halved, so both ends move.
+fn search(
+    eval: &impl Fn(f64) -> Result<Trial, FitError>,
+    target: f64,
+    below: Trial,
+    above: Trial,
+) -> Result<(f64, Vec<[f64; 3]>), FitError> {
+    let g = |f: f64| (f.max(f64::MIN_POSITIVE) / target).ln();
+    let (mut a, mut b) = (below.0, above.0);
+    let (mut ga, mut gb) = (g(below.3), g(above.3));
+    let mut kept = 0i8;
+    let mut best = below;
     for _ in 0..40 {
-        let m = 0.5 * (a + b);
+        let width = b - a;
+        let m = (a - ga * width / (gb - ga)).clamp(a + 0.02 * width, b - 0.02 * width);
         let e = eval(m)?;
-        let f = e.2;
+        let f = e.3;
+        // Within half the chi-square spread sqrt(2 n), on either side:
+        // FITPACK accepts anything within the whole spread.
+        if (f - target).abs() <= 0.5 * (2.0 * target).sqrt() {
+            return Ok((e.1, e.2));
+        }
         if f <= target {
             a = m;
+            ga = g(f);
+            if kept < 0 {
+                gb *= 0.5;
+            }
+            kept = -1;
             best = e;
         } else {
             b = m;
+            gb = g(f);
+            if kept > 0 {
+                ga *= 0.5;
+            }
+            kept = 1;
         }
-        // Within half the chi-square spread sqrt(2 n): FITPACK accepts
-        // anything within the whole spread.
-        if (f - target).abs() <= 0.5 * (2.0 * target).sqrt() || b - a < 1e-3 {
+        if b - a < 1e-3 {
             break;
         }
     }
-    Ok((best.0, best.1))
+    Ok((best.1, best.2))
 }
 
 fn relative_surface(
@@ -578,10 +795,15 @@ mod tests {
 
     #[test]
     fn default_size_follows_density_and_stays_bounded() {
-        // 100 x 50 units, 5,000 points: spacing 1, a control point per 2.
-        assert_eq!(default_size([100.0, 50.0], 5000, (3, 3)), (53, 28));
-        let (nu, nv) = default_size([1e6, 1e6], 1_000_000, (3, 3));
+        // 100 x 50 units, 5,000 points: spacing 1, a control point per 1.
+        assert_eq!(default_size([100.0, 50.0], 5000.0, 5000, (3, 3)), (103, 53));
+        // Half the rectangle covered (a triangle): the spacing is that of
+        // the data, not of the rectangle.
+        assert_eq!(default_size([100.0, 50.0], 2500.0, 2500, (3, 3)), (103, 53));
+        let (nu, nv) = default_size([1e6, 1e6], 1e12, 1_000_000, (3, 3));
         assert!(nu <= MAX_NET_SIDE && nv <= MAX_NET_SIDE && nu * nv <= MAX_NET_POINTS);
-        assert_eq!(default_size([10.0, 10.0], 4, (3, 3)), (4, 4));
+        assert!(nu.abs_diff(nv) <= 1, "{nu} x {nv}: a square stays square");
+        assert_eq!(default_size([10.0, 10.0], 100.0, 4, (3, 3)), (5, 5));
+        assert_eq!(default_size([10.0, 10.0], 0.0, 1, (3, 3)), (4, 4));
     }
 }

@@ -2,9 +2,10 @@
 //! band storage, a thin-plate (second-difference) penalty on the control net,
 //! and the choice of its weight by the FITPACK rule.
 //!
-//! Unknowns are the control points, numbered `i * nv + j` like the net. A data
-//! point touches `(p + 1) (q + 1)` of them, all within `p nv + q` of each
-//! other, so the normal matrix is banded; a band Cholesky costs `N b^2`
+//! Unknowns are the control points, numbered along the net's shorter side
+//! first (`i * nv + j` when `nv <= nu`). A data point touches `(p + 1) (q +
+//! 1)` of them, all within `p nv + q` of each other, so the normal matrix is
+//! banded; a band Cholesky costs `N b^2`
 //! instead of the `N^3 / 3` of a dense one (nalgebra has no band solver), which
 //! is what lets the smoothing search solve the system thirty times.
 
@@ -80,26 +81,28 @@ impl Band {
     }
 
     /// Cholesky factor `L` (same storage), or `None` if the matrix is not
-    /// positive definite to working precision.
+    /// positive definite to working precision. Row `r`'s entries left of the
+    /// diagonal lie contiguous (column `r - 1` first), so each inner product
+    /// is one pass over two slices.
     fn cholesky(mut self) -> Option<Band> {
         let (n, b) = (self.n, self.b);
+        let w = b + 1;
         for k in 0..n {
             let lo = k.saturating_sub(b);
-            let mut d = self.get(k, k);
-            for m in lo..k {
-                d -= self.get(k, m).powi(2);
-            }
+            let row = &self.band[k * w + 1..k * w + 1 + (k - lo)];
+            let d = self.band[k * w] - dot(row, row);
             if d.is_nan() || d <= 0.0 || !d.is_finite() {
                 return None;
             }
             let d = d.sqrt();
-            self.band[k * (b + 1)] = d;
+            self.band[k * w] = d;
             for r in k + 1..(k + b + 1).min(n) {
-                let mut s = self.get(r, k);
-                for m in r.saturating_sub(b).max(lo)..k {
-                    s -= self.get(r, m) * self.get(k, m);
-                }
-                self.band[r * (b + 1) + (r - k)] = s / d;
+                // Columns m = k - 1 - t shared by rows r and k.
+                let len = (k - lo).min(b - (r - k));
+                let (head, tail) = self.band.split_at_mut(r * w);
+                let at = r - k;
+                let s = tail[at] - dot(&tail[at + 1..at + 1 + len], &head[k * w + 1..k * w + 1 + len]);
+                tail[at] = s / d;
             }
         }
         Some(self)
@@ -127,10 +130,70 @@ impl Band {
     }
 }
 
+/// How control point `(i, j)` of a `nu x nv` net is numbered among the
+/// unknowns: along the shorter side first, so the band is `p * min + q`
+/// wide, not `p * nv + q` (the cost of a factorisation grows with the square
+/// of the band: a net twice as long up dip as along strike factors four
+/// times faster this way).
+#[derive(Clone, Copy, Debug)]
+struct Numbering {
+    nu: usize,
+    nv: usize,
+    /// Columns first (`j * nu + i`): `nu < nv`.
+    by_column: bool,
+}
+
+impl Numbering {
+    fn new((nu, nv): (usize, usize)) -> Numbering {
+        Numbering {
+            nu,
+            nv,
+            by_column: nu < nv,
+        }
+    }
+
+    fn id(&self, i: usize, j: usize) -> usize {
+        if self.by_column {
+            j * self.nu + i
+        } else {
+            i * self.nv + j
+        }
+    }
+
+    /// Half-bandwidth of the normal matrix with the thin-plate penalty (whose
+    /// stencils reach two control points in each direction).
+    fn band(&self, deg: (usize, usize)) -> usize {
+        let (p, q) = (deg.0.max(2), deg.1.max(2));
+        if self.by_column {
+            q * self.nu + p
+        } else {
+            p * self.nv + q
+        }
+    }
+}
+
+/// `a . b` in four interleaved sums (which the compiler keeps in vector
+/// registers), always added in the same order: the same bits every run.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
 /// The data part of the normal equations, `B^T W B` and `B^T W P`, with
 /// coordinates relative to the data's centroid.
 pub(super) struct System {
-    nv: usize,
+    numbering: Numbering,
     pub normal: Band,
     pub rhs: [Vec<f64>; 3],
     penalty: Band,
@@ -148,7 +211,8 @@ impl System {
         omega: &[f64],
     ) -> System {
         let (nu, nv) = size;
-        let b = deg.0.max(2) * nv + deg.1.max(2);
+        let numbering = Numbering::new(size);
+        let b = numbering.band(deg);
         let mut normal = Band::new(nu * nv, b);
         let mut rhs = [vec![0.0; nu * nv], vec![0.0; nu * nv], vec![0.0; nu * nv]];
         let mut idx = Vec::with_capacity(64);
@@ -156,7 +220,10 @@ impl System {
             idx.clear();
             for a in 0..=deg.0 {
                 for c in 0..=deg.1 {
-                    idx.push(((row.r0 + a) * nv + row.c0 + c, row.bu[a] * row.bv[c]));
+                    idx.push((
+                        numbering.id(row.r0 + a, row.c0 + c),
+                        row.bu[a] * row.bv[c],
+                    ));
                 }
             }
             for (x, &(k, bk)) in idx.iter().enumerate() {
@@ -170,9 +237,9 @@ impl System {
         }
         let gu = greville(knots[0], deg.0, nu);
         let gv = greville(knots[1], deg.1, nv);
-        let penalty = thin_plate(&gu, &gv, b);
+        let penalty = thin_plate(&gu, &gv, numbering, b);
         System {
-            nv,
+            numbering,
             normal,
             rhs,
             penalty,
@@ -190,19 +257,21 @@ impl System {
         }
     }
 
-    /// Control points (relative) for the penalty weight `lambda`, or `None`
-    /// where the system is singular.
+    /// Control points (relative, in the net's order `i * nv + j`) for the
+    /// penalty weight `lambda`, or `None` where the system is singular.
     pub fn solve(&self, lambda: f64) -> Option<Vec<[f64; 3]>> {
         let factor = self.normal.plus(lambda, &self.penalty).cholesky()?;
-        let mut out = vec![[0.0; 3]; self.rhs[0].len()];
+        let Numbering { nu, nv, .. } = self.numbering;
+        let mut out = vec![[0.0; 3]; nu * nv];
         for (axis, r) in self.rhs.iter().enumerate() {
             let mut x = r.clone();
             factor.solve(&mut x);
-            for (o, v) in out.iter_mut().zip(x) {
-                o[axis] = v;
+            for i in 0..nu {
+                for j in 0..nv {
+                    out[i * nv + j][axis] = x[self.numbering.id(i, j)];
+                }
             }
         }
-        debug_assert_eq!(out.len() % self.nv, 0);
         Some(out)
     }
 }
@@ -248,10 +317,10 @@ pub(super) fn greville(knots: &[f64], degree: usize, count: usize) -> Vec<f64> {
 /// Its null space is the nets of surfaces affine in `(u, v)`, so a heavily
 /// smoothed fit tends to the best-fit plane with the data's own
 /// parameterisation, never to a collapsed or distorted surface.
-fn thin_plate(gu: &[f64], gv: &[f64], b: usize) -> Band {
+fn thin_plate(gu: &[f64], gv: &[f64], numbering: Numbering, b: usize) -> Band {
     let (nu, nv) = (gu.len(), gv.len());
     let mut m = Band::new(nu * nv, b);
-    let id = |i: usize, j: usize| i * nv + j;
+    let id = |i: usize, j: usize| numbering.id(i, j);
     let cell = |g: &[f64], k: usize| {
         let lo = if k > 0 { g[k] - g[k - 1] } else { 0.0 };
         let hi = if k + 1 < g.len() {
@@ -332,9 +401,15 @@ mod tests {
         let kv = crate::geometry::nurbs::clamped_uniform_knots(5, 3);
         let (gu, gv) = (greville(&ku, 3, 6), greville(&kv, 3, 5));
         let (nu, nv) = (gu.len(), gv.len());
-        let m = thin_plate(&gu, &gv, 3 * nv + 3);
+        let numbering = Numbering::new((nu, nv));
+        let m = thin_plate(&gu, &gv, numbering, numbering.band((3, 3)));
         let energy = |f: &dyn Fn(f64, f64) -> f64| {
-            let x: Vec<f64> = (0..nu * nv).map(|k| f(gu[k / nv], gv[k % nv])).collect();
+            let mut x = vec![0.0; nu * nv];
+            for i in 0..nu {
+                for j in 0..nv {
+                    x[numbering.id(i, j)] = f(gu[i], gv[j]);
+                }
+            }
             let mut e = 0.0;
             for r in 0..nu * nv {
                 for c in 0..nu * nv {
