@@ -1,10 +1,11 @@
 //! Least-squares surface fitting: 10,000 noisy picks of a listric fault
 //! fitted to an 8 x 6 net (the smoothing search and four rounds of
-//! parameter correction included), and to the net the data's density gives;
+//! parameter correction included), to the net the data's density gives, and
+//! to 8 x 6 over the data's hull (`extent hull`);
 //! and 100 faults of 1,000 picks each, one after another.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use faultline::geometry::fit::{fit, FitOptions, Sample};
+use faultline::geometry::fit::{fit, Extent, FitOptions, Sample};
 
 /// 10,000 points of a listric fault 2.5 km along strike and 3 km deep with
 /// Gaussian noise of 2 m (a fixed LCG and Box-Muller).
@@ -50,6 +51,13 @@ fn bench(c: &mut Criterion) {
     };
     c.bench_function("fit 10000 points to the density net", |b| {
         b.iter(|| fit(black_box(&samples), &dense).expect("fits"))
+    });
+    let hull = FitOptions {
+        extent: Extent::Hull { margin: None },
+        ..fixed
+    };
+    c.bench_function("fit 10000 points to 8x6 over their hull", |b| {
+        b.iter(|| fit(black_box(&samples), &hull).expect("fits"))
     });
 }
 

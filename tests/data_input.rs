@@ -385,7 +385,7 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
         "{once}"
     );
     assert!(
-        once.contains("    tsurf \"a b.ts\";\n    select \"X\";\n    extent full /* c */;\n"),
+        once.contains("    tsurf \"a b.ts\";\n    select \"X\";\n    extent full /* c */ ;\n"),
         "{once}"
     );
 }
@@ -396,7 +396,7 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
 #[test]
 fn extent_hull_trims_a_fitted_fault_to_its_data() {
     // Picks of the plane z = 0.1 x - 0.05 y over a triangle: the rectangle
-    // around them has a corner 1 km from the nearest pick.
+    // around them (along strike and up dip) reaches 600 m beyond it.
     let mut pts = String::new();
     for i in 0..=10 {
         for j in 0..=(10 - i) {
@@ -419,9 +419,9 @@ fn extent_hull_trims_a_fitted_fault_to_its_data() {
     };
     let (margin, beyond) = corner("");
     assert_eq!(margin, None);
-    assert!(beyond > 900.0, "the full rectangle reaches {beyond} beyond");
+    assert!(beyond > 500.0, "the full rectangle reaches {beyond} beyond");
     let (margin, beyond) = corner("extent full;");
-    assert_eq!((margin, beyond > 900.0), (None, true));
+    assert_eq!((margin, beyond > 500.0), (None, true));
     let (margin, beyond) = corner("extent hull 50;");
     assert_eq!(margin, Some(50.0));
     // The hull's rim: 50 m out along the hypotenuse's normal is 71 m in

@@ -4,6 +4,7 @@
 //! wherever there are data, and not depend on the order of the points.
 
 use faultline::geometry::fit::{closest, fit, Extent, FitError, FitOptions, Fitted, Sample};
+use faultline::geometry::nurbs::{interpolate, Surface};
 use faultline::geometry::vec3::dist;
 
 /// A fixed LCG with Box-Muller normals: the same noise on every run.
@@ -286,15 +287,23 @@ fn disc(seed: u64) -> (Vec<Sample>, [f64; 3], [[f64; 3]; 2]) {
     (out, centre, [strike, up])
 }
 
+/// The surface through a hull fit's samples, as the construction builds it.
+fn trimmed(f: &Fitted) -> Surface {
+    let points = f.trimmed.as_ref().expect("a hull fit has samples");
+    interpolate(points, f.size.0, f.size.1, f.degree.0, f.degree.1)
+        .expect("interpolates")
+        .surface
+}
+
 /// The surface's rim: its points along the four edges of the parameter
 /// square, each as its distance from `centre` within the plane.
-fn rim_radii(f: &Fitted, centre: [f64; 3], axes: [[f64; 3]; 2]) -> Vec<f64> {
+fn rim_radii(f: &Surface, centre: [f64; 3], axes: [[f64; 3]; 2]) -> Vec<f64> {
     let n = 64;
     let mut out = Vec::new();
     for k in 0..=n {
         let t = k as f64 / n as f64;
         for (u, v) in [(t, 0.0), (t, 1.0), (0.0, t), (1.0, t)] {
-            let p = f.surface.point(u, v);
+            let p = f.point(u, v);
             let d: Vec<f64> = axes
                 .iter()
                 .map(|a| (0..3).map(|i| (p[i] - centre[i]) * a[i]).sum::<f64>())
@@ -324,9 +333,14 @@ fn extent_hull_ends_the_surface_at_the_grown_outline_of_its_data() {
     assert_eq!(h.margin, Some(margin));
     assert_eq!(f.margin, None);
     // The full rectangle's corners lie ~1,414 m out; the hull's rim stays
-    // within the disc grown by the margin (its square ends reach the margin
-    // beyond the disc's last point, its corners a little more).
-    let (hr, fr) = (rim_radii(&h, centre, axes), rim_radii(&f, centre, axes));
+    // within the disc grown by the margin (its ends along strike at the
+    // disc's first and last point, a margin wide).
+    assert!(f.trimmed.is_none());
+    let trimmed = trimmed(&h);
+    let (hr, fr) = (
+        rim_radii(&trimmed, centre, axes),
+        rim_radii(&f.surface, centre, axes),
+    );
     let widest = |r: &[f64]| r.iter().copied().fold(0.0, f64::max);
     assert!(widest(&fr) > 1350.0, "full: {}", widest(&fr));
     assert!(
@@ -336,15 +350,22 @@ fn extent_hull_ends_the_surface_at_the_grown_outline_of_its_data() {
     );
     // The rim goes round the data: no rim point falls inside the disc.
     let nearest = hr.iter().copied().fold(f64::INFINITY, f64::min);
-    assert!(nearest > 1000.0 - 20.0, "hull rim passes {nearest} m from the centre");
+    assert!(
+        nearest > 1000.0 - 20.0,
+        "hull rim passes {nearest} m from the centre"
+    );
     // And the surface still honours the data: residuals of the noise, the
     // plane recovered, no fold.
     assert!(h.residuals.rms < 1.3 * 2.0, "{:?}", h.residuals);
     assert!(!h.folds);
-    let normal = [axes[0][1] * axes[1][2] - axes[0][2] * axes[1][1], axes[0][2] * axes[1][0] - axes[0][0] * axes[1][2], axes[0][0] * axes[1][1] - axes[0][1] * axes[1][0]];
+    let normal = [
+        axes[0][1] * axes[1][2] - axes[0][2] * axes[1][1],
+        axes[0][2] * axes[1][0] - axes[0][0] * axes[1][2],
+        axes[0][0] * axes[1][1] - axes[0][1] * axes[1][0],
+    ];
     for k in 0..=10 {
         for l in 0..=10 {
-            let p = h.surface.point(0.1 + 0.08 * k as f64, 0.1 + 0.08 * l as f64);
+            let p = trimmed.point(0.1 + 0.08 * k as f64, 0.1 + 0.08 * l as f64);
             let off: f64 = (0..3).map(|i| (p[i] - centre[i]) * normal[i]).sum();
             assert!(off.abs() < 2.0, "{p:?} is {off} m off the plane");
         }
@@ -362,8 +383,12 @@ fn extent_hull_is_independent_of_the_points_order_and_checks_its_margin() {
         extent: Extent::Hull { margin: None },
         ..FitOptions::default()
     };
-    let (a, b) = (fit(&samples, &options).unwrap(), fit(&shuffled, &options).unwrap());
+    let (a, b) = (
+        fit(&samples, &options).unwrap(),
+        fit(&shuffled, &options).unwrap(),
+    );
     assert_eq!(a.surface, b.surface);
+    assert_eq!(a.trimmed, b.trimmed);
     assert_eq!(a.margin.map(f64::to_bits), b.margin.map(f64::to_bits));
     // One mean sample spacing: 1,500 points over pi km^2, about 45 m.
     let m = a.margin.unwrap();

@@ -203,6 +203,17 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         largest_at: samples[worst].point,
         largest_line,
     });
+    // `extent hull`: the fitted surface sampled over the data's outline,
+    // which the construction interpolates like observed points.
+    if let Some(trimmed) = fitted.trimmed {
+        let grid = Grid {
+            rows: nu,
+            cols: nv,
+            weights: vec![None; trimmed.len()],
+            points: trimmed,
+        };
+        return (Net::Through { grid }, fitted.degree);
+    }
     let grid = Grid {
         rows: nu,
         cols: nv,
@@ -435,9 +446,10 @@ fn fit_error(e: &FitError, data: &ast::Data, origin: &Origin) -> Diagnostic {
         ),
         FitError::TooManyPoints { .. } => (codes::DATA_TOO_LARGE, "thin the data"),
         FitError::NonFinite { .. } => (codes::DATA_NOT_FINITE, "coordinates must be finite"),
-        FitError::BadWeight { .. } | FitError::BadSigma { .. } | FitError::BadMargin { .. } => {
-            (codes::DATA_VALUE, "weights are 0.1 to 10, sigma and margins > 0")
-        }
+        FitError::BadWeight { .. } | FitError::BadSigma { .. } | FitError::BadMargin { .. } => (
+            codes::DATA_VALUE,
+            "weights are 0.1 to 10, sigma and margins > 0",
+        ),
         FitError::Collinear => (
             codes::DATA_COLLINEAR,
             "points on one line (or one stick) span no surface; add picks off the line",

@@ -129,6 +129,10 @@ pub struct Fitted {
     pub margin: Option<f64>,
     /// The parameterisation the surface was fitted on.
     pub parameters: Parameters,
+    /// With [`Extent::Hull`]: `surface` sampled on a `size` grid (row `i`
+    /// along strike, `i * nv + j`) over the data's grown outline, for an
+    /// interpolated surface that ends there.
+    pub trimmed: Option<Vec<[f64; 3]>>,
 }
 
 /// Why points cannot be fitted.
@@ -261,10 +265,7 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         Extent::Full => None,
         Extent::Hull { margin } => Some(margin.unwrap_or_else(|| spacing(area, rel.len()))),
     };
-    let extent = match margin {
-        None => rectangle(&ab).1,
-        Some(m) => outline.extent(m),
-    };
+    let extent = rectangle(&ab).1;
     let size = match options.size {
         Some(s) => s,
         None => default_size(extent, area, rel.len(), options.degree),
@@ -287,12 +288,12 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         rel: &rel,
         omega: &omega,
     };
-    let mut chosen = attempt(&data, start(&ab, margin)?, size, degree, frame.normal)?;
+    let mut chosen = attempt(&data, rectangle(&ab).0, size, degree, frame.normal)?;
     let mut parameters = Parameters::Plane;
     if chosen.folds && frame.normal[2].abs() < DEPTH_FLATTEST {
         let depth: Vec<[f64; 2]> = rel.iter().map(|p| [dot(*p, frame.u), p[2]]).collect();
         let across = unit(cross(frame.u, [0.0, 0.0, 1.0])).ok_or(FitError::Collinear)?;
-        let second = attempt(&data, start(&depth, margin)?, size, degree, across)?;
+        let second = attempt(&data, rectangle(&depth).0, size, degree, across)?;
         if !second.folds {
             chosen = second;
             parameters = Parameters::Depth;
@@ -315,6 +316,19 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         vec![1.0; net.len()],
     )
     .map_err(FitError::Nurbs)?;
+    let trimmed = match margin {
+        Some(m) => {
+            let height = match parameters {
+                Parameters::Plane => extent[1],
+                Parameters::Depth => {
+                    let z = rel.iter().map(|p| p[2]);
+                    z.clone().fold(f64::NEG_INFINITY, f64::max) - z.fold(f64::INFINITY, f64::min)
+                }
+            };
+            Some(trim(&surface, &params, [extent[0], height], m, size)?)
+        }
+        None => None,
+    };
     let mut caller_params = vec![[0.0; 2]; params.len()];
     for (k, &orig) in order.iter().enumerate() {
         caller_params[orig] = params[k];
@@ -332,18 +346,41 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         params: caller_params,
         margin,
         parameters,
+        trimmed,
     })
 }
 
-/// First parameters from coordinates in a plane: over their rectangle, or
-/// over their hull grown by `margin`.
-fn start(coords: &[[f64; 2]], margin: Option<f64>) -> Result<Vec<[f64; 2]>, FitError> {
-    Ok(match margin {
-        None => rectangle(coords).0,
-        Some(m) => Outline::of(coords)
-            .ok_or(FitError::Collinear)?
-            .params(coords, m),
-    })
+/// The samples of `surface` (fitted over the whole rectangle) on a `size`
+/// grid over the data's outline: the convex hull of the points' final
+/// parameters (scaled to model units by `scale`), grown up and down dip by
+/// `margin` within the rectangle, from the first point along strike to the
+/// last (see [`outline`]).
+fn trim(
+    surface: &Surface,
+    params: &[[f64; 2]],
+    scale: [f64; 2],
+    margin: f64,
+    size: (usize, usize),
+) -> Result<Vec<[f64; 3]>, FitError> {
+    let scaled: Vec<[f64; 2]> = params
+        .iter()
+        .map(|p| [p[0] * scale[0], p[1] * scale[1]])
+        .collect();
+    let outline = Outline::of(&scaled).ok_or(FitError::Collinear)?;
+    let mut out = Vec::with_capacity(size.0 * size.1);
+    for i in 0..size.0 {
+        for j in 0..size.1 {
+            let s = i as f64 / (size.0 - 1) as f64;
+            let t = j as f64 / (size.1 - 1) as f64;
+            let [a, b] = outline.at(s, t, margin, scale[1]);
+            let (u, v) = (
+                (a / scale[0]).clamp(0.0, 1.0),
+                (b / scale[1]).clamp(0.0, 1.0),
+            );
+            out.push(surface.point(u, v));
+        }
+    }
+    Ok(out)
 }
 
 /// The fit from first parameters `params`: the net, then rounds of

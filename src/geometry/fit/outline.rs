@@ -1,18 +1,18 @@
-//! The data's outline in the fit's plane, and the parameterisation that makes
-//! a fitted surface end there (`extent hull`).
+//! The data's outline in the fit's plane, where a fault with `extent hull`
+//! ends.
 //!
-//! The outline is the convex hull of the projected points, grown by a margin.
-//! Rather than trimming a rectangular surface (every body, cut and abut
-//! downstream is built on a rectangular parameter grid with four rim
-//! strips), the parameters are warped so that the rectangle's edges follow
-//! the outline: `u` runs along strike over the grown hull's extent, and at
-//! each `u` the parameter `v` runs from the hull's lower chain to its upper
-//! chain, each pushed out by the margin. The fitted surface is then a
-//! rectangle in parameters whose rim lies on the grown outline: a finite
-//! fault whose tip line follows its data, not a rectangle overhanging them
-//! by kilometres. The ends along strike are cut square across the plane,
-//! `margin` beyond the data's last point, where the surface is still at
-//! least twice the margin wide (so no row of the net collapses).
+//! The outline is the convex hull of the points' parameters (scaled to
+//! model units), grown up and down dip by a margin. The surface is fitted
+//! over the whole parameter rectangle as usual (well-posed, the smoothing
+//! keeps it from folding), then sampled on a grid over the grown outline:
+//! `s` along strike from the data's first point to its last, and at each `s`
+//! `t` from the hull's lower chain less the margin to its upper chain plus the
+//! margin, within the rectangle. Those samples become an observed-points
+//! (`through`) grid, so every body, cut and abut downstream sees an ordinary
+//! rectangular grid whose rim is the tip line, instead of a rectangle
+//! overhanging the data by kilometres. (Warping the fit's own parameters
+//! onto the outline was tried first: the smoothing, which favours surfaces
+//! affine in the parameters, then folds them where the outline narrows.)
 
 type P2 = [f64; 2];
 
@@ -57,34 +57,16 @@ impl Outline {
         (self.lower[0][0], self.lower[self.lower.len() - 1][0])
     }
 
-    /// Parameters in [0, 1]^2 of each point in the outline grown by
-    /// `margin` (> 0): see the module docs.
-    pub fn params(&self, points: &[P2], margin: f64) -> Vec<P2> {
+    /// The point at `(s, t)` in [0, 1]^2 of the outline grown up and down
+    /// dip by `margin`, within `0..=height` across: `s` runs along strike
+    /// from the first point to the last, `t` from the lower chain to the
+    /// upper.
+    pub fn at(&self, s: f64, t: f64, margin: f64, height: f64) -> P2 {
         let (a0, a1) = self.span();
-        let (lo, len) = (a0 - margin, a1 - a0 + 2.0 * margin);
-        points
-            .iter()
-            .map(|p| {
-                let a = p[0].clamp(a0, a1);
-                let bottom = along(&self.lower, a) - margin;
-                let top = along(&self.upper, a) + margin;
-                let v = (p[1] - bottom) / (top - bottom);
-                [((p[0] - lo) / len).clamp(0.0, 1.0), v.clamp(0.0, 1.0)]
-            })
-            .collect()
-    }
-
-    /// The extent of the grown outline along each direction.
-    pub fn extent(&self, margin: f64) -> [f64; 2] {
-        let (a0, a1) = self.span();
-        let b = |c: &[P2], pick: fn(f64, f64) -> f64, start: f64| {
-            c.iter().map(|p| p[1]).fold(start, pick)
-        };
-        let (b0, b1) = (
-            b(&self.lower, f64::min, f64::INFINITY),
-            b(&self.upper, f64::max, f64::NEG_INFINITY),
-        );
-        [a1 - a0 + 2.0 * margin, b1 - b0 + 2.0 * margin]
+        let a = a0 + s * (a1 - a0);
+        let bottom = (along(&self.lower, a) - margin).max(0.0);
+        let top = (along(&self.upper, a) + margin).min(height);
+        [a, bottom + t * (top - bottom)]
     }
 }
 
@@ -142,16 +124,12 @@ mod tests {
     }
 
     #[test]
-    fn parameters_run_across_the_grown_outline() {
+    fn points_run_across_the_grown_outline() {
         // The triangle (0,0) (4,0) (0,2): at a = 2 it spans b in [0, 1].
         let o = Outline::of(&[[0.0, 0.0], [4.0, 0.0], [0.0, 2.0]]).expect("a hull");
-        let uv = o.params(&[[2.0, 0.5], [0.0, 2.0], [4.0, 0.0], [0.0, 0.0]], 1.0);
-        // u over [-1, 5]; v over [-1, 2] at a = 2, over [-1, 3] at a = 0,
-        // over [-1, 1] at a = 4.
-        assert_eq!(uv[0], [0.5, 0.5]);
-        assert_eq!(uv[1], [1.0 / 6.0, 0.75]);
-        assert_eq!(uv[2], [5.0 / 6.0, 0.5]);
-        assert_eq!(uv[3], [1.0 / 6.0, 0.25]);
-        assert_eq!(o.extent(1.0), [6.0, 4.0]);
+        assert_eq!(o.at(0.5, 0.0, 0.5, 10.0), [2.0, 0.0]);
+        assert_eq!(o.at(0.5, 1.0, 0.5, 10.0), [2.0, 1.5]);
+        assert_eq!(o.at(0.0, 1.0, 0.5, 2.25), [0.0, 2.25]);
+        assert_eq!(o.at(1.0, 0.5, 0.5, 10.0), [4.0, 0.25]);
     }
 }

@@ -101,7 +101,11 @@ impl Band {
                 let len = (k - lo).min(b - (r - k));
                 let (head, tail) = self.band.split_at_mut(r * w);
                 let at = r - k;
-                let s = tail[at] - dot(&tail[at + 1..at + 1 + len], &head[k * w + 1..k * w + 1 + len]);
+                let s = tail[at]
+                    - dot(
+                        &tail[at + 1..at + 1 + len],
+                        &head[k * w + 1..k * w + 1 + len],
+                    );
                 tail[at] = s / d;
             }
         }
@@ -220,10 +224,7 @@ impl System {
             idx.clear();
             for a in 0..=deg.0 {
                 for c in 0..=deg.1 {
-                    idx.push((
-                        numbering.id(row.r0 + a, row.c0 + c),
-                        row.bu[a] * row.bv[c],
-                    ));
+                    idx.push((numbering.id(row.r0 + a, row.c0 + c), row.bu[a] * row.bv[c]));
                 }
             }
             for (x, &(k, bk)) in idx.iter().enumerate() {
