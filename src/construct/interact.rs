@@ -114,11 +114,47 @@ fn moved_by(own: Vec<Portion>, field: &Field, motion: Motion) -> Vec<Portion> {
             } else {
                 motion
             };
+            let before = p.mesh.clone();
             field.displace(&mut p.mesh, motion);
+            if folded(&before, &p.mesh) {
+                // A field too steep for this part (a large slip over a short
+                // taper, or a drag across a thin part) would turn triangles
+                // over: the part stays where it was, and a junction that
+                // opens for it is reported (W0706).
+                p.mesh = before;
+                return p;
+            }
             p.joints = seal::moved(&p.joints, field, motion);
             p
         })
         .collect()
+}
+
+/// Whether every part clips to the bounds as the construction later clips
+/// it (a fold shows there: the clip's cap does not close).
+fn clips(parts: &[Portion], bounds: Option<([f64; 3], [f64; 3])>, closed: bool) -> bool {
+    let Some((lo, hi)) = bounds else {
+        return true;
+    };
+    parts.iter().all(|p| {
+        let mut copy = p.mesh.clone();
+        crate::geometry::clip::clip_in_place(&mut copy, lo, hi, closed).is_ok()
+    })
+}
+
+/// Whether a move turned a triangle of `before` over (its normal against
+/// the old one) or collapsed it.
+fn folded(before: &TriMesh, after: &TriMesh) -> bool {
+    before
+        .triangle_cross_products()
+        .zip(after.triangle_cross_products())
+        .any(|(a, b)| {
+            let (la, lb) = (
+                crate::geometry::vec3::norm(a),
+                crate::geometry::vec3::norm(b),
+            );
+            la > 0.0 && (lb <= 1e-12 * la || crate::geometry::vec3::dot(a, b) <= 0.0)
+        })
 }
 
 /// What the stage reads of each fault, in construction order.
@@ -189,80 +225,93 @@ pub fn interact(
         Vec<Keyed>,
         Vec<Keyed>,
     );
+    // `fields`: whether the younger faults that do not cut X move it.
+    let build = |x: usize, src: &Source, fields: bool| -> Built {
+        let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
+        let mut traces = Vec::new();
+        if !src.touched {
+            // Goes to the output as it is (the construction puts it back).
+            return (vec![Portion::default()], measured, traces, warnings, errors);
+        }
+        let mut own = vec![Portion {
+            sides: Vec::new(),
+            mesh: TriMesh::clone(src.mesh),
+            joints: Vec::new(),
+        }];
+        let mut abuts: Vec<(usize, usize)> = plan
+            .relations
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| matches!(r, Resolved::Abut { younger, .. } if *younger == src.id))
+            .map(|(k, r)| (rank[r.older()], k))
+            .collect();
+        abuts.sort_unstable();
+        for (o, k) in abuts {
+            // X as placed now: moved by the fields of the faults built
+            // between X and Y, where Y meets it.
+            let against = Against {
+                zone: zone(o),
+                fault: sources[o].id,
+                relation: k,
+                shift: kin.shifts[k],
+            };
+            match abut(&own, &against, src.thickness > 0.0) {
+                Ok(trimmed) => {
+                    own = trimmed;
+                    let trace = abut_trace(src.grid, &against, bounds);
+                    traces.push((RelationId(k as u32), trace));
+                }
+                Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
+            }
+        }
+        // Every younger fault that moves X, in construction order: its
+        // cut, or its field alone.
+        for (y, cut) in kin.moves(x) {
+            let Some(mover) = &kin.movers[y] else {
+                continue;
+            };
+            let Some(k) = cut else {
+                if fields {
+                    own = moved_by(own, &mover.field, mover.uncut);
+                }
+                continue;
+            };
+            let (Resolved::Cut { mode, .. }, Some(slip)) = (&plan.relations[k], slips[k]) else {
+                continue;
+            };
+            let job = CutJob {
+                relation: k,
+                mode: *mode,
+                field: mover.field.with_slip(slip),
+            };
+            let spacing = projectors[x].margin();
+            match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
+                Ok(done) => {
+                    if let Some(notched) = done.slit {
+                        let w = slit_warning(model, spans, &job, notched);
+                        warnings.push(((y, 1, x), w));
+                    }
+                    own = done.portions;
+                    measured.push((RelationId(k as u32), done.measurement));
+                }
+                Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
+            }
+        }
+        (own, measured, traces, warnings, errors)
+    };
     let built: Vec<Built> = sources
         .par_iter()
         .enumerate()
         .map(|(x, src)| {
-            let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
-            let mut traces = Vec::new();
-            if !src.touched {
-                // Goes to the output as it is (the construction puts it back).
-                return (vec![Portion::default()], measured, traces, warnings, errors);
+            let b = build(x, src, true);
+            if b.4.is_empty() && !clips(&b.0, bounds, src.thickness > 0.0) {
+                // The fields of the faults that do not cut X folded a part
+                // of it past repair (the bounds clip cannot close it): X is
+                // built without them, and the junctions that open for it
+                // are reported (W0706).
+                return build(x, src, false);
             }
-            let mut own = vec![Portion {
-                sides: Vec::new(),
-                mesh: TriMesh::clone(src.mesh),
-                joints: Vec::new(),
-            }];
-            let mut abuts: Vec<(usize, usize)> = plan
-                .relations
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| matches!(r, Resolved::Abut { younger, .. } if *younger == src.id))
-                .map(|(k, r)| (rank[r.older()], k))
-                .collect();
-            abuts.sort_unstable();
-            for (o, k) in abuts {
-                // X as placed now: moved by the fields of the faults built
-                // between X and Y, where Y meets it.
-                let against = Against {
-                    zone: zone(o),
-                    fault: sources[o].id,
-                    relation: k,
-                    shift: kin.shifts[k],
-                };
-                match abut(&own, &against, src.thickness > 0.0) {
-                    Ok(trimmed) => {
-                        own = trimmed;
-                        let trace = abut_trace(src.grid, &against, bounds);
-                        traces.push((RelationId(k as u32), trace));
-                    }
-                    Err(e) => errors.push(((x, 0, o), cut_failed(model, spans, k, &e))),
-                }
-            }
-            // Every younger fault that moves X, in construction order: its
-            // cut, or its field alone.
-            for (y, cut) in kin.moves(x) {
-                let Some(mover) = &kin.movers[y] else {
-                    continue;
-                };
-                let Some(k) = cut else {
-                    own = moved_by(own, &mover.field, mover.uncut);
-                    continue;
-                };
-                let (Resolved::Cut { mode, .. }, Some(slip)) = (&plan.relations[k], slips[k])
-                else {
-                    continue;
-                };
-                let job = CutJob {
-                    relation: k,
-                    mode: *mode,
-                    field: mover.field.with_slip(slip),
-                };
-                let spacing = projectors[x].margin();
-                match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
-                    Ok(done) => {
-                        if let Some(notched) = done.slit {
-                            let w = slit_warning(model, spans, &job, notched);
-                            warnings.push(((y, 1, x), w));
-                        }
-                        own = done.portions;
-                        measured.push((RelationId(k as u32), done.measurement));
-                    }
-                    Err(e) => errors.push(((y, 1, x), cut_failed(model, spans, k, &e))),
-                }
-            }
-            (own, measured, traces, warnings, errors)
+            b
         })
         .collect();
     let mut parts = Vec::with_capacity(built.len());
