@@ -304,7 +304,13 @@ pub fn interact(
         .enumerate()
         .map(|(x, src)| {
             let b = build(x, src, true);
-            if b.4.is_empty() && !clips(&b.0, bounds, src.thickness > 0.0) {
+            // Only a fault some uncut field reaches needs the clip tried
+            // here (the bounds clip comes after this stage for every part).
+            let uncut = kin
+                .moves(x)
+                .into_iter()
+                .any(|(y, cut)| cut.is_none() && kin.movers[y].is_some());
+            if uncut && b.4.is_empty() && !clips(&b.0, bounds, src.thickness > 0.0) {
                 // The fields of the faults that do not cut X folded a part
                 // of it past repair (the bounds clip cannot close it): X is
                 // built without them, and the junctions that open for it

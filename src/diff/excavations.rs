@@ -186,19 +186,7 @@ fn changed(len: &Lengths, a: &Excavation, b: &Excavation, out: &mut Vec<Change>)
 /// The largest move of a tunnel's axis point (of axes of as many points),
 /// and how many moved.
 fn axis_moved(len: &Lengths, a: &Excavation, b: &Excavation, out: &mut Vec<Change>) {
-    let mut count = 0;
-    let mut largest: Option<(usize, f64)> = None;
-    for (k, (p, q)) in a.axis.iter().zip(&b.axis).enumerate() {
-        if !len.points_differ(p, q) {
-            continue;
-        }
-        count += 1;
-        let d = super::distance(p, q);
-        if largest.is_none_or(|(_, m)| d > m) {
-            largest = Some((k, d));
-        }
-    }
-    if let Some((k, d)) = largest {
+    if let Some((k, d, count)) = len.largest_move(&a.axis, &b.axis) {
         out.push(Change::ExcavationMoved {
             excavation: b.name.clone(),
             point: k + 1,

@@ -381,6 +381,25 @@ impl Lengths {
         distance(a, b) > self.tolerance
     }
 
+    /// Of two lists of points paired in order, the one that moved farthest
+    /// (its index and distance) and how many moved by more than the
+    /// tolerance; `None` if none did.
+    fn largest_move(&self, a: &[[f64; 3]], b: &[[f64; 3]]) -> Option<(usize, f64, usize)> {
+        let mut count = 0;
+        let mut largest: Option<(usize, f64)> = None;
+        for (k, (p, q)) in a.iter().zip(b).enumerate() {
+            if !self.points_differ(p, q) {
+                continue;
+            }
+            count += 1;
+            let d = distance(p, q);
+            if largest.is_none_or(|(_, m)| d > m) {
+                largest = Some((k, d));
+            }
+        }
+        largest.map(|(k, d)| (k, d, count))
+    }
+
     fn round(&self, x: f64) -> f64 {
         self.rounder.round(x)
     }

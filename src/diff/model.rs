@@ -272,19 +272,7 @@ fn net(len: &Lengths, name: &str, a: &Net, b: &Net, out: &mut Vec<Change>) {
 }
 
 fn moved(len: &Lengths, name: &str, net: &'static str, a: &Grid, b: &Grid, out: &mut Vec<Change>) {
-    let mut count = 0;
-    let mut largest: Option<(usize, f64)> = None;
-    for (k, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
-        if !len.points_differ(p, q) {
-            continue;
-        }
-        count += 1;
-        let d = super::distance(p, q);
-        if largest.is_none_or(|(_, m)| d > m) {
-            largest = Some((k, d));
-        }
-    }
-    if let Some((k, d)) = largest {
+    if let Some((k, d, count)) = len.largest_move(&a.points, &b.points) {
         out.push(Change::FaultMoved {
             fault: name.into(),
             net,
