@@ -368,6 +368,38 @@ fn fast_first_derivatives_are_bit_identical() {
     }
 }
 
+/// `first_partials` (what the tip tapers' tangents read) stops
+/// `derivatives` before the second order: the same bits for the position and
+/// both tangents, at random parameters, every knot and outside the domain,
+/// for every pair of degrees and random weights.
+#[test]
+fn first_partials_are_the_bits_of_derivatives() {
+    let mut rng = Rng(42);
+    for p in 1..=MAX_DEGREE {
+        for q in 1..=MAX_DEGREE {
+            for _ in 0..3 {
+                let (nu, nv) = (rng.index(p + 1, p + 6), rng.index(q + 1, q + 6));
+                let ku = random_knots(&mut rng, nu, p, 0.0, 1.0);
+                let kv = random_knots(&mut rng, nv, q, -2.0, 3.0);
+                let pts = (0..nu * nv)
+                    .map(|_| std::array::from_fn(|_| rng.range(-300.0, 300.0)))
+                    .collect();
+                let w = (0..nu * nv).map(|_| rng.range(0.1, 10.0)).collect();
+                let s = Surface::new(p, q, ku.clone(), kv.clone(), nu, nv, pts, w)
+                    .expect("random surface is valid");
+                for &u in &test_parameters(&mut rng, &ku, 0.0, 1.0, 12) {
+                    for &v in &test_parameters(&mut rng, &kv, -2.0, 3.0, 12) {
+                        let d = s.derivatives(u, v);
+                        let full = [d.point, d.du, d.dv].map(|x| x.map(f64::to_bits));
+                        let first = s.first_partials(u, v).map(|x| x.map(f64::to_bits));
+                        assert_eq!(first, full, "degree {p} x {q} at ({u}, {v})");
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn interpolated_surfaces_pass_through_points() {
     let mut rng = Rng(5);

@@ -164,12 +164,13 @@ impl<'a> Projector<'a> {
     }
 
     /// The unit tangents `S_u / |S_u|` and `S_v / |S_v|` at `(u, v)` (the
-    /// axes of [`Foot::beyond`]).
+    /// axes of [`Foot::beyond`]). First order only: the tip tapers ask it
+    /// for many points.
     pub fn tangents(&self, u: f64, v: f64) -> [[f64; 3]; 2] {
-        let d = self.surface.derivatives(u, v);
+        let [_, du, dv] = self.surface.first_partials(u, v);
         [
-            unit(d.du).unwrap_or([1.0, 0.0, 0.0]),
-            unit(d.dv).unwrap_or([0.0, 1.0, 0.0]),
+            unit(du).unwrap_or([1.0, 0.0, 0.0]),
+            unit(dv).unwrap_or([0.0, 1.0, 0.0]),
         ]
     }
 

@@ -305,8 +305,8 @@ impl Surface {
     /// A3.6 for the derivatives of the homogeneous surface `A(u,v), w(u,v)`,
     /// then A4.4 (Leibniz rule) for those of the rational surface `A / w`.
     pub fn derivatives(&self, u: f64, v: f64) -> SurfaceDerivatives {
-        let h = self.homogeneous_derivatives(u, v);
-        let s = rational_derivatives(&h);
+        let h = self.homogeneous_derivatives::<2>(u, v);
+        let s = rational_derivatives::<2>(&h);
         SurfaceDerivatives {
             point: s[0][0],
             du: s[1][0],
@@ -317,24 +317,36 @@ impl Surface {
         }
     }
 
-    /// A3.6 with d = 2: `skl[k][l]` is the derivative of order k in u and l in
-    /// v of the homogeneous surface, for `k + l <= 2`.
-    fn homogeneous_derivatives(&self, u: f64, v: f64) -> [[[f64; 4]; 3]; 3] {
+    /// The position and the first partial derivatives `[S, S_u, S_v]` with
+    /// the same bits as [`Surface::derivatives`] gives them (the same
+    /// operations, stopped before the second order: about half the work).
+    /// [`Surface::first_derivatives`] is quicker still, but rounds
+    /// differently.
+    pub fn first_partials(&self, u: f64, v: f64) -> [[f64; 3]; 3] {
+        let h = self.homogeneous_derivatives::<1>(u, v);
+        let s = rational_derivatives::<1>(&h);
+        [s[0][0], s[1][0], s[0][1]]
+    }
+
+    /// A3.6 with d = `D` (1 or 2): `skl[k][l]` is the derivative of order k
+    /// in u and l in v of the homogeneous surface, for `k + l <= D` (zero
+    /// beyond). Each entry is computed by the same operations for any `D`.
+    fn homogeneous_derivatives<const D: usize>(&self, u: f64, v: f64) -> [[[f64; 4]; 3]; 3] {
         let (u, v) = self.clamp_params(u, v);
         let (p, q) = (self.degree_u, self.degree_v);
         let (su, sv) = (self.span_u(u), self.span_v(v));
         let mut nu: BasisDerivs = [[0.0; MAX_ORDER]; 3];
         let mut nv: BasisDerivs = [[0.0; MAX_ORDER]; 3];
-        ders_basis_funs(su, u, p, 2, &self.knots_u, &mut nu);
-        ders_basis_funs(sv, v, q, 2, &self.knots_v, &mut nv);
+        ders_basis_funs(su, u, p, D, &self.knots_u, &mut nu);
+        ders_basis_funs(sv, v, q, D, &self.knots_v, &mut nv);
         let (r0, c0) = (su - p, sv - q);
         let mut skl = [[[0.0; 4]; 3]; 3];
-        for k in 0..=2 {
+        for k in 0..=D {
             let mut temp = [[0.0; 4]; MAX_ORDER];
             for (s, t) in temp.iter_mut().enumerate().take(q + 1) {
                 *t = self.contract_u(r0, &nu[k], c0 + s);
             }
-            for l in 0..=(2 - k) {
+            for l in 0..=(D - k) {
                 for (s, t) in temp.iter().enumerate().take(q + 1) {
                     axpy(&mut skl[k][l], nv[l][s], t);
                 }
@@ -562,12 +574,12 @@ fn bbox_diagonal(points: &[[f64; 3]]) -> f64 {
 }
 
 /// A4.4 for d = 2: derivatives of `A / w` from those of `(A, w)`.
-fn rational_derivatives(h: &[[[f64; 4]; 3]; 3]) -> [[[f64; 3]; 3]; 3] {
+fn rational_derivatives<const D: usize>(h: &[[[f64; 4]; 3]; 3]) -> [[[f64; 3]; 3]; 3] {
     const BIN: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 2.0, 1.0]];
     let w = |k: usize, l: usize| h[k][l][3];
     let mut s = [[[0.0; 3]; 3]; 3];
-    for k in 0..=2 {
-        for l in 0..=(2 - k) {
+    for k in 0..=D {
+        for l in 0..=(D - k) {
             let mut v = [h[k][l][0], h[k][l][1], h[k][l][2]];
             for j in 1..=l {
                 sub_scaled(&mut v, BIN[l][j] * w(0, j), &s[k][l - j]);
