@@ -241,8 +241,9 @@ impl<'a> Field<'a> {
     }
 
     /// The distance of `f` inside V's tip edges (negative beyond one), and
-    /// its gradient; `None` without tips.
-    fn tip_distance(&self, f: &Foot) -> Option<(f64, [f64; 3])> {
+    /// the nearest edge's side (for [`Field::tip_gradient`]); `None` without
+    /// tips.
+    fn tip_distance(&self, f: &Foot) -> Option<(f64, usize)> {
         let proj = self.zone.proj;
         let ((u0, u1), (v0, v1)) = proj.domain();
         let (lu, lv) = proj.lengths();
@@ -256,9 +257,14 @@ impl<'a> Field<'a> {
         let k = (0..4)
             .filter(|&k| self.tips[k])
             .min_by(|&a, &b| e[a].total_cmp(&e[b]))?;
-        let [tu, tv] = proj.tangents(f.u, f.v);
-        let g = [tu, neg(tu), tv, neg(tv)][k];
-        Some((e[k], g))
+        Some((e[k], k))
+    }
+
+    /// The gradient of [`Field::tip_distance`] at `f`, edge side `k`: asked
+    /// only where the taper uses it (the tangents cost a surface evaluation).
+    fn tip_gradient(&self, f: &Foot, k: usize) -> [f64; 3] {
+        let [tu, tv] = self.zone.proj.tangents(f.u, f.v);
+        [tu, neg(tu), tv, neg(tv)][k]
     }
 
     /// The quick distance inside V's tip edges from the nearest sample's
@@ -279,11 +285,13 @@ impl<'a> Field<'a> {
     fn taper(&self, p: [f64; 3], foot: &mut Option<Foot>, hints: &mut Hints) -> Taper {
         let mut e = f64::INFINITY;
         let mut grad = [0.0; 3];
+        // The gradient is the tip edge's, made only if the taper needs it.
+        let mut tip = None;
         let margin = 2.0 * self.zone.proj.margin();
         if self.tip_hint(hints.0[0]) <= self.band + margin {
             let f = *foot.get_or_insert_with(|| self.zone.proj.foot_near(p, &mut hints.0[0]));
-            if let Some((ek, g)) = self.tip_distance(&f) {
-                (e, grad) = (ek, g);
+            if let Some((ek, k)) = self.tip_distance(&f) {
+                (e, tip) = (ek, Some((f, k)));
             }
         } else {
             e = self.tip_hint(hints.0[0]) - margin;
@@ -308,7 +316,7 @@ impl<'a> Field<'a> {
             let fz = proj.foot_near(q, &mut hints.0[k + 1]);
             let ek = end.keep * fz.distance - end.zone.half;
             if ek < e {
-                (e, grad) = (ek, scale(fz.normal, end.keep));
+                (e, grad, tip) = (ek, scale(fz.normal, end.keep), None);
             }
         }
         if e >= self.band {
@@ -326,6 +334,9 @@ impl<'a> Field<'a> {
         }
         let x = e / self.band;
         let dtau = 30.0 * x * x * (x - 1.0) * (x - 1.0) / self.band;
+        if let Some((f, k)) = tip {
+            grad = self.tip_gradient(&f, k);
+        }
         Taper {
             tau: smoothstep(x),
             grad: scale(grad, dtau),
