@@ -8,7 +8,7 @@
 //! 1,000 faults at 40 x 30 (`gen_network 1000 40x30 11 --dense`: faults 30 m
 //! apart, each crossing a dozen others, 2.5 relations per fault), where the
 //! consistency checks and the interactions do the most work per fault
-//! (target: under 3 s).
+//! (target: under 3 s), and the same at 100 faults (its growth).
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 
@@ -95,18 +95,23 @@ fn bench_interactions(c: &mut Criterion) {
 fn bench_dense(c: &mut Criterion) {
     let mut g = c.benchmark_group("build_dense");
     g.sample_size(10);
-    let src = generate::dense_network(&generate::NetworkSpec {
-        faults: 1_000,
-        resolution: (40, 30),
-        seed: 11,
-        relations: true,
-    });
-    if let Err(e) = builds(&src) {
-        panic!("build_dense/1000: the generated network does not build: {e}");
+    // 100 faults as well as 1,000: the ratio of the two is the growth
+    // exponent (the uncut fields make it more than linear), and 100 is
+    // quick enough to run before a change to the interactions.
+    for faults in [100, 1_000] {
+        let src = generate::dense_network(&generate::NetworkSpec {
+            faults,
+            resolution: (40, 30),
+            seed: 11,
+            relations: true,
+        });
+        if let Err(e) = builds(&src) {
+            panic!("build_dense/{faults}: the generated network does not build: {e}");
+        }
+        g.bench_with_input(BenchmarkId::from_parameter(faults), &src, |b, s| {
+            b.iter(|| black_box(build_glb(s)))
+        });
     }
-    g.bench_with_input(BenchmarkId::from_parameter(1_000), &src, |b, s| {
-        b.iter(|| black_box(build_glb(s)))
-    });
     g.finish();
 }
 
