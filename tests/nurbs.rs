@@ -371,10 +371,9 @@ fn fast_first_derivatives_are_bit_identical() {
 /// `first_partials` (what the tip tapers' tangents read) stops
 /// `derivatives` before the second order: the same bits for the position and
 /// both tangents, at random parameters, every knot and outside the domain,
-/// for every pair of degrees and random weights; and `first_derivatives_near`
-/// (the foot's Newton steps) gives `first_derivatives`' bits for any span hint.
+/// for every pair of degrees and random weights.
 #[test]
-fn first_partials_and_span_hints_keep_the_bits() {
+fn first_partials_are_the_bits_of_derivatives() {
     let mut rng = Rng(42);
     for p in 1..=MAX_DEGREE {
         for q in 1..=MAX_DEGREE {
@@ -394,18 +393,6 @@ fn first_partials_and_span_hints_keep_the_bits() {
                         let full = [d.point, d.du, d.dv].map(|x| x.map(f64::to_bits));
                         let first = s.first_partials(u, v).map(|x| x.map(f64::to_bits));
                         assert_eq!(first, full, "degree {p} x {q} at ({u}, {v})");
-                        // Any span hint, right or wrong: first_derivatives' bits.
-                        let (pt, du, dv) = s.first_derivatives(u, v);
-                        let plain = [pt, du, dv].map(|x| x.map(f64::to_bits));
-                        for hint in [(0, 0), (p, q), (nu - 1, nv - 1), (nu + 3, 1)] {
-                            let mut spans = hint;
-                            let (pt, du, dv) = s.first_derivatives_near(u, v, &mut spans);
-                            let near = [pt, du, dv].map(|x| x.map(f64::to_bits));
-                            assert_eq!(near, plain, "degree {p} x {q} at ({u}, {v}), {hint:?}");
-                            let (pt, du, dv) = s.first_derivatives_near(u, v, &mut spans);
-                            let again = [pt, du, dv].map(|x| x.map(f64::to_bits));
-                            assert_eq!(again, plain, "the span found, reused");
-                        }
                     }
                 }
             }

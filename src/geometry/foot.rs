@@ -244,13 +244,12 @@ impl<'a> Projector<'a> {
         let tiny = 1e-10 * ((u1 - u0) + (v1 - v0));
         let mut last = f64::INFINITY;
         let mut at = None;
-        let mut spans = (0, 0);
         for _ in 0..MAX_NEWTON {
             // Gauss-Newton: the residual terms of the Hessian are the
             // distance times the curvature, small where feet are asked for
             // exactly (near the surface), so convergence stays quadratic in
             // practice at half the cost of second derivatives.
-            let (s, su, sv) = self.surface.first_derivatives_near(u, v, &mut spans);
+            let (s, su, sv) = self.surface.first_derivatives(u, v);
             let r = sub(s, p);
             let g = [dot(r, su), dot(r, sv)];
             let (a, b, c) = (dot(su, su), dot(su, sv), dot(sv, sv));

@@ -222,35 +222,8 @@ impl Surface {
     /// bits are those of that path (tested for every degree).
     pub fn first_derivatives(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let (u, v) = self.clamp_params(u, v);
-        self.first_derivatives_in(u, v, (self.span_u(u), self.span_v(v)))
-    }
-
-    /// [`Surface::first_derivatives`] (the same bits), trying the knot spans
-    /// of the previous call (`spans`, updated) before the binary searches:
-    /// Newton iterates mostly stay in one span.
-    pub fn first_derivatives_near(
-        &self,
-        u: f64,
-        v: f64,
-        spans: &mut (usize, usize),
-    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let (u, v) = self.clamp_params(u, v);
-        *spans = (
-            span_near(&self.knots_u, self.degree_u, u, spans.0),
-            span_near(&self.knots_v, self.degree_v, v, spans.1),
-        );
-        self.first_derivatives_in(u, v, *spans)
-    }
-
-    /// [`Surface::first_derivatives`] at clamped `(u, v)` in knot spans `(su, sv)`.
-    #[inline(always)]
-    fn first_derivatives_in(
-        &self,
-        u: f64,
-        v: f64,
-        (su, sv): (usize, usize),
-    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let (p, q) = (self.degree_u, self.degree_v);
+        let (su, sv) = (self.span_u(u), self.span_v(v));
         let (mut nu, mut du) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
         let (mut nv, mut dv) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
         let (r0, c0) = (su - p, sv - q);
@@ -452,19 +425,6 @@ impl Surface {
         }
         FALLBACK_NORMAL
     }
-}
-
-/// [`find_span`]'s answer, `hint` taken if it is that answer: strictly
-/// inside the domain the spans `[knots[s], knots[s + 1])` are disjoint, so a
-/// hint holding `u` is the one span the search ends on.
-#[inline]
-fn span_near(knots: &[f64], degree: usize, u: f64, hint: usize) -> usize {
-    let n = knots.len() - degree - 2;
-    let inside = knots[degree] < u && u < knots[n + 1];
-    if inside && (degree..=n).contains(&hint) && knots[hint] <= u && u < knots[hint + 1] {
-        return hint;
-    }
-    find_span(knots, degree, u)
 }
 
 /// Default knots: clamped uniform on [0, 1] (`degree + 1` zeros, evenly
