@@ -172,3 +172,54 @@ fn the_paper_network_is_closed_in_f32_and_its_pairs_are_counted() {
         assert!(report.is_closed_manifold(), "{} not closed in f32", p.name);
     }
 }
+
+/// Each file of tests/data/part-overlaps is one run of the tool: as many
+/// `overlap:` lines as its summary counts, largest first, the first being
+/// the summary's largest. A line kept from an older build (the powerhouse's
+/// `f125`/`f141` at 13 %, which neither the tool nor this check finds on
+/// the parts as built) breaks all three, and tests/overlap.rs would then
+/// compare the check with a pair the boolean never measured.
+#[test]
+fn the_part_overlaps_data_are_each_one_run_of_the_tool() {
+    let dir = format!("{}/tests/data/part-overlaps", env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("data")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for path in files {
+        let text = std::fs::read_to_string(&path).expect("text");
+        let ratios: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("overlap: "))
+            .map(|l| {
+                let tail = l.rsplit_once(", ").expect("ratio").1;
+                tail.split_whitespace().next().expect("ratio")
+            })
+            .collect();
+        let summary = text
+            .lines()
+            .find(|l| l.contains(" solid parts, "))
+            .unwrap_or_else(|| panic!("{path:?}: no summary line"));
+        let counted: usize = summary
+            .split("; ")
+            .find_map(|s| s.strip_suffix(" of the smaller part)"))
+            .and_then(|s| s.split_whitespace().next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("{path:?}: {summary}"));
+        assert_eq!(ratios.len(), counted, "{path:?}: lines against {summary}");
+        let value = |r: &str| r.parse::<f64>().expect("number");
+        assert!(
+            ratios.windows(2).all(|w| value(w[0]) >= value(w[1])),
+            "{path:?}: not largest first"
+        );
+        let largest = summary
+            .split("(largest ")
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .expect("largest");
+        let first = ratios.first().copied().unwrap_or("0.0e+00");
+        assert_eq!(first, largest, "{path:?}: first line against {summary}");
+    }
+}
