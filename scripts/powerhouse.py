@@ -63,6 +63,14 @@ What it models (fictional but plausible, not survey data):
     younger fault's centre (turned toward the strike by the rake on an oblique
     one), which lies in the whole surface (planar or a cylinder along it), so
     it is in the plane of the cutting fault wherever the faults meet.
+    Block kinematics (issue 12): each cutting fault keeps one slip (the one
+    most of its cuts use) and one mode: if any of its cuts is `large` (an
+    unmarked cut is `large` when |slip| exceeds the fault's thickness), all
+    of them are. Its block then moves rigidly everywhere, the faults it
+    cuts and those it does not alike; a `small` cut beside it dragged its
+    fault while the fault ending on it moved as a block, and their junction
+    opened near it (8 of the 20 cutting faults mixed the two: 4 of the 6
+    W0706 and 17 of the 33 W0720 of the build, 5 of part-overlaps' 13 pairs).
   * The checks use the analytic surfaces; the NURBS surfaces faultline builds
     through the picks follow them to within about 0.3 m between picks, well
     inside the margins above. Picks and slips are written with four decimals,
@@ -873,7 +881,7 @@ def decorate(faults, relations, rng):
         elif y.slip is not None and rng.random() < 0.5:
             mode = " small"
         rels.append(("cuts", y, o, mode))
-    return one_slip_per_cutting_fault(rels)
+    return one_mode_per_cutting_fault(one_slip_per_cutting_fault(rels))
 
 
 def one_slip_per_cutting_fault(rels):
@@ -895,6 +903,34 @@ def one_slip_per_cutting_fault(rels):
     for y, counts in used.values():
         y.slip = max(counts, key=lambda s: (counts[s], sum(v * v for v in s)))
     return [(v, y, o, " large" if mode.startswith(" large slip") else mode) for v, y, o, mode in rels]
+
+
+def one_mode_per_cutting_fault(rels):
+    """The displacement belongs to the cutting fault (issue 12): one rigid
+    move of its hanging-wall block (`large`) or one drag field (`small`),
+    alike for every older part it moves. A fault whose cuts would mix the
+    two (an unmarked cut is `small` when the fault's |slip| is at most its
+    thickness) moves the faults it does not cut as a block (a step) but drags
+    the ones it cuts `small`, so near it the junction of a dragged fault and
+    a fault moved as a block opens (W0706, and overlaps). Such a fault's
+    `small` cuts become `large`; the others are written as before."""
+    def effective(y, mode):
+        if mode:
+            return mode.strip()
+        if y.slip is None:
+            return None
+        return "small" if math.sqrt(sum(v * v for v in y.slip)) <= y.thick else "large"
+
+    blocks = set()
+    for _, y, _, mode in rels:
+        if effective(y, mode) == "large":
+            blocks.add(id(y))
+    out = []
+    for kind, y, o, mode in rels:
+        if kind == "cuts" and id(y) in blocks and effective(y, mode) == "small":
+            mode = " large"
+        out.append((kind, y, o, mode))
+    return out
 
 
 def after_relations(faults, rels, rng):
@@ -969,7 +1005,9 @@ def main():
         "// Block kinematics (issue 12): a cutting fault moves its whole hanging-wall",
         "// block by one slip, so each fault whose cuts were drawn with different",
         "// slips keeps the one most of them use (ties: the largest; for f125, whose",
-        "// ten cuts all differ, 5.9 m), on the fault, and its cuts carry none.",
+        "// ten cuts all differ, 5.9 m), on the fault, and its cuts carry none; and",
+        "// one mode: a fault with a `large` cut has all its cuts `large` (its block",
+        "// moves rigidly, so a fault it drags would part from the faults it moves).",
         "//",
         "// A %s x %s x %s m block of granite in a local grid (x east, y north, z" % (num(XMAX), num(YMAX), num(ZMAX)),
         "// elevation, m) around the two powerhouse caverns, 152 x 21.5 x 49.4 m as the",

@@ -619,8 +619,12 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
     });
     let ab = by_first(&ab, a.mesh.triangles.len(), false);
     let ba = by_first(&ab, b.mesh.triangles.len(), true);
-    let sa = side(a, b, &ab, true, centre, eps);
-    let sb = side(b, a, &ba, false, centre, eps);
+    // The two sides are independent: side by side, so that one large pair
+    // does not hold up the check on one thread.
+    let (sa, sb) = rayon::join(
+        || side(a, b, &ab, true, centre, eps),
+        || side(b, a, &ba, false, centre, eps),
+    );
     let (da, db) = (sa.depth, sb.depth);
     let at = if da >= db { sa.at } else { sb.at }.unwrap_or(centre);
     Overlap {
