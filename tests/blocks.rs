@@ -437,3 +437,95 @@ fault bent {
         );
     }
 }
+
+/// A 100 m cube, a vertical fault `x` at x = 40 (hanging wall east) and a
+/// younger horizontal fault `y` at z = 50 (hanging wall up) that cuts it
+/// with a large slip of 20 m east, both running past the bounds: above
+/// z = 50, `x` lies at x = 60.
+const MOVED_PLANE: &str = r#"
+model "moved plane" {
+    bounds (0, 0, 0) to (100, 100, 100);
+    resolution 8 x 8;
+}
+
+fault x {
+    degree 1 x 1;
+    control {
+        (40, -10, -10) (40, 110, -10);
+        (40, -10, 110) (40, 110, 110);
+    }
+}
+
+fault y {
+    degree 1 x 1;
+    control {
+        (-40, -10, 50) (-40, 110, 50);
+        (140, -10, 50) (140, 110, 50);
+    }
+}
+
+y cuts x large slip (20, 0, 0);
+"#;
+
+/// The blocks follow `x` as the cut placed it: above `y` the boundary
+/// between `x`'s two blocks is the moved plane x = 60, below it x = 40.
+#[test]
+fn blocks_follow_a_fault_moved_by_a_younger_large_cut() {
+    use faultline::geometry::{bvh::Bvh, inside::contains};
+    use faultline::query::Locator;
+    let b = built(MOVED_PLANE);
+    let net = &b.network;
+    let blocks = &net.blocks;
+    assert!(blocks.complete);
+    let volume = |name: &str| {
+        let block = blocks.blocks.iter().find(|b| b.name == name);
+        let block = block.unwrap_or_else(|| panic!("no block {name}"));
+        assert!(
+            block.mesh.topology_welded().is_closed_manifold(),
+            "{name} not closed"
+        );
+        block.mesh.volume()
+    };
+    let expected = [
+        ("B[x:fw,y:fw]", 40.0 * 100.0 * 50.0),
+        ("B[x:hw,y:fw]", 60.0 * 100.0 * 50.0),
+        ("B[x:fw,y:hw]", 60.0 * 100.0 * 50.0),
+        ("B[x:hw,y:hw]", 40.0 * 100.0 * 50.0),
+    ];
+    assert_eq!(blocks.blocks.len(), 4);
+    for (name, v) in expected {
+        let got = volume(name);
+        assert!(close(got, v, 1e-9), "{name}: volume {got}, expected {v}");
+    }
+    let total: f64 = blocks.blocks.iter().map(|b| b.mesh.volume()).sum();
+    assert!(close(total, 1e6, 1e-9), "volumes sum to {total}");
+    let locator = Locator::new(net);
+    let name_at = |p: [f64; 3]| {
+        let i = locator.locate(p).block.expect("inside the bounds");
+        let block = &blocks.blocks[i];
+        assert!(
+            contains(&block.mesh, &Bvh::new(&block.mesh), p),
+            "`where` names {} for {p:?}, which does not hold it",
+            block.name
+        );
+        block.name.as_str()
+    };
+    for z in [51.0, 75.0, 99.0] {
+        // 1 m on each side of the moved plane, and between the unmoved
+        // plane and the moved one (west of `x` as placed there).
+        assert_eq!(name_at([59.0, 50.0, z]), "B[x:fw,y:hw]", "z = {z}");
+        assert_eq!(name_at([61.0, 50.0, z]), "B[x:hw,y:hw]", "z = {z}");
+        assert_eq!(name_at([41.0, 30.0, z]), "B[x:fw,y:hw]", "z = {z}");
+    }
+    for z in [1.0, 25.0, 49.0] {
+        assert_eq!(name_at([39.0, 50.0, z]), "B[x:fw,y:fw]", "z = {z}");
+        assert_eq!(name_at([41.0, 50.0, z]), "B[x:hw,y:fw]", "z = {z}");
+        assert_eq!(name_at([59.0, 70.0, z]), "B[x:hw,y:fw]", "z = {z}");
+    }
+    // Near the junctions on `y`: `where` agrees with the blocks' solids.
+    for x in [38.0, 39.5, 40.5, 42.0, 58.0, 59.5, 60.5, 62.0] {
+        for z in [49.5, 50.5] {
+            name_at([x, 50.0, z]);
+        }
+    }
+}

@@ -11,21 +11,40 @@
 //! its sides in construction order, like a part: `B[f1:hw,f2:fw]` (`B` for
 //! a model no fault divides).
 //!
-//! Blocks are bounded by the faults' mid-surfaces as modelled, before any
-//! cut displaces a part: a block is the rock on one side of each fault, so
-//! half of a fault zone lies in the block on either side of it.
+//! Blocks are bounded by the faults as finally placed: each fault's
+//! mid-surface moved by the displacement fields of the younger faults, in
+//! construction order, as its parts are (`kinematics`). A younger V whose
+//! field is a step (a large cut) leaves X in two pieces, X moved on V's
+//! hanging wall and X where it was on its footwall, so V divides first and
+//! X then divides the blocks on each side of V with its own surface there:
+//! X moved as V's block on V's hanging wall, not moved on its footwall (a
+//! block V does not divide is on one side of it, or V ends inside it and X
+//! is dragged there, as a part V ends in is). A field that drags X moves
+//! it as one smooth surface wherever it is. So the division order is the
+//! construction order except that a fault comes after every younger fault
+//! whose step moves it ([`division_order`]). A block is the rock on one
+//! side of each fault, so half of a fault zone lies in the block on either
+//! side of it.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use rayon::prelude::*;
 
+use super::kinematics::{self, Kinematics};
 use super::network::Network;
 use crate::check::Checked;
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::aabb::Aabb;
+use crate::geometry::cut::Zone;
+use crate::geometry::field::{Field, Motion};
 use crate::geometry::foot::Projector;
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::region::{self, box_mesh, Division, Node, RegionTree};
 use crate::geometry::sampled::SurfaceGrid;
+use crate::geometry::vec3::norm;
 use crate::model::{FaultId, Side};
 
 /// Most blocks a network is divided into; beyond it the division stops
@@ -43,8 +62,9 @@ pub struct Blocks {
     pub blocks: Vec<Block>,
     /// Leaves index [`Blocks::blocks`], inner nodes [`Blocks::splitters`].
     pub tree: RegionTree,
-    /// The faults that divide some block, in construction order, with the
-    /// surface a point's side is asked of.
+    /// The surfaces that divide some block, by fault in construction order
+    /// (a fault a step moves has one for each side of it that it divides),
+    /// the surface a point's side is asked of.
     pub splitters: Vec<Splitter>,
     /// False when [`MAX_BLOCKS`] stopped the division.
     pub complete: bool,
@@ -62,7 +82,8 @@ pub struct Block {
     pub mesh: TriMesh,
 }
 
-/// A fault that divides some block: its mid-surface and the samples the
+/// A fault's surface as it divides some blocks: its mid-surface moved by
+/// the younger faults' fields as it is placed there, and the samples the
 /// point queries start from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Splitter {
@@ -80,24 +101,52 @@ struct Leaf {
     inside: Vec<usize>,
     /// Faults whose division of this leaf failed (W0630).
     failed: Vec<usize>,
+    /// Faults whose step moves an older fault that pass this block (or the
+    /// one it was cut from) by, with the side of each it lies on.
+    apart: Vec<(usize, Side)>,
 }
 
 /// A leaf's subtree after one fault's turn.
 enum Grown {
     Leaf(Leaf),
     Split {
-        fault: usize,
+        key: Key,
         hanging: Box<Grown>,
         foot: Box<Grown>,
     },
 }
 
-/// One fault in construction order, ready to divide.
+/// How a younger field moves a fault's dividing surface in one block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Applied {
+    /// The whole fault as the younger fault's block (the block is on its
+    /// hanging wall).
+    Block,
+    /// The drag, smooth across the younger fault.
+    Drag,
+}
+
+/// A fault's dividing surface in one block: the fault (construction order)
+/// and each of its [`Mover`]s applied (by index; one missing is not).
+type Key = (usize, Vec<(usize, Applied)>);
+
+/// A younger fault's field as it moves one older fault.
+struct Mover<'a> {
+    /// The younger fault (construction order).
+    by: usize,
+    /// With the slip of the cut, if it cuts the older one.
+    field: Field<'a>,
+    /// A step across it (a large cut, or a large cutter's field): it moves
+    /// the older fault's piece on its hanging wall and leaves the rest.
+    step: bool,
+}
+
+/// One fault's surface in one setting, ready to divide.
 struct Divider<'a> {
-    proj: Projector<'a>,
-    /// The mid-surface samples' box.
+    surface: Cow<'a, Surface>,
+    grid: Cow<'a, SurfaceGrid>,
+    /// The samples' box, grown by the reach and the sample spacing.
     bbox: Aabb,
-    grid: &'a SurfaceGrid,
 }
 
 /// What the stage needs besides the network: per fault in construction
@@ -125,23 +174,36 @@ pub(super) fn blocks(
     // A fault reaches a block's side if it ends within a zone's width of it
     // (an abutting fault ends on the older one's face, not its mid-surface).
     let reach = network.info.tolerance + widest;
-    let dividers: Vec<Divider> = (0..input.surfaces.len())
-        .map(|k| {
-            let (s, g) = dividing_surface(input, k);
-            let proj = Projector::new(s, g);
-            // The surface bulges past its samples by less than their spacing.
-            let pad = reach + proj.margin();
-            let bbox = Aabb::around(g.positions.iter().copied()).map(|b| Aabb {
-                min: b.min.map(|c| c - pad),
-                max: b.max.map(|c| c + pad),
-            });
-            Divider {
-                proj,
-                bbox: bbox.unwrap_or(Aabb::EMPTY),
-                grid: g,
-            }
+    // The younger fields as the interactions apply them to the parts.
+    let n = input.surfaces.len();
+    let projectors: Vec<Projector> = (0..n)
+        .into_par_iter()
+        .map(|k| Projector::new(&input.surfaces[k], &input.grids[k]))
+        .collect();
+    let zones: Vec<Zone> = (0..n)
+        .map(|k| Zone {
+            proj: &projectors[k],
+            half: network.faults[network.order[k]].thickness / 2.0,
+            snap: input.snap,
         })
         .collect();
+    let (slips, _) = kinematics::block_slips(checked, &projectors);
+    let grid_refs: Vec<&SurfaceGrid> = input.grids.iter().collect();
+    let frame = checked.model().frame.bounds.map(|b| (b.min, b.max));
+    let kin = kinematics::fields(checked, &zones, &grid_refs, &slips, frame);
+    let movers: Vec<Vec<Mover>> = (0..n)
+        .into_par_iter()
+        .map(|x| movers_of(checked, &kin, &slips, &input.grids[x], x))
+        .collect();
+    let order = division_order(&movers);
+    let mut position = vec![0; n];
+    for (i, &k) in order.iter().enumerate() {
+        position[k] = i;
+    }
+    let mut stepping = vec![false; n];
+    for m in movers.iter().flatten().filter(|m| m.step) {
+        stepping[m.by] = true;
+    }
     let mut nodes = vec![Node::Block(0)];
     let mut leaves = vec![(
         0usize,
@@ -151,16 +213,23 @@ pub(super) fn blocks(
             sides: Vec::new(),
             inside: Vec::new(),
             failed: Vec::new(),
+            apart: Vec::new(),
         },
     )];
     let mut warnings = Vec::new();
     let mut complete = true;
     let grow = Growth {
-        dividers: &dividers,
+        surfaces: input.surfaces,
+        grids: input.grids,
+        movers: &movers,
+        position: &position,
+        stepping: &stepping,
+        store: Mutex::new(BTreeMap::new()),
         snap: input.snap,
         reach,
     };
-    for k in 0..dividers.len() {
+    let mut keys = BTreeMap::new();
+    for &k in &order {
         if leaves.len() >= input.max_blocks {
             complete = false;
             warnings.push(capped(checked, network, k, input.max_blocks));
@@ -172,7 +241,7 @@ pub(super) fn blocks(
             .collect();
         leaves = Vec::with_capacity(grown.len());
         for (slot, g) in grown {
-            place(g, slot, &mut nodes, &mut leaves);
+            place(g, slot, &mut nodes, &mut leaves, &mut keys);
         }
     }
     let mut failures: Vec<usize> = leaves
@@ -183,50 +252,119 @@ pub(super) fn blocks(
     failures.dedup();
     warnings.extend(failures.into_iter().map(|k| failed(checked, network, k)));
     warnings.sort_by_key(|w| w.primary_span().map(|s| s.start));
-    let blocks = finish(network, nodes, leaves, input, complete);
+    let store = grow
+        .store
+        .into_inner()
+        .unwrap_or_else(PoisonError::into_inner);
+    let tree = Tree {
+        nodes,
+        leaves,
+        keys,
+        store,
+    };
+    let blocks = finish(network, tree, complete);
     (blocks, warnings)
 }
 
-/// The surface fault `k` (construction order) divides blocks by, and the
-/// samples it is searched from: today its mid-surface as modelled, before
-/// any cut displaces a part. The one place the blocks take a fault's
-/// surface: a displacement model (each cutting fault's field moving the
-/// blocks on its hanging wall) plugs in here by returning the displaced
-/// surface and its samples, as must [`Splitter`]'s copy in [`finish`] so
-/// that the point queries ask the same surface.
-fn dividing_surface<'a>(input: &Input<'a>, k: usize) -> (&'a Surface, &'a SurfaceGrid) {
-    (&input.surfaces[k], &input.grids[k])
+/// The younger faults whose fields move fault `x` (construction order), in
+/// construction order, as the interactions move its parts: each with the
+/// slip of its cut of `x` if it cuts it; a field that moves none of `x`'s
+/// samples (even as a block) is left out.
+fn movers_of<'a>(
+    checked: &Checked,
+    kin: &Kinematics<'a>,
+    slips: &[Option<[f64; 3]>],
+    grid: &SurfaceGrid,
+    x: usize,
+) -> Vec<Mover<'a>> {
+    let Some(b) = Aabb::around(grid.positions.iter().copied()) else {
+        return Vec::new();
+    };
+    kin.moves(x)
+        .into_iter()
+        .filter_map(|(w, cut)| {
+            let m = kin.movers[w].as_ref()?;
+            let field = match cut {
+                Some(k) => m.field.with_slip(slips[k]?),
+                None => m.field.clone(),
+            };
+            let step = kin.motion(checked, w, cut) == Motion::Step;
+            let probe = if step { Motion::Block } else { Motion::Drag };
+            if norm(field.slip) == 0.0 || !field.reaches((b.min, b.max), probe) {
+                return None;
+            }
+            if field.displace_points(&grid.positions, probe) == grid.positions {
+                return None;
+            }
+            Some(Mover { by: w, field, step })
+        })
+        .collect()
 }
 
-/// The faults and tolerances one fault's turn uses.
+/// The order the faults divide in (construction order indices): the
+/// construction order, except that a fault comes after every younger fault
+/// whose step moves it, so that it divides each side of that fault with its
+/// surface there.
+fn division_order(movers: &[Vec<Mover<'_>>]) -> Vec<usize> {
+    let n = movers.len();
+    // The latest turn a fault can take: after its steps' turns.
+    let mut turn = vec![0; n];
+    for x in (0..n).rev() {
+        turn[x] = movers[x]
+            .iter()
+            .filter(|m| m.step)
+            .map(|m| turn[m.by])
+            .fold(x, usize::max);
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    // Within one turn, the younger first: a step before what it moves.
+    order.sort_by_key(|&x| (turn[x], std::cmp::Reverse(x)));
+    order
+}
+
+/// The faults, tolerances and dividing surfaces the division uses.
 struct Growth<'a> {
-    dividers: &'a [Divider<'a>],
+    surfaces: &'a [Surface],
+    grids: &'a [SurfaceGrid],
+    movers: &'a [Vec<Mover<'a>>],
+    /// Construction order index -> turn in [`division_order`].
+    position: &'a [usize],
+    /// Faults whose step moves an older fault: a block one passes by
+    /// records its side.
+    stepping: &'a [bool],
+    /// Every dividing surface made so far.
+    store: Mutex<BTreeMap<Key, Arc<Divider<'a>>>>,
     snap: f64,
     reach: f64,
 }
 
-impl Growth<'_> {
-    /// `faults` (in construction order) tried on one leaf: a fault that
+impl<'a> Growth<'a> {
+    /// `faults` (in division order) tried on one leaf: a fault that
     /// divides it is followed, on both sides, by the faults that ended
     /// inside the leaf and the rest. A division that fails leaves the leaf
     /// as it is (and is remembered for W0630).
     fn try_faults(&self, mut leaf: Leaf, faults: &[usize]) -> Grown {
         for (i, &f) in faults.iter().enumerate() {
-            let d = &self.dividers[f];
+            let key = self.key(f, &leaf);
+            let d = self.divider(&key);
             if !d.bbox.overlaps(&leaf.bbox) {
                 // The surface proper is far from the block (its tangent
                 // continuation may cross it, but that divides nothing).
+                self.pass_by(&mut leaf, f, &d);
                 continue;
             }
-            let division = region::divide(&leaf.mesh, &d.proj, d.grid, self.snap, self.reach);
+            let proj = Projector::new(&d.surface, &d.grid);
+            let division = region::divide(&leaf.mesh, &proj, &d.grid, self.snap, self.reach);
             match division {
                 Err(_) => leaf.failed.push(f),
-                Ok(Division::Apart) => {}
+                Ok(Division::Apart) => self.pass_by(&mut leaf, f, &d),
                 Ok(Division::Inside) => leaf.inside.push(f),
                 Ok(Division::Divided { hanging, foot }) => {
                     // The earlier faults inside the leaf, then the rest.
                     let mut again = std::mem::take(&mut leaf.inside);
                     again.extend_from_slice(&faults[i + 1..]);
+                    again.sort_by_key(|&g| self.position[g]);
+                    again.dedup();
                     let side = |mesh: TriMesh, s: Side| {
                         let mut sides = leaf.sides.clone();
                         sides.push((f, s));
@@ -238,65 +376,169 @@ impl Growth<'_> {
                             sides,
                             inside: Vec::new(),
                             failed: leaf.failed.clone(),
+                            apart: leaf.apart.clone(),
                         }
                     };
                     let (h, w) = (side(hanging, Side::Hanging), side(foot, Side::Foot));
                     let (h, w) =
                         rayon::join(|| self.try_faults(h, &again), || self.try_faults(w, &again));
                     return Grown::Split {
-                        fault: f,
+                        key,
                         hanging: Box::new(h),
                         foot: Box::new(w),
                     };
                 }
             }
         }
-        leaf.inside.sort_unstable();
+        leaf.inside.sort_by_key(|&g| self.position[g]);
         leaf.inside.dedup();
         Grown::Leaf(leaf)
     }
+
+    /// Fault `f` passes the leaf by: where its step moves an older fault,
+    /// the side of it the leaf lies on (of its vertex farthest from `f`).
+    fn pass_by(&self, leaf: &mut Leaf, f: usize, d: &Divider<'_>) {
+        if !self.stepping[f] {
+            return;
+        }
+        let proj = Projector::new(&d.surface, &d.grid);
+        let mut hint = (0, 0);
+        let far = leaf
+            .mesh
+            .positions
+            .iter()
+            .map(|&p| proj.side_hint(p, &mut hint))
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(0.0);
+        let side = if far > 0.0 { Side::Hanging } else { Side::Foot };
+        leaf.apart.push((f, side));
+    }
+
+    /// Which surface fault `f` divides `leaf` by: each younger step moves
+    /// it as a block if the leaf is on that fault's hanging wall, not at all
+    /// on its footwall, and drags it where that fault ends inside the leaf
+    /// (or could not divide it), as the parts such a fault ends in are; a
+    /// drag moves it everywhere.
+    fn key(&self, f: usize, leaf: &Leaf) -> Key {
+        let applied = self.movers[f]
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                if !m.step {
+                    return Some((i, Applied::Drag));
+                }
+                let side = leaf
+                    .sides
+                    .iter()
+                    .chain(&leaf.apart)
+                    .find(|s| s.0 == m.by)
+                    .map(|s| s.1);
+                match side {
+                    Some(Side::Hanging) => Some((i, Applied::Block)),
+                    Some(Side::Foot) => None,
+                    None => Some((i, Applied::Drag)),
+                }
+            })
+            .collect();
+        (f, applied)
+    }
+
+    /// The dividing surface of `key`, made once (a pure function of the
+    /// key, so which thread makes it does not matter).
+    fn divider(&self, key: &Key) -> Arc<Divider<'a>> {
+        let lock = || self.store.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(d) = lock().get(key) {
+            return Arc::clone(d);
+        }
+        let made = Arc::new(self.make(key));
+        Arc::clone(lock().entry(key.clone()).or_insert(made))
+    }
+
+    fn make(&self, (f, applied): &Key) -> Divider<'a> {
+        let (s, g): (&'a Surface, &'a SurfaceGrid) = (&self.surfaces[*f], &self.grids[*f]);
+        let moves: Vec<(&Field, Motion)> = applied
+            .iter()
+            .map(|&(i, a)| {
+                let motion = match a {
+                    Applied::Block => Motion::Block,
+                    Applied::Drag => Motion::Drag,
+                };
+                (&self.movers[*f][i].field, motion)
+            })
+            .collect();
+        let (surface, grid) = match region::displaced_surface(s, g, &moves) {
+            Some((s, g)) => (Cow::Owned(s), Cow::Owned(g)),
+            None => (Cow::Borrowed(s), Cow::Borrowed(g)),
+        };
+        // The surface bulges past its samples by less than their spacing.
+        let pad = self.reach + Projector::new(&surface, &grid).margin();
+        let bbox = Aabb::around(grid.positions.iter().copied()).map(|b| Aabb {
+            min: b.min.map(|c| c - pad),
+            max: b.max.map(|c| c + pad),
+        });
+        Divider {
+            surface,
+            grid,
+            bbox: bbox.unwrap_or(Aabb::EMPTY),
+        }
+    }
 }
 
-/// Puts a grown subtree into the tree at node `slot`, its leaves in order.
-fn place(g: Grown, slot: usize, nodes: &mut Vec<Node>, leaves: &mut Vec<(usize, Leaf)>) {
+/// Puts a grown subtree into the tree at node `slot`, its leaves in order;
+/// `keys` numbers the dividing surfaces as they are first met.
+fn place(
+    g: Grown,
+    slot: usize,
+    nodes: &mut Vec<Node>,
+    leaves: &mut Vec<(usize, Leaf)>,
+    keys: &mut BTreeMap<Key, u32>,
+) {
     match g {
         Grown::Leaf(l) => {
             nodes[slot] = Node::Block(leaves.len() as u32);
             leaves.push((slot, l));
         }
-        Grown::Split {
-            fault,
-            hanging,
-            foot,
-        } => {
+        Grown::Split { key, hanging, foot } => {
             let (h, w) = (nodes.len(), nodes.len() + 1);
             nodes.push(Node::Block(0));
             nodes.push(Node::Block(0));
+            let next = keys.len() as u32;
             nodes[slot] = Node::Split {
-                splitter: fault as u32,
+                splitter: *keys.entry(key).or_insert(next),
                 hanging: h as u32,
                 foot: w as u32,
             };
-            place(*hanging, h, nodes, leaves);
-            place(*foot, w, nodes, leaves);
+            place(*hanging, h, nodes, leaves, keys);
+            place(*foot, w, nodes, leaves, keys);
         }
     }
 }
 
-/// Names the blocks, sorts them by name and renumbers the tree: leaves to
-/// block indices, faults (construction order) to splitter indices.
-fn finish(
-    network: &Network,
-    mut nodes: Vec<Node>,
+/// The grown tree: its nodes, its leaves with their nodes, the dividing
+/// surfaces its splits use (numbered as met) and every one made.
+struct Tree<'a> {
+    nodes: Vec<Node>,
     leaves: Vec<(usize, Leaf)>,
-    input: &Input<'_>,
-    complete: bool,
-) -> Blocks {
+    keys: BTreeMap<Key, u32>,
+    store: BTreeMap<Key, Arc<Divider<'a>>>,
+}
+
+/// Names the blocks, sorts them by name and renumbers the tree: leaves to
+/// block indices, dividing surfaces to splitter indices (by fault in
+/// construction order, then by how the younger fields move it).
+fn finish(network: &Network, tree: Tree<'_>, complete: bool) -> Blocks {
+    let Tree {
+        mut nodes,
+        leaves,
+        keys,
+        store,
+    } = tree;
     let name_of = |k: usize| network.fault_name(network.order[k]);
     let mut named: Vec<(usize, Block)> = leaves
         .into_iter()
         .map(|(slot, mut leaf)| {
             leaf.sides.sort_by_key(|&(k, _)| k);
+            leaf.inside.sort_unstable();
             let sides: Vec<String> = leaf
                 .sides
                 .iter()
@@ -324,30 +566,25 @@ fn finish(
     for (i, (slot, _)) in named.iter().enumerate() {
         nodes[*slot] = Node::Block(i as u32);
     }
-    // Splitters: the faults that divide some block, in construction order.
-    let mut used: Vec<usize> = nodes
-        .iter()
-        .filter_map(|n| match n {
-            Node::Split { splitter, .. } => Some(*splitter as usize),
-            Node::Block(_) => None,
-        })
-        .collect();
-    used.sort_unstable();
-    used.dedup();
+    // Splitters in key order.
+    let mut renumber = vec![0u32; keys.len()];
+    for (i, met) in keys.values().enumerate() {
+        renumber[*met as usize] = i as u32;
+    }
     for n in &mut nodes {
         if let Node::Split { splitter, .. } = n {
-            *splitter = used.binary_search(&(*splitter as usize)).unwrap_or(0) as u32;
+            *splitter = renumber[*splitter as usize];
         }
     }
-    let splitters = used
-        .iter()
-        .map(|&k| {
-            let (surface, grid) = dividing_surface(input, k);
-            Splitter {
-                fault: network.order[k],
-                surface: surface.clone(),
-                grid: grid.clone(),
-            }
+    let splitters = keys
+        .keys()
+        .filter_map(|key| {
+            let d = store.get(key)?;
+            Some(Splitter {
+                fault: network.order[key.0],
+                surface: Surface::clone(&d.surface),
+                grid: SurfaceGrid::clone(&d.grid),
+            })
         })
         .collect();
     Blocks {

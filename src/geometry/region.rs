@@ -22,10 +22,12 @@
 use super::aabb::Aabb;
 use super::bvh::Bvh;
 use super::cut::Side;
+use super::field::{Field, Motion};
 use super::foot::{Foot, Projector};
 use super::halfspace::{cut_by, Cutter};
 use super::inside::contains;
 use super::mesh::TriMesh;
+use super::nurbs::Surface;
 use super::triangulate::CapError;
 
 use super::sampled::SurfaceGrid;
@@ -478,4 +480,62 @@ pub fn side_of(proj: &Projector<'_>, p: P, hint: &mut (usize, usize)) -> Side {
     } else {
         Side::Foot
     }
+}
+
+/// `surface` moved by `moves` (each field with its motion, oldest first,
+/// each applied where the earlier ones left the surface), sampled again as
+/// `grid` was: each control point is moved by the displacement of the
+/// surface's point at its Greville parameters. Exact for a rigid move (a
+/// block in a field's interior); where a field tapers, off by the field's
+/// curvature times the square of the control spacing, which the taper's
+/// width (at least four slips) keeps small. `None` without moves or where
+/// nothing moves, or if the moved net is not a valid surface.
+pub fn displaced_surface(
+    surface: &Surface,
+    grid: &SurfaceGrid,
+    moves: &[(&Field<'_>, Motion)],
+) -> Option<(Surface, SurfaceGrid)> {
+    let greville = |knots: &[f64], degree: usize, n: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| knots[i + 1..=i + degree].iter().sum::<f64>() / degree as f64)
+            .collect()
+    };
+    let (nu, nv) = (surface.nu(), surface.nv());
+    let gu = greville(surface.knots_u(), surface.degree_u(), nu);
+    let gv = greville(surface.knots_v(), surface.degree_v(), nv);
+    let at: Vec<P> = gu
+        .iter()
+        .flat_map(|&u| gv.iter().map(move |&v| (u, v)))
+        .map(|(u, v)| surface.point(u, v))
+        .collect();
+    let mut moved = at.clone();
+    for (field, motion) in moves {
+        moved = field.displace_points(&moved, *motion);
+    }
+    if moved == at {
+        return None;
+    }
+    let mut points = Vec::with_capacity(nu * nv);
+    let mut weights = Vec::with_capacity(nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            let k = i * nv + j;
+            let c = surface.control_point(i, j)?;
+            points.push(add(c, sub(moved[k], at[k])));
+            weights.push(surface.weight(i, j)?);
+        }
+    }
+    let s = Surface::new(
+        surface.degree_u(),
+        surface.degree_v(),
+        surface.knots_u().to_vec(),
+        surface.knots_v().to_vec(),
+        nu,
+        nv,
+        points,
+        weights,
+    )
+    .ok()?;
+    let g = s.grid(grid.nu, grid.nv, true);
+    Some((s, g))
 }
