@@ -269,7 +269,8 @@ pub(super) fn blocks(
 /// The younger faults whose fields move fault `x` (construction order), in
 /// construction order, as the interactions move its parts: each with the
 /// slip of its cut of `x` if it cuts it; a field that moves none of `x`'s
-/// samples (even as a block) is left out.
+/// samples is left out (a step none of them lies beyond moves only the
+/// continuation of `x`, which divides no block the step's own does not).
 fn movers_of<'a>(
     checked: &Checked,
     kin: &Kinematics<'a>,
@@ -288,8 +289,8 @@ fn movers_of<'a>(
                 Some(k) => m.field.with_slip(slips[k]?),
                 None => m.field.clone(),
             };
-            let step = kin.motion(checked, w, cut) == Motion::Step;
-            let probe = if step { Motion::Block } else { Motion::Drag };
+            let probe = kin.motion(checked, w, cut);
+            let step = probe == Motion::Step;
             if norm(field.slip) == 0.0 || !field.reaches((b.min, b.max), probe) {
                 return None;
             }
