@@ -529,3 +529,61 @@ fn blocks_follow_a_fault_moved_by_a_younger_large_cut() {
         }
     }
 }
+
+/// The examples with displacement (figure4's large pair, the powerhouse's
+/// 67 faults with large cuts): the blocks, following the moved faults, are
+/// watertight and fill the bounds, and `where` names, for points clear of every
+/// fault, the block whose solid holds the point.
+#[test]
+fn blocks_of_displaced_examples_fill_the_bounds_and_where_agrees() {
+    use faultline::geometry::{bvh::Bvh, inside::contains};
+    use faultline::query::Locator;
+    for name in ["figure4.fault", "powerhouse.fault"] {
+        let path = common::example(name);
+        let (checked, diags) = faultline::check_in(
+            &std::fs::read_to_string(&path).unwrap(),
+            path.parent().unwrap(),
+        );
+        let checked = checked.unwrap_or_else(|| panic!("{diags:#?}"));
+        let b = construct(&checked, &ConstructOptions::default()).unwrap();
+        let net = &b.network;
+        let (lo, hi) = net.info.bounds;
+        let volume: f64 = (0..3).map(|k| hi[k] - lo[k]).product();
+        let blocks = &net.blocks.blocks;
+        let total: f64 = blocks.iter().map(|b| b.mesh.volume()).sum();
+        assert!(close(total, volume, 1e-6), "{name}: {total} of {volume}");
+        let trees: Vec<Bvh> = blocks.iter().map(|b| Bvh::new(&b.mesh)).collect();
+        for block in blocks {
+            // Watertight and oriented. The cutter can leave a zero-area
+            // sliver on a cap (one powerhouse block before the blocks
+            // followed the displaced faults, two since): a known limit.
+            let t = block.mesh.topology_welded();
+            let watertight = t.triangles > 0
+                && t.boundary_edges == 0
+                && t.non_manifold_edges == 0
+                && t.inconsistent_edges == 0
+                && t.pinched_vertices == 0;
+            assert!(watertight, "{name}: {} not closed: {t:?}", block.name);
+        }
+        let locator = Locator::new(net);
+        let mut checked_points = 0;
+        for i in 0..400 {
+            let t = i as f64;
+            let f = [(t * 0.377) % 1.0, (t * 0.613) % 1.0, (t * 0.839) % 1.0];
+            let p = [0, 1, 2].map(|k| lo[k] + (hi[k] - lo[k]) * (0.01 + 0.98 * f[k]));
+            let a = locator.locate(p);
+            // Clear of the faults: a curved fault's block face is chords.
+            if a.nearest.is_none_or(|(_, d)| d < 2.0) {
+                continue;
+            }
+            let k = a.block.expect("inside the bounds");
+            assert!(
+                contains(&blocks[k].mesh, &trees[k], p),
+                "{name}: `where` names {} for {p:?}, which does not hold it",
+                blocks[k].name
+            );
+            checked_points += 1;
+        }
+        assert!(checked_points > 100, "{name}: {checked_points} points");
+    }
+}

@@ -2,8 +2,8 @@
 //! from the construction order, once the parts are final (it reads the
 //! faults' mid-surfaces and the bounds, and changes no part).
 //!
-//! The root is the model's bounds. Each fault, in construction order,
-//! divides every block it reaches from side to side into its hanging-wall
+//! The root is the model's bounds. Each fault, in turn (the construction
+//! order, but for the steps below), divides every block it reaches from side to side into its hanging-wall
 //! and footwall sides ([`region::divide`]). A fault that ends inside a block
 //! does not divide it: it is listed as lying inside the block, and each time
 //! a later fault divides that block the earlier fault is tried again on the
@@ -268,9 +268,10 @@ pub(super) fn blocks(
 
 /// The younger faults whose fields move fault `x` (construction order), in
 /// construction order, as the interactions move its parts: each with the
-/// slip of its cut of `x` if it cuts it; a field that moves none of `x`'s
-/// samples is left out (a step none of them lies beyond moves only the
-/// continuation of `x`, which divides no block the step's own does not).
+/// slip of its cut of `x` if it cuts it. A field that does not cut `x` and
+/// moves none of about 16 x 16 of its samples is left out: a step none of
+/// them lies beyond moves only the continuation of `x`, which divides no
+/// block the step does not divide itself.
 fn movers_of<'a>(
     checked: &Checked,
     kin: &Kinematics<'a>,
@@ -281,6 +282,17 @@ fn movers_of<'a>(
     let Some(b) = Aabb::around(grid.positions.iter().copied()) else {
         return Vec::new();
     };
+    // About 16 x 16 of the samples, the edges' included.
+    let spread = |n: usize| {
+        let step = n.div_ceil(16).max(1);
+        (0..n)
+            .step_by(step)
+            .chain(std::iter::once(n.saturating_sub(1)))
+    };
+    let probe_at: Vec<[f64; 3]> = spread(grid.nu)
+        .flat_map(|i| spread(grid.nv).map(move |j| (i, j)))
+        .map(|(i, j)| grid.positions[grid.index(i, j)])
+        .collect();
     kin.moves(x)
         .into_iter()
         .filter_map(|(w, cut)| {
@@ -294,7 +306,7 @@ fn movers_of<'a>(
             if norm(field.slip) == 0.0 || !field.reaches((b.min, b.max), probe) {
                 return None;
             }
-            if field.displace_points(&grid.positions, probe) == grid.positions {
+            if cut.is_none() && field.displace_points(&probe_at, probe) == probe_at {
                 return None;
             }
             Some(Mover { by: w, field, step })
