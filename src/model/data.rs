@@ -30,6 +30,62 @@ pub fn residual_sigmas(n: usize) -> f64 {
     (expected + 1.0).max(RESIDUAL_SIGMAS)
 }
 
+/// A mesh vertex (TSurf) is reported (W0801) beyond this fraction of the
+/// mesh's own sample spacing from the fit (and beyond [`residual_sigmas`]).
+/// A mesh's vertices are not independent picks with a normal error: they are
+/// the nodes of a piecewise-linear surface, and at its kinks (a bend sharper
+/// than its edges can draw, a ragged edge) they depart from any smooth
+/// surface by a part of an edge length. The SCEC CFM meshes at 500 m lie up
+/// to 112 m off (a fifth of their spacing) at every net density and sigma
+/// tried; a vertex a third of an edge off is no bend the mesh can draw.
+pub const MESH_SPACING_FRACTION: f64 = 1.0 / 3.0;
+
+/// A mesh fit whose rms exceeds this many sigma is reported (W0801): the
+/// smoothing rule keeps the rms at sigma wherever the net can follow the
+/// data (within `sqrt(2 / n)` of it), so a larger rms is a net too coarse
+/// for the mesh (or a sigma too small for it).
+pub const MESH_RMS_SIGMAS: f64 = 1.5;
+
+/// Why a fit is reported (W0801).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Misfit {
+    /// The largest residual is beyond `limit`, by the `rule` named.
+    Largest { limit: f64, rule: String },
+    /// A mesh's rms is beyond `limit` ([`MESH_RMS_SIGMAS`] sigma).
+    Rms { limit: f64 },
+}
+
+/// What W0801 says of a fit of `n` points at `sigma`, if anything. Picks
+/// (points, sticks): the largest residual beyond the expected largest of
+/// `n` normal residuals ([`residual_sigmas`]). A mesh (`mesh`, a TSurf of
+/// mean sample `spacing`): the rms beyond [`MESH_RMS_SIGMAS`] sigma, or the
+/// largest residual beyond both [`residual_sigmas`] and
+/// [`MESH_SPACING_FRACTION`] of the spacing.
+pub fn misfit(
+    mesh: bool,
+    residuals: &fit::Residuals,
+    n: usize,
+    sigma: f64,
+    spacing: f64,
+) -> Option<Misfit> {
+    let sigmas = residual_sigmas(n);
+    if mesh && residuals.rms > MESH_RMS_SIGMAS * sigma {
+        return Some(Misfit::Rms {
+            limit: MESH_RMS_SIGMAS * sigma,
+        });
+    }
+    let by_sigma = sigmas * sigma;
+    let (limit, rule) = if mesh && MESH_SPACING_FRACTION * spacing > by_sigma {
+        (
+            MESH_SPACING_FRACTION * spacing,
+            format!("a third of the mesh's spacing {spacing:.1}"),
+        )
+    } else {
+        (by_sigma, format!("{sigmas:.1} sigma"))
+    };
+    (residuals.largest > limit).then_some(Misfit::Largest { limit, rule })
+}
+
 /// What the model's data gave: every input file read, and every fit.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Inputs {
@@ -147,21 +203,33 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         }
     };
     let worst = fitted.residuals.at;
-    let sigmas = residual_sigmas(samples.len());
-    if fitted.residuals.largest > sigmas * sigma {
-        cx.push(
+    let mesh = p.data.format == DataFormat::Tsurf;
+    match misfit(mesh, &fitted.residuals, samples.len(), sigma, fitted.spacing) {
+        Some(Misfit::Largest { limit, rule }) => cx.push(
             Diagnostic::warning(
                 codes::FIT_RESIDUAL,
                 format!(
-                    "fault `{fault}` passes {:.3} from one of its data points, more than {sigmas:.1} sigma ({:.3}) for {} points",
+                    "fault `{fault}` passes {:.3} from one of its data points, more than {rule} ({limit:.3}) for {} points",
                     fitted.residuals.largest,
-                    sigmas * sigma,
                     samples.len()
                 ),
             )
             .primary(locate(p.data, &origin, worst), where_is(&origin, worst))
             .with_help("a finer `fit` net or a larger `sigma`; or check the pick"),
-        );
+        ),
+        Some(Misfit::Rms { limit }) => cx.push(
+            Diagnostic::warning(
+                codes::FIT_RESIDUAL,
+                format!(
+                    "fault `{fault}` lies {:.3} rms from its mesh's vertices, more than {MESH_RMS_SIGMAS} sigma ({limit:.3})",
+                    fitted.residuals.rms,
+                ),
+            )
+            .primary(p.data.keyword, "fitted from these data")
+            .with_note("the net is too coarse to follow the mesh at this sigma (the smoothing rule keeps the rms at about sigma where the net can)")
+            .with_help("a finer `fit` net (or none: one from the data's density) or a larger `sigma`"),
+        ),
+        None => {}
     }
     if fitted.folds {
         cx.push(

@@ -15,6 +15,7 @@
 //! 4. Each point's parameter moves to its closest point on the fitted surface
 //!    (Newton), and the net is fitted again; a few rounds.
 
+mod facing;
 pub mod outline;
 pub mod sweep;
 mod system;
@@ -127,6 +128,10 @@ pub struct Fitted {
     pub params: Vec<[f64; 2]>,
     /// The margin around the data's hull (`None`: [`Extent::Full`]).
     pub margin: Option<f64>,
+    /// The data's mean sample spacing (their hull's area over their count,
+    /// square-rooted): a mesh's own resolution, what W0801 judges a mesh's
+    /// residuals against.
+    pub spacing: f64,
     /// The parameterisation the surface was fitted on.
     pub parameters: Parameters,
     /// With [`Extent::Hull`]: `surface` sampled on a `size` grid (row `i`
@@ -217,6 +222,11 @@ pub enum Parameters {
     /// changes along strike) but not the vertical, where the plane's
     /// projection folds.
     Depth,
+    /// Projected onto the plane that the data's local normals all face
+    /// (see [`facing`]): the fallback for a fault that wraps round along
+    /// strike, past a right angle from its best-fit plane, where both the
+    /// plane's projection and the depth fallback fold.
+    Facing,
 }
 
 impl Parameters {
@@ -224,6 +234,7 @@ impl Parameters {
         match self {
             Parameters::Plane => "plane",
             Parameters::Depth => "depth",
+            Parameters::Facing => "facing",
         }
     }
 }
@@ -261,9 +272,10 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
     let ab = frame.coords(&rel);
     let outline = Outline::of(&ab).ok_or(FitError::Collinear)?;
     let area = outline.area();
+    let sample_spacing = spacing(area, rel.len());
     let margin = match options.extent {
         Extent::Full => None,
-        Extent::Hull { margin } => Some(margin.unwrap_or_else(|| spacing(area, rel.len()))),
+        Extent::Hull { margin } => Some(margin.unwrap_or(sample_spacing)),
     };
     let extent = rectangle(&ab).1;
     let size = match options.size {
@@ -299,6 +311,23 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
             parameters = Parameters::Depth;
         }
     }
+    // The plane's extent along strike and up dip, for `trim`.
+    let mut span = extent;
+    if chosen.folds {
+        if let Some((normal, cosine)) = facing::facing(&rel, frame.normal, sample_spacing) {
+            if cosine > facing::LEAST_COSINE {
+                let tilted = PlaneFrame::facing(normal, options.up, frame.v)?;
+                let ab = tilted.coords(&rel);
+                let (first, ext) = rectangle(&ab);
+                let third = attempt(&data, first, size, degree, tilted.normal)?;
+                if !third.folds {
+                    chosen = third;
+                    parameters = Parameters::Facing;
+                    span = ext;
+                }
+            }
+        }
+    }
     let Attempt {
         net,
         smoothing,
@@ -319,13 +348,13 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
     let trimmed = match margin {
         Some(m) => {
             let height = match parameters {
-                Parameters::Plane => extent[1],
+                Parameters::Plane | Parameters::Facing => span[1],
                 Parameters::Depth => {
                     let z = rel.iter().map(|p| p[2]);
                     z.clone().fold(f64::NEG_INFINITY, f64::max) - z.fold(f64::INFINITY, f64::min)
                 }
             };
-            Some(trim(&surface, &params, [extent[0], height], m, size)?)
+            Some(trim(&surface, &params, [span[0], height], m, size)?)
         }
         None => None,
     };
@@ -345,6 +374,7 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         folds,
         params: caller_params,
         margin,
+        spacing: sample_spacing,
         parameters,
         trimmed,
     })
@@ -535,13 +565,21 @@ impl PlaneFrame {
             [c[0], c[1], c[2]]
         };
         let normal = unit(col(small)).ok_or(FitError::Collinear)?;
+        let largest = canonical_sign(unit(col(large)).ok_or(FitError::Collinear)?);
+        PlaneFrame::facing(normal, up, largest)
+    }
+
+    /// The frame of the plane with `normal`: `v` is `up` projected into it,
+    /// or `largest` (the data's direction of largest spread) where the plane
+    /// is (near) normal to `up`.
+    fn facing(normal: [f64; 3], up: [f64; 3], largest: [f64; 3]) -> Result<PlaneFrame, FitError> {
         let up = unit(up).unwrap_or([0.0, 0.0, 1.0]);
         // Up dip: "up" projected into the plane; for a (near) horizontal
         // plane, the direction of largest spread.
         let in_plane = sub(up, scale(normal, dot(up, normal)));
         let v = match unit(in_plane).filter(|_| dot(up, normal).abs() < 0.999_999) {
             Some(v) => v,
-            None => canonical_sign(unit(col(large)).ok_or(FitError::Collinear)?),
+            None => largest,
         };
         let u = unit(cross(v, normal)).ok_or(FitError::Collinear)?;
         let normal = cross(u, v);
