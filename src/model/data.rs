@@ -319,11 +319,12 @@ fn sigma(cx: &mut Cx, n: &ast::Number) -> Option<f64> {
     None
 }
 
-/// `extent`: the whole rectangle by default; `extent hull` with a margin
-/// `> 0` in model units, or one sample spacing. `None` after an error.
+/// `extent`: by default the data's hull grown by one sample spacing (a
+/// fitted fault ends where its data end); `extent hull` with a margin `> 0`
+/// in model units; `extent full`, the whole rectangle. `None` after an error.
 fn extent(cx: &mut Cx, e: Option<&ast::Extent>) -> Option<Extent> {
     let Some(e) = e else {
-        return Some(Extent::Full);
+        return Some(Extent::Hull { margin: None });
     };
     let margin = match &e.kind {
         ast::ExtentKind::Full => return Some(Extent::Full),
