@@ -417,9 +417,11 @@ fn extent_hull_trims_a_fitted_fault_to_its_data() {
             .fold(f64::NEG_INFINITY, f64::max);
         (fit.margin, beyond)
     };
+    // By default a fitted fault ends at its data: the hull grown by one
+    // sample spacing (66 points over 500,000 m^2).
     let (margin, beyond) = corner("");
-    assert_eq!(margin, None);
-    assert!(beyond > 500.0, "the full rectangle reaches {beyond} beyond");
+    let m = margin.expect("a hull margin by default");
+    assert!((80.0..95.0).contains(&m) && beyond < 250.0, "{m}, {beyond}");
     let (margin, beyond) = corner("extent full;");
     assert_eq!((margin, beyond > 500.0), (None, true));
     let (margin, beyond) = corner("extent hull 50;");
@@ -436,7 +438,9 @@ fn extent_hull_trims_a_fitted_fault_to_its_data() {
 /// The public-data example (kept out of `examples/*.fault`, which every
 /// example test builds, because fitting its 27,600 vertices takes a minute
 /// in a debug build): every fault fitted within a few sigma in rms, the
-/// inputs hashed, and the only warnings those its header names.
+/// inputs hashed, every fault ending at its data, and no warning (the Red
+/// Mountain south strand, which wraps round at its west end, fitted on the
+/// plane its normals face).
 #[test]
 fn the_ventura_example_fits_its_eight_tsurf_files() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/ventura");
@@ -452,16 +456,99 @@ fn the_ventura_example_fits_its_eight_tsurf_files() {
             fit.rms
         );
         assert!(fit.points > 900, "{}", fit.fault);
+        assert!(fit.margin.is_some(), "{}: extent hull", fit.fault);
+        let parameters = if fit.fault == "red_mountain_south" {
+            "facing"
+        } else {
+            "plane"
+        };
+        assert_eq!(fit.parameters, parameters, "{}", fit.fault);
     }
     let (_, diags) = faultline::check_in(&source, &dir);
-    for d in &diags {
-        assert!(
-            [codes::FIT_RESIDUAL, codes::FIT_FOLDS].contains(&d.code),
-            "{}: {}",
-            d.code,
-            d.message
-        );
+    let said: Vec<_> = diags.iter().map(|d| (d.code, &d.message)).collect();
+    assert!(said.is_empty(), "{said:#?}");
+}
+
+/// A plane meshed as a TSurf at 500 m, `n` by `m` vertices, vertex `k`
+/// (1-based) moved `off` metres up.
+fn plane_mesh(n: usize, m: usize, k: usize, off: f64) -> String {
+    let mut ts = String::from("GOCAD TSurf 1\nHEADER {\nname:plane\n}\nTFACE\n");
+    for i in 0..n {
+        for j in 0..m {
+            let (x, y) = (500.0 * i as f64, 500.0 * j as f64);
+            let id = i * m + j + 1;
+            let z = 0.3 * y - 5000.0 + if id == k { off } else { 0.0 };
+            ts.push_str(&format!("VRTX {id} {x} {y} {z}\n"));
+        }
     }
+    for i in 0..n - 1 {
+        for j in 0..m - 1 {
+            let k = i * m + j + 1;
+            ts.push_str(&format!("TRGL {k} {} {}\n", k + m, k + 1));
+            ts.push_str(&format!("TRGL {} {} {}\n", k + 1, k + m, k + m + 1));
+        }
+    }
+    ts.push_str("END\n");
+    ts
+}
+
+/// W0801 for a mesh judges a vertex against the mesh's own spacing: a
+/// vertex a fifth of an edge off (a kink of the mesh) does not warn, where
+/// the rule for picks (the largest of n normal residuals) would; one
+/// moved most of an edge off does; and a net too coarse for a curved mesh
+/// warns for its rms.
+#[test]
+fn the_residual_warning_for_a_mesh_follows_its_spacing() {
+    use faultline::geometry::fit::Residuals;
+    use faultline::model::data::{misfit, Misfit};
+    let dir = tempfile::tempdir().unwrap();
+    let warns = |name: &str, ts: &str, extra: &str| {
+        write(dir.path(), name, ts);
+        let source = format!("fault F {{ tsurf \"{name}\"; sigma 10; {extra} }}");
+        let (_, diags) = faultline::check_in(&source, dir.path());
+        codes_of(&diags).contains(&codes::FIT_RESIDUAL)
+    };
+    // The centre vertex of a 21 x 21 mesh.
+    let centre = 10 * 21 + 11;
+    assert!(!warns("flat.ts", &plane_mesh(21, 21, 0, 0.0), ""));
+    assert!(!warns("kink.ts", &plane_mesh(21, 21, centre, 100.0), ""));
+    assert!(warns("bad.ts", &plane_mesh(21, 21, centre, 400.0), ""));
+    // The rule itself: 60 m on a 500 m mesh at sigma 10 is no defect of a
+    // mesh, but is one of 441 picks; an rms of twice sigma is.
+    let r = |rms: f64, largest: f64| Residuals {
+        rms,
+        largest,
+        at: 0,
+    };
+    assert_eq!(misfit(true, &r(10.0, 60.0), 441, 10.0, 500.0), None);
+    assert!(matches!(
+        misfit(false, &r(10.0, 60.0), 441, 10.0, 500.0),
+        Some(Misfit::Largest { .. })
+    ));
+    assert!(matches!(
+        misfit(true, &r(20.0, 60.0), 441, 10.0, 500.0),
+        Some(Misfit::Rms { .. })
+    ));
+    // Two waves 300 m high and 2 km long meshed at 250 m, fitted on a 4 x 4
+    // net: the net cannot follow them.
+    let mut ts = String::from("GOCAD TSurf 1\nHEADER {\nname:c\n}\nTFACE\n");
+    let (n, m) = (17, 11);
+    for i in 0..n {
+        for j in 0..m {
+            let (x, y) = (250.0 * i as f64, 250.0 * j as f64);
+            let z = 300.0 * (std::f64::consts::TAU * x / 2000.0).sin() - 3000.0;
+            ts.push_str(&format!("VRTX {} {x} {y} {z}\n", i * m + j + 1));
+        }
+    }
+    for i in 0..n - 1 {
+        for j in 0..m - 1 {
+            let k = i * m + j + 1;
+            ts.push_str(&format!("TRGL {k} {} {}\n", k + m, k + 1));
+        }
+    }
+    ts.push_str("END\n");
+    assert!(!warns("cyl.ts", &ts, ""));
+    assert!(warns("coarse.ts", &ts, "fit 4 x 4;"));
 }
 
 /// The manifest records each data file's SHA-256, and `build --check` names

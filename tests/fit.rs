@@ -404,3 +404,41 @@ fn extent_hull_is_independent_of_the_points_order_and_checks_its_margin() {
         );
     }
 }
+
+/// A vertical fault that runs straight along x and hooks round through 120
+/// degrees at its east end (as the SCEC Red Mountain south strand does at
+/// its west end): its best-fit plane's projection folds, and so does the
+/// one by elevation, but the plane its normals all face parameterises it.
+#[test]
+fn a_fault_that_hooks_round_is_fitted_on_the_plane_it_faces() {
+    let radius = 300.0;
+    let trace = |s: f64| {
+        if s <= 2000.0 {
+            [s, 0.0]
+        } else {
+            let t = (s - 2000.0) / radius;
+            [2000.0 + radius * t.sin(), radius * (1.0 - t.cos())]
+        }
+    };
+    let length = 2000.0 + radius * std::f64::consts::TAU / 3.0;
+    let mut samples = Vec::new();
+    for i in 0..=60 {
+        let [x, y] = trace(length * i as f64 / 60.0);
+        for k in 0..=10 {
+            samples.push(Sample::at([x, y, -100.0 * k as f64]));
+        }
+    }
+    let options = FitOptions {
+        sigma: 2.0,
+        ..FitOptions::default()
+    };
+    let fitted = fit(&samples, &options).expect("fits");
+    assert_eq!(fitted.parameters.name(), "facing");
+    assert!(!fitted.folds);
+    // Every point is near the surface: the hook is followed, not folded.
+    assert!(
+        fitted.residuals.largest < 10.0 * options.sigma,
+        "{:?}",
+        fitted.residuals
+    );
+}

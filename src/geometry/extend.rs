@@ -222,10 +222,12 @@ pub fn reach(
     for edge in Edge::ALL {
         let mut lengths: Vec<Option<f64>> = Vec::new();
         for k in 0..lines(s, edge) {
-            let found = ray(&line(s, edge, k)).and_then(|(o, d, own)| {
-                // Already across the target: it lies behind the edge, on
-                // the line itself.
-                if target.cast(o, d, -own, 0.0).is_some() {
+            let points = line(s, edge, k);
+            let found = ray(&points).and_then(|(o, d, _)| {
+                // Already across the target: a leg of the line's own
+                // polygon crosses it (not the straight way back from the
+                // edge, which a curved line leaves).
+                if crosses(&target, &points) {
                     return Some(0.0);
                 }
                 target
@@ -252,6 +254,15 @@ pub fn reach(
         }
     }
     best
+}
+
+/// Whether a leg of the polygon `points` crosses the target.
+fn crosses(target: &Target, points: &[[f64; 3]]) -> bool {
+    points.windows(2).any(|w| {
+        let d = sub(w[1], w[0]);
+        let length = super::vec3::norm(d);
+        unit(d).is_some_and(|u| target.cast(w[0], u, 0.0, length).is_some())
+    })
 }
 
 /// A line that misses the target (it runs past its edge) takes the length

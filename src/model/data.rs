@@ -133,6 +133,43 @@ pub struct FitReport {
     pub largest_line: Option<usize>,
 }
 
+/// One fit of a fault's data: what to fit, and once made, the result
+/// (see `Cx::fit_ahead`, which makes them in parallel).
+pub(super) struct FitJob {
+    /// The data statement's keyword: which fault asked.
+    key: Span,
+    samples: Vec<Sample>,
+    options: FitOptions,
+    result: Option<Result<fit::Fitted, FitError>>,
+}
+
+impl FitJob {
+    /// The job with its fit made.
+    pub(super) fn done(self) -> FitJob {
+        let result = Some(fit::fit(&self.samples, &self.options));
+        FitJob { result, ..self }
+    }
+}
+
+/// The fit of `samples` with `options`: made ahead for this data statement
+/// if it was (and of these very points and options), else now.
+fn fit_of(
+    cx: &mut Cx,
+    key: Span,
+    samples: &[Sample],
+    options: &FitOptions,
+) -> Result<fit::Fitted, FitError> {
+    let ahead = cx.fitted_ahead.iter().position(|j| {
+        j.key == key && j.result.is_some() && j.options == *options && j.samples == samples
+    });
+    if let Some(k) = ahead {
+        if let Some(result) = cx.fitted_ahead.swap_remove(k).result {
+            return result;
+        }
+    }
+    fit::fit(samples, options)
+}
+
 /// The statements of a fault block that shape its fit.
 pub(super) struct FitProps<'a> {
     pub data: &'a ast::Data,
@@ -195,7 +232,16 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         up: [0.0, 0.0, 1.0],
         extent,
     };
-    let fitted = match fit::fit(&samples, &options) {
+    if let Some(jobs) = cx.rehearsal.as_mut() {
+        jobs.push(FitJob {
+            key: p.data.keyword,
+            samples,
+            options,
+            result: None,
+        });
+        return failed();
+    }
+    let fitted = match fit_of(cx, p.data.keyword, &samples, &options) {
         Ok(f) => f,
         Err(e) => {
             cx.push(fit_error(&e, p.data, &origin));

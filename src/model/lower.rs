@@ -111,6 +111,11 @@ pub(super) struct Cx {
     /// The one error for faults too long for the model's spacing: its
     /// index in `diags` and the finest spacing its help gives.
     pub(super) model_spacing_error: Option<(usize, f64)>,
+    /// While faults are rehearsed (see [`Cx::fit_ahead`]): the fits their
+    /// data ask for, in declaration order, instead of fitting them.
+    pub(super) rehearsal: Option<Vec<super::data::FitJob>>,
+    /// The fits made ahead, in parallel, that the faults' lowering takes.
+    pub(super) fitted_ahead: Vec<super::data::FitJob>,
 }
 
 impl Cx {
@@ -368,6 +373,7 @@ impl Cx {
 
     /// All faults, duplicates dropped (after an error), sorted by name.
     fn faults(&mut self, file: &ast::File, frame: &Frame) -> Vec<(super::Fault, Span)> {
+        self.fit_ahead(file, frame);
         let mut by_name: BTreeMap<&str, (super::Fault, Span)> = BTreeMap::new();
         for item in &file.items {
             let ast::Item::Fault(block) = item else {
@@ -389,6 +395,35 @@ impl Cx {
             by_name.insert(&block.name.name, (fault, block.name.span));
         }
         by_name.into_values().collect()
+    }
+
+    /// Fitting data is most of lowering's time, and each fault's fit is
+    /// independent of the others': the faults are lowered once as a
+    /// rehearsal that only gathers the fits their data ask for (everything
+    /// it reports or records is then dropped), the fits are made in
+    /// parallel, and the lowering proper takes each result in declaration
+    /// order. A fit is a function of its points and options alone, so the
+    /// model and its diagnostics are those of fitting one by one.
+    fn fit_ahead(&mut self, file: &ast::File, frame: &Frame) {
+        use rayon::prelude::*;
+        let kept = (
+            self.diags.len(),
+            self.inputs.clone(),
+            self.model_spacing_error,
+        );
+        self.rehearsal = Some(Vec::new());
+        for item in &file.items {
+            if let ast::Item::Fault(block) = item {
+                lower_fault(self, block, frame);
+            }
+        }
+        let jobs = self.rehearsal.take().unwrap_or_default();
+        self.diags.truncate(kept.0);
+        (self.inputs, self.model_spacing_error) = (kept.1, kept.2);
+        if jobs.len() < 2 {
+            return;
+        }
+        self.fitted_ahead = jobs.into_par_iter().map(|job| job.done()).collect();
     }
 
     /// All relations that resolve, sorted by (younger, older).
