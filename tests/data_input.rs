@@ -33,7 +33,8 @@ fn checked(source: &str, dir: &Path) -> faultline::Checked {
 
 /// Largest distance from `truth` points to the fitted surface of the only fault.
 fn worst_distance(c: &faultline::Checked, truth: &[[f64; 3]]) -> f64 {
-    // A fitted fault lowers to a plain control net with default knots.
+    // A fitted fault lowers to a plain control net with default knots
+    // (with `extent full`; a hull samples that net's surface).
     let fault = &c.model().faults[0];
     let Net::Control {
         grid,
@@ -82,7 +83,7 @@ fn inline_points_fit_to_a_control_net() {
             truth.push(p);
         }
     }
-    let source = format!("fault F {{\n  points {{\n{pts}  }}\n  fit 5 x 4;\n  sigma 0.5;\n}}\n");
+    let source = format!("fault F {{\n  points {{\n{pts}  }}\n  fit 5 x 4;\n  sigma 0.5;\n  extent full;\n}}\n");
     let c = faultline::check(&source)
         .0
         .expect("inline points need no files");
@@ -108,7 +109,10 @@ fn sticks_reproduce_a_known_plane_exactly() {
         text.push('\n');
     }
     write(dir.path(), "f.sticks", &text);
-    let c = checked("fault F { sticks \"f.sticks\"; }", dir.path());
+    let c = checked(
+        "fault F { sticks \"f.sticks\"; extent full; }",
+        dir.path(),
+    );
     assert!(
         worst_distance(&c, &truth) < 1e-6,
         "{}",
@@ -165,7 +169,7 @@ fn a_tsurf_written_from_a_cylinder_round_trips() {
     ts.push_str("END\n");
     write(dir.path(), "two.ts", &ts);
     let c = checked(
-        "fault C { tsurf \"two.ts\"; select \"cylinder\"; sigma 0.2; }",
+        "fault C { tsurf \"two.ts\"; select \"cylinder\"; sigma 0.2; extent full; }",
         dir.path(),
     );
     let truth: Vec<[f64; 3]> = (2..n - 2)
@@ -391,7 +395,7 @@ fn fmt_of_data_statements_is_canonical_and_idempotent() {
 }
 
 /// `extent hull` ends a fitted fault near the outline of its data, and the
-/// margin used goes with the fit; `extent full` (the default) keeps the
+/// margin used goes with the fit (the default); `extent full` keeps the
 /// rectangle.
 #[test]
 fn extent_hull_trims_a_fitted_fault_to_its_data() {
@@ -494,9 +498,9 @@ fn plane_mesh(n: usize, m: usize, k: usize, off: f64) -> String {
 
 /// W0801 for a mesh judges a vertex against the mesh's own spacing: a
 /// vertex a fifth of an edge off (a kink of the mesh) does not warn, where
-/// the rule for picks (the largest of n normal residuals) would; one
-/// moved most of an edge off does; and a net too coarse for a curved mesh
-/// warns for its rms.
+/// the rule for picks (the largest of n normal residuals) would; a spike
+/// most of an edge off does (the fit follows it, its neighbours' plane does
+/// not); and a net too coarse for a curved mesh warns for its rms.
 #[test]
 fn the_residual_warning_for_a_mesh_follows_its_spacing() {
     use faultline::geometry::fit::Residuals;

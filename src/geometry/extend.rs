@@ -256,12 +256,14 @@ pub fn reach(
     best
 }
 
-/// Whether a leg of the polygon `points` crosses the target.
+/// Whether a leg of the polygon `points` (from the edge point inward)
+/// crosses the target, the edge point itself included.
 fn crosses(target: &Target, points: &[[f64; 3]]) -> bool {
     points.windows(2).any(|w| {
         let d = sub(w[1], w[0]);
         let length = super::vec3::norm(d);
-        unit(d).is_some_and(|u| target.cast(w[0], u, 0.0, length).is_some())
+        let from = -1e-9 * (1.0 + length);
+        unit(d).is_some_and(|u| target.cast(w[0], u, from, length).is_some())
     })
 }
 
