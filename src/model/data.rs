@@ -275,7 +275,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
             .with_note("the net is too coarse to follow the mesh at this sigma (the smoothing rule keeps the rms at about sigma where the net can)")
             .with_help("a finer `fit` net (or none: one from the data's density) or a larger `sigma`"),
         ),
-        None => spike(cx, fault, p, &origin, &samples, fitted.spacing),
+        None => {}
     }
     if fitted.folds {
         cx.push(
@@ -340,35 +340,6 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         knots_v: None,
     };
     (net, fitted.degree)
-}
-
-/// W0801 for a mesh vertex farther from the plane of its neighbours than
-/// [`MESH_SPACING_FRACTION`] of the mesh's spacing: a spike, which the fit
-/// (loose enough for the mesh's kinks) follows rather than leaves, so that
-/// no residual shows it.
-fn spike(cx: &mut Cx, fault: &str, p: &FitProps, origin: &Origin, samples: &[Sample], spacing: f64) {
-    if p.data.format != DataFormat::Tsurf {
-        return;
-    }
-    let points: Vec<[f64; 3]> = samples.iter().map(|s| s.point).collect();
-    let Some((d, k)) = fit::facing::largest_departure(&points, spacing) else {
-        return;
-    };
-    let limit = MESH_SPACING_FRACTION * spacing;
-    if d <= limit {
-        return;
-    }
-    cx.push(
-        Diagnostic::warning(
-            codes::FIT_RESIDUAL,
-            format!(
-                "a vertex of fault `{fault}`'s mesh lies {d:.3} off the plane of its neighbours, more than a third of the mesh's spacing {spacing:.1} ({limit:.3})"
-            ),
-        )
-        .primary(locate(p.data, origin, k), where_is(origin, k))
-        .with_note("the fit follows a spike like this one rather than leave it, so its residual does not show it")
-        .with_help("check the vertex"),
-    );
 }
 
 trait ZipBoth {

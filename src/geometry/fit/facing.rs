@@ -51,33 +51,6 @@ pub fn facing(rel: &[[f64; 3]], normal: [f64; 3], spacing: f64) -> Option<([f64;
     Some(widest(&normals, normal))
 }
 
-/// The point (its index) farthest from the plane of its nearest neighbours
-/// (itself left out), and that distance: a spike in a mesh, which a fit
-/// loose enough for the mesh's kinks follows rather than leaves (so its
-/// residual does not show it). `spacing`: the points' mean sample spacing.
-/// `None` when no neighbourhood spans a plane.
-pub fn largest_departure(points: &[[f64; 3]], spacing: f64) -> Option<(f64, usize)> {
-    let near = neighbours(points, spacing);
-    let mut worst: Option<(f64, usize)> = None;
-    for (i, p) in points.iter().enumerate() {
-        let Some(&first) = near[i].first() else { continue };
-        let rest = &near[i][1..];
-        let Some(n) = local_normal(points, first, rest) else {
-            continue;
-        };
-        let mut c = [0.0; 3];
-        for &j in &near[i] {
-            c = add(c, points[j]);
-        }
-        let c = scale(c, 1.0 / near[i].len() as f64);
-        let d = dot(sub(*p, c), n).abs();
-        if worst.is_none_or(|(w, _)| d > w) {
-            worst = Some((d, i));
-        }
-    }
-    worst
-}
-
 /// Each point's nearest neighbours (up to [`NEIGHBOURS`]), from a grid of
 /// cells of twice the spacing; nearest first, ties by index.
 fn neighbours(pts: &[[f64; 3]], spacing: f64) -> Vec<Vec<usize>> {
@@ -208,7 +181,8 @@ fn widest(normals: &[[f64; 3]], normal: [f64; 3]) -> ([f64; 3], f64) {
             .map(|n| dot(*n, d))
             .fold(f64::INFINITY, f64::min)
     };
-    let towards = |centre: [f64; 3], x: f64, y: f64| unit(add(centre, add(scale(a, x), scale(b, y))));
+    let towards =
+        |centre: [f64; 3], x: f64, y: f64| unit(add(centre, add(scale(a, x), scale(b, y))));
     let mut best = (normal, least(normal));
     // Tangent offsets up to tan 80 degrees around the plane's normal, then
     // finer around the best so far.
@@ -255,7 +229,10 @@ mod tests {
                 pts.push([x, y, -(z as f64) * 0.5]);
             }
         }
-        let c = scale(pts.iter().fold([0.0; 3], |s, p| add(s, *p)), 1.0 / pts.len() as f64);
+        let c = scale(
+            pts.iter().fold([0.0; 3], |s, p| add(s, *p)),
+            1.0 / pts.len() as f64,
+        );
         let rel: Vec<[f64; 3]> = pts.iter().map(|p| sub(*p, c)).collect();
         let mean = [0.0, 1.0, 0.0];
         let (d, m) = facing(&rel, mean, 0.5).expect("normals");

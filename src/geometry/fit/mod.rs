@@ -15,7 +15,7 @@
 //! 4. Each point's parameter moves to its closest point on the fitted surface
 //!    (Newton), and the net is fitted again; a few rounds.
 
-pub mod facing;
+mod facing;
 pub mod outline;
 pub mod sweep;
 mod system;
