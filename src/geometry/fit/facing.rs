@@ -114,7 +114,8 @@ fn local_normal(pts: &[[f64; 3]], i: usize, near: &[usize]) -> Option<[f64; 3]> 
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
     let spread = |k: usize| eig.eigenvalues[k].max(0.0).sqrt();
-    if !(spread(idx[1]) > THIN * spread(idx[2])) {
+    let (mid, large) = (spread(idx[1]), spread(idx[2]));
+    if mid.is_nan() || mid <= THIN * large {
         return None;
     }
     let col = eig.eigenvectors.column(idx[0]);
