@@ -59,9 +59,6 @@ pub struct Source<'a> {
     /// The mid-surface samples the body was built from.
     pub grid: &'a SurfaceGrid,
     pub thickness: f64,
-    /// The body: clipped to the bounds grown by the slips that move it if
-    /// `touched`, else to the bounds (it goes to the output as it is).
-    pub mesh: &'a TriMesh,
     /// Some relation changes it (it is cut, or abuts).
     pub touched: bool,
 }
@@ -162,27 +159,27 @@ pub(super) fn sources<'a>(
     checked: &Checked,
     geometry: &'a [FaultGeometry],
     surfaces: &'a [Surface],
-    meshes: &'a [TriMesh],
     touched: &PerFault<bool>,
 ) -> Vec<Source<'a>> {
     geometry
         .iter()
         .zip(surfaces)
-        .zip(meshes)
-        .map(|((g, surface), mesh)| Source {
+        .map(|(g, surface)| Source {
             id: g.id,
             surface,
             grid: &g.grid,
             thickness: checked.model().fault(g.id).thickness,
-            mesh,
             touched: touched[g.id],
         })
         .collect()
 }
 
-/// Runs every relation of the model on `sources` (in construction order).
-/// `snap` is how close to a face a vertex is moved onto it; the bounds limit
-/// the measured traces.
+/// Runs every relation of the model on `sources` (in construction order),
+/// whose bodies are `bodies`: clipped to the bounds grown by the slips that
+/// move them if touched, else to the bounds. Each body is taken, not copied:
+/// it becomes the fault's first part (an untouched one goes to the output as
+/// it is). `snap` is how close to a face a vertex is moved onto it; the
+/// bounds limit the measured traces.
 ///
 /// A relation changes only the parts of one fault (the older one of a cut,
 /// the younger one of an abut), and reads the other only through its
@@ -192,6 +189,7 @@ pub(super) fn sources<'a>(
 pub fn interact(
     checked: &Checked,
     sources: Vec<Source<'_>>,
+    bodies: Vec<TriMesh>,
     snap: f64,
 ) -> Result<Interacted, Vec<Diagnostic>> {
     let (model, spans, plan) = (checked.model(), checked.spans(), &checked.plan);
@@ -226,18 +224,18 @@ pub fn interact(
         Vec<Keyed>,
     );
     // `fields`: whether the younger faults that do not cut X move it.
-    let build = |x: usize, src: &Source, fields: bool| -> Built {
+    let build = |x: usize, src: &Source, body: TriMesh, fields: bool| -> Built {
         let (mut warnings, mut errors, mut measured) = (Vec::new(), Vec::new(), Vec::new());
         let mut traces = Vec::new();
-        if !src.touched {
-            // Goes to the output as it is (the construction puts it back).
-            return (vec![Portion::default()], measured, traces, warnings, errors);
-        }
         let mut own = vec![Portion {
             sides: Vec::new(),
-            mesh: TriMesh::clone(src.mesh),
+            mesh: body,
             joints: Vec::new(),
         }];
+        if !src.touched {
+            // Goes to the output as it is.
+            return (own, measured, traces, warnings, errors);
+        }
         let mut abuts: Vec<(usize, usize)> = plan
             .relations
             .iter()
@@ -301,21 +299,27 @@ pub fn interact(
     };
     let built: Vec<Built> = sources
         .par_iter()
+        .zip(bodies)
         .enumerate()
-        .map(|(x, src)| {
-            let b = build(x, src, true);
+        .map(|(x, (src, body))| {
             // Only a fault some uncut field reaches needs the clip tried
-            // here (the bounds clip comes after this stage for every part).
-            let uncut = kin
-                .moves(x)
-                .into_iter()
-                .any(|(y, cut)| cut.is_none() && kin.movers[y].is_some());
-            if uncut && b.4.is_empty() && !clips(&b.0, bounds, src.thickness > 0.0) {
+            // here (the bounds clip comes after this stage for every part),
+            // and only its body is kept for a second try.
+            let uncut = src.touched
+                && kin
+                    .moves(x)
+                    .into_iter()
+                    .any(|(y, cut)| cut.is_none() && kin.movers[y].is_some());
+            if !uncut {
+                return build(x, src, body, true);
+            }
+            let b = build(x, src, body.clone(), true);
+            if b.4.is_empty() && !clips(&b.0, bounds, src.thickness > 0.0) {
                 // The fields of the faults that do not cut X folded a part
                 // of it past repair (the bounds clip cannot close it): X is
                 // built without them, and the junctions that open for it
                 // are reported (W0706).
-                return build(x, src, false);
+                return build(x, src, body, false);
             }
             b
         })
@@ -341,10 +345,6 @@ pub fn interact(
     let (seals, opened) = seal::measure(&seal::Network {
         checked,
         parts: &parts,
-        untouched: sources
-            .iter()
-            .map(|s| (!s.touched).then_some(s.mesh))
-            .collect(),
         projectors: &projectors,
         slips: &slips,
         bounds,

@@ -92,22 +92,10 @@ pub fn construct_timed(
         .map(|g| std::mem::take(&mut g.body.mesh))
         .collect();
     let (consistency, interacted) =
-        side_by_side(checked, options, &geometry, &surfaces, &meshes, timings);
+        consistency_then_interactions(checked, options, &geometry, &surfaces, meshes, timings);
     let interacted = interacted?;
     let consistency = consistency?;
     let mut parts = interacted.parts;
-    // A body the interactions leave as it is goes to the output as it is
-    // (clipped to the bounds above).
-    let touched = bodies::touched(checked);
-    for ((portions, mesh), g) in parts.iter_mut().zip(meshes).zip(&geometry) {
-        if !touched[g.id] {
-            *portions = vec![interact::Portion {
-                sides: Vec::new(),
-                mesh,
-                joints: Vec::new(),
-            }];
-        }
-    }
     if let Some(b) = &bounds {
         timings.record("clip to bounds", || {
             bodies::clip_parts(checked, b, &geometry, &mut parts)
@@ -170,29 +158,27 @@ pub fn construct_timed(
 /// A stage's result, or the errors that stop the construction.
 type Staged<T> = Result<T, Vec<Diagnostic>>;
 
-/// The consistency checks and the interactions read the same bodies and
-/// write nothing the other reads: they run side by side, so that each fills
-/// the other's idle threads.
-fn side_by_side(
+/// The consistency checks on the bodies, then the interactions, which take
+/// the bodies over as the faults' first parts. One after the other, not side
+/// by side: side by side, the interactions had to copy every body they
+/// change while the checks still read it, and the bodies and their parts
+/// were held at once (the peak of a large build).
+fn consistency_then_interactions(
     checked: &Checked,
     options: &ConstructOptions,
     geometry: &[FaultGeometry],
     surfaces: &[Surface],
-    meshes: &[TriMesh],
+    meshes: Vec<TriMesh>,
     timings: &mut Timings,
 ) -> (Staged<consistency::Findings>, Staged<interact::Interacted>) {
     let touched = bodies::touched(checked);
-    let ((consistency, consistency_time), (interacted, interact_time)) = rayon::join(
-        || timings::timed(|| consistency::check(checked, geometry, meshes, &touched)),
-        || {
-            timings::timed(|| {
-                let sources = interact::sources(checked, geometry, surfaces, meshes, &touched);
-                let snap = options.snap_fraction * checked.model().frame.tolerance;
-                interact::interact(checked, sources, snap)
-            })
-        },
-    );
-    timings.push("consistency", consistency_time);
-    timings.push("interact", interact_time);
+    let consistency = timings.record("consistency", || {
+        consistency::check(checked, geometry, &meshes, &touched)
+    });
+    let interacted = timings.record("interact", || {
+        let sources = interact::sources(checked, geometry, surfaces, &touched);
+        let snap = options.snap_fraction * checked.model().frame.tolerance;
+        interact::interact(checked, sources, meshes, snap)
+    });
     (consistency, interacted)
 }

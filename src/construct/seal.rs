@@ -127,9 +127,8 @@ struct Measured {
 /// What the measurement reads: the faults in construction order.
 pub(super) struct Network<'a> {
     pub checked: &'a Checked,
-    /// Each fault's final parts; an untouched fault's is `untouched[x]`.
+    /// Each fault's final parts (an untouched fault's body as built).
     pub parts: &'a [Vec<Portion>],
-    pub untouched: Vec<Option<&'a TriMesh>>,
     pub projectors: &'a [Projector<'a>],
     pub slips: &'a [Option<[f64; 3]>],
     pub bounds: Option<Bounds>,
@@ -141,61 +140,37 @@ pub(super) struct Network<'a> {
 pub(super) fn measure(n: &Network) -> (Vec<(RelationId, Seal)>, Vec<Keyed>) {
     let plan = &n.checked.plan;
     let rank = &plan.rank;
-    // The trees of the faults some joint ends on.
-    let mut wanted = vec![false; n.parts.len()];
-    for own in n.parts {
-        for j in own.iter().flat_map(|p| &p.joints) {
-            wanted[rank[j.on]] = true;
-        }
-    }
-    let trees: Vec<Vec<(Bvh, &TriMesh)>> = (0..n.parts.len())
-        .into_par_iter()
-        .map(|x| {
-            if !wanted[x] {
-                return Vec::new();
-            }
-            let meshes: Vec<&TriMesh> = match n.untouched[x] {
-                Some(m) => vec![m],
-                None => n.parts[x].iter().map(|p| &p.mesh).collect(),
-            };
-            meshes.into_iter().map(|m| (Bvh::new(m), m)).collect()
-        })
-        .collect();
-    let mut joints = Vec::new();
+    // The joints, grouped by the fault they end on (by rank); within a
+    // group in (holder, part, joint) order.
+    let mut groups: Vec<Vec<(usize, usize, usize)>> = vec![Vec::new(); n.parts.len()];
     for (x, own) in n.parts.iter().enumerate() {
         for (pi, p) in own.iter().enumerate() {
-            for ji in 0..p.joints.len() {
-                joints.push((x, pi, ji));
+            for (ji, j) in p.joints.iter().enumerate() {
+                groups[rank[j.on]].push((x, pi, ji));
             }
         }
     }
-    let measured: Vec<Measured> = joints
+    // One fault's trees at a time per thread: made for the joints ending on
+    // it, dropped once they are measured (a tree outweighs its mesh, and
+    // every fault a cut or abut ends on would otherwise hold one at once).
+    let mut measured: Vec<Measured> = groups
         .par_iter()
-        .filter_map(|&(x, pi, ji)| {
-            let j = &n.parts[x][pi].joints[ji];
-            let tree = &trees[rank[j.on]];
-            let mut best: Option<(f64, [f64; 3])> = None;
-            let mut count = 0;
-            for &p in j.points.iter().filter(|&&p| within(n.bounds, p)) {
-                count += 1;
-                let gap = tree
-                    .iter()
-                    .map(|(b, m)| b.nearest_distance(m, p))
-                    .fold(f64::INFINITY, f64::min);
-                if best.is_none_or(|(g, _)| gap > g) {
-                    best = Some((gap, p));
-                }
-            }
-            best.map(|(gap, at)| Measured {
-                holder: x,
-                portion: pi,
-                joint: ji,
-                gap,
-                at,
-                points: count,
-            })
+        .enumerate()
+        .filter(|(_, g)| !g.is_empty())
+        .flat_map_iter(|(on, group)| {
+            let tree: Vec<(Bvh, &TriMesh)> = n.parts[on]
+                .iter()
+                .map(|p| (Bvh::new(&p.mesh), &p.mesh))
+                .collect();
+            let found: Vec<Measured> = group
+                .par_iter()
+                .filter_map(|&(x, pi, ji)| measure_joint(n, &tree, (x, pi, ji)))
+                .collect();
+            found
         })
         .collect();
+    // Back in (holder, part, joint) order: ties keep the first, as before.
+    measured.sort_unstable_by_key(|m| (m.holder, m.portion, m.joint));
     let mut seals: Vec<Option<Seal>> = vec![None; plan.relations.len()];
     for m in &measured {
         let j = &n.parts[m.holder][m.portion].joints[m.joint];
@@ -215,6 +190,36 @@ pub(super) fn measure(n: &Network) -> (Vec<(RelationId, Seal)>, Vec<Keyed>) {
         .filter_map(|(k, s)| s.map(|s| (RelationId(k as u32), s)))
         .collect();
     (seals, opened(n, &measured))
+}
+
+/// One joint's largest gap from `tree` (the final parts of the fault it
+/// ends on), over its points inside the bounds; `None` if none is.
+fn measure_joint(
+    n: &Network,
+    tree: &[(Bvh, &TriMesh)],
+    (x, pi, ji): (usize, usize, usize),
+) -> Option<Measured> {
+    let j = &n.parts[x][pi].joints[ji];
+    let mut best: Option<(f64, [f64; 3])> = None;
+    let mut count = 0;
+    for &p in j.points.iter().filter(|&&p| within(n.bounds, p)) {
+        count += 1;
+        let gap = tree
+            .iter()
+            .map(|(b, m)| b.nearest_distance(m, p))
+            .fold(f64::INFINITY, f64::min);
+        if best.is_none_or(|(g, _)| gap > g) {
+            best = Some((gap, p));
+        }
+    }
+    best.map(|(gap, at)| Measured {
+        holder: x,
+        portion: pi,
+        joint: ji,
+        gap,
+        at,
+        points: count,
+    })
 }
 
 /// Whether the model says `younger cuts older`.

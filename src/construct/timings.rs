@@ -64,13 +64,6 @@ impl Timings {
     }
 }
 
-/// Runs `f`, returning its result and how long it took.
-pub(super) fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
-    let start = Instant::now();
-    let out = f();
-    (out, start.elapsed())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
