@@ -33,26 +33,35 @@ fn generated(faults: usize, resolution: (u32, u32)) -> Model {
     }))
 }
 
-/// Peak RSS (`/usr/bin/time -v`, "Maximum resident set size", kB) of
-/// `faultline build` in a release build on the 2-core, 24 GB machine of
-/// 2026-12-18: examples/paper-network.fault with its model resolution
-/// changed, and `gen_network 100 40x30` / `gen_network 100 160x80`
-/// (seed 1, with relations).
+/// Peak RSS (`/usr/bin/time -f %M`, kB) of `faultline build` in a release
+/// build on the 2-core, 24 GB machine of 2026-12-18: examples/paper-network.fault
+/// with its model resolution changed, and `gen_network N UxV 1` (with
+/// relations). The paper network at 640 x 320 and 1024 x 1024 and the 200
+/// generated faults were measured before the interactions took the bodies
+/// over (higher peaks than today's, so still a floor for the estimate); the
+/// others on the build that does. Each point: the most the estimate may
+/// exceed the peak by.
 #[test]
-fn the_estimate_bounds_the_measured_peaks_within_3x() {
-    let points: [(&str, Model, u64); 6] = [
-        ("paper 160 x 80", paper(160, 80), 65_172),
-        ("paper 320 x 160", paper(320, 160), 261_244),
-        ("paper 640 x 320", paper(640, 320), 1_006_320),
-        ("paper 1024 x 1024", paper(1024, 1024), 4_713_956),
-        ("gen_network 100 40x30", generated(100, (40, 30)), 112_872),
-        ("gen_network 100 160x80", generated(100, (160, 80)), 797_624),
+fn the_estimate_bounds_the_measured_peaks() {
+    let points: [(&str, Model, u64, u64); 8] = [
+        ("paper 160 x 80", paper(160, 80), 60_828, 2),
+        ("paper 320 x 160", paper(320, 160), 222_548, 2),
+        ("paper 640 x 320", paper(640, 320), 1_006_320, 2),
+        ("paper 1024 x 1024", paper(1024, 1024), 4_713_956, 2),
+        ("gen_network 100 40x30", generated(100, (40, 30)), 84_476, 2),
+        ("gen_network 100 160x80", generated(100, (160, 80)), 705_868, 2),
+        ("gen_network 200 160x80", generated(200, (160, 80)), 1_449_780, 2),
+        // The peak of many coarse faults is the consistency sweep front.
+        ("gen_network 1000 40x30", generated(1000, (40, 30)), S1000_KB, 3),
     ];
-    for (name, m, kb) in points {
+    for (name, m, kb, within) in points {
         let measured = kb * 1024;
         let est = estimate(&m).bytes;
         assert!(est >= measured, "{name}: {est} < {measured}");
-        assert!(est <= 3 * measured, "{name}: {est} > 3 x {measured}");
+        assert!(
+            est <= within * measured,
+            "{name}: {est} > {within} x {measured}"
+        );
     }
 }
 
@@ -182,3 +191,4 @@ fn an_extended_fault_costs_what_its_extension_may_add() {
         "one extension: the fault's samples once more"
     );
 }
+

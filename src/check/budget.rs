@@ -3,30 +3,43 @@
 //! built, so that a resolution the checker accepts is refused with a located
 //! error instead of ending in an allocation abort.
 //!
-//! The estimate is an upper bound, calibrated on release builds (peak RSS from
-//! `/usr/bin/time -v`; the measured points are in tests/budget.rs):
+//! The estimate is an upper bound on the peak resident memory of a release
+//! build, linear in the samples:
 //!
-//! - every sample of a fault costs [`BYTES_PER_SHEET_SAMPLE`] per sheet (a
-//!   bare surface has one sheet; a fault zone, thickness > 0, two, plus the
-//!   boundary strips that close it): the sampled grid, the body's vertices
-//!   and triangles, its clipped copies, the BVH and consistency trees over it,
-//!   and its share of the encoded outputs (fitted: 201 to 208 bytes);
-//! - every `cuts` or `abuts` of a fault copies its parts once more:
-//!   [`PART_COPY_SHARE`] percent of the fault's own cost per relation (fitted
-//!   so that the paper network, 11 such relations on 7 faults, and generated
-//!   networks, 0.9 per fault, give the same cost per sample);
-//! - a fault extended to the faults it abuts (`abuts ... extend`) counts
-//!   its samples [`extended_share`] times, the most the extensions may add;
-//! - every fault costs [`BYTES_PER_FAULT`] whatever its resolution (surface,
-//!   trees, the pairs the interactions test; fitted: 0.44 MB);
-//! - a fixed [`BASE_BYTES`] for the process and the thread pools (measured:
-//!   6 MB for examples/minimal.fault).
+//! ```text
+//! peak = BASE_BYTES + sum over faults of
+//!        BYTES_PER_FAULT + S * (1 + PART_COPY_SHARE / 100 * c)
+//! S    = u * v * sheets * extended_share(e) * BYTES_PER_SHEET_SAMPLE
+//! ```
 //!
-//! The per-sample and per-fault constants are the fitted values times a
-//! margin of 1.5, so that the estimate stays above every measured peak and
-//! within 3x of it: from 1.6x (the paper network at 320 x 160 and 640 x 320)
-//! to 1.9x (the generated networks); the paper network at 1024 x 1024 peaked
-//! at 4.5 GB, estimated 7.7 GB.
+//! for a fault at `u x v` samples with `sheets` 1 (a bare surface) or 2 (a
+//! fault zone, thickness > 0), `c` relations that cut or abut it and `e`
+//! extensions (`abuts ... extend`, [`extended_share`]).
+//!
+//! One sheet sample is one mesh vertex and two triangles. What the build
+//! holds of it at its peak (the consistency checks on all the bodies, or
+//! the outputs being encoded beside the parts):
+//!
+//! - the body: f64 position and normal, 48 bytes a vertex, and 12 bytes a
+//!   u32 triangle: 72 bytes;
+//! - the box trees of the consistency checks (a node of 56 bytes and its
+//!   40-byte slab per one or two triangles): about 115 bytes;
+//! - the sampled mid-surface, 48 bytes a sample (24 a sheet sample of a
+//!   fault zone);
+//! - the glb (f32 positions and normals, 24 bytes a vertex, 12 a triangle):
+//!   48 bytes beside the parts.
+//!
+//! Fitted on the peaks measured (`/usr/bin/time -f %M`, the points in
+//! tests/budget.rs): 200 to 210 bytes a sheet sample, with `c` counted at a
+//! quarter of that each (a cut or an abut makes the pieces of a part while
+//! the part is held, and a large cut a moved copy of it); the constants
+//! below are those times a margin of about 1.5. The estimate stays above
+//! every measured peak, by 1.2x to 1.6x on the paper network and on
+//! generated networks at 160 x 80, and 2.6x on 1,000 generated faults at
+//! 40 x 30 (their peak is the consistency sweep front, not every sample).
+//! 10,000 generated faults at 40 x 30 with relations are estimated at 10.4
+//! GB (19.4 GB before; the last measured peak was 5 to 6 GB), so a machine
+//! with 11 GB available builds them.
 //!
 //! Pure: the limit (available memory, `--max-memory`) is the caller's.
 
@@ -36,14 +49,16 @@ use crate::model::{FaultId, Model, RelationKind, SampleSpacing, RESOLUTION_RANGE
 use crate::syntax::ast;
 
 /// Bytes per sample per sheet of a fault body (margin included).
-pub const BYTES_PER_SHEET_SAMPLE: u64 = 315;
+pub const BYTES_PER_SHEET_SAMPLE: u64 = 300;
 
 /// Of a fault's own cost, what each relation that cuts or abuts it adds
-/// (the parts it is split into are copies of its body), in percent.
-pub const PART_COPY_SHARE: u64 = 50;
+/// (the pieces and moved copies a cut makes while the part is held), in
+/// percent.
+pub const PART_COPY_SHARE: u64 = 25;
 
-/// Bytes per fault whatever its resolution (margin included).
-pub const BYTES_PER_FAULT: u64 = 680 << 10;
+/// Bytes per fault whatever its resolution (margin included): its surface,
+/// the projector over its samples, its entries in the pair lists.
+pub const BYTES_PER_FAULT: u64 = 96 << 10;
 
 /// The process, the model and the thread pools (margin included).
 pub const BASE_BYTES: u64 = 16 << 20;

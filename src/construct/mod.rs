@@ -4,8 +4,8 @@
 //!
 //! Stages, one file each: the fault bodies (`bodies.rs`: surface, sampled
 //! grid, body, clipped to the bounds), the consistency checks on those
-//! bodies (`consistency.rs`) side by side with the interactions
-//! ([`interact`]: abuts and cuts), the parts clipped to the bounds, and the
+//! bodies (`consistency.rs`), then the interactions ([`interact`]: abuts
+//! and cuts, which take the bodies over as first parts), the parts clipped to the bounds, and the
 //! assembly (`assemble.rs`: names, colours, warnings, relations), the
 //! validity check on the parts as built (`validity.rs`: slivers dropped,
 //! f32-safe meshes, overlaps, crossings confirmed), and last the fault
