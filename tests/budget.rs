@@ -36,10 +36,11 @@ fn generated(faults: usize, resolution: (u32, u32)) -> Model {
 /// Peak RSS (`/usr/bin/time -f %M`, kB) of `faultline build` in a release
 /// build on the 2-core, 24 GB machine of 2026-12-18: examples/paper-network.fault
 /// with its model resolution changed, and `gen_network N UxV 1` (with
-/// relations). The paper network at 640 x 320 and 1024 x 1024 and the 200
-/// generated faults were measured before the interactions took the bodies
-/// over (higher peaks than today's, so still a floor for the estimate); the
-/// others on the build that does. Each point: the most the estimate may
+/// relations). The paper network at 640 x 320 and 1024 x 1024, 200
+/// generated faults at 160 x 80 and 1,000 at 40 x 30 were measured before
+/// the interactions took the bodies over (peaks at least today's: 1,000 at
+/// 40 x 30 reached 448 MB on today's build before it was stopped, against
+/// 452 MB before); the others on the build that does. Each point: the most the estimate may
 /// exceed the peak by.
 #[test]
 fn the_estimate_bounds_the_measured_peaks() {
@@ -52,7 +53,7 @@ fn the_estimate_bounds_the_measured_peaks() {
         ("gen_network 100 160x80", generated(100, (160, 80)), 705_868, 2),
         ("gen_network 200 160x80", generated(200, (160, 80)), 1_449_780, 2),
         // The peak of many coarse faults is the consistency sweep front.
-        ("gen_network 1000 40x30", generated(1000, (40, 30)), S1000_KB, 3),
+        ("gen_network 1000 40x30", generated(1000, (40, 30)), 462_544, 3),
     ];
     for (name, m, kb, within) in points {
         let measured = kb * 1024;

@@ -34,9 +34,9 @@
 //! quarter of that each (a cut or an abut makes the pieces of a part while
 //! the part is held, and a large cut a moved copy of it); the constants
 //! below are those times a margin of about 1.5. The estimate stays above
-//! every measured peak, by 1.2x to 1.6x on the paper network and on
-//! generated networks at 160 x 80, and 2.6x on 1,000 generated faults at
-//! 40 x 30 (their peak is the consistency sweep front, not every sample).
+//! every measured peak, by 1.2x to 1.6x on the paper network and on 100
+//! and 200 generated faults, and 2.4x on 1,000 generated faults at 40 x 30
+//! (their peak is the consistency sweep front, not every sample).
 //! 10,000 generated faults at 40 x 30 with relations are estimated at 10.4
 //! GB (19.4 GB before; the last measured peak was 5 to 6 GB), so a machine
 //! with 11 GB available builds them.
