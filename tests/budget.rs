@@ -49,11 +49,11 @@ fn the_estimate_bounds_the_measured_peaks() {
         ("paper 320 x 160", paper(320, 160), 222_548, 2),
         ("paper 640 x 320", paper(640, 320), 1_006_320, 2),
         ("paper 1024 x 1024", paper(1024, 1024), 4_713_956, 2),
-        ("gen_network 100 40x30", generated(100, (40, 30)), 84_476, 2),
-        ("gen_network 100 160x80", generated(100, (160, 80)), 705_868, 2),
-        ("gen_network 200 160x80", generated(200, (160, 80)), 1_449_780, 2),
+        ("gen 100 40x30", generated(100, (40, 30)), 84_476, 2),
+        ("gen 100 160x80", generated(100, (160, 80)), 705_868, 2),
+        ("gen 200 160x80", generated(200, (160, 80)), 1_449_780, 2),
         // The peak of many coarse faults is the consistency sweep front.
-        ("gen_network 1000 40x30", generated(1000, (40, 30)), 462_544, 3),
+        ("gen 1000 40x30", generated(1000, (40, 30)), 462_544, 3),
     ];
     for (name, m, kb, within) in points {
         let measured = kb * 1024;
@@ -192,4 +192,3 @@ fn an_extended_fault_costs_what_its_extension_may_add() {
         "one extension: the fault's samples once more"
     );
 }
-
