@@ -337,23 +337,35 @@ fn fast_first_derivative_basis_is_bit_identical() {
     }
 }
 
+/// A random rational surface of degree `p` x `q` (u in [0, 1], v in
+/// [-2, 3], weights 0.1 to 10) and 12 test parameters along each direction
+/// (every knot, random values, and points outside the domain).
+fn surface_with_test_parameters(
+    rng: &mut Rng,
+    p: usize,
+    q: usize,
+) -> (Surface, Vec<f64>, Vec<f64>) {
+    let (nu, nv) = (rng.index(p + 1, p + 6), rng.index(q + 1, q + 6));
+    let ku = random_knots(rng, nu, p, 0.0, 1.0);
+    let kv = random_knots(rng, nv, q, -2.0, 3.0);
+    let pts = (0..nu * nv)
+        .map(|_| std::array::from_fn(|_| rng.range(-300.0, 300.0)))
+        .collect();
+    let w = (0..nu * nv).map(|_| rng.range(0.1, 10.0)).collect();
+    let s = Surface::new(p, q, ku.clone(), kv.clone(), nu, nv, pts, w)
+        .expect("random surface is valid");
+    let us = test_parameters(rng, &ku, 0.0, 1.0, 12);
+    let vs = test_parameters(rng, &kv, -2.0, 3.0, 12);
+    (s, us, vs)
+}
+
 #[test]
 fn fast_first_derivatives_are_bit_identical() {
     let mut rng = Rng(41);
     for p in 1..=MAX_DEGREE {
         for q in 1..=MAX_DEGREE {
             for _ in 0..3 {
-                let (nu, nv) = (rng.index(p + 1, p + 6), rng.index(q + 1, q + 6));
-                let ku = random_knots(&mut rng, nu, p, 0.0, 1.0);
-                let kv = random_knots(&mut rng, nv, q, -2.0, 3.0);
-                let pts = (0..nu * nv)
-                    .map(|_| std::array::from_fn(|_| rng.range(-300.0, 300.0)))
-                    .collect();
-                let w = (0..nu * nv).map(|_| rng.range(0.1, 10.0)).collect();
-                let s = Surface::new(p, q, ku.clone(), kv.clone(), nu, nv, pts, w)
-                    .expect("random surface is valid");
-                let us = test_parameters(&mut rng, &ku, 0.0, 1.0, 12);
-                let vs = test_parameters(&mut rng, &kv, -2.0, 3.0, 12);
+                let (s, us, vs) = surface_with_test_parameters(&mut rng, p, q);
                 for &u in &us {
                     for &v in &vs {
                         let (pt, du, dv) = s.first_derivatives(u, v);
@@ -378,17 +390,9 @@ fn first_partials_are_the_bits_of_derivatives() {
     for p in 1..=MAX_DEGREE {
         for q in 1..=MAX_DEGREE {
             for _ in 0..3 {
-                let (nu, nv) = (rng.index(p + 1, p + 6), rng.index(q + 1, q + 6));
-                let ku = random_knots(&mut rng, nu, p, 0.0, 1.0);
-                let kv = random_knots(&mut rng, nv, q, -2.0, 3.0);
-                let pts = (0..nu * nv)
-                    .map(|_| std::array::from_fn(|_| rng.range(-300.0, 300.0)))
-                    .collect();
-                let w = (0..nu * nv).map(|_| rng.range(0.1, 10.0)).collect();
-                let s = Surface::new(p, q, ku.clone(), kv.clone(), nu, nv, pts, w)
-                    .expect("random surface is valid");
-                for &u in &test_parameters(&mut rng, &ku, 0.0, 1.0, 12) {
-                    for &v in &test_parameters(&mut rng, &kv, -2.0, 3.0, 12) {
+                let (s, us, vs) = surface_with_test_parameters(&mut rng, p, q);
+                for &u in &us {
+                    for &v in &vs {
                         let d = s.derivatives(u, v);
                         let full = [d.point, d.du, d.dv].map(|x| x.map(f64::to_bits));
                         let first = s.first_partials(u, v).map(|x| x.map(f64::to_bits));
