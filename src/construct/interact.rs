@@ -35,9 +35,9 @@ use rayon::prelude::*;
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, Diagnostic};
 use crate::geometry::cut::{self, Piece, Side, Zone};
-use crate::geometry::field::{Field, Motion};
+use crate::geometry::field::{Field, Motion, Reach};
 use crate::geometry::foot::Projector;
-use crate::geometry::junction::{distances, Displacement, Junction, TracePiece};
+use crate::geometry::junction::{distances, Bounds, Displacement, Junction, TracePiece};
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
@@ -98,33 +98,82 @@ struct CutJob<'a> {
 /// with vertices on both sides of the fault (they cross without a relation)
 /// is dragged, not torn.
 fn moved_by(own: Vec<Portion>, field: &Field, motion: Motion) -> Vec<Portion> {
-    own.into_par_iter()
-        .map(|mut p| {
-            let Some(b) = p.mesh.bounding_box() else {
-                return p;
-            };
-            if !field.reaches(b, motion) {
-                return p;
+    let mut boxes = own.iter().map(extent).collect();
+    moved_within(own, &mut boxes, field, motion)
+}
+
+/// The box of a part's mesh and of its junctions' points.
+fn extent(p: &Portion) -> Option<Bounds> {
+    let points = p.joints.iter().flat_map(|j| &j.points);
+    p.mesh.positions.iter().chain(points).fold(None, |b, &q| {
+        Some(b.map_or((q, q), |(lo, hi): Bounds| {
+            (
+                [0, 1, 2].map(|k| lo[k].min(q[k])),
+                [0, 1, 2].map(|k| hi[k].max(q[k])),
+            )
+        }))
+    })
+}
+
+/// [`moved_by`] with each part's [`extent`] known and kept up to date: a
+/// part the field does not reach, or moves by the whole slip, is decided
+/// from its box ([`Field::over`]), without a walk per vertex, so the many
+/// fields that only carry a part along (or pass it by) cost little.
+fn moved_within(
+    own: Vec<Portion>,
+    boxes: &mut Vec<Option<Bounds>>,
+    field: &Field,
+    motion: Motion,
+) -> Vec<Portion> {
+    let reach: Vec<Reach> = boxes
+        .iter()
+        .map(|b| b.map_or(Reach::None, |b| field.over(b, motion)))
+        .collect();
+    if reach.iter().all(|&r| r == Reach::None) {
+        return own;
+    }
+    let slip = field.slip;
+    let moved: Vec<Portion> = own
+        .into_par_iter()
+        .zip(reach.par_iter())
+        .map(|(mut p, &r)| match r {
+            Reach::None => p,
+            Reach::Whole => {
+                // The bits the field gives each point there: p + slip.
+                p.mesh = cut::translate(&p.mesh, slip);
+                p.joints = seal::translated(&p.joints, slip);
+                p
             }
-            let motion = if motion == Motion::Step && field.straddles(&p.mesh) {
-                Motion::Drag
-            } else {
-                motion
-            };
-            let before = p.mesh.clone();
-            field.displace(&mut p.mesh, motion);
-            if folded(&before, &p.mesh) {
-                // A field too steep for this part (a large slip over a short
-                // taper, or a drag across a thin part) would turn triangles
-                // over: the part stays where it was, and a junction that
-                // opens for it is reported (W0706).
-                p.mesh = before;
-                return p;
+            Reach::Mixed => {
+                let motion = if motion == Motion::Step && field.straddles(&p.mesh) {
+                    Motion::Drag
+                } else {
+                    motion
+                };
+                let before = p.mesh.clone();
+                field.displace(&mut p.mesh, motion);
+                if folded(&before, &p.mesh) {
+                    // A field too steep for this part (a large slip over a
+                    // short taper, or a drag across a thin part) would turn
+                    // triangles over: the part stays where it was, and a
+                    // junction that opens for it is reported (W0706).
+                    p.mesh = before;
+                    return p;
+                }
+                p.joints = seal::moved(&p.joints, field, motion);
+                p
             }
-            p.joints = seal::moved(&p.joints, field, motion);
-            p
         })
-        .collect()
+        .collect();
+    for ((b, r), p) in boxes.iter_mut().zip(reach).zip(&moved) {
+        match r {
+            Reach::None => {}
+            // Rounding is monotone: the box moves with its points exactly.
+            Reach::Whole => *b = b.map(|(lo, hi)| (add(lo, slip), add(hi, slip))),
+            Reach::Mixed => *b = extent(p),
+        }
+    }
+    moved
 }
 
 /// Whether every part clips to the bounds as the construction later clips
@@ -263,17 +312,21 @@ pub fn interact(
             }
         }
         // Every younger fault that moves X, in construction order: its
-        // cut, or its field alone.
+        // cut, or its field alone. The parts' boxes are kept between the
+        // fields that do not cut X (a cut makes new parts).
+        let mut boxes: Option<Vec<Option<Bounds>>> = None;
         for (y, cut) in kin.moves(x) {
             let Some(mover) = &kin.movers[y] else {
                 continue;
             };
             let Some(k) = cut else {
                 if fields {
-                    own = moved_by(own, &mover.field, mover.uncut);
+                    let boxes = boxes.get_or_insert_with(|| own.iter().map(extent).collect());
+                    own = moved_within(own, boxes, &mover.field, mover.uncut);
                 }
                 continue;
             };
+            boxes = None;
             let (Resolved::Cut { mode, .. }, Some(slip)) = (&plan.relations[k], slips[k]) else {
                 continue;
             };

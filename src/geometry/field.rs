@@ -139,13 +139,27 @@ struct Taper {
     /// this distance of it has tau = 1 too (the distances change by at most
     /// about twice the distance moved).
     clear: f64,
+    /// How far the point is past a tip line or an end's face (0 where tau
+    /// is not 0): a point within this distance of it has tau = 0 too.
+    beyond: f64,
 }
 
 const FULL: Taper = Taper {
     tau: 1.0,
     grad: [0.0; 3],
     clear: f64::INFINITY,
+    beyond: 0.0,
 };
+
+/// tau = 0, the point `beyond` past a tip line or an end's face.
+fn stopped(beyond: f64) -> Taper {
+    Taper {
+        tau: 0.0,
+        grad: [0.0; 3],
+        clear: 0.0,
+        beyond: beyond.max(0.0),
+    }
+}
 
 /// Walk hints: V's, then each end's.
 struct Hints(Vec<(usize, usize)>);
@@ -307,11 +321,7 @@ impl<'a> Field<'a> {
                 continue;
             }
             if val + err < 0.0 {
-                return Taper {
-                    tau: 0.0,
-                    grad: [0.0; 3],
-                    clear: 0.0,
-                };
+                return stopped(-(val + err));
             }
             let fz = proj.foot_near(q, &mut hints.0[k + 1]);
             let ek = end.keep * fz.distance - end.zone.half;
@@ -326,11 +336,7 @@ impl<'a> Field<'a> {
             };
         }
         if e <= 0.0 {
-            return Taper {
-                tau: 0.0,
-                grad: [0.0; 3],
-                clear: 0.0,
-            };
+            return stopped(-e);
         }
         let x = e / self.band;
         let dtau = 30.0 * x * x * (x - 1.0) * (x - 1.0) / self.band;
@@ -341,6 +347,7 @@ impl<'a> Field<'a> {
             tau: smoothstep(x),
             grad: scale(grad, dtau),
             clear: 0.0,
+            beyond: 0.0,
         }
     }
 
@@ -355,6 +362,7 @@ impl<'a> Field<'a> {
             grad: [0.0; 3],
             quick,
             clear: 0.0,
+            beyond: 0.0,
         };
         let mut foot = None;
         let (w, dw) = match motion {
@@ -391,6 +399,7 @@ impl<'a> Field<'a> {
             grad: add(scale(dw, t.tau), scale(t.grad, w)),
             quick,
             clear: t.clear,
+            beyond: t.beyond,
         }
     }
 
@@ -406,6 +415,43 @@ impl<'a> Field<'a> {
         self.share(p, motion, &mut self.hints()).s
     }
 
+    /// How the field moves the points of the box `(lo, hi)` under `motion`,
+    /// decided once at its centre as [`Field::displace`] decides for the
+    /// points near one it evaluated: so a part beside V's tips, or on its
+    /// hanging wall clear of every taper band, costs one foot, not one per
+    /// vertex, and moves to the same bits.
+    pub fn over(&self, (lo, hi): Bounds, motion: Motion) -> Reach {
+        if !self.reaches((lo, hi), motion) {
+            return Reach::None;
+        }
+        let centre = [0, 1, 2].map(|k| lo[k] + (hi[k] - lo[k]) / 2.0);
+        let sh = self.share(centre, motion, &mut self.hints());
+        if !sh.settled() {
+            return Reach::Mixed;
+        }
+        // Every point of the box is within half its diagonal of the centre
+        // (the centre's rounding is far below the spare sample spacing).
+        self.alike(Near::of(centre, &sh), dist(lo, hi), motion)
+    }
+
+    /// Whether every point within `moved` / 2 of `near` moves as it does:
+    /// not at all (on the footwall past V's zone, or past a tip line or an
+    /// end's face) or by the whole slip (on the hanging wall past V's zone
+    /// and every taper band). The distances change by at most about twice
+    /// the distance moved; a sample spacing and the quick distance's error
+    /// are spared on top.
+    fn alike(&self, near: Near, moved: f64, motion: Motion) -> Reach {
+        let edge = self.edge(motion);
+        let moved = moved + self.zone.proj.margin() + self.zone.proj.hint_error(near.quick);
+        if motion != Motion::Block && near.quick < -(edge + moved) || near.beyond > moved {
+            return Reach::None;
+        }
+        if (motion == Motion::Block || near.quick > edge + moved) && near.clear > moved {
+            return Reach::Whole;
+        }
+        Reach::Mixed
+    }
+
     /// Every vertex of `mesh` moved by the field, normals carried through
     /// the deformation exactly: `n' ∝ F^-T n` with `F = I + slip ⊗ ∇s`.
     pub fn displace(&self, mesh: &mut TriMesh, motion: Motion) {
@@ -413,28 +459,31 @@ impl<'a> Field<'a> {
             return;
         }
         let slip = self.slip;
-        let edge = self.edge(motion);
         let mut hints = self.hints();
         // The last point found far from V's zone (and, on the hanging wall,
         // from every taper band), with its quick distance from V and how far
         // past the bands it is: a point near it on the footwall stays, one
-        // on the hanging wall moves by the whole slip, without a walk.
-        let mut last: Option<([f64; 3], f64, f64)> = None;
-        let spare = self.zone.proj.margin();
+        // on the hanging wall moves by the whole slip, without a walk. (Not
+        // past a tip: the walks skipped would move the hints, and with them
+        // the bits of the next feet.)
+        let mut last: Option<Near> = None;
         for (p, n) in mesh.positions.iter_mut().zip(mesh.normals.iter_mut()) {
-            if let Some((q, dq, clear)) = last {
-                let moved = 2.0 * dist(*p, q) + spare + self.zone.proj.hint_error(dq);
-                if motion != Motion::Block && dq < -(edge + moved) {
-                    continue;
-                }
-                if (motion == Motion::Block || dq > edge + moved) && clear > moved {
-                    *p = add(*p, slip);
-                    continue;
+            if let Some(near) = last {
+                match self.alike(near, 2.0 * dist(*p, near.at), motion) {
+                    Reach::None => continue,
+                    Reach::Whole => {
+                        *p = add(*p, slip);
+                        continue;
+                    }
+                    Reach::Mixed => {}
                 }
             }
             let sh = self.share(*p, motion, &mut hints);
-            last = (sh.quick < 0.0 && sh.s == 0.0 || sh.s == 1.0 && sh.clear > 0.0)
-                .then_some((*p, sh.quick, sh.clear));
+            last =
+                (sh.quick < 0.0 && sh.s == 0.0 || sh.s == 1.0 && sh.clear > 0.0).then_some(Near {
+                    beyond: 0.0,
+                    ..Near::of(*p, &sh)
+                });
             if sh.s == 0.0 {
                 continue;
             }
@@ -500,6 +549,48 @@ struct Share {
     quick: f64,
     /// How far past every taper band the point is.
     clear: f64,
+    /// How far past a tip line or an end's face (tau = 0) the point is.
+    beyond: f64,
+}
+
+impl Share {
+    /// Whether the field is settled at the point: nothing on V's footwall
+    /// or past a tip, or the whole slip clear of every band.
+    fn settled(&self) -> bool {
+        self.s == 0.0 && (self.quick < 0.0 || self.beyond > 0.0)
+            || self.s == 1.0 && self.clear > 0.0
+    }
+}
+
+/// A point where the field is settled ([`Share::settled`]), and by how much.
+#[derive(Clone, Copy)]
+struct Near {
+    at: [f64; 3],
+    quick: f64,
+    clear: f64,
+    beyond: f64,
+}
+
+impl Near {
+    fn of(at: [f64; 3], sh: &Share) -> Near {
+        Near {
+            at,
+            quick: sh.quick,
+            clear: sh.clear,
+            beyond: sh.beyond,
+        }
+    }
+}
+
+/// How a field moves the points of a box ([`Field::over`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// Not at all.
+    None,
+    /// Every point by the whole slip, as a translation.
+    Whole,
+    /// Some points by less: each point is moved on its own.
+    Mixed,
 }
 
 /// C2 smoothstep on [0, 1]: 6x^5 - 15x^4 + 10x^3.
