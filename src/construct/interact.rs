@@ -98,7 +98,7 @@ struct CutJob<'a> {
 /// with vertices on both sides of the fault (they cross without a relation)
 /// is dragged, not torn.
 fn moved_by(own: Vec<Portion>, field: &Field, motion: Motion) -> Vec<Portion> {
-    let mut boxes = own.iter().map(extent).collect();
+    let mut boxes: Vec<Option<Bounds>> = own.iter().map(extent).collect();
     moved_within(own, &mut boxes, field, motion)
 }
 
@@ -121,7 +121,7 @@ fn extent(p: &Portion) -> Option<Bounds> {
 /// fields that only carry a part along (or pass it by) cost little.
 fn moved_within(
     own: Vec<Portion>,
-    boxes: &mut Vec<Option<Bounds>>,
+    boxes: &mut [Option<Bounds>],
     field: &Field,
     motion: Motion,
 ) -> Vec<Portion> {
