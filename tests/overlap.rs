@@ -6,8 +6,11 @@
 mod common;
 
 use faultline::construct::{construct, network::Network, ConstructOptions};
+use faultline::geometry::bvh::Bvh;
 use faultline::geometry::mesh::TriMesh;
-use faultline::geometry::overlap::{measure, overlapping_parts, Solid};
+use faultline::geometry::overlap::{
+    measure, measured_parts, overlapping_parts, overlapping_parts_with, Solid,
+};
 use faultline::geometry::weld::{f32_report, repair_for_f32};
 
 type P = [f64; 3];
@@ -249,6 +252,45 @@ fn the_network_check_compares_different_faults_only_and_sorts() {
     let again = overlapping_parts(&reversed, 1e-3);
     let back: Vec<(usize, usize)> = again.overlaps.iter().map(|o| (3 - o.b, 3 - o.a)).collect();
     assert_eq!(back, vec![(1, 2), (0, 2)]);
+}
+
+/// The validity stage builds one tree per finished part and shares it with
+/// the crossings: measured on those trees, the overlaps are the ones the
+/// parts' own trees give (same volumes, depths, places, bit for bit), and
+/// the parts that need a tree are exactly those whose box meets a part of
+/// another fault.
+#[test]
+fn shared_trees_measure_the_same_overlaps() {
+    let m = [
+        cuboid([0.0; 3], [2.0; 3], 3),
+        cuboid([1.0, 0.5, 0.25], [3.0, 2.5, 1.75], 4),
+        cuboid([1.5; 3], [4.0; 3], 2),
+        cuboid([1.2, 1.2, 0.5], [1.8, 1.8, 1.5], 1),
+        cuboid([10.0; 3], [11.0; 3], 1),
+    ];
+    let parts: Vec<(usize, &TriMesh)> =
+        vec![(1, &m[0]), (2, &m[1]), (3, &m[2]), (1, &m[3]), (4, &m[4])];
+    let wanted = measured_parts(&parts);
+    assert_eq!(wanted, vec![true, true, true, true, false]);
+    let trees: Vec<Option<Bvh>> = parts
+        .iter()
+        .zip(&wanted)
+        .map(|((_, mesh), &w)| w.then(|| Bvh::new(mesh)))
+        .collect();
+    let shared: Vec<Option<&Bvh>> = trees.iter().map(Option::as_ref).collect();
+    let own = overlapping_parts(&parts, 1e-3);
+    let with = overlapping_parts_with(&parts, &shared, 1e-3);
+    assert_eq!(own, with);
+    // Parts 0 and 1 share the box [1,2] x [0.5,2] x [0.25,1.75]: 2.25.
+    let first = with.overlaps.iter().find(|o| (o.a, o.b) == (0, 1)).unwrap();
+    assert!(close(first.overlap.volume, 2.25, 1e-12), "{first:?}");
+    // Part 3 lies inside part 1 of another fault, wholly: its own volume.
+    let inner = with.overlaps.iter().find(|o| (o.a, o.b) == (1, 3)).unwrap();
+    assert!(close(inner.overlap.volume, 0.36, 1e-12), "{inner:?}");
+    assert!(
+        !with.overlaps.iter().any(|o| (o.a, o.b) == (0, 3)),
+        "one fault"
+    );
 }
 
 /// A box far from the origin whose top face has an extra vertex 1e-9 from

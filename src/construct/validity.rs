@@ -30,7 +30,7 @@ use crate::geometry::bvh::Bvh;
 use crate::geometry::inside::distance_to_surface_beyond;
 use crate::geometry::intersect::first_contact;
 use crate::geometry::mesh::TriMesh;
-use crate::geometry::overlap::overlapping_parts;
+use crate::geometry::overlap::{measured_parts, overlapping_parts_with};
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::weld::{f32_report, repair_for_f32};
 use crate::model::{FaultId, PerFault, RelationKind};
@@ -110,7 +110,26 @@ pub(super) fn check(
         .iter()
         .map(|&i| (rank[network.parts[i].fault], &network.parts[i].mesh))
         .collect();
-    let found = overlapping_parts(&meshes, tolerance);
+    // One tree per finished part, shared by the overlaps and the crossings.
+    let mut wanted: Vec<bool> = vec![false; network.parts.len()];
+    for (&i, w) in solid.iter().zip(measured_parts(&meshes)) {
+        wanted[i] = w;
+    }
+    let mut crossing_faults: Vec<FaultId> =
+        crossings.iter().flat_map(|c| [c.first, c.second]).collect();
+    crossing_faults.sort_unstable();
+    crossing_faults.dedup();
+    for (w, p) in wanted.iter_mut().zip(&network.parts) {
+        *w |= crossing_faults.binary_search(&p.fault).is_ok();
+    }
+    let trees: Vec<Option<Bvh>> = network
+        .parts
+        .par_iter()
+        .zip(&wanted)
+        .map(|(p, &w)| w.then(|| Bvh::new(&p.mesh)))
+        .collect();
+    let solid_trees: Vec<Option<&Bvh>> = solid.iter().map(|&i| trees[i].as_ref()).collect();
+    let found = overlapping_parts_with(&meshes, &solid_trees, tolerance);
     validity.pairs_checked = found.candidate_pairs;
     let pairs: Vec<(usize, usize, PartOverlap)> = found
         .overlaps
@@ -129,7 +148,7 @@ pub(super) fn check(
             (a, b, entry)
         })
         .collect();
-    let kept = confirmed_crossings(network, crossings);
+    let kept = confirmed_crossings(network, &trees, crossings);
     let mut crossing_warnings: Vec<(Crossing, Diagnostic)> = kept
         .into_iter()
         .map(|(c, at)| {
@@ -223,27 +242,19 @@ fn drop_slivers(
 
 /// The crossings whose faults' parts as built still meet, each with a point
 /// where they do: the body contact if it lies on a part of each fault
-/// (within the tolerance), else the first contact of their parts.
-fn confirmed_crossings(network: &Network, crossings: &[Crossing]) -> Vec<(Crossing, [f64; 3])> {
+/// (within the tolerance), else the first contact of their parts. `trees`
+/// holds a tree for every part of a fault some crossing names.
+fn confirmed_crossings(
+    network: &Network,
+    trees: &[Option<Bvh>],
+    crossings: &[Crossing],
+) -> Vec<(Crossing, [f64; 3])> {
     let tolerance = network.info.tolerance;
-    let mut wanted: Vec<FaultId> = crossings.iter().flat_map(|c| [c.first, c.second]).collect();
-    wanted.sort_unstable();
-    wanted.dedup();
-    let trees: Vec<Option<Bvh>> = network
-        .parts
-        .par_iter()
-        .map(|p| {
-            wanted
-                .binary_search(&p.fault)
-                .is_ok()
-                .then(|| Bvh::new(&p.mesh))
-        })
-        .collect();
     let of = |f: FaultId| -> Vec<(&Part, &Bvh)> {
         network
             .parts
             .iter()
-            .zip(&trees)
+            .zip(trees)
             .filter_map(|(p, t)| (p.fault == f).then_some((p, t.as_ref()?)))
             .collect()
     };

@@ -28,6 +28,8 @@
 //! centres of the inside cells: exact when it is reached at a corner (boxes,
 //! any convex pair), a lower bound otherwise.
 
+use std::borrow::Cow;
+
 use rayon::prelude::*;
 
 use super::aabb::Aabb;
@@ -92,12 +94,13 @@ impl std::fmt::Display for NotClosed {
     }
 }
 
-/// A closed mesh ready to be measured: its tree and which triangle lies
-/// across each edge.
+/// A closed mesh ready to be measured: its tree (its own, or one its
+/// caller shares with other checks) and which triangle lies across each
+/// edge.
 #[derive(Debug)]
 pub struct Solid<'a> {
     pub mesh: &'a TriMesh,
-    pub bvh: Bvh,
+    pub bvh: Cow<'a, Bvh>,
     /// For triangle t, the triangles across its edges (v0 v1, v1 v2, v2 v0).
     across: Vec<[u32; 3]>,
     /// 1 if the triangles face outward (positive volume), else -1.
@@ -108,10 +111,19 @@ impl<'a> Solid<'a> {
     /// The solid of a closed mesh (vertices welded by exact position, as
     /// rim copies are), or why it is not one.
     pub fn new(mesh: &'a TriMesh) -> Result<Solid<'a>, NotClosed> {
+        Solid::of(mesh, None)
+    }
+
+    /// [`new`](Self::new) on `tree`, built from `mesh` by [`Bvh::new`].
+    pub fn with_tree(mesh: &'a TriMesh, tree: &'a Bvh) -> Result<Solid<'a>, NotClosed> {
+        Solid::of(mesh, Some(tree))
+    }
+
+    fn of(mesh: &'a TriMesh, tree: Option<&'a Bvh>) -> Result<Solid<'a>, NotClosed> {
         let across = neighbours(mesh)?;
         Ok(Solid {
             mesh,
-            bvh: Bvh::new(mesh),
+            bvh: tree.map_or_else(|| Cow::Owned(Bvh::new(mesh)), Cow::Borrowed),
             across,
             orientation: if mesh.volume() < 0.0 { -1.0 } else { 1.0 },
         })
@@ -611,11 +623,13 @@ pub fn measure(a: &Solid, b: &Solid) -> Overlap {
         .chain(&ra.max)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let eps = (1e-9 * size).max(1e-12 * far);
-    // Which triangles' boxes overlap, and which of those meet, once for
-    // both sides.
+    // Which triangles meet, once for both sides (only those are cut into
+    // cells; pairs whose boxes alone overlap are not kept, nor sorted).
     let mut ab: Vec<(u32, u32, bool)> = Vec::new();
     a.bvh.overlapping_pairs(a.mesh, &b.bvh, b.mesh, |i, j| {
-        ab.push((i, j, triangles_intersect(a.corners(i), b.corners(j))))
+        if triangles_intersect(a.corners(i), b.corners(j)) {
+            ab.push((i, j, true));
+        }
     });
     let ab = by_first(&ab, a.mesh.triangles.len(), false);
     let ba = by_first(&ab, b.mesh.triangles.len(), true);
@@ -660,11 +674,29 @@ pub struct NetworkOverlaps {
 /// Pairs whose boxes do not meet cost a box test; the rest are measured in
 /// parallel, each on one thread, so the result is the same on any number.
 pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> NetworkOverlaps {
-    let boxes: Vec<Option<Aabb>> = parts
-        .iter()
-        .map(|(_, m)| m.bounding_box().map(|(lo, hi)| Aabb { min: lo, max: hi }))
-        .collect();
-    let pairs = candidate_pairs(parts, &boxes);
+    overlapping_parts_with(parts, &vec![None; parts.len()], tolerance)
+}
+
+/// Which of `parts` [`overlapping_parts`] measures (those whose box meets
+/// the box of a part of another fault): the trees a caller may build once
+/// and share with [`overlapping_parts_with`].
+pub fn measured_parts(parts: &[(usize, &TriMesh)]) -> Vec<bool> {
+    let mut wanted = vec![false; parts.len()];
+    for (i, j) in candidate_pairs(parts, &part_boxes(parts)) {
+        wanted[i] = true;
+        wanted[j] = true;
+    }
+    wanted
+}
+
+/// [`overlapping_parts`] on the callers' trees: `trees[i]`, if given, is
+/// [`Bvh::new`] of part `i`'s mesh (the others get their own).
+pub fn overlapping_parts_with(
+    parts: &[(usize, &TriMesh)],
+    trees: &[Option<&Bvh>],
+    tolerance: f64,
+) -> NetworkOverlaps {
+    let pairs = candidate_pairs(parts, &part_boxes(parts));
     let mut wanted = vec![false; parts.len()];
     for &(i, j) in &pairs {
         wanted[i] = true;
@@ -673,7 +705,8 @@ pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> Network
     let solids: Vec<Option<Result<Solid, NotClosed>>> = parts
         .par_iter()
         .zip(&wanted)
-        .map(|((_, m), &w)| w.then(|| Solid::new(m)))
+        .enumerate()
+        .map(|(i, ((_, m), &w))| w.then(|| Solid::of(m, trees.get(i).copied().flatten())))
         .collect();
     let not_closed = solids
         .iter()
@@ -708,6 +741,13 @@ pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> Network
         not_closed,
         candidate_pairs: pairs.len(),
     }
+}
+
+fn part_boxes(parts: &[(usize, &TriMesh)]) -> Vec<Option<Aabb>> {
+    parts
+        .iter()
+        .map(|(_, m)| m.bounding_box().map(|(lo, hi)| Aabb { min: lo, max: hi }))
+        .collect()
 }
 
 /// Pairs `(i, j)`, `i < j`, of parts of different faults whose boxes meet,
