@@ -360,17 +360,51 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "model".into());
-    let files = match timings.record("emit", || {
-        crate::emit::outputs_of(&built, &stem, opts.format, &opts.formats)
-    }) {
-        Ok(f) => f,
+    // A build that writes streams the glb to its temporary file as it is
+    // made (renamed with the rest once all are written); `--check` compares
+    // every file, so it holds them.
+    let mut streamed_files = Vec::new();
+    let made = timings.record("emit", || {
+        if opts.check {
+            crate::emit::outputs_of(&built, &stem, opts.format, &opts.formats).map(|files| {
+                crate::emit::Outputs {
+                    streamed: Vec::new(),
+                    files,
+                }
+            })
+        } else {
+            let mut sink = |name: &str,
+                            write: &mut dyn FnMut(
+                &mut dyn std::io::Write,
+            ) -> std::io::Result<()>| {
+                let staged = crate::construct::output::stage_with(&opts.out_dir.join(name), write)?;
+                streamed_files.push(staged);
+                Ok(())
+            };
+            crate::emit::outputs_streaming(&built, &stem, opts.format, &opts.formats, &mut sink)
+        }
+    });
+    let (streamed, files) = match made {
+        Ok(o) => (o.streamed, o.files),
+        Err(crate::emit::EmitError::Write { message, .. }) => {
+            drop(progress);
+            r.failure(&format!(
+                "cannot write to {}: {message}",
+                opts.out_dir.display()
+            ));
+            return USAGE;
+        }
         Err(e) => {
             drop(progress);
             r.failure(&format!("cannot write the outputs of {name}: {e}"));
             return FAILED;
         }
     };
-    let written: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    let written: Vec<&str> = streamed
+        .iter()
+        .map(|f| f.name.as_str())
+        .chain(files.iter().map(|f| f.name.as_str()))
+        .collect();
     // Read before the new manifest replaces the old one.
     let stale = super::stale::stale_outputs(opts.out_dir, &stem, &written);
     let code = if opts.check {
@@ -388,13 +422,17 @@ fn build(r: &Reporter, path: &Path, opts: &BuildOptions) -> u8 {
             .map(|f| (opts.out_dir.join(&f.name), &f.bytes[..]))
             .collect();
         let written = timings.record("write", || {
-            crate::construct::output::write_all_atomic(&staged)
+            crate::construct::output::write_all_atomic_after(streamed_files, &staged)
         });
         drop(progress);
         match written {
             Ok(()) => {
-                for (p, bytes) in staged.iter().filter(|_| !r.quiet()) {
-                    eprintln!("wrote {} ({} bytes)", p.display(), bytes.len());
+                let sizes = streamed
+                    .iter()
+                    .map(|f| (opts.out_dir.join(&f.name), f.len))
+                    .chain(staged.iter().map(|(p, b)| (p.clone(), b.len() as u64)));
+                for (p, len) in sizes.filter(|_| !r.quiet()) {
+                    eprintln!("wrote {} ({} bytes)", p.display(), len);
                 }
                 let code = remove_stale(r, &stale);
                 if opts.open {

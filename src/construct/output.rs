@@ -31,10 +31,46 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// are written are they renamed into place, in order. On an error nothing is
 /// replaced. Not flushed to the disk: see the module documentation.
 pub fn write_all_atomic<B: AsRef<[u8]> + Sync>(files: &[(PathBuf, B)]) -> std::io::Result<()> {
+    write_all_atomic_after(Vec::new(), files)
+}
+
+/// A file already written to its temporary sibling ([`stage_with`]), renamed
+/// into place by [`write_all_atomic_after`] (removed if dropped unrenamed).
+pub struct Staged {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+/// Writes the file `path` to a temporary sibling through `write` (buffered),
+/// without renaming it: for a file too large to hold, written as it is made.
+pub fn stage_with(
+    path: &Path,
+    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<Staged> {
+    let mut tmp = temporary_beside(path)?;
+    let mut out = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+    write(&mut out)?;
+    out.flush()?;
+    drop(out);
+    Ok(Staged {
+        tmp,
+        path: path.to_path_buf(),
+    })
+}
+
+/// [`write_all_atomic`], with files already staged: those are renamed into
+/// place first, once every file is written; on an error nothing is replaced.
+pub fn write_all_atomic_after<B: AsRef<[u8]> + Sync>(
+    already: Vec<Staged>,
+    files: &[(PathBuf, B)],
+) -> std::io::Result<()> {
     let staged = files
         .par_iter()
         .map(|(path, bytes)| stage(path, bytes.as_ref(), false).map(|tmp| (tmp, path)))
         .collect::<std::io::Result<Vec<_>>>()?;
+    for s in already {
+        s.tmp.persist(&s.path).map_err(|e| e.error)?;
+    }
     for (tmp, path) in staged {
         tmp.persist(path).map_err(|e| e.error)?;
     }
@@ -43,6 +79,17 @@ pub fn write_all_atomic<B: AsRef<[u8]> + Sync>(files: &[(PathBuf, B)]) -> std::i
 
 /// `bytes` in a temporary file beside `path`, flushed to the disk if `sync`.
 fn stage(path: &Path, bytes: &[u8], sync: bool) -> std::io::Result<tempfile::NamedTempFile> {
+    let mut tmp = temporary_beside(path)?;
+    tmp.write_all(bytes)?;
+    if sync {
+        tmp.as_file().sync_all()?;
+    }
+    Ok(tmp)
+}
+
+/// An empty temporary file beside `path`, with the permissions `path` has
+/// (or rw-r--r-- for a new file).
+fn temporary_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -59,10 +106,5 @@ fn stage(path: &Path, bytes: &[u8], sync: bool) -> std::io::Result<tempfile::Nam
         let mode = std::fs::metadata(path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
         builder.permissions(std::fs::Permissions::from_mode(mode));
     }
-    let mut tmp = builder.tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    if sync {
-        tmp.as_file().sync_all()?;
-    }
-    Ok(tmp)
+    builder.tempfile_in(dir)
 }

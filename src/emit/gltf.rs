@@ -57,6 +57,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
+use std::io::{self, Read, Write};
 
 use gltf_json as json;
 use json::accessor::{ComponentType, GenericComponentType, Type};
@@ -298,27 +299,91 @@ impl BinLayout {
                 .copy_from_slice(&lines.bytes);
         }
         let origin = self.origin;
-        ranges.into_par_iter().for_each(|(mesh, v, out)| {
-            let (pos, out) = out.split_at_mut(v.normals - v.positions);
-            let (nrm, idx) = out.split_at_mut(v.indices - v.normals);
-            for (dst, p) in pos.chunks_exact_mut(12).zip(&mesh.positions) {
-                write_f32x3(dst, relative_f32(p, origin));
+        ranges
+            .into_par_iter()
+            .for_each(|(mesh, v, out)| fill(mesh, v, origin, out));
+    }
+
+    /// The same `self.len` bytes as [`BinLayout::write`], written to `w` in
+    /// order: a batch of meshes at a time (about `batch` bytes, at least one)
+    /// converted in parallel, so that the buffer is never held whole.
+    fn stream(&self, meshes: &[&TriMesh], w: &mut dyn Write, batch: usize) -> io::Result<()> {
+        // What lies where in the buffer: a mesh (its views), or the lines.
+        let mut pieces: Vec<(usize, Option<(&TriMesh, PartViews)>)> = meshes
+            .iter()
+            .zip(&self.parts)
+            .filter_map(|(&m, v)| v.map(|v| (v.positions, Some((m, v)))))
+            .collect();
+        if !self.lines.bytes.is_empty() {
+            pieces.push((self.lines.offset, None));
+        }
+        pieces.sort_by_key(|&(offset, _)| offset);
+        let mut at = 0;
+        let mut rest = &pieces[..];
+        while !rest.is_empty() {
+            let mut size = 0;
+            let take = rest
+                .iter()
+                .take_while(|(_, piece)| {
+                    let first = size == 0;
+                    size += piece.map_or(self.lines.bytes.len(), |(_, v)| v.end - v.positions);
+                    first || size <= batch
+                })
+                .count();
+            let (batch, tail) = rest.split_at(take);
+            rest = tail;
+            let filled: Vec<Option<Vec<u8>>> = batch
+                .par_iter()
+                .map(|(_, piece)| {
+                    piece.map(|(mesh, v)| {
+                        let mut out = vec![0; v.end - v.positions];
+                        fill(mesh, v, self.origin, &mut out);
+                        out
+                    })
+                })
+                .collect();
+            for ((offset, _), bytes) in batch.iter().zip(&filled) {
+                let bytes = bytes.as_deref().unwrap_or(&self.lines.bytes);
+                zeros(w, offset - at)?;
+                w.write_all(bytes)?;
+                at = offset + bytes.len();
             }
-            for (dst, n) in nrm
-                .chunks_mut(12 * UNIT_LANES)
-                .zip(mesh.normals.chunks(UNIT_LANES))
-            {
-                let units = unit_f32_lanes(n);
-                for (dst, u) in dst.chunks_exact_mut(12).zip(units) {
-                    write_f32x3(dst, u);
-                }
-            }
-            for (dst, t) in idx.chunks_exact_mut(12).zip(&mesh.triangles) {
-                for (d, i) in dst.chunks_exact_mut(4).zip(t) {
-                    d.copy_from_slice(&i.to_le_bytes());
-                }
-            }
-        });
+        }
+        zeros(w, self.len - at)
+    }
+}
+
+/// About how many bytes of the buffer [`GlbStream::write_to`] converts at
+/// once (a few meshes of a large network: the memory it adds).
+const STREAM_BATCH: usize = 32 << 20;
+
+/// `n` zero bytes (padding) to `w`.
+fn zeros(w: &mut dyn Write, n: usize) -> io::Result<()> {
+    io::copy(&mut io::repeat(0).take(n as u64), w).map(|_| ())
+}
+
+/// One mesh's bytes, `out` (its views' range of the buffer): the positions
+/// relative to the origin and the unit normals as f32 and the indices as
+/// u32, all little-endian.
+fn fill(mesh: &TriMesh, v: PartViews, origin: [f64; 3], out: &mut [u8]) {
+    let (pos, out) = out.split_at_mut(v.normals - v.positions);
+    let (nrm, idx) = out.split_at_mut(v.indices - v.normals);
+    for (dst, p) in pos.chunks_exact_mut(12).zip(&mesh.positions) {
+        write_f32x3(dst, relative_f32(p, origin));
+    }
+    for (dst, n) in nrm
+        .chunks_mut(12 * UNIT_LANES)
+        .zip(mesh.normals.chunks(UNIT_LANES))
+    {
+        let units = unit_f32_lanes(n);
+        for (dst, u) in dst.chunks_exact_mut(12).zip(units) {
+            write_f32x3(dst, u);
+        }
+    }
+    for (dst, t) in idx.chunks_exact_mut(12).zip(&mesh.triangles) {
+        for (d, i) in dst.chunks_exact_mut(4).zip(t) {
+            d.copy_from_slice(&i.to_le_bytes());
+        }
     }
 }
 
@@ -925,17 +990,14 @@ const GLB_VERSION: u32 = 2;
 const CHUNK_JSON: u32 = 0x4E4F_534A;
 const CHUNK_BIN: u32 = 0x004E_4942;
 
-/// The GLB container: 12-byte header, the JSON chunk padded with spaces and,
-/// if there is a buffer, the BIN chunk padded with zeros, its data written in
-/// place (one allocation for the whole file).
-fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Vec<u8>, GltfError> {
+/// The GLB container's bytes before the buffer's data: the 12-byte header,
+/// the JSON chunk padded with spaces and, if there is a buffer, the BIN
+/// chunk's header; with the length of the whole file.
+fn glb_head(json: &[u8], bin: &BinLayout) -> Result<(Vec<u8>, u64), GltfError> {
     let json_len = json.len().next_multiple_of(4);
     let bin_len = bin.len.next_multiple_of(4);
     let total = 12 + 8 + json_len as u64 + if bin.len == 0 { 0 } else { 8 + bin_len as u64 };
     let length = u32::try_from(total).map_err(|_| GltfError::TooLarge { bytes: total })?;
-    // Zeroed in one allocation (fresh pages from the system, not written
-    // twice), then filled in place: headers and JSON, then the buffer.
-    let mut out = vec![0u8; total as usize];
     let mut head = Vec::with_capacity(28 + json_len);
     head.extend(GLB_MAGIC);
     head.extend(GLB_VERSION.to_le_bytes());
@@ -948,12 +1010,72 @@ fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Ve
         head.extend((bin_len as u32).to_le_bytes());
         head.extend(CHUNK_BIN.to_le_bytes());
     }
+    Ok((head, total))
+}
+
+/// The GLB container: [`glb_head`], then the BIN chunk padded with zeros,
+/// its data written in place (one allocation for the whole file).
+fn glb_container(json: &[u8], bin: &BinLayout, meshes: &[&TriMesh]) -> Result<Vec<u8>, GltfError> {
+    let (head, total) = glb_head(json, bin)?;
+    // Zeroed in one allocation (fresh pages from the system, not written
+    // twice), then filled in place: headers and JSON, then the buffer.
+    let mut out = vec![0u8; total as usize];
     out[..head.len()].copy_from_slice(&head);
     if bin.len > 0 {
         let start = head.len();
         bin.write(meshes, &mut out[start..start + bin.len]);
     }
     Ok(out)
+}
+
+/// A `.glb` ready to be written where it goes, [`glb`]'s bytes without
+/// holding them: a large network's glb is the size of its parts in f32
+/// (1.1 GB at 1,000 faults at 160 x 80).
+pub struct GlbStream<'a> {
+    head: Vec<u8>,
+    total: u64,
+    bin: BinLayout,
+    meshes: Vec<&'a TriMesh>,
+}
+
+/// The network's `.glb` as [`glb`] makes it, to be written with
+/// [`GlbStream::write_to`].
+pub fn glb_stream(network: &Network) -> Result<GlbStream<'_>, GltfError> {
+    let doc = build(network, None)?;
+    let json = serde_json::to_string(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
+    let (head, total) = glb_head(json.as_bytes(), &doc.bin)?;
+    Ok(GlbStream {
+        head,
+        total,
+        bin: doc.bin,
+        meshes: meshes(network),
+    })
+}
+
+impl GlbStream<'_> {
+    /// The file's length in bytes.
+    pub fn len(&self) -> u64 {
+        self.total
+    }
+
+    /// Whether the file is empty (never: a glb has a header).
+    pub fn is_empty(&self) -> bool {
+        self.total == 0
+    }
+
+    /// Writes the whole file to `w`.
+    pub fn write_to(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.write_in_batches(w, STREAM_BATCH)
+    }
+
+    fn write_in_batches(&self, w: &mut dyn Write, batch: usize) -> io::Result<()> {
+        w.write_all(&self.head)?;
+        if self.bin.len > 0 {
+            self.bin.stream(&self.meshes, w, batch)?;
+            zeros(w, self.bin.len.next_multiple_of(4) - self.bin.len)?;
+        }
+        Ok(())
+    }
 }
 
 /// Debug builds read every `.glb` back with the `gltf` crate and compare the
@@ -988,5 +1110,52 @@ fn check_read_back(bytes: &[u8], network: &Network) {
             3 * part.mesh.triangles.len(),
             "index count"
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figure4() -> crate::construct::Built {
+        let (checked, diags) = crate::check(include_str!("../../examples/figure4.fault"));
+        let checked = checked.unwrap_or_else(|| panic!("{diags:?}"));
+        crate::construct::construct(&checked, &Default::default()).expect("figure 4 builds")
+    }
+
+    #[test]
+    fn a_streamed_glb_is_the_held_one_byte_for_byte_in_batches_of_any_size() {
+        let built = figure4();
+        let held = glb(&built.network).unwrap();
+        let stream = glb_stream(&built.network).unwrap();
+        assert_eq!(stream.len(), held.len() as u64);
+        assert!(built.network.parts.len() > 2 && !built.network.blocks.blocks.is_empty());
+        // One mesh a batch, a few, and all at once.
+        for batch in [1, 64 << 10, STREAM_BATCH] {
+            let mut out = Vec::new();
+            stream.write_in_batches(&mut out, batch).unwrap();
+            assert!(out == held, "batch {batch}: the streamed glb differs");
+        }
+    }
+
+    #[test]
+    fn a_failing_writer_stops_the_stream_with_its_error() {
+        struct Full(usize);
+        impl Write for Full {
+            fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+                if self.0 < buf.len() {
+                    return Err(io::Error::new(io::ErrorKind::StorageFull, "disk full"));
+                }
+                self.0 -= buf.len();
+                Ok(buf.len())
+            }
+            fn flush(&mut self) -> io::Result<()> {
+                Ok(())
+            }
+        }
+        let built = figure4();
+        let stream = glb_stream(&built.network).unwrap();
+        let e = stream.write_to(&mut Full(1000)).unwrap_err();
+        assert_eq!(e.kind(), io::ErrorKind::StorageFull);
     }
 }

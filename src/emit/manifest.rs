@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::crossings::Crossing;
-use super::OutputFile;
+use super::{OutputFile, StreamedFile};
 use crate::construct::network::{Applied, AppliedRelation, Measurement, Network, Validity};
 use crate::geometry::section::{ProfileSpec, Section, SectionPlane};
 use crate::model::data::{FitReport, Inputs};
@@ -228,7 +228,8 @@ struct FileEntry<'a> {
     sha256: String,
 }
 
-/// The manifest of a build whose other outputs are `files`; `sections` holds,
+/// The manifest of a build whose other outputs are `streamed` (hashed as they
+/// were written; they come first) and `files`; `sections` holds,
 /// per profile, the section of every part in part order; `crossings` the
 /// rows of the crossings report.
 pub fn manifest(
@@ -236,6 +237,7 @@ pub fn manifest(
     profiles: &[ProfileSpec],
     sections: &[Vec<Section>],
     crossings: &[Crossing],
+    streamed: &[StreamedFile],
     files: &[OutputFile],
     inputs: &Inputs,
 ) -> String {
@@ -289,12 +291,20 @@ pub fn manifest(
         .collect();
     // One file's SHA-256 is sequential (SHA-NI where the CPU has it, through
     // `sha2`'s runtime detection); the files are hashed in parallel.
-    let files = files
+    let held: Vec<FileEntry> = files
         .par_iter()
         .map(|f| FileEntry {
             name: &f.name,
             sha256: hex(&Sha256::digest(&f.bytes)),
         })
+        .collect();
+    let files = streamed
+        .iter()
+        .map(|f| FileEntry {
+            name: &f.name,
+            sha256: hex(&f.sha256),
+        })
+        .chain(held)
         .collect();
     let m = Manifest {
         model: network.info.name.as_deref(),

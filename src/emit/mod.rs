@@ -13,6 +13,10 @@ pub mod svg;
 pub mod tsurf;
 pub mod vtk;
 
+use std::io::{self, Write};
+
+use sha2::{Digest, Sha256};
+
 use crate::construct::network::Network;
 use crate::construct::Built;
 use crate::geometry::section::{section_mesh, Section, SectionPlane, Shape};
@@ -32,6 +36,30 @@ pub enum SceneFormat {
 pub struct OutputFile {
     pub name: String,
     pub bytes: Vec<u8>,
+}
+
+/// An output written where it goes as it was made, not held (the glb of
+/// [`outputs_streaming`]): its name inside the output directory, its length
+/// and its SHA-256, computed while it was written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StreamedFile {
+    pub name: String,
+    pub len: u64,
+    pub sha256: [u8; 32],
+}
+
+/// Where [`outputs_streaming`] sends a file it does not hold: called with the
+/// file's name and a writer of its bytes, which it calls once with where
+/// the bytes go.
+pub type Sink<'s> =
+    dyn FnMut(&str, &mut dyn FnMut(&mut dyn Write) -> io::Result<()>) -> io::Result<()> + 's;
+
+/// A build's outputs: those streamed to a [`Sink`], then those held, each
+/// list in [`Format`]'s order (a streamed file comes before every held one).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Outputs {
+    pub streamed: Vec<StreamedFile>,
+    pub files: Vec<OutputFile>,
 }
 
 /// An output a build can write (`--format`). The order here is the order of
@@ -77,6 +105,11 @@ impl Format {
 pub enum EmitError {
     Gltf(gltf::GltfError),
     Export(export::ExportError),
+    /// A streamed file could not be written: its name and why.
+    Write {
+        file: String,
+        message: String,
+    },
 }
 
 impl std::fmt::Display for EmitError {
@@ -84,6 +117,7 @@ impl std::fmt::Display for EmitError {
         match self {
             EmitError::Gltf(e) => e.fmt(f),
             EmitError::Export(e) => e.fmt(f),
+            EmitError::Write { file, message } => write!(f, "cannot write {file}: {message}"),
         }
     }
 }
@@ -125,15 +159,46 @@ pub fn outputs_of(
     format: SceneFormat,
     formats: &[Format],
 ) -> Result<Vec<OutputFile>, EmitError> {
+    Ok(outputs_made(built, stem, format, formats, None)?.files)
+}
+
+/// [`outputs_of`], but the `.glb` is written to `sink` as it is made, with its
+/// SHA-256 computed on the way for the manifest, instead of being held: the
+/// same bytes, without a buffer the size of the parts in f32 beside them.
+/// (With `html` among `formats` it is held, since the viewer page embeds it.)
+pub fn outputs_streaming(
+    built: &Built,
+    stem: &str,
+    format: SceneFormat,
+    formats: &[Format],
+    sink: &mut Sink<'_>,
+) -> Result<Outputs, EmitError> {
+    outputs_made(built, stem, format, formats, Some(sink))
+}
+
+fn outputs_made(
+    built: &Built,
+    stem: &str,
+    format: SceneFormat,
+    formats: &[Format],
+    sink: Option<&mut Sink<'_>>,
+) -> Result<Outputs, EmitError> {
     let network = &built.network;
     let wants = |f: Format| formats.contains(&f);
     let mut files = Vec::new();
+    let mut streamed = Vec::new();
     match format {
         _ if !wants(Format::Glb) => {}
-        SceneFormat::Glb => files.push(OutputFile {
-            name: format!("{stem}.glb"),
-            bytes: gltf::glb(network)?,
-        }),
+        SceneFormat::Glb => match sink {
+            Some(sink) if !wants(Format::Html) => {
+                let name = format!("{stem}.glb");
+                streamed.push(stream_glb(network, name, sink)?);
+            }
+            _ => files.push(OutputFile {
+                name: format!("{stem}.glb"),
+                bytes: gltf::glb(network)?,
+            }),
+        },
         SceneFormat::GltfSeparate => {
             let bin = format!("{stem}.bin");
             let (json, bytes) = gltf::gltf_separate(network, &bin)?;
@@ -199,6 +264,7 @@ pub fn outputs_of(
             &built.profiles,
             &sections,
             &rows,
+            &streamed,
             &files,
             &built.inputs,
         );
@@ -207,7 +273,57 @@ pub fn outputs_of(
             bytes: manifest.into_bytes(),
         });
     }
-    Ok(files)
+    Ok(Outputs { streamed, files })
+}
+
+/// The network's `.glb` written to `sink` as `name`, hashed on the way.
+fn stream_glb(
+    network: &Network,
+    name: String,
+    sink: &mut Sink<'_>,
+) -> Result<StreamedFile, EmitError> {
+    let glb = gltf::glb_stream(network)?;
+    let mut sha256 = None;
+    sink(&name, &mut |w: &mut dyn Write| {
+        let mut hashing = Hashing {
+            to: w,
+            sha: Sha256::new(),
+        };
+        glb.write_to(&mut hashing)?;
+        sha256 = Some(hashing.sha.finalize().into());
+        Ok(())
+    })
+    .map_err(|e| EmitError::Write {
+        file: name.clone(),
+        message: e.to_string(),
+    })?;
+    let sha256 = sha256.ok_or_else(|| EmitError::Write {
+        file: name.clone(),
+        message: "the sink wrote nothing".into(),
+    })?;
+    Ok(StreamedFile {
+        name,
+        len: glb.len(),
+        sha256,
+    })
+}
+
+/// A writer that hashes what it passes on.
+struct Hashing<'w> {
+    to: &'w mut dyn Write,
+    sha: Sha256,
+}
+
+impl Write for Hashing<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.to.write(buf)?;
+        self.sha.update(&buf[..n]);
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.to.flush()
+    }
 }
 
 /// The viewer page: the glb and SVGs already made, else made for it.
@@ -300,4 +416,77 @@ pub fn part_sections(network: &Network, plane: &SectionPlane) -> Vec<Section> {
             section_mesh(&part.mesh, plane, shape)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn built(source: &str) -> Built {
+        let (checked, diags) = crate::check(source);
+        let checked = checked.unwrap_or_else(|| panic!("{diags:?}"));
+        crate::construct::construct(&checked, &Default::default()).expect("it builds")
+    }
+
+    /// A sink that keeps what is streamed to it.
+    fn streamed_into(
+        built: &Built,
+        formats: &[Format],
+    ) -> (Result<Outputs, EmitError>, Vec<(String, Vec<u8>)>) {
+        let mut got = Vec::new();
+        let mut sink = |name: &str, write: &mut dyn FnMut(&mut dyn Write) -> io::Result<()>| {
+            let mut bytes = Vec::new();
+            write(&mut bytes)?;
+            got.push((name.to_string(), bytes));
+            Ok(())
+        };
+        let out = outputs_streaming(built, "m", SceneFormat::Glb, formats, &mut sink);
+        (out, got)
+    }
+
+    #[test]
+    fn streaming_the_glb_writes_the_same_files_and_the_same_manifest() {
+        let b = built(include_str!("../../examples/figure4.fault"));
+        let held = outputs_of(&b, "m", SceneFormat::Glb, &Format::DEFAULT).unwrap();
+        let (out, got) = streamed_into(&b, &Format::DEFAULT);
+        let out = out.unwrap();
+        assert_eq!(out.streamed.len(), 1);
+        let s = &out.streamed[0];
+        assert_eq!((s.name.as_str(), got.len()), ("m.glb", 1));
+        assert_eq!(got[0].0, "m.glb");
+        // The streamed bytes are the held glb, and the hash the manifest
+        // records (computed while writing) is theirs.
+        assert!(got[0].1 == held[0].bytes);
+        assert_eq!(s.len, held[0].bytes.len() as u64);
+        assert_eq!(s.sha256, <[u8; 32]>::from(Sha256::digest(&got[0].1)));
+        // Everything else, the manifest included, is the same bytes.
+        assert_eq!(out.files, held[1..]);
+    }
+
+    #[test]
+    fn the_viewer_keeps_the_glb_it_embeds() {
+        let b = built(include_str!("../../examples/figure4.fault"));
+        let formats = [Format::Glb, Format::Html];
+        let held = outputs_of(&b, "m", SceneFormat::Glb, &formats).unwrap();
+        let (out, got) = streamed_into(&b, &formats);
+        let out = out.unwrap();
+        assert!(out.streamed.is_empty() && got.is_empty());
+        assert_eq!(out.files, held);
+    }
+
+    #[test]
+    fn a_sink_that_cannot_write_is_an_error_naming_the_file() {
+        let b = built(include_str!("../../examples/figure4.fault"));
+        let mut sink = |_: &str, _: &mut dyn FnMut(&mut dyn Write) -> io::Result<()>| {
+            Err(io::Error::other("no space left"))
+        };
+        let e = outputs_streaming(&b, "m", SceneFormat::Glb, &Format::DEFAULT, &mut sink);
+        assert_eq!(
+            e,
+            Err(EmitError::Write {
+                file: "m.glb".into(),
+                message: "no space left".into()
+            })
+        );
+    }
 }

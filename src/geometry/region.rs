@@ -246,11 +246,15 @@ struct MidSurface<'p, 's> {
     known: &'p Known,
 }
 
-/// Exact feet and signed distances by the bits of the point asked about.
+/// Exact feet and signed distances by the bits of the point asked about,
+/// and the cut points of edges by the bits of their ends (lexicographic
+/// order): the division's two cuts split the same edges, and a split (a
+/// dozen exact feet) is a pure function of the edge.
 #[derive(Default)]
 struct Known {
     feet: Feet,
     distances: RefCell<FastMap<[u64; 3], f64>>,
+    splits: RefCell<FastMap<[[u64; 3]; 2], (P, f64)>>,
 }
 
 impl<'p, 's> MidSurface<'p, 's> {
@@ -329,41 +333,10 @@ impl<'p, 's> MidSurface<'p, 's> {
         self.known.feet.borrow_mut().insert(key, f);
         f
     }
-}
 
-impl Cutter for MidSurface<'_, '_> {
-    const CURVED: bool = true;
-
-    fn classify(&self, p: P) -> (bool, bool) {
-        let v = self.keep * self.distance(p);
-        (v > self.snap, v.abs() <= self.snap)
-    }
-
-    /// Along the foot's normal onto the surface (beyond an edge, onto its
-    /// tangent plane there).
-    fn snap(&self, p: P) -> P {
-        let f = self.foot(p);
-        if f.inside {
-            f.point
-        } else {
-            sub(p, scale(f.normal, f.distance))
-        }
-    }
-
-    /// Newton on the exact distance along the edge (its slope is the foot
-    /// normal's component along the edge), safeguarded by regula falsi
-    /// (Illinois) inside the bracket the vertices' sides give, so it stays
-    /// on the edge and converges to the sign change, even where that is a
-    /// jump between two tangent continuations rather than a zero (then to
-    /// the jump). Walked from the lexicographically smaller end, so it
-    /// depends on the edge only.
-    fn split(&self, inside: P, outside: P) -> (P, f64) {
-        let flip = lex_cmp(outside, inside).is_lt();
-        let (a, b) = if flip {
-            (outside, inside)
-        } else {
-            (inside, outside)
-        };
+    /// The cut point of the edge from `a` to `b` (`a` lexicographically
+    /// the smaller) and its parameter from `a`: see [`Cutter::split`].
+    fn split_ordered(&self, a: P, b: P) -> (P, f64) {
         let d = sub(b, a);
         let at = |t: f64| add(a, scale(d, t));
         // The ends' distances as they were classified (their signs are the
@@ -419,7 +392,50 @@ impl Cutter for MidSurface<'_, '_> {
         } else {
             0.5 * (t0 + t1)
         };
-        (at(t), if flip { 1.0 - t } else { t })
+        (at(t), t)
+    }
+}
+
+impl Cutter for MidSurface<'_, '_> {
+    const CURVED: bool = true;
+
+    fn classify(&self, p: P) -> (bool, bool) {
+        let v = self.keep * self.distance(p);
+        (v > self.snap, v.abs() <= self.snap)
+    }
+
+    /// Along the foot's normal onto the surface (beyond an edge, onto its
+    /// tangent plane there).
+    fn snap(&self, p: P) -> P {
+        let f = self.foot(p);
+        if f.inside {
+            f.point
+        } else {
+            sub(p, scale(f.normal, f.distance))
+        }
+    }
+
+    /// Newton on the exact distance along the edge (its slope is the foot
+    /// normal's component along the edge), safeguarded by regula falsi
+    /// (Illinois) inside the bracket the vertices' sides give, so it stays
+    /// on the edge and converges to the sign change, even where that is a
+    /// jump between two tangent continuations rather than a zero (then to
+    /// the jump). Walked from the lexicographically smaller end, so it
+    /// depends on the edge only.
+    fn split(&self, inside: P, outside: P) -> (P, f64) {
+        let flip = lex_cmp(outside, inside).is_lt();
+        let (a, b) = if flip {
+            (outside, inside)
+        } else {
+            (inside, outside)
+        };
+        let key = [a.map(f64::to_bits), b.map(f64::to_bits)];
+        if let Some(&(p, t)) = self.known.splits.borrow().get(&key) {
+            return (p, if flip { 1.0 - t } else { t });
+        }
+        let (p, t) = self.split_ordered(a, b);
+        self.known.splits.borrow_mut().insert(key, (p, t));
+        (p, if flip { 1.0 - t } else { t })
     }
 
     fn chart(&self, p: P) -> [f64; 2] {
