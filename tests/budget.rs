@@ -25,11 +25,15 @@ fn paper(u: u32, v: u32) -> Model {
 }
 
 fn generated(faults: usize, resolution: (u32, u32)) -> Model {
+    generated_with(faults, resolution, true)
+}
+
+fn generated_with(faults: usize, resolution: (u32, u32), relations: bool) -> Model {
     model(&common::generate::network(&common::generate::NetworkSpec {
         faults,
         resolution,
         seed: 1,
-        relations: true,
+        relations,
     }))
 }
 
@@ -40,11 +44,15 @@ fn generated(faults: usize, resolution: (u32, u32)) -> Model {
 /// generated faults at 160 x 80 and 1,000 at 40 x 30 were measured before
 /// the interactions took the bodies over (peaks at least today's: 1,000 at
 /// 40 x 30 reached 448 MB on today's build before it was stopped, against
-/// 452 MB before); the others on the build that does. Each point: the most the estimate may
-/// exceed the peak by.
+/// 452 MB before); the others on the build that does. 1,000 generated
+/// faults at 160 x 80 without relations (`gen_network 1000 160x80 1
+/// --no-relations`) peak in the validity check's overlap measurement (a box
+/// tree for every part at once): 4.9 GB, the same before and after the glb
+/// was streamed to its file. Each point: the most the estimate may exceed
+/// the peak by.
 #[test]
 fn the_estimate_bounds_the_measured_peaks() {
-    let points: [(&str, Model, u64, u64); 8] = [
+    let points: [(&str, Model, u64, u64); 9] = [
         ("paper 160 x 80", paper(160, 80), 60_828, 2),
         ("paper 320 x 160", paper(320, 160), 222_548, 2),
         ("paper 640 x 320", paper(640, 320), 1_006_320, 2),
@@ -54,6 +62,12 @@ fn the_estimate_bounds_the_measured_peaks() {
         ("gen 200 160x80", generated(200, (160, 80)), 1_449_780, 2),
         // The peak of many coarse faults is the consistency sweep front.
         ("gen 1000 40x30", generated(1000, (40, 30)), 462_544, 3),
+        (
+            "gen 1000 160x80 no relations",
+            generated_with(1000, (160, 80), false),
+            4_907_628,
+            2,
+        ),
     ];
     for (name, m, kb, within) in points {
         let measured = kb * 1024;

@@ -18,25 +18,29 @@
 //!
 //! One sheet sample is one mesh vertex and two triangles. What the build
 //! holds of it at its peak (the consistency checks on all the bodies, or
-//! the outputs being encoded beside the parts):
+//! the validity check's overlap measurement on all the parts):
 //!
 //! - the body: f64 position and normal, 48 bytes a vertex, and 12 bytes a
 //!   u32 triangle: 72 bytes;
-//! - the box trees of the consistency checks (a node of 56 bytes and its
-//!   40-byte slab per one or two triangles): about 115 bytes;
+//! - the box trees of the consistency checks, or of the overlap measurement
+//!   (a node of 56 bytes and its 40-byte slab per one or two triangles):
+//!   about 115 bytes;
 //! - the sampled mid-surface, 48 bytes a sample (24 a sheet sample of a
-//!   fault zone);
-//! - the glb (f32 positions and normals, 24 bytes a vertex, 12 a triangle):
-//!   48 bytes beside the parts.
+//!   fault zone).
+//!
+//! The glb (f32 positions and normals, 24 bytes a vertex, 12 a triangle) is
+//! not held: it is streamed to its temporary file (`emit::outputs_streaming`),
+//! so the outputs cost a few tens of megabytes beside the parts.
 //!
 //! Fitted on the peaks measured (`/usr/bin/time -f %M`, the points in
 //! tests/budget.rs): 200 to 210 bytes a sheet sample, with `c` counted at a
 //! quarter of that each (a cut or an abut makes the pieces of a part while
 //! the part is held, and a large cut a moved copy of it); the constants
 //! below are those times a margin of about 1.5. The estimate stays above
-//! every measured peak, by 1.2x to 1.6x on the paper network and on 100
-//! and 200 generated faults, and 2.4x on 1,000 generated faults at 40 x 30
-//! (their peak is the consistency sweep front, not every sample).
+//! every measured peak, by 1.2x to 1.6x on the paper network, on 100 and
+//! 200 generated faults and on 1,000 at 160 x 80 without relations (4.9 GB
+//! measured, 7.8 GB estimated), and 2.4x on 1,000 generated faults at 40 x
+//! 30 (their peak is the consistency sweep front, not every sample).
 //! 10,000 generated faults at 40 x 30 with relations are estimated at 10.4
 //! GB (19.4 GB before; the last measured peak was 5 to 6 GB), so a machine
 //! with 11 GB available builds them.
