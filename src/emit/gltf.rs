@@ -220,6 +220,45 @@ pub fn gltf_separate(network: &Network, bin_name: &str) -> Result<(String, Vec<u
     Ok((json, bin))
 }
 
+/// [`gltf_separate`] with its buffer not held: the JSON, and the `.bin`'s
+/// bytes to be written with [`BinStream::write_to`].
+pub fn gltf_separate_stream<'a>(
+    network: &'a Network,
+    bin_name: &str,
+) -> Result<(String, BinStream<'a>), GltfError> {
+    let uri = bin_uri(bin_name)?;
+    let doc = build(network, Some(uri))?;
+    let json =
+        serde_json::to_string_pretty(&doc.json).map_err(|e| GltfError::Json(e.to_string()))?;
+    let stream = BinStream {
+        bin: doc.bin,
+        meshes: meshes(network),
+    };
+    Ok((json, stream))
+}
+
+/// The `.bin` beside a `.gltf`, ready to be written where it goes.
+pub struct BinStream<'a> {
+    bin: BinLayout,
+    meshes: Vec<&'a TriMesh>,
+}
+
+impl BinStream<'_> {
+    /// The file's length in bytes (0 for a network without geometry).
+    pub fn len(&self) -> u64 {
+        self.bin.len as u64
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.bin.len == 0
+    }
+
+    /// Writes the whole file to `w`.
+    pub fn write_to(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.bin.stream(&self.meshes, w, STREAM_BATCH)
+    }
+}
+
 /// The JSON document that [`glb`] writes, pretty-printed: stable, for reading
 /// and snapshots (the `.glb` holds the same document without the white space).
 pub fn json_chunk(network: &Network) -> Result<String, GltfError> {

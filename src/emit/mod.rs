@@ -162,10 +162,11 @@ pub fn outputs_of(
     Ok(outputs_made(built, stem, format, formats, None)?.files)
 }
 
-/// [`outputs_of`], but the `.glb` is written to `sink` as it is made, with its
-/// SHA-256 computed on the way for the manifest, instead of being held: the
-/// same bytes, without a buffer the size of the parts in f32 beside them.
-/// (With `html` among `formats` it is held, since the viewer page embeds it.)
+/// [`outputs_of`], but the `.glb` (or the `.gltf` and its `.bin`) is written
+/// to `sink` as it is made, with its SHA-256 computed on the way for the
+/// manifest, instead of being held: the same bytes, without a buffer the
+/// size of the parts in f32 beside them. (With `html` among `formats` the
+/// glb is held, since the viewer page embeds it.)
 pub fn outputs_streaming(
     built: &Built,
     stem: &str,
@@ -199,15 +200,29 @@ fn outputs_made(
                 bytes: gltf::glb(network)?,
             }),
         },
-        SceneFormat::GltfSeparate => {
-            let bin = format!("{stem}.bin");
-            let (json, bytes) = gltf::gltf_separate(network, &bin)?;
-            files.push(OutputFile {
-                name: format!("{stem}.gltf"),
-                bytes: json.into_bytes(),
-            });
-            files.push(OutputFile { name: bin, bytes });
-        }
+        SceneFormat::GltfSeparate => match sink {
+            // Both streamed, so that the manifest lists them in order.
+            Some(sink) => {
+                let bin = format!("{stem}.bin");
+                let (json, stream) = gltf::gltf_separate_stream(network, &bin)?;
+                let json = json.into_bytes();
+                let name = format!("{stem}.gltf");
+                let len = json.len() as u64;
+                streamed.push(stream_file(sink, name, len, &|w| w.write_all(&json))?);
+                streamed.push(stream_file(sink, bin, stream.len(), &|w| {
+                    stream.write_to(w)
+                })?);
+            }
+            None => {
+                let bin = format!("{stem}.bin");
+                let (json, bytes) = gltf::gltf_separate(network, &bin)?;
+                files.push(OutputFile {
+                    name: format!("{stem}.gltf"),
+                    bytes: json.into_bytes(),
+                });
+                files.push(OutputFile { name: bin, bytes });
+            }
+        },
     }
     let sections: Vec<Vec<Section>> = if [Format::Svg, Format::Dxf, Format::Html, Format::Manifest]
         .into_iter()
@@ -283,13 +298,24 @@ fn stream_glb(
     sink: &mut Sink<'_>,
 ) -> Result<StreamedFile, EmitError> {
     let glb = gltf::glb_stream(network)?;
+    stream_file(sink, name, glb.len(), &|w| glb.write_to(w))
+}
+
+/// The file `name` of `len` bytes, which `bytes` writes, sent to `sink` and
+/// hashed on the way.
+fn stream_file(
+    sink: &mut Sink<'_>,
+    name: String,
+    len: u64,
+    bytes: &dyn Fn(&mut dyn Write) -> io::Result<()>,
+) -> Result<StreamedFile, EmitError> {
     let mut sha256 = None;
     sink(&name, &mut |w: &mut dyn Write| {
         let mut hashing = Hashing {
             to: w,
             sha: Sha256::new(),
         };
-        glb.write_to(&mut hashing)?;
+        bytes(&mut hashing)?;
         sha256 = Some(hashing.sha.finalize().into());
         Ok(())
     })
@@ -301,11 +327,7 @@ fn stream_glb(
         file: name.clone(),
         message: "the sink wrote nothing".into(),
     })?;
-    Ok(StreamedFile {
-        name,
-        len: glb.len(),
-        sha256,
-    })
+    Ok(StreamedFile { name, len, sha256 })
 }
 
 /// A writer that hashes what it passes on.
@@ -428,11 +450,11 @@ mod tests {
         crate::construct::construct(&checked, &Default::default()).expect("it builds")
     }
 
+    /// Files by name and bytes, as a sink received them.
+    type Received = Vec<(String, Vec<u8>)>;
+
     /// A sink that keeps what is streamed to it.
-    fn streamed_into(
-        built: &Built,
-        formats: &[Format],
-    ) -> (Result<Outputs, EmitError>, Vec<(String, Vec<u8>)>) {
+    fn streamed_into(built: &Built, formats: &[Format]) -> (Result<Outputs, EmitError>, Received) {
         let mut got = Vec::new();
         let mut sink = |name: &str, write: &mut dyn FnMut(&mut dyn Write) -> io::Result<()>| {
             let mut bytes = Vec::new();
@@ -461,6 +483,40 @@ mod tests {
         assert_eq!(s.sha256, <[u8; 32]>::from(Sha256::digest(&got[0].1)));
         // Everything else, the manifest included, is the same bytes.
         assert_eq!(out.files, held[1..]);
+    }
+
+    #[test]
+    fn a_streamed_gltf_and_bin_are_the_held_ones_and_keep_their_order() {
+        let b = built(include_str!("../../examples/figure4.fault"));
+        let held = outputs_of(&b, "m", SceneFormat::GltfSeparate, &Format::DEFAULT).unwrap();
+        let mut got = Vec::new();
+        let mut sink = |name: &str, write: &mut dyn FnMut(&mut dyn Write) -> io::Result<()>| {
+            let mut bytes = Vec::new();
+            write(&mut bytes)?;
+            got.push(OutputFile {
+                name: name.to_string(),
+                bytes,
+            });
+            Ok(())
+        };
+        let out = outputs_streaming(
+            &b,
+            "m",
+            SceneFormat::GltfSeparate,
+            &Format::DEFAULT,
+            &mut sink,
+        )
+        .unwrap();
+        assert_eq!(got, held[..2]);
+        assert_eq!(
+            (got[0].name.as_str(), got[1].name.as_str()),
+            ("m.gltf", "m.bin")
+        );
+        for (s, g) in out.streamed.iter().zip(&got) {
+            assert_eq!(s.len, g.bytes.len() as u64);
+        }
+        // The manifest (last) lists and hashes them as the held build does.
+        assert_eq!(out.files, held[2..]);
     }
 
     #[test]

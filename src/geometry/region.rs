@@ -254,8 +254,11 @@ struct MidSurface<'p, 's> {
 struct Known {
     feet: Feet,
     distances: RefCell<FastMap<[u64; 3], f64>>,
-    splits: RefCell<FastMap<[[u64; 3]; 2], (P, f64)>>,
+    splits: RefCell<FastMap<EdgeBits, (P, f64)>>,
 }
+
+/// An edge by the bits of its ends, the lexicographically smaller first.
+type EdgeBits = [[u64; 3]; 2];
 
 impl<'p, 's> MidSurface<'p, 's> {
     fn new(
