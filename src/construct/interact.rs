@@ -43,7 +43,6 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, neg, sub};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
@@ -251,7 +250,7 @@ pub fn interact(
                 zone: zone(o),
                 fault: sources[o].id,
                 relation: k,
-                shift: kin.shifts[k],
+                placed: kin.placement(k),
             };
             match abut(&own, &against, src.thickness > 0.0) {
                 Ok(trimmed) => {
@@ -361,29 +360,94 @@ pub fn interact(
 }
 
 /// The older fault of an abut as the younger meets it.
-struct Against<'a> {
+struct Against<'a, 'k> {
     zone: Zone<'a>,
     fault: FaultId,
     relation: usize,
-    /// X's displacement where Y meets it (see [`kinematics::abut_shift`]).
-    shift: [f64; 3],
+    /// Where X was when Y formed (see [`kinematics::Placement`]).
+    placed: kinematics::Placement<'k, 'a>,
+}
+
+/// Positions by their bits: the points of Y in X's frame, and where each
+/// was (what a cut keeps of them goes back there exactly).
+type Walked = crate::geometry::FastMap<[u64; 3], [f64; 3]>;
+
+impl Against<'_, '_> {
+    /// `points` in X's frame, each remembered with where it was.
+    fn back(&self, points: &[[f64; 3]], walked: &mut Walked) -> Vec<[f64; 3]> {
+        let back = self.placed.back(points);
+        for (b, &p) in back.iter().zip(points) {
+            walked.insert(b.map(f64::to_bits), p);
+        }
+        back
+    }
+
+    /// `mesh` from X's frame back where Y is: the points of Y as they were,
+    /// the new ones (on X's face) moved as X was.
+    fn placed(&self, mut mesh: TriMesh, walked: &Walked) -> TriMesh {
+        let new: Vec<usize> = (0..mesh.positions.len())
+            .filter(|&i| !walked.contains_key(&mesh.positions[i].map(f64::to_bits)))
+            .collect();
+        let mut moved = TriMesh {
+            positions: new.iter().map(|&i| mesh.positions[i]).collect(),
+            normals: new.iter().map(|&i| mesh.normals[i]).collect(),
+            triangles: Vec::new(),
+        };
+        self.placed.forward(&mut moved);
+        for p in mesh.positions.iter_mut() {
+            if let Some(&q) = walked.get(&p.map(f64::to_bits)) {
+                *p = q;
+            }
+        }
+        for (k, &i) in new.iter().enumerate() {
+            mesh.positions[i] = moved.positions[k];
+            mesh.normals[i] = moved.normals[k];
+        }
+        mesh
+    }
+
+    /// Joint points from X's frame, as [`Against::placed`] moves vertices.
+    fn placed_joints(&self, joints: Vec<Joint>, walked: &Walked) -> Vec<Joint> {
+        joints
+            .into_iter()
+            .map(|j| {
+                let forward = self.placed.forward_points(&j.points);
+                let points = j
+                    .points
+                    .iter()
+                    .zip(forward)
+                    .map(|(b, f)| walked.get(&b.map(f64::to_bits)).copied().unwrap_or(f))
+                    .collect();
+                Joint { points, ..j }
+            })
+            .collect()
+    }
 }
 
 /// Y trimmed at X's zone as X is placed: each portion's two sides, the side
 /// with the smaller total area dropped (and what lies inside the zone).
-/// Cut in X's frame (Y moved back by X's displacement, then forward again),
-/// which is exact for a rigid displacement; an undisplaced X is cut in place.
+/// Cut in X's frame (Y walked back through the fields that moved X, then
+/// the cut walked forward again), so the abut face lies on X as placed
+/// along the whole junction; an unmoved X is cut in place.
 fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
-    let moved = x.shift != [0.0; 3];
+    let moved = !x.placed.unmoved();
     let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
     let mut area = [0.0; 2];
     for p in own {
+        let mut walked = Walked::default();
         let back;
         let (mesh, joints) = if moved {
-            back = (
-                cut::translate(&p.mesh, neg(x.shift)),
-                seal::translated(&p.joints, neg(x.shift)),
-            );
+            let mut mesh = p.mesh.clone();
+            mesh.positions = x.back(&p.mesh.positions, &mut walked);
+            let joints: Vec<Joint> = p
+                .joints
+                .iter()
+                .map(|j| Joint {
+                    points: x.back(&j.points, &mut walked),
+                    ..j.clone()
+                })
+                .collect();
+            back = (mesh, joints);
             (&back.0, &back.1[..])
         } else {
             (&p.mesh, &p.joints[..])
@@ -396,18 +460,18 @@ fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut:
             if piece.mesh.triangles.is_empty() {
                 continue;
             }
-            area[k] += piece.mesh.area();
             let mut kept = seal::kept(joints, &x.zone, side);
             let since = p.sides.len();
             kept.extend(Joint::of_border(x.relation, x.fault, since, &piece.border));
             let (mesh, joints) = if moved {
                 (
-                    cut::translate(&piece.mesh, x.shift),
-                    seal::translated(&kept, x.shift),
+                    x.placed(piece.mesh, &walked),
+                    x.placed_joints(kept, &walked),
                 )
             } else {
                 (piece.mesh, kept)
             };
+            area[k] += mesh.area();
             sides[k].push(Portion {
                 sides: p.sides.clone(),
                 mesh,
@@ -421,21 +485,31 @@ fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut:
 
 /// Where Y's mid-surface (sampled as `g`) meets X's proper, inside the
 /// bounds: the abut's intersection line, as loose segments.
-/// Y's trace on X as X is placed: found in X's frame (Y and the bounds moved
-/// back by X's displacement), then moved forward again.
+/// Y's trace on X as X is placed: found in X's frame (Y walked back through
+/// the fields that moved X), then walked forward again.
 fn abut_trace(
     g: &SurfaceGrid,
     x: &Against,
     bounds: Option<([f64; 3], [f64; 3])>,
 ) -> Vec<[[f64; 3]; 2]> {
-    let back: Vec<[f64; 3]> = g.positions.iter().map(|&p| sub(p, x.shift)).collect();
-    let bounds = bounds.map(|(lo, hi)| (sub(lo, x.shift), sub(hi, x.shift)));
+    let back = x.placed.back(&g.positions);
     let d = distances(g.nu, g.nv, &back, &x.zone, &[0.0]);
-    Junction { y: &x.zone, bounds }
-        .level_trace((g.nu, g.nv), &back, &d, 0.0)
-        .into_iter()
-        .filter(|t| t.on_y)
-        .map(|t| t.segment.map(|p| add(p, x.shift)))
+    let within =
+        |p: [f64; 3]| bounds.is_none_or(|(lo, hi)| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]));
+    let on: Vec<[[f64; 3]; 2]> = Junction {
+        y: &x.zone,
+        bounds: None,
+    }
+    .level_trace((g.nu, g.nv), &back, &d, 0.0)
+    .into_iter()
+    .filter(|t| t.on_y)
+    .map(|t| t.segment)
+    .collect();
+    let ends: Vec<[f64; 3]> = on.iter().flatten().copied().collect();
+    let ends = x.placed.forward_points(&ends);
+    ends.chunks_exact(2)
+        .map(|s| [s[0], s[1]])
+        .filter(|s| within(s[0]) && within(s[1]))
         .collect()
 }
 

@@ -11,13 +11,18 @@
 //! the same normal, relative to the slip.
 //!
 //! `Y abuts X` trims Y at X as X is placed when Y is built: X moved by the
-//! fields of the faults between them in construction order, taken where Y
-//! meets X ([`abut_shift`]).
+//! fields of the faults between them in construction order, point by point
+//! ([`Placement`]: Y is cut in X's frame, each of its points walked back
+//! through those fields, and the cut walked forward again), so the abut face
+//! lies on X's displaced face wherever those fields drag or taper X along
+//! the junction. The taper of Y's own field at X reads X moved by one shift,
+//! taken where Y meets X ([`abut_shift`]).
 
 use crate::check::{Checked, Resolved};
 use crate::diag::{codes, point, round, Diagnostic};
 use crate::geometry::cut::Zone;
 use crate::geometry::field::{self, End, Field, Motion};
+use crate::geometry::mesh::TriMesh;
 use crate::geometry::foot::Projector;
 use crate::geometry::junction::{distances, Bounds, Junction};
 use crate::geometry::sampled::SurfaceGrid;
@@ -206,6 +211,10 @@ pub(super) struct Kinematics<'a> {
     pub movers: Vec<Option<Mover<'a>>>,
     /// By relation: an abut's [`abut_shift`] (zero for the others).
     pub shifts: Vec<[f64; 3]>,
+    /// By relation: the fields that moved an abut's older fault before its
+    /// younger one formed (rank of the moving fault and how it moved it,
+    /// oldest first; empty for the others).
+    earlier: Vec<Vec<(usize, Motion)>>,
     /// (younger rank, older rank) -> the cut's relation.
     cuts: std::collections::BTreeMap<(usize, usize), usize>,
     /// (younger rank, older rank) of each abut.
@@ -225,6 +234,16 @@ impl<'a> Kinematics<'a> {
             .filter(|&w| self.movers[w].is_some() && !self.abuts.contains(&(w, x)))
             .map(|w| (w, self.cuts.get(&(w, x)).copied()))
             .collect()
+    }
+
+    /// Where abut relation `k`'s older fault was when its younger one formed.
+    pub fn placement(&self, k: usize) -> Placement<'_, 'a> {
+        Placement {
+            earlier: self.earlier[k]
+                .iter()
+                .filter_map(|&(w, m)| Some((&self.movers[w].as_ref()?.field, m)))
+                .collect(),
+        }
     }
 
     /// How `w`'s field moves a part of `x` (the cut's mode if it cuts it).
@@ -280,6 +299,7 @@ pub(super) fn fields<'a>(
     let mut kin = Kinematics {
         movers: (0..n).map(|_| None).collect(),
         shifts: vec![[0.0; 3]; plan.relations.len()],
+        earlier: vec![Vec::new(); plan.relations.len()],
         cuts,
         abuts,
     };
@@ -288,17 +308,21 @@ pub(super) fn fields<'a>(
         cut_list[v].sort_unstable();
         let mut ends = Vec::new();
         for &(o, k) in &abut_list[v] {
-            let earlier: Vec<(&Field, Motion)> = kin
+            let moved: Vec<(usize, Motion)> = kin
                 .moves(o)
                 .into_iter()
-                .filter(|m| m.0 < v)
-                .filter_map(|(w, c)| {
-                    let m = kin.movers[w].as_ref()?;
-                    Some((&m.field, kin.motion(checked, w, c)))
-                })
+                .filter(|m| m.0 < v && kin.movers[m.0].is_some())
+                .map(|(w, c)| (w, kin.motion(checked, w, c)))
                 .collect();
-            let shift = abut_shift(grids[v], &zones[o], &earlier, bounds);
+            let placed = Placement {
+                earlier: moved
+                    .iter()
+                    .filter_map(|&(w, m)| Some((&kin.movers[w].as_ref()?.field, m)))
+                    .collect(),
+            };
+            let shift = abut_shift(grids[v], &zones[o], &placed.earlier, bounds);
             kin.shifts[k] = shift;
+            kin.earlier[k] = moved;
             let keep = kept_side(grids[v], &zones[o], shift, bounds);
             ends.push(End {
                 zone: zones[o],
@@ -417,4 +441,71 @@ fn meeting_point(
         .iter()
         .min_by(|a, b| dist(**a, centroid).total_cmp(&dist(**b, centroid)))?;
     Some(add(*nearest, shift))
+}
+
+/// An older fault X as placed when a younger fault Y formed: moved, oldest
+/// first, by the fields of the faults built between them. Y is cut in X's
+/// own frame: each point of Y walked back through those fields
+/// ([`Placement::back`]), and what the cut makes walked forward again
+/// ([`Placement::forward`]), so a face on X there lies on X as placed,
+/// however the fields vary along the junction (one shift is exact only for
+/// a rigid displacement).
+pub(super) struct Placement<'k, 'a> {
+    earlier: Vec<(&'k Field<'a>, Motion)>,
+}
+
+/// The walk back through one field stops once no point moves by more than
+/// this share of the slip (a fixed point: the field's gradient along the
+/// slip stays below a half, `geometry::field`, so each step at least halves
+/// the error), or after [`BACK_STEPS`] steps (a point near a step's face,
+/// which no point of X maps to).
+const BACK_CONVERGED: f64 = 1e-12;
+const BACK_STEPS: usize = 40;
+
+impl Placement<'_, '_> {
+    /// Whether X has not moved (its own frame is the model's).
+    pub fn unmoved(&self) -> bool {
+        self.earlier.is_empty()
+    }
+
+    /// `points` in X's frame: for each field, youngest first, the point b
+    /// that the field moves onto the point (`b + slip w(b) = q`).
+    pub fn back(&self, points: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let mut q = points.to_vec();
+        for (f, motion) in self.earlier.iter().rev() {
+            let tol = BACK_CONVERGED * (1.0 + norm(f.slip));
+            let mut b = q.clone();
+            for _ in 0..BACK_STEPS {
+                let moved = f.displace_points(&b, *motion);
+                let mut change: f64 = 0.0;
+                for ((bi, &mi), &qi) in b.iter_mut().zip(&moved).zip(&q) {
+                    let next = sub(qi, sub(mi, *bi));
+                    change = change.max(dist(next, *bi));
+                    *bi = next;
+                }
+                if change <= tol {
+                    break;
+                }
+            }
+            q = b;
+        }
+        q
+    }
+
+    /// `mesh` (in X's frame) moved as X was: every field, oldest first,
+    /// normals carried through each.
+    pub fn forward(&self, mesh: &mut TriMesh) {
+        for (f, motion) in &self.earlier {
+            f.displace(mesh, *motion);
+        }
+    }
+
+    /// `points` (in X's frame) moved as X was.
+    pub fn forward_points(&self, points: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let mut p = points.to_vec();
+        for (f, motion) in &self.earlier {
+            p = f.displace_points(&p, *motion);
+        }
+        p
+    }
 }
