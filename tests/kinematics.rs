@@ -429,3 +429,79 @@ fn a_slit_is_cut_out_of_the_older_fault_where_the_younger_exists() {
         }
     }
 }
+
+#[test]
+fn an_abut_against_a_fault_dragged_unevenly_along_the_trace_stays_sealed() {
+    // `z` (z = 30, y > 60) is moved by `y`'s field by slip * tau(x): 4 m down
+    // west of x = 25, not at all east of x = 60 (its upper face is
+    // z = 31 - 4 tau(x)). `v` (y = 80, vertical, younger than `y`) abuts `z`
+    // from above along x = 0..100, across the whole taper: its end follows
+    // z's displaced upper face vertex by vertex, not one shift taken at the
+    // middle of the trace.
+    let src = format!(
+        "{}fault v {{ degree 1 x 1; thickness 2; control {{ (-20, 80, 10) (-20, 80, 120); (120, 80, 10) (120, 80, 120); }} }}\nv abuts z;\nv after y;\n",
+        tapered_model()
+    );
+    let b = built(&src);
+    let v = part(&b, "v");
+    let inside = |q: &[f64; 3]| q[0] > 1e-6 && q[0] < 100.0 - 1e-6;
+    let face = |q: &[f64; 3]| 31.0 - 4.0 * tau(q[0]);
+    // Nothing of `v` passes into `z`.
+    for q in v.mesh.positions.iter().filter(|q| inside(q)) {
+        assert!(q[2] >= face(q) - 1e-6, "{q:?} is below z's displaced face");
+    }
+    // The end cap (the triangles facing down) lies on that face.
+    let (mut ends, mut tapered) = (0, 0);
+    for t in 0..v.mesh.triangles.len() as u32 {
+        let c = v.mesh.corners(t);
+        let e1 = [0, 1, 2].map(|k| c[1][k] - c[0][k]);
+        let e2 = [0, 1, 2].map(|k| c[2][k] - c[0][k]);
+        let nz = e1[0] * e2[1] - e1[1] * e2[0];
+        let len = e1.iter().map(|a| a * a).sum::<f64>().sqrt()
+            * e2.iter().map(|a| a * a).sum::<f64>().sqrt();
+        if nz > -0.5 * len || !c.iter().all(inside) {
+            continue;
+        }
+        for q in &c {
+            let want = face(q);
+            assert!(
+                (q[2] - want).abs() < 1e-6,
+                "{q:?}: the abut face is off z's displaced face z = {want} (triangle {c:?})"
+            );
+            ends += 1;
+            if q[0] > 60.0 - BAND + 1.0 && q[0] < 59.0 {
+                tapered += 1;
+            }
+        }
+    }
+    assert!(
+        ends >= 20 && tapered >= 6,
+        "{ends} end corners, {tapered} in the taper"
+    );
+    let (lo, _) = range(v, 2);
+    assert!((lo - 27.0).abs() < 1e-6, "v ends at z = {lo}");
+    let seal = b
+        .network
+        .relations
+        .iter()
+        .find(|r| b.network.fault_name(r.younger) == "v" && b.network.fault_name(r.older) == "z")
+        .and_then(|r| r.seal.clone())
+        .expect("v abuts z is sealed");
+    // The build measures the seal against z's mesh, whose flat triangles
+    // chord the curved displaced face: the gap is at most their sag,
+    // h^2 / 8 * max |d^2 z / dx^2| = h^2 / 8 * 4 * 5.774 / BAND^2 (the
+    // quintic smoothstep's largest second derivative is 10 / sqrt(3)), with
+    // h the largest x-extent of z's triangles in the taper.
+    let z = part(&b, "z");
+    let h = (0..z.mesh.triangles.len() as u32)
+        .map(|t| z.mesh.corners(t))
+        .filter(|c| c.iter().any(|q| q[0] > 60.0 - BAND && q[0] < 60.0))
+        .map(|c| {
+            let xs = c.map(|q| q[0]);
+            xs.iter().fold(f64::NEG_INFINITY, |a, &x| a.max(x))
+                - xs.iter().fold(f64::INFINITY, |a, &x| a.min(x))
+        })
+        .fold(0.0, f64::max);
+    let sag = h * h / 8.0 * 4.0 * (10.0 / 3f64.sqrt()) / (BAND * BAND);
+    assert!(seal.gap <= sag + 1e-6, "{seal:?}, z's sag {sag}");
+}
