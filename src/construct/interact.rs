@@ -43,6 +43,7 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
+use crate::geometry::vec3::add;
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 

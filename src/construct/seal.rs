@@ -21,7 +21,7 @@ use crate::geometry::field::{Field, Motion};
 use crate::geometry::foot::{Foot, Projector};
 use crate::geometry::junction::Bounds;
 use crate::geometry::mesh::TriMesh;
-use crate::geometry::vec3::norm;
+use crate::geometry::vec3::{add, norm};
 use crate::model::{FaultId, RelationId};
 
 use super::interact::Portion;
@@ -56,6 +56,17 @@ impl Joint {
             points: border.iter().map(|b| b.0).collect(),
         })
     }
+}
+
+/// `joints` moved rigidly by `by` (a field that carries a whole part along).
+pub fn translated(joints: &[Joint], by: [f64; 3]) -> Vec<Joint> {
+    joints
+        .iter()
+        .map(|j| Joint {
+            points: j.points.iter().map(|&p| add(p, by)).collect(),
+            ..j.clone()
+        })
+        .collect()
 }
 
 /// `joints` moved as [`Field::displace`] moves a mesh.
