@@ -392,12 +392,15 @@ fn cut_borders_lie_on_the_younger_faults_emitted_faces() {
 /// mid-surface (a median over trace points, rounded to the tolerance); here
 /// the mid-planes are fitted to the emitted sheets in f32, 1 m beyond the
 /// drag's reach and 5 m wide, and the younger fault's plane to one of its
-/// parts. Only fits that are planes to 1e-4 count (a later drag or
-/// through-points rounded to 0.1 m bend the others); the bound is the
+/// parts. Only fits that are planes to 5e-4 count (a later drag or
+/// through-points rounded to 0.1 m bend the others; an abut's border,
+/// walked forward through the older fault's field, bends a younger part by
+/// a few tenths of a millimetre, as `f164` at `f136`); the bound is the
 /// rounding plus ten times the worst residual. Counted, never skipped
 /// silently: most examples' cuts with slip must be measured.
 #[test]
 fn offsets_across_cuts_are_measured_on_the_emitted_parts() {
+    const PLANAR: f64 = 5e-4;
     let (mut measured, mut total) = (0, 0);
     for out in all().iter().filter(|o| o.stem != "generated") {
         let scene = out.scene();
@@ -412,7 +415,7 @@ fn offsets_across_cuts_are_measured_on_the_emitted_parts() {
             let planes: Vec<measure::Plane> = ys
                 .iter()
                 .filter_map(|p| measure::mid_plane(p, |_| true))
-                .filter(|p| p.residual <= 1e-4)
+                .filter(|p| p.residual <= PLANAR)
                 .collect();
             let thickness = ys[0].thickness;
             // A large cut moves the hanging wall rigidly; a small one drags
@@ -446,7 +449,7 @@ fn offsets_across_cuts_are_measured_on_the_emitted_parts() {
                     else {
                         continue;
                     };
-                    if residual > 1e-4 {
+                    if residual > PLANAR {
                         continue;
                     }
                     let bound = 5e-4 + 10.0 * residual.max(y.residual);

@@ -43,7 +43,7 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::add;
+use crate::geometry::vec3::{add, neg};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
@@ -301,6 +301,7 @@ pub fn interact(
                 fault: sources[o].id,
                 relation: k,
                 placed: kin.placement(k),
+                shift: kin.shifts[k],
             };
             match abut(&own, &against, src.thickness > 0.0) {
                 Ok(trimmed) => {
@@ -420,6 +421,9 @@ struct Against<'a, 'k> {
     relation: usize,
     /// Where X was when Y formed (see [`kinematics::Placement`]).
     placed: kinematics::Placement<'k, 'a>,
+    /// X's displacement at the middle of the junction
+    /// ([`kinematics::abut_shift`]): the rigid fallback of [`abut`].
+    shift: [f64; 3],
 }
 
 /// Positions by their bits: the points of Y in X's frame, and where each
@@ -483,7 +487,24 @@ impl Against<'_, '_> {
 /// Cut in X's frame (Y walked back through the fields that moved X, then
 /// the cut walked forward again), so the abut face lies on X as placed
 /// along the whole junction; an unmoved X is cut in place.
+///
+/// Where the walk back tears Y (a point of Y near the face of a step that
+/// moved X has no point of X's frame that the step moves onto it), the cut
+/// in X's frame cannot close: Y is then cut with X moved rigidly by its
+/// displacement at the middle of the junction, and the seal measure reports
+/// the junction if it opens (W0706).
 fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
+    abut_walked(own, x, closed).or_else(|e| {
+        if x.placed.unmoved() {
+            Err(e)
+        } else {
+            abut_rigid(own, x, closed)
+        }
+    })
+}
+
+/// [`abut`] with Y walked back through X's fields point by point.
+fn abut_walked(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
     let moved = !x.placed.unmoved();
     let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
     let mut area = [0.0; 2];
@@ -530,6 +551,37 @@ fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut:
                 sides: p.sides.clone(),
                 mesh,
                 joints,
+            });
+        }
+    }
+    let [hw, fw] = sides;
+    Ok(if area[0] >= area[1] { hw } else { fw })
+}
+
+/// [`abut`] with Y moved back by one shift, X's displacement at the middle
+/// of the junction, cut, and moved forward again (exact for a rigid move).
+fn abut_rigid(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
+    let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
+    let mut area = [0.0; 2];
+    for p in own {
+        let mesh = cut::translate(&p.mesh, neg(x.shift));
+        let joints = seal::translated(&p.joints, neg(x.shift));
+        let (hw, fw) = cut::sides(&mesh, &mesh, &x.zone, closed)?;
+        for (k, (side, piece)) in [(Side::Hanging, hw), (Side::Foot, fw)]
+            .into_iter()
+            .enumerate()
+        {
+            if piece.mesh.triangles.is_empty() {
+                continue;
+            }
+            area[k] += piece.mesh.area();
+            let mut kept = seal::kept(&joints, &x.zone, side);
+            let since = p.sides.len();
+            kept.extend(Joint::of_border(x.relation, x.fault, since, &piece.border));
+            sides[k].push(Portion {
+                sides: p.sides.clone(),
+                mesh: cut::translate(&piece.mesh, x.shift),
+                joints: seal::translated(&kept, x.shift),
             });
         }
     }
