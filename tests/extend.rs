@@ -302,3 +302,83 @@ fn a_model_spacing_too_fine_is_one_error_for_the_longest_fault() {
         "{help}"
     );
 }
+
+/// A: a plane dipping at atan(1/2) along x, its edge at x = 2000 (three
+/// lines cross it, at y = 0, 1000, 2000); B: a vertical plane 20 thick
+/// with control net `b`.
+fn gap_pair(b: &str) -> String {
+    format!(
+        "model {{ bounds (-10, -10, -3000) to (6000, 2010, 10); resolution 41 x 11; }}\n\
+         fault a {{ degree 1 x 1; thickness 4; control {{ (0, 0, 0) (0, 1000, 0) (0, 2000, 0); (2000, 0, -1000) (2000, 1000, -1000) (2000, 2000, -1000); }} }}\n\
+         fault b {{ degree 1 x 1; thickness 20; control {b} }}\n\
+         a abuts b extend;\n"
+    )
+}
+
+fn extended(b: &Built) -> f64 {
+    b.network
+        .relations
+        .iter()
+        .find_map(|r| r.extended)
+        .expect("an extension")
+}
+
+#[test]
+fn an_extension_runs_across_the_closed_form_gap() {
+    // B at x = 4000: A's edge is 2 km short of it horizontally, at an angle
+    // to it; along A's dip the gap is 2000 / cos(atan(1/2)).
+    let b = built(&gap_pair(
+        "{ (4000, -100, 100) (4000, 2100, 100); (4000, -100, -3100) (4000, 2100, -3100); }",
+    ))
+    .expect("builds");
+    let gap = 2000.0 * 1.25f64.sqrt();
+    assert!(
+        (extended(&b) - gap).abs() < 1e-6,
+        "{} vs {gap}",
+        extended(&b)
+    );
+    let (max, end) = far_end(&b);
+    assert!((max - 3990.0).abs() < 1e-3, "a ends at x = {max}");
+    assert!(end.len() >= 4);
+}
+
+#[test]
+fn an_extension_goes_from_the_part_of_the_edge_nearest_the_target() {
+    // B oblique, x + y / 2 = 4000: A's edge is 1 km short of it at y = 2000,
+    // 1.5 km at y = 1000 and 2 km at y = 0. The nearer half of the edge
+    // runs on to B; the far corner stops at the middle line's gap
+    // (1500 / cos(atan(1/2))) instead of running the whole 2 km.
+    let b = built(&gap_pair(
+        "{ (4050, -100, 100) (2950, 2100, 100); (4050, -100, -3100) (2950, 2100, -3100); }",
+    ))
+    .expect("builds");
+    let gap = 1500.0 * 1.25f64.sqrt();
+    assert!(
+        (extended(&b) - gap).abs() < 1e-6,
+        "{} vs {gap}",
+        extended(&b)
+    );
+    let a = fault_id(&b, "a");
+    let points: Vec<[f64; 3]> = b
+        .network
+        .parts
+        .iter()
+        .filter(|p| p.fault == a)
+        .flat_map(|p| p.mesh.positions.iter().copied())
+        .collect();
+    // Nothing past B's near face; the near corner (y = 2000) on it.
+    let face = 4000.0 - 10.0 * 1.25f64.sqrt();
+    let at = |p: &[f64; 3]| p[0] + p[1] / 2.0;
+    assert!(points.iter().all(|p| at(p) < face + 1e-3));
+    assert!(points
+        .iter()
+        .any(|p| (p[1] - 2000.0).abs() < 1e-6 && (at(p) - face).abs() < 1e-3));
+    // The far corner stops short: at x = 2000 + 1500 and the crossing
+    // margin (tens of metres), not at B (x = 4000).
+    let far = points
+        .iter()
+        .filter(|p| p[1].abs() < 1e-6)
+        .map(|p| p[0])
+        .fold(f64::MIN, f64::max);
+    assert!(far > 3500.0 && far < 3600.0, "far corner at x = {far}");
+}

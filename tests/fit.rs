@@ -6,6 +6,7 @@
 use faultline::geometry::fit::{closest, fit, Extent, FitError, FitOptions, Fitted, Sample};
 use faultline::geometry::nurbs::{interpolate, Surface};
 use faultline::geometry::vec3::dist;
+use faultline::geometry::vec3::{add, scale};
 
 /// A fixed LCG with Box-Muller normals: the same noise on every run.
 struct Rng(u64);
@@ -242,8 +243,11 @@ fn bad_point_sets_are_errors_not_panics() {
 #[test]
 fn a_heavier_point_pulls_the_surface_toward_it() {
     let mut samples = noisy(400, 1.0, 5, &cylinder);
+    // Plain least squares: to the robust fit a point 20 sigma off is an
+    // outlier, whatever its weight.
     let options = FitOptions {
         size: Some((8, 6)),
+        robust: None,
         ..FitOptions::default()
     };
     samples.push(Sample::at([0.0, 1000.0, -1500.0 + 20.0]));
@@ -441,4 +445,133 @@ fn a_fault_that_hooks_round_is_fitted_on_the_plane_it_faces() {
         "{:?}",
         fitted.residuals
     );
+}
+
+/// `samples` with `spikes` gross outliers inserted among them (every
+/// `stride`-th place): the point of `surface` at a pseudo-random parameter
+/// moved `offset` along `normal`. Returns the indices of the spikes.
+fn with_spikes(
+    samples: &mut Vec<Sample>,
+    spikes: usize,
+    offset: f64,
+    normal: [f64; 3],
+    surface: &dyn Fn(f64, f64) -> [f64; 3],
+) -> Vec<usize> {
+    let mut rng = Rng(41);
+    let stride = samples.len() / (spikes + 1);
+    let mut at = Vec::new();
+    for k in 0..spikes {
+        let (s, t) = (0.2 + 0.6 * rng.uniform(), 0.2 + 0.6 * rng.uniform());
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let p = add(
+            surface(s, t),
+            scale(normal, sign * offset * (1.0 + k as f64)),
+        );
+        let index = (k + 1) * stride + k;
+        samples.insert(index, Sample::at(p));
+        at.push(index);
+    }
+    at
+}
+
+/// A robust fit of `samples` (with the `spikes` at `at`) lies well under
+/// sigma from the true surface inside the hull, where the least-squares fit
+/// is pulled off by more than sigma; the spikes, and only they, are
+/// reported as outliers.
+fn check_robust(
+    name: &str,
+    samples: &[Sample],
+    at: &[usize],
+    sigma: f64,
+    surface: &dyn Fn(f64, f64) -> [f64; 3],
+) -> Fitted {
+    let options = FitOptions {
+        sigma,
+        size: Some((10, 8)),
+        ..FitOptions::default()
+    };
+    let robust = fit(samples, &options).expect("fits");
+    let plain = fit(
+        samples,
+        &FitOptions {
+            robust: None,
+            ..options
+        },
+    )
+    .expect("fits");
+    let (rms, largest) = distance_to_truth(&robust, samples, surface);
+    let (_, plain_largest) = distance_to_truth(&plain, samples, surface);
+    println!("{name}: robust rms {rms:.3} largest {largest:.3}; least squares largest {plain_largest:.3}");
+    assert!(
+        plain_largest > sigma,
+        "{name}: the spikes do pull a least-squares fit"
+    );
+    assert!(
+        rms < 0.25 * sigma,
+        "{name}: rms to truth {rms} vs sigma {sigma}"
+    );
+    assert!(
+        largest < sigma,
+        "{name}: largest to truth {largest} vs sigma {sigma}"
+    );
+    let o = robust.outliers.expect("outliers reported");
+    assert_eq!(o.count, at.len(), "{name}: the spikes and nothing else");
+    assert_eq!(o.at, *at.last().unwrap(), "{name}: the farthest spike");
+    assert!(plain.outliers.is_none());
+    // The residuals reported are the kept points': about sigma.
+    assert!(
+        robust.residuals.rms < 1.5 * sigma,
+        "{}",
+        robust.residuals.rms
+    );
+    robust
+}
+
+#[test]
+fn a_plane_with_gross_outliers_is_recovered_and_the_outliers_reported() {
+    let sigma = 2.0;
+    let mut samples = noisy(2000, sigma, 11, &plane);
+    let normal = [0.7 / 1.49f64.sqrt(), 0.0, 1.0 / 1.49f64.sqrt()];
+    let at = with_spikes(&mut samples, 5, 150.0, normal, &plane);
+    check_robust("plane", &samples, &at, sigma, &plane);
+}
+
+#[test]
+fn a_cylinder_with_gross_outliers_is_recovered_and_the_outliers_reported() {
+    let sigma = 1.0;
+    let mut samples = noisy(2000, sigma, 13, &cylinder);
+    // The cylinder's normal at its lowest line, about where the spikes are.
+    let at = with_spikes(&mut samples, 3, 80.0, [0.0, 0.0, 1.0], &cylinder);
+    let f = check_robust("cylinder", &samples, &at, sigma, &cylinder);
+    for &k in &at {
+        assert!(cylinder_distance(samples[k].point) > 50.0);
+    }
+    assert!(f.residuals.largest < 10.0 * sigma);
+}
+
+#[test]
+fn shuffled_points_with_outliers_give_the_same_bits() {
+    let mut samples = noisy(800, 1.5, 17, &listric);
+    with_spikes(&mut samples, 4, 100.0, [1.0, 0.0, 0.0], &listric);
+    let mut shuffled = samples.clone();
+    let mut rng = Rng(7);
+    for k in (1..shuffled.len()).rev() {
+        let m = (rng.uniform() * (k + 1) as f64) as usize;
+        shuffled.swap(k, m.min(k));
+    }
+    let options = FitOptions {
+        sigma: 1.5,
+        size: Some((8, 6)),
+        ..FitOptions::default()
+    };
+    let a = fit(&samples, &options).unwrap();
+    let b = fit(&shuffled, &options).unwrap();
+    assert_eq!(a.surface, b.surface);
+    let (oa, ob) = (a.outliers.expect("reported"), b.outliers.expect("reported"));
+    assert_eq!(oa.count, 4);
+    assert_eq!(
+        (oa.count, oa.largest.to_bits()),
+        (ob.count, ob.largest.to_bits())
+    );
+    assert_eq!(samples[oa.at], shuffled[ob.at]);
 }

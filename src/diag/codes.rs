@@ -178,6 +178,9 @@ pub const FIT_RESIDUAL: &str = "W0801";
 /// The fitted surface turns over (an overhanging fault that the projection
 /// onto its best-fit plane cannot parameterise).
 pub const FIT_FOLDS: &str = "W0802";
+/// The robust fit ignored some data points as outliers (beyond twice the
+/// largest residual a clean fit of that many points shows).
+pub const FIT_OUTLIERS: &str = "W0803";
 
 /// A fault block could not be divided by a fault: the cut of the block by
 /// the fault's mid-surface does not close (the block is kept whole).
@@ -277,6 +280,7 @@ pub const ALL: &[(&str, &str)] = &[
     (FIT_FAILED, "surface fit failed"),
     (FIT_RESIDUAL, "a data point far from its fitted surface"),
     (FIT_FOLDS, "fitted surface folds over"),
+    (FIT_OUTLIERS, "fit ignores outlying data points"),
     (BLOCK_CUT_FAILED, "a fault block cannot be divided"),
     (BLOCKS_CAPPED, "too many fault blocks"),
     (QUERY_POINT, "a query point is not three coordinates"),

@@ -115,6 +115,18 @@ struct FitEntry {
     largest: f64,
     largest_at: [f64; 3],
     largest_line: Option<usize>,
+    /// The points the robust fit ignored (absent when none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    outliers: Option<OutliersEntry>,
+}
+
+/// [`crate::model::data::OutlierReport`], rounded.
+#[derive(Serialize, Deserialize)]
+struct OutliersEntry {
+    count: usize,
+    largest: f64,
+    largest_at: [f64; 3],
+    largest_line: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -395,6 +407,12 @@ fn fit_entry(f: &FitReport, r: &Rounder) -> FitEntry {
         largest: r.round(f.largest),
         largest_at: r.point(f.largest_at),
         largest_line: f.largest_line,
+        outliers: f.outliers.as_ref().map(|o| OutliersEntry {
+            count: o.count,
+            largest: r.round(o.largest),
+            largest_at: r.point(o.largest_at),
+            largest_line: o.largest_line,
+        }),
     }
 }
 

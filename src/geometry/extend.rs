@@ -15,7 +15,8 @@
 //!
 //! Each line is extended by its own length: the distance along its
 //! direction from its edge point to the target's sampled mid-surface, plus a
-//! margin. The surface's edge is an affine combination of the lines' new
+//! margin, across the shortest gap: no line runs farther than the nearer
+//! half of the edge's lines do (see [`across_the_gap`]). The surface's edge is an affine combination of the lines' new
 //! end points (the basis functions sum to one, with or without weights), so
 //! against a planar target the extended edge lies exactly on the plane
 //! through those end points.
@@ -242,7 +243,7 @@ pub fn reach(
         }
         let reach = Reach {
             edge,
-            lengths: fill_gaps(&lengths),
+            lengths: fill_gaps(&across_the_gap(&lengths)),
             hits,
         };
         let better = match &best {
@@ -254,6 +255,31 @@ pub fn reach(
         }
     }
     best
+}
+
+/// The runs of the lines of one edge, across the shortest gap: the part of
+/// the edge nearest the target (the nearer half of the lines that run on to
+/// meet it) runs on to it line by line, and a line that would run farther
+/// than that half's longest run stops there, a free tip beside the target.
+/// A fault digitised short of the one it ends on is extended across the gap
+/// where it is nearest, not by the kilometres its corner lines run along
+/// the target (past its end, or at a grazing angle) before they meet it.
+/// Lines already across (at 0: their control polygon crosses, which does
+/// not always mean the surface does inside the bounds) do not count; misses
+/// stay misses.
+fn across_the_gap(lengths: &[Option<f64>]) -> Vec<Option<f64>> {
+    let mut runs: Vec<f64> = lengths
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|&l| l > 0.0)
+        .collect();
+    if runs.is_empty() {
+        return lengths.to_vec();
+    }
+    runs.sort_by(f64::total_cmp);
+    let cap = runs[runs.len() / 2];
+    lengths.iter().map(|l| l.map(|l| l.min(cap))).collect()
 }
 
 /// Whether a leg of the polygon `points` (from the edge point inward)

@@ -16,18 +16,14 @@ use crate::syntax::ast::{self, DataBody, DataFormat};
 /// in most models), finer than any seismic pick.
 pub const DEFAULT_SIGMA: f64 = 1.0;
 
-/// A largest residual beyond this many sigma is reported (W0801), for a
-/// handful of points; see [`residual_sigmas`].
-pub const RESIDUAL_SIGMAS: f64 = 3.0;
+pub use crate::geometry::fit::robust::RESIDUAL_SIGMAS;
 
-/// How many sigma the largest of `n` residuals may reach before W0801: at
-/// least [`RESIDUAL_SIGMAS`], growing like the expected largest of `n`
-/// normal deviates, `sqrt(2 ln n)`, plus one sigma (3.1 at 10 points, 4 at
-/// 100, 5 at 3,000, 5.8 at 100,000). The fit's rms is about sigma by the
-/// FITPACK rule, so a fixed 3 sigma would flag every dense TSurf.
+/// How many sigma the largest of `n` residuals may reach before W0801
+/// ([`fit::robust::expected_largest`]: 3.1 at 10 points, 4 at 100, 5 at
+/// 3,000, 5.8 at 100,000). Twice as far, a point is an outlier that the
+/// fit ignores (W0803).
 pub fn residual_sigmas(n: usize) -> f64 {
-    let expected = (2.0 * (n.max(1) as f64).ln()).sqrt();
-    (expected + 1.0).max(RESIDUAL_SIGMAS)
+    fit::robust::expected_largest(n)
 }
 
 /// A mesh vertex (TSurf) is reported (W0801) beyond this fraction of the
@@ -131,6 +127,19 @@ pub struct FitReport {
     pub largest_at: [f64; 3],
     /// Its 1-based line in the data file (`None` for inline points).
     pub largest_line: Option<usize>,
+    /// The points the fit ignored as outliers, if any.
+    pub outliers: Option<OutlierReport>,
+}
+
+/// The outliers of a fit: how many, and the farthest of them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutlierReport {
+    pub count: usize,
+    /// Distance of the farthest from the fitted surface.
+    pub largest: f64,
+    pub largest_at: [f64; 3],
+    /// Its 1-based line in the data file (`None` for inline points).
+    pub largest_line: Option<usize>,
 }
 
 /// One fit of a fault's data: what to fit, and once made, the result
@@ -225,12 +234,17 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     if p.fit.is_some() && size.is_none() {
         return failed();
     }
+    let mesh = p.data.format == DataFormat::Tsurf;
+    let robust = fit::Robust {
+        spacing_fraction: if mesh { MESH_SPACING_FRACTION } else { 0.0 },
+    };
     let options = FitOptions {
         size,
         degree,
         sigma,
         up: [0.0, 0.0, 1.0],
         extent,
+        robust: Some(robust),
     };
     if let Some(jobs) = cx.rehearsal.as_mut() {
         jobs.push(FitJob {
@@ -249,7 +263,25 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         }
     };
     let worst = fitted.residuals.at;
-    let mesh = p.data.format == DataFormat::Tsurf;
+    if let Some(o) = &fitted.outliers {
+        cx.push(
+            Diagnostic::warning(
+                codes::FIT_OUTLIERS,
+                format!(
+                    "fault `{fault}` ignores {} of its {} data points as outliers; the farthest lies {:.3} off the surface",
+                    o.count,
+                    samples.len(),
+                    o.largest
+                ),
+            )
+            .primary(locate(p.data, &origin, o.at), where_is(&origin, o.at))
+            .with_note(format!(
+                "a point beyond {:.3} (twice the largest residual a clean fit of these points shows) is no observation of this surface: the robust fit gives it no weight",
+                o.cutoff
+            ))
+            .with_help("check the pick, or remove it from the data"),
+        );
+    }
     match misfit(mesh, &fitted.residuals, samples.len(), sigma, fitted.spacing) {
         Some(Misfit::Largest { limit, rule }) => cx.push(
             Diagnostic::warning(
@@ -316,6 +348,15 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         largest: fitted.residuals.largest,
         largest_at: samples[worst].point,
         largest_line,
+        outliers: fitted.outliers.map(|o| OutlierReport {
+            count: o.count,
+            largest: o.largest,
+            largest_at: samples[o.at].point,
+            largest_line: match &origin {
+                Origin::File { lines, .. } => lines.get(o.at).copied(),
+                Origin::Inline(_) => None,
+            },
+        }),
     });
     // `extent hull`: the fitted surface sampled over the data's outline,
     // which the construction interpolates like observed points.

@@ -267,6 +267,7 @@ pub(super) fn sketched(
         largest,
         largest_at: all[at],
         largest_line: None,
+        outliers: None,
     });
     let grid = Grid {
         rows,

@@ -14,9 +14,13 @@
 //!    surface from oscillating.
 //! 4. Each point's parameter moves to its closest point on the fitted surface
 //!    (Newton), and the net is fitted again; a few rounds.
+//! 5. If some point lies far beyond what the residuals of a clean fit reach
+//!    (a spike), the fit is reweighted until such points carry no weight
+//!    ([`robust`]); they are reported as outliers.
 
 mod facing;
 pub mod outline;
+pub mod robust;
 pub mod sweep;
 mod system;
 
@@ -25,6 +29,7 @@ use nalgebra::{Matrix3, SymmetricEigen};
 use super::nurbs::{clamped_uniform_knots, NurbsError, Surface};
 use super::vec3::{cross, dot, scale, sub, unit};
 use outline::Outline;
+pub use robust::{Outliers, Robust};
 use system::{rows, weighted_residual, System};
 
 /// Smallest and largest per-point weight (the NURBS paper's range).
@@ -78,6 +83,9 @@ pub struct FitOptions {
     pub up: [f64; 3],
     /// Where the surface ends.
     pub extent: Extent,
+    /// How outliers are told and ignored (`None`: plain least squares,
+    /// every point kept).
+    pub robust: Option<Robust>,
 }
 
 /// Where a fitted surface ends.
@@ -99,11 +107,13 @@ impl Default for FitOptions {
             sigma: 1.0,
             up: [0.0, 0.0, 1.0],
             extent: Extent::Full,
+            robust: Some(Robust::PICKS),
         }
     }
 }
 
-/// How far the data lie from the fitted surface.
+/// How far the data lie from the fitted surface (the points kept: not the
+/// outliers).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Residuals {
     pub rms: f64,
@@ -138,6 +148,8 @@ pub struct Fitted {
     /// along strike, `i * nv + j`) over the data's grown outline, for an
     /// interpolated surface that ends there.
     pub trimmed: Option<Vec<[f64; 3]>>,
+    /// The points ignored as outliers by the robust reweighting, if any.
+    pub outliers: Option<Outliers>,
 }
 
 /// Why points cannot be fitted.
@@ -247,7 +259,15 @@ const DEPTH_FLATTEST: f64 = 0.9;
 struct Data<'a> {
     rel: &'a [[f64; 3]],
     omega: &'a [f64],
+    /// Each point's uncertainty.
+    sigma: &'a [f64],
+    /// The points' effective count (robust weights summed): the FITPACK
+    /// rule's target.
+    count: f64,
 }
+
+/// How a fit tells outliers: the rule and the data's mean sample spacing.
+type Rule<'a> = Option<(&'a Robust, f64)>;
 
 /// A fit on one parameterisation, before it is moved back to world
 /// coordinates.
@@ -257,6 +277,8 @@ struct Attempt {
     params: Vec<[f64; 2]>,
     residuals: Residuals,
     folds: bool,
+    /// The robust weights and cutoffs of the last reweighting, if any ran.
+    robust: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Fits a B-spline surface to `samples` (see the module docs).
@@ -296,16 +318,26 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         .iter()
         .map(|s| s.weight / s.sigma.unwrap_or(options.sigma).powi(2))
         .collect();
+    let sigmas: Vec<f64> = sorted
+        .iter()
+        .map(|s| s.sigma.unwrap_or(options.sigma))
+        .collect();
     let data = Data {
         rel: &rel,
         omega: &omega,
+        sigma: &sigmas,
+        count: rel.len() as f64,
     };
-    let mut chosen = attempt(&data, rectangle(&ab).0, size, degree, frame.normal)?;
+    let rule = options.robust.as_ref().map(|r| (r, sample_spacing));
+    let attempt = |first: Vec<[f64; 2]>, normal: [f64; 3]| {
+        robust_attempt(&data, first, size, degree, normal, rule)
+    };
+    let mut chosen = attempt(rectangle(&ab).0, frame.normal)?;
     let mut parameters = Parameters::Plane;
     if chosen.folds && frame.normal[2].abs() < DEPTH_FLATTEST {
         let depth: Vec<[f64; 2]> = rel.iter().map(|p| [dot(*p, frame.u), p[2]]).collect();
         let across = unit(cross(frame.u, [0.0, 0.0, 1.0])).ok_or(FitError::Collinear)?;
-        let second = attempt(&data, rectangle(&depth).0, size, degree, across)?;
+        let second = attempt(rectangle(&depth).0, across)?;
         if !second.folds {
             chosen = second;
             parameters = Parameters::Depth;
@@ -319,7 +351,7 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
                 let tilted = PlaneFrame::facing(normal, options.up, frame.v)?;
                 let ab = tilted.coords(&rel);
                 let (first, ext) = rectangle(&ab);
-                let third = attempt(&data, first, size, degree, tilted.normal)?;
+                let third = attempt(first, tilted.normal)?;
                 if !third.folds {
                     chosen = third;
                     parameters = Parameters::Facing;
@@ -334,6 +366,7 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         params,
         residuals,
         folds,
+        robust,
     } = chosen;
     let world: Vec<[f64; 3]> = net.iter().map(|p| super::vec3::add(*p, centroid)).collect();
     let surface = Surface::clamped_uniform(
@@ -354,10 +387,27 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
                     z.clone().fold(f64::NEG_INFINITY, f64::max) - z.fold(f64::INFINITY, f64::min)
                 }
             };
-            Some(trim(&surface, &params, [span[0], height], m, size)?)
+            // The outline is the kept points': an outlier is no data.
+            let kept: Vec<[f64; 2]> = match &robust {
+                Some((w, _)) => params
+                    .iter()
+                    .zip(w)
+                    .filter(|(_, &w)| w > 0.0)
+                    .map(|(p, _)| *p)
+                    .collect(),
+                None => params.clone(),
+            };
+            Some(trim(&surface, &kept, [span[0], height], m, size)?)
         }
         None => None,
     };
+    let outliers = robust
+        .as_ref()
+        .and_then(|(w, cutoffs)| outliers(&surface, &rel, &params, w, cutoffs, centroid))
+        .map(|o| Outliers {
+            at: order[o.at],
+            ..o
+        });
     let mut caller_params = vec![[0.0; 2]; params.len()];
     for (k, &orig) in order.iter().enumerate() {
         caller_params[orig] = params[k];
@@ -377,7 +427,104 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         spacing: sample_spacing,
         parameters,
         trimmed,
+        outliers,
     })
+}
+
+/// [`attempt`], then, with a robust `rule`, reweighted while some point
+/// lies beyond its cutoff (see [`robust`]). Outliers are few: where more
+/// than [`robust::MOST_OUTLIERS`] of the points lie beyond, the misfit is
+/// the surface's (a parameterisation that folds, a net too coarse), not the
+/// data's, and the fit is kept. A reweighted fit that folds where the
+/// first did not is no improvement either.
+fn robust_attempt(
+    data: &Data,
+    first: Vec<[f64; 2]>,
+    size: (usize, usize),
+    degree: (usize, usize),
+    normal: [f64; 3],
+    rule: Rule,
+) -> Result<Attempt, FitError> {
+    let mut current = attempt(data, first, size, degree, normal)?;
+    let Some((rule, spacing)) = rule else {
+        return Ok(current);
+    };
+    let folded = current.folds;
+    for _ in 0..robust::ROUNDS {
+        let surface = relative_surface(size, degree, &current.net)?;
+        let r = distances(&surface, data.rel, &current.params);
+        let (w, cutoffs) = robust::weights(rule, &r, data.sigma, spacing);
+        let beyond = w.iter().filter(|&&x| x == 0.0).count();
+        if beyond as f64 > robust::MOST_OUTLIERS * w.len() as f64 {
+            break;
+        }
+        match &current.robust {
+            None if beyond == 0 => return Ok(current),
+            Some((old, _)) if robust::settled(old, &w) => break,
+            _ => {}
+        }
+        let count: f64 = w.iter().sum();
+        if count < 3.0 {
+            break;
+        }
+        let omega: Vec<f64> = data.omega.iter().zip(&w).map(|(o, w)| o * w).collect();
+        let reweighted = Data {
+            omega: &omega,
+            count,
+            ..*data
+        };
+        let params = current.params.clone();
+        let mut next = attempt(&reweighted, params, size, degree, normal)?;
+        if next.folds && !folded {
+            break;
+        }
+        let surface = relative_surface(size, degree, &next.net)?;
+        let (residuals, _) = assess(&surface, data.rel, &next.params, normal, Some(&w));
+        next.residuals = residuals;
+        next.robust = Some((w, cutoffs));
+        current = next;
+    }
+    Ok(current)
+}
+
+/// Each point's distance from `surface` at its parameter.
+fn distances(surface: &Surface, rel: &[[f64; 3]], params: &[[f64; 2]]) -> Vec<f64> {
+    rel.iter()
+        .zip(params)
+        .map(|(p, uv)| super::vec3::dist(surface.point(uv[0], uv[1]), *p))
+        .collect()
+}
+
+/// The points of robust weight 0 (indices in the sorted order), with the
+/// largest residual among them; `None` if there are none. `surface` is in
+/// world coordinates, `rel` relative to `centroid`.
+fn outliers(
+    surface: &Surface,
+    rel: &[[f64; 3]],
+    params: &[[f64; 2]],
+    weights: &[f64],
+    cutoffs: &[f64],
+    centroid: [f64; 3],
+) -> Option<Outliers> {
+    let mut found: Option<Outliers> = None;
+    for (k, ((p, uv), &w)) in rel.iter().zip(params).zip(weights).enumerate() {
+        if w > 0.0 {
+            continue;
+        }
+        let world = super::vec3::add(*p, centroid);
+        let d = super::vec3::dist(surface.point(uv[0], uv[1]), world);
+        let o = found.get_or_insert(Outliers {
+            count: 0,
+            largest: d,
+            at: k,
+            cutoff: cutoffs[k],
+        });
+        o.count += 1;
+        if d > o.largest {
+            (o.largest, o.at, o.cutoff) = (d, k, cutoffs[k]);
+        }
+    }
+    found
 }
 
 /// The samples of `surface` (fitted over the whole rectangle) on a `size`
@@ -434,7 +581,7 @@ fn attempt(
         let sys = System::new(size, degree, [&knots[0], &knots[1]], &basis, rel, omega);
         // FITPACK's rule: s = n, the expected chi-square of n residuals of
         // the given sigma (its spread is +- sqrt(2 n)).
-        let target = rel.len() as f64;
+        let target = data.count;
         let residual =
             |ctrl: &[[f64; 3]]| weighted_residual(size.1, degree, ctrl, &basis, rel, omega);
         // The smoothing is searched on the first parameters and again on
@@ -456,13 +603,14 @@ fn attempt(
         }
     }
     let surface = relative_surface(size, degree, &net)?;
-    let (residuals, folds) = assess(&surface, rel, &params, normal);
+    let (residuals, folds) = assess(&surface, rel, &params, normal, None);
     Ok(Attempt {
         net,
         smoothing,
         params,
         residuals,
         folds,
+        robust: None,
     })
 }
 
@@ -830,17 +978,24 @@ pub fn closest(surface: &Surface, p: [f64; 3], start: [f64; 2]) -> [f64; 2] {
     [u, v]
 }
 
-/// Residuals at the final parameters (in the sorted order) and whether the
-/// surface turns over against the plane's normal.
+/// Residuals at the final parameters (in the sorted order) of the points of
+/// robust weight above 0 (all, without `weights`), and whether the surface
+/// turns over against the plane's normal.
 fn assess(
     surface: &Surface,
     rel: &[[f64; 3]],
     params: &[[f64; 2]],
     normal: [f64; 3],
+    weights: Option<&[f64]>,
 ) -> (Residuals, bool) {
     let mut sum = 0.0;
+    let mut kept = 0usize;
     let mut worst = (0.0, 0usize);
     for (k, (p, uv)) in rel.iter().zip(params).enumerate() {
+        if weights.is_some_and(|w| w[k] <= 0.0) {
+            continue;
+        }
+        kept += 1;
         let d = super::vec3::dist(surface.point(uv[0], uv[1]), *p);
         sum += d * d;
         if d > worst.0 {
@@ -857,7 +1012,7 @@ fn assess(
         })
     });
     let residuals = Residuals {
-        rms: (sum / rel.len() as f64).sqrt(),
+        rms: (sum / kept.max(1) as f64).sqrt(),
         largest: worst.0,
         at: worst.1,
     };
