@@ -522,14 +522,19 @@ fn the_residual_warning_for_a_mesh_follows_its_spacing() {
     let centre = 10 * 21 + 11;
     assert!(!warns("flat.ts", &plane_mesh(21, 21, 0, 0.0), ""));
     assert!(!warns("kink.ts", &plane_mesh(21, 21, centre, 100.0), ""));
-    // A net of a control point per mesh spacing follows a lone spike most
-    // of the way (400 m up, 131 m residual: under the limit); one per two
-    // spacings leaves it.
-    assert!(warns(
-        "bad.ts",
-        &plane_mesh(21, 21, centre, 400.0),
-        "fit 12 x 12;"
-    ));
+    // A lone spike (400 m up on a 500 m mesh) on a net of one control point
+    // per two spacings is an outlier: the robust fit ignores it and says so
+    // (W0803), and the rest fits without W0801. (A net of a control point
+    // per mesh spacing still follows it most of the way, 131 m of residual,
+    // under both limits: not caught.)
+    for extra in ["fit 12 x 12;"] {
+        write(dir.path(), "bad.ts", &plane_mesh(21, 21, centre, 400.0));
+        let source = format!("fault F {{ tsurf \"bad.ts\"; sigma 10; {extra} }}");
+        let (_, diags) = faultline::check_in(&source, dir.path());
+        let codes = codes_of(&diags);
+        assert!(codes.contains(&codes::FIT_OUTLIERS), "{extra}: {codes:?}");
+        assert!(!codes.contains(&codes::FIT_RESIDUAL), "{extra}: {codes:?}");
+    }
     // The rule itself: 60 m on a 500 m mesh at sigma 10 is no defect of a
     // mesh, but is one of 441 picks; an rms of twice sigma is.
     let r = |rms: f64, largest: f64| Residuals {
