@@ -527,14 +527,12 @@ fn the_residual_warning_for_a_mesh_follows_its_spacing() {
     // (W0803), and the rest fits without W0801. (A net of a control point
     // per mesh spacing still follows it most of the way, 131 m of residual,
     // under both limits: not caught.)
-    for extra in ["fit 12 x 12;"] {
-        write(dir.path(), "bad.ts", &plane_mesh(21, 21, centre, 400.0));
-        let source = format!("fault F {{ tsurf \"bad.ts\"; sigma 10; {extra} }}");
-        let (_, diags) = faultline::check_in(&source, dir.path());
-        let codes = codes_of(&diags);
-        assert!(codes.contains(&codes::FIT_OUTLIERS), "{extra}: {codes:?}");
-        assert!(!codes.contains(&codes::FIT_RESIDUAL), "{extra}: {codes:?}");
-    }
+    write(dir.path(), "bad.ts", &plane_mesh(21, 21, centre, 400.0));
+    let source = "fault F { tsurf \"bad.ts\"; sigma 10; fit 12 x 12; }";
+    let (_, diags) = faultline::check_in(source, dir.path());
+    let found = codes_of(&diags);
+    assert!(found.contains(&codes::FIT_OUTLIERS), "{found:?}");
+    assert!(!found.contains(&codes::FIT_RESIDUAL), "{found:?}");
     // The rule itself: 60 m on a 500 m mesh at sigma 10 is no defect of a
     // mesh, but is one of 441 picks; an rms of twice sigma is.
     let r = |rms: f64, largest: f64| Residuals {

@@ -100,7 +100,7 @@ pub fn scale(r: &[f64], sigma: &[f64]) -> f64 {
 
 /// Tukey's biweight of a residual `r` against cutoff `c`.
 pub fn tukey(r: f64, c: f64) -> f64 {
-    if !(r < c) {
+    if r.is_nan() || r >= c {
         return 0.0;
     }
     let x = r / c;
