@@ -158,15 +158,22 @@ fn a_noisy_listric_fault_is_recovered_well_under_sigma() {
     check_surface("listric", 3.0, &listric);
 }
 
+/// `samples` in a random order (Fisher-Yates, seeded): the same points
+/// declared otherwise.
+fn shuffled<T: Clone>(samples: &[T], seed: u64) -> Vec<T> {
+    let mut out = samples.to_vec();
+    let mut rng = Rng(seed);
+    for k in (1..out.len()).rev() {
+        let m = (rng.uniform() * (k + 1) as f64) as usize;
+        out.swap(k, m.min(k));
+    }
+    out
+}
+
 #[test]
 fn shuffled_points_give_the_same_bits() {
     let samples = noisy(600, 1.5, 3, &listric);
-    let mut shuffled = samples.clone();
-    let mut rng = Rng(99);
-    for k in (1..shuffled.len()).rev() {
-        let m = (rng.uniform() * (k + 1) as f64) as usize;
-        shuffled.swap(k, m.min(k));
-    }
+    let shuffled = shuffled(&samples, 99);
     let options = FitOptions {
         sigma: 1.5,
         size: Some((8, 6)),
@@ -553,12 +560,7 @@ fn a_cylinder_with_gross_outliers_is_recovered_and_the_outliers_reported() {
 fn shuffled_points_with_outliers_give_the_same_bits() {
     let mut samples = noisy(800, 1.5, 17, &listric);
     with_spikes(&mut samples, 4, 100.0, [1.0, 0.0, 0.0], &listric);
-    let mut shuffled = samples.clone();
-    let mut rng = Rng(7);
-    for k in (1..shuffled.len()).rev() {
-        let m = (rng.uniform() * (k + 1) as f64) as usize;
-        shuffled.swap(k, m.min(k));
-    }
+    let shuffled = shuffled(&samples, 7);
     let options = FitOptions {
         sigma: 1.5,
         size: Some((8, 6)),
