@@ -274,10 +274,10 @@ impl<'a> Field<'a> {
         Some((e[k], k))
     }
 
-    /// The gradient of [`Field::tip_distance`] at `f`, edge side `k`: asked
-    /// only where the taper uses it (the tangents cost a surface evaluation).
+    /// The gradient of [`Field::tip_distance`] at `f`, edge side `k`: the
+    /// foot's unit tangents.
     fn tip_gradient(&self, f: &Foot, k: usize) -> [f64; 3] {
-        let [tu, tv] = self.zone.proj.tangents(f.u, f.v);
+        let [tu, tv] = f.tangents;
         [tu, neg(tu), tv, neg(tv)][k]
     }
 

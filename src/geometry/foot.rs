@@ -50,6 +50,10 @@ pub struct Foot {
     /// on an edge): with the parameters, coordinates that continue across
     /// the edges of the surface.
     pub beyond: [f64; 2],
+    /// The unit tangents `S_u / |S_u|` and `S_v / |S_v|` at the foot (the
+    /// axes of `beyond`, as [`Projector::tangents`] gives them): the tip
+    /// tapers' gradient, without evaluating the surface again.
+    pub tangents: [[f64; 3]; 2],
 }
 
 /// Closest points on one fault's mid-surface.
@@ -168,10 +172,7 @@ impl<'a> Projector<'a> {
     /// for many points.
     pub fn tangents(&self, u: f64, v: f64) -> [[f64; 3]; 2] {
         let [_, du, dv] = self.surface.first_partials(u, v);
-        [
-            unit(du).unwrap_or([1.0, 0.0, 0.0]),
-            unit(dv).unwrap_or([0.0, 1.0, 0.0]),
-        ]
+        unit_tangents(du, dv)
     }
 
     /// The domain of the surface: `((u0, u1), (v0, v1))`.
@@ -282,6 +283,7 @@ impl<'a> Projector<'a> {
         let along = |t: [f64; 3]| unit(t).map_or(0.0, |t| dot(r, t));
         Foot {
             beyond: [along(su), along(sv)],
+            tangents: unit_tangents(su, sv),
             u,
             v,
             point,
@@ -365,6 +367,14 @@ impl<'a> Projector<'a> {
             }
         }
     }
+}
+
+/// `S_u / |S_u|` and `S_v / |S_v|`, x and y where a derivative vanishes.
+fn unit_tangents(su: [f64; 3], sv: [f64; 3]) -> [[f64; 3]; 2] {
+    [
+        unit(su).unwrap_or([1.0, 0.0, 0.0]),
+        unit(sv).unwrap_or([0.0, 1.0, 0.0]),
+    ]
 }
 
 const NEIGHBOURS: [(isize, isize); 8] = [
