@@ -47,6 +47,7 @@ use crate::geometry::vec3::{add, neg};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
+use super::along;
 use super::bodies::FaultGeometry;
 use super::kinematics::{self, Keyed};
 use super::network::{Measurement, Seal};
@@ -679,7 +680,15 @@ fn cut_fault(
                         // that side cut from it: its cut face lies on Y.
                         let mut moved = p.mesh.clone();
                         field.displace(&mut moved, Motion::Block);
-                        let joints = seal::moved(&p.joints, field, Motion::Block);
+                        let mut joints = seal::moved(&p.joints, field, Motion::Block);
+                        // Along a curved Y the block slides along Y's
+                        // surface (unless that would fold the part).
+                        if let Some(carried) = along::carry_mesh(y, &p.mesh, &moved, field.band) {
+                            if !folded(&moved, &carried) {
+                                moved = carried;
+                                joints = carried_joints(y, &p.joints, joints, field.band);
+                            }
+                        }
                         (
                             joints,
                             p.joints.clone(),
@@ -763,10 +772,14 @@ fn cut_fault(
             })
             .collect();
         shares.sort_by(f64::total_cmp);
+        let mut positions = field.displace_points(&g.positions, motion);
+        if mode == CutMode::Large {
+            positions = along::carry_points(y, &g.positions, &positions, field.band);
+        }
         let moved = Displacement::Moved {
             slip,
             share: shares.get(shares.len() / 2).copied().unwrap_or(1.0),
-            positions: field.displace_points(&g.positions, motion),
+            positions,
         };
         junction.offset(g, &d, moved, measured_at)
     };
@@ -784,6 +797,19 @@ fn cut_fault(
         measurement,
         slit: slit.then_some(notched),
     })
+}
+
+/// The junctions of a part (`before` the move, `moved` rigidly as Y's
+/// block) carried along Y with it ([`along`]).
+fn carried_joints(y: &Zone, before: &[Joint], moved: Vec<Joint>, near: f64) -> Vec<Joint> {
+    before
+        .iter()
+        .zip(moved)
+        .map(|(b, m)| Joint {
+            points: along::carry_points(y, &b.points, &m.points, near),
+            ..m
+        })
+        .collect()
 }
 
 /// The edge of Y that X's trace leaves Y by, if it is one edge (a notch

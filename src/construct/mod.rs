@@ -11,6 +11,7 @@
 //! f32-safe meshes, overlaps, crossings confirmed), and last the fault
 //! blocks ([`blocks`]: the region tree, read-only on the parts).
 
+mod along;
 mod assemble;
 pub mod blocks;
 mod bodies;
