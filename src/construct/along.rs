@@ -66,10 +66,11 @@ fn carries(y: &Zone, before: &[[f64; 3]], moved: &[[f64; 3]], near: f64) -> Opti
             // The slip along Y at the foot: in Y's tangent plane there, as
             // long as the slip (every foot moves by the same length).
             let t = sub(s, scale(f.normal, dot(s, f.normal)));
-            let t = match norm(t) {
-                0.0 => return rigid,
-                l => scale(t, norm(s) / l),
-            };
+            let l = norm(t);
+            if l == 0.0 {
+                return rigid;
+            }
+            let t = scale(t, norm(s) / l);
             let g = proj.foot_near(add(f.point, t), &mut hint);
             if !g.inside {
                 return rigid;
