@@ -9,7 +9,7 @@ use faultline::construct::{construct, network::Network, ConstructOptions};
 use faultline::geometry::bvh::Bvh;
 use faultline::geometry::mesh::TriMesh;
 use faultline::geometry::overlap::{
-    measure, measured_parts, overlapping_parts, overlapping_parts_with, Solid,
+    in_sweep, measure, measured_parts, overlapping_parts, part_pairs, Prepared, Solid,
 };
 use faultline::geometry::weld::{f32_report, repair_for_f32};
 
@@ -254,11 +254,11 @@ fn the_network_check_compares_different_faults_only_and_sorts() {
     assert_eq!(back, vec![(1, 2), (0, 2)]);
 }
 
-/// The validity stage builds one tree per finished part and shares it with
-/// the crossings: measured on those trees, the overlaps are the ones the
-/// parts' own trees give (same volumes, depths, places, bit for bit), and
-/// the parts that need a tree are exactly those whose box meets a part of
-/// another fault.
+/// The network check prepares each part once and shares its tree and links
+/// between its pairs: measured that way, the overlaps are the ones each
+/// pair's own solids give (same volumes, depths, places, bit for bit), and
+/// the parts measured are exactly those whose box meets a part of another
+/// fault.
 #[test]
 fn shared_trees_measure_the_same_overlaps() {
     let m = [
@@ -272,25 +272,96 @@ fn shared_trees_measure_the_same_overlaps() {
         vec![(1, &m[0]), (2, &m[1]), (3, &m[2]), (1, &m[3]), (4, &m[4])];
     let wanted = measured_parts(&parts);
     assert_eq!(wanted, vec![true, true, true, true, false]);
-    let trees: Vec<Option<Bvh>> = parts
-        .iter()
-        .zip(&wanted)
-        .map(|((_, mesh), &w)| w.then(|| Bvh::new(mesh)))
-        .collect();
-    let shared: Vec<Option<&Bvh>> = trees.iter().map(Option::as_ref).collect();
-    let own = overlapping_parts(&parts, 1e-3);
-    let with = overlapping_parts_with(&parts, &shared, 1e-3);
-    assert_eq!(own, with);
+    let found = overlapping_parts(&parts, 1e-3);
+    for o in &found.overlaps {
+        let own = measure(
+            &Solid::new(parts[o.a].1).unwrap(),
+            &Solid::new(parts[o.b].1).unwrap(),
+        );
+        assert_eq!(o.overlap, own, "{o:?}");
+    }
+    let prepared: Vec<Prepared> = m.iter().map(|mesh| Prepared::new(mesh, true)).collect();
+    for &(i, j) in &part_pairs(&parts) {
+        let shared = |k: usize| prepared[k].solid(parts[k].1).unwrap().unwrap();
+        let own = |k: usize| Solid::new(parts[k].1).unwrap();
+        assert_eq!(measure(&shared(i), &shared(j)), measure(&own(i), &own(j)));
+        assert_eq!(prepared[i].tree, Bvh::new(parts[i].1));
+    }
     // Parts 0 and 1 share the box [1,2] x [0.5,2] x [0.25,1.75]: 2.25.
-    let first = with.overlaps.iter().find(|o| (o.a, o.b) == (0, 1)).unwrap();
+    let first = found
+        .overlaps
+        .iter()
+        .find(|o| (o.a, o.b) == (0, 1))
+        .unwrap();
     assert!(close(first.overlap.volume, 2.25, 1e-12), "{first:?}");
     // Part 3 lies inside part 1 of another fault, wholly: its own volume.
-    let inner = with.overlaps.iter().find(|o| (o.a, o.b) == (1, 3)).unwrap();
+    let inner = found
+        .overlaps
+        .iter()
+        .find(|o| (o.a, o.b) == (1, 3))
+        .unwrap();
     assert!(close(inner.overlap.volume, 0.36, 1e-12), "{inner:?}");
     assert!(
-        !with.overlaps.iter().any(|o| (o.a, o.b) == (0, 3)),
+        !found.overlaps.iter().any(|o| (o.a, o.b) == (0, 3)),
         "one fault"
     );
+}
+
+/// A row of 300 unit boxes along x, each running 0.25 into the next (of
+/// another fault): every one of the 299 overlaps is found with its volume,
+/// in order, while the sweep holds a few batches' parts at a time, not the
+/// row (the trees of a whole network were most of a large build's peak).
+#[test]
+fn the_sweep_holds_a_front_of_parts_not_the_network() {
+    let n = 300;
+    let m: Vec<TriMesh> = (0..n)
+        .map(|i| {
+            let x = 0.75 * i as f64;
+            cuboid([x, 0.0, 0.0], [x + 1.0, 1.0, 1.0], 1)
+        })
+        .collect();
+    // Declared in a shuffled order: the sweep orders by position.
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut rng = common::xorshift::Rng(7);
+    for i in (1..n).rev() {
+        order.swap(i, rng.below(i + 1));
+    }
+    let parts: Vec<(usize, &TriMesh)> = order.iter().map(|&i| (i, &m[i])).collect();
+    let found = overlapping_parts(&parts, 1e-3);
+    assert_eq!(found.candidate_pairs, n - 1);
+    assert_eq!(found.overlaps.len(), n - 1);
+    for o in &found.overlaps {
+        assert_eq!(order[o.a].abs_diff(order[o.b]), 1, "{o:?}");
+        assert!(close(o.overlap.volume, 0.25, 1e-12), "{o:?}");
+    }
+    let pairs = part_pairs(&parts);
+    let needs: Vec<[usize; 2]> = pairs.iter().map(|&(i, j)| [i, j]).collect();
+    let lo_x: Vec<f64> = parts.iter().map(|(_, mesh)| mesh.positions[0][0]).collect();
+    let held = std::sync::atomic::AtomicUsize::new(0);
+    let swept = in_sweep(
+        &needs,
+        &lo_x,
+        |i| {
+            held.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            Prepared::new(parts[i].1, true)
+        },
+        |k, live| {
+            let [i, j] = needs[k];
+            let solid = |p: usize| {
+                live[p]
+                    .as_ref()
+                    .unwrap()
+                    .solid(parts[p].1)
+                    .unwrap()
+                    .unwrap()
+            };
+            measure(&solid(i), &solid(j)).volume
+        },
+        |_, _| None::<()>,
+    );
+    assert_eq!(held.into_inner(), n, "each part prepared once");
+    assert!(swept.most_held <= 2 * 66, "{} of {n} held", swept.most_held);
+    assert!(swept.results.iter().all(|&v| close(v, 0.25, 1e-12)));
 }
 
 /// A box far from the origin whose top face has an extra vertex 1e-9 from

@@ -30,7 +30,7 @@ use crate::geometry::bvh::Bvh;
 use crate::geometry::inside::distance_to_surface_beyond;
 use crate::geometry::intersect::first_contact;
 use crate::geometry::mesh::TriMesh;
-use crate::geometry::overlap::{measured_parts, overlapping_parts_with};
+use crate::geometry::overlap::{self, in_sweep, measure, part_pairs, NetworkOverlaps, Prepared};
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::weld::{f32_report, repair_for_f32};
 use crate::model::{FaultId, PerFault, RelationKind};
@@ -75,7 +75,6 @@ pub(super) fn check(
     crossings: &[Crossing],
 ) -> Vec<Diagnostic> {
     let mut out = Vec::new();
-    let tolerance = network.info.tolerance;
     let mut validity = Validity {
         dropped: drop_slivers(checked, network, spacing, &mut out),
         ..Validity::default()
@@ -102,40 +101,13 @@ pub(super) fn check(
             None => {}
         }
     }
-    let rank = &checked.plan.rank;
-    let solid: Vec<usize> = (0..network.parts.len())
-        .filter(|&i| network.parts[i].thickness > 0.0)
-        .collect();
-    let meshes: Vec<(usize, &TriMesh)> = solid
-        .iter()
-        .map(|&i| (rank[network.parts[i].fault], &network.parts[i].mesh))
-        .collect();
-    // One tree per finished part, shared by the overlaps and the crossings.
-    let mut wanted: Vec<bool> = vec![false; network.parts.len()];
-    for (&i, w) in solid.iter().zip(measured_parts(&meshes)) {
-        wanted[i] = w;
-    }
-    let mut crossing_faults: Vec<FaultId> =
-        crossings.iter().flat_map(|c| [c.first, c.second]).collect();
-    crossing_faults.sort_unstable();
-    crossing_faults.dedup();
-    for (w, p) in wanted.iter_mut().zip(&network.parts) {
-        *w |= crossing_faults.binary_search(&p.fault).is_ok();
-    }
-    let trees: Vec<Option<Bvh>> = network
-        .parts
-        .par_iter()
-        .zip(&wanted)
-        .map(|(p, &w)| w.then(|| Bvh::new(&p.mesh)))
-        .collect();
-    let solid_trees: Vec<Option<&Bvh>> = solid.iter().map(|&i| trees[i].as_ref()).collect();
-    let found = overlapping_parts_with(&meshes, &solid_trees, tolerance);
+    let (found, kept) = overlaps_and_crossings(checked, network, crossings);
     validity.pairs_checked = found.candidate_pairs;
     let pairs: Vec<(usize, usize, PartOverlap)> = found
         .overlaps
         .iter()
         .map(|o| {
-            let (a, b) = (solid[o.a], solid[o.b]);
+            let (a, b) = (o.a, o.b);
             let v = o.overlap;
             let entry = PartOverlap {
                 a: network.parts[a].name.clone(),
@@ -148,7 +120,6 @@ pub(super) fn check(
             (a, b, entry)
         })
         .collect();
-    let kept = confirmed_crossings(network, &trees, crossings);
     let mut crossing_warnings: Vec<(Crossing, Diagnostic)> = kept
         .into_iter()
         .map(|(c, at)| {
@@ -240,49 +211,139 @@ fn drop_slivers(
     dropped
 }
 
-/// The crossings whose faults' parts as built still meet, each with a point
-/// where they do: the body contact if it lies on a part of each fault
-/// (within the tolerance), else the first contact of their parts. `trees`
-/// holds a tree for every part of a fault some crossing names.
-fn confirmed_crossings(
+/// One job of the swept check (indices into the network's parts): a pair of
+/// closed parts of different faults whose boxes meet, or a crossing to
+/// confirm (index into the crossings) with every part of its two faults.
+enum Job {
+    Pair([usize; 2]),
+    Crossing(usize, Vec<usize>),
+}
+
+impl AsRef<[usize]> for Job {
+    fn as_ref(&self) -> &[usize] {
+        match self {
+            Job::Pair(ab) => ab,
+            Job::Crossing(_, parts) => parts,
+        }
+    }
+}
+
+/// What a job finds.
+enum Found {
+    Overlap(Option<overlap::PartOverlap>),
+    Confirmed(Option<[f64; 3]>),
+}
+
+/// The overlaps of the closed parts (indices into the network's parts) and
+/// the crossings whose faults' parts as built still meet, in one sweep over
+/// the parts ([`in_sweep`]): a part's tree is built once, shared by its
+/// pairs and crossings, and dropped after the last of them, so the trees of
+/// the whole network are never held at once (they were most of the peak of
+/// a large build).
+fn overlaps_and_crossings(
+    checked: &Checked,
     network: &Network,
-    trees: &[Option<Bvh>],
     crossings: &[Crossing],
-) -> Vec<(Crossing, [f64; 3])> {
+) -> (NetworkOverlaps, Vec<(Crossing, [f64; 3])>) {
     let tolerance = network.info.tolerance;
-    let of = |f: FaultId| -> Vec<(&Part, &Bvh)> {
-        network
-            .parts
-            .iter()
-            .zip(trees)
-            .filter_map(|(p, t)| (p.fault == f).then_some((p, t.as_ref()?)))
-            .collect()
-    };
-    crossings
-        .par_iter()
-        .filter_map(|c| {
-            let (a, b) = (of(c.second), of(c.first));
-            let on = |parts: &[(&Part, &Bvh)]| {
-                parts.iter().any(|(p, t)| {
-                    distance_to_surface_beyond(&p.mesh, t, c.at, tolerance)
-                        .is_some_and(|(d, _)| d <= tolerance)
-                })
-            };
-            if on(&a) && on(&b) {
-                return Some((c.clone(), c.at));
-            }
-            let at = a.iter().find_map(|(pa, ta)| {
-                b.iter().find_map(|(pb, tb)| {
-                    let boxes = (ta.root()?, tb.root()?);
-                    if !Aabb::overlaps(&boxes.0, &boxes.1) {
-                        return None;
+    let parts = &network.parts;
+    let rank = &checked.plan.rank;
+    let solid: Vec<usize> = (0..parts.len())
+        .filter(|&i| parts[i].thickness > 0.0)
+        .collect();
+    let meshes: Vec<(usize, &TriMesh)> = solid
+        .iter()
+        .map(|&i| (rank[parts[i].fault], &parts[i].mesh))
+        .collect();
+    let pairs = part_pairs(&meshes);
+    let mut measured = vec![false; parts.len()];
+    let mut jobs: Vec<Job> = Vec::with_capacity(pairs.len() + crossings.len());
+    for &(i, j) in &pairs {
+        let (a, b) = (solid[i], solid[j]);
+        measured[a] = true;
+        measured[b] = true;
+        jobs.push(Job::Pair([a, b]));
+    }
+    for (k, c) in crossings.iter().enumerate() {
+        let of =
+            (0..parts.len()).filter(|&i| parts[i].fault == c.first || parts[i].fault == c.second);
+        jobs.push(Job::Crossing(k, of.collect()));
+    }
+    let lo_x: Vec<f64> = parts
+        .iter()
+        .map(|p| p.mesh.bounding_box().map_or(0.0, |b| b.0[0]))
+        .collect();
+    let swept = in_sweep(
+        &jobs,
+        &lo_x,
+        |i| Prepared::new(&parts[i].mesh, measured[i]),
+        |k, held| match &jobs[k] {
+            Job::Pair([a, b]) => {
+                let solid = |p: usize| held[p].as_ref()?.solid(&parts[p].mesh);
+                Found::Overlap(match (solid(*a), solid(*b)) {
+                    (Some(Ok(x)), Some(Ok(y))) => {
+                        let overlap = measure(&x, &y);
+                        overlap.exceeds(tolerance).then_some(overlap::PartOverlap {
+                            a: *a,
+                            b: *b,
+                            overlap,
+                        })
                     }
-                    first_contact(&pa.mesh, ta, &pb.mesh, tb, |_, _| false).map(|x| x.2)
+                    _ => None,
                 })
-            })?;
-            Some((c.clone(), at))
+            }
+            Job::Crossing(c, of) => {
+                let trees = of
+                    .iter()
+                    .filter_map(|&p| Some((&parts[p], &held[p].as_ref()?.tree)));
+                Found::Confirmed(confirmed_at(&crossings[*c], trees.collect(), tolerance))
+            }
+        },
+        |i, p| p.solid(&parts[i].mesh).and_then(Result::err),
+    );
+    let mut overlaps = Vec::new();
+    let mut kept = Vec::new();
+    for (job, found) in jobs.iter().zip(swept.results) {
+        match (job, found) {
+            (_, Found::Overlap(o)) => overlaps.extend(o),
+            (Job::Crossing(c, _), Found::Confirmed(Some(at))) => {
+                kept.push((crossings[*c].clone(), at))
+            }
+            _ => {}
+        }
+    }
+    let found = NetworkOverlaps {
+        overlaps: overlap::sorted(overlaps),
+        not_closed: swept.noted,
+        candidate_pairs: pairs.len(),
+    };
+    (found, kept)
+}
+
+/// Where the faults of crossing `c` still meet as built, if they do: the
+/// body contact if it lies on a part of each fault (within the tolerance),
+/// else the first contact of their parts. `parts`: every part of the two
+/// faults, with its tree.
+fn confirmed_at(c: &Crossing, parts: Vec<(&Part, &Bvh)>, tolerance: f64) -> Option<[f64; 3]> {
+    let (a, b): (Vec<_>, Vec<_>) = parts.into_iter().partition(|(p, _)| p.fault == c.second);
+    let on = |parts: &[(&Part, &Bvh)]| {
+        parts.iter().any(|(p, t)| {
+            distance_to_surface_beyond(&p.mesh, t, c.at, tolerance)
+                .is_some_and(|(d, _)| d <= tolerance)
         })
-        .collect()
+    };
+    if on(&a) && on(&b) {
+        return Some(c.at);
+    }
+    a.iter().find_map(|(pa, ta)| {
+        b.iter().find_map(|(pb, tb)| {
+            let boxes = (ta.root()?, tb.root()?);
+            if !Aabb::overlaps(&boxes.0, &boxes.1) {
+                return None;
+            }
+            first_contact(&pa.mesh, ta, &pb.mesh, tb, |_, _| false).map(|x| x.2)
+        })
+    })
 }
 
 /// W0720 for two overlapping parts, with the relation that would fix it.

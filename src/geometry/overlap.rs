@@ -94,15 +94,14 @@ impl std::fmt::Display for NotClosed {
     }
 }
 
-/// A closed mesh ready to be measured: its tree (its own, or one its
-/// caller shares with other checks) and which triangle lies across each
-/// edge.
+/// A closed mesh ready to be measured: its tree and which triangle lies
+/// across each edge (its own, or borrowed from a [`Prepared`] part).
 #[derive(Debug)]
 pub struct Solid<'a> {
     pub mesh: &'a TriMesh,
     pub bvh: Cow<'a, Bvh>,
     /// For triangle t, the triangles across its edges (v0 v1, v1 v2, v2 v0).
-    across: Vec<[u32; 3]>,
+    across: Cow<'a, [[u32; 3]]>,
     /// 1 if the triangles face outward (positive volume), else -1.
     orientation: f64,
 }
@@ -111,26 +110,60 @@ impl<'a> Solid<'a> {
     /// The solid of a closed mesh (vertices welded by exact position, as
     /// rim copies are), or why it is not one.
     pub fn new(mesh: &'a TriMesh) -> Result<Solid<'a>, NotClosed> {
-        Solid::of(mesh, None)
-    }
-
-    /// [`new`](Self::new) on `tree`, built from `mesh` by [`Bvh::new`].
-    pub fn with_tree(mesh: &'a TriMesh, tree: &'a Bvh) -> Result<Solid<'a>, NotClosed> {
-        Solid::of(mesh, Some(tree))
-    }
-
-    fn of(mesh: &'a TriMesh, tree: Option<&'a Bvh>) -> Result<Solid<'a>, NotClosed> {
         let across = neighbours(mesh)?;
         Ok(Solid {
             mesh,
-            bvh: tree.map_or_else(|| Cow::Owned(Bvh::new(mesh)), Cow::Borrowed),
-            across,
-            orientation: if mesh.volume() < 0.0 { -1.0 } else { 1.0 },
+            bvh: Cow::Owned(Bvh::new(mesh)),
+            across: Cow::Owned(across),
+            orientation: orientation(mesh),
         })
     }
 
     fn corners(&self, t: u32) -> [P; 3] {
         self.mesh.triangles[t as usize].map(|v| self.mesh.positions[v as usize])
+    }
+}
+
+/// 1 if a closed mesh's triangles face outward (positive volume), else -1.
+fn orientation(mesh: &TriMesh) -> f64 {
+    if mesh.volume() < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// What the check keeps of a part while pairs still read it: its tree and,
+/// for a part that is measured, the links across its edges (or why it is
+/// not closed). Built once, shared by every pair and check that reads the
+/// part, and dropped after the last ([`in_sweep`]).
+#[derive(Debug)]
+pub struct Prepared {
+    pub tree: Bvh,
+    links: Option<Result<(Vec<[u32; 3]>, f64), NotClosed>>,
+}
+
+impl Prepared {
+    /// The tree of `mesh`, and its links if `measured`.
+    pub fn new(mesh: &TriMesh, measured: bool) -> Prepared {
+        Prepared {
+            tree: Bvh::new(mesh),
+            links: measured.then(|| neighbours(mesh).map(|a| (a, orientation(mesh)))),
+        }
+    }
+
+    /// The solid of `mesh` (the mesh this was prepared from) on the shared
+    /// tree and links; `None` if it was prepared without links.
+    pub fn solid<'a>(&'a self, mesh: &'a TriMesh) -> Option<Result<Solid<'a>, NotClosed>> {
+        Some(match self.links.as_ref()? {
+            Ok((across, orientation)) => Ok(Solid {
+                mesh,
+                bvh: Cow::Borrowed(&self.tree),
+                across: Cow::Borrowed(across),
+                orientation: *orientation,
+            }),
+            Err(e) => Err(*e),
+        })
     }
 }
 
@@ -673,73 +706,157 @@ pub struct NetworkOverlaps {
 /// any id) whose overlap exceeds `tolerance` (see [`Overlap::exceeds`]).
 /// Pairs whose boxes do not meet cost a box test; the rest are measured in
 /// parallel, each on one thread, so the result is the same on any number.
+/// Each part's tree is held only while pairs still read it ([`in_sweep`]).
 pub fn overlapping_parts(parts: &[(usize, &TriMesh)], tolerance: f64) -> NetworkOverlaps {
-    overlapping_parts_with(parts, &vec![None; parts.len()], tolerance)
-}
-
-/// Which of `parts` [`overlapping_parts`] measures (those whose box meets
-/// the box of a part of another fault): the trees a caller may build once
-/// and share with [`overlapping_parts_with`].
-pub fn measured_parts(parts: &[(usize, &TriMesh)]) -> Vec<bool> {
-    let mut wanted = vec![false; parts.len()];
-    for (i, j) in candidate_pairs(parts, &part_boxes(parts)) {
-        wanted[i] = true;
-        wanted[j] = true;
-    }
-    wanted
-}
-
-/// [`overlapping_parts`] on the callers' trees: `trees[i]`, if given, is
-/// [`Bvh::new`] of part `i`'s mesh (the others get their own).
-pub fn overlapping_parts_with(
-    parts: &[(usize, &TriMesh)],
-    trees: &[Option<&Bvh>],
-    tolerance: f64,
-) -> NetworkOverlaps {
-    let pairs = candidate_pairs(parts, &part_boxes(parts));
-    let mut wanted = vec![false; parts.len()];
-    for &(i, j) in &pairs {
-        wanted[i] = true;
-        wanted[j] = true;
-    }
-    let solids: Vec<Option<Result<Solid, NotClosed>>> = parts
-        .par_iter()
-        .zip(&wanted)
-        .enumerate()
-        .map(|(i, ((_, m), &w))| w.then(|| Solid::of(m, trees.get(i).copied().flatten())))
-        .collect();
-    let not_closed = solids
-        .iter()
-        .enumerate()
-        .filter_map(|(i, s)| match s {
-            Some(Err(e)) => Some((i, *e)),
-            _ => None,
-        })
-        .collect();
-    let mut overlaps: Vec<PartOverlap> = pairs
-        .par_iter()
-        .filter_map(|&(i, j)| {
-            let (Some(Ok(a)), Some(Ok(b))) = (&solids[i], &solids[j]) else {
+    let boxes = part_boxes(parts);
+    let pairs = candidate_pairs(parts, &boxes);
+    let needs: Vec<[usize; 2]> = pairs.iter().map(|&(i, j)| [i, j]).collect();
+    let lo_x: Vec<f64> = boxes.iter().map(|b| b.map_or(0.0, |b| b.min[0])).collect();
+    let swept = in_sweep(
+        &needs,
+        &lo_x,
+        |i| Prepared::new(parts[i].1, true),
+        |k, held| {
+            let [i, j] = needs[k];
+            let solid = |p: usize| held[p].as_ref()?.solid(parts[p].1);
+            let (Some(Ok(a)), Some(Ok(b))) = (solid(i), solid(j)) else {
                 return None;
             };
-            let overlap = measure(a, b);
+            let overlap = measure(&a, &b);
             overlap.exceeds(tolerance).then_some(PartOverlap {
                 a: i,
                 b: j,
                 overlap,
             })
-        })
-        .collect();
+        },
+        |i, p| p.solid(parts[i].1).and_then(Result::err),
+    );
+    NetworkOverlaps {
+        overlaps: sorted(swept.results.into_iter().flatten().collect()),
+        not_closed: swept.noted,
+        candidate_pairs: pairs.len(),
+    }
+}
+
+/// `overlaps` largest volume first, ties by indices.
+pub fn sorted(mut overlaps: Vec<PartOverlap>) -> Vec<PartOverlap> {
     overlaps.sort_by(|x, y| {
         y.overlap
             .volume
             .total_cmp(&x.overlap.volume)
             .then((x.a, x.b).cmp(&(y.a, y.b)))
     });
-    NetworkOverlaps {
-        overlaps,
-        not_closed,
-        candidate_pairs: pairs.len(),
+    overlaps
+}
+
+/// Which of `parts` [`overlapping_parts`] measures (those whose box meets
+/// the box of a part of another fault).
+pub fn measured_parts(parts: &[(usize, &TriMesh)]) -> Vec<bool> {
+    let mut wanted = vec![false; parts.len()];
+    for (i, j) in part_pairs(parts) {
+        wanted[i] = true;
+        wanted[j] = true;
+    }
+    wanted
+}
+
+/// Pairs `(i, j)`, `i < j`, of parts of different faults whose boxes meet,
+/// sorted: the pairs [`overlapping_parts`] measures.
+pub fn part_pairs(parts: &[(usize, &TriMesh)]) -> Vec<(usize, usize)> {
+    candidate_pairs(parts, &part_boxes(parts))
+}
+
+/// Jobs run in batches of this many: enough to keep every thread busy, few
+/// enough that the parts a batch adds stay a small share of those held.
+const SWEEP_BATCH: usize = 64;
+
+/// What [`in_sweep`] returns.
+pub struct Swept<R, N> {
+    /// Each job's result, in the jobs' order.
+    pub results: Vec<R>,
+    /// What `note` said of each part as it was prepared, by part index.
+    pub noted: Vec<(usize, N)>,
+    /// The most parts prepared at once.
+    pub most_held: usize,
+}
+
+/// Runs every job (`needs[k]`: the parts job k reads) with the parts it
+/// reads prepared, each part prepared once and dropped after the last job
+/// that reads it: the whole network's trees are never held at once. Jobs
+/// run in sweep order (by the least `lo_x` of their parts, then index), in
+/// batches, each batch's preparing and jobs in parallel; every result is a
+/// function of its job alone, so it is the same on any number of threads.
+/// `note` records something of each part as it is prepared (a part that is
+/// not closed), returned sorted by part.
+pub fn in_sweep<T, R, N, Need>(
+    needs: &[Need],
+    lo_x: &[f64],
+    prepare: impl Fn(usize) -> T + Sync,
+    run: impl Fn(usize, &[Option<T>]) -> R + Sync,
+    note: impl Fn(usize, &T) -> Option<N>,
+) -> Swept<R, N>
+where
+    T: Send + Sync,
+    R: Send,
+    Need: AsRef<[usize]> + Sync,
+{
+    let n = lo_x.len();
+    let first = |k: usize| {
+        needs[k]
+            .as_ref()
+            .iter()
+            .map(|&p| lo_x[p])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut order: Vec<usize> = (0..needs.len()).collect();
+    let keys: Vec<f64> = order.iter().map(|&k| first(k)).collect();
+    order.sort_by(|&x, &y| keys[x].total_cmp(&keys[y]).then(x.cmp(&y)));
+    let batches: Vec<&[usize]> = order.chunks(SWEEP_BATCH).collect();
+    // The last batch reading each part.
+    let mut last = vec![usize::MAX; n];
+    for (b, jobs) in batches.iter().enumerate() {
+        for &k in *jobs {
+            for &p in needs[k].as_ref() {
+                last[p] = b;
+            }
+        }
+    }
+    let mut held: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    let (mut count, mut most_held) = (0usize, 0usize);
+    let mut noted = Vec::new();
+    let mut results: Vec<Option<R>> = (0..needs.len()).map(|_| None).collect();
+    for (b, jobs) in batches.iter().enumerate() {
+        let mut fresh: Vec<usize> = jobs
+            .iter()
+            .flat_map(|&k| needs[k].as_ref().iter().copied())
+            .filter(|&p| held[p].is_none())
+            .collect();
+        fresh.sort_unstable();
+        fresh.dedup();
+        let made: Vec<T> = fresh.par_iter().map(|&p| prepare(p)).collect();
+        for (&p, t) in fresh.iter().zip(made) {
+            noted.extend(note(p, &t).map(|x| (p, x)));
+            held[p] = Some(t);
+        }
+        count += fresh.len();
+        most_held = most_held.max(count);
+        let done: Vec<R> = jobs.par_iter().map(|&k| run(k, &held)).collect();
+        for (&k, r) in jobs.iter().zip(done) {
+            results[k] = Some(r);
+        }
+        for &k in *jobs {
+            for &p in needs[k].as_ref() {
+                if last[p] == b && held[p].take().is_some() {
+                    count -= 1;
+                }
+            }
+        }
+    }
+    noted.sort_by_key(|x| x.0);
+    Swept {
+        results: results.into_iter().flatten().collect(),
+        noted,
+        most_held,
     }
 }
 
