@@ -46,9 +46,10 @@ fn generated_with(faults: usize, resolution: (u32, u32), relations: bool) -> Mod
 /// 40 x 30 reached 448 MB on today's build before it was stopped, against
 /// 452 MB before); the others on the build that does. 1,000 generated
 /// faults at 160 x 80 without relations (`gen_network 1000 160x80 1
-/// --no-relations`) peak in the validity check's overlap measurement (a box
-/// tree for every part at once): 4.9 GB, the same before and after the glb
-/// was streamed to its file. Each point: the most the estimate may exceed
+/// --no-relations`) peaked in the validity check's overlap measurement (a
+/// box tree for every part at once): 4.9 GB, the same before and after the
+/// glb was streamed to its file; with those trees held per sweep batch, the
+/// consistency sweep's groups of 256 faults reach the same peak (4.85 GB). Each point: the most the estimate may exceed
 /// the peak by.
 #[test]
 fn the_estimate_bounds_the_measured_peaks() {
