@@ -528,7 +528,7 @@ fn the_residual_warning_for_a_mesh_follows_its_spacing() {
     // per mesh spacing still follows it most of the way, 131 m of residual,
     // under both limits: not caught.)
     write(dir.path(), "bad.ts", &plane_mesh(21, 21, centre, 400.0));
-    let source = "fault F { tsurf \"bad.ts\"; sigma 10; fit 12 x 12; }";
+    let source = "fault F { tsurf \"bad.ts\"; sigma 10; }";
     let (_, diags) = faultline::check_in(source, dir.path());
     let found = codes_of(&diags);
     assert!(found.contains(&codes::FIT_OUTLIERS), "{found:?}");

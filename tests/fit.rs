@@ -577,3 +577,141 @@ fn shuffled_points_with_outliers_give_the_same_bits() {
     );
     assert_eq!(samples[oa.at], shuffled[ob.at]);
 }
+
+/// `count` points of the plane on a jittered grid (a mesh-like spread, one
+/// sample per cell), each coordinate perturbed by N(0, sigma^2).
+fn gridded(nx: usize, ny: usize, sigma: f64, seed: u64) -> Vec<Sample> {
+    let mut rng = Rng(seed);
+    let mut out = Vec::new();
+    for i in 0..nx {
+        for j in 0..ny {
+            let s = (i as f64 + 0.5 + 0.3 * (rng.uniform() - 0.5)) / nx as f64;
+            let t = (j as f64 + 0.5 + 0.3 * (rng.uniform() - 0.5)) / ny as f64;
+            let p = plane(s, t);
+            out.push(Sample::at([
+                p[0] + sigma * rng.normal(),
+                p[1] + sigma * rng.normal(),
+                p[2] + sigma * rng.normal(),
+            ]));
+        }
+    }
+    out
+}
+
+const PLANE_NORMAL: [f64; 3] = [0.573_462_344_363_328_1, 0.0, 0.819_231_920_519_040_1];
+
+/// The distance from the true plane of the fitted surface near `truth`.
+fn off_truth(f: &Fitted, samples: &[Sample], truth: [f64; 3]) -> f64 {
+    let nearest = (0..samples.len())
+        .min_by(|&i, &j| dist(samples[i].point, truth).total_cmp(&dist(samples[j].point, truth)))
+        .unwrap();
+    let uv = closest(&f.surface, truth, f.params[nearest]);
+    let p = f.surface.point(uv[0], uv[1]);
+    let d = [p[0] - truth[0], p[1] - truth[1], p[2] - truth[2]];
+    (d[0] * PLANE_NORMAL[0] + d[2] * PLANE_NORMAL[2]).abs()
+}
+
+/// A lone spike on the default net (a control point per sample spacing),
+/// which a plain fit follows most of the way: judged by its residual with
+/// it left out (its leverage), it is told, ignored, and the surface under
+/// it lies within sigma of the truth.
+#[test]
+fn a_lone_spike_on_the_default_net_is_told_by_its_leverage() {
+    let sigma = 2.0;
+    let mut samples = gridded(30, 20, sigma, 5);
+    let truth = plane(0.5, 0.5);
+    let spike = samples.len() / 2 + 7;
+    samples.insert(
+        spike,
+        Sample::at(add(truth, scale(PLANE_NORMAL, 40.0 * sigma))),
+    );
+    let options = FitOptions {
+        sigma,
+        ..FitOptions::default()
+    };
+    let robust = fit(&samples, &options).expect("fits");
+    let plain = fit(
+        &samples,
+        &FitOptions {
+            robust: None,
+            ..options
+        },
+    )
+    .expect("fits");
+    let (pulled, kept) = (
+        off_truth(&plain, &samples, truth),
+        off_truth(&robust, &samples, truth),
+    );
+    println!("net {:?}: plain {pulled:.2}, robust {kept:.2}", robust.size);
+    assert!(
+        robust.size.0 * robust.size.1 >= samples.len(),
+        "the default net: {:?}",
+        robust.size
+    );
+    assert!(
+        pulled > 5.0 * sigma,
+        "the plain fit follows the spike: {pulled}"
+    );
+    assert!(kept < sigma, "the robust fit ignores it: {kept}");
+    let o = robust.outliers.expect("the spike is reported");
+    assert_eq!((o.count, o.at), (1, spike));
+}
+
+/// A single gross outlier among a few dozen picks is told (W0803 to be) and
+/// given no weight: one point of 41 or 51 is more than 2% of them, which
+/// the rule for "outliers are few" once refused. (On the default net, with
+/// more control points than picks, the FITPACK rule lets the surface pass
+/// through the spike and its leverage is 1: see docs/data-input.md.)
+#[test]
+fn a_single_outlier_among_a_few_dozen_picks_is_told() {
+    let sigma = 2.0;
+    for (n, seed) in [(40, 6), (50, 7)] {
+        for size in [(4, 4), (5, 5)] {
+            let mut samples = noisy(n, sigma, seed, &plane);
+            let truth = plane(0.5, 0.5);
+            let at = n / 2;
+            samples.insert(
+                at,
+                Sample::at(add(truth, scale(PLANE_NORMAL, 30.0 * sigma))),
+            );
+            let options = FitOptions {
+                sigma,
+                size: Some(size),
+                ..FitOptions::default()
+            };
+            let f = fit(&samples, &options).expect("fits");
+            let o = f
+                .outliers
+                .unwrap_or_else(|| panic!("{n} points, {size:?}: not told"));
+            assert_eq!((o.count, o.at), (1, at), "{n} points");
+            let kept = off_truth(&f, &samples, truth);
+            assert!(kept < sigma, "{n} points: {kept} off the truth under it");
+            // And no other clean set of that size and net calls a point an
+            // outlier.
+            let clean = noisy(n, sigma, seed + 100, &plane);
+            assert!(fit(&clean, &options).expect("fits").outliers.is_none());
+        }
+    }
+}
+
+/// Clean noisy picks of a plane, 10 to 50 of them, over 1,000 seeds: the
+/// left-out residuals stay within the cutoff, and no point is called an
+/// outlier.
+#[test]
+fn clean_noisy_picks_give_no_outliers() {
+    let sigma = 2.0;
+    let mut told = Vec::new();
+    for seed in 0..1000u64 {
+        let n = 10 + (seed % 41) as usize;
+        let samples = noisy(n, sigma, 1000 + seed, &plane);
+        let options = FitOptions {
+            sigma,
+            ..FitOptions::default()
+        };
+        let f = fit(&samples, &options).expect("fits");
+        if f.outliers.is_some() {
+            told.push((seed, n));
+        }
+    }
+    assert!(told.is_empty(), "false outliers: {told:?}");
+}

@@ -276,7 +276,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
             )
             .primary(locate(p.data, &origin, o.at), where_is(&origin, o.at))
             .with_note(format!(
-                "a point beyond {:.3} (twice the largest residual a clean fit of these points shows) is no observation of this surface: the robust fit gives it no weight",
+                "a point beyond {:.3} of the surface fitted without it (twice the largest residual a clean fit of these points shows) is no observation of this surface: the robust fit gives it no weight",
                 o.cutoff
             ))
             .with_help("check the pick, or remove it from the data"),

@@ -450,12 +450,14 @@ fn robust_attempt(
         return Ok(current);
     };
     let folded = current.folds;
+    let mut omega = data.omega.to_vec();
     for _ in 0..robust::ROUNDS {
         let surface = relative_surface(size, degree, &current.net)?;
         let r = distances(&surface, data.rel, &current.params);
-        let (w, cutoffs) = robust::weights(rule, &r, data.sigma, spacing);
+        let h = leverages(data.rel, &omega, &current, size, degree)?;
+        let (w, cutoffs) = robust::weights(rule, &r, &h, data.sigma, spacing);
         let beyond = w.iter().filter(|&&x| x == 0.0).count();
-        if beyond as f64 > robust::MOST_OUTLIERS * w.len() as f64 {
+        if beyond > robust::most_outliers(w.len()) {
             break;
         }
         match &current.robust {
@@ -467,7 +469,7 @@ fn robust_attempt(
         if count < 3.0 {
             break;
         }
-        let omega: Vec<f64> = data.omega.iter().zip(&w).map(|(o, w)| o * w).collect();
+        omega = data.omega.iter().zip(&w).map(|(o, w)| o * w).collect();
         let reweighted = Data {
             omega: &omega,
             count,
@@ -485,6 +487,26 @@ fn robust_attempt(
         current = next;
     }
     Ok(current)
+}
+
+/// Each point's leverage in the fit `at` (weights `omega`): its system
+/// rebuilt at the final parameters and smoothing (see
+/// [`System::leverages`]).
+fn leverages(
+    rel: &[[f64; 3]],
+    omega: &[f64],
+    at: &Attempt,
+    size: (usize, usize),
+    degree: (usize, usize),
+) -> Result<Vec<f64>, FitError> {
+    let knots = [
+        clamped_uniform_knots(size.0, degree.0),
+        clamped_uniform_knots(size.1, degree.1),
+    ];
+    let basis = rows(&at.params, degree, [&knots[0], &knots[1]]);
+    let sys = System::new(size, degree, [&knots[0], &knots[1]], &basis, rel, omega);
+    sys.leverages(at.smoothing * sys.penalty_scale(), degree, &basis, omega)
+        .ok_or(FitError::Singular)
 }
 
 /// Each point's distance from `surface` at its parameter.

@@ -6,6 +6,10 @@
 //! all (an outlier, reported). The picks' own weights are kept: the robust
 //! weight multiplies them.
 //!
+//! Residuals are judged left out: each scaled by its leverage (the hat
+//! matrix's diagonal, [`left_out`]), since a net with a control point per
+//! sample follows a lone spike most of the way to it.
+//!
 //! The cutoff is twice the largest residual a clean fit may show (the limit
 //! W0801 reports beyond), scaled up where the residuals are wider than the
 //! given sigma (their robust scale, from the median absolute residual). A
@@ -38,6 +42,27 @@ pub const ROUNDS: usize = 8;
 /// Most outliers, as a share of the points: more, and the misfit is the
 /// surface's, not a few bad points' (see `robust_attempt`).
 pub const MOST_OUTLIERS: f64 = 0.02;
+
+/// How many of `n` points may be outliers: [`MOST_OUTLIERS`] of them, and
+/// at least one, so that a lone mistyped pick among a few dozen is told too.
+pub fn most_outliers(n: usize) -> usize {
+    ((MOST_OUTLIERS * n as f64).floor() as usize).max(1)
+}
+
+/// Least `1 - h` a leverage `h` counts for (a leverage of 0.9999): the
+/// surface through a point it alone decides is no evidence either way.
+const LEAST_FREEDOM: f64 = 1e-4;
+
+/// The residual `r` of a point of leverage `h` as it would be with the
+/// point left out of the fit, `r / (1 - h)` (exact for penalised least
+/// squares), and the factor its spread grows by, `1 / sqrt(1 - h)`. Where
+/// the net has a control point per sample, a spike pulls the surface most
+/// of the way to itself and its own residual stays small, but its leverage
+/// is near 1: left out, it is as far off as it was given.
+pub fn left_out(r: f64, h: f64) -> (f64, f64) {
+    let free = (1.0 - h).max(LEAST_FREEDOM);
+    (r / free, 1.0 / free.sqrt())
+}
 
 /// Weights that moved by less than this since the last round have settled.
 const SETTLED: f64 = 1e-3;
@@ -108,16 +133,31 @@ pub fn tukey(r: f64, c: f64) -> f64 {
 }
 
 /// The robust weights of residuals `r` (model units) of points of
-/// uncertainty `sigma`, and their cutoffs; `None` when no point lies beyond
-/// its cutoff (nothing to ignore: keep the least-squares fit).
-pub fn weights(rule: &Robust, r: &[f64], sigma: &[f64], spacing: f64) -> (Vec<f64>, Vec<f64>) {
-    let s = scale(r, sigma);
+/// leverage `h` and uncertainty `sigma`, and their cutoffs. Each point is
+/// judged left out ([`left_out`]): its left-out residual against the
+/// cutoff, whose sigma part widens with the left-out residual's spread; the
+/// robust scale is that of the residuals so standardised.
+pub fn weights(
+    rule: &Robust,
+    r: &[f64],
+    h: &[f64],
+    sigma: &[f64],
+    spacing: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let out: Vec<(f64, f64)> = r.iter().zip(h).map(|(&r, &h)| left_out(r, h)).collect();
+    let standard: Vec<f64> = out.iter().map(|(d, spread)| d / spread).collect();
+    let s = scale(&standard, sigma);
     let n = r.len();
     let cutoffs: Vec<f64> = sigma
         .iter()
-        .map(|&sg| CUTOFF_OVER_LIMIT * limit(rule, n, s * sg, spacing))
+        .zip(&out)
+        .map(|(&sg, &(_, spread))| CUTOFF_OVER_LIMIT * limit(rule, n, s * sg * spread, spacing))
         .collect();
-    let w = r.iter().zip(&cutoffs).map(|(&r, &c)| tukey(r, c)).collect();
+    let w = out
+        .iter()
+        .zip(&cutoffs)
+        .map(|(&(d, _), &c)| tukey(d, c))
+        .collect();
     (w, cutoffs)
 }
 

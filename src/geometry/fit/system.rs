@@ -134,6 +134,36 @@ impl Band {
     }
 }
 
+impl Band {
+    /// The entries of the inverse within the band, from this Cholesky
+    /// factor (Takahashi's recurrence: `Z = L^-T L^-1`, row by row from the
+    /// last, each entry from the factor's column and entries of `Z` already
+    /// found, all within the band). It costs about what the factorisation
+    /// does, where the whole inverse would cost `N^2 b`.
+    fn band_inverse(&self) -> Band {
+        let (n, b) = (self.n, self.b);
+        let mut z = Band::new(n, b);
+        let zget = |z: &Band, r: usize, c: usize| z.get(r.max(c), r.min(c));
+        for i in (0..n).rev() {
+            let hi = (i + b).min(n - 1);
+            let lii = self.get(i, i);
+            for j in (i..=hi).rev() {
+                let mut s = 0.0;
+                for k in i + 1..=hi {
+                    s += self.get(k, i) * zget(&z, k, j);
+                }
+                let v = if j == i {
+                    (1.0 / lii - s) / lii
+                } else {
+                    -s / lii
+                };
+                z.band[j * (b + 1) + (j - i)] = v;
+            }
+        }
+        z
+    }
+}
+
 /// How control point `(i, j)` of a `nu x nv` net is numbered among the
 /// unknowns: along the shorter side first, so the band is `p * min + q`
 /// wide, not `p * nv + q` (the cost of a factorisation grows with the square
@@ -277,6 +307,50 @@ impl System {
     }
 }
 
+impl System {
+    /// Each data point's leverage at penalty weight `lambda`: the diagonal
+    /// of the hat matrix, `omega_k b_k^T (B^T W B + lambda P)^-1 b_k`, how
+    /// much of its own residual the fit takes up (0: none, towards 1: the
+    /// surface passes through it). A point the net is flexible enough to
+    /// follow shows a small residual whatever its error; its residual over
+    /// `sqrt(1 - h)` is what it would show left out. `None` where the system
+    /// is singular.
+    pub fn leverages(
+        &self,
+        lambda: f64,
+        deg: (usize, usize),
+        rows: &[Row],
+        omega: &[f64],
+    ) -> Option<Vec<f64>> {
+        let factor = self.normal.plus(lambda, &self.penalty).cholesky()?;
+        let z = factor.band_inverse();
+        let mut idx = Vec::with_capacity(64);
+        let out = rows
+            .iter()
+            .zip(omega)
+            .map(|(row, &w)| {
+                idx.clear();
+                for a in 0..=deg.0 {
+                    for c in 0..=deg.1 {
+                        idx.push((
+                            self.numbering.id(row.r0 + a, row.c0 + c),
+                            row.bu[a] * row.bv[c],
+                        ));
+                    }
+                }
+                let mut h = 0.0;
+                for &(k, bk) in &idx {
+                    for &(m, bm) in &idx {
+                        h += bk * bm * z.get(k.max(m), k.min(m));
+                    }
+                }
+                (w * h).clamp(0.0, 1.0)
+            })
+            .collect();
+        Some(out)
+    }
+}
+
 /// Weighted sum of squared residuals `sum omega_k |S(u_k, v_k) - P_k|^2` of a
 /// relative control net.
 pub(super) fn weighted_residual(
@@ -393,6 +467,34 @@ mod tests {
         l.solve(&mut x);
         for (k, v) in x.iter().enumerate() {
             assert!((v - (k + 1) as f64).abs() < 1e-12, "{x:?}");
+        }
+    }
+
+    #[test]
+    fn band_inverse_matches_the_dense_inverse_inside_the_band() {
+        // A pentadiagonal SPD matrix: its inverse is dense, and the band
+        // entries of it must equal the dense inverse's.
+        let n = 7;
+        let mut a = Band::new(n, 2);
+        let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for k in 0..n {
+            let entries = [(k, 6.0 + k as f64), (k + 1, -1.5), (k + 2, 0.5)];
+            for (r, v) in entries {
+                if r < n {
+                    a.add(r, k, v);
+                    dense[(r, k)] += v;
+                    if r != k {
+                        dense[(k, r)] += v;
+                    }
+                }
+            }
+        }
+        let z = a.cholesky().expect("positive definite").band_inverse();
+        let inv = dense.try_inverse().expect("invertible");
+        for r in 0..n {
+            for c in r.saturating_sub(2)..=r {
+                assert!((z.get(r, c) - inv[(r, c)]).abs() < 1e-14, "({r}, {c})");
+            }
         }
     }
 
