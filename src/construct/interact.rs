@@ -43,7 +43,7 @@ use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
-use crate::geometry::vec3::{add, neg};
+use crate::geometry::vec3::{add, sub};
 use crate::model::CutMode;
 use crate::model::{FaultId, Model, PerFault, RelationId};
 
@@ -426,60 +426,165 @@ struct Against<'a, 'k> {
     shift: [f64; 3],
 }
 
+/// The frame Y is cut in when it abuts X: X's own, reached from the model's
+/// through the fields that moved X point by point (`Walked`), or by one
+/// shift, X's displacement at the middle of the junction (`Rigid`, exact for
+/// a rigid move).
+#[derive(Clone, Copy)]
+enum Frame<'p, 'k, 'a> {
+    Walked(&'p kinematics::Placement<'k, 'a>),
+    Rigid([f64; 3]),
+}
+
+impl Frame<'_, '_, '_> {
+    /// The farthest any point is carried between the two frames.
+    fn carries(&self) -> f64 {
+        match self {
+            Frame::Walked(placed) => placed.largest_move(),
+            Frame::Rigid(shift) => crate::geometry::vec3::norm(*shift),
+        }
+    }
+
+    /// `points` (where Y is) in X's frame.
+    fn back(&self, points: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        match self {
+            Frame::Walked(placed) => placed.back(points),
+            Frame::Rigid(shift) => points.iter().map(|&p| sub(p, *shift)).collect(),
+        }
+    }
+
+    /// `mesh` (in X's frame) moved as X was, normals with it.
+    fn forward(&self, mesh: &mut TriMesh) {
+        match self {
+            Frame::Walked(placed) => placed.forward(mesh),
+            Frame::Rigid(shift) => *mesh = cut::translate(mesh, *shift),
+        }
+    }
+
+    /// `points` (in X's frame) moved as X was.
+    fn forward_points(&self, points: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        match self {
+            Frame::Walked(placed) => placed.forward_points(points),
+            Frame::Rigid(shift) => points.iter().map(|&p| add(p, *shift)).collect(),
+        }
+    }
+}
+
 /// Positions by their bits: the points of Y in X's frame, and where each
 /// was (what a cut keeps of them goes back there exactly).
 type Walked = crate::geometry::FastMap<[u64; 3], [f64; 3]>;
 
-impl Against<'_, '_> {
-    /// `points` in X's frame, each remembered with where it was.
-    fn back(&self, points: &[[f64; 3]], walked: &mut Walked) -> Vec<[f64; 3]> {
-        let back = self.placed.back(points);
-        for (b, &p) in back.iter().zip(points) {
-            walked.insert(b.map(f64::to_bits), p);
-        }
-        back
-    }
+/// Where a point lies for a cut at X's zone made in X's frame: clear of the
+/// zone on its hanging wall (+1) or footwall (-1) however the frame carries
+/// it, or near enough that the cut may reach it (0).
+///
+/// A point carried by at most `carried` changes its signed distance from X
+/// by at most about twice that (X's tangent continuation past its edges
+/// included, as [`crate::geometry::field`] and the cut's own classification
+/// assume), and the quick distance is within its error bound and a sample
+/// spacing of the exact one: a point farther from the zone than those and
+/// the snap is not cut, moved or snapped by the cut, and is kept whole on
+/// the side it is on in either frame.
+fn clearance(zone: &Zone, points: &[[f64; 3]], carried: f64) -> Vec<i8> {
+    let proj = zone.proj;
+    let spare = zone.half + zone.snap + 2.0 * carried + proj.margin();
+    let mut hint = (0, 0);
+    points
+        .iter()
+        .map(|&p| {
+            let quick = proj.side_hint(p, &mut hint);
+            let clear = quick.abs() - proj.hint_error(quick) - spare;
+            if clear > 0.0 {
+                quick.signum() as i8
+            } else {
+                0
+            }
+        })
+        .collect()
+}
 
-    /// `mesh` from X's frame back where Y is: the points of Y as they were,
-    /// the new ones (on X's face) moved as X was.
-    fn placed(&self, mut mesh: TriMesh, walked: &Walked) -> TriMesh {
-        let new: Vec<usize> = (0..mesh.positions.len())
-            .filter(|&i| !walked.contains_key(&mesh.positions[i].map(f64::to_bits)))
-            .collect();
-        let mut moved = TriMesh {
-            positions: new.iter().map(|&i| mesh.positions[i]).collect(),
-            normals: new.iter().map(|&i| mesh.normals[i]).collect(),
-            triangles: Vec::new(),
-        };
-        self.placed.forward(&mut moved);
-        for p in mesh.positions.iter_mut() {
-            if let Some(&q) = walked.get(&p.map(f64::to_bits)) {
-                *p = q;
+/// The points to take to X's frame: every one near X's zone, and every
+/// corner of a cell (a triangle, or a grid's quad) whose corners are not
+/// all clear on one side (an edge of it may cross the zone, and the cut
+/// places its crossing from both ends).
+fn to_walk<'c>(clear: &[i8], cells: impl Iterator<Item = &'c [u32]>) -> Vec<bool> {
+    let mut walk: Vec<bool> = clear.iter().map(|&c| c == 0).collect();
+    for cell in cells {
+        let first = clear[cell[0] as usize];
+        if first == 0 || cell.iter().any(|&i| clear[i as usize] != first) {
+            for &i in cell {
+                walk[i as usize] = true;
             }
         }
-        for (k, &i) in new.iter().enumerate() {
-            mesh.positions[i] = moved.positions[k];
-            mesh.normals[i] = moved.normals[k];
-        }
-        mesh
     }
+    walk
+}
 
-    /// Joint points from X's frame, as [`Against::placed`] moves vertices.
-    fn placed_joints(&self, joints: Vec<Joint>, walked: &Walked) -> Vec<Joint> {
-        joints
-            .into_iter()
-            .map(|j| {
-                let forward = self.placed.forward_points(&j.points);
-                let points = j
-                    .points
-                    .iter()
-                    .zip(forward)
-                    .map(|(b, f)| walked.get(&b.map(f64::to_bits)).copied().unwrap_or(f))
-                    .collect();
-                Joint { points, ..j }
-            })
-            .collect()
+/// `points` in X's frame where `walk` says so (the others stay: no cut
+/// reaches them), each remembered with where it was.
+fn walked_back(
+    frame: Frame,
+    points: &[[f64; 3]],
+    walk: &[bool],
+    walked: &mut Walked,
+) -> Vec<[f64; 3]> {
+    let picked: Vec<[f64; 3]> = points
+        .iter()
+        .zip(walk)
+        .filter(|(_, &w)| w)
+        .map(|(&p, _)| p)
+        .collect();
+    let mut back = frame.back(&picked).into_iter();
+    let out: Vec<[f64; 3]> = points
+        .iter()
+        .zip(walk)
+        .map(|(&p, &w)| if w { back.next().unwrap_or(p) } else { p })
+        .collect();
+    for (b, &p) in out.iter().zip(points) {
+        walked.insert(b.map(f64::to_bits), p);
     }
+    out
+}
+
+/// `mesh` from X's frame back where Y is: the points of Y as they were,
+/// the new ones (on X's face) moved as X was.
+fn placed(frame: Frame, mut mesh: TriMesh, walked: &Walked) -> TriMesh {
+    let new: Vec<usize> = (0..mesh.positions.len())
+        .filter(|&i| !walked.contains_key(&mesh.positions[i].map(f64::to_bits)))
+        .collect();
+    let mut moved = TriMesh {
+        positions: new.iter().map(|&i| mesh.positions[i]).collect(),
+        normals: new.iter().map(|&i| mesh.normals[i]).collect(),
+        triangles: Vec::new(),
+    };
+    frame.forward(&mut moved);
+    for p in mesh.positions.iter_mut() {
+        if let Some(&q) = walked.get(&p.map(f64::to_bits)) {
+            *p = q;
+        }
+    }
+    for (k, &i) in new.iter().enumerate() {
+        mesh.positions[i] = moved.positions[k];
+        mesh.normals[i] = moved.normals[k];
+    }
+    mesh
+}
+
+/// Joint points from X's frame, as [`placed`] moves vertices.
+fn placed_joints(frame: Frame, joints: Vec<Joint>, walked: &Walked) -> Vec<Joint> {
+    joints
+        .into_iter()
+        .map(|j| {
+            let forward = frame.forward_points(&j.points);
+            let points = j
+                .points
+                .iter()
+                .zip(forward)
+                .map(|(b, f)| walked.get(&b.map(f64::to_bits)).copied().unwrap_or(f))
+                .collect();
+            Joint { points, ..j }
+        })
+        .collect()
 }
 
 /// Y trimmed at X's zone as X is placed: each portion's two sides, the side
@@ -494,99 +599,116 @@ impl Against<'_, '_> {
 /// displacement at the middle of the junction, and the seal measure reports
 /// the junction if it opens (W0706).
 fn abut(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
-    abut_walked(own, x, closed).or_else(|e| {
-        if x.placed.unmoved() {
-            Err(e)
-        } else {
-            abut_rigid(own, x, closed)
-        }
-    })
+    if x.placed.unmoved() {
+        return abut_in_place(own, x, closed);
+    }
+    abut_in(own, x, Frame::Walked(&x.placed), closed)
+        .or_else(|_| abut_in(own, x, Frame::Rigid(x.shift), closed))
 }
 
-/// [`abut`] with Y walked back through X's fields point by point.
-fn abut_walked(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
-    let moved = !x.placed.unmoved();
+/// One portion's two sides at X's zone, its junctions kept on each and the
+/// new border added (`sides`: where the portion's mesh and junction points
+/// were cut, in the frame they were cut in).
+fn trimmed(
+    p: &Portion,
+    x: &Against,
+    (mesh, joints): (&TriMesh, &[Joint]),
+    closed: bool,
+) -> Result<[(TriMesh, Vec<Joint>); 2], cut::CutError> {
+    let (hw, fw) = cut::sides(mesh, mesh, &x.zone, closed)?;
+    Ok([(Side::Hanging, hw), (Side::Foot, fw)].map(|(side, piece)| {
+        if piece.mesh.triangles.is_empty() {
+            return (piece.mesh, Vec::new());
+        }
+        let mut kept = seal::kept(joints, &x.zone, side);
+        kept.extend(Joint::of_border(
+            x.relation,
+            x.fault,
+            p.sides.len(),
+            &piece.border,
+        ));
+        (piece.mesh, kept)
+    }))
+}
+
+/// The side of the trimmed pieces Y keeps: the one with the larger area.
+fn larger_side(sides: [Vec<Portion>; 2]) -> Vec<Portion> {
+    let area = |s: &[Portion]| s.iter().map(|p| p.mesh.area()).sum::<f64>();
+    let [hw, fw] = sides;
+    if area(&hw) >= area(&fw) {
+        hw
+    } else {
+        fw
+    }
+}
+
+/// [`abut`] against an X that has not moved: cut where Y is.
+fn abut_in_place(
+    own: &[Portion],
+    x: &Against,
+    closed: bool,
+) -> Result<Vec<Portion>, cut::CutError> {
     let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
-    let mut area = [0.0; 2];
+    for p in own {
+        let pieces = trimmed(p, x, (&p.mesh, &p.joints), closed)?;
+        for (k, (mesh, joints)) in pieces.into_iter().enumerate() {
+            if !mesh.triangles.is_empty() {
+                sides[k].push(Portion {
+                    sides: p.sides.clone(),
+                    mesh,
+                    joints,
+                });
+            }
+        }
+    }
+    Ok(larger_side(sides))
+}
+
+/// [`abut`] in X's frame: for each portion, the points the cut can reach
+/// ([`clearance`]) taken back to X's frame (the others stay as they are),
+/// cut, and the new points moved forward as X was; the points of Y the cut
+/// keeps go back where they were, bit for bit.
+fn abut_in(
+    own: &[Portion],
+    x: &Against,
+    frame: Frame,
+    closed: bool,
+) -> Result<Vec<Portion>, cut::CutError> {
+    let carried = frame.carries();
+    let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
     for p in own {
         let mut walked = Walked::default();
-        let back;
-        let (mesh, joints) = if moved {
-            let mut mesh = p.mesh.clone();
-            mesh.positions = x.back(&p.mesh.positions, &mut walked);
-            let joints: Vec<Joint> = p
-                .joints
-                .iter()
-                .map(|j| Joint {
-                    points: x.back(&j.points, &mut walked),
-                    ..j.clone()
-                })
-                .collect();
-            back = (mesh, joints);
-            (&back.0, &back.1[..])
-        } else {
-            (&p.mesh, &p.joints[..])
+        let clear = clearance(&x.zone, &p.mesh.positions, carried);
+        let walk = to_walk(&clear, p.mesh.triangles.iter().map(|t| &t[..]));
+        let mesh = TriMesh {
+            positions: walked_back(frame, &p.mesh.positions, &walk, &mut walked),
+            normals: p.mesh.normals.clone(),
+            triangles: p.mesh.triangles.clone(),
         };
-        let (hw, fw) = cut::sides(mesh, mesh, &x.zone, closed)?;
-        for (k, (side, piece)) in [(Side::Hanging, hw), (Side::Foot, fw)]
-            .into_iter()
-            .enumerate()
-        {
-            if piece.mesh.triangles.is_empty() {
-                continue;
+        let joints: Vec<Joint> = p
+            .joints
+            .iter()
+            .map(|j| {
+                let clear = clearance(&x.zone, &j.points, carried);
+                let walk: Vec<bool> = clear.iter().map(|&c| c == 0).collect();
+                Joint {
+                    points: walked_back(frame, &j.points, &walk, &mut walked),
+                    ..j.clone()
+                }
+            })
+            .collect();
+        let pieces = trimmed(p, x, (&mesh, &joints), closed)?;
+        for (k, (mesh, joints)) in pieces.into_iter().enumerate() {
+            if !mesh.triangles.is_empty() {
+                sides[k].push(Portion {
+                    sides: p.sides.clone(),
+                    mesh: placed(frame, mesh, &walked),
+                    joints: placed_joints(frame, joints, &walked),
+                });
             }
-            let mut kept = seal::kept(joints, &x.zone, side);
-            let since = p.sides.len();
-            kept.extend(Joint::of_border(x.relation, x.fault, since, &piece.border));
-            let (mesh, joints) = if moved {
-                (
-                    x.placed(piece.mesh, &walked),
-                    x.placed_joints(kept, &walked),
-                )
-            } else {
-                (piece.mesh, kept)
-            };
-            area[k] += mesh.area();
-            sides[k].push(Portion {
-                sides: p.sides.clone(),
-                mesh,
-                joints,
-            });
         }
     }
-    let [hw, fw] = sides;
-    Ok(if area[0] >= area[1] { hw } else { fw })
-}
-
-/// [`abut`] with Y moved back by one shift, X's displacement at the middle
-/// of the junction, cut, and moved forward again (exact for a rigid move).
-fn abut_rigid(own: &[Portion], x: &Against, closed: bool) -> Result<Vec<Portion>, cut::CutError> {
-    let mut sides: [Vec<Portion>; 2] = [Vec::new(), Vec::new()];
-    let mut area = [0.0; 2];
-    for p in own {
-        let mesh = cut::translate(&p.mesh, neg(x.shift));
-        let joints = seal::translated(&p.joints, neg(x.shift));
-        let (hw, fw) = cut::sides(&mesh, &mesh, &x.zone, closed)?;
-        for (k, (side, piece)) in [(Side::Hanging, hw), (Side::Foot, fw)]
-            .into_iter()
-            .enumerate()
-        {
-            if piece.mesh.triangles.is_empty() {
-                continue;
-            }
-            area[k] += piece.mesh.area();
-            let mut kept = seal::kept(&joints, &x.zone, side);
-            let since = p.sides.len();
-            kept.extend(Joint::of_border(x.relation, x.fault, since, &piece.border));
-            sides[k].push(Portion {
-                sides: p.sides.clone(),
-                mesh: cut::translate(&piece.mesh, x.shift),
-                joints: seal::translated(&kept, x.shift),
-            });
-        }
-    }
-    let [hw, fw] = sides;
-    Ok(if area[0] >= area[1] { hw } else { fw })
+    Ok(larger_side(sides))
 }
 
 /// Where Y's mid-surface (sampled as `g`) meets X's proper, inside the

@@ -468,6 +468,13 @@ impl Placement<'_, '_> {
         self.earlier.is_empty()
     }
 
+    /// The farthest the fields carry any point: the sum of their slips (a
+    /// field moves a point by its slip times a share in [0, 1], and each
+    /// step of the walk back stays within that of the point walked).
+    pub fn largest_move(&self) -> f64 {
+        self.earlier.iter().map(|(f, _)| norm(f.slip)).sum()
+    }
+
     /// `points` in X's frame: for each field, youngest first, the point b
     /// that the field moves onto the point (`b + slip w(b) = q`).
     pub fn back(&self, points: &[[f64; 3]]) -> Vec<[f64; 3]> {
