@@ -151,7 +151,7 @@ fn moved_within(
                     motion
                 };
                 let before = p.mesh.clone();
-                field.displace(&mut p.mesh, motion);
+                kinematics::displace(field, &mut p.mesh, motion);
                 if folded(&before, &p.mesh) {
                     // A field too steep for this part (a large slip over a
                     // short taper, or a drag across a thin part) would turn
@@ -528,17 +528,27 @@ fn walked_back(
     walk: &[bool],
     walked: &mut Walked,
 ) -> Vec<[f64; 3]> {
-    let picked: Vec<[f64; 3]> = points
+    // Each position once: its copies (a body's rim vertices, a cut's
+    // border) go to the same bits ([`kinematics::rejoin`]).
+    let mut first: crate::geometry::FastMap<[u64; 3], usize> = Default::default();
+    let mut picked: Vec<[f64; 3]> = Vec::new();
+    let slot: Vec<Option<usize>> = points
         .iter()
         .zip(walk)
-        .filter(|(_, &w)| w)
-        .map(|(&p, _)| p)
+        .map(|(&p, &w)| {
+            w.then(|| {
+                *first.entry(kinematics::key(p)).or_insert_with(|| {
+                    picked.push(p);
+                    picked.len() - 1
+                })
+            })
+        })
         .collect();
-    let mut back = frame.back(&picked).into_iter();
+    let back = frame.back(&picked);
     let out: Vec<[f64; 3]> = points
         .iter()
-        .zip(walk)
-        .map(|(&p, &w)| if w { back.next().unwrap_or(p) } else { p })
+        .zip(slot)
+        .map(|(&p, s)| s.map_or(p, |k| back[k]))
         .collect();
     for (b, &p) in out.iter().zip(points) {
         walked.insert(b.map(f64::to_bits), p);
@@ -616,19 +626,21 @@ fn trimmed(
     closed: bool,
 ) -> Result<[(TriMesh, Vec<Joint>); 2], cut::CutError> {
     let (hw, fw) = cut::sides(mesh, mesh, &x.zone, closed)?;
-    Ok([(Side::Hanging, hw), (Side::Foot, fw)].map(|(side, piece)| {
-        if piece.mesh.triangles.is_empty() {
-            return (piece.mesh, Vec::new());
-        }
-        let mut kept = seal::kept(joints, &x.zone, side);
-        kept.extend(Joint::of_border(
-            x.relation,
-            x.fault,
-            p.sides.len(),
-            &piece.border,
-        ));
-        (piece.mesh, kept)
-    }))
+    Ok(
+        [(Side::Hanging, hw), (Side::Foot, fw)].map(|(side, piece)| {
+            if piece.mesh.triangles.is_empty() {
+                return (piece.mesh, Vec::new());
+            }
+            let mut kept = seal::kept(joints, &x.zone, side);
+            kept.extend(Joint::of_border(
+                x.relation,
+                x.fault,
+                p.sides.len(),
+                &piece.border,
+            ));
+            (piece.mesh, kept)
+        }),
+    )
 }
 
 /// The side of the trimmed pieces Y keeps: the one with the larger area.
@@ -800,7 +812,7 @@ fn cut_fault(
                         // The whole part moved as Y's hanging wall, then
                         // that side cut from it: its cut face lies on Y.
                         let mut moved = p.mesh.clone();
-                        field.displace(&mut moved, Motion::Block);
+                        kinematics::displace(field, &mut moved, Motion::Block);
                         let joints = seal::moved(&p.joints, field, Motion::Block);
                         (
                             joints,
@@ -810,7 +822,7 @@ fn cut_fault(
                     }
                     CutMode::Small => {
                         let mut m = p.mesh.clone();
-                        field.displace(&mut m, Motion::Drag);
+                        kinematics::displace(field, &mut m, Motion::Drag);
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }

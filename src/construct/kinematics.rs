@@ -503,7 +503,7 @@ impl Placement<'_, '_> {
     /// normals carried through each.
     pub fn forward(&self, mesh: &mut TriMesh) {
         for (f, motion) in &self.earlier {
-            f.displace(mesh, *motion);
+            displace(f, mesh, *motion);
         }
     }
 
@@ -515,4 +515,37 @@ impl Placement<'_, '_> {
         }
         p
     }
+}
+
+/// A position as a map key: its bits, with -0.0 as 0.0 (as
+/// [`TriMesh::topology_welded`] joins copies).
+pub(super) fn key(p: [f64; 3]) -> [u64; 3] {
+    p.map(|x| (x + 0.0).to_bits())
+}
+
+/// Copies of one position put back together after a move, each where the
+/// first went. A body duplicates its rim vertices and a cut its border
+/// points (each copy with its own normal), and a field's move of a point
+/// can depend on the points moved before it (its walks over V's samples
+/// start where the last one ended): copies moved apart by a bit open the
+/// part along its rims, and the next cut of it cannot close (E0711 on
+/// generated networks of a few hundred faults).
+pub(super) fn rejoin(before: &[[f64; 3]], after: &mut [[f64; 3]]) {
+    let mut first: crate::geometry::FastMap<[u64; 3], usize> = Default::default();
+    for (i, &p) in before.iter().enumerate() {
+        match first.entry(key(p)) {
+            std::collections::hash_map::Entry::Occupied(e) => after[i] = after[*e.get()],
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(i);
+            }
+        }
+    }
+}
+
+/// `mesh` moved by `field` (normals carried through), its copies of one
+/// position kept together ([`rejoin`]).
+pub(super) fn displace(field: &Field, mesh: &mut TriMesh, motion: Motion) {
+    let before = mesh.positions.clone();
+    field.displace(mesh, motion);
+    rejoin(&before, &mut mesh.positions);
 }
