@@ -140,8 +140,12 @@ fn orientation(mesh: &TriMesh) -> f64 {
 #[derive(Debug)]
 pub struct Prepared {
     pub tree: Bvh,
-    links: Option<Result<(Vec<[u32; 3]>, f64), NotClosed>>,
+    links: Option<Result<Links, NotClosed>>,
 }
+
+/// A closed part's links: for each triangle the triangle across each of its
+/// edges, and the part's orientation (the sign of its volume).
+type Links = (Vec<[u32; 3]>, f64);
 
 impl Prepared {
     /// The tree of `mesh`, and its links if `measured`.
