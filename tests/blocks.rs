@@ -2,16 +2,10 @@
 //! against closed forms on planar faults.
 
 mod common;
+use common::built;
 
-use faultline::construct::{construct, Built, ConstructOptions};
+use faultline::construct::{construct, ConstructOptions};
 use faultline::model::Side;
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
 
 /// A 100 m cube divided by a vertical fault at x = 40 (thickness 2, its
 /// hanging wall east) and a vertical fault along y = 20 + 0.4 x (bare),

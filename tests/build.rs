@@ -2,18 +2,12 @@
 //! deterministic and a failed build writes nothing.
 
 mod common;
+use common::built;
 use common::faultline;
 
 use faultline::construct::{construct, network::Network, Built, ConstructOptions};
 
 use common::generate;
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
 
 /// The stems of every `.fault` file in `examples/`.
 fn example_names() -> Vec<String> {

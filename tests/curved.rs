@@ -8,8 +8,11 @@
 //! cut face lies on `y`'s face, it stays radial, closed and of the same
 //! volume, and the footwall part does not move.
 
+mod common;
+use common::{built, part_named as part};
+
 use faultline::construct::network::Part;
-use faultline::construct::{construct, Built, ConstructOptions};
+use faultline::construct::Built;
 
 /// The cylinder's axis (vertical, through (C, C)), its radius, `y`'s half
 /// thickness and the model tolerance.
@@ -52,24 +55,6 @@ y cuts x large;
         mt = -t,
         e = C + R,
     )
-}
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
-
-fn part<'a>(b: &'a Built, name: &str) -> &'a Part {
-    b.network
-        .parts
-        .iter()
-        .find(|p| p.name == name)
-        .unwrap_or_else(|| {
-            let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
-            panic!("no part {name} among {names:?}")
-        })
 }
 
 /// Distance from the cylinder's axis.

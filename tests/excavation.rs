@@ -3,8 +3,8 @@
 //! planar faults whose answers are known exactly.
 
 mod common;
+use common::built;
 
-use faultline::construct::{construct, Built, ConstructOptions};
 use faultline::diag::{has_errors, Diagnostic, Severity};
 use faultline::emit::crossings::{crossings, meetings, Crossing};
 use faultline::emit::{outputs, SceneFormat};
@@ -12,13 +12,6 @@ use faultline::geometry::excavation::{Outline, Solid, Surface};
 
 /// Rounding of the report (tolerance 0.001) plus the geometry's own error.
 const EPS: f64 = 2e-3;
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
 
 fn diagnostics(src: &str) -> Vec<Diagnostic> {
     faultline::check(src).1

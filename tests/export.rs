@@ -4,10 +4,9 @@
 //! `scripts/check-exports.py`, which CI runs.
 
 mod common;
-use common::{code, faultline, part};
+use common::{built, code, faultline, part};
 
 use faultline::construct::named::{ModelInfo, Network};
-use faultline::construct::{construct, Built, ConstructOptions};
 use faultline::emit::export::view;
 use faultline::emit::{dxf, obj, outputs_of, tsurf, vtk, Format, SceneFormat};
 use faultline::geometry::mesh::TriMesh;
@@ -221,13 +220,6 @@ fn dxf_has_a_layer_per_fault_and_a_3dface_per_triangle() {
         lines.contains(&"431250.123456789"),
         "full f64 coordinates, no origin shift"
     );
-}
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
 }
 
 #[test]

@@ -3,17 +3,11 @@
 //! closed forms (figure 4's faults are planes) and on every example.
 
 mod common;
+use common::built;
 
-use faultline::construct::{construct, network::Part, Built, ConstructOptions};
+use faultline::construct::{network::Part, Built};
 use faultline::geometry::cut::{self, Feet, Zone};
 use faultline::geometry::foot::Projector;
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
 
 fn example(name: &str) -> String {
     std::fs::read_to_string(common::example(name)).unwrap()

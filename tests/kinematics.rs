@@ -7,26 +7,11 @@
 //! volume), an abut against a fault as its earlier cuts displaced it, and a
 //! slit cut out of the fault it ends in.
 
+mod common;
+use common::{built, part_named as part};
+
 use faultline::construct::network::Part;
-use faultline::construct::{construct, Built, ConstructOptions};
-
-fn built(src: &str) -> Built {
-    let (checked, diags) = faultline::check(src);
-    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
-    construct(&checked, &ConstructOptions::default())
-        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
-}
-
-fn part<'a>(b: &'a Built, name: &str) -> &'a Part {
-    b.network
-        .parts
-        .iter()
-        .find(|p| p.name == name)
-        .unwrap_or_else(|| {
-            let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
-            panic!("no part {name} among {names:?}")
-        })
-}
+use faultline::construct::Built;
 
 fn codes(b: &Built) -> Vec<&'static str> {
     b.warnings.iter().map(|d| d.code).collect()

@@ -8,6 +8,30 @@ pub mod mutate;
 pub mod vec3;
 pub mod xorshift;
 
+use faultline::construct::network::Part;
+use faultline::construct::{construct, Built, ConstructOptions};
+
+/// `src` checked and built with the default options; errors fail the test.
+pub fn built(src: &str) -> Built {
+    let (checked, diags) = faultline::check(src);
+    let checked = checked.unwrap_or_else(|| panic!("model has errors: {diags:#?}"));
+    construct(&checked, &ConstructOptions::default())
+        .unwrap_or_else(|d| panic!("build failed: {d:#?}"))
+}
+
+/// The part of `b` named `name` (a fault, or a fault with its sides, as
+/// `f1[f2:hw]`); a missing part fails the test with the names there are.
+pub fn part_named<'a>(b: &'a Built, name: &str) -> &'a Part {
+    b.network
+        .parts
+        .iter()
+        .find(|p| p.name == name)
+        .unwrap_or_else(|| {
+            let names: Vec<&str> = b.network.parts.iter().map(|p| p.name.as_str()).collect();
+            panic!("no part {name} among {names:?}")
+        })
+}
+
 /// Runs `f` with insta writing to `snapshots/<group>/`, without module prefixes.
 pub fn snapshots<R>(group: &str, f: impl FnOnce() -> R) -> R {
     let mut settings = insta::Settings::clone_current();
