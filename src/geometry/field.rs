@@ -296,13 +296,28 @@ impl<'a> Field<'a> {
     }
 
     /// tau at `p`, whose foot on V is `foot` (computed here if needed).
-    fn taper(&self, p: [f64; 3], foot: &mut Option<Foot>, hints: &mut Hints) -> Taper {
+    /// With `exact` false the caller reads nothing of a point past a tip
+    /// line but that tau is 0 there, so a point surely past one
+    /// ([`Projector::surely_beyond`]) takes no foot: its `beyond` is then
+    /// only a lower bound. The hints move as with the foot (the walk the
+    /// foot would start with has already ended at `p`'s nearest sample).
+    ///
+    /// [`Projector::surely_beyond`]: super::foot::Projector::surely_beyond
+    fn taper(
+        &self,
+        p: [f64; 3],
+        foot: &mut Option<Foot>,
+        hints: &mut Hints,
+        exact: bool,
+    ) -> Taper {
         let mut e = f64::INFINITY;
         let mut grad = [0.0; 3];
         // The gradient is the tip edge's, made only if the taper needs it.
         let mut tip = None;
         let margin = 2.0 * self.zone.proj.margin();
-        if self.tip_hint(hints.0[0]) <= self.band + margin {
+        if !exact && foot.is_none() && self.zone.proj.surely_beyond(p, hints.0[0], self.tips) {
+            e = 0.0;
+        } else if self.tip_hint(hints.0[0]) <= self.band + margin {
             let f = *foot.get_or_insert_with(|| self.zone.proj.foot_near(p, &mut hints.0[0]));
             if let Some((ek, k)) = self.tip_distance(&f) {
                 (e, tip) = (ek, Some((f, k)));
@@ -351,8 +366,9 @@ impl<'a> Field<'a> {
         }
     }
 
-    /// The share of the slip at `p` under `motion`, with its gradient.
-    fn share(&self, p: [f64; 3], motion: Motion, hints: &mut Hints) -> Share {
+    /// The share of the slip at `p` under `motion`, with its gradient; its
+    /// `beyond` exact only if `exact` ([`Field::taper`]).
+    fn share(&self, p: [f64; 3], motion: Motion, hints: &mut Hints, exact: bool) -> Share {
         let proj = self.zone.proj;
         let edge = self.edge(motion);
         let quick = proj.side_hint(p, &mut hints.0[0]);
@@ -393,7 +409,7 @@ impl<'a> Field<'a> {
         if w == 0.0 {
             return none;
         }
-        let t = self.taper(p, &mut foot, hints);
+        let t = self.taper(p, &mut foot, hints, exact);
         Share {
             s: w * t.tau,
             grad: add(scale(dw, t.tau), scale(t.grad, w)),
@@ -412,7 +428,7 @@ impl<'a> Field<'a> {
         if norm(self.slip) == 0.0 {
             return 0.0;
         }
-        self.share(p, motion, &mut self.hints()).s
+        self.share(p, motion, &mut self.hints(), false).s
     }
 
     /// How the field moves the points of the box `(lo, hi)` under `motion`,
@@ -425,7 +441,7 @@ impl<'a> Field<'a> {
             return Reach::None;
         }
         let centre = [0, 1, 2].map(|k| lo[k] + (hi[k] - lo[k]) / 2.0);
-        let sh = self.share(centre, motion, &mut self.hints());
+        let sh = self.share(centre, motion, &mut self.hints(), true);
         if !sh.settled() {
             return Reach::Mixed;
         }
@@ -478,7 +494,7 @@ impl<'a> Field<'a> {
                     Reach::Mixed => {}
                 }
             }
-            let sh = self.share(*p, motion, &mut hints);
+            let sh = self.share(*p, motion, &mut hints, false);
             last =
                 (sh.quick < 0.0 && sh.s == 0.0 || sh.s == 1.0 && sh.clear > 0.0).then_some(Near {
                     beyond: 0.0,

@@ -77,6 +77,11 @@ pub struct Projector<'a> {
     sure_abs: f64,
     sure_rel: f64,
     lengths: (f64, f64),
+    /// For each edge (u0, u1, v0, v1), the largest angle between the chords
+    /// from its samples into the surface: neighbouring ones, and each with
+    /// the next chord inward (the bound [`Projector::surely_beyond`] takes
+    /// for the turn of the tangent across the edge).
+    edge_turn: [f64; 4],
 }
 
 /// Newton iterations at most; a foot converges in a handful from a sample.
@@ -125,6 +130,7 @@ impl<'a> Projector<'a> {
         let mean =
             unit([mean[0] * sign, mean[1] * sign, mean[2] * sign]).unwrap_or([0.0, 0.0, 1.0]);
         let lengths = lengths(grid, &pu, &pv);
+        let edge_turn = [0, 1, 2, 3].map(|e| edge_turn(grid, e));
         let cos = cos.clamp(-1.0, 1.0);
         let sin = (1.0 - cos * cos).max(0.0).sqrt();
         let scale = surface.size().max(f64::MIN_POSITIVE);
@@ -137,6 +143,7 @@ impl<'a> Projector<'a> {
             sure_rel: 2.0 * (1.0 - cos),
             mean,
             lengths,
+            edge_turn,
             surface,
             grid,
             pu,
@@ -205,6 +212,43 @@ impl<'a> Projector<'a> {
     /// samples): chart coordinates `(u * lu, v * lv)` are roughly isometric.
     pub fn lengths(&self) -> (f64, f64) {
         self.lengths
+    }
+
+    /// Whether `p` certainly lies past one of the flagged `edges` (u0, u1,
+    /// v0, v1) of the surface: its foot on that edge and `p` behind it along
+    /// the inward tangent there, so that the edge's coordinate in
+    /// [`Foot::beyond`] (with the parameter) is negative. Decided from
+    /// `sample`, the nearest sample as a walk left it (its inward chord
+    /// stands in for the tangent at the foot), only where the point is
+    /// farther behind than the estimate's error: a spacing (the foot to the
+    /// sample) plus the distance times three times the edge's chord turn
+    /// (chord to tangent, and the tangent from the sample to the foot),
+    /// doubled for safety, plus rounding. Cheaper than a foot, and false
+    /// wherever that is not sure.
+    pub fn surely_beyond(&self, p: [f64; 3], sample: (usize, usize), edges: [bool; 4]) -> bool {
+        let g = self.grid;
+        let (i, j) = (sample.0.min(g.nu - 1), sample.1.min(g.nv - 1));
+        // Each edge: whether the sample is on it, and its inward neighbour.
+        let on = [
+            (i == 0, (1.min(g.nu - 1), j)),
+            (i + 1 == g.nu, (i.saturating_sub(1), j)),
+            (j == 0, (i, 1.min(g.nv - 1))),
+            (j + 1 == g.nv, (i, j.saturating_sub(1))),
+        ];
+        let q = g.positions[g.index(i, j)];
+        (0..4).any(|e| {
+            let (at, (ii, jj)) = on[e];
+            if !edges[e] || !at {
+                return false;
+            }
+            let Some(c) = unit(sub(g.positions[g.index(ii, jj)], q)) else {
+                return false;
+            };
+            let r = sub(p, q);
+            let err = 2.0 * (self.spacing + dist(p, q) * 3.0 * self.edge_turn[e])
+                + 1e-9 * self.scale;
+            dot(r, c) < -err
+        })
     }
 
     /// The signed distance from `p` to the tangent plane at its nearest
@@ -399,6 +443,44 @@ pub fn orientation(mean: [f64; 3]) -> f64 {
         }
     }
     1.0
+}
+
+/// The largest angle between the chords from edge `e`'s samples (u0, u1,
+/// v0, v1) one row inward, of neighbouring samples and of each with the
+/// chord one row farther in; pi (no bound) for a zero chord or a grid too
+/// small to have the second row.
+fn edge_turn(g: &SurfaceGrid, e: usize) -> f64 {
+    let (n_along, n_in) = if e < 2 { (g.nv, g.nu) } else { (g.nu, g.nv) };
+    if n_in < 3 {
+        return std::f64::consts::PI;
+    }
+    // Sample `k` along the edge, `r` rows inward.
+    let at = |k: usize, r: usize| {
+        let (i, j) = match e {
+            0 => (r, k),
+            1 => (g.nu - 1 - r, k),
+            2 => (k, r),
+            _ => (k, g.nv - 1 - r),
+        };
+        g.positions[g.index(i, j)]
+    };
+    let angle = |a: [f64; 3], b: [f64; 3]| {
+        let c = cross(a, b);
+        let s = dot(c, c).sqrt();
+        if dot(a, a) == 0.0 || dot(b, b) == 0.0 {
+            return std::f64::consts::PI;
+        }
+        s.atan2(dot(a, b))
+    };
+    let chord = |k: usize, r: usize| sub(at(k, r + 1), at(k, r));
+    let mut turn: f64 = 0.0;
+    for k in 0..n_along {
+        turn = turn.max(angle(chord(k, 0), chord(k, 1)));
+        if k + 1 < n_along {
+            turn = turn.max(angle(chord(k, 0), chord(k + 1, 0)));
+        }
+    }
+    turn
 }
 
 /// Mean lengths of a sampled surface per unit of u and of v.
