@@ -127,3 +127,87 @@ fn beside_a_tip_line_the_field_moves_nothing_and_inside_it_the_whole_slip() {
     let east = slab([120.0, 50.0, 50.0]);
     assert_eq!(field.over(bounding_box(&east), Motion::Step), Reach::None);
 }
+
+/// How far a foot lies inside each edge of the domain (u0, u1, v0, v1),
+/// negative past one, as the taper measures it: the parameter's distance
+/// in lengths plus the point's offset beyond the edge along its tangent.
+fn inside_edges(proj: &Projector, f: &faultline::geometry::foot::Foot) -> [f64; 4] {
+    let ((u0, u1), (v0, v1)) = proj.domain();
+    let (lu, lv) = proj.lengths();
+    let [bu, bv] = f.beyond;
+    [
+        (f.u - u0) * lu + bu,
+        (u1 - f.u) * lu - bu,
+        (f.v - v0) * lv + bv,
+        (v1 - f.v) * lv - bv,
+    ]
+}
+
+/// A fault bent hard along y (a 30 m bulge over 200 m) and twisted along
+/// its dip, its edges curved.
+fn strongly_bent() -> Surface {
+    let mut pts = Vec::new();
+    for (x, y) in [(50.0, -50.0), (80.0, 50.0), (50.0, 150.0)] {
+        for (k, z) in [-20.0, 50.0, 120.0].into_iter().enumerate() {
+            pts.push([
+                x + 0.1 * z + 5.0 * k as f64 * (y / 100.0),
+                y + 3.0 * k as f64,
+                z,
+            ]);
+        }
+    }
+    Surface::clamped_uniform(2, 2, 3, 3, pts, vec![1.0; 9]).unwrap()
+}
+
+/// `surely_beyond` (which lets the taper skip a point's exact foot past a
+/// tip line) is never wrong: wherever it says a point lies past an edge,
+/// the exact foot puts it past that edge (at or below 0); and it is not
+/// idle: most points well past an edge of a gently bent fault are decided
+/// by it. Points on a lattice all around both faults, walked to as a run
+/// of nearby points is.
+#[test]
+fn surely_beyond_an_edge_is_past_it_by_the_exact_foot() {
+    for (name, y, gentle) in [
+        ("bent", bent(), true),
+        ("strongly bent", strongly_bent(), false),
+    ] {
+        let grid = y.grid(61, 41, true);
+        let proj = Projector::new(&y, &grid);
+        let ((u0, u1), (v0, v1)) = proj.domain();
+        let mut hint = (0, 0);
+        let (mut sure, mut far) = (0usize, 0usize);
+        for x in (-100..=250).step_by(10) {
+            for yy in (-200..=300).step_by(10) {
+                for z in (-120..=220).step_by(20) {
+                    let p = [x as f64, yy as f64, z as f64];
+                    proj.side_hint(p, &mut hint);
+                    for e in 0..4 {
+                        let mut edges = [false; 4];
+                        edges[e] = true;
+                        let said = proj.surely_beyond(p, hint, edges);
+                        let f = proj.foot_near(p, &mut hint.clone());
+                        let inside = inside_edges(&proj, &f)[e];
+                        assert!(
+                            !said || inside <= 0.0,
+                            "{name}: {p:?} said past edge {e}, but the foot is {inside} m inside it \
+                             (u {} in {u0}..{u1}, v {} in {v0}..{v1})",
+                            f.u,
+                            f.v
+                        );
+                        if inside < -20.0 {
+                            far += 1;
+                            sure += usize::from(said);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(far > 1000, "{name}: {far} points well past an edge");
+        if gentle {
+            assert!(
+                sure * 10 >= far * 9,
+                "{name}: only {sure} of {far} points 20 m past an edge decided"
+            );
+        }
+    }
+}

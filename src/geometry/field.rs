@@ -303,13 +303,7 @@ impl<'a> Field<'a> {
     /// foot would start with has already ended at `p`'s nearest sample).
     ///
     /// [`Projector::surely_beyond`]: super::foot::Projector::surely_beyond
-    fn taper(
-        &self,
-        p: [f64; 3],
-        foot: &mut Option<Foot>,
-        hints: &mut Hints,
-        exact: bool,
-    ) -> Taper {
+    fn taper(&self, p: [f64; 3], foot: &mut Option<Foot>, hints: &mut Hints, exact: bool) -> Taper {
         let mut e = f64::INFINITY;
         let mut grad = [0.0; 3];
         // The gradient is the tip edge's, made only if the taper needs it.

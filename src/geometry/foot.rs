@@ -245,8 +245,8 @@ impl<'a> Projector<'a> {
                 return false;
             };
             let r = sub(p, q);
-            let err = 2.0 * (self.spacing + dist(p, q) * 3.0 * self.edge_turn[e])
-                + 1e-9 * self.scale;
+            let err =
+                2.0 * (self.spacing + dist(p, q) * 3.0 * self.edge_turn[e]) + 1e-9 * self.scale;
             dot(r, c) < -err
         })
     }
