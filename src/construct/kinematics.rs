@@ -530,8 +530,12 @@ pub(super) fn key(p: [f64; 3]) -> [u64; 3] {
 /// start where the last one ended): copies moved apart by a bit open the
 /// part along its rims, and the next cut of it cannot close (E0711 on
 /// generated networks of a few hundred faults).
+///
+/// The map is made as large as the mesh up front: grown as it fills, its
+/// rehashes cost as much as the lookups.
 pub(super) fn rejoin(before: &[[f64; 3]], after: &mut [[f64; 3]]) {
-    let mut first: crate::geometry::FastMap<[u64; 3], usize> = Default::default();
+    let mut first: crate::geometry::FastMap<[u64; 3], usize> =
+        crate::geometry::FastMap::with_capacity_and_hasher(before.len(), Default::default());
     for (i, &p) in before.iter().enumerate() {
         match first.entry(key(p)) {
             std::collections::hash_map::Entry::Occupied(e) => after[i] = after[*e.get()],
