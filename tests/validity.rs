@@ -223,3 +223,167 @@ fn the_part_overlaps_data_are_each_one_run_of_the_tool() {
         assert_eq!(first, largest, "{path:?}: first line against {summary}");
     }
 }
+
+/// A vertical cylinder `m` (radius 90 m about (-20, -20), 2 m thick) drawn
+/// at `n` samples along its quarter arc, and a radial plane `x` (1 m thick)
+/// that ends on it. `x`'s end face is cut on `m`'s exact surface; at 20
+/// samples `m`'s chords sag by about 8 cm at the middle of the arc (R θ²/8),
+/// where `x` meets it between two samples, so `x` pokes through them.
+fn sag_model(n: u32) -> String {
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let (c, r) = (-20.0, 90.0);
+    let e = c + r;
+    // x along the diagonal from 40 m off the axis to 1 m past m's far face.
+    let (a, b) = (c + 40.0 * w, c + 92.0 * w);
+    format!(
+        "model {{ bounds (0, 0, 0) to (100, 100, 100); tolerance 0.001; }}
+fault m {{
+    degree 2 x 1;
+    thickness 2;
+    resolution {n} x 2;
+    control {{
+        ({e}, {c}, -20) ({e}, {c}, 120);
+        ({e}, {e}, -20) w {w} ({e}, {e}, 120) w {w};
+        ({c}, {e}, -20) ({c}, {e}, 120);
+    }}
+}}
+fault x {{
+    degree 1 x 1;
+    thickness 1;
+    resolution 2 x 2;
+    control {{
+        ({a}, {a}, 30) ({a}, {a}, 70);
+        ({b}, {b}, 30) ({b}, {b}, 70);
+    }}
+}}
+x abuts m;
+"
+    )
+}
+
+/// The `resolution u x v` a help names for `fault`, if it names one.
+fn resolution_in(help: &str, fault: &str) -> Option<(u32, u32)> {
+    let rest = help.strip_prefix("`resolution ")?;
+    let (counts, tail) = rest.split_once(";` on `")?;
+    if !tail.starts_with(&format!("{fault}`")) {
+        return None;
+    }
+    let (u, v) = counts.split_once(" x ")?;
+    Some((u.parse().ok()?, v.parse().ok()?))
+}
+
+/// Mesh sag is told apart from a missing relation: the coarse cylinder's
+/// W0720 names a resolution of `m` (no relation), and that resolution,
+/// applied, removes every overlap (measured again on the new build, not
+/// taken from the help), while the chords at the junction then lie within
+/// the tolerance of the exact cylinder.
+#[test]
+fn a_sagging_master_gets_the_resolution_that_removes_its_overlap() {
+    let coarse = common::built(&sag_model(20));
+    let v = validity(&coarse);
+    assert!(!v.overlapping.is_empty(), "no overlap at 20 samples");
+    let w = with_code(&coarse.warnings, codes::PARTS_OVERLAP);
+    assert_eq!(w.len(), v.overlapping.len(), "{w:#?}");
+    let mut counts = None;
+    for d in &w {
+        let help = d.help.as_deref().expect("a help");
+        assert!(!help.contains("cuts"), "a relation for sag: {help}");
+        let r = resolution_in(help, "m").unwrap_or_else(|| panic!("no resolution: {help}"));
+        assert!(d.notes.iter().any(|n| n.contains("chord sag")), "{d:#?}");
+        counts = Some(r);
+    }
+    let (nu, nv) = counts.expect("one help");
+    assert!(nu > 20 && nv == 2, "{nu} x {nv}");
+    let fine = common::built(&sag_model(nu));
+    let v = validity(&fine);
+    assert!(v.overlapping.is_empty(), "{:#?}", v.overlapping);
+    assert!(with_code(&fine.warnings, codes::PARTS_OVERLAP).is_empty());
+    // Independent measure of the sag: the mesh of `m` near the junction
+    // (the diagonal, z = 50) against the cylinder's faces at r = 89 and 91.
+    let m = fine
+        .network
+        .parts
+        .iter()
+        .filter(|p| p.name.starts_with('m'))
+        .flat_map(|p| p.mesh.triangles.iter().map(move |t| (p, t)));
+    let mut worst: f64 = 0.0;
+    for (p, t) in m {
+        let at = |k: usize| p.mesh.positions[t[k] as usize];
+        let c = [0, 1, 2].map(|i| (at(0)[i] + at(1)[i] + at(2)[i]) / 3.0);
+        let (dx, dy) = (c[0] + 20.0, c[1] + 20.0);
+        let angle = dy.atan2(dx);
+        if (angle - std::f64::consts::FRAC_PI_4).abs() > 0.05 || (c[2] - 50.0).abs() > 25.0 {
+            continue;
+        }
+        let r = dx.hypot(dy);
+        let off = (r - 89.0).abs().min((r - 91.0).abs());
+        if off < 0.5 {
+            worst = worst.max(off);
+        }
+    }
+    assert!(worst > 0.0 && worst <= 0.001, "sag {worst} at {nu} samples");
+}
+
+/// A help ``add `A cuts B;` `` never names an A whose footwall the place
+/// lies in: on the powerhouse, every such help's A has the overlap's
+/// deepest point on its hanging-wall side (the side its slip moves), on
+/// its surface proper; and every pair the check reports is named by a
+/// warning.
+#[test]
+fn a_cuts_help_names_a_fault_whose_hanging_wall_holds_the_place() {
+    use faultline::geometry::foot::Projector;
+    let (b, warnings) = build("examples/powerhouse.fault");
+    let v = validity(&b);
+    let src = std::fs::read_to_string(common::example("powerhouse.fault")).expect("input");
+    let (checked, _) = faultline::check(&src);
+    let checked = checked.expect("checks");
+    let model = checked.model();
+    let mut helps = 0;
+    for d in with_code(&warnings, codes::PARTS_OVERLAP) {
+        let o = v
+            .overlapping
+            .iter()
+            .find(|o| {
+                d.message
+                    .contains(&format!("parts `{}` and `{}`", o.a, o.b))
+            })
+            .unwrap_or_else(|| panic!("{} not in the manifest", d.message));
+        let Some(cutter) = d
+            .help
+            .as_deref()
+            .and_then(|h| h.strip_prefix("add `"))
+            .and_then(|h| h.split_once(" cuts "))
+            .map(|(a, _)| a)
+        else {
+            continue;
+        };
+        if d.help.as_deref().is_some_and(|h| h.contains(" abuts ")) {
+            continue; // no relation at all: the younger runs into the older
+        }
+        let fault = model
+            .faults
+            .iter()
+            .find(|f| f.name == cutter)
+            .expect("named fault");
+        let surface = faultline::construct::surface::surface(fault).expect("surface");
+        let grid = surface.grid(40, 40, true);
+        let foot = Projector::new(&surface, &grid).foot(o.at);
+        assert!(
+            foot.inside && foot.distance > 0.0,
+            "{}: {:?} lies {} m from `{cutter}` (inside {})",
+            d.message,
+            o.at,
+            foot.distance,
+            foot.inside
+        );
+        helps += 1;
+    }
+    assert!(helps > 0, "no `cuts` help to check");
+    for o in &v.overlapping {
+        let named = |d: &Diagnostic| {
+            let text = format!("{} {}", d.message, d.notes.join(" "));
+            text.contains(&format!("`{}`", o.a)) && text.contains(&format!("`{}`", o.b))
+        };
+        assert!(warnings.iter().any(named), "{} / {} not named", o.a, o.b);
+    }
+}

@@ -23,6 +23,7 @@ mod kinematics;
 pub mod named;
 pub mod network;
 pub mod output;
+mod sag;
 mod seal;
 pub mod surface;
 mod timings;
@@ -121,6 +122,10 @@ pub fn construct_timed(
             &mut built.network,
             &spacing,
             &consistency.crossings,
+            &validity::Surfaces {
+                surfaces: &surfaces,
+                grids: &grids,
+            },
         )
     });
     let mut consistency = consistency.warnings;

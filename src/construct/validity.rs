@@ -12,8 +12,11 @@
 //!    agrees on the repaired mesh; the manifest counts the parts closed in f32.
 //! 3. **Overlaps** of closed parts of different faults
 //!    ([`overlap::overlapping_parts`]): each pair overlapping by more than the
-//!    tolerance times its contact area is a W0720 naming both parts, the
-//!    deepest point, the volume and depth, and the relation that would fix it.
+//!    tolerance times its contact area (or by at least [`SHARE_FLOOR`] of
+//!    the smaller part, the independent check's threshold) is a W0720 naming
+//!    both parts, the deepest point, the volume and depth, and what would fix
+//!    it: where the depth is within the older part's chord sag at that place
+//!    ([`super::sag`]) a finer resolution of that fault, else a relation.
 //! 4. **Crossings** (W0701, found on the bodies before the relations): kept
 //!    only if the parts as built still meet, at the contact found on them; a
 //!    pair of faults with a W0701 gets its overlapping parts as notes of that
@@ -27,13 +30,17 @@ use crate::check::Checked;
 use crate::diag::{codes, point, round, Diagnostic};
 use crate::geometry::aabb::Aabb;
 use crate::geometry::bvh::Bvh;
+use crate::geometry::foot::Projector;
 use crate::geometry::inside::distance_to_surface_beyond;
 use crate::geometry::intersect::first_contact;
 use crate::geometry::mesh::TriMesh;
+use crate::geometry::nurbs::Surface;
 use crate::geometry::overlap::{self, in_sweep, measure, part_pairs, NetworkOverlaps, Prepared};
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::weld::{f32_report, repair_for_f32};
 use crate::model::{FaultId, PerFault, RelationKind};
+
+use super::sag::{resolution_for, Chords};
 
 /// The sliver floor, in units of `tolerance x spacing^2` (a film one
 /// tolerance thick over one sample cell): ten such films. A part smaller
@@ -41,6 +48,21 @@ use crate::model::{FaultId, PerFault, RelationKind};
 /// of 0.14 and 0.37 m^3, inside another fault's zone, against a floor of
 /// about 1 m^3 at its 10 m spacing).
 pub const SLIVER_FACTOR: f64 = 10.0;
+
+/// An overlap of at least this share of the smaller part's volume is a
+/// W0720 even when thinner than the tolerance on average: the threshold of
+/// the independent check (`part-overlaps`), so that every pair it reports
+/// is named by a warning (a thin film over a large contact, like the
+/// powerhouse's f101/f102, is below `tolerance x contact area`).
+pub const SHARE_FLOOR: f64 = 1e-4;
+
+/// Each fault's NURBS surface and sampled grid, indexed by construction
+/// rank (as the bodies stage makes them): what the help of a W0720 measures
+/// sag and sides on.
+pub(super) struct Surfaces<'a> {
+    pub surfaces: &'a [Surface],
+    pub grids: &'a [SurfaceGrid],
+}
 
 /// The mean distance between neighbouring samples of a fault's grid.
 pub(super) fn sample_spacing(grid: &SurfaceGrid) -> f64 {
@@ -73,6 +95,7 @@ pub(super) fn check(
     network: &mut Network,
     spacing: &PerFault<f64>,
     crossings: &[Crossing],
+    surfaces: &Surfaces,
 ) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let mut validity = Validity {
@@ -139,7 +162,7 @@ pub(super) fn check(
                 amount(o, units(checked))
             ));
         } else {
-            out.push(overlap_warning(checked, network, *a, *b, o));
+            out.push(overlap_warning(checked, network, surfaces, *a, *b, o));
         }
     }
     out.extend(crossing_warnings.into_iter().map(|(_, d)| d));
@@ -283,7 +306,17 @@ fn overlaps_and_crossings(
                 Found::Overlap(match (solid(*a), solid(*b)) {
                     (Some(Ok(x)), Some(Ok(y))) => {
                         let overlap = measure(&x, &y);
-                        overlap.exceeds(tolerance).then_some(overlap::PartOverlap {
+                        let share = || {
+                            let smaller = parts[*a].mesh.volume().min(parts[*b].mesh.volume());
+                            // A film no thicker on average than its deepest
+                            // point (a larger volume at no depth is faces on
+                            // faces the cells could not tell apart).
+                            overlap.depth > 0.0
+                                && overlap.volume <= overlap.depth * overlap.contact_area
+                                && overlap.volume >= SHARE_FLOOR * smaller
+                        };
+                        let warned = overlap.exceeds(tolerance) || share();
+                        warned.then_some(overlap::PartOverlap {
                             a: *a,
                             b: *b,
                             overlap,
@@ -346,10 +379,13 @@ fn confirmed_at(c: &Crossing, parts: Vec<(&Part, &Bvh)>, tolerance: f64) -> Opti
     })
 }
 
-/// W0720 for two overlapping parts, with the relation that would fix it.
+/// W0720 for two overlapping parts, with what would fix it: a finer
+/// resolution of the older fault where its chord sag explains the depth,
+/// else the relation (see [`relation_help`]).
 fn overlap_warning(
     checked: &Checked,
     network: &Network,
+    surfaces: &Surfaces,
     a: usize,
     b: usize,
     o: &PartOverlap,
@@ -398,26 +434,116 @@ fn overlap_warning(
         amount(o, u),
         round(o.contact_area)
     ));
+    if let Some(k) = relation {
+        // The fault the other's part ends on: the cutter of a cut, the
+        // older fault of an abut.
+        let r = &model.relations[k];
+        let face = match r.kind {
+            RelationKind::Abuts => r.older,
+            _ => r.younger,
+        };
+        if let Some((note, help)) = sag_help(checked, network, surfaces, face, o) {
+            return d.with_note(note).with_help(help);
+        }
+    }
     let help = match relation {
         None => format!(
             "add `{y} cuts {o};` or `{y} abuts {o};`",
             y = name(py.fault),
             o = name(po.fault)
         ),
-        Some(_) => match moved_by(checked, pa, pb).or_else(|| moved_by(checked, pb, pa)) {
-            Some((v, older)) => format!("add `{} cuts {};`", name(v), name(older)),
-            None => "the parts meet across a junction the relations leave unsealed; \
-                     check the slips of the faults that cut both"
-                .to_string(),
-        },
+        Some(_) => relation_help(checked, network, surfaces, pa, pb, o.at),
     };
     d.with_help(help)
 }
 
+/// Where the overlap's depth is within the tolerance plus the chord sag of
+/// `face`'s mesh around the deepest point (and that sag is above half the
+/// tolerance), the parts would meet within the tolerance on that fault's
+/// exact surface, which the other part's face lies on: a note with the sag,
+/// and the help naming the resolution that brings the whole fault's sag
+/// within the tolerance.
+fn sag_help(
+    checked: &Checked,
+    network: &Network,
+    surfaces: &Surfaces,
+    face: FaultId,
+    o: &PartOverlap,
+) -> Option<(String, String)> {
+    let tolerance = network.info.tolerance;
+    let k = checked.plan.rank[face];
+    let chords = Chords::new(surfaces.surfaces.get(k)?, surfaces.grids.get(k)?);
+    let here = chords.near(o.at);
+    if !(here > 0.5 * tolerance && o.depth <= here + tolerance) {
+        return None;
+    }
+    let u = units(checked);
+    let fault = checked.model().fault(face);
+    let name = network.fault_name(face);
+    let note = format!(
+        "`{name}`'s mesh lies up to {} {u} off its NURBS surface here (chord sag), \
+         and the other part's face lies on that surface: the overlap is within the sag",
+        round(here)
+    );
+    let help = match resolution_for(chords.whole(), fault.resolution, tolerance) {
+        Some((nu, nv)) => format!(
+            "`resolution {nu} x {nv};` on `{name}` brings its sag within the tolerance \
+             (a relation would not fix this)"
+        ),
+        None => format!(
+            "a finer resolution on `{name}` would bring its sag within the tolerance \
+             (a relation would not fix this)"
+        ),
+    };
+    Some((note, help))
+}
+
+/// The help of an overlap across a relation: ``add `V cuts B;` `` for a
+/// younger fault V that cut one part but not the other's fault B, when the
+/// place lies in V's hanging wall (the side its slip moves) and projects
+/// onto V's surface proper (within its reach); else the general advice.
+fn relation_help(
+    checked: &Checked,
+    network: &Network,
+    surfaces: &Surfaces,
+    pa: &Part,
+    pb: &Part,
+    at: [f64; 3],
+) -> String {
+    let rank = &checked.plan.rank;
+    let moves_here = |v: FaultId| {
+        let k = rank[v];
+        match (surfaces.surfaces.get(k), surfaces.grids.get(k)) {
+            (Some(s), Some(g)) if g.nu >= 2 && g.nv >= 2 => {
+                let foot = Projector::new(s, g).foot(at);
+                foot.inside && foot.distance > 0.0
+            }
+            _ => false,
+        }
+    };
+    let found =
+        moved_by(checked, pa, pb, &moves_here).or_else(|| moved_by(checked, pb, pa, &moves_here));
+    match found {
+        Some((v, older)) => format!(
+            "add `{} cuts {};`",
+            network.fault_name(v),
+            network.fault_name(older)
+        ),
+        None => "the parts meet across a junction the relations leave unsealed; \
+                 check the slips of the faults that cut both"
+            .to_string(),
+    }
+}
+
 /// A younger fault V that cut `moved` but not `other`'s fault (the two
-/// parts' sides differ by V), with `other`'s fault: `V cuts` it would move
-/// both alike.
-fn moved_by(checked: &Checked, moved: &Part, other: &Part) -> Option<(FaultId, FaultId)> {
+/// parts' sides differ by V) and `moves_here` (its slip moves the place),
+/// with `other`'s fault: `V cuts` it would move both alike.
+fn moved_by(
+    checked: &Checked,
+    moved: &Part,
+    other: &Part,
+    moves_here: &dyn Fn(FaultId) -> bool,
+) -> Option<(FaultId, FaultId)> {
     let rank = &checked.plan.rank;
     moved
         .sides
@@ -427,6 +553,7 @@ fn moved_by(checked: &Checked, moved: &Part, other: &Part) -> Option<(FaultId, F
             v != other.fault
                 && rank[v] > rank[other.fault]
                 && !other.sides.iter().any(|&(w, _)| w == v)
+                && moves_here(v)
         })
         .map(|v| (v, other.fault))
 }
