@@ -71,6 +71,15 @@ What it models (fictional but plausible, not survey data):
     fault while the fault ending on it moved as a block, and their junction
     opened near it (8 of the 20 cutting faults mixed the two: 4 of the 6
     W0706 and 17 of the 33 W0720 of the build, 5 of part-overlaps' 13 pairs).
+  * Resolution: masters are sampled 30 x 80 (u down dip, v along strike),
+    the others at the model's 30 x 40, except three curved masters whose
+    mesh chords sagged by more than the tolerance off their NURBS surfaces
+    where younger faults end on them, so that the younger parts, cut on the
+    exact surface, poked through the chords (W0720 f107/f136, f108/f136 and
+    f147/f133; and f126/f131, f125/f133 below the tolerance x contact area
+    but above part-overlaps' share): f136 and f126 get 30 x 160 (11.4 m
+    chords along strike sagged 1.6 mm), f133 80 x 160 (its overlap with f147
+    needs the finer rows too: at 30 x 160 it stays). About 1 s more build.
   * The checks use the analytic surfaces; the NURBS surfaces faultline builds
     through the picks follow them to within about 0.3 m between picks, well
     inside the margins above. Picks and slips are written with four decimals,
@@ -96,6 +105,11 @@ CUT_MARGIN = 12.0  # both faults extend at least this far past an intersection
 P_CURVED = {"A": 1.0, "B": 0.6, "C": 0.4}  # share of faults with curved traces
 SAME_GROUP_GAP = 15.0  # faults of one set keep at least this far apart
 CLEARANCE = 8.0  # faults that do not touch keep at least this far apart
+# Samples of the master faults (u across the rows, down dip; v along strike):
+# 30 x 80 leaves the chords of three curved masters sagging by up to 1.6 mm
+# off their NURBS surfaces where younger faults end on them (W0720 with the
+# sag help of docs/validity.md), so those get what removes their overlaps.
+MASTER_RESOLUTION = {"f126": "30 x 160", "f133": "80 x 160", "f136": "30 x 160"}
 
 # name, strike azimuth range (deg, of the strike vector s), dip sense along
 # m = s rotated 90 deg clockwise, dip range, colour, age of the set, counts of
@@ -969,7 +983,7 @@ def fault_text(f):
     out.append('    color "%s";' % f.color)
     cols = 7 if f.cls == "A" else 5
     if f.cls == "A":
-        out.append("    resolution 30 x 80;")
+        out.append("    resolution %s;" % MASTER_RESOLUTION.get(f.name, "30 x 80"))
     us = grid_params(4, f.control)
     vs = grid_params(cols, f.control)
     grid = []
@@ -1008,6 +1022,10 @@ def main():
         "// ten cuts all differ, 5.9 m), on the fault, and its cuts carry none; and",
         "// one mode: a fault with a `large` cut has all its cuts `large` (its block",
         "// moves rigidly, so a fault it drags would part from the faults it moves).",
+        "// Resolution (issue 12): the masters are sampled 30 x 80, but f126 and f136",
+        "// 30 x 160 and f133 80 x 160: at 30 x 80 their chords sagged up to 2 mm off",
+        "// their NURBS surfaces where younger faults end on them, and those parts, cut",
+        "// on the exact surface, poked through (W0720 with a resolution help).",
         "//",
         "// A %s x %s x %s m block of granite in a local grid (x east, y north, z" % (num(XMAX), num(YMAX), num(ZMAX)),
         "// elevation, m) around the two powerhouse caverns, 152 x 21.5 x 49.4 m as the",
