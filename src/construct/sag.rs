@@ -147,7 +147,7 @@ impl<'a> Chords<'a> {
 pub fn resolution_for(sag: Sag, declared: (u32, u32), tolerance: f64) -> Option<(u32, u32)> {
     let target = 0.5 * tolerance;
     let more = |n: u32, s: f64| -> Option<u32> {
-        if !(s > target) || !s.is_finite() {
+        if !s.is_finite() || s <= target {
             return Some(n);
         }
         let k = (s / target).sqrt();
