@@ -21,7 +21,9 @@
 //! along that sweep, and a fault's clipped body and tree live only from the
 //! first group that reads them to the last, so memory follows the sweep
 //! front rather than the network (1,000 faults at 40 x 30: 1.0 -> 0.76 GB
-//! for the whole build). Unrelated pairs (and pairs
+//! for the whole build). A group is bounded by the triangles it holds, not
+//! by its faults, and a clipped copy drops its normals, which the checks do
+//! not read. Unrelated pairs (and pairs
 //! related only by `after`) whose boxes overlap get a crosses-only query that
 //! stops at the first contact; `cuts` and `abuts` pairs get the same query
 //! and, where they meet and a slip is given, the leaves around the contact
@@ -78,7 +80,14 @@ struct Fault<'a> {
 }
 
 impl<'a> Fault<'a> {
-    fn new(id: FaultId, mesh: Cow<'a, TriMesh>, bounds: Option<&Aabb>) -> Fault<'a> {
+    fn new(id: FaultId, mut mesh: Cow<'a, TriMesh>, bounds: Option<&Aabb>) -> Fault<'a> {
+        // The checks read positions and triangles only: a clipped copy
+        // drops its normals (a third of it) while the group holds it.
+        if let Cow::Owned(m) = &mut mesh {
+            m.normals = Vec::new();
+            m.positions.shrink_to_fit();
+            m.triangles.shrink_to_fit();
+        }
         let caps = match bounds {
             Some(b) => (0..mesh.triangles.len())
                 .map(|t| on_bounds_face(&mesh.corners(t as u32), b))
@@ -141,10 +150,31 @@ impl Task {
     }
 }
 
-/// Faults whose trees are made, used and dropped together, in sweep order:
-/// a fault's tree lives from the first group of checks that reads it to the
-/// last, so a network holds about a sweep front's trees at a time, not all.
-const GROUP: usize = 256;
+/// Faults whose trees are made, used and dropped together are taken in
+/// sweep order until their triangles reach this many: a fault's tree lives
+/// from the first group of checks that reads it to the last, so a network
+/// holds about a sweep front's trees at a time, not all, and a group of
+/// fine faults holds no more than one of coarse ones (a count of 256 faults
+/// held ~0.9 GB of trees and clipped copies at 160 x 80).
+const GROUP_TRIANGLES: usize = 1 << 20;
+
+/// The group of each sweep position: faults in sweep order, a new group
+/// once the body triangles held (what a fault's tree, caps and clipped copy
+/// grow with) would pass [`GROUP_TRIANGLES`].
+fn group_of_positions(sweep: &[usize], triangles: impl Fn(usize) -> usize) -> Vec<usize> {
+    let mut group = Vec::with_capacity(sweep.len());
+    let (mut g, mut held) = (0, 0);
+    for &i in sweep {
+        let t = triangles(i).max(1);
+        if held > 0 && held + t > GROUP_TRIANGLES {
+            g += 1;
+            held = 0;
+        }
+        held += t;
+        group.push(g);
+    }
+    group
+}
 
 /// The consistency warnings of a built (clipped) network, sorted by position.
 ///
@@ -239,12 +269,13 @@ fn check_bodies<'m>(
     for (p, &i) in sweep.iter().enumerate() {
         position[i] = p;
     }
-    let groups = bodies.len().div_ceil(GROUP).max(1);
+    let group_at = group_of_positions(&sweep, |i| bodies[i].1.triangles.len());
+    let groups = group_at.last().map_or(1, |g| g + 1);
     let mut by_group: Vec<Vec<Task>> = vec![Vec::new(); groups];
     let mut last = vec![None; bodies.len()];
     for t in &tasks {
         let f = t.faults(model, &rank);
-        let g = position[f[0]].max(position[f[1]]) / GROUP;
+        let g = group_at[position[f[0]].max(position[f[1]])];
         by_group[g].push(*t);
         for i in f {
             last[i] = Some(last[i].map_or(g, |l: usize| l.max(g)));
