@@ -22,8 +22,14 @@ use crate::model::{Aabb, FaultId, PerFault};
 /// One fault's geometry before assembly.
 pub(super) struct FaultGeometry {
     pub id: FaultId,
-    /// The mid-surface samples the body was built from.
+    /// The mid-surface samples the body was built from: empty from the body
+    /// on, made again for the stages that read it (`grids.rs`).
     pub grid: SurfaceGrid,
+    /// The grid's sample counts `(nu, nv)`.
+    pub samples: (usize, usize),
+    /// The mean distance between neighbouring samples (the validity check's
+    /// scale).
+    pub spacing: f64,
     /// The body as built, its mesh clipped to the bounds once the clip stage
     /// has run (its `stats` and `folds` stay those of the whole body).
     pub body: Body,
@@ -67,7 +73,10 @@ pub(super) fn bodies(
                         .map(|f| fold_centre(&body, (grid.nu, grid.nv), f))
                         .collect(),
                     body,
-                    grid,
+                    samples: (grid.nu, grid.nv),
+                    spacing: super::validity::sample_spacing(&grid),
+                    // Not held for every fault at once beside the bodies.
+                    grid: SurfaceGrid::default(),
                 })
                 .at_fault(checked, id, Failed::Body)
         })

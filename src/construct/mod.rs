@@ -18,6 +18,7 @@ mod bodies;
 mod consistency;
 mod extend;
 mod failure;
+mod grids;
 pub mod interact;
 mod kinematics;
 pub mod named;
@@ -92,27 +93,33 @@ pub fn construct_timed(
         .iter_mut()
         .map(|g| std::mem::take(&mut g.body.mesh))
         .collect();
-    let (consistency, interacted) =
-        consistency_then_interactions(checked, options, &geometry, &surfaces, meshes, timings);
+    let spacing: PerFault<f64> = {
+        let mut s = PerFault::from_vec(vec![0.0; checked.model().faults.len()]);
+        for g in &geometry {
+            s[g.id] = g.spacing;
+        }
+        s
+    };
+    let samples: Vec<(usize, usize)> = geometry.iter().map(|g| g.samples).collect();
+    let (consistency, interacted) = consistency_then_interactions(
+        checked,
+        options,
+        &mut geometry,
+        &surfaces,
+        &samples,
+        meshes,
+        timings,
+    );
     let interacted = interacted?;
     let consistency = consistency?;
+    // Read again only by the blocks, after the validity check.
+    grids::drop_grids(&mut geometry);
     let mut parts = interacted.parts;
     if let Some(b) = &bounds {
         timings.record("clip to bounds", || {
             bodies::clip_parts(checked, b, &geometry, &mut parts)
         })?;
     }
-    let spacing: PerFault<f64> = {
-        let mut s = PerFault::from_vec(vec![0.0; checked.model().faults.len()]);
-        for g in &geometry {
-            s[g.id] = validity::sample_spacing(&g.grid);
-        }
-        s
-    };
-    let grids: Vec<_> = geometry
-        .iter_mut()
-        .map(|g| std::mem::take(&mut g.grid))
-        .collect();
     let geometry = geometry.into_iter().zip(parts).collect();
     let mut built = timings.record("assemble", || assemble::assemble(checked, geometry));
     let found = timings.record("validity", || {
@@ -143,14 +150,16 @@ pub fn construct_timed(
     for e in extensions {
         built.network.relations[e.relation.index()].extended = Some(e.length);
     }
-    let input = blocks::Input {
-        surfaces: &surfaces,
-        grids: &grids,
-        max_blocks: options.max_blocks,
-        snap: options.snap_fraction * checked.model().frame.tolerance,
-    };
-    let (blocks, warnings) =
-        timings.record("blocks", || blocks::blocks(checked, &built.network, &input));
+    let (blocks, warnings) = timings.record("blocks", || {
+        let grids = grids::sampled(&surfaces, &samples);
+        let input = blocks::Input {
+            surfaces: &surfaces,
+            grids: &grids,
+            max_blocks: options.max_blocks,
+            snap: options.snap_fraction * checked.model().frame.tolerance,
+        };
+        blocks::blocks(checked, &built.network, &input)
+    });
     built.network.blocks = blocks;
     built.warnings.extend(warnings);
     Ok(built)
@@ -164,11 +173,15 @@ type Staged<T> = Result<T, Vec<Diagnostic>>;
 /// by side: side by side, the interactions had to copy every body they
 /// change while the checks still read it, and the bodies and their parts
 /// were held at once (the peak of a large build).
+///
+/// The checks do not read the sampled grids, so they are made again (the
+/// same bits) for the interactions only: see [`grids`].
 fn consistency_then_interactions(
     checked: &Checked,
     options: &ConstructOptions,
-    geometry: &[FaultGeometry],
+    geometry: &mut [FaultGeometry],
     surfaces: &[Surface],
+    samples: &[(usize, usize)],
     meshes: Vec<TriMesh>,
     timings: &mut Timings,
 ) -> (Staged<consistency::Findings>, Staged<interact::Interacted>) {
@@ -177,6 +190,10 @@ fn consistency_then_interactions(
         consistency::check(checked, geometry, &meshes, &touched)
     });
     let interacted = timings.record("interact", || {
+        for (g, grid) in geometry.iter_mut().zip(grids::sampled(surfaces, samples)) {
+            g.grid = grid;
+        }
+        let geometry = &*geometry;
         let sources = interact::sources(checked, geometry, surfaces, &touched);
         let snap = options.snap_fraction * checked.model().frame.tolerance;
         interact::interact(checked, sources, meshes, snap)
