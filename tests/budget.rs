@@ -49,8 +49,15 @@ fn generated_with(faults: usize, resolution: (u32, u32), relations: bool) -> Mod
 /// --no-relations`) peaked in the validity check's overlap measurement (a
 /// box tree for every part at once): 4.9 GB, the same before and after the
 /// glb was streamed to its file; with those trees held per sweep batch, the
-/// consistency sweep's groups of 256 faults reach the same peak (4.85 GB). Each point: the most the estimate may exceed
-/// the peak by.
+/// consistency sweep's groups of 256 faults reach the same peak (4.85 GB).
+/// On 3eab05f it measured 2.99 GB; with the sweep groups bounded by their
+/// triangles and the sampled grids not held beside the bodies (session 7)
+/// 2,354,464 kB, its peak now the interactions' grids beside every body. The
+/// estimate is not lowered to it: the same network with relations was
+/// not built to its end after the change (its first 20 minutes stayed
+/// under 2.6 GB; before, 4.1 GB), so the estimate stays at the scale of
+/// the relations' pieces, 3.3 times this peak. Each point: the most the
+/// estimate may exceed the peak by.
 #[test]
 fn the_estimate_bounds_the_measured_peaks() {
     let points: [(&str, Model, u64, u64); 9] = [
@@ -66,8 +73,8 @@ fn the_estimate_bounds_the_measured_peaks() {
         (
             "gen 1000 160x80 no relations",
             generated_with(1000, (160, 80), false),
-            4_907_628,
-            2,
+            2_354_464,
+            4,
         ),
     ];
     for (name, m, kb, within) in points {

@@ -26,7 +26,8 @@
 //!   (a node of 56 bytes and its 40-byte slab per one or two triangles):
 //!   about 115 bytes;
 //! - the sampled mid-surface, 48 bytes a sample (24 a sheet sample of a
-//!   fault zone).
+//!   fault zone): since session 7 held only while the interactions and the
+//!   blocks run (`construct/grids.rs`), not through the checks' peaks.
 //!
 //! The glb (f32 positions and normals, 24 bytes a vertex, 12 a triangle) is
 //! not held: it is streamed to its temporary file (`emit::outputs_streaming`),
@@ -38,9 +39,12 @@
 //! the part is held, and a large cut a moved copy of it); the constants
 //! below are those times a margin of about 1.5. The estimate stays above
 //! every measured peak, by 1.2x to 1.6x on the paper network, on 100 and
-//! 200 generated faults and on 1,000 at 160 x 80 without relations (4.9 GB
-//! measured, 7.8 GB estimated), and 2.4x on 1,000 generated faults at 40 x
-//! 30 (their peak is the consistency sweep front, not every sample).
+//! 200 generated faults, and 2.4x on 1,000 generated faults at 40 x 30
+//! (their peak is the consistency sweep front, not every sample). 1,000 at
+//! 160 x 80 without relations now peak at about 2.35 GB (4.9 GB when the
+//! constants were fitted), 3.3x under the estimate (7.8 GB); the constants
+//! are kept until the same network with relations is measured to its end
+//! after the session-7 changes (tests/budget.rs).
 //! 10,000 generated faults at 40 x 30 with relations are estimated at 10.4
 //! GB (19.4 GB before; the last measured peak was 5 to 6 GB), so a machine
 //! with 11 GB available builds them.
