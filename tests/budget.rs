@@ -54,8 +54,8 @@ fn generated_with(faults: usize, resolution: (u32, u32), relations: bool) -> Mod
 /// triangles and the sampled grids not held beside the bodies (session 7)
 /// 2,354,464 kB, its peak now the interactions' grids beside every body. The
 /// estimate is not lowered to it: the same network with relations was
-/// not built to its end after the change (its first 20 minutes stayed
-/// under 2.6 GB; before, 4.1 GB), so the estimate stays at the scale of
+/// not built to its end after the change (its first 23 minutes stayed
+/// under 2.6 GB; before, 4.2 GB), so the estimate stays at the scale of
 /// the relations' pieces, 3.3 times this peak. Each point: the most the
 /// estimate may exceed the peak by.
 #[test]
