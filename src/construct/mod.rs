@@ -129,10 +129,7 @@ pub fn construct_timed(
             &mut built.network,
             &spacing,
             &consistency.crossings,
-            &validity::Surfaces {
-                surfaces: &surfaces,
-                grids: &grids,
-            },
+            &validity::Surfaces::new(&surfaces, &samples),
         )
     });
     let mut consistency = consistency.warnings;

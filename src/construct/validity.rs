@@ -22,6 +22,8 @@
 //!    pair of faults with a W0701 gets its overlapping parts as notes of that
 //!    warning, not a W0720 of their own (one warning per pair of faults).
 
+use std::sync::OnceLock;
+
 use rayon::prelude::*;
 
 use super::consistency::{crossing_warning, Crossing};
@@ -56,12 +58,38 @@ pub const SLIVER_FACTOR: f64 = 10.0;
 /// powerhouse's f101/f102, is below `tolerance x contact area`).
 pub const SHARE_FLOOR: f64 = 1e-4;
 
-/// Each fault's NURBS surface and sampled grid, indexed by construction
+/// Each fault's NURBS surface and sample counts, indexed by construction
 /// rank (as the bodies stage makes them): what the help of a W0720 measures
-/// sag and sides on.
+/// sag and sides on. The grids are not held through the check (see
+/// `construct::grids`): a help evaluates the grid of a fault it reads, once,
+/// and only the few faults a warning names are read.
 pub(super) struct Surfaces<'a> {
-    pub surfaces: &'a [Surface],
-    pub grids: &'a [SurfaceGrid],
+    surfaces: &'a [Surface],
+    samples: &'a [(usize, usize)],
+    grids: Vec<OnceLock<SurfaceGrid>>,
+}
+
+impl<'a> Surfaces<'a> {
+    pub fn new(surfaces: &'a [Surface], samples: &'a [(usize, usize)]) -> Surfaces<'a> {
+        let grids = (0..surfaces.len()).map(|_| OnceLock::new()).collect();
+        Surfaces {
+            surfaces,
+            samples,
+            grids,
+        }
+    }
+
+    /// The surface of the fault at construction rank `k` and its grid (the
+    /// same bits as the body's: `Surface::grid` is deterministic).
+    fn get(&self, k: usize) -> Option<(&Surface, &SurfaceGrid)> {
+        let surface = self.surfaces.get(k)?;
+        let &(nu, nv) = self.samples.get(k)?;
+        let grid = self
+            .grids
+            .get(k)?
+            .get_or_init(|| surface.grid(nu, nv, true));
+        Some((surface, grid))
+    }
 }
 
 /// The mean distance between neighbouring samples of a fault's grid.
@@ -472,7 +500,8 @@ fn sag_help(
 ) -> Option<(String, String)> {
     let tolerance = network.info.tolerance;
     let k = checked.plan.rank[face];
-    let chords = Chords::new(surfaces.surfaces.get(k)?, surfaces.grids.get(k)?);
+    let (surface, grid) = surfaces.get(k)?;
+    let chords = Chords::new(surface, grid);
     let here = chords.near(o.at);
     if !(here > 0.5 * tolerance && o.depth <= here + tolerance) {
         return None;
@@ -513,8 +542,8 @@ fn relation_help(
     let rank = &checked.plan.rank;
     let moves_here = |v: FaultId| {
         let k = rank[v];
-        match (surfaces.surfaces.get(k), surfaces.grids.get(k)) {
-            (Some(s), Some(g)) if g.nu >= 2 && g.nv >= 2 => {
+        match surfaces.get(k) {
+            Some((s, g)) if g.nu >= 2 && g.nv >= 2 => {
                 let foot = Projector::new(s, g).foot(at);
                 foot.inside && foot.distance > 0.0
             }
