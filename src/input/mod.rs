@@ -69,6 +69,8 @@ pub struct PointSet {
     pub groups: usize,
     /// The 1-based line of each sample, for locating residuals.
     pub lines: Vec<usize>,
+    /// A mesh's triangles by sample index (a TSurf's; empty for picks).
+    pub triangles: Vec<[usize; 3]>,
 }
 
 /// One line of a file with its number.

@@ -102,6 +102,7 @@ pub(crate) fn read_rows(text: &str, select: Option<&str>) -> Result<Rows, DataEr
         samples,
         name: select.map(str::to_string),
         lines: line_of,
+        triangles: Vec::new(),
     };
     Ok(Rows { set, groups })
 }

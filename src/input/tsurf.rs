@@ -5,7 +5,8 @@
 //! closed by `END`. A file with several objects takes `select "name"`.
 //!
 //! The vertices are the samples of the fit; triangles are checked (each
-//! names three vertices of its object) but not needed otherwise.
+//! names three vertices of its object) and kept, by the samples' indices
+//! (an `ATOM` is its vertex), for a fit parameterised by the mesh.
 
 use std::collections::BTreeMap;
 
@@ -18,11 +19,12 @@ use crate::geometry::fit::Sample;
 struct Object {
     name: Option<String>,
     depth_positive: bool,
-    ids: BTreeMap<u64, ()>,
+    /// Each id's sample (an `ATOM`'s, the vertex it reuses).
+    ids: BTreeMap<u64, usize>,
     samples: Vec<Sample>,
     lines: Vec<usize>,
     faces: usize,
-    triangles: usize,
+    triangles: Vec<[usize; 3]>,
     /// Line of `GOCAD TSurf`, for errors about the object as a whole.
     start: usize,
 }
@@ -93,15 +95,16 @@ pub fn read(text: &str, select: Option<&str>) -> Result<PointSet, DataError> {
             "ATOM" | "PATOM" => {
                 let id = id(&f, 1, &line)?;
                 let target = id_field(&f, 2, &line)?;
-                known(obj, target, &line, f[2].0)?;
-                obj.ids.insert(id, ());
+                let sample = known(obj, target, &line, f[2].0)?;
+                obj.ids.insert(id, sample);
             }
             "TRGL" => {
-                for k in 1..=3 {
-                    let v = id_field(&f, k, &line)?;
-                    known(obj, v, &line, f[k].0)?;
+                let mut t = [0usize; 3];
+                for (k, corner) in t.iter_mut().enumerate() {
+                    let v = id_field(&f, k + 1, &line)?;
+                    *corner = known(obj, v, &line, f[k + 1].0)?;
                 }
-                obj.triangles += 1;
+                obj.triangles.push(t);
             }
             "END" => objects.push(current.take().expect("current object")),
             _ => {}
@@ -125,6 +128,7 @@ pub fn read(text: &str, select: Option<&str>) -> Result<PointSet, DataError> {
         name: obj.name,
         groups: obj.faces.max(1),
         lines: obj.lines,
+        triangles: obj.triangles,
     })
 }
 
@@ -156,7 +160,7 @@ fn vertex(obj: &mut Object, f: &[(usize, &str)], line: &Line) -> Result<(), Data
         number(f[3], line, "y")?,
         number(f[4], line, "z")?,
     ];
-    if obj.ids.insert(id, ()).is_some() {
+    if obj.ids.insert(id, obj.samples.len()).is_some() {
         return Err(DataError::at(
             codes::DATA_MALFORMED,
             format!("vertex {id} is defined twice"),
@@ -192,9 +196,10 @@ fn id(f: &[(usize, &str)], k: usize, line: &Line) -> Result<u64, DataError> {
     })
 }
 
-fn known(obj: &Object, id: u64, line: &Line, column: usize) -> Result<(), DataError> {
-    if obj.ids.contains_key(&id) {
-        return Ok(());
+/// The sample of vertex `id`, which must be defined before.
+fn known(obj: &Object, id: u64, line: &Line, column: usize) -> Result<usize, DataError> {
+    if let Some(&sample) = obj.ids.get(&id) {
+        return Ok(sample);
     }
     Err(DataError::at(
         codes::DATA_MISSING_VERTEX,

@@ -148,6 +148,8 @@ pub(super) struct FitJob {
     /// The data statement's keyword: which fault asked.
     key: Span,
     samples: Vec<Sample>,
+    /// A mesh's triangles (`None`: picks).
+    triangles: Option<Vec<[usize; 3]>>,
     options: FitOptions,
     result: Option<Result<fit::Fitted, FitError>>,
 }
@@ -155,7 +157,11 @@ pub(super) struct FitJob {
 impl FitJob {
     /// The job with its fit made.
     pub(super) fn done(self) -> FitJob {
-        let result = Some(fit::fit(&self.samples, &self.options));
+        let result = Some(fit_now(
+            &self.samples,
+            self.triangles.as_deref(),
+            &self.options,
+        ));
         FitJob { result, ..self }
     }
 }
@@ -166,17 +172,35 @@ fn fit_of(
     cx: &mut Cx,
     key: Span,
     samples: &[Sample],
+    triangles: Option<&[[usize; 3]]>,
     options: &FitOptions,
 ) -> Result<fit::Fitted, FitError> {
     let ahead = cx.fitted_ahead.iter().position(|j| {
-        j.key == key && j.result.is_some() && j.options == *options && j.samples == samples
+        j.key == key
+            && j.result.is_some()
+            && j.options == *options
+            && j.samples == samples
+            && j.triangles.as_deref() == triangles
     });
     if let Some(k) = ahead {
         if let Some(result) = cx.fitted_ahead.swap_remove(k).result {
             return result;
         }
     }
-    fit::fit(samples, options)
+    fit_now(samples, triangles, options)
+}
+
+/// A mesh's vertices are fitted as a mesh (its density, its triangulation
+/// where a projection folds), other data as picks.
+fn fit_now(
+    samples: &[Sample],
+    triangles: Option<&[[usize; 3]]>,
+    options: &FitOptions,
+) -> Result<fit::Fitted, FitError> {
+    match triangles {
+        Some(t) => fit::fit_mesh(samples, t, options),
+        None => fit::fit(samples, options),
+    }
 }
 
 /// The statements of a fault block that shape its fit.
@@ -221,7 +245,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
     let size = p.fit.and_then(|pair| net_size(cx, pair));
     let extent = extent(cx, p.extent);
     let degree = p.degree.map(|d| (degree(cx, &d.u), degree(cx, &d.v)));
-    let Some((samples, origin, object)) = samples(cx, p) else {
+    let Some((samples, origin, object, triangles)) = samples(cx, p) else {
         return failed();
     };
     let (Some(sigma), Some(degree), Some(extent)) = (
@@ -235,6 +259,7 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         return failed();
     }
     let mesh = p.data.format == DataFormat::Tsurf;
+    let triangles = mesh.then_some(triangles);
     let robust = fit::Robust {
         spacing_fraction: if mesh { MESH_SPACING_FRACTION } else { 0.0 },
     };
@@ -250,12 +275,13 @@ pub(super) fn fitted(cx: &mut Cx, fault: &str, p: &FitProps) -> (Net, (usize, us
         jobs.push(FitJob {
             key: p.data.keyword,
             samples,
+            triangles,
             options,
             result: None,
         });
         return failed();
     }
-    let fitted = match fit_of(cx, p.data.keyword, &samples, &options) {
+    let fitted = match fit_of(cx, p.data.keyword, &samples, triangles.as_deref(), &options) {
         Ok(f) => f,
         Err(e) => {
             cx.push(fit_error(&e, p.data, &origin));
@@ -449,7 +475,11 @@ pub(super) fn degree(cx: &mut Cx, n: &ast::Number) -> Option<usize> {
 }
 
 /// The data points, from inline points or the loaded file.
-fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>, Option<String>)> {
+/// The data's samples, their origin, the object's name and (a mesh's)
+/// triangles.
+type Read<'a> = (Vec<Sample>, Origin<'a>, Option<String>, Vec<[usize; 3]>);
+
+fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<Read<'a>> {
     match &p.data.body {
         DataBody::Inline(points) => {
             if let Some(s) = p.select {
@@ -472,7 +502,7 @@ fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>
                     sigma: None,
                 });
             }
-            Some((out, Origin::Inline(points), None))
+            Some((out, Origin::Inline(points), None, Vec::new()))
         }
         // Drawn faults are lowered in `sketch` before any sample is read.
         DataBody::Trace(_) | DataBody::Strokes(_) => None,
@@ -486,6 +516,7 @@ fn samples<'a>(cx: &mut Cx, p: &FitProps<'a>) -> Option<(Vec<Sample>, Origin<'a>
                     lines: set.lines,
                 },
                 object,
+                set.triangles,
             ))
         }
     }

@@ -19,6 +19,7 @@
 //!    ([`robust`]); they are reported as outliers.
 
 mod facing;
+mod mesh;
 pub mod outline;
 pub mod robust;
 pub mod sweep;
@@ -239,6 +240,11 @@ pub enum Parameters {
     /// strike, past a right angle from its best-fit plane, where both the
     /// plane's projection and the depth fallback fold.
     Facing,
+    /// From a mesh's own triangulation, laid flat by Floater's mean-value
+    /// map (see [`mesh`]): a TSurf whose plane projection folds (an
+    /// overhanging or listric fault), tried before the depth and facing
+    /// fallbacks; it cannot fold, whatever the surface does in space.
+    Mesh,
 }
 
 impl Parameters {
@@ -247,6 +253,7 @@ impl Parameters {
             Parameters::Plane => "plane",
             Parameters::Depth => "depth",
             Parameters::Facing => "facing",
+            Parameters::Mesh => "mesh",
         }
     }
 }
@@ -281,8 +288,58 @@ struct Attempt {
     robust: Option<(Vec<f64>, Vec<f64>)>,
 }
 
-/// Fits a B-spline surface to `samples` (see the module docs).
+/// What a fitted surface's normal must face: the plane's normal
+/// everywhere, or (for a mesh laid flat) each point's own mesh normal.
+#[derive(Clone, Copy)]
+enum Facing<'a> {
+    Plane([f64; 3]),
+    Mesh(&'a [[f64; 3]]),
+}
+
+/// Fits a B-spline surface to picks `samples` (points, sticks: independent
+/// observations; see the module docs).
 pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError> {
+    fit_data(samples, None, options)
+}
+
+/// Fits a B-spline surface to the vertices `samples` of a triangulated
+/// surface (`triangles` index them): its default net follows the mesh's
+/// density, and where the plane projection folds the mesh's own
+/// triangulation parameterises it ([`Parameters::Mesh`]).
+pub fn fit_mesh(
+    samples: &[Sample],
+    triangles: &[[usize; 3]],
+    options: &FitOptions,
+) -> Result<Fitted, FitError> {
+    fit_data(samples, Some(triangles), options)
+}
+
+/// The triangles in the sorted order's indices, each turned to start at
+/// its smallest (its winding kept), in order: the same mesh in any order
+/// of rows gives the same system. `None` if one names no sample.
+fn sorted_triangles(triangles: &[[usize; 3]], order: &[usize]) -> Option<Vec<[usize; 3]>> {
+    let mut rank = vec![0usize; order.len()];
+    for (k, &orig) in order.iter().enumerate() {
+        rank[orig] = k;
+    }
+    let mut out = Vec::with_capacity(triangles.len());
+    for t in triangles {
+        if t.iter().any(|&v| v >= rank.len()) {
+            return None;
+        }
+        let r = [rank[t[0]], rank[t[1]], rank[t[2]]];
+        let first = (0..3).min_by_key(|&k| r[k]).unwrap_or(0);
+        out.push([r[first], r[(first + 1) % 3], r[(first + 2) % 3]]);
+    }
+    out.sort_unstable();
+    Some(out)
+}
+
+fn fit_data(
+    samples: &[Sample],
+    triangles: Option<&[[usize; 3]]>,
+    options: &FitOptions,
+) -> Result<Fitted, FitError> {
     validate(samples, options)?;
     // Canonical order: by coordinate bits, then weight and sigma.
     let mut order: Vec<usize> = (0..samples.len()).collect();
@@ -329,34 +386,46 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
         count: rel.len() as f64,
     };
     let rule = options.robust.as_ref().map(|r| (r, sample_spacing));
-    let attempt = |first: Vec<[f64; 2]>, normal: [f64; 3]| {
-        robust_attempt(&data, first, size, degree, normal, rule)
+    let attempt = |first: Vec<[f64; 2]>, facing: Facing| {
+        robust_attempt(&data, first, size, degree, facing, rule)
     };
-    let mut chosen = attempt(rectangle(&ab).0, frame.normal)?;
+    let mut chosen = attempt(rectangle(&ab).0, Facing::Plane(frame.normal))?;
     let mut parameters = Parameters::Plane;
+    // The plane's extent along strike and up dip, for `trim`.
+    let mut span = extent;
     if chosen.folds && frame.normal[2].abs() < DEPTH_FLATTEST {
         let depth: Vec<[f64; 2]> = rel.iter().map(|p| [dot(*p, frame.u), p[2]]).collect();
         let across = unit(cross(frame.u, [0.0, 0.0, 1.0])).ok_or(FitError::Collinear)?;
-        let second = attempt(rectangle(&depth).0, across)?;
+        let second = attempt(rectangle(&depth).0, Facing::Plane(across))?;
         if !second.folds {
             chosen = second;
             parameters = Parameters::Depth;
         }
     }
-    // The plane's extent along strike and up dip, for `trim`.
-    let mut span = extent;
     if chosen.folds {
         if let Some((normal, cosine)) = facing::facing(&rel, frame.normal, sample_spacing) {
             if cosine > facing::LEAST_COSINE {
                 let tilted = PlaneFrame::facing(normal, options.up, frame.v)?;
                 let ab = tilted.coords(&rel);
                 let (first, ext) = rectangle(&ab);
-                let third = attempt(first, tilted.normal)?;
+                let third = attempt(first, Facing::Plane(tilted.normal))?;
                 if !third.folds {
                     chosen = third;
                     parameters = Parameters::Facing;
                     span = ext;
                 }
+            }
+        }
+    }
+    if let (true, Some(triangles)) = (chosen.folds, triangles) {
+        let flat = sorted_triangles(triangles, &order)
+            .and_then(|t| mesh::flatten(&rel, &t, &rectangle(&ab).0));
+        if let Some(flat) = flat {
+            let second = attempt(flat.params, Facing::Mesh(&flat.normals))?;
+            if !second.folds {
+                chosen = second;
+                parameters = Parameters::Mesh;
+                span = flat.span;
             }
         }
     }
@@ -381,7 +450,7 @@ pub fn fit(samples: &[Sample], options: &FitOptions) -> Result<Fitted, FitError>
     let trimmed = match margin {
         Some(m) => {
             let height = match parameters {
-                Parameters::Plane | Parameters::Facing => span[1],
+                Parameters::Plane | Parameters::Facing | Parameters::Mesh => span[1],
                 Parameters::Depth => {
                     let z = rel.iter().map(|p| p[2]);
                     z.clone().fold(f64::NEG_INFINITY, f64::max) - z.fold(f64::INFINITY, f64::min)
@@ -442,10 +511,10 @@ fn robust_attempt(
     first: Vec<[f64; 2]>,
     size: (usize, usize),
     degree: (usize, usize),
-    normal: [f64; 3],
+    facing: Facing,
     rule: Rule,
 ) -> Result<Attempt, FitError> {
-    let mut current = attempt(data, first, size, degree, normal)?;
+    let mut current = attempt(data, first, size, degree, facing)?;
     let Some((rule, spacing)) = rule else {
         return Ok(current);
     };
@@ -476,12 +545,12 @@ fn robust_attempt(
             ..*data
         };
         let params = current.params.clone();
-        let mut next = attempt(&reweighted, params, size, degree, normal)?;
+        let mut next = attempt(&reweighted, params, size, degree, facing)?;
         if next.folds && !folded {
             break;
         }
         let surface = relative_surface(size, degree, &next.net)?;
-        let (residuals, _) = assess(&surface, data.rel, &next.params, normal, Some(&w));
+        let (residuals, _) = assess(&surface, data.rel, &next.params, facing, Some(&w));
         next.residuals = residuals;
         next.robust = Some((w, cutoffs));
         current = next;
@@ -583,13 +652,13 @@ fn trim(
 }
 
 /// The fit from first parameters `params`: the net, then rounds of
-/// parameter correction; folds judged against `normal`.
+/// parameter correction; folds judged by `facing`.
 fn attempt(
     data: &Data,
     mut params: Vec<[f64; 2]>,
     size: (usize, usize),
     degree: (usize, usize),
-    normal: [f64; 3],
+    facing: Facing,
 ) -> Result<Attempt, FitError> {
     let (rel, omega) = (data.rel, data.omega);
     let knots = [
@@ -625,7 +694,7 @@ fn attempt(
         }
     }
     let surface = relative_surface(size, degree, &net)?;
-    let (residuals, folds) = assess(&surface, rel, &params, normal, None);
+    let (residuals, folds) = assess(&surface, rel, &params, facing, None);
     Ok(Attempt {
         net,
         smoothing,
@@ -817,6 +886,18 @@ pub fn default_size(
     count: usize,
     degree: (usize, usize),
 ) -> (usize, usize) {
+    sized(extent, area, count, degree, MAX_NET_POINTS)
+}
+
+/// The density net within `most` control points, shrunk on both sides
+/// alike.
+fn sized(
+    extent: [f64; 2],
+    area: f64,
+    count: usize,
+    degree: (usize, usize),
+    most: usize,
+) -> (usize, usize) {
     let area = if area > 0.0 {
         area
     } else {
@@ -834,15 +915,15 @@ pub fn default_size(
     let (mut su, mut sv) = (spans(extent[0]), spans(extent[1]));
     // Over the budget: both sides shrink alike, so the net keeps its shape.
     let total = (su + degree.0 as f64) * (sv + degree.1 as f64);
-    if total > MAX_NET_POINTS as f64 {
-        let f = (MAX_NET_POINTS as f64 / total).sqrt();
+    if total > most as f64 {
+        let f = (most as f64 / total).sqrt();
         su = (su * f).floor().max(1.0);
         sv = (sv * f).floor().max(1.0);
     }
     let side = |s: f64, p: usize| (s as usize + p).clamp(p + 1, MAX_NET_SIDE);
     let (mut nu, mut nv) = (side(su, degree.0), side(sv, degree.1));
-    while nu * nv > MAX_NET_POINTS {
-        if nu >= nv {
+    while nu * nv > most && (nu > degree.0 + 1 || nv > degree.1 + 1) {
+        if nu >= nv && nu > degree.0 + 1 || nv <= degree.1 + 1 {
             nu -= 1;
         } else {
             nv -= 1;
@@ -1002,12 +1083,13 @@ pub fn closest(surface: &Surface, p: [f64; 3], start: [f64; 2]) -> [f64; 2] {
 
 /// Residuals at the final parameters (in the sorted order) of the points of
 /// robust weight above 0 (all, without `weights`), and whether the surface
-/// turns over against the plane's normal.
+/// turns over against the plane's normal (on a grid over the domain) or
+/// the mesh's (at each point).
 fn assess(
     surface: &Surface,
     rel: &[[f64; 3]],
     params: &[[f64; 2]],
-    normal: [f64; 3],
+    facing: Facing,
     weights: Option<&[f64]>,
 ) -> (Residuals, bool) {
     let mut sum = 0.0;
@@ -1025,14 +1107,20 @@ fn assess(
         }
     }
     let n = 24;
-    let folds = (0..=n).any(|i| {
-        (0..=n).any(|j| {
-            dot(
-                surface.normal(i as f64 / n as f64, j as f64 / n as f64),
-                normal,
-            ) <= 0.0
-        })
-    });
+    let folds = match facing {
+        Facing::Plane(normal) => (0..=n).any(|i| {
+            (0..=n).any(|j| {
+                dot(
+                    surface.normal(i as f64 / n as f64, j as f64 / n as f64),
+                    normal,
+                ) <= 0.0
+            })
+        }),
+        Facing::Mesh(normals) => params
+            .iter()
+            .zip(normals)
+            .any(|(uv, m)| *m != [0.0; 3] && dot(surface.normal(uv[0], uv[1]), *m) <= 0.0),
+    };
     let residuals = Residuals {
         rms: (sum / kept.max(1) as f64).sqrt(),
         largest: worst.0,
