@@ -41,6 +41,7 @@ use crate::geometry::junction::{distances, Bounds, Displacement, Junction, Trace
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
+use crate::geometry::refine;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
 use crate::geometry::vec3::{add, neg};
@@ -687,7 +688,11 @@ fn cut_fault(
                         )
                     }
                     CutMode::Small => {
-                        let mut m = p.mesh.clone();
+                        // Refined where the drag bends it, so that its faces
+                        // follow the drag as closely as the junctions of the
+                        // faults ending on them, whose points move with the
+                        // drag exactly (the seal measures them on this mesh).
+                        let mut m = refine::before_move(&p.mesh, field, Motion::Drag);
                         field.displace(&mut m, Motion::Drag);
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)

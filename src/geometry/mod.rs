@@ -53,6 +53,7 @@ pub mod overlap;
 pub mod polyline;
 pub mod precision;
 pub mod predicates;
+pub mod refine;
 pub mod region;
 pub mod sampled;
 pub mod section;
