@@ -692,8 +692,15 @@ fn cut_fault(
                         // follow the drag as closely as the junctions of the
                         // faults ending on them, whose points move with the
                         // drag exactly (the seal measures them on this mesh).
-                        let mut m = refine::before_move(&p.mesh, field, Motion::Drag);
+                        let fine = refine::before_move(&p.mesh, field, Motion::Drag);
+                        let mut m = fine.clone();
                         field.displace(&mut m, Motion::Drag);
+                        if folded(&fine, &m) {
+                            // The drag turns a split triangle over (a
+                            // sliver at a crease): dragged as it was.
+                            m = p.mesh.clone();
+                            field.displace(&mut m, Motion::Drag);
+                        }
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }
