@@ -4,7 +4,9 @@
 //! refinement stays within its bounds.
 
 use faultline::geometry::mesh::TriMesh;
-use faultline::geometry::refine::{refine, welded_by_snap, Tolerance, MAX_GROWTH, MIN_SPLITS};
+use faultline::geometry::refine::{
+    refine, refined, welded_by_snap, Tolerance, MAX_GROWTH, MIN_SPLITS,
+};
 use faultline::geometry::weld::f32_report;
 
 /// A flat-shaded box (each face its own four corner copies, its own normal,
@@ -208,4 +210,79 @@ fn a_step_is_refined_within_its_bounds() {
         "{after} welded vertices from {before}"
     );
     assert!(fine.topology_welded().is_closed_manifold());
+}
+
+/// Whether the move from `before` to `after` (same triangles) turns a
+/// triangle over or collapses it, by the sign of its normal.
+fn any_turned(before: &TriMesh, after: &TriMesh) -> bool {
+    let normal = |m: &TriMesh, t: [u32; 3]| {
+        let [a, b, c] = t.map(|v| m.positions[v as usize]);
+        let (u, v) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+        [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ]
+    };
+    before.triangles.iter().any(|&t| {
+        let (a, b) = (normal(before, t), normal(after, t));
+        (0..3).map(|k| a[k] * b[k]).sum::<f64>() <= 0.0
+    })
+}
+
+#[test]
+fn a_split_the_move_would_turn_over_is_refused_and_the_rest_is_refined() {
+    // Two flat triangles in z = 0, facing +z. Near y = 0 the field carries
+    // points back over themselves: (-0.8, 0, 1) x^0.152, so an edge's
+    // midpoint (x = 0.5) moves by 0.9 of the slip, past the far end's
+    // share; the triangle moved stays upright (its +x corner lands at
+    // x = 0.2), its halves would not. Near y = 10 it lifts the points by
+    // x², a bend whose splits stay upright.
+    let mut plane = TriMesh::default();
+    for y in [0.0, 10.0] {
+        let base = plane.positions.len() as u32;
+        for p in [[0.0, y, 0.0], [1.0, y, 0.0], [0.0, y + 1.0, 0.0]] {
+            plane.positions.push(p);
+            plane.normals.push([0.0, 0.0, 1.0]);
+        }
+        plane.triangles.push([base, base + 1, base + 2]);
+    }
+    let field = |points: &[[f64; 3]]| -> Vec<[f64; 3]> {
+        points
+            .iter()
+            .map(|p| {
+                let x = p[0].clamp(0.0, 1.0);
+                if p[1] < 5.0 {
+                    let s = x.powf(0.152);
+                    [p[0] - 0.8 * s, p[1], p[2] + s]
+                } else {
+                    [p[0], p[1], p[2] + x * x]
+                }
+            })
+            .collect()
+    };
+    let after = TriMesh {
+        positions: field(&plane.positions),
+        ..plane.clone()
+    };
+    assert!(!any_turned(&plane, &after), "the move alone folds nothing");
+    let (fine, moved) = refined(&plane, after, &tol(0.01), field);
+    assert_eq!(fine.triangles, moved.triangles);
+    assert!(
+        !any_turned(&fine, &moved),
+        "no refined triangle is turned over"
+    );
+    let near = |y0: f64| {
+        fine.triangles
+            .iter()
+            .filter(|t| t.iter().all(|&v| (fine.positions[v as usize][1] - y0).abs() <= 1.0))
+            .count()
+    };
+    assert_eq!(near(0.0), 1, "the folding triangle is left whole");
+    assert!(near(10.0) > 4, "the lifted one is refined: {}", near(10.0));
+    // Its split points lie where the field takes them.
+    for (p, q) in fine.positions.iter().zip(&moved.positions).skip(6) {
+        let want = field(&[*p])[0];
+        assert!((0..3).all(|k| (want[k] - q[k]).abs() < 1e-12), "{p:?} {q:?}");
+    }
 }

@@ -836,16 +836,11 @@ fn cut_fault(
                         // Refined where the drag bends it, so that its faces
                         // follow the drag as closely as the junctions of the
                         // faults ending on them, whose points move with the
-                        // drag exactly (the seal measures them on this mesh).
-                        let fine = refine::before_move(&p.mesh, field, Motion::Drag);
-                        let mut m = fine.clone();
+                        // drag exactly (the seal measures them on this mesh);
+                        // not where a split would turn a piece over.
+                        let mut m = p.mesh.clone();
                         kinematics::displace(field, &mut m, Motion::Drag);
-                        if folded(&fine, &m) {
-                            // The drag turns a split triangle over (a
-                            // sliver at a crease): dragged as it was.
-                            m = p.mesh.clone();
-                            kinematics::displace(field, &mut m, Motion::Drag);
-                        }
+                        let m = refine::moved_refined(&p.mesh, m, field, Motion::Drag);
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }

@@ -20,10 +20,20 @@
 //! the triangles on both sides of an edge split it alike, and a mesh closed
 //! after welding stays closed: no T-junction, nothing for f32 to crack.
 //!
+//! Where the move would turn a piece of a split over though the triangle it
+//! splits stays upright (a bend along one edge only, a sliver at a crease,
+//! a midpoint carried past its neighbour), the triangle's other edges are
+//! split too (its four half-sized pieces follow the field more closely);
+//! if its pieces still turn over, its splits are refused: its edges are
+//! left whole and not probed again, and the rest of the mesh is refined all
+//! the same. Refined
+//! after the move ([`refined`]): the vertices keep where the field took
+//! them, only the split points are moved here.
+//!
 //! Bounded: at most [`MAX_LEVELS`] levels, and at most [`MAX_GROWTH`] times
 //! the mesh's vertex count of new split points, or [`MIN_SPLITS`] if more
-//! (the edges that bend most go first). Edges shorter than `coherent` whose ends move alike are taken to
-//! move alike along their length and are not probed (the field's features
+//! (the edges that bend most go first). Edges shorter than `coherent` whose
+//! ends move alike are taken to move alike along their length and are not probed (the field's features
 //! are at least that wide), which keeps the cost to the triangles near the
 //! field's bends.
 
@@ -108,37 +118,58 @@ pub fn refine(
     tol: &Tolerance,
     moved: impl Fn(&[[f64; 3]]) -> Vec<[f64; 3]>,
 ) -> TriMesh {
-    let mut out = mesh.clone();
-    if out.triangles.is_empty() || tol.deviation.is_nan() || tol.deviation <= 0.0 {
-        return out;
-    }
-    let n = out.positions.len();
-    if out.triangles.iter().flatten().any(|&v| v as usize >= n) {
-        return out;
-    }
-    let mut budget = ((MAX_GROWTH * n as f64) as usize).max(MIN_SPLITS);
-    let mut class = welded_by_snap(&out.positions, tol.snap);
-    // The displacement of each welded vertex (at its class's first vertex).
-    let mut disp: Vec<Option<[f64; 3]>> = vec![None; n];
-    let reps: Vec<u32> = {
-        let mut used = vec![false; n];
-        for &v in out.triangles.iter().flatten() {
-            used[class[v as usize] as usize] = true;
-        }
-        (0..n as u32).filter(|&v| used[v as usize]).collect()
+    let after = TriMesh {
+        positions: moved(&mesh.positions),
+        ..mesh.clone()
     };
-    let points: Vec<[f64; 3]> = reps.iter().map(|&r| out.positions[r as usize]).collect();
-    for ((&r, p), q) in reps.iter().zip(&points).zip(moved(&points)) {
-        disp[r as usize] = Some(sub(q, *p));
+    refined(mesh, after, tol, moved).0
+}
+
+/// `before` and `after` (the same mesh before and after a field moved it:
+/// same triangles, `after`'s normals carried by the field) with the edges
+/// that bend split alike in both: `before`'s split points at the edges'
+/// midpoints, `after`'s where `moved` takes them, their normals the mean of
+/// their ends'. A split whose pieces the move would turn over (though the
+/// triangle it splits stays upright) is completed, or else refused (see
+/// the module doc).
+pub fn refined(
+    before: &TriMesh,
+    after: TriMesh,
+    tol: &Tolerance,
+    moved: impl Fn(&[[f64; 3]]) -> Vec<[f64; 3]>,
+) -> (TriMesh, TriMesh) {
+    let n = before.positions.len();
+    let usable = !before.triangles.is_empty()
+        && tol.deviation > 0.0
+        && after.positions.len() == n
+        && after.normals.len() == n
+        && before.normals.len() == n
+        && after.triangles == before.triangles
+        && before.triangles.iter().flatten().all(|&v| (v as usize) < n);
+    if !usable || !bends(before, &after, tol) {
+        return (before.clone(), after);
     }
+    let mut out = Pair {
+        before: before.clone(),
+        after,
+    };
+    let mut budget = ((MAX_GROWTH * n as f64) as usize).max(MIN_SPLITS);
+    let mut class = welded_by_snap(&out.before.positions, tol.snap);
+    let disp_at = |out: &Pair, v: usize| sub(out.after.positions[v], out.before.positions[v]);
+    // The displacement of each welded vertex (its class's first vertex's).
+    let mut disp: Vec<Option<[f64; 3]>> = (0..n)
+        .map(|v| (class[v] as usize == v).then(|| disp_at(&out, v)))
+        .collect();
+    // Edges whose split would fold, never split.
+    let mut refused: Vec<(u32, u32)> = Vec::new();
     // Which welded vertices the last level made (every one at the start).
     let mut fresh = vec![true; n];
     for _ in 0..MAX_LEVELS {
         if budget == 0 {
             break;
         }
-        let edges = sorted_edges(&out.triangles, out.positions.len(), |v| class[v as usize]);
-        // Each probed edge with the mean of its ends' displacements.
+        let mesh = &out.before;
+        let edges = sorted_edges(&mesh.triangles, mesh.positions.len(), |v| class[v as usize]);
         // Each probed edge with the mean of its ends' displacements and the
         // normals of (up to two of) its triangles.
         let mut probed: Vec<Probe> = Vec::new();
@@ -149,15 +180,14 @@ pub fn refine(
                 // Probed at an earlier level and left whole.
                 continue;
             }
-            let (pa, pb) = (out.positions[a as usize], out.positions[b as usize]);
+            let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
             let (Some(da), Some(db)) = (disp[a as usize], disp[b as usize]) else {
                 continue;
             };
-            let alike = dist(da, db) <= 1e-9 * (1.0 + dist(da, [0.0; 3]));
-            if alike && dist(pa, pb) <= tol.coherent {
+            if coherent(pa, pb, da, db, tol) || refused.binary_search(&(a, b)).is_ok() {
                 continue;
             }
-            let across = [0, 1].map(|i| e.get(i).and_then(|x| face_normal(&out, x.2)));
+            let across = [0, 1].map(|i| e.get(i).and_then(|x| face_normal(mesh, x.2)));
             probed.push(((a, b), scale(add(da, db), 0.5), across));
             mids.push(scale(add(pa, pb), 0.5));
         }
@@ -172,8 +202,8 @@ pub fn refine(
             let dm = sub(q, m);
             // Only the part across the surface bends it: a move along the
             // surface (most of a drag's slip, for a fault the slip lies
-            // nearly in) leaves the surface where it is.
-            // (on a crease, across either face).
+            // nearly in) leaves the surface where it is (on a crease,
+            // across either face).
             let dev = sub(dm, mean);
             let off = if across == [None, None] {
                 norm(dev)
@@ -188,24 +218,82 @@ pub fn refine(
                 bending.push((off, edge, m, dm));
             }
         }
-        if bending.is_empty() {
-            break;
-        }
         if bending.len() > budget {
             // The edges that bend most first (ties by edge: deterministic).
             bending.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
             bending.truncate(budget);
             bending.sort_by_key(|x| x.1);
         }
-        budget -= bending.len();
-        let split = Split {
-            edges: bending.iter().map(|x| x.1).collect(),
-            mids: bending.iter().map(|x| x.2).collect(),
+        if bending.is_empty() {
+            break;
+        }
+        // Split; where a split turns a piece over, split the rest of that
+        // triangle's edges too (its four halves-sized pieces follow the
+        // field more closely), and where that was tried, or cannot be,
+        // refuse its splits. Each round adds or refuses at least one edge.
+        let first_new = out.before.positions.len();
+        let triangles = std::mem::take(&mut out.before.triangles);
+        let mut tried: Vec<(u32, u32)> = Vec::new();
+        let (kept, made) = loop {
+            let split = Split {
+                edges: bending.iter().map(|x| x.1).collect(),
+                mids: bending.iter().map(|x| x.2).collect(),
+                moves: bending.iter().map(|x| x.3).collect(),
+            };
+            let (kept, made, folds) = split_triangles(&mut out, &mut class, &triangles, &split);
+            if folds.is_empty() {
+                break (kept, made);
+            }
+            out.truncate(first_new);
+            class.truncate(first_new);
+            let mut complete: Vec<(u32, u32)> = Vec::new();
+            for fold in folds {
+                let fresh_whole: Vec<(u32, u32)> = fold
+                    .whole
+                    .iter()
+                    .copied()
+                    .filter(|e| refused.binary_search(e).is_err())
+                    .collect();
+                let first_try = fold.whole.iter().all(|e| tried.binary_search(e).is_err());
+                if first_try && !fresh_whole.is_empty() && bending.len() < budget {
+                    complete.extend(fresh_whole);
+                } else {
+                    refused.extend(fold.split);
+                }
+            }
+            complete.sort_unstable();
+            complete.dedup();
+            tried.extend(&complete);
+            tried.sort_unstable();
+            let mids: Vec<[f64; 3]> = complete
+                .iter()
+                .map(|&(a, b)| {
+                    let at = |v: u32| out.before.positions[v as usize];
+                    scale(add(at(a), at(b)), 0.5)
+                })
+                .collect();
+            for ((&e, m), q) in complete.iter().zip(&mids).zip(moved(&mids)) {
+                let dm = sub(q, *m);
+                if between(dm, disp_of(e.0), disp_of(e.1)) {
+                    bending.push((0.0, e, *m, dm));
+                } else {
+                    refused.push(e);
+                }
+            }
+            refused.sort_unstable();
+            refused.dedup();
+            bending.retain(|x| refused.binary_search(&x.1).is_err());
+            bending.sort_by_key(|x| x.1);
+            bending.dedup_by_key(|x| x.1);
         };
-        let first_new = out.positions.len();
-        let made = split_triangles(&mut out, &mut class, &split);
-        fresh = vec![false; out.positions.len()];
-        disp.resize(out.positions.len(), None);
+        out.before.triangles = kept;
+        out.after.triangles = out.before.triangles.clone();
+        if bending.is_empty() {
+            break;
+        }
+        budget -= bending.len();
+        fresh = vec![false; out.before.positions.len()];
+        disp.resize(out.before.positions.len(), None);
         for (i, k) in made.into_iter().enumerate() {
             let v = first_new + i;
             if class[v] as usize == v {
@@ -214,7 +302,42 @@ pub fn refine(
             }
         }
     }
-    out
+    (out.before, out.after)
+}
+
+/// Whether an edge is taken to move alike along its length: its ends move
+/// alike and it is no longer than `coherent`.
+fn coherent(pa: [f64; 3], pb: [f64; 3], da: [f64; 3], db: [f64; 3], tol: &Tolerance) -> bool {
+    let alike = dist(da, db) <= 1e-9 * (1.0 + dist(da, [0.0; 3]));
+    alike && dist(pa, pb) <= tol.coherent
+}
+
+/// Whether any edge of the mesh is to be probed at all (its ends move
+/// unlike, or it is longer than `coherent`): most parts a drag reaches are
+/// moved alike but for a few, and are left as they are without a weld.
+fn bends(before: &TriMesh, after: &TriMesh, tol: &Tolerance) -> bool {
+    let (p, q) = (&before.positions, &after.positions);
+    before.triangles.iter().any(|t| {
+        (0..3).any(|e| {
+            let (a, b) = (t[e] as usize, t[(e + 1) % 3] as usize);
+            !coherent(p[a], p[b], sub(q[a], p[a]), sub(q[b], p[b]), tol)
+        })
+    })
+}
+
+/// A mesh before and after a move: the same triangles.
+struct Pair {
+    before: TriMesh,
+    after: TriMesh,
+}
+
+impl Pair {
+    fn truncate(&mut self, n: usize) {
+        for m in [&mut self.before, &mut self.after] {
+            m.positions.truncate(n);
+            m.normals.truncate(n);
+        }
+    }
 }
 
 /// A probed edge: its welded ends, the mean of their displacements and the
@@ -241,42 +364,70 @@ fn between(m: [f64; 3], a: [f64; 3], b: [f64; 3]) -> bool {
     dist(m, a) + dist(m, b) <= dist(a, b) + slack
 }
 
-/// The edges to split (sorted welded pairs) and their midpoints.
+/// The edges to split (sorted welded pairs), their midpoints and where the
+/// move takes them.
 struct Split {
     edges: Vec<(u32, u32)>,
     mids: Vec<[f64; 3]>,
+    moves: Vec<[f64; 3]>,
 }
 
-/// Every triangle with split edges replaced by the triangles of its split
+/// A triangle whose split pieces the move turns over: its split edges and
+/// its whole ones (welded pairs).
+struct Fold {
+    split: Vec<(u32, u32)>,
+    whole: Vec<(u32, u32)>,
+}
+
+/// `triangles` with split edges replaced by the triangles of their split
 /// (one, two or three edges: two, three or four triangles, wound as the
 /// original). A split point is one vertex per pair of vertex copies at the
 /// edge's ends (so each side of a crease keeps its normal), every copy at
-/// the welded midpoint and in one weld class. Returns, for each new vertex
-/// in order, the index of the edge it splits.
-fn split_triangles(out: &mut TriMesh, class: &mut Vec<u32>, split: &Split) -> Vec<usize> {
+/// the welded midpoint and in one weld class. Returns the triangles, for
+/// each new vertex in order the index of the edge it splits, and every
+/// triangle whose pieces the move turns over though it stays upright
+/// itself.
+fn split_triangles(
+    out: &mut Pair,
+    class: &mut Vec<u32>,
+    triangles: &[[u32; 3]],
+    split: &Split,
+) -> (Vec<[u32; 3]>, Vec<usize>, Vec<Fold>) {
     let mut made: Vec<usize> = Vec::new();
+    let mut folds: Vec<Fold> = Vec::new();
     // The split point of each pair of copies, and the first of each edge.
     let mut by_copies: FastMap<(u32, u32), u32> = FastMap::default();
     let mut first_of: Vec<Option<u32>> = vec![None; split.edges.len()];
-    let triangles = std::mem::take(&mut out.triangles);
     let mut kept = Vec::with_capacity(triangles.len() * 2);
-    for t in triangles {
+    for &t in triangles {
         let mut mid: [Option<u32>; 3] = [None; 3];
+        let mut fold = Fold {
+            split: Vec::new(),
+            whole: Vec::new(),
+        };
         for (e, m) in mid.iter_mut().enumerate() {
             let (a, b) = (t[e], t[(e + 1) % 3]);
             let (ca, cb) = (class[a as usize], class[b as usize]);
             if ca == cb {
                 continue;
             }
-            let Ok(k) = split.edges.binary_search(&(ca.min(cb), ca.max(cb))) else {
+            let edge = (ca.min(cb), ca.max(cb));
+            let Ok(k) = split.edges.binary_search(&edge) else {
+                fold.whole.push(edge);
                 continue;
             };
+            fold.split.push(edge);
             let copies = if ca < cb { (a, b) } else { (b, a) };
             let v = *by_copies.entry(copies).or_insert_with(|| {
-                let v = out.positions.len() as u32;
-                let (na, nb) = (out.normals[a as usize], out.normals[b as usize]);
-                out.positions.push(split.mids[k]);
-                out.normals.push(unit(add(na, nb)).unwrap_or(na));
+                let v = out.before.positions.len() as u32;
+                for (m, at) in [
+                    (&mut out.before, split.mids[k]),
+                    (&mut out.after, add(split.mids[k], split.moves[k])),
+                ] {
+                    let (na, nb) = (m.normals[a as usize], m.normals[b as usize]);
+                    m.positions.push(at);
+                    m.normals.push(unit(add(na, nb)).unwrap_or(na));
+                }
                 class.push(*first_of[k].get_or_insert(v));
                 made.push(k);
                 v
@@ -285,12 +436,29 @@ fn split_triangles(out: &mut TriMesh, class: &mut Vec<u32>, split: &Split) -> Ve
         }
         if mid == [None; 3] {
             kept.push(t);
-        } else {
-            kept.extend(pieces(out, t, mid));
+            continue;
         }
+        let pieces = pieces(&out.before, t, mid);
+        if !turned(out, &[t]) && turned(out, &pieces) {
+            folds.push(fold);
+        }
+        kept.extend(pieces);
     }
-    out.triangles = kept;
-    made
+    (kept, made, folds)
+}
+
+/// Whether the move turns any of `triangles` over (its normal against the
+/// one before) or collapses it.
+fn turned(out: &Pair, triangles: &[[u32; 3]]) -> bool {
+    let cross_of = |m: &TriMesh, t: [u32; 3]| {
+        let [a, b, c] = t.map(|v| m.positions[v as usize]);
+        cross(sub(b, a), sub(c, a))
+    };
+    triangles.iter().any(|&t| {
+        let (a, b) = (cross_of(&out.before, t), cross_of(&out.after, t));
+        let (la, lb) = (norm(a), norm(b));
+        la > 0.0 && (lb <= 1e-12 * la || dot(a, b) <= 0.0)
+    })
 }
 
 /// The triangles of `t` split at the points `mid[e]` of its edges
@@ -326,22 +494,27 @@ fn pieces(out: &TriMesh, t: [u32; 3], mid: [Option<u32>; 3]) -> Vec<[u32; 3]> {
     }
 }
 
-/// How finely a part is refined before a field moves it: a deviation of
-/// [`DEVIATION_SNAPS`] snaps (the model's tolerance at the default snap
-/// fraction: a junction's points move with the field exactly, so the mesh
-/// they are measured against must follow it that closely), seams welded at
-/// the snap, and edges shorter than the taper band whose ends move alike
-/// left unprobed: both ends on one side of the drag's zone (the zone is
-/// crossed only by an edge whose ends move differently) and clear of the
-/// band.
-pub fn before_move(mesh: &TriMesh, field: &Field, motion: Motion) -> TriMesh {
+/// `mesh` moved by `field` as `moved` (its vertices already moved, as
+/// [`Field::displace`] moves them), refined where the move bends it (see
+/// [`refined`]): a deviation of [`DEVIATION_SNAPS`] snaps (the model's
+/// tolerance at the default snap fraction: a junction's points move with
+/// the field exactly, so the mesh they are measured against must follow it
+/// that closely), seams welded at the snap, and edges shorter than the
+/// taper band whose ends move alike left unprobed: both ends on one side of
+/// the drag's zone (the zone is crossed only by an edge whose ends move
+/// differently) and clear of the band. Only the split points are moved
+/// here; the rest of `moved` is kept as it is.
+pub fn moved_refined(mesh: &TriMesh, moved: TriMesh, field: &Field, motion: Motion) -> TriMesh {
     let zone = &field.zone;
     let tol = Tolerance {
         deviation: DEVIATION_SNAPS * zone.snap,
         snap: zone.snap,
         coherent: field.band,
     };
-    refine(mesh, &tol, |points| field.displace_points(points, motion))
+    refined(mesh, moved, &tol, |points| {
+        field.displace_points(points, motion)
+    })
+    .1
 }
 
 /// The deviation left unsplit, in snaps (10 snaps: the model tolerance at
