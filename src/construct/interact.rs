@@ -93,6 +93,10 @@ struct CutJob<'a> {
     relation: usize,
     mode: CutMode,
     field: Field<'a>,
+    /// Whether another fault ends on X (abuts it, or X cuts it): a small
+    /// cut then refines the parts it drags, so that their faces follow the
+    /// drag as closely as those faults' junctions on them.
+    refine: bool,
 }
 
 /// Every part moved by a younger fault's field that does not cut them
@@ -287,6 +291,11 @@ pub fn interact(
             // Goes to the output as it is.
             return (own, measured, traces, warnings, errors);
         }
+        let ended_on = plan.relations.iter().any(|r| match *r {
+            Resolved::Abut { older, .. } => older == src.id,
+            Resolved::Cut { younger, .. } => younger == src.id,
+            Resolved::After { .. } => false,
+        });
         let mut abuts: Vec<(usize, usize)> = plan
             .relations
             .iter()
@@ -337,6 +346,7 @@ pub fn interact(
                 relation: k,
                 mode: *mode,
                 field: mover.field.with_slip(slip),
+                refine: ended_on,
             };
             let spacing = projectors[x].margin();
             match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
@@ -833,14 +843,16 @@ fn cut_fault(
                         )
                     }
                     CutMode::Small => {
-                        // Refined where the drag bends it, so that its faces
-                        // follow the drag as closely as the junctions of the
-                        // faults ending on them, whose points move with the
-                        // drag exactly (the seal measures them on this mesh);
-                        // not where a split would turn a piece over.
+                        // Refined where the drag bends it if a fault ends on
+                        // X, so that its faces follow the drag as closely as
+                        // the junctions ending on them, whose points move with
+                        // the drag exactly (the seal measures them on this
+                        // mesh); not where a split would turn a piece over.
                         let mut m = p.mesh.clone();
                         kinematics::displace(field, &mut m, Motion::Drag);
-                        let m = refine::moved_refined(&p.mesh, m, field, Motion::Drag);
+                        if job.refine {
+                            m = refine::moved_refined(&p.mesh, m, field, Motion::Drag);
+                        }
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }
