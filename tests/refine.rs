@@ -217,7 +217,10 @@ fn a_step_is_refined_within_its_bounds() {
 fn any_turned(before: &TriMesh, after: &TriMesh) -> bool {
     let normal = |m: &TriMesh, t: [u32; 3]| {
         let [a, b, c] = t.map(|v| m.positions[v as usize]);
-        let (u, v) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+        let (u, v) = (
+            [0, 1, 2].map(|k| b[k] - a[k]),
+            [0, 1, 2].map(|k| c[k] - a[k]),
+        );
         [
             u[1] * v[2] - u[2] * v[1],
             u[2] * v[0] - u[0] * v[2],
@@ -275,7 +278,10 @@ fn a_split_the_move_would_turn_over_is_refused_and_the_rest_is_refined() {
     let near = |y0: f64| {
         fine.triangles
             .iter()
-            .filter(|t| t.iter().all(|&v| (fine.positions[v as usize][1] - y0).abs() <= 1.0))
+            .filter(|t| {
+                t.iter()
+                    .all(|&v| (fine.positions[v as usize][1] - y0).abs() <= 1.0)
+            })
             .count()
     };
     assert_eq!(near(0.0), 1, "the folding triangle is left whole");
@@ -283,6 +289,9 @@ fn a_split_the_move_would_turn_over_is_refused_and_the_rest_is_refined() {
     // Its split points lie where the field takes them.
     for (p, q) in fine.positions.iter().zip(&moved.positions).skip(6) {
         let want = field(&[*p])[0];
-        assert!((0..3).all(|k| (want[k] - q[k]).abs() < 1e-12), "{p:?} {q:?}");
+        assert!(
+            (0..3).all(|k| (want[k] - q[k]).abs() < 1e-12),
+            "{p:?} {q:?}"
+        );
     }
 }

@@ -93,9 +93,10 @@ struct CutJob<'a> {
     relation: usize,
     mode: CutMode,
     field: Field<'a>,
-    /// Whether another fault ends on X (abuts it, or X cuts it): a small
-    /// cut then refines the parts it drags, so that their faces follow the
-    /// drag as closely as those faults' junctions on them.
+    /// Whether a fault that ends on X (abuts it, or X cuts it) is moved by
+    /// Y too: a small cut then refines the parts of X it drags, so that
+    /// their faces follow the drag as closely as that fault's junction on
+    /// them, whose points Y moves with the drag.
     refine: bool,
 }
 
@@ -291,11 +292,16 @@ pub fn interact(
             // Goes to the output as it is.
             return (own, measured, traces, warnings, errors);
         }
-        let ended_on = plan.relations.iter().any(|r| match *r {
-            Resolved::Abut { older, .. } => older == src.id,
-            Resolved::Cut { younger, .. } => younger == src.id,
-            Resolved::After { .. } => false,
-        });
+        // The faults that end on X (abut it, or X cuts them), by rank.
+        let ending: Vec<usize> = plan
+            .relations
+            .iter()
+            .filter_map(|r| match *r {
+                Resolved::Abut { younger, older } if older == src.id => Some(rank[younger]),
+                Resolved::Cut { younger, older, .. } if younger == src.id => Some(rank[older]),
+                _ => None,
+            })
+            .collect();
         let mut abuts: Vec<(usize, usize)> = plan
             .relations
             .iter()
@@ -346,7 +352,9 @@ pub fn interact(
                 relation: k,
                 mode: *mode,
                 field: mover.field.with_slip(slip),
-                refine: ended_on,
+                refine: ending
+                    .iter()
+                    .any(|&w| kin.moves(w).iter().any(|m| m.0 == y)),
             };
             let spacing = projectors[x].margin();
             match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
@@ -843,8 +851,8 @@ fn cut_fault(
                         )
                     }
                     CutMode::Small => {
-                        // Refined where the drag bends it if a fault ends on
-                        // X, so that its faces follow the drag as closely as
+                        // Refined where the drag bends it if Y moves a fault
+                        // ending on X too, so that its faces follow the drag as closely as
                         // the junctions ending on them, whose points move with
                         // the drag exactly (the seal measures them on this
                         // mesh); not where a split would turn a piece over.
