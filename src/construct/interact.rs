@@ -41,6 +41,7 @@ use crate::geometry::junction::{distances, Bounds, Displacement, Junction, Trace
 use crate::geometry::mesh::TriMesh;
 use crate::geometry::notch;
 use crate::geometry::nurbs::Surface;
+use crate::geometry::refine;
 use crate::geometry::sampled::SurfaceGrid;
 use crate::geometry::trace;
 use crate::geometry::vec3::{add, sub};
@@ -92,6 +93,11 @@ struct CutJob<'a> {
     relation: usize,
     mode: CutMode,
     field: Field<'a>,
+    /// Whether a fault that ends on X (abuts it, or X cuts it) is moved by
+    /// Y too: a small cut then refines the parts of X it drags, so that
+    /// their faces follow the drag as closely as that fault's junction on
+    /// them, whose points Y moves with the drag.
+    refine: bool,
 }
 
 /// Every part moved by a younger fault's field that does not cut them
@@ -286,6 +292,16 @@ pub fn interact(
             // Goes to the output as it is.
             return (own, measured, traces, warnings, errors);
         }
+        // The faults that end on X (abut it, or X cuts them), by rank.
+        let ending: Vec<usize> = plan
+            .relations
+            .iter()
+            .filter_map(|r| match *r {
+                Resolved::Abut { younger, older } if older == src.id => Some(rank[younger]),
+                Resolved::Cut { younger, older, .. } if younger == src.id => Some(rank[older]),
+                _ => None,
+            })
+            .collect();
         let mut abuts: Vec<(usize, usize)> = plan
             .relations
             .iter()
@@ -336,6 +352,9 @@ pub fn interact(
                 relation: k,
                 mode: *mode,
                 field: mover.field.with_slip(slip),
+                refine: ending
+                    .iter()
+                    .any(|&w| kin.moves(w).iter().any(|m| m.0 == y)),
             };
             let spacing = projectors[x].margin();
             match cut_fault(&own, src, sources[y].id, &job, bounds, spacing) {
@@ -832,8 +851,16 @@ fn cut_fault(
                         )
                     }
                     CutMode::Small => {
+                        // Refined where the drag bends it if Y moves a fault
+                        // ending on X too, so that its faces follow the drag as closely as
+                        // the junctions ending on them, whose points move with
+                        // the drag exactly (the seal measures them on this
+                        // mesh); not where a split would turn a piece over.
                         let mut m = p.mesh.clone();
                         kinematics::displace(field, &mut m, Motion::Drag);
+                        if job.refine {
+                            m = refine::moved_refined(&p.mesh, m, field, Motion::Drag);
+                        }
                         let joints = seal::moved(&p.joints, field, Motion::Drag);
                         (joints.clone(), joints, cut::sides(&m, &m, y, closed)?)
                     }
