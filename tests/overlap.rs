@@ -521,7 +521,7 @@ fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
 #[test]
 #[ignore = "slow in debug: run with --release --ignored"]
 fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
-    agrees_with_the_boolean("powerhouse", 3, 2);
+    agrees_with_the_boolean("powerhouse", 2, 2);
 }
 
 /// Every part of the powerhouse is closed once f32, as built: the

@@ -267,7 +267,7 @@ fn mean_value_weights(
             entries.push((i, k, half / l2));
         }
     }
-    entries.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    entries.sort_by_key(|a| (a.0, a.1));
     let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); points.len()];
     for (i, j, w) in entries {
         match rows[i].last_mut() {
