@@ -521,7 +521,11 @@ fn the_check_agrees_with_an_exact_boolean_on_the_paper_network() {
 #[test]
 #[ignore = "slow in debug: run with --release --ignored"]
 fn the_check_agrees_with_an_exact_boolean_on_the_powerhouse() {
-    agrees_with_the_boolean("powerhouse", 2, 2);
+    // Of the boolean's two pairs, f107/f108 exceeds the tolerance and is
+    // found here; f101/f102 is a film under the tolerance times its contact
+    // area, named by its W0720 through the share floor (validity::SHARE_FLOOR;
+    // tests/data/examples-open/powerhouse.txt lists it).
+    agrees_with_the_boolean("powerhouse", 2, 1);
 }
 
 /// Every part of the powerhouse is closed once f32, as built: the
