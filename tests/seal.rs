@@ -5,6 +5,9 @@
 //! (point to triangle, every triangle), not with the crate's box trees or
 //! its seal records.
 
+mod common;
+
+use common::measure::closest_on_triangle as closest;
 use faultline::construct::{construct, ConstructOptions};
 use faultline::diag::codes;
 use faultline::geometry::mesh::TriMesh;
@@ -52,47 +55,6 @@ z abuts x;
 y cuts x small;
 y cuts z small;
 "#;
-
-/// The closest point of triangle `abc` to `p` (Ericson, Real-Time
-/// Collision Detection, 5.1.5), written out here so the test does not lean
-/// on the crate's geometry.
-fn closest(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
-    let sub = |u: [f64; 3], v: [f64; 3]| [u[0] - v[0], u[1] - v[1], u[2] - v[2]];
-    let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    let at = |o: [f64; 3], u: [f64; 3], s: f64, v: [f64; 3], t: f64| {
-        [0, 1, 2].map(|k| o[k] + s * u[k] + t * v[k])
-    };
-    let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
-    let (d1, d2) = (dot(ab, ap), dot(ac, ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = sub(p, b);
-    let (d3, d4) = (dot(ab, bp), dot(ac, bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return at(a, ab, d1 / (d1 - d3), ac, 0.0);
-    }
-    let cp = sub(p, c);
-    let (d5, d6) = (dot(ab, cp), dot(ac, cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return at(a, ab, 0.0, ac, d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return at(b, sub(c, b), w, [0.0; 3], 0.0);
-    }
-    let denom = 1.0 / (va + vb + vc);
-    at(a, ab, vb * denom, ac, vc * denom)
-}
 
 /// The distance from `p` to the nearest triangle of any of `meshes`.
 fn distance(p: [f64; 3], meshes: &[&TriMesh]) -> f64 {
